@@ -1,0 +1,101 @@
+"""``orac``: the command line of the whole system.
+
+Each subcommand belongs to one part (sandbox, sim, node, gateway, shore) and
+``demo`` runs them together as one simulated session.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+
+from orac import sandbox
+
+
+def _cmd_sandbox(args: argparse.Namespace) -> int:
+    command = list(args.command)
+    if command and command[0] == "--":
+        command = command[1:]
+    try:
+        return sandbox.run(command)
+    except sandbox.SandboxError as exc:
+        print(f"orac sandbox: {exc}", file=sys.stderr)
+        return 125
+
+
+def _cmd_sim(args: argparse.Namespace) -> int:
+    from sim import cli as sim_cli
+
+    return sim_cli.main(list(args.rest))
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from orac import demo
+
+    return demo.main(args)
+
+
+def _cmd_gateway(args: argparse.Namespace) -> int:
+    from gateway import cli as gateway_cli
+
+    return gateway_cli.main(list(args.rest))
+
+
+def _cmd_shore(args: argparse.Namespace) -> int:
+    from shore import cli as shore_cli
+
+    return shore_cli.main(list(args.rest))
+
+
+def _cmd_node(args: argparse.Namespace) -> int:
+    from orac import nodes
+
+    return nodes.main(args)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="orac", description="ORAC: open rowing performance monitoring")
+    sub = parser.add_subparsers(dest="command_name", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("sandbox", help="run a command where vcan0 exists (User-Mode Linux when the kernel lacks CAN)")
+    p.add_argument("command", nargs=argparse.REMAINDER, help="-- CMD [ARGS...]")
+    p.set_defaults(func=_cmd_sandbox)
+
+    p = sub.add_parser("demo", help="a simulated single-scull session, end to end")
+    p.add_argument("--seconds", type=float, default=30.0, help="session length (default 30)")
+    p.add_argument("--json", action="store_true", help="end with one JSON object summarising the run")
+    p.add_argument("--out", default=None, help="directory for the session (default runs/demo-<time>)")
+    p.add_argument("--seed", type=int, default=1, help="simulator seed")
+    p.add_argument("--rate", type=float, default=34.0, help="stroke rate, strokes per minute")
+    p.add_argument("--boat", default="demo", help="boat id on the Zenoh key space")
+    p.add_argument("--no-sandbox", action="store_true", help="run here even if vcan0 is missing (fails)")
+    p.set_defaults(func=_cmd_demo)
+
+    for name, func, text in (
+        ("sim", _cmd_sim, "write a simulated session (truth and node stimulus)"),
+        ("gateway", _cmd_gateway, "run the boat gateway (CANopen master, recorder, Zenoh publisher)"),
+        ("shore", _cmd_shore, "run the shore station (Zenoh subscriber and recorder)"),
+    ):
+        p = sub.add_parser(name, help=text, add_help=False)
+        p.add_argument("rest", nargs=argparse.REMAINDER)
+        p.set_defaults(func=func)
+
+    p = sub.add_parser("node", help="run the host build of a node on vcan0")
+    p.add_argument("kind", help="node kind, e.g. seat")
+    p.add_argument("--node-id", type=int, default=None, help="CANopen node id (default: the kind's default)")
+    p.add_argument("--stimulus", default=None, help="stimulus file from orac sim (default: idle, flagged absent)")
+    p.add_argument("--iface", default="vcan0", help="CAN interface (default vcan0)")
+    p.set_defaults(func=_cmd_node)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    func: Callable[[argparse.Namespace], int] = args.func
+    return func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
