@@ -10,6 +10,7 @@ table), validates everything and hands a typed model to the emitters
 from __future__ import annotations
 
 import struct
+from collections.abc import Sequence
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -141,7 +142,7 @@ def _var(index: int, name: str, type_: str, access: str, default: int | float | 
     return Object(index, name, (Entry(index, 0, name, type_, access, default, **kw),), False)  # type: ignore[arg-type]
 
 
-def _record(index: int, name: str, entries: list[tuple[str, str, str, int | float | str]]) -> Object:
+def _record(index: int, name: str, entries: Sequence[tuple[str, str, str, int | float | str]]) -> Object:
     subs = [Entry(index, 0, "Highest sub-index supported", "UNSIGNED8", "const", len(entries))]
     for i, (n, t, a, d) in enumerate(entries, start=1):
         subs.append(Entry(index, i, n, t, a, d))

@@ -1,0 +1,85 @@
+# ORAC front door. `make demo` and `make test` set up everything they need
+# on a fresh Debian machine (as root), then run; a second run skips what is
+# already there.
+
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+ORAC := $(VENV)/bin/orac
+STAMPS := .stamps
+HOST_BUILD := build/host
+M4F_BUILD := build/m4f
+
+DEBIAN_PACKAGES := build-essential cmake ninja-build pkg-config can-utils user-mode-linux kmod iproute2 \
+                   gcc-arm-none-eabi libnewlib-arm-none-eabi valgrind python3-venv
+
+.PHONY: all deps build host m4f generate check-generated lint test test-c test-py test-integration \
+        demo bench size clean
+
+all: build
+
+# --- setup ------------------------------------------------------------------------------
+deps: $(STAMPS)/debian $(STAMPS)/venv
+
+$(STAMPS)/debian:
+	@missing=$$(for p in $(DEBIAN_PACKAGES); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages: $$missing"; \
+	  if [ "$$(id -u)" != 0 ]; then echo "need root to install: $$missing" >&2; exit 1; fi; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing >/dev/null; \
+	fi
+	@mkdir -p $(STAMPS) && touch $@
+
+$(STAMPS)/venv: pyproject.toml | $(STAMPS)/debian
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e ".[dev]"
+	@mkdir -p $(STAMPS) && touch $@
+
+# --- generated code, build --------------------------------------------------------------
+generate: $(STAMPS)/venv
+	$(PY) -m protocol.generate
+
+check-generated: $(STAMPS)/venv
+	$(PY) -m protocol.generate --check
+
+host: deps
+	cmake -S nodes -B $(HOST_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug >/dev/null
+	cmake --build $(HOST_BUILD)
+
+m4f: deps
+	cmake -S nodes -B $(M4F_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=MinSizeRel \
+	      -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/nodes/ports/cortex-m4f/toolchain.cmake >/dev/null
+	cmake --build $(M4F_BUILD)
+
+size: m4f
+	cmake --build $(M4F_BUILD) --target size
+
+build: host m4f
+
+# --- checks -----------------------------------------------------------------------------
+lint: $(STAMPS)/venv
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/mypy orac protocol gateway shore sim tests
+
+test-c: host
+	ctest --test-dir $(HOST_BUILD) --output-on-failure
+
+test-py: build
+	$(VENV)/bin/pytest -q -m "not integration"
+
+test-integration: build
+	$(VENV)/bin/pytest -q -m integration
+
+test: deps check-generated lint build test-c size test-py test-integration
+	@echo "make test: all passed"
+
+# --- the main job -----------------------------------------------------------------------
+demo: deps build
+	$(ORAC) demo --seconds 30
+
+bench: deps build
+	$(PY) -m orac.bench
+
+clean:
+	rm -rf build $(STAMPS)

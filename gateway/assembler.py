@@ -1,0 +1,105 @@
+"""Alignment: one record per SYNC across all nodes.
+
+Each synchronous TPDO carries the counter of the SYNC it belongs to, so a
+PDO that arrives after the next SYNC still lands in the right record. A
+record is complete when every expected PDO of every node has arrived; one
+still incomplete ``late_after`` SYNCs later is emitted with the missing
+channels marked, never shifted or guessed.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass, field
+
+from protocol.tables import NodeTables, PdoLayout
+
+
+@dataclass
+class NodeSample:
+    """What one node reported for one SYNC."""
+
+    node: str  # e.g. "seat1"
+    values: dict[str, float] = field(default_factory=dict)
+    pdos_received: set[int] = field(default_factory=set)
+
+    @property
+    def status(self) -> int:
+        return int(self.values.get("status", 0))
+
+
+@dataclass
+class Record:
+    sequence: int
+    sync_counter: int
+    sync_time_s: float  # kernel timestamp of the SYNC on this bus
+    samples: dict[str, NodeSample] = field(default_factory=dict)
+    missing: list[str] = field(default_factory=list)  # "seat1.tpdo2" ...
+
+    @property
+    def complete(self) -> bool:
+        return not self.missing
+
+
+@dataclass(frozen=True)
+class ExpectedNode:
+    name: str
+    node_id: int
+    tables: NodeTables
+
+
+class Assembler:
+    def __init__(self, nodes: list[ExpectedNode], late_after: int = 5) -> None:
+        self._nodes = nodes
+        self._late_after = late_after
+        self._open: OrderedDict[int, Record] = OrderedDict()
+        self.by_cob: dict[int, tuple[ExpectedNode, PdoLayout]] = {}
+        for n in nodes:
+            for p in n.tables.tpdos:
+                self.by_cob[p.cob_id(n.node_id)] = (n, p)
+        self.orphans = 0  # PDOs whose SYNC is no longer open (or never was)
+
+    def open(self, sequence: int, counter: int, time_s: float) -> list[Record]:
+        """A SYNC was seen: open its record; return records that are now overdue."""
+        self._open[sequence] = Record(sequence, counter, time_s)
+        done: list[Record] = []
+        while self._open:
+            first = next(iter(self._open))
+            if first > sequence - self._late_after:
+                break
+            done.append(self._finish(self._open.pop(first)))
+        return done
+
+    def add(self, sequence: int, node: ExpectedNode, pdo: PdoLayout, values: dict[str, float]) -> Record | None:
+        """File a decoded PDO; return its record when that completes it."""
+        rec = self._open.get(sequence)
+        if rec is None:
+            self.orphans += 1
+            return None
+        sample = rec.samples.setdefault(node.name, NodeSample(node.name))
+        sample.values.update(values)
+        sample.pdos_received.add(pdo.number)
+        if self._is_complete(rec):
+            del self._open[sequence]
+            return rec
+        return None
+
+    def _is_complete(self, rec: Record) -> bool:
+        for n in self._nodes:
+            s = rec.samples.get(n.name)
+            if s is None or len(s.pdos_received) < len(n.tables.tpdos):
+                return False
+        return True
+
+    def _finish(self, rec: Record) -> Record:
+        for n in self._nodes:
+            s = rec.samples.get(n.name)
+            got = s.pdos_received if s else set()
+            rec.missing += [f"{n.name}.tpdo{p.number}" for p in n.tables.tpdos if p.number not in got]
+        return rec
+
+    def flush(self) -> list[Record]:
+        """End of session: everything still open, marked."""
+        out = [self._finish(r) for r in self._open.values()]
+        self._open.clear()
+        return out

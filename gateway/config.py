@@ -1,0 +1,151 @@
+"""The boat configuration: one TOML file describing the boat for the gateway.
+
+Example::
+
+    boat = "nzl-m1x"
+    sample_rate_hz = 100
+    recording_dir = "runs/gateway"
+
+    [can]
+    interface = "socketcan"   # any python-can interface
+    channel = "vcan0"
+
+    [zenoh]
+    listen = ["tcp/127.0.0.1:7447"]
+
+    [[nodes]]
+    kind = "seat"
+    instance = 1
+    node_id = 0x20
+    required = true
+    [nodes.parameters]
+    encoder_scale = 1e-4
+    natural_frequency = 4.0
+
+Every mistake is reported with the key that holds it.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from protocol.generated import BY_KIND
+
+
+class ConfigError(ValueError):
+    """The configuration cannot be used; the message names the key and the problem."""
+
+
+@dataclass(frozen=True)
+class NodeConfig:
+    kind: str
+    instance: int
+    node_id: int
+    required: bool = True
+    parameters: dict[str, float | int] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        return f"{self.kind}{self.instance}"
+
+
+@dataclass(frozen=True)
+class GatewayConfig:
+    boat: str
+    sample_rate_hz: float
+    recording_dir: Path
+    can_interface: str = "socketcan"
+    can_channel: str = "vcan0"
+    zenoh_listen: tuple[str, ...] = ("tcp/127.0.0.1:7447",)
+    zenoh_connect: tuple[str, ...] = ()
+    heartbeat_ms: int = 100
+    boot_timeout_s: float = 10.0
+    nodes: tuple[NodeConfig, ...] = ()
+
+    @property
+    def sample_period_s(self) -> float:
+        return 1.0 / self.sample_rate_hz
+
+
+def _get(table: dict[str, Any], key: str, where: str, kind: type | tuple[type, ...], default: Any = ...) -> Any:
+    if key not in table:
+        if default is ...:
+            raise ConfigError(f"{where}{key}: missing")
+        return default
+    value = table[key]
+    if isinstance(value, bool) and kind is not bool:
+        raise ConfigError(f"{where}{key}: expected {getattr(kind, '__name__', kind)}, got {value!r}")
+    if not isinstance(value, kind):
+        names = kind.__name__ if isinstance(kind, type) else " or ".join(k.__name__ for k in kind)
+        raise ConfigError(f"{where}{key}: expected {names}, got {value!r}")
+    return value
+
+
+def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
+    """Validate a parsed TOML document and build the configuration."""
+    boat = _get(raw, "boat", "", str)
+    if not boat or not all(c.isalnum() or c in "-_" for c in boat):
+        raise ConfigError(f"boat: {boat!r} must be letters, digits, '-' or '_' (it is a Zenoh key segment)")
+    rate = float(_get(raw, "sample_rate_hz", "", (int, float), 100))
+    if not 1 <= rate <= 1000:
+        raise ConfigError(f"sample_rate_hz: {rate} outside 1..1000 Hz")
+    rec = Path(_get(raw, "recording_dir", "", str, "runs/gateway"))
+    can_t = _get(raw, "can", "", dict, {})
+    zen = _get(raw, "zenoh", "", dict, {})
+    nodes = []
+    seen_ids: dict[int, str] = {}
+    seen_names: set[str] = set()
+    for i, n in enumerate(_get(raw, "nodes", "", list, [])):
+        where = f"nodes[{i}]."
+        if not isinstance(n, dict):
+            raise ConfigError(f"nodes[{i}]: expected a table")
+        kind = _get(n, "kind", where, str)
+        if kind not in BY_KIND:
+            raise ConfigError(f"{where}kind: unknown node kind {kind!r}; known: {', '.join(sorted(BY_KIND))}")
+        tables = BY_KIND[kind]
+        instance = _get(n, "instance", where, int, 1)
+        node_id = _get(n, "node_id", where, int, tables.default_node_id + instance - 1)
+        if not 1 <= node_id <= 127:
+            raise ConfigError(f"{where}node_id: {node_id} outside 1..127")
+        if node_id in seen_ids:
+            raise ConfigError(f"{where}node_id: {node_id} already used by {seen_ids[node_id]}")
+        name = f"{kind}{instance}"
+        if name in seen_names:
+            raise ConfigError(f"{where}instance: {kind} instance {instance} appears twice")
+        seen_ids[node_id] = name
+        seen_names.add(name)
+        params = _get(n, "parameters", where, dict, {})
+        for key, value in params.items():
+            try:
+                tables.parameter(key).encode(value)
+            except KeyError as exc:
+                raise ConfigError(f"{where}parameters.{key}: {exc.args[0]}") from None
+            except (ValueError, TypeError) as exc:
+                raise ConfigError(f"{where}parameters.{key}: {exc}") from None
+        nodes.append(NodeConfig(kind, instance, node_id, bool(n.get("required", True)), dict(params)))
+    return GatewayConfig(
+        boat=boat,
+        sample_rate_hz=rate,
+        recording_dir=rec if rec.is_absolute() else base / rec,
+        can_interface=_get(can_t, "interface", "can.", str, "socketcan"),
+        can_channel=_get(can_t, "channel", "can.", str, "vcan0"),
+        zenoh_listen=tuple(_get(zen, "listen", "zenoh.", list, ["tcp/127.0.0.1:7447"])),
+        zenoh_connect=tuple(_get(zen, "connect", "zenoh.", list, [])),
+        heartbeat_ms=_get(raw, "heartbeat_ms", "", int, 100),
+        boot_timeout_s=float(_get(raw, "boot_timeout_s", "", (int, float), 10.0)),
+        nodes=tuple(nodes),
+    )
+
+
+def load(path: Path) -> GatewayConfig:
+    """Read and validate a boat configuration file."""
+    try:
+        raw = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    return parse(raw, base=path.parent)

@@ -1,0 +1,83 @@
+"""SYNC production and SYNC-counter bookkeeping.
+
+The gateway produces SYNC (COB-ID 0x80) with a counter 1..``overflow`` in
+its single data byte (CiA 301 0x1019). On SocketCAN the frames are sent by
+the kernel's broadcast manager (python-can ``send_periodic`` with the whole
+list of counted frames), so the period does not depend on this process
+being scheduled.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import can
+
+SYNC_COB_ID = 0x80
+DEFAULT_OVERFLOW = 240
+
+
+def sync_frames(overflow: int = DEFAULT_OVERFLOW) -> list[can.Message]:
+    """One cycle of counted SYNC frames: counters 1..overflow."""
+    if not 2 <= overflow <= 240:
+        raise ValueError(f"SYNC counter overflow {overflow} outside 2..240 (CiA 301)")
+    return [can.Message(arbitration_id=SYNC_COB_ID, data=[c], is_extended_id=False) for c in range(1, overflow + 1)]
+
+
+class SyncProducer:
+    """Kernel-timed SYNC: exactly ``count`` frames (or endless) at ``period_s``."""
+
+    def __init__(self, bus: can.BusABC, period_s: float, overflow: int = DEFAULT_OVERFLOW) -> None:
+        self._bus = bus
+        self.period_s = period_s
+        self.overflow = overflow
+        self._task: can.broadcastmanager.CyclicSendTaskABC | None = None
+
+    def start(self, count: int | None = None) -> None:
+        """Start producing; with ``count``, stop by itself after that many SYNCs."""
+        frames = sync_frames(self.overflow)
+        # python-can sends int(duration / period) frames: half a period of margin makes it exact
+        duration = None if count is None else (count + 0.5) * self.period_s
+        self._task = self._bus.send_periodic(frames, self.period_s, duration=duration, store_task=True)
+
+    def stop(self) -> None:
+        if self._task is not None:
+            self._task.stop()
+            self._task = None
+
+
+@dataclass
+class SyncCounter:
+    """Turns the 1..overflow SYNC counter into a sequence number 1, 2, 3 ...
+
+    ``observe`` is called for every SYNC seen on the bus; it returns the new
+    sequence number and how many SYNCs were missed before it (counter gap).
+    """
+
+    overflow: int = DEFAULT_OVERFLOW
+    sequence: int = 0
+    last_counter: int = 0
+    gaps: int = 0
+    missed: int = 0
+
+    def observe(self, counter: int) -> tuple[int, int]:
+        if not 1 <= counter <= self.overflow:
+            raise ValueError(f"SYNC counter {counter} outside 1..{self.overflow}")
+        if self.sequence == 0:
+            step = counter  # the first SYNC of a session carries counter 1
+        else:
+            step = (counter - self.last_counter) % self.overflow
+            if step == 0:
+                step = self.overflow
+        missed = step - 1
+        if missed:
+            self.gaps += 1
+            self.missed += missed
+        self.sequence += step
+        self.last_counter = counter
+        return self.sequence, missed
+
+    def sequence_of(self, counter: int) -> int:
+        """Sequence number of the most recent SYNC that carried ``counter``."""
+        back = (self.last_counter - counter) % self.overflow
+        return self.sequence - back

@@ -1,0 +1,161 @@
+"""``orac demo``: a simulated single-scull session, end to end.
+
+simulator → host-built C nodes on vcan0 → gateway (python-can + canopen,
+kernel-timed SYNC, recording, Zenoh) → shore subscriber → judged against
+truth. Runs inside ``orac sandbox`` when this kernel has no vcan.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import zenoh
+
+from gateway.config import parse
+from gateway.publisher import SamplePublisher, session_config
+from gateway.session import Gateway, GatewayError
+from orac import evaluate, nodes, sandbox
+from sim import scenario
+from sim.output import read_manifest
+
+ROOT = Path(__file__).resolve().parent.parent
+KNOWN_KINDS = ("seat",)  # node kinds the demo runs; later instruments join here
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _log(msg: str) -> None:
+    print(f"demo: {msg}", file=sys.stderr, flush=True)
+
+
+def _reexec_in_sandbox(args: argparse.Namespace, out: Path) -> int:
+    argv = [sys.executable, "-m", "orac.cli", "demo", "--seconds", str(args.seconds), "--out", str(out),
+            "--seed", str(args.seed), "--rate", str(args.rate), "--boat", args.boat]
+    if args.json:
+        argv.append("--json")
+    _log("this kernel has no vcan0: running the session inside User-Mode Linux")
+    return sandbox.run(argv)
+
+
+def _stop(proc: subprocess.Popen[bytes], name: str, timeout_s: float = 5.0) -> int:
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            _log(f"{name} did not stop on SIGTERM; killing it")
+            proc.kill()
+            proc.wait()
+    return proc.returncode
+
+
+def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
+    sim_dir = out / "sim"
+    _log(f"simulating {args.seconds:g} s at {args.rate:g} spm into {sim_dir}")
+    scenario.generate(sim_dir, seconds=args.seconds, rate_spm=args.rate, seed=args.seed)
+    manifest = read_manifest(sim_dir)
+    run_nodes = [n for n in manifest.nodes if n.kind in KNOWN_KINDS]
+    port = _free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    config = parse({
+        "boat": args.boat,
+        "sample_rate_hz": manifest.sample_rate_hz,
+        "recording_dir": str(out / "gateway"),
+        "zenoh": {"listen": [endpoint]},
+        "nodes": [
+            {"kind": n.kind, "instance": n.instance, "node_id": n.node_id,
+             "parameters": {"encoder_scale": manifest.parameters["encoder_scale_m"]} if n.kind == "seat" else {}}
+            for n in run_nodes
+        ],
+    })
+    procs: list[tuple[str, subprocess.Popen[bytes]]] = []
+    result: dict[str, Any] = {}
+    with zenoh.open(session_config(config.zenoh_listen)) as z:
+        publisher = SamplePublisher(z, config.boat, [n.name for n in config.nodes])
+        shore_dir = out / "shore"
+        ready = out / "shore.ready"
+        shore = subprocess.Popen([sys.executable, "-m", "orac.cli", "shore", "--boat", config.boat,
+                                  "--connect", endpoint, "--out", str(shore_dir), "--ready-file", str(ready),
+                                  "--timeout", "20", "--json"], stdout=subprocess.PIPE)
+        procs.append(("shore", shore))
+        try:
+            for n in run_nodes:
+                nv = out / f"nv-{n.kind}{n.instance}.bin"
+                cmd = nodes.command(n.kind, n.node_id, stimulus=sim_dir / n.stimulus, nv=nv)
+                procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
+            if not publisher.wait_for_subscribers(15.0):
+                raise GatewayError("the shore subscriber did not appear within 15 s")
+            _log("shore subscribed; starting the session")
+            t0 = time.monotonic()
+            summary = Gateway(config, publisher).run(manifest.n_samples, out / "gateway")
+            wall = time.monotonic() - t0
+            shore_out, _ = shore.communicate(timeout=60)
+            shore_result = json.loads(shore_out.decode().strip().splitlines()[-1])
+        finally:
+            for name, proc in reversed(procs):
+                _stop(proc, name)
+            publisher.close()
+    received = min(shore_result["received"].values()) if shore_result["received"] else 0
+    result = {
+        "samples_expected": manifest.n_samples,
+        "samples_received": received,
+        "samples_lost": manifest.n_samples - received,
+        "records_complete": summary.records_complete,
+        "sync_gaps": summary.sync_gaps,
+        "session_wall_s": round(wall, 2),
+        "recording": summary.recording,
+        "shore": str(shore_dir),
+    }
+    result.update(evaluate.seat_errors(shore_dir, sim_dir / "truth.parquet"))
+    return result
+
+
+def _human(result: dict[str, Any]) -> str:
+    lines = [
+        "ORAC demo: simulated single scull, end to end",
+        f"  samples: {result['samples_received']}/{result['samples_expected']} at shore, "
+        f"{result['samples_lost']} lost, {result['sync_gaps']} SYNC gaps",
+        f"  seat position RMS error {result.get('seat_position_rms_error_m', float('nan')) * 1000:.3f} mm, "
+        f"velocity {result.get('seat_velocity_rms_error_m_s', float('nan')):.4f} m/s, "
+        f"acceleration {result.get('seat_accel_rms_error_m_s2', float('nan')):.3f} m/s²",
+        f"  encoder: worst raw reading {result.get('seat_encoder_max_error_counts', float('nan')):.2f} counts "
+        "from truth",
+        f"  recording: {result['recording']}",
+    ]
+    return "\n".join(lines)
+
+
+def main(args: argparse.Namespace) -> int:
+    if args.seconds <= 0:
+        print("orac demo: --seconds must be positive", file=sys.stderr)
+        return 2
+    out = Path(args.out) if args.out else ROOT / "runs" / time.strftime("demo-%Y%m%d-%H%M%S")
+    out = out.resolve()
+    if not args.no_sandbox and not sandbox.in_sandbox() and not sandbox.native_vcan():
+        try:
+            return _reexec_in_sandbox(args, out)
+        except sandbox.SandboxError as exc:
+            print(f"orac demo: {exc}", file=sys.stderr)
+            return 125
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        result = run_session(args, out)
+    except (GatewayError, nodes.NodeBinaryMissing) as exc:
+        print(f"orac demo: {exc}", file=sys.stderr)
+        return 1
+    (out / "demo-result.json").write_text(json.dumps(result, indent=2, sort_keys=True) + "\n")
+    print(_human(result))
+    if args.json:
+        print(json.dumps(result, sort_keys=True))
+    return 0 if result["samples_lost"] == 0 else 1

@@ -1,0 +1,71 @@
+"""Emit the Python decoding tables (protocol/generated/<node>.py) from the model."""
+
+from __future__ import annotations
+
+from protocol.model import Entry, Node, ProtocolError
+
+
+def _unique_keys(node: Node, entries: list[Entry], what: str) -> None:
+    keys = [e.key for e in entries]
+    dup = {k for k in keys if keys.count(k) > 1}
+    if dup:
+        raise ProtocolError(f"{node.name}: {what} keys are not unique: {sorted(dup)}")
+
+
+def emit(node: Node) -> dict[str, str]:
+    lines = [
+        f'"""Decoding tables of the {node.name} node.',
+        "",
+        f"Generated from protocol/nodes/{node.name}.toml by protocol/generate.py: do not edit.",
+        '"""',
+        "",
+        "from protocol.tables import Field, NodeTables, Parameter, PdoLayout",
+        "",
+        "TABLES = NodeTables(",
+        f"    kind={node.name!r},",
+        f"    default_node_id=0x{node.default_node_id:02X},",
+        f"    product_code=0x{node.product_code:04X},",
+        "    tpdos=(",
+    ]
+    for p in node.tpdos:
+        _unique_keys(node, list(p.mapping), f"TPDO{p.number} field")
+        lines.append(f"        PdoLayout({p.number}, 0x{p.cob_base:03X}, {p.struct_format!r}, (")
+        for e in p.mapping:
+            lines.append(
+                f"            Field({e.key!r}, 0x{e.index:04X}, {e.sub}, {e.scale!r}, {e.unit!r}, {e.flags!r}),"
+            )
+        lines.append("        )),")
+    lines.append("    ),")
+    lines.append("    parameters=(")
+    params = [e for o in node.objects if o.index >= 0x2000 for e in o.entries if e.access == "rw"]
+    _unique_keys(node, params, "parameter")
+    for e in params:
+        lines.append(
+            f"        Parameter({e.key!r}, 0x{e.index:04X}, {e.sub}, {e.type!r}, '<{e.struct_code}', "
+            f"{e.default!r}, {e.min!r}, {e.max!r}, {e.unit!r}),"
+        )
+    lines.append("    ),")
+    lines.append(f"    flags={node.flags!r},")
+    lines.append(")")
+    return {f"protocol/generated/{node.name}.py": "\n".join(lines) + "\n"}
+
+
+def emit_index(nodes: list[Node]) -> dict[str, str]:
+    lines = [
+        '"""Decoding tables of every node kind, by kind.',
+        "",
+        "Generated from protocol/nodes/*.toml by protocol/generate.py: do not edit.",
+        '"""',
+        "",
+    ]
+    for n in nodes:
+        lines.append(f"from protocol.generated.{n.name} import TABLES as {n.name.upper()}")
+    lines.append("from protocol.tables import NodeTables")
+    lines.append("")
+    lines.append("__all__ = [" + ", ".join(repr(n.name.upper()) for n in nodes) + ", 'BY_KIND']")
+    lines.append("")
+    lines.append("BY_KIND: dict[str, NodeTables] = {")
+    for n in nodes:
+        lines.append(f"    {n.name!r}: {n.name.upper()},")
+    lines.append("}")
+    return {"protocol/generated/__init__.py": "\n".join(lines) + "\n"}

@@ -1,0 +1,13 @@
+"""Decoding tables of every node kind, by kind.
+
+Generated from protocol/nodes/*.toml by protocol/generate.py: do not edit.
+"""
+
+from protocol.generated.seat import TABLES as SEAT
+from protocol.tables import NodeTables
+
+__all__ = ['SEAT', 'BY_KIND']
+
+BY_KIND: dict[str, NodeTables] = {
+    'seat': SEAT,
+}

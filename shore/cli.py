@@ -1,0 +1,47 @@
+"""``orac shore``: subscribe to a boat and store what arrives."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import zenoh
+
+from shore.subscriber import ShoreSubscriber
+
+
+def session_config(connect: list[str], listen: list[str]) -> zenoh.Config:
+    conf = zenoh.Config()
+    conf.insert_json5("mode", json.dumps("peer"))
+    conf.insert_json5("scouting/multicast/enabled", "false")
+    conf.insert_json5("connect/endpoints", json.dumps(connect))
+    conf.insert_json5("listen/endpoints", json.dumps(listen))
+    return conf
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="orac shore", description="receive and store a boat's stream")
+    parser.add_argument("--boat", required=True, help="boat id (its Zenoh key segment)")
+    parser.add_argument("--connect", action="append", default=None,
+                        help="Zenoh endpoint of the boat (default tcp/127.0.0.1:7447); repeatable")
+    parser.add_argument("--listen", action="append", default=[], help="Zenoh endpoint to listen on; repeatable")
+    parser.add_argument("--out", type=Path, required=True, help="directory to store samples in")
+    parser.add_argument("--timeout", type=float, default=30.0, help="give up after this many seconds of silence")
+    parser.add_argument("--ready-file", type=Path, default=None, help="touch this file once subscribed")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON")
+    args = parser.parse_args(argv)
+    connect = args.connect or ["tcp/127.0.0.1:7447"]
+    with zenoh.open(session_config(connect, args.listen)) as z:
+        sub = ShoreSubscriber(z, args.boat, args.out)
+        if args.ready_file:
+            args.ready_file.touch()
+        summary = sub.run(args.timeout)
+    missing = sum(len(v) for v in summary.missing.values())
+    if args.json:
+        print(json.dumps({"received": summary.received, "missing": missing, "ended": summary.ended,
+                          "samples_expected": summary.samples_expected}))
+    else:
+        print(f"shore: {sum(summary.received.values())} samples stored in {args.out}, {missing} missing, "
+              f"session {'ended' if summary.ended else 'did not end'}")
+    return 0 if summary.complete else 1

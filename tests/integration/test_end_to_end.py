@@ -1,0 +1,89 @@
+"""The whole chain on vcan0: simulator → C seat node → gateway → Zenoh → shore, against truth.
+
+One demo session of 21 s (2100 SYNCs at 100 Hz) runs through `orac sandbox`
+(User-Mode Linux when the kernel has no CAN); the assertions read what shore
+stored and what the gateway recorded.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+from typing import Any
+
+import can
+import numpy as np
+import pytest
+
+from shore.subscriber import load_samples
+from sim.output import read_truth
+
+ROOT = Path(__file__).resolve().parents[2]
+ORAC = str(ROOT / ".venv" / "bin" / "orac")
+SECONDS = 21.0
+pytestmark = pytest.mark.integration
+
+# Bounds on the seat estimate against truth, after the first 2 s of filter settling.
+# Encoder quantisation is 0.1 mm (uniform error, RMS 0.029 mm); the filter should not
+# add more than a fraction of a millimetre of lag error at seat speeds up to ~1.5 m/s.
+POSITION_RMS_BOUND_M = 1.0e-3
+# Velocity: finite differencing a 0.1 mm quantised signal at 100 Hz has ~4 mm/s RMS
+# noise; the differentiator must be well inside 0.02 m/s (the goal the seat issue sets).
+VELOCITY_RMS_BOUND_M_S = 0.02
+# Acceleration: the simulated seat's acceleration jumps at every catch and finish, which
+# no band-limited estimator follows; 0.5 m/s² RMS against peaks of ~6 m/s².
+ACCEL_RMS_BOUND_M_S2 = 0.5
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    out = tmp_path_factory.mktemp("demo")
+    r = subprocess.run([ORAC, "demo", "--seconds", str(SECONDS), "--json", "--out", str(out)],
+                       capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert r.returncode == 0, f"demo failed:\n{r.stdout}\n{r.stderr[-3000:]}"
+    result: dict[str, Any] = json.loads(r.stdout.strip().splitlines()[-1])
+    result["_out"] = out
+    return result
+
+
+def test_every_sync_produced_a_sample_at_shore(demo: dict[str, Any]) -> None:
+    assert demo["samples_expected"] == round(SECONDS * 100) >= 2000
+    assert demo["samples_lost"] == 0
+    rows = load_samples(Path(demo["shore"]), "seat1")
+    seqs = [int(r["seq"]) for r in rows]
+    assert seqs == list(range(1, demo["samples_expected"] + 1))
+    assert all(r["valid"] for r in rows)
+    # the SYNC counter runs 1..240 continuously
+    counters = [int(r["sync_counter"]) for r in rows]
+    assert counters == [((s - 1) % 240) + 1 for s in seqs]
+    assert demo["sync_gaps"] == 0
+
+
+def test_raw_encoder_within_one_count_of_truth(demo: dict[str, Any]) -> None:
+    rows = load_samples(Path(demo["shore"]), "seat1")
+    truth, _, manifest = read_truth(demo["_out"] / "sim" / "truth.parquet")
+    scale = manifest.parameters["encoder_scale_m"]
+    counts = np.array([r["values"]["encoder_counts"] for r in rows])
+    true_counts = truth["seat1_position_m"][: len(counts)] / scale
+    assert np.max(np.abs(counts - true_counts)) <= 1.0
+
+
+def test_filtered_estimates_against_truth(demo: dict[str, Any]) -> None:
+    print(f"seat RMS errors: position {demo['seat_position_rms_error_m'] * 1e3:.3f} mm, "
+          f"velocity {demo['seat_velocity_rms_error_m_s']:.4f} m/s, "
+          f"acceleration {demo['seat_accel_rms_error_m_s2']:.3f} m/s²")
+    assert demo["seat_position_rms_error_m"] < POSITION_RMS_BOUND_M
+    assert demo["seat_velocity_rms_error_m_s"] < VELOCITY_RMS_BOUND_M_S
+    assert demo["seat_accel_rms_error_m_s2"] < ACCEL_RMS_BOUND_M_S2
+
+
+def test_recording_holds_every_frame_and_replays(demo: dict[str, Any]) -> None:
+    raw = Path(demo["recording"]) / "raw.log"
+    frames = list(can.LogReader(str(raw)))
+    syncs = [f for f in frames if f.arbitration_id == 0x80]
+    tpdo1 = [f for f in frames if f.arbitration_id == 0x1A0]
+    assert len(syncs) == demo["samples_expected"]
+    assert len(tpdo1) == demo["samples_expected"]
+    session = json.loads((Path(demo["recording"]) / "session.json").read_text())
+    assert session["records_complete"] == demo["samples_expected"]

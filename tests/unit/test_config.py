@@ -1,0 +1,51 @@
+"""The boat configuration names the key and the problem for every mistake."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from gateway.config import ConfigError, load, parse
+
+
+def _base() -> dict[str, Any]:
+    return {"boat": "nzl-m1x", "nodes": [{"kind": "seat", "instance": 1, "node_id": 0x20}]}
+
+
+def test_valid_configuration_loads_with_defaults() -> None:
+    cfg = parse(_base())
+    assert cfg.boat == "nzl-m1x" and cfg.sample_rate_hz == 100 and cfg.can_channel == "vcan0"
+    assert cfg.nodes[0].name == "seat1" and cfg.nodes[0].node_id == 0x20
+
+
+@pytest.mark.parametrize(
+    ("mutate", "message"),
+    [
+        (lambda c: c.pop("boat"), "boat: missing"),
+        (lambda c: c.update(boat="bad key/with slash"), "boat: "),
+        (lambda c: c.update(sample_rate_hz=0), "sample_rate_hz: 0.0 outside"),
+        (lambda c: c["nodes"][0].update(kind="toaster"), "nodes[0].kind: unknown node kind 'toaster'"),
+        (lambda c: c["nodes"][0].update(node_id=200), "nodes[0].node_id: 200 outside 1..127"),
+        (lambda c: c["nodes"].append({"kind": "seat", "instance": 2, "node_id": 0x20}), "nodes[1].node_id: 32 already"),
+        (lambda c: c["nodes"][0].update(parameters={"encoder_scale": 5.0}), "nodes[0].parameters.encoder_scale:"),
+        (lambda c: c["nodes"][0].update(parameters={"warp": 1}), "nodes[0].parameters.warp: seat has no parameter"),
+        (lambda c: c["nodes"][0].update(node_id="32"), "nodes[0].node_id: expected int"),
+    ],
+)
+def test_mistakes_are_named(mutate: Any, message: str) -> None:
+    cfg = _base()
+    mutate(cfg)
+    with pytest.raises(ConfigError) as err:
+        parse(cfg)
+    assert message in str(err.value)
+
+
+def test_unreadable_files_are_named(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match="no such file"):
+        load(tmp_path / "absent.toml")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("boat = \n")
+    with pytest.raises(ConfigError, match="not valid TOML"):
+        load(bad)

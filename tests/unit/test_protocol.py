@@ -1,0 +1,63 @@
+"""protocol/ is the single source of truth: generated files are current and agree with each other."""
+
+from __future__ import annotations
+
+import struct
+from typing import Any
+
+import canopen
+import pytest
+
+from protocol import generate, model
+from protocol.generated import BY_KIND
+
+
+def test_generated_files_are_current() -> None:
+    files = generate.outputs()
+    stale = [rel for rel, text in files.items() if not (generate.ROOT / rel).exists()
+             or (generate.ROOT / rel).read_text() != text]
+    assert not stale, f"run `make generate`: stale {stale}"
+
+
+@pytest.mark.parametrize("kind", sorted(BY_KIND))
+def test_eds_loads_in_canopen_and_matches_python_tables(kind: str) -> None:
+    od: Any = canopen.import_od(str(generate.ROOT / "protocol" / "eds" / f"{kind}.eds"), node_id=0x21)
+    tables = BY_KIND[kind]
+    for pdo in tables.tpdos:
+        comm = od[0x1800 + pdo.number - 1]
+        assert comm[1].default == pdo.cob_base + 0x21
+        mapping = od[0x1A00 + pdo.number - 1]
+        assert mapping[0].default == len(pdo.fields)
+        for i, f in enumerate(pdo.fields, start=1):
+            word = mapping[i].default
+            assert (word >> 16, (word >> 8) & 0xFF) == (f.index, f.sub)
+            assert od[f.index][f.sub].pdo_mappable
+        assert sum((mapping[i].default & 0xFF) // 8 for i in range(1, len(pdo.fields) + 1)) == pdo.length <= 8
+    for p in tables.parameters:
+        var = od[p.index][p.sub]
+        assert var.writable
+        assert var.default == pytest.approx(p.default, rel=1e-6)
+
+
+def test_seat_pdo_scaling() -> None:
+    tpdo1 = BY_KIND["seat"].tpdos[0]
+    frame = struct.pack("<BBhhh", 7, 0, 4321, -1500, 2500)
+    values = tpdo1.decode(frame)
+    assert values == pytest.approx({"sync_counter": 7, "status": 0, "position": 0.4321, "velocity": -0.15,
+                                    "acceleration": 2.5})
+    with pytest.raises(struct.error):
+        tpdo1.decode(frame[:7])
+
+
+def test_model_rejects_inconsistent_definitions(tmp_path: object) -> None:
+    from pathlib import Path
+
+    p = Path(str(tmp_path)) / "bad.toml"
+    p.write_text(
+        '[node]\nname="bad"\ndefault_node_id=5\nproduct_code=1\nrevision=1\ndevice_name="x"\n'
+        '[[objects]]\nindex=0x2000\nname="s"\nentries=[{sub=1,name="a",type="INTEGER32",access="ro",pdo=true},'
+        '{sub=2,name="b",type="INTEGER32",access="ro",pdo=true},{sub=3,name="c",type="INTEGER32",access="ro",pdo=true}]\n'
+        '[[tpdo]]\nnumber=1\nmapping=[[0x2000,1],[0x2000,2],[0x2000,3]]\n'
+    )
+    with pytest.raises(model.ProtocolError, match="TPDO1 maps 12 bytes, more than 8"):
+        model.load(p)
