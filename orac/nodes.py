@@ -12,6 +12,8 @@ from orac import sandbox
 from protocol.generated import BY_KIND
 
 ROOT = Path(__file__).resolve().parent.parent
+# The node executables in build/host/bin carry UBSan only: AddressSanitizer's shadow memory does
+# not fit the address space of a User-Mode Linux process. The unit tests run with ASan too.
 BIN_DIR = Path(os.environ.get("ORAC_NODE_BIN", ROOT / "build" / "host" / "bin"))
 
 

@@ -62,7 +62,8 @@ def emit_index(nodes: list[Node]) -> dict[str, str]:
         lines.append(f"from protocol.generated.{n.name} import TABLES as {n.name.upper()}")
     lines.append("from protocol.tables import NodeTables")
     lines.append("")
-    lines.append("__all__ = [" + ", ".join(repr(n.name.upper()) for n in nodes) + ", 'BY_KIND']")
+    exported = sorted(["BY_KIND", *(n.name.upper() for n in nodes)])
+    lines.append("__all__ = [" + ", ".join(repr(k) for k in exported) + "]")
     lines.append("")
     lines.append("BY_KIND: dict[str, NodeTables] = {")
     for n in nodes:

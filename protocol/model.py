@@ -10,8 +10,8 @@ table), validates everything and hands a typed model to the emitters
 from __future__ import annotations
 
 import struct
-from collections.abc import Sequence
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 

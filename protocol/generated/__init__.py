@@ -6,7 +6,7 @@ Generated from protocol/nodes/*.toml by protocol/generate.py: do not edit.
 from protocol.generated.seat import TABLES as SEAT
 from protocol.tables import NodeTables
 
-__all__ = ['SEAT', 'BY_KIND']
+__all__ = ['BY_KIND', 'SEAT']
 
 BY_KIND: dict[str, NodeTables] = {
     'seat': SEAT,

@@ -26,7 +26,7 @@ TABLES = NodeTables(
         Parameter('encoder_scale', 0x2100, 1, 'REAL32', '<f', 0.0001, 1e-07, 0.1, 'm/count'),
         Parameter('natural_frequency', 0x2100, 2, 'REAL32', '<f', 4.0, 0.01, 100.0, 'rad/s'),
         Parameter('damping_ratio', 0x2100, 3, 'REAL32', '<f', 0.0001, 0.0, 10.0, '1'),
-        Parameter('process_noise_q', 0x2100, 4, 'REAL32', '<f', 50.0, 0.0, 1000000000000.0, 'm^2/s^6'),
+        Parameter('process_noise_q', 0x2100, 4, 'REAL32', '<f', 1000000.0, 0.0, 1000000000000.0, 'm^2/s^7'),
         Parameter('measurement_noise_r', 0x2100, 5, 'REAL32', '<f', 1e-09, 1e-15, 1.0, 'm^2'),
         Parameter('sample_period', 0x2100, 6, 'UNSIGNED32', '<I', 10000, 100, 1000000, 'us'),
     ),

@@ -31,9 +31,12 @@ POSITION_RMS_BOUND_M = 1.0e-3
 # Velocity: finite differencing a 0.1 mm quantised signal at 100 Hz has ~4 mm/s RMS
 # noise; the differentiator must be well inside 0.02 m/s (the goal the seat issue sets).
 VELOCITY_RMS_BOUND_M_S = 0.02
-# Acceleration: the simulated seat's acceleration jumps at every catch and finish, which
-# no band-limited estimator follows; 0.5 m/s² RMS against peaks of ~6 m/s².
-ACCEL_RMS_BOUND_M_S2 = 0.5
+# Acceleration: the simulated seat's acceleration is ~7.6 m/s² RMS with peaks of -26 m/s²
+# and jerks up to ~800 m/s³ at the catch, differentiated twice from 0.1 mm counts; the
+# numpy reference of the same filter reaches ~1.0 m/s² on it, so 1.5 m/s² (20 % of the
+# signal RMS) leaves room for seeds and catches a broken filter (finite differencing is
+# above 10 m/s²). The seat issue tightens this with the seat's own model tuning.
+ACCEL_RMS_BOUND_M_S2 = 1.5
 
 
 @pytest.fixture(scope="module")

@@ -43,11 +43,12 @@ def run(z: np.ndarray, omega: float, zeta: float, q: float, r: float, dt: float,
     p = np.diag([r, 1.0, 10.0, 100.0]) if p0 is None else p0.copy()
     out = np.empty((len(z), 4))
     eye = np.eye(4)
-    for k, zk in enumerate(z):
-        if k > 0:
-            x = phi @ x
-            p = phi @ p @ phi.T + qd
-        s = float(h @ p @ h.T) + r
+    out[0] = x  # the first sample initialises the state and is reported as it is (as on the node)
+    for k in range(1, len(z)):
+        zk = z[k]
+        x = phi @ x
+        p = phi @ p @ phi.T + qd
+        s = float((h @ p @ h.T)[0, 0]) + r
         kgain = (p @ h.T) / s
         x = x + kgain[:, 0] * (zk - x[0])
         ikh = eye - kgain @ h

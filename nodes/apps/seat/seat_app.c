@@ -1,0 +1,116 @@
+#include "seat_app.h"
+
+#include <string.h>
+
+/* No seat moves faster than this (peaks are near 2 m/s); see encoder_jump. */
+#define SEAT_MAX_SPEED_M_PER_S 5.0
+
+static void configure_filter(seat_app *app)
+{
+    const struct od_seat_ram *ram = &od_seat.ram;
+    kd_settings settings = {
+        .natural_frequency_rad_per_s = (double)ram->seat_filter_configuration.natural_frequency,
+        .damping_ratio = (double)ram->seat_filter_configuration.damping_ratio,
+        .process_noise_density = (double)ram->seat_filter_configuration.process_noise_q,
+        .measurement_noise_m2 = (double)ram->seat_filter_configuration.measurement_noise_r,
+        .sample_period_s = (double)ram->seat_filter_configuration.sample_period * 1e-6,
+    };
+    if (kd_configure(&app->filter, &settings) != KD_OK) {
+        app->err.filter_configuration++;
+    }
+    app->jump_threshold_m = SEAT_MAX_SPEED_M_PER_S * settings.sample_period_s;
+}
+
+/* value / scale rounded to the nearest integer, clipped to int16 (setting *saturated). */
+static int16_t to_int16(double value, double scale, bool *saturated)
+{
+    double counts = value / scale;
+    if (counts != counts) {
+        *saturated = true;
+        return 0;
+    }
+    if (counts >= 32767.0) {
+        *saturated = *saturated || (counts > 32767.0);
+        return INT16_MAX;
+    }
+    if (counts <= -32768.0) {
+        *saturated = *saturated || (counts < -32768.0);
+        return INT16_MIN;
+    }
+    return (int16_t)((counts >= 0.0) ? (counts + 0.5) : (counts - 0.5));
+}
+
+static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx_time_us)
+{
+    seat_app *app = context;
+    (void)node;
+    (void)rx_time_us; /* the sample instant; the host stimulus is indexed by SYNC, not time */
+    struct od_seat_seat_sample *sample = &od_seat.ram.seat_sample;
+    uint8_t status = 0;
+    int32_t counts = 0;
+    int input = (app->inputs.read_encoder != NULL) ? app->inputs.read_encoder(app->inputs.context, &counts)
+                                                   : SEAT_INPUT_ABSENT;
+    sample->sync_counter = counter;
+    if ((input != SEAT_INPUT_OK) || !app->filter.configured) {
+        status |= OD_SEAT_SEAT_STATUS_SENSOR_ABSENT;
+        kd_reset(&app->filter);
+        memset(&app->last_estimate, 0, sizeof app->last_estimate);
+        sample->position = 0;
+        sample->velocity = 0;
+        sample->acceleration = 0;
+        sample->encoder_counts = 0;
+        app->err.sensor_absent++;
+    } else {
+        bool first = !app->filter.initialised;
+        double z = (double)counts * (double)od_seat.ram.seat_filter_configuration.encoder_scale;
+        kd_estimate *estimate = &app->last_estimate;
+        kd_update(&app->filter, z, estimate);
+        if (first) {
+            status |= OD_SEAT_SEAT_STATUS_FILTER_RESET;
+        } else if ((estimate->innovation_m > app->jump_threshold_m) ||
+                   (estimate->innovation_m < -app->jump_threshold_m)) {
+            status |= OD_SEAT_SEAT_STATUS_ENCODER_JUMP;
+        }
+        bool saturated = false;
+        sample->position = to_int16(estimate->position_m, OD_SEAT_SCALE_SEAT_SAMPLE_POSITION, &saturated);
+        sample->velocity = to_int16(estimate->velocity_m_per_s, OD_SEAT_SCALE_SEAT_SAMPLE_VELOCITY, &saturated);
+        sample->acceleration =
+            to_int16(estimate->acceleration_m_per_s2, OD_SEAT_SCALE_SEAT_SAMPLE_ACCELERATION, &saturated);
+        sample->encoder_counts = counts;
+        if (saturated) {
+            status |= OD_SEAT_SEAT_STATUS_SATURATED;
+            app->err.saturated++;
+        }
+    }
+    sample->status = status;
+}
+
+static void on_state(void *context, co_node *node, co_nmt_state previous, co_nmt_state current)
+{
+    seat_app *app = context;
+    (void)node;
+    (void)previous;
+    if (current == CO_NMT_OPERATIONAL) {
+        configure_filter(app); /* also resets: the first sample carries filter_reset */
+    }
+}
+
+static void on_reset_application(void *context, co_node *node)
+{
+    seat_app *app = context;
+    (void)node;
+    kd_reset(&app->filter);
+}
+
+int seat_app_init(seat_app *app, const co_port *port, const seat_inputs *inputs, uint8_t node_id)
+{
+    if ((app == NULL) || (port == NULL)) {
+        return CO_ERR_ARGUMENT;
+    }
+    memset(app, 0, sizeof *app);
+    if (inputs != NULL) {
+        app->inputs = *inputs;
+    }
+    co_node_hooks hooks = {app, on_sync, on_state, on_reset_application};
+    return co_node_init(&app->node, &od_seat_dictionary, port, &hooks, node_id);
+}

@@ -1,0 +1,68 @@
+/*
+ * ORAC seat node application (portable: no port, no vendor header).
+ *
+ * On every SYNC while OPERATIONAL it reads the encoder count through the
+ * app's input hook, converts it to metres with 0x2100:1, runs the Kalman
+ * differentiator (core/estimators/kalman_differentiator.h) and writes 0x2000:
+ *   sub1 SYNC counter (0 if the SYNC carried no counter byte)
+ *   sub2 status flags (seat.toml [flags.seat_status]):
+ *        bit0 sensor_absent  no encoder reading this sample (stimulus absent,
+ *                            exhausted or malformed; or the filter
+ *                            configuration was refused): all values are 0 and
+ *                            the filter restarts at the next reading
+ *        bit1 encoder_jump   |z − predicted position| > 5 m/s × T: a step no
+ *                            seat can make in one period (seat speed peaks
+ *                            near 2 m/s); the estimate still takes the reading
+ *        bit2 saturated      a value did not fit its int16 field and was clipped
+ *        bit3 filter_reset   the filter was (re)initialised at this sample
+ *   sub3 position 0.1 mm, sub4 velocity 0.1 mm/s, sub5 acceleration 1 mm/s²
+ *        (scales from seat.toml), rounded to nearest, clipped to int16
+ *   sub6 raw encoder counts
+ * The core then sends TPDO1/TPDO2 as mapped.
+ * The filter parameters 0x2100:2..6 are applied, and the filter reset, each
+ * time the node enters OPERATIONAL; SDO writes while OPERATIONAL take effect
+ * at the next start.
+ */
+#ifndef ORAC_SEAT_APP_H
+#define ORAC_SEAT_APP_H
+
+#include "co_node.h"
+#include "estimators/kalman_differentiator.h"
+#include "od_seat.h"
+
+/* Results of the encoder input hook. */
+enum seat_input_result {
+    SEAT_INPUT_OK = 0,
+    SEAT_INPUT_ABSENT = 1 /* no reading this sample (negative values mean the same) */
+};
+
+typedef struct seat_inputs {
+    void *context;
+    /* Read the encoder count latched at this SYNC. NULL = no encoder. */
+    int (*read_encoder)(void *context, int32_t *counts);
+} seat_inputs;
+
+typedef struct seat_app_errors {
+    uint32_t sensor_absent;        /* samples without a reading */
+    uint32_t filter_configuration; /* starts whose 0x2100 settings the filter refused */
+    uint32_t saturated;            /* samples with a clipped value */
+} seat_app_errors;
+
+typedef struct seat_app {
+    co_node node;
+    kd_filter filter;
+    seat_inputs inputs;
+    double jump_threshold_m;
+    kd_estimate last_estimate;     /* of the last sample, for diagnostics */
+    seat_app_errors err;
+} seat_app;
+
+/*
+ * Initialise the CANopen node on the generated seat dictionary (sends the
+ * boot-up frame) with `port` and `inputs` (both copied).
+ * Fails with CO_ERR_ARGUMENT (NULL, node_id outside 1..127, port without
+ * can_send). Memory: sizeof(seat_app) (968 B on Cortex-M4), no heap.
+ */
+int seat_app_init(seat_app *app, const co_port *port, const seat_inputs *inputs, uint8_t node_id);
+
+#endif /* ORAC_SEAT_APP_H */

@@ -1,0 +1,102 @@
+/*
+ * orac-seat-filter: the seat's Kalman differentiator on text, for checking the
+ * C filter against a reference implementation on shared vectors.
+ *
+ *   orac-seat-filter --omega W --zeta Z --q Q --r R --dt DT_SECONDS < positions > d,v,a
+ *
+ * stdin: one position (metres) per line; blank lines and '#' lines skipped.
+ * stdout: "d,v,a" per input line, %.17g. The first line initialises the
+ * filter (d = z, v = a = 0, no measurement update; see kd_update()).
+ * Exit: 0 ok, 1 malformed input line (message names the line), 2 bad arguments.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "estimators/kalman_differentiator.h"
+
+#define PROGRAM "orac-seat-filter"
+
+static void usage(FILE *out)
+{
+    fprintf(out, "usage: " PROGRAM " --omega RAD_PER_S --zeta Z --q Q --r R_M2 --dt SECONDS < positions\n");
+}
+
+static int parse_double(const char *text, double *value)
+{
+    char *end = NULL;
+    errno = 0;
+    *value = strtod(text, &end);
+    return ((errno == 0) && (end != text) && (*end == '\0')) ? 0 : -1;
+}
+
+int main(int argc, char **argv)
+{
+    const char *names[5] = {"--omega", "--zeta", "--q", "--r", "--dt"};
+    double values[5];
+    bool given[5] = {false, false, false, false, false};
+    for (int i = 1; i < argc; i++) {
+        if ((strcmp(argv[i], "--help") == 0) || (strcmp(argv[i], "-h") == 0)) {
+            usage(stdout);
+            return 0;
+        }
+        int which = -1;
+        for (int k = 0; k < 5; k++) {
+            if (strcmp(argv[i], names[k]) == 0) {
+                which = k;
+            }
+        }
+        if (which < 0) {
+            fprintf(stderr, PROGRAM ": unknown argument '%s'\n", argv[i]);
+            usage(stderr);
+            return 2;
+        }
+        if ((i + 1 >= argc) || (parse_double(argv[i + 1], &values[which]) != 0)) {
+            fprintf(stderr, PROGRAM ": %s needs a number\n", names[which]);
+            usage(stderr);
+            return 2;
+        }
+        given[which] = true;
+        i++;
+    }
+    for (int k = 0; k < 5; k++) {
+        if (!given[k]) {
+            fprintf(stderr, PROGRAM ": %s is required\n", names[k]);
+            usage(stderr);
+            return 2;
+        }
+    }
+    kd_settings settings = {values[0], values[1], values[2], values[3], values[4]};
+    static kd_filter filter;
+    if (kd_configure(&filter, &settings) != KD_OK) {
+        fprintf(stderr, PROGRAM ": invalid settings (need omega > 0, zeta >= 0, q >= 0, r > 0, dt > 0)\n");
+        return 2;
+    }
+    char line[256];
+    unsigned long number = 0;
+    while (fgets(line, sizeof line, stdin) != NULL) {
+        number++;
+        char *text = line;
+        while ((*text == ' ') || (*text == '\t')) {
+            text++;
+        }
+        if ((*text == '#') || (*text == '\n') || (*text == '\r') || (*text == '\0')) {
+            continue;
+        }
+        char *end = NULL;
+        errno = 0;
+        double z = strtod(text, &end);
+        while ((end != NULL) && ((*end == ' ') || (*end == '\t') || (*end == '\r') || (*end == '\n'))) {
+            end++;
+        }
+        if ((errno != 0) || (end == text) || (end == NULL) || (*end != '\0')) {
+            fprintf(stderr, PROGRAM ": stdin:%lu: not a number: %s", number, line);
+            return 1;
+        }
+        kd_estimate estimate;
+        kd_update(&filter, z, &estimate);
+        printf("%.17g,%.17g,%.17g\n", estimate.position_m, estimate.velocity_m_per_s, estimate.acceleration_m_per_s2);
+    }
+    return 0;
+}

@@ -1,0 +1,109 @@
+/*
+ * ORAC estimators: Kalman differentiator with an oscillatory shaping filter
+ * (Williams 2001, §5.2.2, eq. 5.27-5.29).
+ *
+ * Estimates position d, velocity v, acceleration a and jerk α of a measured
+ * position. State x = [d, v, a, α]ᵀ, continuous model (eq. 5.27):
+ *
+ *     ẋ = A x + B w,   A = | 0 1   0      0   |    B = |0|
+ *                          | 0 0   1      0   |        |0|
+ *                          | 0 0   0      1   |        |0|
+ *                          | 0 0 −ω²  −2ζω    |        |1|
+ *
+ * i.e. ȧ = α, α̇ = −ω² a − 2ζω α + w: the acceleration is modelled as the
+ * output of a lightly damped oscillator at ω (the stroke rate) driven by white
+ * noise w of continuous spectral density Q ((m/s⁴)²/Hz = m²/s⁷). Measurement
+ * z = C x + n, C = [1 0 0 0] (eq. 5.29), n white with variance R (m²).
+ *
+ * Discretisation (eq. 5.28) at the nominal sample period T from configuration,
+ * never from measured time (DESIGN.md §3): Φ = e^{AT} and
+ * Qd = Q ∫₀ᵀ e^{Aτ} B Bᵀ e^{Aᵀτ} dτ, both from one 8×8 matrix exponential
+ * (Van Loan 1978), computed once in kd_configure().
+ *
+ * Precision: double. On Cortex-M4F the FPU is single precision, so doubles are
+ * software-emulated (libgcc soft-double: roughly 50-100 cycles per multiply or
+ * add). kd_update() does about 450 multiply-adds, i.e. roughly 30-50 k cycles,
+ * ≈ 0.3 ms at 168 MHz: 3 % of a 10 ms SYNC period. float is not used because
+ * the covariance recursion with R = 1e-9 m² and position in metres spans more
+ * than float's 24-bit mantissa (P entries from 1e-10 to 1e+2 in one update).
+ *
+ * Memory: sizeof(kd_filter) = 53 doubles + flags (432 bytes), no heap.
+ * Not thread-safe; one instance per measured signal.
+ */
+#ifndef ORAC_KALMAN_DIFFERENTIATOR_H
+#define ORAC_KALMAN_DIFFERENTIATOR_H
+
+#include <stdbool.h>
+
+#define KD_STATES 4
+
+enum kd_result {
+    KD_OK = 0,
+    KD_ERR_ARGUMENT = -1 /* NULL, NaN, negative, or non-positive period / R */
+};
+
+typedef struct kd_settings {
+    double natural_frequency_rad_per_s; /* ω > 0 */
+    double damping_ratio;               /* ζ >= 0 */
+    double process_noise_density;       /* Q >= 0, spectral density of w, m²/s⁷ */
+    double measurement_noise_m2;        /* R > 0, variance of the position measurement */
+    double sample_period_s;             /* T > 0, nominal */
+} kd_settings;
+
+typedef struct kd_estimate {
+    double position_m;
+    double velocity_m_per_s;
+    double acceleration_m_per_s2;
+    double jerk_m_per_s3;
+    double innovation_m;          /* z − d predicted (0 at the first sample) */
+    double innovation_variance_m2;/* C P⁻ Cᵀ + R (R at the first sample) */
+} kd_estimate;
+
+typedef struct kd_filter {
+    double Phi[KD_STATES][KD_STATES]; /* state transition e^{AT} */
+    double Qd[KD_STATES][KD_STATES];  /* discrete process noise covariance */
+    double R;                         /* measurement noise variance, m² */
+    double x[KD_STATES];              /* state estimate */
+    double P[KD_STATES][KD_STATES];   /* estimate covariance */
+    bool configured;
+    bool initialised;                 /* x and P hold an estimate */
+} kd_filter;
+
+/*
+ * Compute Φ and Qd for the settings and reset the filter (the next update
+ * initialises it from its measurement). On failure (KD_ERR_ARGUMENT) the
+ * filter is left unconfigured and kd_update() outputs zeros.
+ * Cost: one 8×8 matrix exponential: ~20 8×8 products (~10 k multiply-adds),
+ * plus one squaring per halving of ‖M‖₁ above 0.5; call at configuration
+ * time, never per sample. Memory: ~1.6 kB of stack (three 8×8 doubles).
+ */
+int kd_configure(kd_filter *filter, const kd_settings *settings);
+
+/*
+ * Forget the estimate; the next kd_update() starts again from its measurement.
+ * Cost: O(1).
+ */
+void kd_reset(kd_filter *filter);
+
+/*
+ * Process one measured position z (metres), taken one nominal period after
+ * the previous one, and write the estimate to *estimate.
+ * First sample after configure/reset: x = [z, 0, 0, 0], P = P0 =
+ * diag(R, 1 m²/s², 10 m²/s⁴, 100 m²/s⁶) — position as good as one
+ * measurement, velocity/acceleration/jerk of a seat at rest known to within
+ * about 1 m/s, 3 m/s², 10 m/s³ — and no measurement update.
+ * Later samples: predict x⁻ = Φx, P⁻ = ΦPΦᵀ + Qd; gain K = P⁻Cᵀ/(CP⁻Cᵀ + R);
+ * x = x⁻ + K(z − Cx⁻); P by the Joseph form (see the source).
+ * Never fails; an unconfigured filter outputs zeros.
+ * Cost: ~450 multiply-adds. Memory: ~300 bytes of stack.
+ */
+void kd_update(kd_filter *filter, double measured_position_m, kd_estimate *estimate);
+
+/*
+ * e^{M} of an n×n row-major matrix (n <= 8), by scaling and squaring with a
+ * degree-18 Taylor series (truncation < 1e-21 relative once ‖M/2^s‖₁ <= 0.5).
+ * Exposed for the unit tests. Cost: ~18 + s n×n products. Memory: 3 n×n doubles of stack.
+ */
+void kd_matrix_exponential(int n, const double *m, double *result);
+
+#endif /* ORAC_KALMAN_DIFFERENTIATOR_H */

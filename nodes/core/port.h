@@ -1,0 +1,37 @@
+/*
+ * ORAC CANopen core: the port interface.
+ *
+ * Everything the portable core needs from a platform, injected at start-up as
+ * a struct of function pointers (libcanard style). The core never reads a
+ * clock: elapsed time and receive timestamps are passed into co_node_process()
+ * and co_node_receive() by the port's main loop. Received frames are also
+ * pushed in by the port (co_node_receive), so reception needs no hook here.
+ * Sensor inputs are per application (see e.g. apps/seat/seat_app.h).
+ */
+#ifndef ORAC_PORT_H
+#define ORAC_PORT_H
+
+#include "co_types.h"
+
+typedef struct co_port {
+    /* Passed back unchanged as the first argument of every hook. */
+    void *context;
+
+    /*
+     * Queue one frame for transmission. Must not block.
+     * Returns 0 when queued, CO_ERR_TX_FULL (or another negative code) when the
+     * frame was dropped; the core counts drops in co_node.err.tx_overflow.
+     * Called from co_node_receive() and co_node_process() only.
+     */
+    int (*can_send)(void *context, const co_frame *frame);
+
+    /*
+     * Non-volatile storage for store/restore (0x1010/0x1011, next milestone;
+     * nothing in the core calls these yet). Read or write `size` bytes at byte
+     * `offset`. Return 0 or CO_ERR_NV. May be NULL when a port has no storage.
+     */
+    int (*nv_read)(void *context, uint32_t offset, void *buffer, size_t size);
+    int (*nv_write)(void *context, uint32_t offset, const void *data, size_t size);
+} co_port;
+
+#endif /* ORAC_PORT_H */

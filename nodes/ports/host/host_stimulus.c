@@ -1,0 +1,151 @@
+#include "host_stimulus.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Read the next non-comment, non-blank line into stimulus->line.
+ * Returns 1 line read, 0 end of file, -1 line too long (rest discarded). */
+static int next_line(host_stimulus *stimulus)
+{
+    for (;;) {
+        if (fgets(stimulus->line, sizeof stimulus->line, stimulus->file) == NULL) {
+            return 0;
+        }
+        stimulus->line_number++;
+        size_t length = strlen(stimulus->line);
+        if ((length > 0u) && (stimulus->line[length - 1u] != '\n') && !feof(stimulus->file)) {
+            int c;
+            do {
+                c = fgetc(stimulus->file);
+            } while ((c != '\n') && (c != EOF));
+            return -1;
+        }
+        while ((length > 0u) && ((stimulus->line[length - 1u] == '\n') || (stimulus->line[length - 1u] == '\r'))) {
+            stimulus->line[--length] = '\0';
+        }
+        const char *start = stimulus->line;
+        while ((*start == ' ') || (*start == '\t')) {
+            start++;
+        }
+        if ((*start == '#') || (*start == '\0')) {
+            continue;
+        }
+        return 1;
+    }
+}
+
+static char *trim(char *text)
+{
+    while ((*text == ' ') || (*text == '\t')) {
+        text++;
+    }
+    size_t length = strlen(text);
+    while ((length > 0u) && ((text[length - 1u] == ' ') || (text[length - 1u] == '\t'))) {
+        text[--length] = '\0';
+    }
+    return text;
+}
+
+int host_stimulus_open(host_stimulus *stimulus, const char *path, const char *column_name)
+{
+    memset(stimulus, 0, sizeof *stimulus);
+    stimulus->path = path;
+    stimulus->file = fopen(path, "r");
+    if (stimulus->file == NULL) {
+        fprintf(stderr, "%s: cannot open stimulus file: %s\n", path, strerror(errno));
+        return HOST_STIMULUS_ERROR;
+    }
+    int got = next_line(stimulus);
+    if (got != 1) {
+        fprintf(stderr, "%s:%lu: %s\n", path, stimulus->line_number,
+                (got == 0) ? "no column header (file is empty or only comments)" : "header line too long");
+        host_stimulus_close(stimulus);
+        return HOST_STIMULUS_ERROR;
+    }
+    stimulus->column = -1;
+    char *cursor = stimulus->line;
+    for (;;) {
+        char *comma = strchr(cursor, ',');
+        if (comma != NULL) {
+            *comma = '\0';
+        }
+        if (strcmp(trim(cursor), column_name) == 0) {
+            stimulus->column = stimulus->column_count;
+        }
+        stimulus->column_count++;
+        if (comma == NULL) {
+            break;
+        }
+        cursor = comma + 1;
+    }
+    if (stimulus->column < 0) {
+        fprintf(stderr, "%s:%lu: header has no column '%s'\n", path, stimulus->line_number, column_name);
+        host_stimulus_close(stimulus);
+        return HOST_STIMULUS_ERROR;
+    }
+    return HOST_STIMULUS_OK;
+}
+
+int host_stimulus_next_int32(host_stimulus *stimulus, int32_t *value)
+{
+    if (stimulus->file == NULL) {
+        return HOST_STIMULUS_END;
+    }
+    int got = next_line(stimulus);
+    if (got == 0) {
+        return HOST_STIMULUS_END;
+    }
+    if (got < 0) {
+        fprintf(stderr, "%s:%lu: line longer than %d characters\n", stimulus->path, stimulus->line_number,
+                HOST_STIMULUS_LINE_MAX - 2);
+        return HOST_STIMULUS_MALFORMED;
+    }
+    char *field = NULL;
+    int fields = 0;
+    char *cursor = stimulus->line;
+    for (;;) {
+        char *comma = strchr(cursor, ',');
+        if (comma != NULL) {
+            *comma = '\0';
+        }
+        if (fields == stimulus->column) {
+            field = cursor;
+        }
+        fields++;
+        if (comma == NULL) {
+            break;
+        }
+        cursor = comma + 1;
+    }
+    if (fields != stimulus->column_count) {
+        fprintf(stderr, "%s:%lu: %d fields, the header has %d\n", stimulus->path, stimulus->line_number, fields,
+                stimulus->column_count);
+        return HOST_STIMULUS_MALFORMED;
+    }
+    char *text = trim(field);
+    char *end = NULL;
+    errno = 0;
+    long long number = strtoll(text, &end, 10);
+    if ((*text == '\0') || (end == NULL) || (*end != '\0')) {
+        fprintf(stderr, "%s:%lu: column %d '%s' is not an integer\n", stimulus->path, stimulus->line_number,
+                stimulus->column + 1, text);
+        return HOST_STIMULUS_MALFORMED;
+    }
+    if ((errno == ERANGE) || (number < INT32_MIN) || (number > INT32_MAX)) {
+        fprintf(stderr, "%s:%lu: column %d value %s is outside the 32-bit range\n", stimulus->path,
+                stimulus->line_number, stimulus->column + 1, text);
+        return HOST_STIMULUS_MALFORMED;
+    }
+    *value = (int32_t)number;
+    return HOST_STIMULUS_OK;
+}
+
+void host_stimulus_close(host_stimulus *stimulus)
+{
+    if (stimulus->file != NULL) {
+        fclose(stimulus->file);
+        stimulus->file = NULL;
+    }
+}

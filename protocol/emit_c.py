@@ -1,0 +1,352 @@
+"""Emit the C object-dictionary tables of one node for nodes/core (co_od.h).
+
+For node ``<name>`` this produces ``nodes/apps/<name>/generated/od_<name>.h``
+and ``.c``:
+
+* ``struct od_<name>_ram``: one member per VAR, one nested struct per RECORD,
+  each holding the dictionary's current value (the application reads and
+  writes these directly, e.g. ``od_seat.ram.seat_sample.position``);
+* ``od_<name>``: the RAM instance, and ``od_<name>_defaults``: a const copy
+  of the same struct with the defaults (used by reset node / communication);
+* ``od_<name>_dictionary``: the ``co_od`` table the core searches, one
+  ``co_od_entry`` per (index, sub), sorted, with type, size, access, a
+  pointer into the RAM struct and optional min/max limits;
+* flag masks (``OD_SEAT_SEAT_STATUS_SENSOR_ABSENT``) and the default node id.
+
+Values are emitted exactly as the model holds them: the TPDO COB-IDs are the
+bases 0x180, 0x280, ... without node id, which the core adds at reset
+communication (CiA 301 pre-defined connection set).
+"""
+
+from __future__ import annotations
+
+import re
+import struct
+
+from protocol.model import DATA_TYPES, Entry, Node, Object
+
+# C type of each CiA 301 data type (strings are char arrays, handled apart).
+C_TYPES: dict[str, str] = {
+    "BOOLEAN": "bool",
+    "INTEGER8": "int8_t",
+    "INTEGER16": "int16_t",
+    "INTEGER32": "int32_t",
+    "INTEGER64": "int64_t",
+    "UNSIGNED8": "uint8_t",
+    "UNSIGNED16": "uint16_t",
+    "UNSIGNED32": "uint32_t",
+    "UNSIGNED64": "uint64_t",
+    "REAL32": "float",
+    "REAL64": "double",
+}
+
+STRING_TYPES = ("VISIBLE_STRING", "OCTET_STRING")
+
+ACCESS_BITS: dict[str, str] = {
+    "ro": "CO_OD_READABLE",
+    "wo": "CO_OD_WRITABLE",
+    "rw": "CO_OD_READABLE | CO_OD_WRITABLE",
+    "const": "CO_OD_READABLE | CO_OD_CONSTANT",
+}
+
+_INT_RANGES: dict[str, tuple[int, int]] = {
+    "BOOLEAN": (0, 1),
+    "INTEGER8": (-(2**7), 2**7 - 1),
+    "INTEGER16": (-(2**15), 2**15 - 1),
+    "INTEGER32": (-(2**31), 2**31 - 1),
+    "INTEGER64": (-(2**63), 2**63 - 1),
+    "UNSIGNED8": (0, 2**8 - 1),
+    "UNSIGNED16": (0, 2**16 - 1),
+    "UNSIGNED32": (0, 2**32 - 1),
+    "UNSIGNED64": (0, 2**64 - 1),
+}
+
+
+def identifier(name: str) -> str:
+    """A C identifier from a human name: lower case words joined by single underscores."""
+    ident = re.sub(r"[^0-9a-z]+", "_", name.lower()).strip("_")
+    if not ident:
+        ident = "unnamed"
+    if ident[0].isdigit():
+        ident = "_" + ident
+    return ident
+
+
+def c_literal(type_: str, value: int | float | str, where: str) -> str:
+    """A C constant expression of the given CiA type holding exactly ``value``."""
+    if type_ in ("REAL32", "REAL64"):
+        if isinstance(value, str):
+            raise ValueError(f"{where}: {type_} value {value!r} is not a number")
+        number = float(value)
+        if type_ == "REAL32":
+            # round to float32 first so the literal names exactly the value the wire carries
+            number = struct.unpack("<f", struct.pack("<f", number))[0]
+            return f"{number!r}f"
+        return repr(number)
+    if type_ in STRING_TYPES:
+        text = str(value)
+        escaped = "".join(c if c.isprintable() and c not in '"\\' else f"\\{ord(c):03o}" for c in text)
+        return f'"{escaped}"'
+    if isinstance(value, str) or (isinstance(value, float) and not value.is_integer()):
+        raise ValueError(f"{where}: {type_} value {value!r} is not an integer")
+    number_int = int(value)
+    low, high = _INT_RANGES[type_]
+    if not low <= number_int <= high:
+        raise ValueError(f"{where}: value {number_int} does not fit {type_}")
+    if type_ == "BOOLEAN":
+        return "true" if number_int else "false"
+    if type_.startswith("UNSIGNED"):
+        suffix = "ull" if type_ == "UNSIGNED64" else "u"
+        return f"0x{number_int:X}{suffix}" if number_int > 9 else f"{number_int}{suffix}"
+    if type_ == "INTEGER64":
+        return f"({number_int + 1}ll - 1)" if number_int == low else f"{number_int}ll"
+    return f"({number_int + 1} - 1)" if number_int == low else str(number_int)
+
+
+def _c_type(entry: Entry) -> str:
+    return "char" if entry.type in STRING_TYPES else C_TYPES[entry.type]
+
+
+def _member_names(node: Node) -> dict[int, tuple[str, dict[int, str]]]:
+    """index -> (object member name, sub -> entry member name), unique within their scope."""
+    names: dict[int, tuple[str, dict[int, str]]] = {}
+    used: set[str] = set()
+    for obj in node.objects:
+        name = identifier(obj.name)
+        if name in used:
+            name = f"{name}_{obj.index:04x}"
+        used.add(name)
+        subs: dict[int, str] = {}
+        sub_used: set[str] = set()
+        for entry in obj.entries:
+            sub_name = identifier(entry.name)
+            if sub_name in sub_used:
+                sub_name = f"{sub_name}_{entry.sub}"
+            sub_used.add(sub_name)
+            subs[entry.sub] = sub_name
+        names[obj.index] = (name, subs)
+    return names
+
+
+def _comment(entry: Entry) -> str:
+    parts = [f"0x{entry.index:04X}:{entry.sub}", entry.name, entry.type, entry.access]
+    if entry.scale != 1.0:
+        parts.append(f"x {entry.scale:g} {entry.unit}".rstrip())
+    elif entry.unit:
+        parts.append(entry.unit)
+    if entry.min is not None or entry.max is not None:
+        low = "" if entry.min is None else entry.min
+        high = "" if entry.max is None else entry.max
+        parts.append(f"range [{low}, {high}]")
+    if entry.pdo:
+        parts.append("PDO")
+    if entry.flags:
+        parts.append(f"flags {entry.flags}")
+    return ", ".join(parts).replace("*/", "* /")
+
+
+def _declaration(entry: Entry, member: str) -> str:
+    if entry.type in STRING_TYPES:
+        return f"char {member}[{max(entry.size, 0) + 1}];"
+    return f"{_c_type(entry)} {member};"
+
+
+def _struct_body(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> list[str]:
+    lines: list[str] = []
+    for obj in node.objects:
+        name, subs = names[obj.index]
+        if obj.is_record:
+            lines.append(f"    struct od_{identifier(node.name)}_{name} {{ /* 0x{obj.index:04X} {obj.name} */")
+            for entry in obj.entries:
+                lines.append(f"        {_declaration(entry, subs[entry.sub])} /* {_comment(entry)} */")
+            lines.append(f"    }} {name};")
+        else:
+            entry = obj.entries[0]
+            lines.append(f"    {_declaration(entry, name)} /* {_comment(entry)} */")
+    return lines
+
+
+def _initialiser(node: Node) -> list[str]:
+    lines: list[str] = []
+    for obj in node.objects:
+        where = f"{node.name} 0x{obj.index:04X}"
+        if obj.is_record:
+            values = ", ".join(c_literal(e.type, e.default, f"{where}:{e.sub}") for e in obj.entries)
+            lines.append(f"    {{{values}}}, /* 0x{obj.index:04X} */")
+        else:
+            entry = obj.entries[0]
+            lines.append(f"    {c_literal(entry.type, entry.default, where)}, /* 0x{obj.index:04X} */")
+    return lines
+
+
+def _flag_macros(node: Node, prefix: str) -> list[str]:
+    lines: list[str] = []
+    for flag_set, bits in sorted(node.flags.items()):
+        lines.append(f"/* [flags.{flag_set}] bit masks */")
+        for bit, flag in sorted(bits.items()):
+            lines.append(f"#define {prefix}_{identifier(flag_set).upper()}_{identifier(flag).upper()} (1u << {bit})")
+        lines.append("")
+    return lines
+
+
+def _scale_macros(node: Node, prefix: str, names: dict[int, tuple[str, dict[int, str]]]) -> list[str]:
+    """Scale of each scaled entry: physical value = raw integer x scale (unit in the comment)."""
+    lines: list[str] = []
+    for obj in node.objects:
+        obj_name, subs = names[obj.index]
+        for entry in obj.entries:
+            if entry.scale == 1.0:
+                continue
+            member = f"{obj_name}_{subs[entry.sub]}" if obj.is_record else obj_name
+            lines.append(f"#define {prefix}_SCALE_{member.upper()} {entry.scale!r} /* {entry.unit} per count */")
+    if lines:
+        lines.insert(0, "/* physical value = raw value x scale */")
+        lines.append("")
+    return lines
+
+
+def _banner(node: Node) -> str:
+    return (
+        f"/* generated from protocol/nodes/{node.name}.toml by protocol/generate.py — do not edit */\n"
+        f"/* {node.description} */\n"
+    )
+
+
+def _header(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
+    name = identifier(node.name)
+    prefix = f"OD_{name.upper()}"
+    guard = f"ORAC_OD_{name.upper()}_H"
+    lines = [
+        _banner(node).rstrip("\n"),
+        f"#ifndef {guard}",
+        f"#define {guard}",
+        "",
+        "#include <stdbool.h>",
+        "#include <stdint.h>",
+        "",
+        '#include "co_od.h"',
+        "",
+        f"#define {prefix}_DEFAULT_NODE_ID {node.default_node_id}u",
+        f"#define {prefix}_PRODUCT_CODE 0x{node.product_code:08X}u",
+        f"#define {prefix}_REVISION 0x{node.revision:08X}u",
+        "",
+    ]
+    for column in node.stimulus_columns:
+        lines.append(f'#define {prefix}_STIMULUS_COLUMN_{identifier(column).upper()} "{column}"')
+    if node.stimulus_columns:
+        lines.append("")
+    lines += _flag_macros(node, prefix)
+    lines += _scale_macros(node, prefix, names)
+    lines += [
+        "/* Every dictionary value, in index order. Strings carry a terminating NUL",
+        "   that is not part of the CANopen value. */",
+        f"struct od_{name}_ram {{",
+        *_struct_body(node, names),
+        "};",
+        "",
+        f"struct od_{name} {{",
+        f"    struct od_{name}_ram ram;",
+        "};",
+        "",
+        f"/* The live values (the application reads and writes od_{name}.ram.<object>.<entry>). */",
+        f"extern struct od_{name} od_{name};",
+        "/* The defaults, restored by NMT reset node / reset communication. */",
+        f"extern const struct od_{name}_ram od_{name}_defaults;",
+        "/* The table nodes/core searches (co_od_find), sorted by index and subindex. */",
+        f"extern const co_od od_{name}_dictionary;",
+        "",
+        f"#endif /* {guard} */",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
+    name = identifier(node.name)
+    lines = [
+        _banner(node).rstrip("\n"),
+        f'#include "od_{name}.h"',
+        "",
+        "#include <stddef.h>",
+        "",
+        "/* clang-format off */",
+        f"const struct od_{name}_ram od_{name}_defaults = {{",
+        *_initialiser(node),
+        "};",
+        "",
+        f"struct od_{name} od_{name} = {{{{",
+        *["    " + line for line in _initialiser(node)],
+        "}};",
+        "",
+    ]
+    limit_names: dict[tuple[int, int], str] = {}
+    for obj in node.objects:
+        for entry in obj.entries:
+            if entry.min is None and entry.max is None:
+                continue
+            if entry.type in STRING_TYPES:
+                raise ValueError(f"{node.name} 0x{entry.index:04X}:{entry.sub}: strings cannot have min/max")
+            tag = f"{entry.index:04x}_{entry.sub}"
+            where = f"{node.name} 0x{entry.index:04X}:{entry.sub}"
+            pointers = []
+            for kind, bound in (("min", entry.min), ("max", entry.max)):
+                if bound is None:
+                    pointers.append("NULL")
+                    continue
+                lines.append(f"static const {_c_type(entry)} {kind}_{tag} = {c_literal(entry.type, bound, where)};")
+                pointers.append(f"&{kind}_{tag}")
+            lines.append(f"static const co_od_limits limits_{tag} = {{{pointers[0]}, {pointers[1]}}};")
+            limit_names[(entry.index, entry.sub)] = f"&limits_{tag}"
+    if limit_names:
+        lines.append("")
+    lines.append("static const co_od_entry entries[] = {")
+    count = 0
+    for obj in node.objects:
+        obj_name, subs = names[obj.index]
+        for entry in obj.entries:
+            member = f"{obj_name}.{subs[entry.sub]}" if obj.is_record else obj_name
+            pointer = f"od_{name}.ram.{member}" if entry.type in STRING_TYPES else f"&od_{name}.ram.{member}"
+            attributes = ACCESS_BITS[entry.access] + (" | CO_OD_PDO_MAPPABLE" if entry.pdo else "")
+            if entry.size > 255:
+                raise ValueError(f"{node.name} 0x{entry.index:04X}:{entry.sub}: {entry.size} bytes, more than 255")
+            limits = limit_names.get((entry.index, entry.sub), "NULL")
+            lines.append(
+                f"    {{0x{entry.index:04X}u, {entry.sub}u, 0x{DATA_TYPES[entry.type][0]:02X}u /* {entry.type} */, "
+                f"{attributes}, {entry.size}u, {pointer}, {limits}}},"
+            )
+            count += 1
+    lines += [
+        "};",
+        "/* clang-format on */",
+        "",
+        f"const co_od od_{name}_dictionary = {{",
+        "    entries,",
+        f"    {count}u,",
+        f"    &od_{name}.ram,",
+        f"    &od_{name}_defaults,",
+        "};",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _check_sorted(node: Node) -> None:
+    keys = [(e.index, e.sub) for obj in node.objects for e in obj.entries]
+    if keys != sorted(keys) or len(set(keys)) != len(keys):
+        raise ValueError(f"{node.name}: entries are not sorted and unique by (index, sub)")
+
+
+def _object_check(obj: Object) -> None:
+    if not obj.is_record and len(obj.entries) != 1:
+        raise ValueError(f"0x{obj.index:04X}: a VAR has exactly one entry")
+
+
+def emit(node: Node) -> dict[str, str]:
+    """Return {repo-relative path: content} of the C dictionary files of ``node``."""
+    _check_sorted(node)
+    for obj in node.objects:
+        _object_check(obj)
+    names = _member_names(node)
+    name = identifier(node.name)
+    base = f"nodes/apps/{node.name}/generated/od_{name}"
+    return {f"{base}.h": _header(node, names), f"{base}.c": _source(node, names)}

@@ -1,0 +1,83 @@
+"""The seat node's C Kalman differentiator against its numpy reference and against truth.
+
+The C filter runs through the host tool ``orac-seat-filter`` (the same estimator
+source as the node). Tolerance against numpy: both run the same double-precision
+algorithm, so differences are rounding only; 1e-9 relative to the signal scale
+is orders above the 3e-13 observed and orders below anything physical.
+"""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tests.reference import kalman_differentiator as reference
+
+TOOL = Path(__file__).resolve().parents[2] / "build" / "host" / "bin" / "orac-seat-filter"
+DT = 0.01
+
+
+def c_filter(z: np.ndarray, omega: float, zeta: float, q: float, r: float, dt: float = DT) -> np.ndarray:
+    if not TOOL.exists():
+        pytest.fail(f"{TOOL} is not built: run `make build`")
+    text = "\n".join(f"{v:.17g}" for v in z) + "\n"
+    out = subprocess.run([str(TOOL), "--omega", str(omega), "--zeta", str(zeta), "--q", str(q), "--r", str(r),
+                          "--dt", str(dt)], input=text, capture_output=True, text=True, check=True)
+    return np.loadtxt(out.stdout.splitlines(), delimiter=",")
+
+
+def thesis_signal(seconds: float = 60.0, seed: int = 5) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Thesis 5.2.3: d(t) = 10 sin t + sin 1.5t in white noise of variance 0.01, sampled at 100 Hz."""
+    t = np.arange(0.0, seconds, DT)
+    d = 10 * np.sin(t) + np.sin(1.5 * t)
+    v = 10 * np.cos(t) + 1.5 * np.cos(1.5 * t)
+    a = -10 * np.sin(t) - 2.25 * np.sin(1.5 * t)
+    z = d + np.random.default_rng(seed).normal(0.0, 0.1, len(t))
+    return z, d, v, a
+
+
+def rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(x**2)))
+
+
+def test_c_filter_matches_numpy_reference() -> None:
+    z, *_ = thesis_signal(20.0)
+    c = c_filter(z, 1.0, 0.01, 0.05, 1e-5)
+    ref = reference.run(z, 1.0, 0.01, 0.05, 1e-5, DT)[:, :3]
+    scale = np.max(np.abs(ref), axis=0)
+    assert np.max(np.abs(c - ref) / scale) < 1e-9
+
+
+def test_thesis_differentiator_beats_finite_differencing() -> None:
+    z, _d, v, a = thesis_signal()
+    est = c_filter(z, 1.0, 0.01, 0.05, 1e-5)
+    settle = 500  # 5 s: the filter starts from v = a = 0 (thesis Fig. 5.20 shows the same transient)
+    # finite differencing as the thesis compares it: first and second central differences of z
+    fd_v = np.zeros_like(z)
+    fd_a = np.zeros_like(z)
+    fd_v[1:-1] = (z[2:] - z[:-2]) / (2 * DT)
+    fd_a[1:-1] = (z[2:] - 2 * z[1:-1] + z[:-2]) / DT**2
+    kv, ka = rms(est[settle:, 1] - v[settle:]), rms(est[settle:, 2] - a[settle:])
+    dv, da = rms(fd_v[settle:-1] - v[settle:-1]), rms(fd_a[settle:-1] - a[settle:-1])
+    print(f"\nvelocity RMS: Kalman {kv:.4f}, finite difference {dv:.3f} (ratio {dv / kv:.1f})")
+    print(f"acceleration RMS: Kalman {ka:.4f}, finite difference {da:.1f} (ratio {da / ka:.0f})")
+    # Measured ratios are ~30 (velocity) and ~2600 (acceleration) over several seeds;
+    # the bounds are a third of that, so a regression in the filter fails, noise does not.
+    assert dv / kv > 10
+    assert da / ka > 1000
+
+
+def test_quantised_encoder_tracking_against_reference_truth() -> None:
+    """A seat-like signal at 0.1 mm quantisation: the C filter's defaults give sub-mm, sub-cm/s errors."""
+    t = np.arange(0.0, 20.0, DT)
+    w = 2 * np.pi * 34 / 60
+    d = 0.4 + 0.3 * np.sin(w * t) + 0.03 * np.sin(2 * w * t)
+    v = 0.3 * w * np.cos(w * t) + 0.06 * w * np.cos(2 * w * t)
+    z = np.floor(d / 1e-4) * 1e-4 + 0.5e-4  # mid-step of the count
+    est = c_filter(z, 4.0, 1e-4, 5000.0, 1e-9)
+    s = slice(200, None)
+    assert rms(est[s, 0] - d[s]) < 1e-4
+    assert rms(est[s, 1] - v[s]) < 0.01
