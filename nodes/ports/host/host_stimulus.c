@@ -48,10 +48,14 @@ static char *trim(char *text)
     return text;
 }
 
-int host_stimulus_open(host_stimulus *stimulus, const char *path, const char *column_name)
+int host_stimulus_open_columns(host_stimulus *stimulus, const char *path, const char *const names[], int count)
 {
     memset(stimulus, 0, sizeof *stimulus);
     stimulus->path = path;
+    if ((count < 1) || (count > HOST_STIMULUS_COLUMNS_MAX)) {
+        fprintf(stderr, "%s: %d columns requested, 1..%d supported\n", path, count, HOST_STIMULUS_COLUMNS_MAX);
+        return HOST_STIMULUS_ERROR;
+    }
     stimulus->file = fopen(path, "r");
     if (stimulus->file == NULL) {
         fprintf(stderr, "%s: cannot open stimulus file: %s\n", path, strerror(errno));
@@ -64,15 +68,21 @@ int host_stimulus_open(host_stimulus *stimulus, const char *path, const char *co
         host_stimulus_close(stimulus);
         return HOST_STIMULUS_ERROR;
     }
-    stimulus->column = -1;
+    stimulus->selected_count = count;
+    for (int i = 0; i < count; i++) {
+        stimulus->selected[i] = -1;
+    }
     char *cursor = stimulus->line;
     for (;;) {
         char *comma = strchr(cursor, ',');
         if (comma != NULL) {
             *comma = '\0';
         }
-        if (strcmp(trim(cursor), column_name) == 0) {
-            stimulus->column = stimulus->column_count;
+        const char *name = trim(cursor);
+        for (int i = 0; i < count; i++) {
+            if ((stimulus->selected[i] < 0) && (strcmp(name, names[i]) == 0)) {
+                stimulus->selected[i] = stimulus->column_count;
+            }
         }
         stimulus->column_count++;
         if (comma == NULL) {
@@ -80,15 +90,44 @@ int host_stimulus_open(host_stimulus *stimulus, const char *path, const char *co
         }
         cursor = comma + 1;
     }
-    if (stimulus->column < 0) {
-        fprintf(stderr, "%s:%lu: header has no column '%s'\n", path, stimulus->line_number, column_name);
-        host_stimulus_close(stimulus);
-        return HOST_STIMULUS_ERROR;
+    for (int i = 0; i < count; i++) {
+        if (stimulus->selected[i] < 0) {
+            fprintf(stderr, "%s:%lu: header has no column '%s'\n", path, stimulus->line_number, names[i]);
+            host_stimulus_close(stimulus);
+            return HOST_STIMULUS_ERROR;
+        }
     }
+    stimulus->column = stimulus->selected[0];
     return HOST_STIMULUS_OK;
 }
 
-int host_stimulus_next_int32(host_stimulus *stimulus, int32_t *value)
+int host_stimulus_open(host_stimulus *stimulus, const char *path, const char *column_name)
+{
+    const char *const names[1] = {column_name};
+    return host_stimulus_open_columns(stimulus, path, names, 1);
+}
+
+static int parse_field(const host_stimulus *stimulus, int column, char *field, int32_t *value)
+{
+    char *text = trim(field);
+    char *end = NULL;
+    errno = 0;
+    long long number = strtoll(text, &end, 10);
+    if ((*text == '\0') || (end == NULL) || (*end != '\0')) {
+        fprintf(stderr, "%s:%lu: column %d '%s' is not an integer\n", stimulus->path, stimulus->line_number,
+                column + 1, text);
+        return HOST_STIMULUS_MALFORMED;
+    }
+    if ((errno == ERANGE) || (number < INT32_MIN) || (number > INT32_MAX)) {
+        fprintf(stderr, "%s:%lu: column %d value %s is outside the 32-bit range\n", stimulus->path,
+                stimulus->line_number, column + 1, text);
+        return HOST_STIMULUS_MALFORMED;
+    }
+    *value = (int32_t)number;
+    return HOST_STIMULUS_OK;
+}
+
+int host_stimulus_next_columns(host_stimulus *stimulus, int32_t values[])
 {
     if (stimulus->file == NULL) {
         return HOST_STIMULUS_END;
@@ -102,44 +141,50 @@ int host_stimulus_next_int32(host_stimulus *stimulus, int32_t *value)
                 HOST_STIMULUS_LINE_MAX - 2);
         return HOST_STIMULUS_MALFORMED;
     }
-    char *field = NULL;
-    int fields = 0;
+    char *fields[HOST_STIMULUS_LINE_MAX / 2];
+    int count = 0;
     char *cursor = stimulus->line;
     for (;;) {
         char *comma = strchr(cursor, ',');
         if (comma != NULL) {
             *comma = '\0';
         }
-        if (fields == stimulus->column) {
-            field = cursor;
+        if (count < (int)(sizeof fields / sizeof fields[0])) {
+            fields[count] = cursor;
         }
-        fields++;
+        count++;
         if (comma == NULL) {
             break;
         }
         cursor = comma + 1;
     }
-    if (fields != stimulus->column_count) {
-        fprintf(stderr, "%s:%lu: %d fields, the header has %d\n", stimulus->path, stimulus->line_number, fields,
+    if (count != stimulus->column_count) {
+        fprintf(stderr, "%s:%lu: %d fields, the header has %d\n", stimulus->path, stimulus->line_number, count,
                 stimulus->column_count);
         return HOST_STIMULUS_MALFORMED;
     }
-    char *text = trim(field);
-    char *end = NULL;
-    errno = 0;
-    long long number = strtoll(text, &end, 10);
-    if ((*text == '\0') || (end == NULL) || (*end != '\0')) {
-        fprintf(stderr, "%s:%lu: column %d '%s' is not an integer\n", stimulus->path, stimulus->line_number,
-                stimulus->column + 1, text);
-        return HOST_STIMULUS_MALFORMED;
+    int32_t parsed[HOST_STIMULUS_COLUMNS_MAX];
+    for (int i = 0; i < stimulus->selected_count; i++) {
+        int column = stimulus->selected[i];
+        if (parse_field(stimulus, column, fields[column], &parsed[i]) != HOST_STIMULUS_OK) {
+            return HOST_STIMULUS_MALFORMED;
+        }
     }
-    if ((errno == ERANGE) || (number < INT32_MIN) || (number > INT32_MAX)) {
-        fprintf(stderr, "%s:%lu: column %d value %s is outside the 32-bit range\n", stimulus->path,
-                stimulus->line_number, stimulus->column + 1, text);
-        return HOST_STIMULUS_MALFORMED;
-    }
-    *value = (int32_t)number;
+    memcpy(values, parsed, (size_t)stimulus->selected_count * sizeof parsed[0]);
     return HOST_STIMULUS_OK;
+}
+
+int host_stimulus_next_int32(host_stimulus *stimulus, int32_t *value)
+{
+    if (stimulus->selected_count < 1) {
+        return HOST_STIMULUS_END;
+    }
+    int32_t values[HOST_STIMULUS_COLUMNS_MAX];
+    int result = host_stimulus_next_columns(stimulus, values);
+    if (result == HOST_STIMULUS_OK) {
+        *value = values[0];
+    }
+    return result;
 }
 
 void host_stimulus_close(host_stimulus *stimulus)

@@ -4,7 +4,8 @@
  * Format: text; lines starting with '#' are comments; blank lines are
  * skipped; the first other line is a comma-separated column header; every
  * further line is one record (one SYNC), values comma-separated, as many as
- * header columns. The reader picks one integer column by name.
+ * header columns. The reader picks one integer column, or up to
+ * HOST_STIMULUS_COLUMNS_MAX of them, by name.
  * A malformed record (wrong field count, not an integer, out of int32 range,
  * line longer than HOST_STIMULUS_LINE_MAX) prints "FILE:LINE: reason" to
  * stderr and is reported as such; reading continues with the next line.
@@ -18,6 +19,7 @@
 #include <stdio.h>
 
 #define HOST_STIMULUS_LINE_MAX 1024
+#define HOST_STIMULUS_COLUMNS_MAX 16
 
 enum host_stimulus_result {
     HOST_STIMULUS_OK = 0,
@@ -30,8 +32,10 @@ typedef struct host_stimulus {
     FILE *file;
     const char *path;
     unsigned long line_number;
-    int column;        /* index of the selected column */
+    int column;        /* index of the (first) selected column */
     int column_count;  /* fields per record */
+    int selected_count;                        /* how many columns are selected */
+    int selected[HOST_STIMULUS_COLUMNS_MAX];   /* their indices, in the caller's order */
     char line[HOST_STIMULUS_LINE_MAX];
 } host_stimulus;
 
@@ -40,6 +44,14 @@ int host_stimulus_open(host_stimulus *stimulus, const char *path, const char *co
 
 /* Next record's value of the selected column. HOST_STIMULUS_OK/_END/_MALFORMED. */
 int host_stimulus_next_int32(host_stimulus *stimulus, int32_t *value);
+
+/* Open `path` and find each of `names[0..count-1]` (count <= HOST_STIMULUS_COLUMNS_MAX) in its
+ * header. HOST_STIMULUS_OK or _ERROR (a missing column is named on stderr). */
+int host_stimulus_open_columns(host_stimulus *stimulus, const char *path, const char *const names[], int count);
+
+/* Next record's values of the selected columns, in the order they were named, into
+ * values[0..selected_count-1]. HOST_STIMULUS_OK/_END/_MALFORMED; on _MALFORMED values are untouched. */
+int host_stimulus_next_columns(host_stimulus *stimulus, int32_t values[]);
 
 void host_stimulus_close(host_stimulus *stimulus);
 
