@@ -1,28 +1,33 @@
-"""Zenoh publishing of assembled samples and session events.
+"""The boat's side of the shore link (key space: protocol/zenoh_keys.py).
 
-Key space (per boat): ``orac/<boat>/sample/<node>`` carries one JSON
-object per SYNC per node; ``orac/<boat>/session`` carries session events
-(``start``, ``end`` with the counts shore needs to know it has everything).
-Publishers are reliable with congestion control ``BLOCK``: Zenoh's default
-``DROP`` loses samples silently under load.
+Live samples go out with congestion control ``DROP`` so that a congested or
+cut radio link can never stall the gateway's receive loop (a ``BLOCK`` put
+stalls for seconds before Zenoh gives up on the link, and a stalled loop
+means frames lost in the kernel). Nothing is lost by that: every sample is
+in the boat's durable record first, served by a queryable on
+``orac/<boat>/history/<node>``, and shore fetches by sequence number
+whatever it lacks. Shore reports its progress on ``orac/<boat>/ack/<shore>``,
+which gives the boat its backlog figure.
 """
 
 from __future__ import annotations
 
 import json
+import sys
+import threading
 import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
 from typing import Any
 
 import zenoh
 
-from gateway.assembler import Record
+from protocol import zenoh_keys as keys
+
+HistorySource = Callable[[str, str, int, int], Iterator[dict[str, Any]]]
 
 
-def key_prefix(boat: str) -> str:
-    return f"orac/{boat}"
-
-
-def session_config(listen: tuple[str, ...] = (), connect: tuple[str, ...] = ()) -> zenoh.Config:
+def session_config(listen: tuple[str, ...] | list[str] = (), connect: tuple[str, ...] | list[str] = ()) -> zenoh.Config:
     """A peer on explicit endpoints, without multicast scouting (radio links and sandboxes have none)."""
     conf = zenoh.Config()
     conf.insert_json5("mode", json.dumps("peer"))
@@ -32,47 +37,129 @@ def session_config(listen: tuple[str, ...] = (), connect: tuple[str, ...] = ()) 
     return conf
 
 
-class SamplePublisher:
-    def __init__(self, session: zenoh.Session, boat: str, node_names: list[str]) -> None:
+def _dumps(obj: Any) -> str:
+    return json.dumps(obj, separators=(",", ":"))
+
+
+def recorded_history(sessions_dir: Path) -> HistorySource:
+    """History served from recorded sessions under ``sessions_dir`` (``<session>/samples.sqlite``)."""
+    from gateway.recorder import SessionReader
+
+    def source(session: str, node: str, first: int, last: int) -> Iterator[dict[str, Any]]:
+        directory = sessions_dir / session
+        if "/" in session or not (directory / "samples.sqlite").exists():
+            return
+        reader = SessionReader(directory)
+        try:
+            yield from reader.samples(node, first, last)
+        finally:
+            reader.close()
+
+    return source
+
+
+class BoatLink:
+    def __init__(self, session: zenoh.Session, boat: str, node_names: list[str],
+                 history: HistorySource | None = None) -> None:
         self._session = session
-        self.prefix = key_prefix(boat)
-        opts: dict[str, Any] = {
-            "congestion_control": zenoh.CongestionControl.BLOCK,
-            "reliability": zenoh.Reliability.RELIABLE,
-        }
-        self._samples = {n: session.declare_publisher(f"{self.prefix}/sample/{n}", **opts) for n in node_names}
-        self._events = session.declare_publisher(f"{self.prefix}/session", **opts)
+        self.boat = boat
+        self._live = {n: session.declare_publisher(keys.sample_key(boat, n),
+                                                   congestion_control=zenoh.CongestionControl.DROP,
+                                                   reliability=zenoh.Reliability.RELIABLE)
+                      for n in node_names}
+        reliable: dict[str, Any] = {"congestion_control": zenoh.CongestionControl.BLOCK,
+                                    "reliability": zenoh.Reliability.RELIABLE}
+        self._events = session.declare_publisher(keys.session_key(boat), **reliable)
+        self._status = session.declare_publisher(keys.status_key(boat),
+                                                 congestion_control=zenoh.CongestionControl.DROP)
+        self._history = history
+        self._queryables = [session.declare_queryable(f"{keys.boat_prefix(boat)}/history/*", self._on_history)]
+        self._acks: dict[str, dict[str, int]] = {}
+        self._lock = threading.Lock()
+        self._ack_sub = session.declare_subscriber(f"{keys.boat_prefix(boat)}/ack/*", self._on_ack)
         self.published = 0
+        self.history_queries = 0
+        self.history_samples = 0
+        self.history_errors = 0
+        self.latest_seq = 0
+
+    # --- live ---------------------------------------------------------------------------------
+    def samples(self, items: list[tuple[str, dict[str, Any]]]) -> None:
+        for node, payload in items:
+            self._live[node].put(_dumps(payload))
+            self.published += 1
+            self.latest_seq = max(self.latest_seq, int(payload["seq"]))
+
+    def event(self, event: str, **fields: Any) -> None:
+        self._events.put(_dumps({"event": event, **fields}))
+
+    def status(self, status: dict[str, Any]) -> None:
+        self._status.put(_dumps({**status, "link": self.link_state()}))
 
     def wait_for_subscribers(self, timeout_s: float) -> bool:
         """True once every sample key has a subscriber (or False after ``timeout_s``)."""
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
-            # the stubs say bool; zenoh 1.x returns a MatchingStatus with .matching
-            if all(bool(getattr(p.matching_status, "matching", p.matching_status)) for p in self._samples.values()):
+            if self.matching():
                 return True
             time.sleep(0.05)
         return False
 
-    def record(self, rec: Record) -> None:
-        for name, pub in self._samples.items():
-            s = rec.samples.get(name)
-            missing = [m for m in rec.missing if m.startswith(name + ".")]
-            payload = {
-                "seq": rec.sequence,
-                "sync_counter": rec.sync_counter,
-                "t": rec.sync_time_s,
-                "valid": s is not None and not missing,
-                "missing": missing,
-                "values": s.values if s else {},
-            }
-            pub.put(json.dumps(payload, separators=(",", ":")))
-            self.published += 1
+    def matching(self) -> bool:
+        # the stubs say bool; zenoh 1.x returns a MatchingStatus with .matching
+        return all(bool(getattr(p.matching_status, "matching", p.matching_status)) for p in self._live.values())
 
-    def event(self, event: str, **fields: Any) -> None:
-        self._events.put(json.dumps({"event": event, **fields}, separators=(",", ":")))
+    # --- history and acknowledgements -----------------------------------------------------------
+    def _on_history(self, query: zenoh.Query) -> None:
+        self.history_queries += 1
+        try:
+            node = str(query.key_expr).rsplit("/", 1)[1]
+            params = query.parameters
+            session = str(params.get("session") or "")
+            first = int(params.get("from") or 1)
+            last = int(params.get("to") or first)
+            if self._history is None:
+                query.reply_err("this gateway serves no history")
+                return
+            batch: list[dict[str, Any]] = []
+            for payload in self._history(session, node, first, last):
+                batch.append(payload)
+                if len(batch) >= keys.HISTORY_BATCH:
+                    query.reply(query.key_expr, _dumps({"samples": batch}))
+                    self.history_samples += len(batch)
+                    batch = []
+            query.reply(query.key_expr, _dumps({"samples": batch, "final": True}))
+            self.history_samples += len(batch)
+        except Exception as exc:  # a bad query must not kill Zenoh's callback thread; it is counted and answered
+            self.history_errors += 1
+            print(f"gateway: history query {query.selector} failed: {exc!r}", file=sys.stderr)
+            try:
+                query.reply_err(f"history query failed: {exc}")
+            except Exception as reply_exc:
+                print(f"gateway: could not answer the failed query: {reply_exc!r}", file=sys.stderr)
+
+    def _on_ack(self, sample: zenoh.Sample) -> None:
+        try:
+            shore = str(sample.key_expr).rsplit("/", 1)[1]
+            data = json.loads(sample.payload.to_bytes())
+            with self._lock:
+                self._acks[shore] = {str(k): int(v) for k, v in data.get("contiguous", {}).items()}
+        except (ValueError, KeyError, TypeError) as exc:
+            print(f"gateway: ignoring malformed ack on {sample.key_expr}: {exc!r}", file=sys.stderr)
+
+    def link_state(self) -> dict[str, Any]:
+        with self._lock:
+            acks = {s: dict(v) for s, v in self._acks.items()}
+        backlog = {s: max(0, self.latest_seq - min(v.values(), default=0)) for s, v in acks.items()}
+        return {"subscribed": self.matching(), "latest_seq": self.latest_seq, "shores": acks,
+                "backlog_samples": backlog, "history_queries": self.history_queries,
+                "history_samples": self.history_samples}
 
     def close(self) -> None:
-        for p in self._samples.values():
+        for p in self._live.values():
             p.undeclare()
         self._events.undeclare()
+        self._status.undeclare()
+        for q in self._queryables:
+            q.undeclare()
+        self._ack_sub.undeclare()

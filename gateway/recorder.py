@@ -1,80 +1,192 @@
-"""Local recording: every raw CAN frame and every assembled sample.
+"""Crash-safe local recording: every raw CAN frame and every assembled sample.
 
-A session directory holds ``raw.log`` (candump ``-L`` format, written by
-python-can's CanutilsLogWriter: ``canplayer`` and ``can.LogReader`` replay
-it), ``samples-<node>.csv`` (one row per SYNC, with validity) and
-``session.json`` (what was configured, counted and lost). Files are flushed
-at least every ``flush_interval_s`` so a crash loses at most that much.
+A session directory holds:
+
+``raw.log``
+    every frame, in candump ``-L`` format (python-can's CanutilsLogWriter;
+    ``canplayer`` and ``can.LogReader`` replay it). Flushed and fsync'ed
+    every ``sync_interval_s``; after a crash, :func:`repair_raw_log` cuts a
+    partial last line so every reader accepts the file.
+``samples.sqlite``
+    SQLite in WAL mode (embedded, no server): one row per node per SYNC
+    (``samples``), the SYNC→time map (``syncs``), supervision ``events``
+    and ``meta``. Committed every ``sync_interval_s``; SQLite's journal
+    keeps the file consistent through ``kill -9`` or power loss.
+``session.json``
+    the summary, written (atomically) when the session ends.
+
+So a crash loses at most ``sync_interval_s`` of data (default 0.5 s).
 """
 
 from __future__ import annotations
 
-import csv
 import json
+import os
+import sqlite3
 import time
+from collections.abc import Iterator
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 import can
 
-from gateway.assembler import ExpectedNode, Record
+from gateway.assembler import Record
+from gateway.pipeline import Event
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS samples (
+    node TEXT NOT NULL, seq INTEGER NOT NULL, sync_counter INTEGER NOT NULL, t REAL NOT NULL,
+    valid INTEGER NOT NULL, payload TEXT NOT NULL, PRIMARY KEY (node, seq)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS syncs (seq INTEGER PRIMARY KEY, sync_counter INTEGER NOT NULL, t REAL NOT NULL);
+CREATE TABLE IF NOT EXISTS events (t REAL NOT NULL, kind TEXT NOT NULL, node TEXT NOT NULL, detail TEXT NOT NULL);
+"""
+
+
+def sample_payload(rec: Record, node: str, session: str) -> dict[str, Any]:
+    """The payload of one node's sample: recorded, published and served from history alike."""
+    s = rec.samples.get(node)
+    missing = [m for m in rec.missing if m.startswith(node + ".")]
+    return {
+        "seq": rec.sequence,
+        "sync_counter": rec.sync_counter,
+        "t": rec.sync_time_s,
+        "valid": s is not None and not missing,
+        "missing": missing if s is not None else [f"{node}.all"],
+        "values": s.values if s else {},
+        "session": session,
+    }
+
+
+def repair_raw_log(path: Path) -> int:
+    """Cut a partial last line (left by a crash mid-write); return the bytes removed."""
+    if not path.exists():
+        return 0
+    size = path.stat().st_size
+    if size == 0:
+        return 0
+    with path.open("rb+") as fh:
+        back = min(size, 4096)
+        fh.seek(size - back)
+        tail = fh.read(back)
+        if tail.endswith(b"\n"):
+            return 0
+        cut = tail.rfind(b"\n")
+        keep = size - back + cut + 1 if cut >= 0 else 0
+        fh.truncate(keep)
+        return size - keep
 
 
 class Recorder:
-    def __init__(self, directory: Path, nodes: list[ExpectedNode], flush_interval_s: float = 1.0) -> None:
+    def __init__(self, directory: Path, session: str, nodes: list[str], sync_interval_s: float = 0.5,
+                 meta: dict[str, Any] | None = None) -> None:
         directory.mkdir(parents=True, exist_ok=True)
         self.directory = directory
-        self._raw = can.CanutilsLogWriter(str(directory / "raw.log"), channel="can0")
-        self._files: dict[str, IO[str]] = {}
-        self._writers: dict[str, Any] = {}
-        self._columns: dict[str, list[str]] = {}
-        for n in nodes:
-            cols = ["sequence", "sync_counter", "sync_time_s", "valid"]
-            for p in n.tables.tpdos:
-                cols += [f.key for f in p.fields if f.key not in cols]
-            fh = (directory / f"samples-{n.name}.csv").open("w", newline="")
-            self._files[n.name] = fh
-            self._writers[n.name] = csv.writer(fh)
-            self._writers[n.name].writerow(cols)
-            self._columns[n.name] = cols
-        self._flush_interval_s = flush_interval_s
-        self._last_flush = time.monotonic()
+        self.session = session
+        self.nodes = nodes
+        repair_raw_log(directory / "raw.log")
+        self._raw = can.CanutilsLogWriter(str(directory / "raw.log"), channel="can0", append=True)
+        self._db = sqlite3.connect(directory / "samples.sqlite", isolation_level=None, check_same_thread=False)
+        self._db.execute("PRAGMA journal_mode=WAL")
+        self._db.execute("PRAGMA synchronous=NORMAL")
+        self._db.executescript(SCHEMA)
+        self._db.execute("BEGIN")
+        base = {"session": session, "nodes": json.dumps(nodes), "started": str(time.time())}
+        for k, v in {**base, **{k: json.dumps(v) for k, v in (meta or {}).items()}}.items():
+            self._db.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (k, v))
+        self._sync_interval_s = sync_interval_s
+        self._last_sync = time.monotonic()
         self.records = 0
+        self.frames = 0
 
     def frame(self, msg: can.Message) -> None:
         self._raw.on_message_received(msg)
+        self.frames += 1
 
-    def record(self, rec: Record) -> None:
+    def record(self, rec: Record) -> list[tuple[str, dict[str, Any]]]:
+        """Store one record; return (node, payload) pairs for publishing."""
         self.records += 1
-        for name, writer in self._writers.items():
-            s = rec.samples.get(name)
-            valid = s is not None and not any(m.startswith(name + ".") for m in rec.missing)
-            row: list[object] = [rec.sequence, rec.sync_counter, f"{rec.sync_time_s:.6f}", int(valid)]
-            for col in self._columns[name][4:]:
-                v = s.values.get(col) if s else None
-                row.append("" if v is None else repr(v))
-            writer.writerow(row)
-        self.maybe_flush()
+        self._db.execute("INSERT OR REPLACE INTO syncs VALUES (?, ?, ?)",
+                         (rec.sequence, rec.sync_counter, rec.sync_time_s))
+        out = []
+        for node in self.nodes:
+            payload = sample_payload(rec, node, self.session)
+            self._db.execute("INSERT OR REPLACE INTO samples VALUES (?, ?, ?, ?, ?, ?)",
+                             (node, rec.sequence, rec.sync_counter, rec.sync_time_s, int(payload["valid"]),
+                              json.dumps(payload, separators=(",", ":"))))
+            out.append((node, payload))
+        return out
 
-    def maybe_flush(self) -> None:
+    def event(self, ev: Event) -> None:
+        self._db.execute("INSERT INTO events VALUES (?, ?, ?, ?)", (ev.t, ev.kind, ev.node, ev.detail))
+
+    def maybe_sync(self) -> None:
         now = time.monotonic()
-        if now - self._last_flush >= self._flush_interval_s:
-            self.flush()
-            self._last_flush = now
+        if now - self._last_sync >= self._sync_interval_s:
+            self.sync()
+            self._last_sync = now
 
-    def flush(self) -> None:
+    def sync(self) -> None:
+        """Make everything so far durable."""
         self._raw.file.flush()
-        for fh in self._files.values():
-            fh.flush()
+        os.fsync(self._raw.file.fileno())
+        self._db.execute("COMMIT")
+        self._db.execute("BEGIN")
 
     def write_summary(self, summary: dict[str, Any]) -> None:
+        self._db.execute("INSERT OR REPLACE INTO meta VALUES ('summary', ?)", (json.dumps(summary),))
         path = self.directory / "session.json"
         tmp = path.with_suffix(".tmp")
         tmp.write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
         tmp.replace(path)
 
     def close(self) -> None:
-        self.flush()
+        self.sync()
+        self._db.execute("COMMIT")
+        self._db.close()
         self._raw.stop()
-        for fh in self._files.values():
-            fh.close()
+
+
+class SessionReader:
+    """Read a recorded session (also while it is being written: WAL allows it)."""
+
+    def __init__(self, directory: Path) -> None:
+        if not (directory / "samples.sqlite").exists():
+            raise FileNotFoundError(f"{directory} holds no recorded session (no samples.sqlite)")
+        self.directory = directory
+        uri = f"file:{directory / 'samples.sqlite'}?mode=ro"
+        self._db = sqlite3.connect(uri, uri=True, check_same_thread=False)
+
+    def meta(self) -> dict[str, str]:
+        return dict(self._db.execute("SELECT key, value FROM meta").fetchall())
+
+    @property
+    def session(self) -> str:
+        return self.meta().get("session", self.directory.name)
+
+    @property
+    def nodes(self) -> list[str]:
+        return list(json.loads(self.meta().get("nodes", "[]")))
+
+    def samples(self, node: str, first: int = 1, last: int | None = None) -> Iterator[dict[str, Any]]:
+        hi = last if last is not None else 1 << 62
+        for (payload,) in self._db.execute(
+            "SELECT payload FROM samples WHERE node = ? AND seq BETWEEN ? AND ? ORDER BY seq", (node, first, hi)
+        ):
+            yield json.loads(payload)
+
+    def count(self, node: str | None = None) -> int:
+        if node is None:
+            return int(self._db.execute("SELECT COUNT(*) FROM syncs").fetchone()[0])
+        return int(self._db.execute("SELECT COUNT(*) FROM samples WHERE node = ?", (node,)).fetchone()[0])
+
+    def last_seq(self) -> int:
+        v = self._db.execute("SELECT MAX(seq) FROM syncs").fetchone()[0]
+        return int(v or 0)
+
+    def events(self) -> list[dict[str, Any]]:
+        return [{"t": t, "kind": k, "node": n, "detail": d}
+                for t, k, n, d in self._db.execute("SELECT t, kind, node, detail FROM events ORDER BY t")]
+
+    def close(self) -> None:
+        self._db.close()

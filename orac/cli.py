@@ -25,9 +25,9 @@ def _cmd_sandbox(args: argparse.Namespace) -> int:
 
 
 def _cmd_sim(args: argparse.Namespace) -> int:
-    from sim import cli as sim_cli
+    import sim.cli
 
-    return sim_cli.main(list(args.rest))
+    return sim.cli.main(list(args.rest))
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:

@@ -19,14 +19,14 @@ from typing import Any
 import zenoh
 
 from gateway.config import parse
-from gateway.publisher import SamplePublisher, session_config
+from gateway.publisher import BoatLink, recorded_history, session_config
 from gateway.session import Gateway, GatewayError
-from orac import evaluate, nodes, sandbox
+from orac import nodes, sandbox
+from orac.instruments import INSTRUMENTS
 from sim import scenario
 from sim.output import read_manifest
 
 ROOT = Path(__file__).resolve().parent.parent
-KNOWN_KINDS = ("seat",)  # node kinds the demo runs; later instruments join here
 
 
 def _free_port() -> int:
@@ -65,7 +65,7 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     _log(f"simulating {args.seconds:g} s at {args.rate:g} spm into {sim_dir}")
     scenario.generate(sim_dir, seconds=args.seconds, rate_spm=args.rate, seed=args.seed)
     manifest = read_manifest(sim_dir)
-    run_nodes = [n for n in manifest.nodes if n.kind in KNOWN_KINDS]
+    run_nodes = [n for n in manifest.nodes if n.kind in INSTRUMENTS]
     port = _free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
     config = parse({
@@ -75,14 +75,15 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "zenoh": {"listen": [endpoint]},
         "nodes": [
             {"kind": n.kind, "instance": n.instance, "node_id": n.node_id,
-             "parameters": {"encoder_scale": manifest.parameters["encoder_scale_m"]} if n.kind == "seat" else {}}
+             "parameters": INSTRUMENTS[n.kind].node_parameters(sim_dir, manifest, n.instance)}
             for n in run_nodes
         ],
     })
     procs: list[tuple[str, subprocess.Popen[bytes]]] = []
     result: dict[str, Any] = {}
     with zenoh.open(session_config(config.zenoh_listen)) as z:
-        publisher = SamplePublisher(z, config.boat, [n.name for n in config.nodes])
+        recordings = out / "gateway"
+        publisher = BoatLink(z, config.boat, [n.name for n in config.nodes], recorded_history(recordings))
         shore_dir = out / "shore"
         ready = out / "shore.ready"
         shore = subprocess.Popen([sys.executable, "-m", "orac.cli", "shore", "--boat", config.boat,
@@ -98,7 +99,7 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
                 raise GatewayError("the shore subscriber did not appear within 15 s")
             _log("shore subscribed; starting the session")
             t0 = time.monotonic()
-            summary = Gateway(config, publisher).run(manifest.n_samples, out / "gateway")
+            summary = Gateway(config, publisher).run(manifest.n_samples, recordings / "session-1")
             wall = time.monotonic() - t0
             shore_out, _ = shore.communicate(timeout=60)
             shore_result = json.loads(shore_out.decode().strip().splitlines()[-1])
@@ -117,7 +118,8 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "recording": summary.recording,
         "shore": str(shore_dir),
     }
-    result.update(evaluate.seat_errors(shore_dir, sim_dir / "truth.parquet"))
+    for kind in sorted({n.kind for n in run_nodes}):
+        result.update(INSTRUMENTS[kind].evaluate(shore_dir, sim_dir, manifest))
     return result
 
 

@@ -29,18 +29,20 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, required=True, help="directory to store samples in")
     parser.add_argument("--timeout", type=float, default=30.0, help="give up after this many seconds of silence")
     parser.add_argument("--ready-file", type=Path, default=None, help="touch this file once subscribed")
+    parser.add_argument("--id", default="shore", help="this shore station's name (its ack key segment)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     args = parser.parse_args(argv)
     connect = args.connect or ["tcp/127.0.0.1:7447"]
     with zenoh.open(session_config(connect, args.listen)) as z:
-        sub = ShoreSubscriber(z, args.boat, args.out)
+        sub = ShoreSubscriber(z, args.boat, args.out, shore_id=args.id)
         if args.ready_file:
             args.ready_file.touch()
         summary = sub.run(args.timeout)
     missing = sum(len(v) for v in summary.missing.values())
     if args.json:
-        print(json.dumps({"received": summary.received, "missing": missing, "ended": summary.ended,
-                          "samples_expected": summary.samples_expected}))
+        print(json.dumps({"received": summary.received, "live": summary.live, "fetched": summary.fetched,
+                          "missing": missing, "ended": summary.ended, "samples_expected": summary.samples_expected,
+                          "history_queries": summary.history_queries, "caught_up_s": summary.caught_up_s}))
     else:
         print(f"shore: {sum(summary.received.values())} samples stored in {args.out}, {missing} missing, "
               f"session {'ended' if summary.ended else 'did not end'}")

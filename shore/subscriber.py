@@ -1,9 +1,11 @@
-"""The shore station's subscriber: receive a boat's samples and store them.
+"""The shore station's subscriber: receive a boat's samples, store them, and fetch what it lacks.
 
-It subscribes to ``orac/<boat>/**``, appends each sample as one JSON line to
-``<node>.jsonl`` in its directory, and follows the session events: after
-``end`` it knows how many samples each node should have and reports
-exactly which sequence numbers it lacks.
+Live samples arrive on ``orac/<boat>/sample/*`` (protocol/zenoh_keys.py).
+Every sample carries its SYNC sequence number, so a gap is a fact, not a
+guess: once a second the subscriber asks the boat's history queryable for
+every range it lacks below the newest sequence it has seen (and, after the
+session's ``end`` event, up to the last one), and publishes its progress on
+``orac/<boat>/ack/<shore>`` so the boat can show its backlog.
 """
 
 from __future__ import annotations
@@ -17,16 +19,56 @@ from typing import IO, Any
 
 import zenoh
 
+from protocol import zenoh_keys as keys
+
+
+@dataclass
+class NodeProgress:
+    seen: set[int] = field(default_factory=set)
+    contiguous: int = 0  # every sequence 1..contiguous is stored
+    newest: int = 0
+    live: int = 0
+    fetched: int = 0
+
+    def add(self, seq: int) -> bool:
+        if seq in self.seen:
+            return False
+        self.seen.add(seq)
+        self.newest = max(self.newest, seq)
+        while self.contiguous + 1 in self.seen:
+            self.contiguous += 1
+        return True
+
+    def gaps(self, upto: int) -> list[tuple[int, int]]:
+        """Missing ranges (inclusive) in contiguous+1..upto."""
+        out: list[tuple[int, int]] = []
+        start: int | None = None
+        for s in range(self.contiguous + 1, upto + 1):
+            if s not in self.seen:
+                if start is None:
+                    start = s
+            elif start is not None:
+                out.append((start, s - 1))
+                start = None
+        if start is not None:
+            out.append((start, upto))
+        return out
+
 
 @dataclass
 class ShoreSummary:
     boat: str
+    session: str = ""
     samples_expected: int | None = None
     received: dict[str, int] = field(default_factory=dict)
+    live: dict[str, int] = field(default_factory=dict)
+    fetched: dict[str, int] = field(default_factory=dict)
     missing: dict[str, list[int]] = field(default_factory=dict)
     duplicates: int = 0
-    out_of_order: int = 0
+    history_queries: int = 0
     ended: bool = False
+    first_gap_s: float | None = None
+    caught_up_s: float | None = None
 
     @property
     def complete(self) -> bool:
@@ -49,15 +91,21 @@ def _ranges(seqs: list[int]) -> str:
 
 
 class ShoreSubscriber:
-    def __init__(self, session: zenoh.Session, boat: str, directory: Path) -> None:
+    def __init__(self, session: zenoh.Session, boat: str, directory: Path, shore_id: str = "shore",
+                 fetch_interval_s: float = 1.0, in_flight_margin: int = 20) -> None:
         directory.mkdir(parents=True, exist_ok=True)
         self.directory = directory
+        self.boat = boat
         self.summary = ShoreSummary(boat)
+        self._session = session
         self._files: dict[str, IO[str]] = {}
-        self._seen: dict[str, set[int]] = {}
-        self._last: dict[str, int] = {}
-        self._prefix = f"orac/{boat}/"
-        self._sub = session.declare_subscriber(f"orac/{boat}/**", zenoh.handlers.FifoChannel(1 << 16))
+        self.progress: dict[str, NodeProgress] = {}
+        self._prefix = keys.boat_prefix(boat) + "/"
+        self._sub = session.declare_subscriber(f"{keys.boat_prefix(boat)}/**", zenoh.handlers.FifoChannel(1 << 18))
+        self._ack = session.declare_publisher(keys.ack_key(boat, shore_id))
+        self._fetch_interval_s = fetch_interval_s
+        self._margin = in_flight_margin  # newest samples may still be in flight: do not fetch those yet
+        self.status: dict[str, Any] = {}
 
     def _file(self, node: str) -> IO[str]:
         fh = self._files.get(node)
@@ -66,74 +114,126 @@ class ShoreSubscriber:
             self._files[node] = fh
         return fh
 
-    def handle(self, key: str, payload: bytes) -> None:
-        rel = key[len(self._prefix):]
-        data: dict[str, Any] = json.loads(payload)
-        if rel.startswith("sample/"):
-            node = rel.split("/", 1)[1]
-            seq = int(data["seq"])
-            seen = self._seen.setdefault(node, set())
-            if seq in seen:
-                self.summary.duplicates += 1
-                return
-            if seq < self._last.get(node, 0):
-                self.summary.out_of_order += 1
-            self._last[node] = max(seq, self._last.get(node, 0))
-            seen.add(seq)
-            self._file(node).write(payload.decode() + "\n")
-        elif rel == "session":
-            if data.get("event") == "start":
-                self.summary.samples_expected = int(data["samples_expected"])
-                for node in data.get("nodes", []):
-                    self._seen.setdefault(node, set())
-            elif data.get("event") == "end":
-                self.summary.ended = True
-                self.summary.samples_expected = int(data["samples_expected"])
-            with (self.directory / "session-events.jsonl").open("a") as fh:
-                fh.write(payload.decode() + "\n")
+    def _store(self, node: str, payload: dict[str, Any], raw: str, live: bool) -> None:
+        prog = self.progress.setdefault(node, NodeProgress())
+        if not self.summary.session and payload.get("session"):
+            self.summary.session = str(payload["session"])
+        if not prog.add(int(payload["seq"])):
+            self.summary.duplicates += 1
+            return
+        if live:
+            prog.live += 1
+        else:
+            prog.fetched += 1
+        self._file(node).write(raw + "\n")
 
-    def run(self, timeout_s: float, progress: bool = True) -> ShoreSummary:
-        """Receive until the session has ended and everything is in, or ``timeout_s`` of silence."""
-        last_rx = time.monotonic()
-        last_report = last_rx
+    def handle(self, key: str, data: bytes) -> None:
+        rel = key[len(self._prefix):]
+        if rel.startswith("sample/"):
+            self._store(rel.split("/", 1)[1], json.loads(data), data.decode(), live=True)
+        elif rel == "session":
+            ev = json.loads(data)
+            if ev.get("event") == "start":
+                self.summary.session = str(ev.get("session", ""))
+                if ev.get("samples_expected"):
+                    self.summary.samples_expected = int(ev["samples_expected"])
+                for node in ev.get("nodes", []):
+                    self.progress.setdefault(node, NodeProgress())
+            elif ev.get("event") == "end":
+                self.summary.ended = True
+                self.summary.samples_expected = int(ev.get("syncs_seen") or ev.get("samples_expected") or 0)
+            with (self.directory / "session-events.jsonl").open("a") as fh:
+                fh.write(data.decode() + "\n")
+        elif rel == "status":
+            self.status = json.loads(data)
+
+    def fetch_missing(self) -> int:
+        """Ask the boat's record for every range this shore lacks; return samples fetched."""
+        got = 0
+        final = self.summary.ended
+        for node, prog in self.progress.items():
+            upto = (self.summary.samples_expected or prog.newest) if final else prog.newest - self._margin
+            for first, last in prog.gaps(upto):
+                if self.summary.first_gap_s is None:
+                    self.summary.first_gap_s = time.monotonic()
+                got += self._fetch(node, first, last)
+        return got
+
+    def _fetch(self, node: str, first: int, last: int) -> int:
+        self.summary.history_queries += 1
+        selector = f"{keys.history_key(self.boat, node)}?session={self.summary.session};from={first};to={last}"
+        got = 0
+        for reply in self._session.get(selector, timeout=10.0):
+            if reply.ok is None:
+                reason = reply.err.payload.to_string() if reply.err is not None else "no reply"
+                print(f"shore: history query {selector} failed: {reason}", file=sys.stderr)
+                continue
+            batch = json.loads(reply.ok.payload.to_bytes())
+            for payload in batch.get("samples", []):
+                self._store(node, payload, json.dumps(payload, separators=(",", ":")), live=False)
+                got += 1
+        return got
+
+    def acknowledge(self) -> None:
+        self._ack.put(json.dumps({"contiguous": {n: p.contiguous for n, p in self.progress.items()}}))
+
+    def run(self, timeout_s: float, progress: bool = True, until_complete: bool = True) -> ShoreSummary:
+        """Receive (and catch up) until the session ended and everything is in, or ``timeout_s`` of silence."""
+        last_rx = last_fetch = last_report = time.monotonic()
         while True:
             sample = self._sub.try_recv()
             now = time.monotonic()
-            if sample is None:
-                if self.summary.ended and self._have_all():
-                    break
-                if now - last_rx > timeout_s:
-                    break
-                time.sleep(0.005)
+            if sample is not None:
+                last_rx = now
+                self.handle(str(sample.key_expr), sample.payload.to_bytes())
                 continue
-            last_rx = now
-            self.handle(str(sample.key_expr), sample.payload.to_bytes())
+            if now - last_fetch >= self._fetch_interval_s or self.summary.ended:
+                last_fetch = now
+                if self.fetch_missing():
+                    last_rx = now
+                    if self._missing_now() == 0 and self.summary.first_gap_s is not None:
+                        self.summary.caught_up_s = now - self.summary.first_gap_s
+                self.acknowledge()
+            if until_complete and self.summary.ended and self._missing_now() == 0:
+                break
+            if now - last_rx > timeout_s:
+                break
             if progress and now - last_report >= 1.0:
                 last_report = now
-                got = sum(len(s) for s in self._seen.values())
-                print(f"shore: {got} samples received", file=sys.stderr, flush=True)
+                got = sum(len(p.seen) for p in self.progress.values())
+                print(f"shore: {got} samples stored, {self._missing_now()} missing", file=sys.stderr, flush=True)
+            time.sleep(0.005)
         self._finish()
         return self.summary
 
-    def _have_all(self) -> bool:
+    def _missing_now(self) -> int:
         n = self.summary.samples_expected or 0
-        return all(len(s) >= n for s in self._seen.values())
+        return sum(max(0, n - p.contiguous) - sum(1 for s in p.seen if s > p.contiguous)
+                   for p in self.progress.values())
 
     def _finish(self) -> None:
         n = self.summary.samples_expected or 0
-        for node, seen in self._seen.items():
-            self.summary.received[node] = len(seen)
-            self.summary.missing[node] = [s for s in range(1, n + 1) if s not in seen]
+        for node, p in self.progress.items():
+            self.summary.received[node] = len(p.seen)
+            self.summary.live[node] = p.live
+            self.summary.fetched[node] = p.fetched
+            self.summary.missing[node] = [s for s in range(1, n + 1) if s not in p.seen]
         for fh in self._files.values():
             fh.close()
+        self.acknowledge()
         self._sub.undeclare()
+        self._ack.undeclare()
         summary = {
             "boat": self.summary.boat,
+            "session": self.summary.session,
             "samples_expected": self.summary.samples_expected,
             "received": self.summary.received,
+            "live": self.summary.live,
+            "fetched": self.summary.fetched,
             "missing": {k: _ranges(v) for k, v in self.summary.missing.items()},
             "duplicates": self.summary.duplicates,
-            "out_of_order": self.summary.out_of_order,
+            "history_queries": self.summary.history_queries,
+            "caught_up_s": self.summary.caught_up_s,
             "ended": self.summary.ended,
         }
         (self.directory / "shore-summary.json").write_text(json.dumps(summary, indent=2) + "\n")

@@ -1,0 +1,45 @@
+"""The seat node in the demo: encoder scale from the scenario, errors against truth."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shore.subscriber import load_samples
+from sim.output import Manifest, read_truth
+
+KIND = "seat"
+# Seconds skipped at the start before errors are counted: the Kalman
+# differentiator starts from v = a = 0 and needs a few time constants.
+SETTLE_S = 2.0
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
+
+
+def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float | int]:
+    return {"encoder_scale": float(manifest.parameters.get("encoder_scale_m", 1e-4))}
+
+
+def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
+    """Errors of seat 1 (the single's rower) against truth, from what shore stored."""
+    truth, _units, _ = read_truth(sim_dir / "truth.parquet")
+    rows = [r for r in load_samples(shore_dir, "seat1") if r.get("valid")]
+    if not rows:
+        return {"seat_samples_valid": 0}
+    idx = np.array([int(r["seq"]) for r in rows], dtype=np.int64) - 1
+    scale = float(manifest.parameters.get("encoder_scale_m", 1e-4))
+    values = {k: np.array([r["values"][k] for r in rows]) for k in ("encoder_counts", "position", "velocity",
+                                                                     "acceleration")}
+    settled = idx >= round(SETTLE_S * manifest.sample_rate_hz)
+    return {
+        "seat_samples_valid": len(rows),
+        "seat_encoder_max_error_counts": float(np.max(np.abs(values["encoder_counts"]
+                                                             - truth["seat1_position_m"][idx] / scale))),
+        "seat_position_rms_error_m": _rms((values["position"] - truth["seat1_position_m"][idx])[settled]),
+        "seat_velocity_rms_error_m_s": _rms((values["velocity"] - truth["seat1_velocity_m_s"][idx])[settled]),
+        "seat_accel_rms_error_m_s2": _rms((values["acceleration"] - truth["seat1_accel_m_s2"][idx])[settled]),
+    }
