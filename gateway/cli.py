@@ -41,12 +41,13 @@ def main(argv: list[str] | None = None) -> int:
     samples = round(args.seconds * config.sample_rate_hz) if args.seconds else None
     name = args.session or time.strftime("session-%Y%m%d-%H%M%S")
     with zenoh.open(session_config(config.zenoh_listen, config.zenoh_connect)) as z:
-        link = BoatLink(z, config.boat, [n.name for n in config.nodes], recorded_history(config.recording_dir))
+        gateway = Gateway(config, allow_missing=args.allow_missing)
+        link = BoatLink(z, config.boat, gateway.stream_names(), recorded_history(config.recording_dir))
+        gateway.link = link
         if args.wait_shore > 0 and not link.wait_for_subscribers(args.wait_shore):
             print("gateway: no shore subscriber yet; recording (shore can fetch it later)", file=sys.stderr)
         try:
-            summary = Gateway(config, link, allow_missing=args.allow_missing).run(
-                samples, config.recording_dir / name, stop_file=args.stop_file)
+            summary = gateway.run(samples, config.recording_dir / name, stop_file=args.stop_file)
         except GatewayError as exc:
             print(f"orac gateway: {exc}", file=sys.stderr)
             return 1

@@ -22,6 +22,7 @@ import canopen
 from gateway.assembler import ExpectedNode, Record
 from gateway.canio import FrameSource, open_source
 from gateway.config import GatewayConfig, NodeConfig
+from gateway.derived import DerivedProcessor, apply, processors_for
 from gateway.pipeline import Pipeline
 from gateway.publisher import BoatLink
 from gateway.recorder import Recorder
@@ -60,14 +61,20 @@ def _log(msg: str) -> None:
 
 
 class Gateway:
-    def __init__(self, config: GatewayConfig, link: BoatLink | None = None, allow_missing: bool = False) -> None:
+    def __init__(self, config: GatewayConfig, link: BoatLink | None = None, allow_missing: bool = False,
+                 derived: list[DerivedProcessor] | None = None) -> None:
         self.config = config
+        self.derived = processors_for(config) if derived is None else derived
         self.link = link
         self.allow_missing = allow_missing
         self.expected = [ExpectedNode(n.name, n.node_id, BY_KIND[n.kind]) for n in config.nodes]
         self._by_id = {n.node_id: n for n in config.nodes}
         self._by_name = {n.name: n for n in config.nodes}
         self._remote: dict[str, canopen.RemoteNode] = {}
+
+    def stream_names(self) -> list[str]:
+        """Every stream this gateway records and publishes: one per node, then the derived ones."""
+        return [e.name for e in self.expected] + [p.name for p in self.derived]
 
     # --- CANopen services -------------------------------------------------------------------
     def _wait_present(self, source: FrameSource, recorder: Recorder, pipeline: Pipeline) -> list[NodeConfig]:
@@ -128,7 +135,7 @@ class Gateway:
         source, bus = open_source(cfg.can_interface, cfg.can_channel)
         network = canopen.Network()
         pipeline = Pipeline(self.expected, heartbeat_timeout_s=3.5 * cfg.heartbeat_ms / 1000)
-        recorder = Recorder(directory, session, [e.name for e in self.expected],
+        recorder = Recorder(directory, session, self.stream_names(),
                             meta={"boat": cfg.boat, "sample_rate_hz": cfg.sample_rate_hz,
                                   "nodes_config": [asdict(n) for n in cfg.nodes]})
         try:
@@ -179,6 +186,7 @@ class Gateway:
 
     def _emit(self, records: list[Record], recorder: Recorder) -> None:
         for rec in records:
+            apply(self.derived, rec)
             items = recorder.record(rec)
             if self.link is not None:
                 self.link.samples(items)

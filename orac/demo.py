@@ -83,7 +83,9 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     result: dict[str, Any] = {}
     with zenoh.open(session_config(config.zenoh_listen)) as z:
         recordings = out / "gateway"
-        publisher = BoatLink(z, config.boat, [n.name for n in config.nodes], recorded_history(recordings))
+        gateway = Gateway(config)
+        publisher = BoatLink(z, config.boat, gateway.stream_names(), recorded_history(recordings))
+        gateway.link = publisher
         shore_dir = out / "shore"
         ready = out / "shore.ready"
         shore = subprocess.Popen([sys.executable, "-m", "orac.cli", "shore", "--boat", config.boat,
@@ -99,7 +101,7 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
                 raise GatewayError("the shore subscriber did not appear within 15 s")
             _log("shore subscribed; starting the session")
             t0 = time.monotonic()
-            summary = Gateway(config, publisher).run(manifest.n_samples, recordings / "session-1")
+            summary = gateway.run(manifest.n_samples, recordings / "session-1")
             wall = time.monotonic() - t0
             shore_out, _ = shore.communicate(timeout=60)
             shore_result = json.loads(shore_out.decode().strip().splitlines()[-1])
