@@ -65,7 +65,8 @@ COMMANDS: dict[str, dict[str, Arg]] = {
     "tare": {"node": Arg(str, choices_from_nodes=True)},
     "mark": {"label": Arg(str, max_len=MAX_LABEL)},
 }
-assert tuple(COMMANDS) == COMMAND_NAMES
+if tuple(COMMANDS) != COMMAND_NAMES:  # the ACL (security.py) and this table must name the same commands
+    raise ImportError("gateway.commands.COMMANDS and gateway.security.COMMAND_NAMES disagree")
 
 
 def parse_arguments(name: str, payload: bytes, nodes: Iterable[str]) -> dict[str, Any]:
@@ -163,10 +164,12 @@ class CommandServer:
             raise CommandError(f"{key}: one command per query, no wildcards or sub-keys")
         if parameters:
             raise CommandError("arguments go in the payload (JSON), not in selector parameters")
-        args = parse_arguments(name, payload, self._nodes)
         handler = self._handlers.get(name)
-        if handler is None:
+        if handler is None and name in COMMANDS:
             raise CommandError(f"{name} is not available on this boat")
+        args = parse_arguments(name, payload, self._nodes)
+        if handler is None:  # unreachable: parse_arguments refuses every name outside COMMANDS
+            raise CommandError(f"unknown command {name!r}")
         with self._lock:
             try:
                 result = handler(**args)

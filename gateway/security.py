@@ -364,6 +364,7 @@ def _endpoints(conf: zenoh.Config, key: str) -> None:
 
 
 def _credentials(conf: zenoh.Config, squad: Squad, identity: str) -> None:
+    squad.identity(identity)
     cert, key = squad.certificate(identity), squad.private_key(identity)
     _require(squad.ca_certificate, cert, key)
     tls = "transport/link/tls"
