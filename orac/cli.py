@@ -76,6 +76,11 @@ def build_parser() -> argparse.ArgumentParser:
         ("sim", _cmd_sim, "write a simulated session (truth and node stimulus)"),
         ("gateway", _cmd_gateway, "run the boat gateway (CANopen master, recorder, Zenoh publisher)"),
         ("shore", _cmd_shore, "run the shore station (Zenoh subscriber and recorder)"),
+        ("calibrate", _cmd_calibrate, "calibrate an instrument from rig data and store it in the node"),
+        ("bench", _cmd_bench, "run the benchmarks (all, or one by name)"),
+        ("squad", _cmd_squad, "make or show a squad's keys, certificates and access rules"),
+        ("sessions", _cmd_sessions, "list, export (CSV, Parquet) and re-process recorded sessions"),
+        ("replay", _cmd_replay, "play a recorded raw CAN log back onto a bus"),
     ):
         p = sub.add_parser(name, help=text, add_help=False)
         p.add_argument("rest", nargs=argparse.REMAINDER)
@@ -90,7 +95,52 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-PASS_THROUGH = {"sim": _cmd_sim, "gateway": _cmd_gateway, "shore": _cmd_shore}
+def _module_main(module: str, argv: list[str]) -> int:
+    """Run ``module.main(argv)``; a clear message when that part is not installed."""
+    import importlib
+
+    try:
+        mod = importlib.import_module(module)
+    except ModuleNotFoundError as exc:
+        if exc.name != module:
+            raise
+        print(f"orac: {module.replace('orac.', '').replace('_', ' ')} is not available in this build", file=sys.stderr)
+        return 2
+    result: int = mod.main(argv)
+    return result
+
+
+def _cmd_calibrate(args: argparse.Namespace) -> int:
+    rest = list(args.rest)
+    if not rest or rest[0].startswith("-"):
+        print("usage: orac calibrate KIND [OPTIONS]   (KIND: oarlock, stretcher, oarangle)", file=sys.stderr)
+        return 2
+    return _module_main(f"orac.calibrate_{rest[0]}", rest[1:])
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    rest = list(args.rest)
+    if rest and not rest[0].startswith("-"):
+        return _module_main(f"orac.bench_{rest[0]}", rest[1:])
+    return _module_main("orac.bench", rest)
+
+
+def _cmd_squad(args: argparse.Namespace) -> int:
+    return _module_main("orac.squad", list(args.rest))
+
+
+def _cmd_sessions(args: argparse.Namespace) -> int:
+    return _module_main("orac.sessions", list(args.rest))
+
+
+def _cmd_replay(args: argparse.Namespace) -> int:
+    return _module_main("orac.replay", list(args.rest))
+
+
+PASS_THROUGH: dict[str, Callable[[argparse.Namespace], int]] = {
+    "sim": _cmd_sim, "gateway": _cmd_gateway, "shore": _cmd_shore, "calibrate": _cmd_calibrate, "bench": _cmd_bench,
+    "squad": _cmd_squad, "sessions": _cmd_sessions, "replay": _cmd_replay,
+}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
