@@ -376,6 +376,8 @@ def _credentials(conf: zenoh.Config, squad: Squad, identity: str) -> None:
     _insert(conf, f"{tls}/connect_private_key", str(key))
     _insert(conf, "transport/auth/usrpwd/user", identity)
     _insert(conf, "transport/auth/usrpwd/password", squad.password(identity))
+    # peers learn no other peer's address through the listener: all traffic crosses the side enforcing the ACL
+    _insert(conf, "scouting/gossip/enabled", False)
 
 
 def apply_server_security(conf: zenoh.Config, squad: Squad, identity: str) -> zenoh.Config:

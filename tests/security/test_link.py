@@ -46,8 +46,9 @@ class Net:
     sessions: Sessions
     client_mode: str = "client"
 
-    def connect(self, identity: str, *, local_acl: bool = True, squad: Squad | None = None) -> zenoh.Session:
-        conf = base_config(self.client_mode, connect=[f"tcp/127.0.0.1:{self.port}"])
+    def connect(self, identity: str, *, local_acl: bool = True, squad: Squad | None = None,
+                mode: str | None = None) -> zenoh.Session:
+        conf = base_config(mode or self.client_mode, connect=[f"tcp/127.0.0.1:{self.port}"])
         apply_client_security(conf, squad or self.squad, identity, local_acl=local_acl)
         return self.sessions.open(conf)
 
@@ -146,9 +147,11 @@ def test_client_without_valid_credentials_cannot_connect(router: tuple[Net, zeno
 
 
 # -- (b) (c) (d) in the squad topology ---------------------------------------------------------------------
-def test_rights_on_the_router(router: tuple[Net, zenoh.Session]) -> None:
+@pytest.mark.parametrize("boat_mode", ["client", "peer"])
+def test_rights_on_the_router(router: tuple[Net, zenoh.Session], boat_mode: str) -> None:
+    """A boat connects as a client, or as a peer (it then starts without shore and reconnects by itself)."""
     net, _ = router
-    boat = BoatGateway(net.connect("A", local_acl=False), "A")
+    boat = BoatGateway(net.connect("A", local_acl=False, mode=boat_mode), "A")
     coach = net.connect("coach")
     analyst = net.connect("analyst", local_acl=False)
     coach_in, analyst_in = Inbox(), Inbox()
