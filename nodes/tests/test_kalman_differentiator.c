@@ -61,7 +61,7 @@ static void test_discretisation(void)
 {
     /* With ω → small the chain is nearly a pure integrator: Φ[0][3] ≈ T³/6, Qd[0][0] ≈ Q T⁷/252 */
     kd_filter filter;
-    kd_settings settings = {1e-6, 0.0, 2.0, 1e-6, 0.5};
+    kd_settings settings = {1e-6, 0.0, 2.0, 1e-6, 0.5, 0, 0};
     CHECK(kd_configure(&filter, &settings) == KD_OK);
     double T = 0.5;
     CHECK(fabs(filter.Phi[0][3] - (T * T * T / 6.0)) < 1e-12);
@@ -78,7 +78,7 @@ static void test_discretisation(void)
     CHECK(estimate.position_m == 0.0); /* unconfigured filter outputs zeros */
 }
 
-static void test_thesis_differentiator(void)
+static void test_thesis_differentiator(int steady_state_gain)
 {
     double T = 1.0 / RATE_HZ;
     for (int k = 0; k < SAMPLES; k++) {
@@ -88,7 +88,7 @@ static void test_thesis_differentiator(void)
         truth_a[k] = (-10.0 * sin(t)) - (2.25 * sin(1.5 * t));
     }
     kd_filter filter;
-    kd_settings settings = {1.0, 0.01, 0.05, 1e-5, T};
+    kd_settings settings = {1.0, 0.01, 0.05, 1e-5, T, steady_state_gain, 0};
     CHECK(kd_configure(&filter, &settings) == KD_OK);
     double kalman_v2 = 0.0, kalman_a2 = 0.0, difference_v2 = 0.0, difference_a2 = 0.0;
     int counted = 0;
@@ -108,6 +108,7 @@ static void test_thesis_differentiator(void)
     }
     double kalman_v = sqrt(kalman_v2 / counted), kalman_a = sqrt(kalman_a2 / counted);
     double difference_v = sqrt(difference_v2 / counted), difference_a = sqrt(difference_a2 / counted);
+    printf("[%s mode] ", steady_state_gain ? "steady-state gain (float)" : "full covariance (double)");
     printf("thesis differentiator test: 100 Hz, 60 s, noise variance 0.01, w=1 zeta=0.01 R=1e-5 Q=0.05,\n"
            "  RMS over samples %d..%d (first %.1f s of transient skipped)\n",
            SKIP_SAMPLES, SAMPLES - 2, SKIP_SAMPLES / RATE_HZ);
@@ -124,10 +125,53 @@ static void test_thesis_differentiator(void)
     CHECK(difference_a / kalman_a >= 1000.0);
 }
 
+/* The steady-state gain is the fixed point of the full filter's gain: after the
+ * transient both modes give the same estimate (to float rounding), and the
+ * lag-1 smoothed output equals the full filter's later estimate's RTS step. */
+static void test_steady_state_matches_full(void)
+{
+    double T = 0.01;
+    kd_settings full_settings = {4.0, 1e-4, 1e6, 1e-9, T, 0, 1};
+    kd_settings steady_settings = {4.0, 1e-4, 1e6, 1e-9, T, 1, 1};
+    kd_filter full, steady;
+    CHECK(kd_configure(&full, &full_settings) == KD_OK);
+    CHECK(kd_configure(&steady, &steady_settings) == KD_OK);
+    double worst_v = 0.0, worst_a = 0.0, worst_lag_a = 0.0;
+    for (int k = 0; k < 3000; k++) {
+        double t = k * T;
+        /* a seat-like stroke: 0.3 m amplitude at 34 spm, quantised to 0.1 mm */
+        double position = 0.5 + (0.3 * sin(3.56 * t)) + (0.05 * sin(7.12 * t));
+        double zq = floor(position / 1e-4) * 1e-4;
+        kd_estimate ef, es;
+        kd_update(&full, zq, &ef);
+        kd_update(&steady, zq, &es);
+        if (k >= 1000) {
+            worst_v = fmax(worst_v, fabs(ef.velocity_m_per_s - es.velocity_m_per_s));
+            worst_a = fmax(worst_a, fabs(ef.acceleration_m_per_s2 - es.acceleration_m_per_s2));
+            worst_lag_a = fmax(worst_lag_a, fabs(ef.lagged_acceleration_m_per_s2 - es.lagged_acceleration_m_per_s2));
+        }
+    }
+    printf("steady-state vs full filter after 10 s: worst |dv| %.3g m/s, |da| %.3g m/s^2, lagged |da| %.3g m/s^2\n",
+           worst_v, worst_a, worst_lag_a);
+    /* Bounds: float keeps 24 bits; positions are relative to the first sample (|x| < 0.5 m, ulp 3e-8 m);
+     * the gain amplifies a position ulp to velocity by ~K[1] ≈ 10/s and to acceleration by ~K[2] ≈ 100/s²
+     * per step and it accumulates through Φ over ~10 steps: ~1e-5 m/s and ~1e-3 m/s² after rounding,
+     * which is 0.01 % and 0.1 % of a seat's 2 m/s and 10 m/s^2; the full filter's P has converged to P∞
+     * to better than 1e-6 relative after 10 s (1000 samples against a settling time of ~50). */
+    CHECK(worst_v < 1e-4);
+    CHECK(worst_a < 1e-2);
+    CHECK(worst_lag_a < 1e-2);
+    /* invalid modes are refused */
+    steady_settings.smoother_lag = 2;
+    CHECK(kd_configure(&steady, &steady_settings) == KD_ERR_ARGUMENT);
+}
+
 int main(void)
 {
     test_matrix_exponential();
     test_discretisation();
-    test_thesis_differentiator();
+    test_thesis_differentiator(0);
+    test_thesis_differentiator(1);
+    test_steady_state_matches_full();
     return test_result("test_kalman_differentiator");
 }

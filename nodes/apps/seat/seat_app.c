@@ -2,9 +2,6 @@
 
 #include <string.h>
 
-/* No seat moves faster than this (peaks are near 2 m/s); see encoder_jump. */
-#define SEAT_MAX_SPEED_M_PER_S 5.0
-
 static void configure_filter(seat_app *app)
 {
     const struct od_seat_ram *ram = &od_seat.ram;
@@ -14,11 +11,14 @@ static void configure_filter(seat_app *app)
         .process_noise_density = (double)ram->seat_filter_configuration.process_noise_q,
         .measurement_noise_m2 = (double)ram->seat_filter_configuration.measurement_noise_r,
         .sample_period_s = (double)ram->seat_filter_configuration.sample_period * 1e-6,
+        .steady_state_gain = (int)ram->seat_filter_configuration.gain_mode,
+        .smoother_lag = (int)ram->seat_filter_configuration.smoother_lag,
     };
     if (kd_configure(&app->filter, &settings) != KD_OK) {
         app->err.filter_configuration++;
     }
-    app->jump_threshold_m = SEAT_MAX_SPEED_M_PER_S * settings.sample_period_s;
+    app->jump_threshold_m = (double)ram->seat_filter_configuration.maximum_speed * settings.sample_period_s;
+    app->slip_offset_m = 0.0;
 }
 
 /* value / scale rounded to the nearest integer, clipped to int16 (setting *saturated). */
@@ -62,20 +62,33 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         app->err.sensor_absent++;
     } else {
         bool first = !app->filter.initialised;
-        double z = (double)counts * (double)od_seat.ram.seat_filter_configuration.encoder_scale;
+        /* The count k means the position lies in [k, k+1) × scale: its midpoint is the
+         * unbiased reading (quantisation error uniform, variance scale²/12 = R). */
+        double z = ((double)counts + 0.5) * (double)od_seat.ram.seat_filter_configuration.encoder_scale;
+        if (!first) {
+            /* A slipping wheel loses or gains counts in a step no seat can make in one
+             * period: the step is not motion. Take it into the encoder zero (the offset
+             * persists) so velocity and acceleration never see it; flag the sample. */
+            double unexplained = (z - app->slip_offset_m) - kd_predicted_position(&app->filter);
+            if ((unexplained > app->jump_threshold_m) || (unexplained < -app->jump_threshold_m)) {
+                app->slip_offset_m += unexplained;
+                app->err.encoder_jumps++;
+                status |= OD_SEAT_SEAT_STATUS_ENCODER_JUMP;
+            }
+        }
+        z -= app->slip_offset_m;
         kd_estimate *estimate = &app->last_estimate;
         kd_update(&app->filter, z, estimate);
         if (first) {
             status |= OD_SEAT_SEAT_STATUS_FILTER_RESET;
-        } else if ((estimate->innovation_m > app->jump_threshold_m) ||
-                   (estimate->innovation_m < -app->jump_threshold_m)) {
-            status |= OD_SEAT_SEAT_STATUS_ENCODER_JUMP;
         }
         bool saturated = false;
-        sample->position = to_int16(estimate->position_m, OD_SEAT_SCALE_SEAT_SAMPLE_POSITION, &saturated);
-        sample->velocity = to_int16(estimate->velocity_m_per_s, OD_SEAT_SCALE_SEAT_SAMPLE_VELOCITY, &saturated);
+        /* with the lag-1 smoother the sample carries the estimate of the previous SYNC (0x2100:7) */
+        sample->position = to_int16(estimate->lagged_position_m, OD_SEAT_SCALE_SEAT_SAMPLE_POSITION, &saturated);
+        sample->velocity =
+            to_int16(estimate->lagged_velocity_m_per_s, OD_SEAT_SCALE_SEAT_SAMPLE_VELOCITY, &saturated);
         sample->acceleration =
-            to_int16(estimate->acceleration_m_per_s2, OD_SEAT_SCALE_SEAT_SAMPLE_ACCELERATION, &saturated);
+            to_int16(estimate->lagged_acceleration_m_per_s2, OD_SEAT_SCALE_SEAT_SAMPLE_ACCELERATION, &saturated);
         sample->encoder_counts = counts;
         if (saturated) {
             status |= OD_SEAT_SEAT_STATUS_SATURATED;

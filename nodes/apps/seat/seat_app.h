@@ -10,16 +10,28 @@
  *                            exhausted or malformed; or the filter
  *                            configuration was refused): all values are 0 and
  *                            the filter restarts at the next reading
- *        bit1 encoder_jump   |z − predicted position| > 5 m/s × T: a step no
- *                            seat can make in one period (seat speed peaks
- *                            near 2 m/s); the estimate still takes the reading
+ *        bit1 encoder_jump   |z − predicted position| > 0x2100:9 (5 m/s) × T: a
+ *                            step no seat can make in one period (seat speed
+ *                            peaks near 2 m/s), i.e. a slipping wheel; the step
+ *                            goes into a persistent encoder-zero offset, so
+ *                            velocity and acceleration do not see it
  *        bit2 saturated      a value did not fit its int16 field and was clipped
  *        bit3 filter_reset   the filter was (re)initialised at this sample
  *   sub3 position 0.1 mm, sub4 velocity 0.1 mm/s, sub5 acceleration 1 mm/s²
- *        (scales from seat.toml), rounded to nearest, clipped to int16
+ *        (scales from seat.toml), rounded to nearest, clipped to int16; with
+ *        0x2100:7 smoother lag = 1 (default) these are the lag-1 smoothed
+ *        estimates of the PREVIOUS SYNC's sample (10 ms late at 100 Hz). On the
+ *        simulated rower at 0.1 mm/count this cuts the acceleration RMS error
+ *        from 1.0 to 0.37 m/s² (velocity 6.3 → 1.8 mm/s); at 0.05 mm/count to
+ *        0.22 m/s² (tests/motion/test_seat_tuning.py); quantisation is
+ *        what limits it, so the hardware needs ≤ 0.05 mm/count for 0.3 m/s²
+ *        with a lag under 20 ms.
+ *        The reading used is (counts + 0.5) × scale (the midpoint of the count).
  *   sub6 raw encoder counts
  * The core then sends TPDO1/TPDO2 as mapped.
- * The filter parameters 0x2100:2..6 are applied, and the filter reset, each
+ * 0x2100:8 gain mode 0 = full covariance recursion, 1 = steady-state gain
+ * (kalman_differentiator.h; cost in benchmarks/seat.py).
+ * The filter parameters 0x2100:1..9 are applied, and the filter reset, each
  * time the node enters OPERATIONAL; SDO writes while OPERATIONAL take effect
  * at the next start.
  */
@@ -46,6 +58,7 @@ typedef struct seat_app_errors {
     uint32_t sensor_absent;        /* samples without a reading */
     uint32_t filter_configuration; /* starts whose 0x2100 settings the filter refused */
     uint32_t saturated;            /* samples with a clipped value */
+    uint32_t encoder_jumps;        /* unexplained steps taken into the encoder zero */
 } seat_app_errors;
 
 typedef struct seat_app {
@@ -53,6 +66,7 @@ typedef struct seat_app {
     kd_filter filter;
     seat_inputs inputs;
     double jump_threshold_m;
+    double slip_offset_m;          /* sum of the encoder jumps since the start */
     kd_estimate last_estimate;     /* of the last sample, for diagnostics */
     seat_app_errors err;
 } seat_app;

@@ -2,7 +2,10 @@
  * orac-seat-filter: the seat's Kalman differentiator on text, for checking the
  * C filter against a reference implementation on shared vectors.
  *
- *   orac-seat-filter --omega W --zeta Z --q Q --r R --dt DT_SECONDS < positions > d,v,a
+ *   orac-seat-filter --omega W --zeta Z --q Q --r R --dt DT_SECONDS [--steady 0|1] [--lag 0|1] < positions > d,v,a
+ *
+ * --steady 1 selects the steady-state-gain mode, --lag 1 adds three columns:
+ * the lag-1 smoothed d,v,a of the previous line (see kalman_differentiator.h).
  *
  * stdin: one position (metres) per line; blank lines and '#' lines skipped.
  * stdout: "d,v,a" per input line, %.17g. The first line initialises the
@@ -20,7 +23,7 @@
 
 static void usage(FILE *out)
 {
-    fprintf(out, "usage: " PROGRAM " --omega RAD_PER_S --zeta Z --q Q --r R_M2 --dt SECONDS < positions\n");
+    fprintf(out, "usage: " PROGRAM " --omega RAD_PER_S --zeta Z --q Q --r R_M2 --dt SECONDS [--steady 0|1] [--lag 0|1] < positions\n");
 }
 
 static int parse_double(const char *text, double *value)
@@ -33,16 +36,16 @@ static int parse_double(const char *text, double *value)
 
 int main(int argc, char **argv)
 {
-    const char *names[5] = {"--omega", "--zeta", "--q", "--r", "--dt"};
-    double values[5];
-    bool given[5] = {false, false, false, false, false};
+    const char *names[7] = {"--omega", "--zeta", "--q", "--r", "--dt", "--steady", "--lag"};
+    double values[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    bool given[7] = {false, false, false, false, false, true, true}; /* the last two are optional */
     for (int i = 1; i < argc; i++) {
         if ((strcmp(argv[i], "--help") == 0) || (strcmp(argv[i], "-h") == 0)) {
             usage(stdout);
             return 0;
         }
         int which = -1;
-        for (int k = 0; k < 5; k++) {
+        for (int k = 0; k < 7; k++) {
             if (strcmp(argv[i], names[k]) == 0) {
                 which = k;
             }
@@ -67,7 +70,7 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    kd_settings settings = {values[0], values[1], values[2], values[3], values[4]};
+    kd_settings settings = {values[0], values[1], values[2], values[3], values[4], (int)values[5], (int)values[6]};
     static kd_filter filter;
     if (kd_configure(&filter, &settings) != KD_OK) {
         fprintf(stderr, PROGRAM ": invalid settings (need omega > 0, zeta >= 0, q >= 0, r > 0, dt > 0)\n");
@@ -96,7 +99,14 @@ int main(int argc, char **argv)
         }
         kd_estimate estimate;
         kd_update(&filter, z, &estimate);
-        printf("%.17g,%.17g,%.17g\n", estimate.position_m, estimate.velocity_m_per_s, estimate.acceleration_m_per_s2);
+        if (settings.smoother_lag == 1) {
+            printf("%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", estimate.position_m, estimate.velocity_m_per_s,
+                   estimate.acceleration_m_per_s2, estimate.lagged_position_m, estimate.lagged_velocity_m_per_s,
+                   estimate.lagged_acceleration_m_per_s2);
+        } else {
+            printf("%.17g,%.17g,%.17g\n", estimate.position_m, estimate.velocity_m_per_s,
+                   estimate.acceleration_m_per_s2);
+        }
     }
     return 0;
 }

@@ -27,7 +27,26 @@
  * the covariance recursion with R = 1e-9 m² and position in metres spans more
  * than float's 24-bit mantissa (P entries from 1e-10 to 1e+2 in one update).
  *
- * Memory: sizeof(kd_filter) = 53 doubles + flags (432 bytes), no heap.
+ * Two gain modes (kd_settings.steady_state_gain):
+ *  - full (0): the covariance recursion above, in double, every sample.
+ *  - steady state (1): kd_configure() iterates the Riccati recursion to its
+ *    fixed point once and keeps the constant gain K∞ (and the lag-1 smoothing
+ *    gain G∞); kd_update() is then x⁻ = Φx, x = x⁻ + K∞ ν in float (the M4F's
+ *    FPU): ~30 multiply-adds instead of ~450. The state equations are the same;
+ *    only the start-up transient differs (K∞ from the first sample on), so the
+ *    estimate converges like the full filter after a few time constants. The
+ *    position is held relative to the first measurement so float's 24-bit
+ *    mantissa resolves 1e-6 m over a 16 m range.
+ * Measured cost of each mode: benchmarks/seat.py (host ns/update; the
+ * operation counts above are exact).
+ *
+ * Lag-1 smoothing (kd_settings.smoother_lag = 1): the fixed-lag smoother of
+ * the previous sample, x̂(k−1|k) = x̂(k−1|k−1) + P(k−1|k−1) Φᵀ Cᵀ ν(k) / S(k)
+ * (the RTS step with N = k, where the inverse of P⁻ cancels against K: no
+ * matrix inverse). Reported in kd_estimate.lagged_*; one period late, it
+ * roughly halves the acceleration error on a rower's seat (see seat_app.h).
+ *
+ * Memory: sizeof(kd_filter) ≈ 70 doubles + 30 floats + flags (≈ 700 bytes), no heap.
  * Not thread-safe; one instance per measured signal.
  */
 #ifndef ORAC_KALMAN_DIFFERENTIATOR_H
@@ -48,6 +67,8 @@ typedef struct kd_settings {
     double process_noise_density;       /* Q >= 0, spectral density of w, m²/s⁷ */
     double measurement_noise_m2;        /* R > 0, variance of the position measurement */
     double sample_period_s;             /* T > 0, nominal */
+    int steady_state_gain;              /* 0 = full covariance recursion, 1 = constant gain K∞ (float) */
+    int smoother_lag;                   /* 0 = no smoothing, 1 = also the lag-1 smoothed previous state */
 } kd_settings;
 
 typedef struct kd_estimate {
@@ -57,6 +78,11 @@ typedef struct kd_estimate {
     double jerk_m_per_s3;
     double innovation_m;          /* z − d predicted (0 at the first sample) */
     double innovation_variance_m2;/* C P⁻ Cᵀ + R (R at the first sample) */
+    /* lag-1 smoothed estimate of the previous sample (smoother_lag = 1; at the
+     * first sample, and with smoother_lag = 0, the filtered estimate of this one) */
+    double lagged_position_m;
+    double lagged_velocity_m_per_s;
+    double lagged_acceleration_m_per_s2;
 } kd_estimate;
 
 typedef struct kd_filter {
@@ -65,6 +91,17 @@ typedef struct kd_filter {
     double R;                         /* measurement noise variance, m² */
     double x[KD_STATES];              /* state estimate */
     double P[KD_STATES][KD_STATES];   /* estimate covariance */
+    double x_previous[KD_STATES];     /* x̂(k−1|k−1), for the lag-1 smoother */
+    double P_previous[KD_STATES][KD_STATES];
+    /* steady-state mode */
+    float Phi_f[KD_STATES][KD_STATES];
+    float K_f[KD_STATES];             /* K∞ */
+    float G_f[KD_STATES];             /* G∞ = P∞ Φᵀ Cᵀ / S∞ */
+    float x_f[KD_STATES];             /* state, position relative to origin_m */
+    double origin_m;                  /* first measurement (float mode keeps positions relative to it) */
+    double steady_innovation_variance_m2; /* S∞ */
+    int steady_state_gain;
+    int smoother_lag;
     bool configured;
     bool initialised;                 /* x and P hold an estimate */
 } kd_filter;
@@ -74,10 +111,21 @@ typedef struct kd_filter {
  * initialises it from its measurement). On failure (KD_ERR_ARGUMENT) the
  * filter is left unconfigured and kd_update() outputs zeros.
  * Cost: one 8×8 matrix exponential: ~20 8×8 products (~10 k multiply-adds),
- * plus one squaring per halving of ‖M‖₁ above 0.5; call at configuration
+ * plus one squaring per halving of ‖M‖₁ above 0.5; in steady-state mode also
+ * up to 20 000 Riccati iterations (~450 multiply-adds each, stopping when K
+ * changes by < 1e-12 relative; typically a few hundred); call at configuration
  * time, never per sample. Memory: ~1.6 kB of stack (three 8×8 doubles).
+ * Fails with KD_ERR_ARGUMENT also when smoother_lag is not 0 or 1 or
+ * steady_state_gain not 0 or 1, or when the Riccati iteration does not converge.
  */
 int kd_configure(kd_filter *filter, const kd_settings *settings);
+
+/*
+ * The position the filter predicts for the next sample (Φx̂)[0], metres; the
+ * last estimate's position before the first update. Lets the caller test a
+ * reading against the model before it is used (encoder jumps). Cost: 4 multiply-adds.
+ */
+double kd_predicted_position(const kd_filter *filter);
 
 /*
  * Forget the estimate; the next kd_update() starts again from its measurement.

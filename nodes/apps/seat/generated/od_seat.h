@@ -25,56 +25,12 @@
 #define OD_SEAT_SCALE_SEAT_SAMPLE_VELOCITY 0.0001 /* m/s per count */
 #define OD_SEAT_SCALE_SEAT_SAMPLE_ACCELERATION 0.001 /* m/s^2 per count */
 
-/* Every dictionary value, in index order. Strings carry a terminating NUL
-   that is not part of the CANopen value. */
+/* Every non-constant dictionary value: the communication area, then the
+   application and diagnostic objects in index order. Zero until
+   co_node_init() restores the defaults (and stored parameters). */
 struct od_seat_ram {
-    uint32_t device_type; /* 0x1000:0, Device type, UNSIGNED32, ro */
-    uint8_t error_register; /* 0x1001:0, Error register, UNSIGNED8, ro */
-    uint32_t cob_id_sync; /* 0x1005:0, COB-ID SYNC, UNSIGNED32, rw */
-    char manufacturer_device_name[10]; /* 0x1008:0, Manufacturer device name, VISIBLE_STRING, const */
-    char manufacturer_hardware_version[5]; /* 0x1009:0, Manufacturer hardware version, VISIBLE_STRING, const */
-    char manufacturer_software_version[6]; /* 0x100A:0, Manufacturer software version, VISIBLE_STRING, const */
-    uint16_t producer_heartbeat_time; /* 0x1017:0, Producer heartbeat time, UNSIGNED16, rw, ms */
-    struct od_seat_identity_object { /* 0x1018 Identity object */
-        uint8_t highest_sub_index_supported; /* 0x1018:0, Highest sub-index supported, UNSIGNED8, const */
-        uint32_t vendor_id; /* 0x1018:1, Vendor-ID, UNSIGNED32, ro */
-        uint32_t product_code; /* 0x1018:2, Product code, UNSIGNED32, ro */
-        uint32_t revision_number; /* 0x1018:3, Revision number, UNSIGNED32, ro */
-        uint32_t serial_number; /* 0x1018:4, Serial number, UNSIGNED32, ro */
-    } identity_object;
-    struct od_seat_tpdo1_communication_parameter { /* 0x1800 TPDO1 communication parameter */
-        uint8_t highest_sub_index_supported; /* 0x1800:0, Highest sub-index supported, UNSIGNED8, const */
-        uint32_t cob_id_used_by_tpdo; /* 0x1800:1, COB-ID used by TPDO, UNSIGNED32, rw */
-        uint8_t transmission_type; /* 0x1800:2, Transmission type, UNSIGNED8, rw */
-        uint16_t inhibit_time; /* 0x1800:3, Inhibit time, UNSIGNED16, rw */
-        uint8_t reserved; /* 0x1800:4, Reserved, UNSIGNED8, rw */
-        uint16_t event_timer; /* 0x1800:5, Event timer, UNSIGNED16, rw */
-        uint8_t sync_start_value; /* 0x1800:6, SYNC start value, UNSIGNED8, rw */
-    } tpdo1_communication_parameter;
-    struct od_seat_tpdo2_communication_parameter { /* 0x1801 TPDO2 communication parameter */
-        uint8_t highest_sub_index_supported; /* 0x1801:0, Highest sub-index supported, UNSIGNED8, const */
-        uint32_t cob_id_used_by_tpdo; /* 0x1801:1, COB-ID used by TPDO, UNSIGNED32, rw */
-        uint8_t transmission_type; /* 0x1801:2, Transmission type, UNSIGNED8, rw */
-        uint16_t inhibit_time; /* 0x1801:3, Inhibit time, UNSIGNED16, rw */
-        uint8_t reserved; /* 0x1801:4, Reserved, UNSIGNED8, rw */
-        uint16_t event_timer; /* 0x1801:5, Event timer, UNSIGNED16, rw */
-        uint8_t sync_start_value; /* 0x1801:6, SYNC start value, UNSIGNED8, rw */
-    } tpdo2_communication_parameter;
-    struct od_seat_tpdo1_mapping_parameter { /* 0x1A00 TPDO1 mapping parameter */
-        uint8_t number_of_mapped_objects; /* 0x1A00:0, Number of mapped objects, UNSIGNED8, rw */
-        uint32_t mapped_object_1; /* 0x1A00:1, Mapped object 1, UNSIGNED32, rw */
-        uint32_t mapped_object_2; /* 0x1A00:2, Mapped object 2, UNSIGNED32, rw */
-        uint32_t mapped_object_3; /* 0x1A00:3, Mapped object 3, UNSIGNED32, rw */
-        uint32_t mapped_object_4; /* 0x1A00:4, Mapped object 4, UNSIGNED32, rw */
-        uint32_t mapped_object_5; /* 0x1A00:5, Mapped object 5, UNSIGNED32, rw */
-    } tpdo1_mapping_parameter;
-    struct od_seat_tpdo2_mapping_parameter { /* 0x1A01 TPDO2 mapping parameter */
-        uint8_t number_of_mapped_objects; /* 0x1A01:0, Number of mapped objects, UNSIGNED8, rw */
-        uint32_t mapped_object_1; /* 0x1A01:1, Mapped object 1, UNSIGNED32, rw */
-        uint32_t mapped_object_2; /* 0x1A01:2, Mapped object 2, UNSIGNED32, rw */
-    } tpdo2_mapping_parameter;
+    co_communication comm; /* 0x1000-0x1FFF, layout in nodes/core/co_comm.h */
     struct od_seat_seat_sample { /* 0x2000 Seat sample */
-        uint8_t highest_sub_index_supported; /* 0x2000:0, Highest sub-index supported, UNSIGNED8, const */
         uint8_t sync_counter; /* 0x2000:1, SYNC counter, UNSIGNED8, ro, PDO */
         uint8_t status; /* 0x2000:2, Status, UNSIGNED8, ro, PDO, flags seat_status */
         int16_t position; /* 0x2000:3, Position, INTEGER16, ro, x 0.0001 m, PDO */
@@ -83,14 +39,49 @@ struct od_seat_ram {
         int32_t encoder_counts; /* 0x2000:6, Encoder counts, INTEGER32, ro, counts, PDO */
     } seat_sample;
     struct od_seat_seat_filter_configuration { /* 0x2100 Seat filter configuration */
-        uint8_t highest_sub_index_supported; /* 0x2100:0, Highest sub-index supported, UNSIGNED8, const */
         float encoder_scale; /* 0x2100:1, Encoder scale, REAL32, rw, m/count, range [1e-07, 0.1] */
         float natural_frequency; /* 0x2100:2, Natural frequency, REAL32, rw, rad/s, range [0.01, 100.0] */
         float damping_ratio; /* 0x2100:3, Damping ratio, REAL32, rw, 1, range [0.0, 10.0] */
         float process_noise_q; /* 0x2100:4, Process noise Q, REAL32, rw, m^2/s^7, range [0.0, 1000000000000.0] */
         float measurement_noise_r; /* 0x2100:5, Measurement noise R, REAL32, rw, m^2, range [1e-15, 1.0] */
         uint32_t sample_period; /* 0x2100:6, Sample period, UNSIGNED32, rw, us, range [100, 1000000] */
+        uint8_t smoother_lag; /* 0x2100:7, Smoother lag, UNSIGNED8, rw, samples, range [0, 1] */
+        uint8_t gain_mode; /* 0x2100:8, Gain mode, UNSIGNED8, rw, 1, range [0, 1] */
+        float maximum_speed; /* 0x2100:9, Maximum speed, REAL32, rw, m/s, range [0.1, 100.0] */
     } seat_filter_configuration;
+    struct od_seat_diagnostic_loopback { /* 0x5000 Diagnostic loopback */
+        uint8_t unsigned8; /* 0x5000:1, Unsigned8, UNSIGNED8, rw, PDO */
+        uint16_t unsigned16; /* 0x5000:2, Unsigned16, UNSIGNED16, rw, PDO */
+        uint32_t unsigned32; /* 0x5000:3, Unsigned32, UNSIGNED32, rw, PDO */
+        int32_t integer32; /* 0x5000:4, Integer32, INTEGER32, rw, range [-1000000, 1000000], PDO */
+        uint32_t write_only; /* 0x5000:5, Write only, UNSIGNED32, wo */
+        int64_t integer64; /* 0x5000:6, Integer64, INTEGER64, rw, PDO */
+    } diagnostic_loopback;
+    uint8_t diagnostic_buffer[128]; /* 0x5002:0, Diagnostic buffer, OCTET_STRING, rw */
+};
+
+/* The constant entries (flash): sub-index 0 of records, strings, patterns. */
+struct od_seat_constants {
+    char manufacturer_device_name[10]; /* 0x1008:0, Manufacturer device name, VISIBLE_STRING, const */
+    char manufacturer_hardware_version[5]; /* 0x1009:0, Manufacturer hardware version, VISIBLE_STRING, const */
+    char manufacturer_software_version[6]; /* 0x100A:0, Manufacturer software version, VISIBLE_STRING, const */
+    uint8_t store_parameters_highest_sub_index_supported; /* 0x1010:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t restore_default_parameters_highest_sub_index_supported; /* 0x1011:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t consumer_heartbeat_time_highest_sub_index_supported; /* 0x1016:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t identity_object_highest_sub_index_supported; /* 0x1018:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t sdo_server_parameter_highest_sub_index_supported; /* 0x1200:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t rpdo1_communication_parameter_highest_sub_index_supported; /* 0x1400:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t rpdo2_communication_parameter_highest_sub_index_supported; /* 0x1401:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t rpdo3_communication_parameter_highest_sub_index_supported; /* 0x1402:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t rpdo4_communication_parameter_highest_sub_index_supported; /* 0x1403:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t tpdo1_communication_parameter_highest_sub_index_supported; /* 0x1800:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t tpdo2_communication_parameter_highest_sub_index_supported; /* 0x1801:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t tpdo3_communication_parameter_highest_sub_index_supported; /* 0x1802:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t tpdo4_communication_parameter_highest_sub_index_supported; /* 0x1803:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t seat_sample_highest_sub_index_supported; /* 0x2000:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t seat_filter_configuration_highest_sub_index_supported; /* 0x2100:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t diagnostic_loopback_highest_sub_index_supported; /* 0x5000:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t diagnostic_pattern[1024]; /* 0x5001:0, Diagnostic pattern, DOMAIN, const */
 };
 
 struct od_seat {
@@ -99,8 +90,9 @@ struct od_seat {
 
 /* The live values (the application reads and writes od_seat.ram.<object>.<entry>). */
 extern struct od_seat od_seat;
-/* The defaults, restored by NMT reset node / reset communication. */
+/* The defaults, restored at start-up and by NMT reset node / reset communication. */
 extern const struct od_seat_ram od_seat_defaults;
+extern const struct od_seat_constants od_seat_constants;
 /* The table nodes/core searches (co_od_find), sorted by index and subindex. */
 extern const co_od od_seat_dictionary;
 
