@@ -65,28 +65,40 @@ else()
 endif()
 
 # --- libraries, built once per sanitizer variant: "" for bin/ and firmware, "_test" for ctest ---
+set(ORAC_CORE_SOURCES
+    core/co_od.c
+    core/co_nmt.c
+    core/co_heartbeat.c
+    core/co_hb_consumer.c
+    core/co_sdo_server.c
+    core/co_pdo.c
+    core/co_tpdo.c
+    core/co_rpdo.c
+    core/co_sync.c
+    core/co_time.c
+    core/co_emcy.c
+    core/co_storage.c
+    core/co_node.c)
+
+function(orac_apply_flags variant)
+  foreach(target IN LISTS ARGN)
+    if(ORAC_FLAGS${variant})
+      target_compile_options(${target} PUBLIC ${ORAC_FLAGS${variant}})
+      target_link_options(${target} PUBLIC ${ORAC_FLAGS${variant}})
+    endif()
+  endforeach()
+endfunction()
+
 function(orac_libraries variant)
-  set(flags ${ARGN})
+  set(ORAC_FLAGS${variant} ${ARGN} CACHE INTERNAL "flags of the ${variant} library variant")
   # portable core: CiA 301 slave stack (no port, no vendor header)
-  add_library(orac_core${variant} STATIC
-      core/co_od.c
-      core/co_nmt.c
-      core/co_heartbeat.c
-      core/co_sdo_server.c
-      core/co_sync.c
-      core/co_tpdo.c
-      core/co_node.c)
+  add_library(orac_core${variant} STATIC ${ORAC_CORE_SOURCES})
   target_include_directories(orac_core${variant} PUBLIC core)
 
   add_library(orac_estimators${variant} STATIC core/estimators/kalman_differentiator.c)
   target_include_directories(orac_estimators${variant} PUBLIC core)
 
-  # seat application (portable) on its generated dictionary
-  add_library(orac_seat_app${variant} STATIC apps/seat/seat_app.c apps/seat/generated/od_seat.c)
-  target_include_directories(orac_seat_app${variant} PUBLIC apps/seat apps/seat/generated)
-  target_link_libraries(orac_seat_app${variant} PUBLIC orac_core${variant} orac_estimators${variant})
-
-  set(targets orac_core${variant} orac_estimators${variant} orac_seat_app${variant})
+  set(targets orac_core${variant} orac_estimators${variant})
   if(ORAC_HOST)
     add_library(orac_port_host${variant} STATIC
         ports/host/host_can.c
@@ -100,22 +112,57 @@ function(orac_libraries variant)
     target_compile_definitions(orac_port_host${variant} PRIVATE _GNU_SOURCE)
     list(APPEND targets orac_port_host${variant})
   endif()
-  if(flags)
-    foreach(target IN LISTS targets)
-      target_compile_options(${target} PUBLIC ${flags})
-      target_link_options(${target} PUBLIC ${flags})
+  orac_apply_flags("${variant}" ${targets})
+endfunction()
+
+# One node application: `orac_node_app(<kind> [SOURCES file.c ...] [LIBRARIES lib ...])`.
+#   sources default to apps/<kind>/<kind>_app.c; the generated dictionary
+#   apps/<kind>/generated/od_<kind>.c is always added. LIBRARIES are core
+#   libraries without variant suffix (e.g. orac_estimators).
+# Makes the library orac_<kind>_app (and orac_<kind>_app_test for ctest) and,
+# on the host, the executable bin/orac-node-<kind> from apps/<kind>/main_host.c.
+function(orac_node_app kind)
+  cmake_parse_arguments(APP "" "" "SOURCES;LIBRARIES" ${ARGN})
+  if(NOT APP_SOURCES)
+    set(APP_SOURCES ${kind}_app.c)
+  endif()
+  list(TRANSFORM APP_SOURCES PREPEND apps/${kind}/)
+  foreach(source IN LISTS APP_SOURCES ITEMS apps/${kind}/generated/od_${kind}.c)
+    if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+      message(WARNING "node app ${kind}: ${source} is missing; the app is not built")
+      return()
+    endif()
+  endforeach()
+  set(variants "")
+  if(ORAC_HOST)
+    list(APPEND variants _test)
+  endif()
+  foreach(variant "" ${variants})
+    set(library orac_${kind}_app${variant})
+    add_library(${library} STATIC ${APP_SOURCES} apps/${kind}/generated/od_${kind}.c)
+    target_include_directories(${library} PUBLIC apps/${kind} apps/${kind}/generated)
+    target_link_libraries(${library} PUBLIC orac_core${variant})
+    foreach(extra IN LISTS APP_LIBRARIES)
+      target_link_libraries(${library} PUBLIC ${extra}${variant})
     endforeach()
+    target_link_libraries(${library} PUBLIC m)
+    orac_apply_flags("${variant}" ${library})
+  endforeach()
+  if(ORAC_HOST AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/${kind}/main_host.c)
+    add_executable(orac-node-${kind} apps/${kind}/main_host.c)
+    target_link_libraries(orac-node-${kind} PRIVATE orac_${kind}_app orac_port_host)
   endif()
 endfunction()
 
 orac_libraries("" ${ORAC_SANITIZE_BIN})
-
 if(ORAC_HOST)
   orac_libraries(_test ${ORAC_SANITIZE_TEST})
+endif()
 
-  add_executable(orac-node-seat apps/seat/main_host.c)
-  target_link_libraries(orac-node-seat PRIVATE orac_seat_app orac_port_host)
+# --- node applications: one line each ---
+orac_node_app(seat LIBRARIES orac_estimators)
 
+if(ORAC_HOST)
   add_executable(orac-seat-filter apps/seat/seat_filter_tool.c)
   target_link_libraries(orac-seat-filter PRIVATE orac_estimators m)
 

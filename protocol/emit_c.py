@@ -23,7 +23,7 @@ from __future__ import annotations
 import re
 import struct
 
-from protocol.model import DATA_TYPES, Entry, Node, Object
+from protocol.model import BYTE_TYPES, DATA_TYPES, PDO_COUNT, PDO_MAX_MAPPED, Entry, Node, Object
 
 # C type of each CiA 301 data type (strings are char arrays, handled apart).
 C_TYPES: dict[str, str] = {
@@ -40,7 +40,7 @@ C_TYPES: dict[str, str] = {
     "REAL64": "double",
 }
 
-STRING_TYPES = ("VISIBLE_STRING", "OCTET_STRING")
+STRING_TYPES = ("VISIBLE_STRING", "OCTET_STRING", "DOMAIN")
 
 ACCESS_BITS: dict[str, str] = {
     "ro": "CO_OD_READABLE",
@@ -128,6 +128,42 @@ def _member_names(node: Node) -> dict[int, tuple[str, dict[int, str]]]:
     return names
 
 
+def comm_member(index: int, sub: int) -> str | None:
+    """The co_communication member (nodes/core/co_comm.h) of a non-constant 0x1xxx entry."""
+    simple = {
+        (0x1000, 0): "device_type",
+        (0x1001, 0): "error_register",
+        (0x1003, 0): "error_count",
+        (0x1005, 0): "sync_cob_id",
+        (0x1006, 0): "communication_cycle_period_us",
+        (0x1007, 0): "synchronous_window_us",
+        (0x1012, 0): "time_cob_id",
+        (0x1013, 0): "high_resolution_timestamp_us",
+        (0x1014, 0): "emcy_cob_id",
+        (0x1015, 0): "emcy_inhibit_time_100us",
+        (0x1017, 0): "producer_heartbeat_time_ms",
+        (0x1019, 0): "sync_counter_overflow",
+    }
+    if (index, sub) in simple:
+        return simple[(index, sub)]
+    arrays = {0x1003: ("error_field", 8), 0x1010: ("store", 3), 0x1011: ("restore", 3),
+              0x1016: ("heartbeat_consumer", 4), 0x1018: ("identity", 4), 0x1200: ("sdo_server_cob_id", 2)}
+    if index in arrays and 1 <= sub <= arrays[index][1]:
+        return f"{arrays[index][0]}[{sub - 1}]"
+    comm_fields = {1: "cob_id", 2: "transmission_type", 3: "inhibit_time_100us", 4: "reserved",
+                   5: "event_timer_ms", 6: "sync_start_value"}
+    for base, kind in ((0x1400, "rpdo_communication"), (0x1800, "tpdo_communication")):
+        if base <= index < base + PDO_COUNT and sub in comm_fields:
+            return f"{kind}[{index - base}].{comm_fields[sub]}"
+    for base, kind in ((0x1600, "rpdo_mapping"), (0x1A00, "tpdo_mapping")):
+        if base <= index < base + PDO_COUNT:
+            if sub == 0:
+                return f"{kind}[{index - base}].count"
+            if 1 <= sub <= PDO_MAX_MAPPED:
+                return f"{kind}[{index - base}].object[{sub - 1}]"
+    return None
+
+
 def _comment(entry: Entry) -> str:
     parts = [f"0x{entry.index:04X}:{entry.sub}", entry.name, entry.type, entry.access]
     if entry.scale != 1.0:
@@ -146,19 +182,31 @@ def _comment(entry: Entry) -> str:
 
 
 def _declaration(entry: Entry, member: str) -> str:
-    if entry.type in STRING_TYPES:
+    if entry.type == "VISIBLE_STRING":
         return f"char {member}[{max(entry.size, 0) + 1}];"
+    if entry.type in BYTE_TYPES:
+        return f"uint8_t {member}[{max(entry.size, 1)}];"
     return f"{_c_type(entry)} {member};"
 
 
+def _is_const(entry: Entry) -> bool:
+    return entry.access == "const"
+
+
+def _ram_objects(node: Node) -> list[Object]:
+    """Application and diagnostic objects with at least one non-constant entry."""
+    return [o for o in node.objects if o.index >= 0x2000 and any(not _is_const(e) for e in o.entries)]
+
+
 def _struct_body(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> list[str]:
-    lines: list[str] = []
-    for obj in node.objects:
+    lines = ["    co_communication comm; /* 0x1000-0x1FFF, layout in nodes/core/co_comm.h */"]
+    for obj in _ram_objects(node):
         name, subs = names[obj.index]
         if obj.is_record:
             lines.append(f"    struct od_{identifier(node.name)}_{name} {{ /* 0x{obj.index:04X} {obj.name} */")
             for entry in obj.entries:
-                lines.append(f"        {_declaration(entry, subs[entry.sub])} /* {_comment(entry)} */")
+                if not _is_const(entry):
+                    lines.append(f"        {_declaration(entry, subs[entry.sub])} /* {_comment(entry)} */")
             lines.append(f"    }} {name};")
         else:
             entry = obj.entries[0]
@@ -166,16 +214,57 @@ def _struct_body(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> li
     return lines
 
 
-def _initialiser(node: Node) -> list[str]:
+def _const_name(obj: Object, entry: Entry, names: dict[int, tuple[str, dict[int, str]]]) -> str:
+    name, subs = names[obj.index]
+    return f"{name}_{subs[entry.sub]}" if obj.is_record else name
+
+
+def _const_body(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> list[str]:
     lines: list[str] = []
     for obj in node.objects:
-        where = f"{node.name} 0x{obj.index:04X}"
-        if obj.is_record:
-            values = ", ".join(c_literal(e.type, e.default, f"{where}:{e.sub}") for e in obj.entries)
-            lines.append(f"    {{{values}}}, /* 0x{obj.index:04X} */")
-        else:
-            entry = obj.entries[0]
-            lines.append(f"    {c_literal(entry.type, entry.default, where)}, /* 0x{obj.index:04X} */")
+        for entry in obj.entries:
+            if _is_const(entry):
+                lines.append(f"    {_declaration(entry, _const_name(obj, entry, names))} /* {_comment(entry)} */")
+    return lines
+
+
+def _bytes_literal(value: bytes) -> list[str]:
+    if not any(value):
+        return ["{0}"]
+    rows = [", ".join(f"0x{b:02X}" for b in value[i:i + 16]) for i in range(0, len(value), 16)]
+    return ["{", *[f"        {row}," for row in rows], "    }"]
+
+
+def _value(entry: Entry, where: str) -> list[str]:
+    if entry.type in BYTE_TYPES:
+        value = entry.default if isinstance(entry.default, bytes) else str(entry.default).encode()
+        return _bytes_literal(value)
+    return [c_literal(entry.type, entry.default, where)]  # type: ignore[arg-type]
+
+
+def _member_path(obj: Object, entry: Entry, names: dict[int, tuple[str, dict[int, str]]], where: str) -> str:
+    if obj.index < 0x2000:
+        member = comm_member(entry.index, entry.sub)
+        if member is None:
+            raise ValueError(f"{where}: no co_communication member for 0x{entry.index:04X}:{entry.sub} "
+                             "(update nodes/core/co_comm.h and COMM_MEMBERS together)")
+        return f"comm.{member}"
+    name, subs = names[obj.index]
+    return f"{name}.{subs[entry.sub]}" if obj.is_record else name
+
+
+def _initialiser(node: Node, names: dict[int, tuple[str, dict[int, str]]], constants: bool) -> list[str]:
+    lines: list[str] = []
+    for obj in node.objects:
+        for entry in obj.entries:
+            if _is_const(entry) != constants:
+                continue
+            where = f"{node.name} 0x{obj.index:04X}:{entry.sub}"
+            path = _const_name(obj, entry, names) if constants else _member_path(obj, entry, names, where)
+            value = _value(entry, where)
+            value[-1] += f", /* 0x{entry.index:04X}:{entry.sub} */"
+            lines.append(f"    .{path} = {value[0]}")
+            lines.extend(value[1:])
     return lines
 
 
@@ -238,10 +327,16 @@ def _header(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
     lines += _flag_macros(node, prefix)
     lines += _scale_macros(node, prefix, names)
     lines += [
-        "/* Every dictionary value, in index order. Strings carry a terminating NUL",
-        "   that is not part of the CANopen value. */",
+        "/* Every non-constant dictionary value: the communication area, then the",
+        "   application and diagnostic objects in index order. Zero until",
+        "   co_node_init() restores the defaults (and stored parameters). */",
         f"struct od_{name}_ram {{",
         *_struct_body(node, names),
+        "};",
+        "",
+        "/* The constant entries (flash): sub-index 0 of records, strings, patterns. */",
+        f"struct od_{name}_constants {{",
+        *_const_body(node, names),
         "};",
         "",
         f"struct od_{name} {{",
@@ -250,8 +345,9 @@ def _header(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         "",
         f"/* The live values (the application reads and writes od_{name}.ram.<object>.<entry>). */",
         f"extern struct od_{name} od_{name};",
-        "/* The defaults, restored by NMT reset node / reset communication. */",
+        "/* The defaults, restored at start-up and by NMT reset node / reset communication. */",
         f"extern const struct od_{name}_ram od_{name}_defaults;",
+        f"extern const struct od_{name}_constants od_{name}_constants;",
         "/* The table nodes/core searches (co_od_find), sorted by index and subindex. */",
         f"extern const co_od od_{name}_dictionary;",
         "",
@@ -271,15 +367,19 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         "",
         "/* clang-format off */",
         f"const struct od_{name}_ram od_{name}_defaults = {{",
-        *_initialiser(node),
+        *_initialiser(node, names, constants=False),
         "};",
         "",
-        f"struct od_{name} od_{name} = {{{{",
-        *["    " + line for line in _initialiser(node)],
-        "}};",
+        f"const struct od_{name}_constants od_{name}_constants = {{",
+        *_initialiser(node, names, constants=True),
+        "};",
+        "",
+        "/* Zero until co_node_init() restores the defaults: no initialised data section. */",
+        f"struct od_{name} od_{name};",
         "",
     ]
-    limit_names: dict[tuple[int, int], str] = {}
+    limit_lines: list[str] = []
+    limit_index: dict[tuple[int, int], int] = {}
     for obj in node.objects:
         for entry in obj.entries:
             if entry.min is None and entry.max is None:
@@ -295,24 +395,39 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
                     continue
                 lines.append(f"static const {_c_type(entry)} {kind}_{tag} = {c_literal(entry.type, bound, where)};")
                 pointers.append(f"&{kind}_{tag}")
-            lines.append(f"static const co_od_limits limits_{tag} = {{{pointers[0]}, {pointers[1]}}};")
-            limit_names[(entry.index, entry.sub)] = f"&limits_{tag}"
-    if limit_names:
-        lines.append("")
+            label = f"{len(limit_lines) + 1}: 0x{entry.index:04X}:{entry.sub}"
+            limit_lines.append(f"    {{{pointers[0]}, {pointers[1]}}}, /* {label} */")
+            limit_index[(entry.index, entry.sub)] = len(limit_lines)
+    if len(limit_lines) > 255:
+        raise ValueError(f"{node.name}: more than 255 entries with limits")
+    if limit_lines:
+        lines += ["static const co_od_limits limits[] = {", *limit_lines, "};", ""]
     lines.append("static const co_od_entry entries[] = {")
     count = 0
     for obj in node.objects:
-        obj_name, subs = names[obj.index]
         for entry in obj.entries:
-            member = f"{obj_name}.{subs[entry.sub]}" if obj.is_record else obj_name
-            pointer = f"od_{name}.ram.{member}" if entry.type in STRING_TYPES else f"&od_{name}.ram.{member}"
-            attributes = ACCESS_BITS[entry.access] + (" | CO_OD_PDO_MAPPABLE" if entry.pdo else "")
-            if entry.size > 255:
-                raise ValueError(f"{node.name} 0x{entry.index:04X}:{entry.sub}: {entry.size} bytes, more than 255")
-            limits = limit_names.get((entry.index, entry.sub), "NULL")
+            where = f"{node.name} 0x{entry.index:04X}:{entry.sub}"
+            if _is_const(entry):
+                target = f"od_{name}_constants.{_const_name(obj, entry, names)}"
+                address = target if entry.type in STRING_TYPES else f"&{target}"
+                # constant entries are never written through (co_od.h); the cast keeps one pointer type
+                pointer = f"(void *)(uintptr_t){address}"
+            else:
+                target = f"od_{name}.ram.{_member_path(obj, entry, names, where)}"
+                pointer = target if entry.type in STRING_TYPES else f"&{target}"
+            attributes = ACCESS_BITS[entry.access]
+            if entry.pdo:
+                attributes += " | CO_OD_PDO_MAPPABLE"
+            if entry.node_id:
+                attributes += " | CO_OD_NODE_ID"
+            if entry.stored:
+                attributes += " | CO_OD_STORED"
+            if entry.size > 65535:
+                raise ValueError(f"{where}: {entry.size} bytes, more than 65535")
+            limits = limit_index.get((entry.index, entry.sub), 0)
             lines.append(
                 f"    {{0x{entry.index:04X}u, {entry.sub}u, 0x{DATA_TYPES[entry.type][0]:02X}u /* {entry.type} */, "
-                f"{attributes}, {entry.size}u, {pointer}, {limits}}},"
+                f"{entry.size}u, {attributes}, {limits}u, {pointer}}},"
             )
             count += 1
     lines += [
@@ -322,8 +437,10 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         f"const co_od od_{name}_dictionary = {{",
         "    entries,",
         f"    {count}u,",
+        "    limits," if limit_lines else "    NULL,",
         f"    &od_{name}.ram,",
         f"    &od_{name}_defaults,",
+        f"    &od_{name}.ram.comm,",
         "};",
         "",
     ]

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
-from protocol.model import DATA_TYPES, VENDOR_ID, Entry, Node, Object
+from protocol.model import DATA_TYPES, PDO_COUNT, VENDOR_ID, Entry, Node, Object
 
 ACCESS_EDS = {"ro": "ro", "wo": "wo", "rw": "rw", "const": "const"}
 
 
 def _default(entry: Entry) -> str:
     v = entry.default
-    if entry.index in range(0x1800, 0x1A00) and entry.sub == 1:
+    if isinstance(v, bytes):
+        return v.hex().upper()
+    if entry.node_id:
         return f"$NODEID+0x{int(v):X}"
     if isinstance(v, str):
         return v
@@ -25,9 +27,10 @@ def _entry_lines(section: str, entry: Entry, name: str) -> list[str]:
         "ObjectType=0x7",
         f"DataType=0x{DATA_TYPES[entry.type][0]:04X}",
         f"AccessType={ACCESS_EDS[entry.access]}",
-        f"DefaultValue={_default(entry)}",
-        f"PDOMapping={1 if entry.pdo else 0}",
     ]
+    if entry.type != "DOMAIN":  # CiA 306: a DOMAIN has no default value in the EDS
+        lines.append(f"DefaultValue={_default(entry)}")
+    lines.append(f"PDOMapping={1 if entry.pdo else 0}")
     if entry.min is not None:
         lines.append(f"LowLimit={entry.min!r}")
     if entry.max is not None:
@@ -39,7 +42,8 @@ def _object_lines(obj: Object) -> list[str]:
     key = f"{obj.index:04X}"
     if not obj.is_record:
         return _entry_lines(key, obj.entries[0], obj.name)
-    lines = [f"[{key}]", f"ParameterName={obj.name}", "ObjectType=0x9", f"SubNumber={len(obj.entries)}", ""]
+    kind = "0x8" if obj.is_array else "0x9"
+    lines = [f"[{key}]", f"ParameterName={obj.name}", f"ObjectType={kind}", f"SubNumber={len(obj.entries)}", ""]
     for e in obj.entries:
         lines += _entry_lines(f"{key}sub{e.sub:X}", e, e.name)
     return lines
@@ -81,8 +85,8 @@ def emit(node: Node) -> dict[str, str]:
         "Granularity=8",
         "DynamicChannelsSupported=0",
         "GroupMessaging=0",
-        "NrOfRXPDO=0",
-        f"NrOfTXPDO={len(node.tpdos)}",
+        f"NrOfRXPDO={PDO_COUNT}",
+        f"NrOfTXPDO={PDO_COUNT}",
         "LSS_Supported=0",
         "",
         "[DummyUsage]",

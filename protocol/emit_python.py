@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from protocol.model import Entry, Node, ProtocolError
+from protocol.model import Entry, Node, ProtocolError, is_diagnostic
 
 
 def _unique_keys(node: Node, entries: list[Entry], what: str) -> None:
@@ -37,7 +37,8 @@ def emit(node: Node) -> dict[str, str]:
         lines.append("        )),")
     lines.append("    ),")
     lines.append("    parameters=(")
-    params = [e for o in node.objects if o.index >= 0x2000 for e in o.entries if e.access == "rw"]
+    params = [e for o in node.objects if o.index >= 0x2000 and not is_diagnostic(o.index)
+              for e in o.entries if e.access == "rw"]
     _unique_keys(node, params, "parameter")
     for e in params:
         lines.append(

@@ -31,12 +31,43 @@ DATA_TYPES: dict[str, tuple[int, str, int]] = {
     "REAL32": (0x0008, "f", 4),
     "VISIBLE_STRING": (0x0009, "s", 0),
     "OCTET_STRING": (0x000A, "s", 0),
+    "DOMAIN": (0x000F, "s", 0),
     "INTEGER64": (0x0015, "q", 8),
     "UNSIGNED64": (0x001B, "Q", 8),
     "REAL64": (0x0011, "d", 8),
 }
 
 ACCESS = ("ro", "wo", "rw", "const")
+
+BYTE_TYPES = ("OCTET_STRING", "DOMAIN")
+STRING_TYPES = ("VISIBLE_STRING", *BYTE_TYPES)
+
+# Every ORAC node has 4 TPDOs and 4 RPDOs (CiA 301 pre-defined connection set),
+# each with up to 8 mapped objects.
+PDO_COUNT = 4
+PDO_MAX_MAPPED = 8
+HEARTBEAT_CONSUMERS = 4
+ERROR_HISTORY = 8
+
+# Diagnostic objects every node carries (manufacturer area 0x5000-0x5FFF): targets
+# for conformance tests and benchmarks, never configuration (not stored, not in
+# the gateway's parameter tables).
+DIAGNOSTIC_FIRST = 0x5000
+DIAGNOSTIC_LAST = 0x5FFF
+DIAGNOSTIC_PATTERN_LENGTH = 1024
+DIAGNOSTIC_BUFFER_LENGTH = 128
+
+# Objects whose writes are commands or states, not parameters (never stored).
+NOT_STORED = (0x1003, 0x1010, 0x1011, 0x1013)
+
+
+def diagnostic_pattern(length: int = DIAGNOSTIC_PATTERN_LENGTH) -> bytes:
+    """The content of the read-only diagnostic DOMAIN 0x5001 (a test pattern)."""
+    return bytes(((i * 31) + 7 + (i >> 8)) & 0xFF for i in range(length))
+
+
+def is_diagnostic(index: int) -> bool:
+    return DIAGNOSTIC_FIRST <= index <= DIAGNOSTIC_LAST
 
 
 class ProtocolError(ValueError):
@@ -52,20 +83,29 @@ class Entry:
     name: str
     type: str
     access: str
-    default: int | float | str
+    default: int | float | str | bytes
     pdo: bool = False
     scale: float = 1.0
     unit: str = ""
     min: int | float | None = None
     max: int | float | None = None
     flags: str | None = None
+    node_id: bool = False  # the value is default + node id (EDS $NODEID+...), added at reset communication
 
     @property
     def size(self) -> int:
         size = DATA_TYPES[self.type][2]
         if size == 0:
+            if isinstance(self.default, bytes):
+                return len(self.default)
             return len(str(self.default).encode())
         return size
+
+    @property
+    def stored(self) -> bool:
+        """Saved by 0x1010 and restored at reset: configuration, not process data or commands."""
+        return (self.access in ("rw", "wo") and not self.pdo and self.index not in NOT_STORED
+                and not is_diagnostic(self.index) and self.type not in STRING_TYPES)
 
     @property
     def struct_code(self) -> str:
@@ -89,6 +129,7 @@ class Object:
     name: str
     entries: tuple[Entry, ...]
     is_record: bool
+    is_array: bool = False  # ARRAY (0x8): every sub > 0 has the same type
 
     def entry(self, sub: int) -> Entry:
         for e in self.entries:
@@ -103,6 +144,8 @@ class Pdo:
     transmission_type: int
     mapping: tuple[Entry, ...]
     cob_base: int  # 0x180, 0x280, ... (node id is added)
+    event_timer_ms: int = 0
+    inhibit_time_100us: int = 0
 
     @property
     def length(self) -> int:
@@ -127,6 +170,7 @@ class Node:
     objects: tuple[Object, ...]
     tpdos: tuple[Pdo, ...]
     flags: dict[str, dict[int, str]] = field(default_factory=dict)
+    rpdos: tuple[Pdo, ...] = ()
 
     def object(self, index: int) -> Object:
         for o in self.objects:
@@ -138,26 +182,85 @@ class Node:
         return self.object(index).entry(sub)
 
 
-def _var(index: int, name: str, type_: str, access: str, default: int | float | str, **kw: object) -> Object:
+def _var(index: int, name: str, type_: str, access: str, default: int | float | str | bytes,
+         **kw: object) -> Object:
     return Object(index, name, (Entry(index, 0, name, type_, access, default, **kw),), False)  # type: ignore[arg-type]
 
 
-def _record(index: int, name: str, entries: Sequence[tuple[str, str, str, int | float | str]]) -> Object:
-    subs = [Entry(index, 0, "Highest sub-index supported", "UNSIGNED8", "const", len(entries))]
-    for i, (n, t, a, d) in enumerate(entries, start=1):
-        subs.append(Entry(index, i, n, t, a, d))
-    return Object(index, name, tuple(subs), True)
+Sub = tuple[str, str, str, int | float | str] | tuple[str, str, str, int | float | str, dict[str, object]]
 
 
-def communication_objects(node: dict[str, object], tpdos: list[Pdo]) -> list[Object]:
-    """The CiA 301 communication profile area every ORAC node carries."""
+def _record(index: int, name: str, entries: Sequence[Sub], sub0_access: str = "const",
+            sub0_name: str = "Highest sub-index supported", is_array: bool = False) -> Object:
+    subs = [Entry(index, 0, sub0_name, "UNSIGNED8", sub0_access, len(entries))]
+    for i, item in enumerate(entries, start=1):
+        extra: dict[str, object] = item[4] if len(item) == 5 else {}  # type: ignore[misc]
+        subs.append(Entry(index, i, item[0], item[1], item[2], item[3], **extra))  # type: ignore[arg-type]
+    return Object(index, name, tuple(subs), True, is_array)
+
+
+def _pdo_objects(kind: str, defined: list[Pdo]) -> list[Object]:
+    """Communication and mapping parameters of PDO 1..4 of ``kind`` ("RPDO" or "TPDO")."""
+    by_number = {p.number: p for p in defined}
+    comm_base, map_base, cob_base = (0x1400, 0x1600, 0x200) if kind == "RPDO" else (0x1800, 0x1A00, 0x180)
+    objs: list[Object] = []
+    for n in range(1, PDO_COUNT + 1):
+        p = by_number.get(n)
+        cob = cob_base + 0x100 * (n - 1)
+        nid: dict[str, object] = {"node_id": True}
+        subs: list[Sub] = [
+            (f"COB-ID used by {kind}", "UNSIGNED32", "rw", cob if p is not None else 0x80000000 | cob, nid),
+            ("Transmission type", "UNSIGNED8", "rw", p.transmission_type if p is not None else 254),
+            ("Inhibit time", "UNSIGNED16", "rw", p.inhibit_time_100us if p is not None else 0, {"unit": "100 us"}),
+            ("Compatibility entry" if kind == "RPDO" else "Reserved", "UNSIGNED8", "rw", 0),
+            ("Event timer", "UNSIGNED16", "rw", p.event_timer_ms if p is not None else 0, {"unit": "ms"}),
+        ]
+        if kind == "TPDO":
+            subs.append(("SYNC start value", "UNSIGNED8", "rw", 0))
+        objs.append(_record(comm_base + n - 1, f"{kind}{n} communication parameter", subs))
+    for n in range(1, PDO_COUNT + 1):
+        p = by_number.get(n)
+        words = [(e.index << 16) | (e.sub << 8) | e.bits for e in p.mapping] if p is not None else []
+        maps: list[Sub] = [(f"Mapped object {i}", "UNSIGNED32", "rw", words[i - 1] if i <= len(words) else 0)
+                           for i in range(1, PDO_MAX_MAPPED + 1)]
+        rec = _record(map_base + n - 1, f"{kind}{n} mapping parameter", maps, sub0_access="rw",
+                      sub0_name="Number of mapped objects")
+        sub0 = Entry(rec.index, 0, "Number of mapped objects", "UNSIGNED8", "rw", len(words))
+        objs.append(Object(rec.index, rec.name, (sub0, *rec.entries[1:]), True))
+    return objs
+
+
+def communication_objects(node: dict[str, object], tpdos: list[Pdo], rpdos: list[Pdo] | None = None) -> list[Object]:
+    """The CiA 301 communication profile area every ORAC node carries (nodes/core/co_comm.h holds it)."""
     objs: list[Object] = [
         _var(0x1000, "Device type", "UNSIGNED32", "ro", 0),
         _var(0x1001, "Error register", "UNSIGNED8", "ro", 0),
+        _record(0x1003, "Pre-defined error field",
+                [(f"Standard error field {i}", "UNSIGNED32", "ro", 0) for i in range(1, ERROR_HISTORY + 1)],
+                sub0_access="rw", sub0_name="Number of errors", is_array=True),
         _var(0x1005, "COB-ID SYNC", "UNSIGNED32", "rw", 0x80),
+        _var(0x1006, "Communication cycle period", "UNSIGNED32", "rw", 0, unit="us"),
+        _var(0x1007, "Synchronous window length", "UNSIGNED32", "rw", 0, unit="us"),
         _var(0x1008, "Manufacturer device name", "VISIBLE_STRING", "const", str(node["device_name"])),
-        _var(0x1009, "Manufacturer hardware version", "VISIBLE_STRING", "const", str(node["hardware_version"])),
-        _var(0x100A, "Manufacturer software version", "VISIBLE_STRING", "const", str(node["software_version"])),
+        _var(0x1009, "Manufacturer hardware version", "VISIBLE_STRING", "const", str(node.get("hardware_version", ""))),
+        _var(0x100A, "Manufacturer software version", "VISIBLE_STRING", "const", str(node.get("software_version", ""))),
+        _record(0x1010, "Store parameters", [
+            ("Save all parameters", "UNSIGNED32", "rw", 1),
+            ("Save communication parameters", "UNSIGNED32", "rw", 1),
+            ("Save application parameters", "UNSIGNED32", "rw", 1),
+        ], is_array=True),
+        _record(0x1011, "Restore default parameters", [
+            ("Restore all default parameters", "UNSIGNED32", "rw", 1),
+            ("Restore communication default parameters", "UNSIGNED32", "rw", 1),
+            ("Restore application default parameters", "UNSIGNED32", "rw", 1),
+        ], is_array=True),
+        _var(0x1012, "COB-ID time stamp object", "UNSIGNED32", "rw", 0x80000100),
+        _var(0x1013, "High resolution time stamp", "UNSIGNED32", "rw", 0, pdo=True, unit="us"),
+        _var(0x1014, "COB-ID EMCY", "UNSIGNED32", "rw", 0x80, node_id=True),
+        _var(0x1015, "Inhibit time EMCY", "UNSIGNED16", "rw", 0, unit="100 us"),
+        _record(0x1016, "Consumer heartbeat time",
+                [(f"Consumer heartbeat time {i}", "UNSIGNED32", "rw", 0) for i in range(1, HEARTBEAT_CONSUMERS + 1)],
+                is_array=True),
         _var(0x1017, "Producer heartbeat time", "UNSIGNED16", "rw", 1000, unit="ms"),
         _record(
             0x1018,
@@ -169,32 +272,32 @@ def communication_objects(node: dict[str, object], tpdos: list[Pdo]) -> list[Obj
                 ("Serial number", "UNSIGNED32", "ro", 0),
             ],
         ),
+        _var(0x1019, "Synchronous counter overflow value", "UNSIGNED8", "rw", 0),
+        _record(0x1200, "SDO server parameter", [
+            ("COB-ID client to server", "UNSIGNED32", "ro", 0x600, {"node_id": True}),
+            ("COB-ID server to client", "UNSIGNED32", "ro", 0x580, {"node_id": True}),
+        ]),
     ]
-    for p in tpdos:
-        objs.append(
-            _record(
-                0x1800 + p.number - 1,
-                f"TPDO{p.number} communication parameter",
-                [
-                    ("COB-ID used by TPDO", "UNSIGNED32", "rw", p.cob_base),  # + node id at run time
-                    ("Transmission type", "UNSIGNED8", "rw", p.transmission_type),
-                    ("Inhibit time", "UNSIGNED16", "rw", 0),
-                    ("Reserved", "UNSIGNED8", "rw", 0),
-                    ("Event timer", "UNSIGNED16", "rw", 0),
-                    ("SYNC start value", "UNSIGNED8", "rw", 0),
-                ],
-            )
-        )
-    for p in tpdos:
-        maps = [
-            (f"Mapped object {i}", "UNSIGNED32", "rw", (e.index << 16) | (e.sub << 8) | e.bits)
-            for i, e in enumerate(p.mapping, start=1)
-        ]
-        rec = _record(0x1A00 + p.number - 1, f"TPDO{p.number} mapping parameter", maps)
-        # sub 0 of a mapping record is the number of mapped objects and is writable
-        sub0 = Entry(rec.index, 0, "Number of mapped objects", "UNSIGNED8", "rw", len(maps))
-        objs.append(Object(rec.index, rec.name, (sub0, *rec.entries[1:]), True))
-    return objs
+    objs += _pdo_objects("RPDO", rpdos or [])
+    objs += _pdo_objects("TPDO", tpdos)
+    return sorted(objs, key=lambda o: o.index)
+
+
+def diagnostic_objects() -> list[Object]:
+    """0x5000-0x5002: loopback variables (PDO-mappable both ways), a 1 KiB pattern, a writable buffer."""
+    pdo: dict[str, object] = {"pdo": True}
+    return [
+        _record(0x5000, "Diagnostic loopback", [
+            ("Unsigned8", "UNSIGNED8", "rw", 0, pdo),
+            ("Unsigned16", "UNSIGNED16", "rw", 0, pdo),
+            ("Unsigned32", "UNSIGNED32", "rw", 0, pdo),
+            ("Integer32", "INTEGER32", "rw", 0, {**pdo, "min": -1000000, "max": 1000000}),
+            ("Write only", "UNSIGNED32", "wo", 0),
+            ("Integer64", "INTEGER64", "rw", 0, pdo),
+        ]),
+        _var(0x5001, "Diagnostic pattern", "DOMAIN", "const", diagnostic_pattern()),
+        _var(0x5002, "Diagnostic buffer", "OCTET_STRING", "rw", bytes(DIAGNOSTIC_BUFFER_LENGTH)),
+    ]
 
 
 def _int(v: object, what: str) -> int:
@@ -225,6 +328,8 @@ def load(path: Path) -> Node:
         index = _int(o.get("index"), f"{where}: object index")
         if not 0x2000 <= index <= 0x9FFF:
             raise ProtocolError(f"{where}: object 0x{index:04X}: application objects live in 0x2000-0x9FFF")
+        if is_diagnostic(index):
+            raise ProtocolError(f"{where}: object 0x{index:04X}: 0x5000-0x5FFF is reserved for the diagnostic objects")
         entries = o.get("entries", [])
         subs: list[Entry] = []
         for e in entries:
@@ -271,19 +376,37 @@ def load(path: Path) -> Node:
                         return en
         raise ProtocolError(f"{where}: PDO maps 0x{index:04X}:{sub}, which is not defined")
 
-    tpdos: list[Pdo] = []
-    for p in raw.get("tpdo", []):
-        num = _int(p.get("number"), f"{where}: tpdo number")
-        if not 1 <= num <= 4:
-            raise ProtocolError(f"{where}: TPDO{num}: ORAC uses the pre-defined COB-IDs of TPDO1-4")
-        mapping = tuple(find(i, s) for i, s in p.get("mapping", []))
-        for m in mapping:
-            if not m.pdo:
-                raise ProtocolError(f"{where}: TPDO{num} maps 0x{m.index:04X}:{m.sub}, which is not PDO-mappable")
-        pdo = Pdo(num, _int(p.get("transmission_type", 1), f"{where}: TPDO{num}"), mapping, 0x180 + 0x100 * (num - 1))
-        if pdo.length > 8:
-            raise ProtocolError(f"{where}: TPDO{num} maps {pdo.length} bytes, more than 8")
-        tpdos.append(pdo)
+    def pdos(kind: str) -> list[Pdo]:
+        out: list[Pdo] = []
+        base = 0x180 if kind == "tpdo" else 0x200
+        for p in raw.get(kind, []):
+            num = _int(p.get("number"), f"{where}: {kind} number")
+            what = f"{where}: {kind.upper()}{num}"
+            if not 1 <= num <= PDO_COUNT:
+                raise ProtocolError(f"{what}: ORAC uses the pre-defined COB-IDs of {kind.upper()}1-{PDO_COUNT}")
+            if num in (o.number for o in out):
+                raise ProtocolError(f"{what} is defined twice")
+            mapping = tuple(find(i, s) for i, s in p.get("mapping", []))
+            for m in mapping:
+                if not m.pdo:
+                    raise ProtocolError(f"{what} maps 0x{m.index:04X}:{m.sub}, which is not PDO-mappable")
+                if kind == "rpdo" and m.access not in ("rw", "wo"):
+                    raise ProtocolError(f"{what} maps 0x{m.index:04X}:{m.sub}, which is not writable")
+            if len(mapping) > PDO_MAX_MAPPED:
+                raise ProtocolError(f"{what} maps {len(mapping)} objects, more than {PDO_MAX_MAPPED}")
+            ttype = _int(p.get("transmission_type", 1), what)
+            if not (0 <= ttype <= 240 or ttype in (254, 255)):
+                raise ProtocolError(f"{what}: transmission type {ttype} is not 0..240, 254 or 255")
+            pdo = Pdo(num, ttype, mapping, base + 0x100 * (num - 1),
+                      event_timer_ms=_int(p.get("event_timer_ms", 0), what),
+                      inhibit_time_100us=_int(p.get("inhibit_time_100us", 0), what))
+            if pdo.length > 8:
+                raise ProtocolError(f"{what} maps {pdo.length} bytes, more than 8")
+            out.append(pdo)
+        return sorted(out, key=lambda q: q.number)
+
+    tpdos = pdos("tpdo")
+    rpdos = pdos("rpdo")
 
     flags: dict[str, dict[int, str]] = {}
     for fname, bits in raw.get("flags", {}).items():
@@ -293,7 +416,7 @@ def load(path: Path) -> Node:
             if en.flags is not None and en.flags not in flags:
                 raise ProtocolError(f"{where}: 0x{en.index:04X}:{en.sub} refers to undefined flags {en.flags!r}")
 
-    objects = communication_objects(node, tpdos) + app_objects
+    objects = communication_objects(node, tpdos, rpdos) + app_objects + diagnostic_objects()
     return Node(
         name=str(node["name"]),
         description=str(node.get("description", "")),
@@ -307,6 +430,7 @@ def load(path: Path) -> Node:
         objects=tuple(sorted(objects, key=lambda ob: ob.index)),
         tpdos=tuple(tpdos),
         flags=flags,
+        rpdos=tuple(rpdos),
     )
 
 
@@ -315,8 +439,10 @@ def load_all() -> list[Node]:
     return sorted((load(p) for p in NODES_DIR.glob("*.toml")), key=lambda n: n.name)
 
 
-def encode_value(entry: Entry, value: int | float | str) -> bytes:
+def encode_value(entry: Entry, value: int | float | str | bytes) -> bytes:
     """Little-endian wire encoding of one OD value (as in SDO and PDO)."""
-    if entry.type in ("VISIBLE_STRING", "OCTET_STRING"):
+    if isinstance(value, bytes):
+        return value
+    if entry.type in STRING_TYPES:
         return str(value).encode()
     return struct.pack("<" + entry.struct_code, value)

@@ -1,24 +1,52 @@
 #include "co_node.h"
 
+#include <string.h>
+
 #define COMMUNICATION_FIRST 0x1000u
 #define COMMUNICATION_LAST 0x1FFFu
 #define APPLICATION_FIRST 0x2000u
 #define APPLICATION_LAST 0x9FFFu
-#define COB_ID_EXTENDED_BITS 0x3FFFF800u /* bit 29 (29-bit frame) and bits 11..28 */
+#define HEARTBEAT_FIRST 0x701u
+#define HEARTBEAT_LAST 0x77Fu
 
 static void send(co_node *node, const co_frame *frame)
 {
     if (node->port.can_send(node->port.context, frame) != CO_OK) {
         node->err.tx_overflow++;
+        (void)co_emcy_raise(&node->emcy, CO_EMCY_CAN_OVERRUN, CO_EMCY_CODE_CAN_OVERRUN, node->err.tx_overflow);
     }
 }
 
-static void configure_tpdos(co_node *node)
+/* The SDO server's sender: a refused block segment is sent again, not lost. */
+static int sdo_send(void *context, const co_frame *frame)
 {
-    for (uint8_t i = 0; i < node->tpdo_count; i++) {
-        if (co_tpdo_configure(&node->tpdo[i], node->od) != CO_OK) {
-            node->err.pdo_mapping++;
-        }
+    co_node *node = context;
+    int result = node->port.can_send(node->port.context, frame);
+    if (result != CO_OK) {
+        node->err.tx_retried++;
+    }
+    return result;
+}
+
+static void configure_tpdo(co_node *node, uint8_t i)
+{
+    if (co_tpdo_configure(&node->tpdo[i], node->od, node->od->comm->sync_counter_overflow) != CO_OK) {
+        node->err.pdo_mapping++;
+    }
+}
+
+static void configure_rpdo(co_node *node, uint8_t i)
+{
+    if (co_rpdo_configure(&node->rpdo[i], node->od) != CO_OK) {
+        node->err.pdo_mapping++;
+    }
+}
+
+static void configure_pdos(co_node *node)
+{
+    for (uint8_t i = 0; i < CO_PDO_COUNT; i++) {
+        configure_tpdo(node, i);
+        configure_rpdo(node, i);
     }
 }
 
@@ -28,9 +56,7 @@ static void set_state(co_node *node, co_nmt_state previous)
     if (current == previous) {
         return;
     }
-    if (current == CO_NMT_OPERATIONAL) {
-        configure_tpdos(node); /* restarts every TPDO's SYNC count */
-    }
+    configure_pdos(node); /* entering or leaving OPERATIONAL restarts every PDO */
     co_frame frame;
     if (co_heartbeat_process(&node->heartbeat, current, 0, NULL, &frame)) {
         send(node, &frame);
@@ -40,68 +66,89 @@ static void set_state(co_node *node, co_nmt_state previous)
     }
 }
 
-/* TPDO number (1..4) of a PDO parameter index, 0 if none. */
-static uint8_t tpdo_number(uint16_t index, uint16_t base)
-{
-    return ((index >= base) && (index < (base + CO_NODE_MAX_TPDO))) ? (uint8_t)(index - base + 1u) : 0u;
-}
-
 static uint32_t le32(const uint8_t *data, size_t length)
 {
     uint32_t value = 0;
-    for (size_t i = 0; i < length; i++) {
+    for (size_t i = 0; (i < length) && (i < 4u); i++) {
         value |= (uint32_t)data[i] << (8u * i);
     }
     return value;
 }
 
-/* CiA 301 rules the dictionary's min/max cannot express. */
+/* Which PDO parameter an index is: *number 0..3, *receive, *mapping; false if none. */
+static bool pdo_parameter(uint16_t index, uint8_t *number, bool *receive, bool *mapping)
+{
+    static const uint16_t bases[4] = {0x1400u, 0x1600u, 0x1800u, 0x1A00u};
+    for (uint8_t k = 0; k < 4u; k++) {
+        if ((index >= bases[k]) && (index < (uint16_t)(bases[k] + CO_PDO_COUNT))) {
+            *number = (uint8_t)(index - bases[k]);
+            *receive = k < 2u;
+            *mapping = (k % 2u) == 1u;
+            return true;
+        }
+    }
+    return false;
+}
+
+static int store_command(co_node *node, uint16_t index, uint8_t sub, uint32_t value)
+{
+    static const uint8_t areas[4] = {0u, CO_STORAGE_COMMUNICATION | CO_STORAGE_APPLICATION,
+                                     CO_STORAGE_COMMUNICATION, CO_STORAGE_APPLICATION};
+    uint8_t area = (sub < 4u) ? areas[sub] : 0u;
+    if (index == 0x1010u) {
+        if (value != CO_STORAGE_SAVE_SIGNATURE) {
+            return CO_ERR_STORE_SIGNATURE;
+        }
+        return (co_storage_save(node->od, &node->port, area) == CO_OK) ? CO_WRITE_HANDLED : CO_ERR_NV;
+    }
+    if (value != CO_STORAGE_RESTORE_SIGNATURE) {
+        return CO_ERR_STORE_SIGNATURE;
+    }
+    return (co_storage_invalidate(node->od, &node->port, area) == CO_OK) ? CO_WRITE_HANDLED : CO_ERR_NV;
+}
+
+/* CiA 301 rules the dictionary's type, length and min/max cannot express. */
 static int validate_write(void *context, const co_od_entry *entry, const uint8_t *data, size_t length)
 {
     co_node *node = context;
+    co_communication *comm = node->od->comm;
     uint32_t value = le32(data, length);
-    if ((entry->index == 0x1005u) && (entry->sub == 0u)) {
-        /* this node is a SYNC consumer only; 29-bit identifiers are not used */
-        return ((value & (CO_SYNC_GENERATE_BIT | COB_ID_EXTENDED_BITS)) != 0u) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
+    uint8_t number = 0;
+    bool receive = false;
+    bool mapping = false;
+    switch (entry->index) {
+    case 0x1003u: /* only 0 may be written: clear the history */
+        if (value != 0u) {
+            return CO_ERR_OD_VALUE_INVALID;
+        }
+        memset(comm->error_field, 0, sizeof comm->error_field);
+        comm->error_count = 0;
+        return CO_WRITE_HANDLED;
+    case 0x1005u: /* a SYNC consumer only; 11-bit identifiers */
+        return ((value & (CO_SYNC_GENERATE_BIT | CO_PDO_COB_ID_RESERVED_BITS)) != 0u) ? CO_ERR_OD_VALUE_INVALID
+                                                                                       : CO_OK;
+    case 0x1010u:
+    case 0x1011u:
+        return store_command(node, entry->index, entry->sub, value);
+    case 0x1012u: /* TIME consumer only */
+        return ((value & (CO_TIME_PRODUCER_BIT | 0x3FFFF800u)) != 0u) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
+    case 0x1014u:
+        return ((value & 0x7FFFF800u) != 0u) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
+    case 0x1016u:
+        return co_hb_consumer_conflicts(&node->heartbeat_consumer, entry->sub, value) ? CO_ERR_INCOMPATIBLE : CO_OK;
+    case 0x1019u:
+        if (comm->communication_cycle_period_us != 0u) {
+            return CO_ERR_DEVICE_STATE;
+        }
+        return ((value == 1u) || (value > 240u)) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
+    default:
+        break;
     }
-    uint8_t number = tpdo_number(entry->index, 0x1800u);
-    if ((number != 0u) && (number <= node->tpdo_count)) {
-        const co_tpdo *tpdo = &node->tpdo[number - 1u];
-        if (entry->sub == 1u) {
-            uint32_t current = *tpdo->cob_id;
-            bool current_valid = (current & CO_PDO_COB_ID_INVALID_BIT) == 0u;
-            bool next_valid = (value & CO_PDO_COB_ID_INVALID_BIT) == 0u;
-            if ((value & COB_ID_EXTENDED_BITS) != 0u) {
-                return CO_ERR_OD_VALUE_INVALID;
-            }
-            /* CiA 301 §7.5.2.35: the identifier may change only while the PDO is invalid */
-            if (current_valid && next_valid && ((value & 0x7FFu) != (current & 0x7FFu))) {
-                return CO_ERR_OD_VALUE_INVALID;
-            }
-        }
-        if ((entry->sub == 2u) && ((value < 1u) || (value > 240u))) {
-            return CO_ERR_OD_VALUE_INVALID; /* only synchronous types 1..240 in this milestone */
-        }
-        return CO_OK;
-    }
-    number = tpdo_number(entry->index, 0x1A00u);
-    if ((number != 0u) && (number <= node->tpdo_count)) {
-        const co_tpdo *tpdo = &node->tpdo[number - 1u];
-        uint32_t words[CO_TPDO_MAX_MAPPED];
-        uint8_t count = (entry->sub == 0u) ? (uint8_t)value : *tpdo->mapped_count;
-        if (count > CO_TPDO_MAX_MAPPED) {
-            return CO_ERR_OD_VALUE_HIGH;
-        }
-        for (uint8_t i = 0; i < count; i++) {
-            if (tpdo->mapping[i] == NULL) {
-                return CO_ERR_OD_VALUE_HIGH;
-            }
-            words[i] = ((entry->sub != 0u) && (entry->sub == (uint8_t)(i + 1u))) ? value : *tpdo->mapping[i];
-        }
-        if ((entry->sub != 0u) && (entry->sub > count) && (co_tpdo_check_mapping(node->od, &value, 1) != CO_OK)) {
-            return CO_ERR_PDO_MAPPING;
-        }
-        return co_tpdo_check_mapping(node->od, words, count);
+    if (pdo_parameter(entry->index, &number, &receive, &mapping)) {
+        const co_pdo_communication *communication =
+            receive ? &comm->rpdo_communication[number] : &comm->tpdo_communication[number];
+        const co_pdo_mapping *map = receive ? &comm->rpdo_mapping[number] : &comm->tpdo_mapping[number];
+        return co_pdo_validate(node->od, communication, map, receive, mapping, entry->sub, value);
     }
     return CO_OK;
 }
@@ -109,44 +156,52 @@ static int validate_write(void *context, const co_od_entry *entry, const uint8_t
 static void written(void *context, const co_od_entry *entry)
 {
     co_node *node = context;
-    uint8_t number = tpdo_number(entry->index, 0x1800u);
-    if (number == 0u) {
-        number = tpdo_number(entry->index, 0x1A00u);
+    uint8_t number = 0;
+    bool receive = false;
+    bool mapping = false;
+    if (entry->index == 0x1013u) {
+        co_time_written(&node->time, node->frame_time_us);
+    } else if (pdo_parameter(entry->index, &number, &receive, &mapping)) {
+        if (receive) {
+            configure_rpdo(node, number);
+        } else {
+            configure_tpdo(node, number);
+        }
     }
-    if ((number != 0u) && (number <= node->tpdo_count) &&
-        (co_tpdo_configure(&node->tpdo[number - 1u], node->od) != CO_OK)) {
-        node->err.pdo_mapping++;
+}
+
+static int before_read(void *context, const co_od_entry *entry)
+{
+    co_node *node = context;
+    if (entry->index == 0x1013u) {
+        co_time_latch(&node->time, node->frame_time_us);
+    } else if ((entry->index == 0x1003u) && (entry->sub > node->od->comm->error_count)) {
+        return CO_ERR_NO_DATA;
     }
+    return CO_OK;
 }
 
 static void reset_communication(co_node *node)
 {
     const co_od *od = node->od;
-    co_od_restore_defaults(od, COMMUNICATION_FIRST, COMMUNICATION_LAST);
+    co_communication *comm = od->comm;
     uint8_t node_id = node->nmt.node_id;
+    co_od_restore_defaults(od, COMMUNICATION_FIRST, COMMUNICATION_LAST, node_id);
+    (void)co_storage_load(od, &node->port, CO_STORAGE_COMMUNICATION);
     (void)co_nmt_init(&node->nmt, node_id);
 
-    node->tpdo_count = 0;
-    for (uint8_t n = 1; n <= CO_NODE_MAX_TPDO; n++) {
-        co_tpdo *tpdo = &node->tpdo[n - 1u];
-        if (co_tpdo_init(tpdo, od, n) != CO_OK) {
-            break;
-        }
-        /* CiA 301 pre-defined connection set: the dictionary's default is the
-         * base (0x180, 0x280, ...); the node id is added here. */
-        uint32_t *cob_id = co_od_variable(od, (uint16_t)(0x1800u + n - 1u), 1, CO_OD_UNSIGNED32);
-        if ((*cob_id & 0x7Fu) == 0u) {
-            *cob_id += node_id;
-        }
-        node->tpdo_count = n;
+    for (uint8_t i = 0; i < CO_PDO_COUNT; i++) {
+        co_tpdo_init(&node->tpdo[i], &comm->tpdo_communication[i], &comm->tpdo_mapping[i]);
+        co_rpdo_init(&node->rpdo[i], &comm->rpdo_communication[i], &comm->rpdo_mapping[i]);
     }
-    configure_tpdos(node);
-
-    co_sdo_server_hooks sdo_hooks = {node, validate_write, written};
+    configure_pdos(node);
+    co_sdo_server_hooks sdo_hooks = {node, before_read, validate_write, written, sdo_send};
     co_sdo_server_init(&node->sdo, od, node_id, sdo_hooks);
-    co_sync_init(&node->sync, co_od_variable(od, 0x1005, 0, CO_OD_UNSIGNED32));
-    co_heartbeat_init(&node->heartbeat, co_od_variable(od, 0x1017, 0, CO_OD_UNSIGNED16), node_id,
-                      CO_NMT_PRE_OPERATIONAL);
+    co_sync_init(&node->sync, comm);
+    co_time_init(&node->time, comm);
+    co_emcy_init(&node->emcy, comm);
+    co_hb_consumer_init(&node->heartbeat_consumer, comm->heartbeat_consumer);
+    co_heartbeat_init(&node->heartbeat, &comm->producer_heartbeat_time_ms, node_id, CO_NMT_PRE_OPERATIONAL);
 
     co_frame bootup = co_nmt_bootup_frame(&node->nmt);
     send(node, &bootup);
@@ -156,57 +211,138 @@ static void reset_communication(co_node *node)
     }
 }
 
-static void reset_node(co_node *node)
+static void reset_application(co_node *node)
 {
-    co_od_restore_defaults(node->od, APPLICATION_FIRST, APPLICATION_LAST);
-    if (node->hooks.on_reset_application != NULL) {
-        node->hooks.on_reset_application(node->hooks.context, node);
-    }
-    reset_communication(node);
+    co_od_restore_defaults(node->od, APPLICATION_FIRST, APPLICATION_LAST, node->nmt.node_id);
+    (void)co_storage_load(node->od, &node->port, CO_STORAGE_APPLICATION);
 }
 
 int co_node_init(co_node *node, const co_od *od, const co_port *port, const co_node_hooks *hooks,
                  uint8_t node_id)
 {
-    if ((node == NULL) || (od == NULL) || (port == NULL) || (port->can_send == NULL)) {
+    if ((node == NULL) || (od == NULL) || (od->comm == NULL) || (port == NULL) || (port->can_send == NULL)) {
         return CO_ERR_ARGUMENT;
     }
     co_nmt nmt;
     if (co_nmt_init(&nmt, node_id) != CO_OK) {
         return CO_ERR_ARGUMENT;
     }
+    memset(node, 0, sizeof *node);
     node->od = od;
     node->port = *port;
     if (hooks != NULL) {
         node->hooks = *hooks;
-    } else {
-        node->hooks = (co_node_hooks){0};
     }
     node->nmt = nmt;
-    node->err = (co_node_errors){0};
-    co_od_restore_defaults(od, APPLICATION_FIRST, APPLICATION_LAST);
+    reset_application(node);
     reset_communication(node);
     return CO_OK;
 }
 
+static void apply_rpdo(co_node *node, uint8_t i, const uint8_t *data)
+{
+    co_rpdo *rpdo = &node->rpdo[i];
+    node->err.rpdo_refused += co_rpdo_apply(rpdo, node->od, data);
+    for (uint8_t k = 0; k < rpdo->map.count; k++) {
+        if (node->od->entries[rpdo->map.entry[k]].index == 0x1013u) {
+            co_time_written(&node->time, node->frame_time_us);
+        }
+    }
+    if (node->events.on_rpdo != NULL) {
+        node->events.on_rpdo(node->hooks.context, node, (uint8_t)(i + 1u));
+    }
+}
+
 static void receive_sync(co_node *node, const co_frame *frame, co_time_us rx_time_us)
 {
-    int result = co_sync_receive(&node->sync, frame, rx_time_us);
-    if (result < 0) {
+    if (co_sync_receive(&node->sync, frame, rx_time_us) != CO_OK) {
         node->err.rx_malformed++;
+        (void)co_emcy_raise(&node->emcy, CO_EMCY_SYNC_LENGTH, CO_EMCY_CODE_SYNC_LENGTH, frame->length);
         return;
     }
+    (void)co_emcy_clear(&node->emcy, CO_EMCY_SYNC_LENGTH);
+    (void)co_emcy_clear(&node->emcy, CO_EMCY_SYNC_TIMEOUT);
+    co_time_latch(&node->time, rx_time_us);
     if (node->nmt.state != CO_NMT_OPERATIONAL) {
         return;
+    }
+    for (uint8_t i = 0; i < CO_PDO_COUNT; i++) {
+        if (co_rpdo_sync(&node->rpdo[i])) {
+            apply_rpdo(node, i, node->rpdo[i].buffer);
+        }
     }
     if (node->hooks.on_sync != NULL) {
         node->hooks.on_sync(node->hooks.context, node, node->sync.counter, node->sync.rx_time_us);
     }
-    for (uint8_t i = 0; i < node->tpdo_count; i++) {
+    for (uint8_t i = 0; i < CO_PDO_COUNT; i++) {
         co_frame pdo;
-        if (co_tpdo_sync(&node->tpdo[i], &pdo) == 1) {
+        if (co_tpdo_sync(&node->tpdo[i], node->od, node->sync.counter, &pdo)) {
             send(node, &pdo);
         }
+    }
+}
+
+static void receive_rpdo(co_node *node, uint8_t i, const co_frame *frame)
+{
+    int result = co_rpdo_receive(&node->rpdo[i], frame, co_sync_window_open(&node->sync));
+    if (result == CO_ERR_FRAME) {
+        node->err.rx_malformed++;
+        (void)co_emcy_raise(&node->emcy, CO_EMCY_RPDO_LENGTH, CO_EMCY_CODE_PDO_LENGTH,
+                            (uint32_t)(i + 1u) | ((uint32_t)frame->length << 8));
+        return;
+    }
+    (void)co_emcy_clear(&node->emcy, CO_EMCY_RPDO_LENGTH);
+    (void)co_emcy_clear(&node->emcy, CO_EMCY_RPDO_TIMEOUT);
+    if (node->rpdo[i].too_long) {
+        (void)co_emcy_raise(&node->emcy, CO_EMCY_RPDO_LENGTH_EXCEEDED, CO_EMCY_CODE_PDO_LENGTH_EXCEEDED,
+                            (uint32_t)(i + 1u) | ((uint32_t)frame->length << 8));
+    } else {
+        (void)co_emcy_clear(&node->emcy, CO_EMCY_RPDO_LENGTH_EXCEEDED);
+    }
+    if (result == CO_RPDO_APPLY) {
+        apply_rpdo(node, i, frame->data);
+    }
+}
+
+static void receive_heartbeat(co_node *node, const co_frame *frame)
+{
+    bool found = false;
+    int slot = co_hb_consumer_receive(&node->heartbeat_consumer, frame, &found);
+    if ((slot < 0) || !found) {
+        return;
+    }
+    if (node->heartbeat_consumer.lost == 0u) {
+        (void)co_emcy_clear(&node->emcy, CO_EMCY_HEARTBEAT);
+    }
+    if (node->events.on_heartbeat != NULL) {
+        node->events.on_heartbeat(node->hooks.context, node, (uint8_t)(frame->id - 0x700u), false);
+    }
+}
+
+static void receive_nmt(co_node *node, const co_frame *frame)
+{
+    co_nmt_event event;
+    co_nmt_state previous = node->nmt.state;
+    if (co_nmt_receive(&node->nmt, frame, &event) != CO_OK) {
+        node->err.rx_malformed++;
+        return;
+    }
+    switch (event) {
+    case CO_NMT_EVENT_STATE_CHANGED:
+        set_state(node, previous);
+        break;
+    case CO_NMT_EVENT_RESET_NODE:
+        reset_application(node);
+        if (node->hooks.on_reset_application != NULL) {
+            node->hooks.on_reset_application(node->hooks.context, node);
+        }
+        reset_communication(node);
+        break;
+    case CO_NMT_EVENT_RESET_COMMUNICATION:
+        reset_communication(node);
+        break;
+    case CO_NMT_EVENT_NONE:
+        break;
     }
 }
 
@@ -215,41 +351,38 @@ int co_node_receive(co_node *node, const co_frame *frame, co_time_us rx_time_us)
     if ((node == NULL) || (frame == NULL)) {
         return CO_ERR_ARGUMENT;
     }
-    if (frame->id == CO_NMT_COB_ID) {
-        co_nmt_event event;
-        co_nmt_state previous = node->nmt.state;
-        if (co_nmt_receive(&node->nmt, frame, &event) != CO_OK) {
-            node->err.rx_malformed++;
-            return CO_OK;
-        }
-        switch (event) {
-        case CO_NMT_EVENT_STATE_CHANGED:
-            set_state(node, previous);
-            break;
-        case CO_NMT_EVENT_RESET_NODE:
-            reset_node(node);
-            break;
-        case CO_NMT_EVENT_RESET_COMMUNICATION:
-            reset_communication(node);
-            break;
-        case CO_NMT_EVENT_NONE:
-            break;
-        }
+    node->frame_time_us = rx_time_us;
+    uint16_t id = frame->id;
+    if (id == CO_NMT_COB_ID) {
+        receive_nmt(node, frame);
         return CO_OK;
     }
-    if ((node->sync.cob_id != NULL) && (frame->id == (*node->sync.cob_id & CO_SYNC_COB_ID_MASK))) {
-        if (node->nmt.state != CO_NMT_STOPPED) {
-            receive_sync(node, frame, rx_time_us);
-        }
+    if ((id >= HEARTBEAT_FIRST) && (id <= HEARTBEAT_LAST)) {
+        receive_heartbeat(node, frame); /* NMT error control also runs while STOPPED */
         return CO_OK;
     }
-    if ((frame->id == node->sdo.rx_cob_id) && (node->nmt.state != CO_NMT_STOPPED)) {
-        co_frame response;
-        int result = co_sdo_server_receive(&node->sdo, frame, &response);
-        if (result == 1) {
-            send(node, &response);
-        } else if (result < 0) {
+    if (node->nmt.state == CO_NMT_STOPPED) {
+        return CO_OK;
+    }
+    if (co_sync_matches(&node->sync, id)) {
+        receive_sync(node, frame, rx_time_us);
+    } else if (id == node->sdo.rx_cob_id) {
+        if (co_sdo_server_receive(&node->sdo, frame) != CO_OK) {
             node->err.rx_malformed++;
+        }
+    } else if (co_time_matches(&node->time, id)) {
+        if (co_time_receive(&node->time, frame, rx_time_us) != CO_OK) {
+            node->err.rx_malformed++;
+        } else if (node->events.on_time != NULL) {
+            node->events.on_time(node->hooks.context, node, node->time.ms_after_midnight, node->time.days,
+                                rx_time_us);
+        }
+    } else if (node->nmt.state == CO_NMT_OPERATIONAL) {
+        for (uint8_t i = 0; i < CO_PDO_COUNT; i++) {
+            if (co_rpdo_matches(&node->rpdo[i], id)) {
+                receive_rpdo(node, i, frame);
+                break;
+            }
         }
     }
     return CO_OK;
@@ -259,15 +392,111 @@ void co_node_process(co_node *node, uint32_t elapsed_us, uint32_t *next_us)
 {
     uint32_t next = UINT32_MAX;
     co_frame frame;
-    if (co_heartbeat_process(&node->heartbeat, node->nmt.state, elapsed_us, &next, &frame)) {
+    co_nmt_state state = node->nmt.state;
+    if (co_heartbeat_process(&node->heartbeat, state, elapsed_us, &next, &frame)) {
         send(node, &frame);
+    }
+    uint8_t lost = co_hb_consumer_process(&node->heartbeat_consumer, elapsed_us, &next);
+    for (uint8_t slot = 0; slot < CO_HEARTBEAT_CONSUMERS; slot++) {
+        if ((lost & (1u << slot)) != 0u) {
+            uint8_t remote = co_hb_consumer_node(&node->heartbeat_consumer, slot);
+            (void)co_emcy_raise(&node->emcy, CO_EMCY_HEARTBEAT, CO_EMCY_CODE_HEARTBEAT, remote);
+            if (node->events.on_heartbeat != NULL) {
+                node->events.on_heartbeat(node->hooks.context, node, remote, true);
+            }
+        }
+    }
+    co_sdo_server_process(&node->sdo, elapsed_us, &next);
+    if (co_sync_process(&node->sync, elapsed_us, &next) && (state == CO_NMT_OPERATIONAL)) {
+        (void)co_emcy_raise(&node->emcy, CO_EMCY_SYNC_TIMEOUT, CO_EMCY_CODE_COMMUNICATION, 0);
+    }
+    if (state == CO_NMT_OPERATIONAL) {
+        for (uint8_t i = 0; i < CO_PDO_COUNT; i++) {
+            if (co_tpdo_process(&node->tpdo[i], node->od, elapsed_us, &next, &frame)) {
+                send(node, &frame);
+            }
+            if (co_rpdo_process(&node->rpdo[i], elapsed_us, &next)) {
+                (void)co_emcy_raise(&node->emcy, CO_EMCY_RPDO_TIMEOUT, CO_EMCY_CODE_RPDO_TIMEOUT, (uint32_t)i + 1u);
+            }
+        }
+    }
+    if (co_emcy_active(&node->emcy, CO_EMCY_CAN_OVERRUN) && (node->emcy.count == 0u)) {
+        (void)co_emcy_clear(&node->emcy, CO_EMCY_CAN_OVERRUN); /* the queue drained: frames go out again */
+    }
+    while (co_emcy_process(&node->emcy, state != CO_NMT_STOPPED, elapsed_us, &next, &frame)) {
+        elapsed_us = 0;
+        if (co_pdo_cob_id_valid(node->od->comm->emcy_cob_id)) {
+            send(node, &frame);
+        }
     }
     if (next_us != NULL) {
         *next_us = next;
     }
 }
 
+void co_node_set_events(co_node *node, const co_node_events *events)
+{
+    if (events != NULL) {
+        node->events = *events;
+    } else {
+        memset(&node->events, 0, sizeof node->events);
+    }
+}
+
 co_nmt_state co_node_state(const co_node *node)
 {
     return node->nmt.state;
+}
+
+int co_node_tpdo_request(co_node *node, uint8_t number)
+{
+    if ((node == NULL) || (number < 1u) || (number > CO_PDO_COUNT)) {
+        return CO_ERR_ARGUMENT;
+    }
+    co_tpdo *tpdo = &node->tpdo[number - 1u];
+    if ((node->nmt.state != CO_NMT_OPERATIONAL) || !tpdo->valid) {
+        return CO_ERR_DEVICE_STATE;
+    }
+    tpdo->requested = true;
+    co_frame frame;
+    if (co_tpdo_process(tpdo, node->od, 0, NULL, &frame)) {
+        send(node, &frame);
+    }
+    return CO_OK;
+}
+
+int co_node_emcy_raise(co_node *node, uint8_t condition, uint16_t code, uint32_t info)
+{
+    return co_emcy_raise(&node->emcy, condition, code, info);
+}
+
+int co_node_emcy_clear(co_node *node, uint8_t condition)
+{
+    return co_emcy_clear(&node->emcy, condition);
+}
+
+size_t co_node_rx_ids(const co_node *node, uint16_t *ids, size_t capacity)
+{
+    uint16_t all[CO_NODE_MAX_RX_IDS];
+    size_t count = 0;
+    all[count++] = CO_NMT_COB_ID;
+    all[count++] = (uint16_t)(node->od->comm->sync_cob_id & CO_SYNC_COB_ID_MASK);
+    all[count++] = node->sdo.rx_cob_id;
+    if ((node->od->comm->time_cob_id & CO_TIME_CONSUMER_BIT) != 0u) {
+        all[count++] = (uint16_t)(node->od->comm->time_cob_id & 0x7FFu);
+    }
+    for (uint8_t i = 0; i < CO_PDO_COUNT; i++) {
+        if (node->rpdo[i].valid) {
+            all[count++] = (uint16_t)(node->rpdo[i].communication->cob_id & 0x7FFu);
+        }
+    }
+    for (uint8_t slot = 0; slot < CO_HEARTBEAT_CONSUMERS; slot++) {
+        uint8_t remote = co_hb_consumer_node(&node->heartbeat_consumer, slot);
+        if (remote != 0u) {
+            all[count++] = (uint16_t)(0x700u + remote);
+        }
+    }
+    size_t written_count = (count < capacity) ? count : capacity;
+    memcpy(ids, all, written_count * sizeof ids[0]);
+    return written_count;
 }

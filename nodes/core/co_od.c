@@ -33,18 +33,15 @@ int co_od_find(const co_od *od, uint16_t index, uint8_t sub, const co_od_entry *
     return CO_ERR_OD_NO_OBJECT;
 }
 
-static bool is_string(uint8_t type)
+bool co_od_is_bytes(const co_od_entry *entry)
 {
-    return (type == CO_OD_VISIBLE_STRING) || (type == CO_OD_OCTET_STRING);
+    return (entry->type == CO_OD_VISIBLE_STRING) || (entry->type == CO_OD_OCTET_STRING) ||
+           (entry->type == CO_OD_DOMAIN);
 }
 
-void *co_od_variable(const co_od *od, uint16_t index, uint8_t sub, enum co_od_type type)
+uint16_t co_od_position(const co_od *od, const co_od_entry *entry)
 {
-    const co_od_entry *entry = NULL;
-    if ((co_od_find(od, index, sub, &entry) != CO_OK) || (entry->type != (uint8_t)type)) {
-        return NULL;
-    }
-    return entry->data;
+    return (uint16_t)(entry - od->entries);
 }
 
 /* Native value of a numeric entry as raw bits (integers and reals alike). */
@@ -76,7 +73,7 @@ int co_od_read(const co_od_entry *entry, uint8_t *buffer, size_t capacity, size_
     if (capacity < entry->size) {
         return CO_ERR_OD_LENGTH;
     }
-    if (is_string(entry->type)) {
+    if (co_od_is_bytes(entry)) {
         memcpy(buffer, entry->data, entry->size);
     } else {
         uint64_t bits = load_native(entry->data, entry->size);
@@ -139,17 +136,20 @@ static bool is_nan(uint8_t type, uint64_t bits)
     return false;
 }
 
-int co_od_write(const co_od_entry *entry, const uint8_t *data, size_t length)
+int co_od_write(const co_od *od, const co_od_entry *entry, const uint8_t *data, size_t length)
 {
-    if ((entry == NULL) || ((data == NULL) && (length > 0u))) {
+    if ((od == NULL) || (entry == NULL) || ((data == NULL) && (length > 0u))) {
         return CO_ERR_ARGUMENT;
+    }
+    if (co_od_is_bytes(entry)) {
+        if (length != entry->size) {
+            return (length > entry->size) ? CO_ERR_OD_LENGTH_HIGH : CO_ERR_OD_LENGTH_LOW;
+        }
+        memcpy(entry->data, data, length);
+        return CO_OK;
     }
     if (length != entry->size) {
         return CO_ERR_OD_LENGTH;
-    }
-    if (is_string(entry->type)) {
-        memcpy(entry->data, data, length);
-        return CO_OK;
     }
     uint64_t bits = 0;
     for (size_t i = 0; i < length; i++) {
@@ -158,13 +158,14 @@ int co_od_write(const co_od_entry *entry, const uint8_t *data, size_t length)
     if (is_nan(entry->type, bits) || ((entry->type == CO_OD_BOOLEAN) && (bits > 1u))) {
         return CO_ERR_OD_VALUE_INVALID;
     }
-    if (entry->limits != NULL) {
-        if ((entry->limits->min != NULL) &&
-            (compare(entry->type, entry->size, bits, load_native(entry->limits->min, entry->size)) < 0)) {
+    if ((entry->limits != 0u) && (od->limits != NULL)) {
+        const co_od_limits *limits = &od->limits[entry->limits - 1u];
+        if ((limits->min != NULL) &&
+            (compare(entry->type, entry->size, bits, load_native(limits->min, entry->size)) < 0)) {
             return CO_ERR_OD_VALUE_LOW;
         }
-        if ((entry->limits->max != NULL) &&
-            (compare(entry->type, entry->size, bits, load_native(entry->limits->max, entry->size)) > 0)) {
+        if ((limits->max != NULL) &&
+            (compare(entry->type, entry->size, bits, load_native(limits->max, entry->size)) > 0)) {
             return CO_ERR_OD_VALUE_HIGH;
         }
     }
@@ -172,7 +173,7 @@ int co_od_write(const co_od_entry *entry, const uint8_t *data, size_t length)
     return CO_OK;
 }
 
-void co_od_restore_defaults(const co_od *od, uint16_t first_index, uint16_t last_index)
+void co_od_restore_defaults(const co_od *od, uint16_t first_index, uint16_t last_index, uint8_t node_id)
 {
     if ((od == NULL) || (od->defaults == NULL)) {
         return;
@@ -183,9 +184,12 @@ void co_od_restore_defaults(const co_od *od, uint16_t first_index, uint16_t last
             ((entry->attributes & CO_OD_CONSTANT) != 0u)) {
             continue;
         }
-        /* Every entry points into od->ram; its default sits at the same
-         * offset in od->defaults (both are the same generated struct type). */
+        /* Every non-constant entry points into od->ram; its default sits at
+         * the same offset in od->defaults (both are the same generated struct). */
         size_t offset = (size_t)((const uint8_t *)entry->data - (const uint8_t *)od->ram);
         memcpy(entry->data, (const uint8_t *)od->defaults + offset, entry->size);
+        if ((entry->attributes & CO_OD_NODE_ID) != 0u) {
+            store_native(entry->data, entry->size, load_native(entry->data, entry->size) + node_id);
+        }
     }
 }

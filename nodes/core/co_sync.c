@@ -1,23 +1,51 @@
 #include "co_sync.h"
 
-void co_sync_init(co_sync *sync, const uint32_t *cob_id)
+#include <string.h>
+
+void co_sync_init(co_sync *sync, const co_communication *communication)
 {
-    sync->cob_id = cob_id;
-    sync->counter = 0;
-    sync->rx_time_us = 0;
-    sync->received = 0;
+    memset(sync, 0, sizeof *sync);
+    sync->communication = communication;
+}
+
+bool co_sync_matches(const co_sync *sync, uint16_t id)
+{
+    return id == (uint16_t)(sync->communication->sync_cob_id & CO_SYNC_COB_ID_MASK);
 }
 
 int co_sync_receive(co_sync *sync, const co_frame *frame, co_time_us rx_time_us)
 {
-    if ((sync->cob_id == NULL) || (frame->id != (*sync->cob_id & CO_SYNC_COB_ID_MASK))) {
-        return 0;
-    }
     if (frame->length > 1u) {
         return CO_ERR_FRAME;
     }
     sync->counter = (frame->length == 1u) ? frame->data[0] : 0u;
     sync->rx_time_us = rx_time_us;
+    sync->since_us = 0;
+    sync->seen = true;
     sync->received++;
-    return 1;
+    return CO_OK;
+}
+
+bool co_sync_window_open(const co_sync *sync)
+{
+    uint32_t window = sync->communication->synchronous_window_us;
+    return (window == 0u) || (sync->since_us < window);
+}
+
+bool co_sync_process(co_sync *sync, uint32_t elapsed_us, uint32_t *next_us)
+{
+    uint32_t before = sync->since_us;
+    sync->since_us = (elapsed_us > (UINT32_MAX - before)) ? UINT32_MAX : (before + elapsed_us);
+    uint32_t period = sync->communication->communication_cycle_period_us;
+    if ((period == 0u) || !sync->seen) {
+        return false;
+    }
+    uint32_t limit = (period > (UINT32_MAX / 3u) * 2u) ? UINT32_MAX : (period + (period / 2u));
+    if ((before < limit) && (sync->since_us >= limit)) {
+        return true;
+    }
+    if ((sync->since_us < limit) && (next_us != NULL) && ((limit - sync->since_us) < *next_us)) {
+        *next_us = limit - sync->since_us;
+    }
+    return false;
 }

@@ -1,65 +1,61 @@
 /*
- * ORAC CANopen core: synchronous transmit PDOs (CiA 301 §7.2.2,
- * communication parameter 0x1800+n-1, mapping parameter 0x1A00+n-1).
+ * ORAC CANopen core: transmit PDOs (CiA 301 §7.2.2; 0x1800+n-1, 0x1A00+n-1).
  *
- * Transmission types 1..240 are supported: the TPDO goes out at every Nth
- * SYNC, N = transmission type, counted from entering OPERATIONAL. Other types
- * (0 acyclic, 252..255 RTR/event) are refused by the SDO validation in
- * co_node and come with the event-driven PDOs of the next milestone.
- * COB-ID bit 31 set = PDO not valid (not sent).
- *
- * The mapping is resolved to entry pointers by co_tpdo_configure() (at reset
- * communication, on entering OPERATIONAL and after an SDO write to the PDO's
- * parameters), so a SYNC costs only copying the mapped bytes.
+ * Transmission types:
+ *   0        acyclic synchronous: at the next SYNC after the application
+ *            asked for it (co_node_tpdo_request)
+ *   1..240   synchronous: at every Nth SYNC, counted from entering
+ *            OPERATIONAL or, with a SYNC start value (sub 6) and a SYNC
+ *            counter (0x1019 > 1), from the SYNC whose counter equals it
+ *   254, 255 event-driven: when the application asks for it and when the
+ *            event timer (sub 5, ms) expires, never sooner than the inhibit
+ *            time (sub 3, 100 us) after the previous transmission
+ * Synchronous TPDOs are built and sent inside the SYNC reception (after the
+ * application's on_sync sampled), so the latency is the stack's own, not a
+ * timer tick. COB-ID bit 31 set = not valid (not sent).
  */
 #ifndef ORAC_CO_TPDO_H
 #define ORAC_CO_TPDO_H
 
-#include "co_od.h"
-
-#define CO_TPDO_MAX_MAPPED 8u
-#define CO_PDO_COB_ID_INVALID_BIT 0x80000000u
+#include "co_pdo.h"
 
 typedef struct co_tpdo {
-    uint8_t number;                       /* 1..4 */
-    const uint32_t *cob_id;               /* 0x1800+n-1 sub 1 */
-    const uint8_t *transmission_type;     /* 0x1800+n-1 sub 2 */
-    const uint8_t *mapped_count;          /* 0x1A00+n-1 sub 0 */
-    const uint32_t *mapping[CO_TPDO_MAX_MAPPED]; /* 0x1A00+n-1 sub 1..8, NULL where absent */
-    const co_od_entry *mapped[CO_TPDO_MAX_MAPPED]; /* resolved by co_tpdo_configure */
-    uint8_t resolved_count;
-    uint8_t length;                       /* bytes of the resolved mapping */
-    uint8_t sync_count;                   /* SYNCs since the last transmission */
-    bool mapping_valid;
+    co_pdo_communication *communication;
+    co_pdo_mapping *mapping;
+    co_pdo_map map;
+    uint32_t inhibit_us;   /* left of the inhibit time */
+    uint32_t event_us;     /* left of the event timer */
+    uint8_t sync_count;    /* SYNCs since the last transmission */
+    bool valid;            /* COB-ID valid and mapping resolved */
+    bool requested;        /* the application asked for a transmission */
+    bool waiting_start;    /* the SYNC start value has not been seen yet */
 } co_tpdo;
 
-/*
- * Bind TPDO `number` (1..4) to its parameters in `od`.
- * Fails with CO_ERR_OD_NO_OBJECT when 0x1800+n-1 sub 1/2 or 0x1A00+n-1 sub 0
- * is missing or has the wrong type. Cost: O(log n) per parameter.
- */
-int co_tpdo_init(co_tpdo *tpdo, const co_od *od, uint8_t number);
+/* Bind to the parameters in the communication area. Cost: O(1). */
+void co_tpdo_init(co_tpdo *tpdo, co_pdo_communication *communication, co_pdo_mapping *mapping);
 
 /*
- * Resolve the mapping (entries exist, are PDO-mappable, each mapped length
- * equals the entry's bit size, total <= 64 bits) and restart the SYNC count.
- * Returns CO_OK, or CO_ERR_PDO_MAPPING (the PDO is then not sent until a valid
- * mapping is configured). Cost: O(mapped x log n).
+ * Resolve the mapping and restart the counters and timers (at reset, on
+ * entering OPERATIONAL and after an SDO write to the PDO's parameters).
+ * Returns CO_OK, or the co_pdo_resolve error (the PDO is then silent).
  */
-int co_tpdo_configure(co_tpdo *tpdo, const co_od *od);
+int co_tpdo_configure(co_tpdo *tpdo, const co_od *od, uint8_t sync_counter_overflow);
+
+/* Build the frame from the current values of the mapped entries. Cost: O(mapped bytes). */
+void co_tpdo_build(const co_tpdo *tpdo, const co_od *od, co_frame *frame);
 
 /*
- * Check a mapping of `count` objects given as 32-bit mapping words without
- * applying it (for SDO write validation). Returns CO_OK or CO_ERR_PDO_MAPPING.
+ * Count one SYNC (counter 0 when the SYNC had none). Returns true and fills
+ * *frame when this TPDO is due now. Call while OPERATIONAL only. Cost: O(1)
+ * plus co_tpdo_build when due.
  */
-int co_tpdo_check_mapping(const co_od *od, const uint32_t *words, uint8_t count);
+bool co_tpdo_sync(co_tpdo *tpdo, const co_od *od, uint8_t counter, co_frame *frame);
 
 /*
- * Count one SYNC. When this TPDO is due (valid COB-ID, synchronous type, valid
- * mapping, N SYNCs counted), fill *frame from the current values of the mapped
- * entries and return 1; else return 0. Call while OPERATIONAL only.
- * Cost: O(mapped bytes). Memory: none.
+ * Advance the inhibit and event timers of an event-driven TPDO by elapsed_us.
+ * Returns true and fills *frame when it is due; lowers *next_us to when it
+ * needs to run again. Cost: O(1) plus co_tpdo_build when due.
  */
-int co_tpdo_sync(co_tpdo *tpdo, co_frame *frame);
+bool co_tpdo_process(co_tpdo *tpdo, const co_od *od, uint32_t elapsed_us, uint32_t *next_us, co_frame *frame);
 
 #endif /* ORAC_CO_TPDO_H */

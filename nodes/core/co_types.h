@@ -29,8 +29,21 @@ enum co_result {
     CO_ERR_PDO_MAPPING = -11,    /* mapping names a missing/unmappable entry or exceeds 8 bytes */
     CO_ERR_TX_FULL = -12,        /* the port could not queue a frame */
     CO_ERR_NV = -13,             /* non-volatile storage failed or is absent */
-    CO_ERR_FRAME = -14           /* a received frame is malformed (wrong length) */
+    CO_ERR_FRAME = -14,          /* a received frame is malformed (wrong length) */
+    CO_ERR_OD_NOT_MAPPABLE = -15,/* a mapping names a missing entry or one that cannot be mapped */
+    CO_ERR_PDO_LENGTH = -16,     /* the mapped objects would exceed 8 bytes */
+    CO_ERR_OD_LENGTH_HIGH = -17, /* more data than the entry holds (strings, domains) */
+    CO_ERR_OD_LENGTH_LOW = -18,  /* less data than the entry holds (strings, domains) */
+    CO_ERR_STORE_SIGNATURE = -19,/* 0x1010/0x1011 written without the "save"/"load" signature */
+    CO_ERR_DEVICE_STATE = -20,   /* refused in the present state (e.g. PDO valid, 0x1006 running) */
+    CO_ERR_NO_DATA = -21         /* nothing to read (e.g. 0x1003 beyond the number of errors) */
 };
+
+/* The one "general parameter incompatibility" (0x06040043) code, by its CiA name. */
+#define CO_ERR_INCOMPATIBLE CO_ERR_PDO_MAPPING
+
+/* A write hook's "accepted, and already handled: do not store the value". */
+#define CO_WRITE_HANDLED 1
 
 /* A classic CAN frame with an 11-bit identifier (CANopen CiA 301 uses no other). */
 typedef struct co_frame {

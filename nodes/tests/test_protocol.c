@@ -113,11 +113,12 @@ static void test_od(void)
 {
     const co_od *od = &od_seat_dictionary;
     const co_od_entry *entry = NULL;
+    co_od_restore_defaults(od, 0x1000, 0x9FFF, NODE_ID); /* the RAM is zero until a node restores it */
     CHECK_EQ(co_od_find(od, 0x1018, 1, &entry), CO_OK);
     CHECK_EQ(entry->type, CO_OD_UNSIGNED32);
-    CHECK(entry->data == &od_seat.ram.identity_object.vendor_id);
+    CHECK(entry->data == &od_seat.ram.comm.identity[0]);
     CHECK_EQ(co_od_find(od, 0x1018, 9, &entry), CO_ERR_OD_NO_SUB);
-    CHECK_EQ(co_od_find(od, 0x1019, 0, &entry), CO_ERR_OD_NO_OBJECT);
+    CHECK_EQ(co_od_find(od, 0x1020, 0, &entry), CO_ERR_OD_NO_OBJECT);
     CHECK_EQ(co_od_find(od, 0x0FFF, 0, &entry), CO_ERR_OD_NO_OBJECT);
     CHECK_EQ(co_od_find(od, 0x2100, 6, &entry), CO_OK);
     /* entries are sorted: every one is found by binary search */
@@ -137,22 +138,22 @@ static void test_od(void)
     CHECK_EQ(co_od_find(od, 0x2100, 2, &entry), CO_OK);
     uint32_t bits = float_bits(200.0f);
     memcpy(bytes, &bits, 4);
-    CHECK_EQ(co_od_write(entry, bytes, 4), CO_ERR_OD_VALUE_HIGH);
+    CHECK_EQ(co_od_write(od, entry, bytes, 4), CO_ERR_OD_VALUE_HIGH);
     bits = float_bits(0.001f);
     memcpy(bytes, &bits, 4);
-    CHECK_EQ(co_od_write(entry, bytes, 4), CO_ERR_OD_VALUE_LOW);
+    CHECK_EQ(co_od_write(od, entry, bytes, 4), CO_ERR_OD_VALUE_LOW);
     bits = 0x7FC00000u; /* NaN */
     memcpy(bytes, &bits, 4);
-    CHECK_EQ(co_od_write(entry, bytes, 4), CO_ERR_OD_VALUE_INVALID);
+    CHECK_EQ(co_od_write(od, entry, bytes, 4), CO_ERR_OD_VALUE_INVALID);
     bits = float_bits(2.5f);
     memcpy(bytes, &bits, 4);
-    CHECK_EQ(co_od_write(entry, bytes, 3), CO_ERR_OD_LENGTH);
-    CHECK_EQ(co_od_write(entry, bytes, 4), CO_OK);
+    CHECK_EQ(co_od_write(od, entry, bytes, 3), CO_ERR_OD_LENGTH);
+    CHECK_EQ(co_od_write(od, entry, bytes, 4), CO_OK);
     CHECK(od_seat.ram.seat_filter_configuration.natural_frequency == 2.5f);
-    co_od_restore_defaults(od, 0x2000, 0x9FFF);
+    co_od_restore_defaults(od, 0x2000, 0x9FFF, NODE_ID);
     CHECK(od_seat.ram.seat_filter_configuration.natural_frequency == 4.0f);
-    CHECK(co_od_variable(od, 0x1017, 0, CO_OD_UNSIGNED16) == &od_seat.ram.producer_heartbeat_time);
-    CHECK(co_od_variable(od, 0x1017, 0, CO_OD_UNSIGNED32) == NULL);
+    CHECK_EQ(co_od_find(od, 0x1017, 0, &entry), CO_OK);
+    CHECK(entry->data == &od_seat.ram.comm.producer_heartbeat_time_ms);
 }
 
 static void test_bootup_and_nmt(void)
@@ -164,8 +165,8 @@ static void test_bootup_and_nmt(void)
     CHECK_EQ(port.sent[0].data[0], 0x00);
     CHECK_EQ(co_node_state(&app.node), CO_NMT_PRE_OPERATIONAL);
     /* the pre-defined connection set: node id added to the TPDO COB-IDs */
-    CHECK_EQ(od_seat.ram.tpdo1_communication_parameter.cob_id_used_by_tpdo, 0x1A0);
-    CHECK_EQ(od_seat.ram.tpdo2_communication_parameter.cob_id_used_by_tpdo, 0x2A0);
+    CHECK_EQ(od_seat.ram.comm.tpdo_communication[0].cob_id, 0x1A0);
+    CHECK_EQ(od_seat.ram.comm.tpdo_communication[1].cob_id, 0x2A0);
 
     /* heartbeat every 1000 ms, nothing before */
     fake_port_clear(&port);
@@ -214,8 +215,8 @@ static void test_bootup_and_nmt(void)
     CHECK_EQ(port.count, 1);
     CHECK_EQ(port.sent[0].id, 0x720);
     CHECK_EQ(port.sent[0].data[0], 0x00);
-    CHECK_EQ(od_seat.ram.producer_heartbeat_time, 1000);
-    CHECK_EQ(od_seat.ram.tpdo1_communication_parameter.cob_id_used_by_tpdo, 0x1A0);
+    CHECK_EQ(od_seat.ram.comm.producer_heartbeat_time_ms, 1000);
+    CHECK_EQ(od_seat.ram.comm.tpdo_communication[0].cob_id, 0x1A0);
     CHECK(od_seat.ram.seat_filter_configuration.natural_frequency == 2.0f);
     /* reset node: application defaults too */
     nmt(0x81, 0);
@@ -248,7 +249,6 @@ static void test_sdo(void)
     /* aborts */
     CHECK_EQ(upload(0x1234, 0, &value), 0x06020000u);      /* no object */
     CHECK_EQ(upload(0x1018, 7, &value), 0x06090011u);      /* no subindex */
-    CHECK_EQ(upload(0x1008, 0, &value), 0x06010000u);      /* 9-byte string: needs segmented */
     CHECK_EQ(download(0x1018, 1, 5, 4), 0x06010002u);      /* read-only */
     CHECK_EQ(download(0x1018, 0, 5, 1), 0x06010002u);      /* const */
     CHECK_EQ(download(0x2000, 3, 5, 2), 0x06010002u);      /* process data is ro */
@@ -256,23 +256,23 @@ static void test_sdo(void)
     CHECK_EQ(download(0x2100, 6, 50, 4), 0x06090032u);     /* below min 100 us */
     CHECK_EQ(download(0x2100, 6, 2000000, 4), 0x06090031u);/* above max */
     CHECK_EQ(download(0x2100, 2, 0x7FC00000u, 4), 0x06090030u); /* NaN */
-    CHECK_EQ(download(0x1800, 2, 0, 1), 0x06090030u);      /* acyclic type: not in this milestone */
+    CHECK_EQ(download(0x1800, 2, 241, 1), 0x06090030u);    /* reserved transmission type */
     CHECK_EQ(download(0x1800, 1, 0x1B0, 4), 0x06090030u);  /* COB-ID change while valid */
     CHECK_EQ(download(0x1005, 0, 0x40000080u, 4), 0x06090030u); /* SYNC producer bit */
-    CHECK_EQ(download(0x1A00, 1, 0x20000120u, 4), 0x06040043u); /* mapped length != entry length */
-    CHECK_EQ(download(0x1A00, 0, 9, 1), 0x06090031u);      /* more than 8 mapped objects */
+    CHECK_EQ(download(0x1A00, 1, 0x20000120u, 4), 0x06010000u); /* mapping while the PDO is valid */
+    CHECK_EQ(download(0x1A00, 0, 9, 1), 0x06010000u);      /* likewise */
 
-    /* command specifier and transfer types this milestone does not serve */
+    /* block upload with block size 0; unknown command specifier 7 */
     uint8_t block[8] = {0xA4, 0x18, 0x10, 1, 0, 0, 0, 0};
     co_frame response = sdo(block);
     CHECK_EQ(response.data[0], 0x80);
-    CHECK_EQ(u32(&response.data[4]), 0x05040001u);
+    CHECK_EQ(u32(&response.data[4]), 0x05040002u);
     uint8_t unknown[8] = {0xE0, 0x18, 0x10, 1, 0, 0, 0, 0};
     response = sdo(unknown);
     CHECK_EQ(u32(&response.data[4]), 0x05040001u);
     uint8_t segmented[8] = {0x21, 0x17, 0x10, 0, 2, 0, 0, 0};
     response = sdo(segmented);
-    CHECK_EQ(u32(&response.data[4]), 0x06010000u);
+    CHECK_EQ(response.data[0], 0x60); /* segmented download initiated; the abort below ends it */
     /* client abort: no response; short frame: ignored and counted */
     uint8_t abort_request[8] = {0x80, 0x18, 0x10, 1, 0, 0, 0, 0x08};
     fake_port_clear(&port);
@@ -285,7 +285,7 @@ static void test_sdo(void)
 
     /* successful writes: 1, 2 and 4 bytes, and size-not-indicated expedited */
     CHECK_EQ(download(0x1017, 0, 100, 2), 0);
-    CHECK_EQ(od_seat.ram.producer_heartbeat_time, 100);
+    CHECK_EQ(od_seat.ram.comm.producer_heartbeat_time_ms, 100);
     CHECK_EQ(download(0x2100, 6, 20000, 4), 0);
     CHECK_EQ(od_seat.ram.seat_filter_configuration.sample_period, 20000);
     CHECK_EQ(download(0x2100, 2, float_bits(1.0f), 4), 0);
@@ -293,7 +293,7 @@ static void test_sdo(void)
     uint8_t unsized[8] = {0x22, 0x17, 0x10, 0, 0xF4, 0x01, 0, 0};
     response = sdo(unsized);
     CHECK_EQ(response.data[0], 0x60);
-    CHECK_EQ(od_seat.ram.producer_heartbeat_time, 500);
+    CHECK_EQ(od_seat.ram.comm.producer_heartbeat_time_ms, 500);
     /* the heartbeat picks up a new period at once */
     fake_port_clear(&port);
     uint32_t next_us = 0;

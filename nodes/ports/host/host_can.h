@@ -10,7 +10,7 @@
 
 #include "co_types.h"
 
-#define HOST_CAN_MAX_FILTERS 8
+#define HOST_CAN_MAX_FILTERS 16
 
 typedef struct host_can {
     int socket_fd;

@@ -2,6 +2,7 @@
 
 #include <errno.h>
 #include <poll.h>
+#include <stdint.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -33,16 +34,17 @@ static const char *state_name(co_nmt_state state)
     return "?";
 }
 
-/* Keep the kernel filter to NMT, SYNC and our SDO request. */
-static void update_filter(co_node *node, host_can *can, uint16_t *current_sync_id)
+/* Keep the kernel filter to what the node listens to (co_node_rx_ids); update when that changes. */
+static void update_filter(co_node *node, host_can *can, uint16_t *current, size_t *current_count)
 {
-    uint16_t sync_id = (node->sync.cob_id != NULL) ? (uint16_t)(*node->sync.cob_id & CO_SYNC_COB_ID_MASK) : 0u;
-    if (sync_id == *current_sync_id) {
+    uint16_t ids[CO_NODE_MAX_RX_IDS];
+    size_t count = co_node_rx_ids(node, ids, CO_NODE_MAX_RX_IDS);
+    if ((count == *current_count) && (memcmp(ids, current, count * sizeof ids[0]) == 0)) {
         return;
     }
-    uint16_t ids[3] = {CO_NMT_COB_ID, sync_id, node->sdo.rx_cob_id};
-    if (host_can_set_filter(can, ids, 3) == CO_OK) {
-        *current_sync_id = sync_id;
+    if (host_can_set_filter(can, ids, count) == CO_OK) {
+        memcpy(current, ids, count * sizeof ids[0]);
+        *current_count = count;
     }
 }
 
@@ -56,7 +58,8 @@ int host_loop_run(co_node *node, host_can *can, const char *name, bool verbose)
     (void)sigaction(SIGINT, &action, NULL);
     (void)sigaction(SIGTERM, &action, NULL);
 
-    uint16_t filtered_sync_id = 0xFFFFu;
+    uint16_t filtered[CO_NODE_MAX_RX_IDS];
+    size_t filtered_count = SIZE_MAX;
     co_nmt_state reported = co_node_state(node);
     if (verbose) {
         fprintf(stderr, "%s: node %u %s\n", name, node->nmt.node_id, state_name(reported));
@@ -64,7 +67,7 @@ int host_loop_run(co_node *node, host_can *can, const char *name, bool verbose)
     co_time_us last_us = host_monotonic_us();
     int status = 0;
     while (!stop_requested) {
-        update_filter(node, can, &filtered_sync_id);
+        update_filter(node, can, filtered, &filtered_count);
         co_time_us now_us = host_monotonic_us();
         uint64_t elapsed = now_us - last_us;
         last_us = now_us;
@@ -113,8 +116,9 @@ int host_loop_run(co_node *node, host_can *can, const char *name, bool verbose)
         }
     }
     if (verbose) {
-        fprintf(stderr, "%s: exiting; tx_overflow=%u rx_malformed=%u pdo_mapping=%u\n", name,
-                (unsigned)node->err.tx_overflow, (unsigned)node->err.rx_malformed, (unsigned)node->err.pdo_mapping);
+        fprintf(stderr, "%s: exiting; tx_overflow=%u rx_malformed=%u pdo_mapping=%u emcy_lost=%u\n", name,
+                (unsigned)node->err.tx_overflow, (unsigned)node->err.rx_malformed, (unsigned)node->err.pdo_mapping,
+                (unsigned)node->emcy.lost);
     }
     return status;
 }
