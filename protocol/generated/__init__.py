@@ -5,15 +5,17 @@ Generated from protocol/nodes/*.toml by protocol/generate.py: do not edit.
 
 from protocol.generated.boat import TABLES as BOAT
 from protocol.generated.hr import TABLES as HR
+from protocol.generated.oarangle import TABLES as OARANGLE
 from protocol.generated.oarlock import TABLES as OARLOCK
 from protocol.generated.seat import TABLES as SEAT
 from protocol.tables import NodeTables
 
-__all__ = ['BOAT', 'BY_KIND', 'HR', 'OARLOCK', 'SEAT']
+__all__ = ['BOAT', 'BY_KIND', 'HR', 'OARANGLE', 'OARLOCK', 'SEAT']
 
 BY_KIND: dict[str, NodeTables] = {
     'boat': BOAT,
     'hr': HR,
+    'oarangle': OARANGLE,
     'oarlock': OARLOCK,
     'seat': SEAT,
 }

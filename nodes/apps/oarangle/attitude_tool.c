@@ -1,0 +1,213 @@
+/*
+ * orac-attitude-tool: the oar attitude estimator (core/estimators/attitude.h) on text vectors,
+ * for the numpy reference tests and the benchmark (orac bench attitude).
+ *
+ *   orac-attitude-tool [--base-weight W] [--constant C] [--fresh] [--starboard] [--qmethod]
+ *
+ * stdin: one sample per line, 12 numbers: loom magnetometer xyz, loom accelerometer xyz, rigger
+ * magnetometer xyz, rigger accelerometer xyz (calibrated, any consistent units).
+ * stdout: per line, 16 numbers: the rotation A (loom in rigger, row-major, 9), the accelerometer
+ * weight, the residual (rad), reset (0/1), sweep, tilt, feather (rad), status (0 ok, negative
+ * att_result code, the other columns then 0).
+ * --fresh resets the estimator before every line (independent samples: TRIAD start then two OLAE
+ * steps); otherwise each line is the next sample of one sequence.
+ * --qmethod runs the baseline instead: Davenport's q-method (the Wahba optimum, 4×4 symmetric
+ * eigenproblem by cyclic Jacobi) with the same weights; the benchmark compares their
+ * instructions per update under callgrind.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "estimators/attitude.h"
+
+/* Largest-eigenvalue eigenvector of a symmetric 4×4 matrix (cyclic Jacobi, to float precision). */
+static void jacobi_largest(float k[4][4], float vector[4])
+{
+    float v[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+    for (int sweep = 0; sweep < 12; sweep++) {
+        float off = 0.0f;
+        for (int p = 0; p < 4; p++) {
+            for (int q = p + 1; q < 4; q++) {
+                off += k[p][q] * k[p][q];
+            }
+        }
+        if (off < 1e-14f) {
+            break;
+        }
+        for (int p = 0; p < 4; p++) {
+            for (int q = p + 1; q < 4; q++) {
+                if (fabsf(k[p][q]) < 1e-12f) {
+                    continue;
+                }
+                float theta = (k[q][q] - k[p][p]) / (2.0f * k[p][q]);
+                float t = ((theta >= 0.0f) ? 1.0f : -1.0f) / (fabsf(theta) + sqrtf(theta * theta + 1.0f));
+                float c = 1.0f / sqrtf(t * t + 1.0f), s = t * c;
+                for (int r = 0; r < 4; r++) { /* K ← Jᵀ K J */
+                    float kp = k[r][p], kq = k[r][q];
+                    k[r][p] = c * kp - s * kq;
+                    k[r][q] = s * kp + c * kq;
+                }
+                for (int r = 0; r < 4; r++) {
+                    float kp = k[p][r], kq = k[q][r];
+                    k[p][r] = c * kp - s * kq;
+                    k[q][r] = s * kp + c * kq;
+                }
+                for (int r = 0; r < 4; r++) {
+                    float vp = v[r][p], vq = v[r][q];
+                    v[r][p] = c * vp - s * vq;
+                    v[r][q] = s * vp + c * vq;
+                }
+            }
+        }
+    }
+    int best = 0;
+    for (int i = 1; i < 4; i++) {
+        if (k[i][i] > k[best][best]) {
+            best = i;
+        }
+    }
+    for (int i = 0; i < 4; i++) {
+        vector[i] = v[i][best];
+    }
+}
+
+/* Davenport q-method: A maximising Σ w Rᵀ A r. Quaternion [w x y z] of A (R = A r). */
+static int qmethod(const att_settings *settings, const att_observation *o, float rotation[3][3], float *weight_out)
+{
+    const float *raw[2][2] = {{o->magnetometer_rigger, o->magnetometer_loom},
+                              {o->accelerometer_rigger, o->accelerometer_loom}};
+    float nr1 = sqrtf(o->accelerometer_loom[0] * o->accelerometer_loom[0] +
+                      o->accelerometer_loom[1] * o->accelerometer_loom[1] +
+                      o->accelerometer_loom[2] * o->accelerometer_loom[2]);
+    float nr2 = sqrtf(o->accelerometer_rigger[0] * o->accelerometer_rigger[0] +
+                      o->accelerometer_rigger[1] * o->accelerometer_rigger[1] +
+                      o->accelerometer_rigger[2] * o->accelerometer_rigger[2]);
+    float w[2] = {1.0f, att_accelerometer_weight(nr1, nr2, settings->accelerometer_weight_constant,
+                                                 settings->accelerometer_base_weight)};
+    float b[3][3] = {{0}};
+    for (int i = 0; i < 2; i++) {
+        float R[3], r[3], nR = 0.0f, nr = 0.0f;
+        for (int j = 0; j < 3; j++) {
+            nR += raw[i][0][j] * raw[i][0][j];
+            nr += raw[i][1][j] * raw[i][1][j];
+        }
+        nR = sqrtf(nR);
+        nr = sqrtf(nr);
+        if (!(nR > 0.0f) || !(nr > 0.0f)) {
+            return ATT_ERR_DEGENERATE;
+        }
+        for (int j = 0; j < 3; j++) {
+            R[j] = raw[i][0][j] / nR;
+            r[j] = raw[i][1][j] / nr;
+        }
+        for (int p = 0; p < 3; p++) {
+            for (int q = 0; q < 3; q++) {
+                b[p][q] += w[i] * R[p] * r[q];
+            }
+        }
+    }
+    float sigma = b[0][0] + b[1][1] + b[2][2];
+    float z[3] = {b[1][2] - b[2][1], b[2][0] - b[0][2], b[0][1] - b[1][0]};
+    float k[4][4];
+    k[0][0] = sigma;
+    for (int i = 0; i < 3; i++) {
+        k[0][i + 1] = z[i];
+        k[i + 1][0] = z[i];
+        for (int j = 0; j < 3; j++) {
+            k[i + 1][j + 1] = b[i][j] + b[j][i] - ((i == j) ? sigma : 0.0f);
+        }
+    }
+    float q[4];
+    jacobi_largest(k, q);
+    /* K's eigenvector is the quaternion of Aᵀ in the [w, v] convention of Shuster's q-method
+     * (attitude matrix maps reference to body); here A maps loom to rigger, B = Σ w R rᵀ, so the
+     * optimal A's quaternion is [q0, −q1, −q2, −q3]. */
+    float qw = q[0], qx = -q[1], qy = -q[2], qz = -q[3];
+    rotation[0][0] = qw * qw + qx * qx - qy * qy - qz * qz;
+    rotation[0][1] = 2.0f * (qx * qy - qw * qz);
+    rotation[0][2] = 2.0f * (qx * qz + qw * qy);
+    rotation[1][0] = 2.0f * (qx * qy + qw * qz);
+    rotation[1][1] = qw * qw - qx * qx + qy * qy - qz * qz;
+    rotation[1][2] = 2.0f * (qy * qz - qw * qx);
+    rotation[2][0] = 2.0f * (qx * qz - qw * qy);
+    rotation[2][1] = 2.0f * (qy * qz + qw * qx);
+    rotation[2][2] = qw * qw - qx * qx - qy * qy + qz * qz;
+    *weight_out = w[1];
+    return ATT_OK;
+}
+
+int main(int argc, char **argv)
+{
+    att_settings settings = {.accelerometer_base_weight = 1.0f, .accelerometer_weight_constant = 0.0f};
+    int fresh = 0, starboard = 0, baseline = 0;
+    for (int i = 1; i < argc; i++) {
+        if ((strcmp(argv[i], "--base-weight") == 0) && (i + 1 < argc)) {
+            settings.accelerometer_base_weight = strtof(argv[++i], NULL);
+        } else if ((strcmp(argv[i], "--constant") == 0) && (i + 1 < argc)) {
+            settings.accelerometer_weight_constant = strtof(argv[++i], NULL);
+        } else if (strcmp(argv[i], "--fresh") == 0) {
+            fresh = 1;
+        } else if (strcmp(argv[i], "--starboard") == 0) {
+            starboard = 1;
+        } else if (strcmp(argv[i], "--qmethod") == 0) {
+            baseline = 1;
+        } else {
+            fprintf(stderr, "usage: orac-attitude-tool [--base-weight W] [--constant C] [--fresh] [--starboard] "
+                            "[--qmethod] < vectors\n");
+            return 2;
+        }
+    }
+    att_estimator estimator = {{1.0f, 0.0f, 0.0f, 0.0f}, false};
+    char line[1024];
+    unsigned long number = 0;
+    while (fgets(line, sizeof line, stdin) != NULL) {
+        number++;
+        float v[12];
+        char *cursor = line;
+        int count = 0;
+        for (; count < 12; count++) {
+            char *end = NULL;
+            v[count] = strtof(cursor, &end);
+            if (end == cursor) {
+                break;
+            }
+            cursor = end;
+        }
+        if (count != 12) {
+            fprintf(stderr, "orac-attitude-tool: line %lu: expected 12 numbers, found %d\n", number, count);
+            return 1;
+        }
+        att_observation o;
+        memcpy(o.magnetometer_loom, &v[0], sizeof o.magnetometer_loom);
+        memcpy(o.accelerometer_loom, &v[3], sizeof o.accelerometer_loom);
+        memcpy(o.magnetometer_rigger, &v[6], sizeof o.magnetometer_rigger);
+        memcpy(o.accelerometer_rigger, &v[9], sizeof o.accelerometer_rigger);
+        att_estimate e;
+        memset(&e, 0, sizeof e);
+        int status;
+        if (baseline) {
+            status = qmethod(&settings, &o, e.rotation, &e.accelerometer_weight);
+        } else {
+            if (fresh) {
+                att_reset(&estimator);
+            }
+            status = att_update(&estimator, &settings, &o, &e);
+        }
+        float sweep = 0.0f, tilt = 0.0f, feather = 0.0f;
+        if (status == ATT_OK) {
+            att_angles(e.rotation, starboard != 0, &sweep, &tilt, &feather);
+        } else {
+            memset(&e, 0, sizeof e);
+        }
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++) {
+                printf("%.9g ", (double)e.rotation[i][j]);
+            }
+        }
+        printf("%.9g %.9g %d %.9g %.9g %.9g %d\n", (double)e.accelerometer_weight, (double)e.residual_rad,
+               e.reset ? 1 : 0, (double)sweep, (double)tilt, (double)feather, status);
+    }
+    return 0;
+}

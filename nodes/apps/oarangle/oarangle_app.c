@@ -1,0 +1,222 @@
+#include "oarangle_app.h"
+
+#include <math.h>
+#include <string.h>
+
+#define RAD_TO_DEG 57.29577951308232
+
+#define COPY_TRIAD(target, record, prefix)                                                                           \
+    do {                                                                                                             \
+        const struct od_oarangle_##record *c = &od_oarangle.ram.record;                                              \
+        float m[3][3] = {{c->prefix##_m11, c->prefix##_m12, c->prefix##_m13},                                       \
+                         {c->prefix##_m21, c->prefix##_m22, c->prefix##_m23},                                       \
+                         {c->prefix##_m31, c->prefix##_m32, c->prefix##_m33}};                                      \
+        memcpy((target)->matrix, m, sizeof m);                                                                       \
+        (target)->offset[0] = c->prefix##_offset_x;                                                                  \
+        (target)->offset[1] = c->prefix##_offset_y;                                                                  \
+        (target)->offset[2] = c->prefix##_offset_z;                                                                  \
+    } while (0)
+
+static void configure(oarangle_app *app)
+{
+    const struct od_oarangle_attitude_configuration *cfg = &od_oarangle.ram.attitude_configuration;
+    app->settings.accelerometer_base_weight = cfg->accelerometer_base_weight;
+    app->settings.accelerometer_weight_constant = cfg->accelerometer_weight_constant;
+    COPY_TRIAD(&app->calibration[0], loom_magnetometer_calibration, loom_magnetometer);
+    COPY_TRIAD(&app->calibration[1], loom_accelerometer_calibration, loom_accelerometer);
+    COPY_TRIAD(&app->calibration[2], rigger_magnetometer_calibration, rigger_magnetometer);
+    COPY_TRIAD(&app->calibration[3], rigger_accelerometer_calibration, rigger_accelerometer);
+    att_reset(&app->estimator);
+    app->have_previous = false;
+    memset(app->unchanged, 0, sizeof app->unchanged);
+}
+
+/* value / scale rounded to the nearest integer, clipped to [lo, hi] (setting *clipped). */
+static int32_t to_code(double value, double scale, int32_t lo, int32_t hi, bool *clipped)
+{
+    double counts = value / scale;
+    if (counts != counts) {
+        *clipped = true;
+        return 0;
+    }
+    if (counts >= (double)hi) {
+        *clipped = *clipped || (counts > (double)hi);
+        return hi;
+    }
+    if (counts <= (double)lo) {
+        *clipped = *clipped || (counts < (double)lo);
+        return lo;
+    }
+    return (int32_t)((counts >= 0.0) ? (counts + 0.5) : (counts - 0.5));
+}
+
+static void clear_sample(struct od_oarangle_oar_attitude_sample *sample)
+{
+    sample->sweep = 0;
+    sample->tilt = 0;
+    sample->feather = 0;
+    sample->residual = 0;
+    sample->accelerometer_weight = 0;
+    sample->loom_field_magnitude = 0;
+}
+
+/* Full scale or stuck axes: returns the status bits (0 = all axes live). */
+static uint8_t check_axes(oarangle_app *app, const int32_t codes[OARANGLE_AXES])
+{
+    uint8_t status = 0;
+    uint16_t limit = od_oarangle.ram.attitude_configuration.dead_axis_samples;
+    for (int i = 0; i < OARANGLE_AXES; i++) {
+        if ((codes[i] >= INT16_MAX) || (codes[i] <= INT16_MIN)) {
+            status |= OD_OARANGLE_OARANGLE_STATUS_AXIS_SATURATED;
+        }
+        if (app->have_previous && (codes[i] == app->previous_codes[i])) {
+            if (app->unchanged[i] < UINT16_MAX) {
+                app->unchanged[i]++;
+            }
+        } else {
+            app->unchanged[i] = 0;
+        }
+        if ((limit > 0) && (app->unchanged[i] + 1u >= limit)) {
+            status |= OD_OARANGLE_OARANGLE_STATUS_AXIS_DEAD;
+        }
+    }
+    memcpy(app->previous_codes, codes, sizeof app->previous_codes);
+    app->have_previous = true;
+    return status;
+}
+
+static float norm3f(const float v[3])
+{
+    return sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx_time_us)
+{
+    oarangle_app *app = context;
+    (void)node;
+    (void)rx_time_us; /* the sample instant; the host stimulus is indexed by SYNC, not time */
+    const struct od_oarangle_attitude_configuration *cfg = &od_oarangle.ram.attitude_configuration;
+    struct od_oarangle_oar_attitude_sample *sample = &od_oarangle.ram.oar_attitude_sample;
+    sample->sync_counter = counter;
+    uint8_t status = (cfg->calibration_id == 0u) ? OD_OARANGLE_OARANGLE_STATUS_UNCALIBRATED : 0u;
+    int32_t codes[OARANGLE_AXES] = {0};
+    int input = (app->inputs.read_axes != NULL) ? app->inputs.read_axes(app->inputs.context, codes)
+                                                : OARANGLE_INPUT_ABSENT;
+    if (input != OARANGLE_INPUT_OK) {
+        status |= OD_OARANGLE_OARANGLE_STATUS_SENSOR_ABSENT;
+        att_reset(&app->estimator);
+        app->have_previous = false;
+        clear_sample(sample);
+        sample->status = status;
+        app->err.sensor_absent++;
+        return;
+    }
+    uint8_t faults = check_axes(app, codes);
+    if (faults != 0u) {
+        status |= faults;
+        att_reset(&app->estimator);
+        clear_sample(sample);
+        sample->status = status;
+        if (faults & OD_OARANGLE_OARANGLE_STATUS_AXIS_SATURATED) {
+            app->err.saturated++;
+        }
+        if (faults & OD_OARANGLE_OARANGLE_STATUS_AXIS_DEAD) {
+            app->err.dead_axis++;
+        }
+        return;
+    }
+    float triad[4][3];
+    for (int t = 0; t < 4; t++) {
+        float lsb = ((t % 2) == 0) ? cfg->magnetometer_lsb : cfg->accelerometer_lsb;
+        float reading[3] = {(float)codes[3 * t] * lsb, (float)codes[3 * t + 1] * lsb, (float)codes[3 * t + 2] * lsb};
+        att_calibrate(&app->calibration[t], reading, triad[t]);
+    }
+    if ((cfg->second_accelerometer_lever_ratio > 0.0f) && (app->inputs.read_second_accelerometer != NULL)) {
+        int32_t second[3];
+        if (app->inputs.read_second_accelerometer(app->inputs.context, second) == OARANGLE_INPUT_OK) {
+            /* the second accelerometer is assumed calibrated like the first (same triad type) */
+            float reading[3] = {(float)second[0] * cfg->accelerometer_lsb, (float)second[1] * cfg->accelerometer_lsb,
+                                (float)second[2] * cfg->accelerometer_lsb};
+            float acc2[3];
+            att_calibrate(&app->calibration[1], reading, acc2);
+            att_two_accelerometer(triad[1], acc2, cfg->second_accelerometer_lever_ratio, triad[1]);
+        }
+    }
+    float loom_field = norm3f(triad[0]);
+    float rigger_field = norm3f(triad[2]);
+    float tolerance = cfg->field_tolerance * cfg->earth_field;
+    if ((fabsf(loom_field - cfg->earth_field) > tolerance) || (fabsf(rigger_field - cfg->earth_field) > tolerance)) {
+        status |= OD_OARANGLE_OARANGLE_STATUS_MAGNETIC_DISTURBANCE;
+        app->err.disturbance++;
+    }
+    att_observation observation;
+    memcpy(observation.magnetometer_loom, triad[0], sizeof triad[0]);
+    memcpy(observation.accelerometer_loom, triad[1], sizeof triad[1]);
+    memcpy(observation.magnetometer_rigger, triad[2], sizeof triad[2]);
+    memcpy(observation.accelerometer_rigger, triad[3], sizeof triad[3]);
+    att_estimate *estimate = &app->last_estimate;
+    if (att_update(&app->estimator, &app->settings, &observation, estimate) != ATT_OK) {
+        status |= OD_OARANGLE_OARANGLE_STATUS_SENSOR_ABSENT; /* no direction: not a measurement */
+        clear_sample(sample);
+        sample->status = status;
+        app->err.estimator++;
+        return;
+    }
+    float sweep, tilt, feather;
+    att_angles(estimate->rotation, cfg->starboard != 0u, &sweep, &tilt, &feather);
+    if (estimate->reset) {
+        status |= OD_OARANGLE_OARANGLE_STATUS_ESTIMATE_RESET;
+    }
+    if (estimate->accelerometer_weight < app->settings.accelerometer_base_weight) {
+        status |= OD_OARANGLE_OARANGLE_STATUS_ACCELEROMETER_DYNAMIC;
+    }
+    bool clipped = false;
+    sample->sweep = (int16_t)to_code((double)sweep * RAD_TO_DEG, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_SWEEP,
+                                     INT16_MIN, INT16_MAX, &clipped);
+    sample->tilt = (int16_t)to_code((double)tilt * RAD_TO_DEG, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_TILT, INT16_MIN,
+                                    INT16_MAX, &clipped);
+    sample->feather = (int16_t)to_code((double)feather * RAD_TO_DEG, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_FEATHER,
+                                       INT16_MIN, INT16_MAX, &clipped);
+    sample->residual = (uint16_t)to_code((double)estimate->residual_rad * RAD_TO_DEG,
+                                         OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_RESIDUAL, 0, UINT16_MAX, &clipped);
+    sample->accelerometer_weight =
+        (uint16_t)to_code((double)estimate->accelerometer_weight,
+                          OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_ACCELEROMETER_WEIGHT, 0, UINT16_MAX, &clipped);
+    sample->loom_field_magnitude = (uint16_t)to_code(
+        (double)loom_field, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_LOOM_FIELD_MAGNITUDE, 0, UINT16_MAX, &clipped);
+    if (clipped) {
+        status |= OD_OARANGLE_OARANGLE_STATUS_CLIPPED;
+    }
+    sample->status = status;
+}
+
+static void on_state(void *context, co_node *node, co_nmt_state previous, co_nmt_state current)
+{
+    oarangle_app *app = context;
+    (void)node;
+    (void)previous;
+    if (current == CO_NMT_OPERATIONAL) {
+        configure(app);
+    }
+}
+
+static void on_reset_application(void *context, co_node *node)
+{
+    oarangle_app *app = context;
+    (void)node;
+    att_reset(&app->estimator);
+    app->have_previous = false;
+}
+
+int oarangle_app_init(oarangle_app *app, const co_port *port, const oarangle_inputs *inputs, uint8_t node_id)
+{
+    if ((app == NULL) || (port == NULL)) {
+        return CO_ERR_ARGUMENT;
+    }
+    memset(app, 0, sizeof *app);
+    if (inputs != NULL) {
+        app->inputs = *inputs;
+    }
+    co_node_hooks hooks = {app, on_sync, on_state, on_reset_application};
+    return co_node_init(&app->node, &od_oarangle_dictionary, port, &hooks, node_id);
+}

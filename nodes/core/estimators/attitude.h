@@ -1,0 +1,130 @@
+/*
+ * ORAC estimators: relative attitude of two field-sensor clusters (Williams
+ * 2001, Ch. 4), for the oar attitude node: loom cluster ("U", the oar) relative
+ * to the rigger cluster ("L", the boat).
+ *
+ * Each cluster has a 3-axis magnetometer and a 3-axis accelerometer. Per
+ * sample:
+ *   1. calibrated outputs (4.10.2): y = M (x − o), with M = N L diag(1/g) the
+ *      gains (4.109, 4.114), Gram-Schmidt orthogonalisation (4.111, 4.116) and
+ *      rotation into the enclosure frame (4.112-4.113) folded into one 3×3
+ *      matrix per triad by the calibration tool (orac calibrate oarangle);
+ *   2. the dynamic accelerometer weight (4.9, eq. 4.92), bounded:
+ *      w_acc = w_base · min(1, 1/(c |‖acc_U‖ − ‖acc_L‖| / g)), so it is never
+ *      infinite, never NaN, and never above w_base ≤ 1 = the magnetometer's;
+ *   3. normalisation of every vector (steps 1-7 of 4.9);
+ *   4. the weighted least-squares Rodrigues (Gibbs) vector (eq. 4.50) of the
+ *      rotation relative to a reference A₀ (the previous estimate, or TRIAD at
+ *      start or after a fault), so the Gibbs vector stays small, far from its
+ *      singularity at 180°, where the estimator — Mortari-Markley-Singla's
+ *      OLAE — reaches the Cramér-Rao bound; then composed, A = C(b) A₀, and
+ *      repeated once from the new estimate (two Gauss-Newton-like steps);
+ *   5. the rotation matrix by the Cayley formula, written correctly
+ *      (DESIGN.md §8: eq. 4.51 as printed divides by ‖b‖):
+ *      C(b) = ((1 − bᵀb) I + 2 b bᵀ + 2 [b]×) / (1 + bᵀb);
+ *   6. sweep α, tilt γ, feather β (eq. 4.117-4.124), see att_angles().
+ *
+ * Conventions: A maps loom-cluster coordinates to rigger-cluster coordinates,
+ * R = A r (eq. 4.23: (R − r) = b × (R + r)). Normal equations of (4.50) with
+ * Σ = −[R + r]×, Δ = R − r: (Σ w (sᵀs I − s sᵀ)) b = Σ w 2 (r × R), s = R + r.
+ *
+ * Precision: float. The Cortex-M4F FPU is single precision (double would be
+ * software-emulated, 10-50× slower); the unit vectors carry noise of ~1e-3
+ * and float's 6e-8 resolution adds errors below 1e-6 rad, three orders under
+ * the noise. The reference is kept as a unit quaternion renormalised every
+ * sample, so rounding never accumulates into a non-orthogonal matrix.
+ * Cost: one att_update() is two 3×3 symmetric solves, one quaternion product
+ * each, and a few square roots and atan2s; instructions per update are
+ * measured by `orac bench attitude` (callgrind, host build) beside a
+ * Davenport q-method. Memory: sizeof(att_estimator) = 5 words; no heap.
+ * Not thread-safe; one instance per oar.
+ */
+#ifndef ORAC_ATTITUDE_H
+#define ORAC_ATTITUDE_H
+
+#include <stdbool.h>
+
+#define ATT_STANDARD_GRAVITY_M_S2 9.80665f
+
+/* Error contract: 0 ok, negative named codes. */
+enum att_result {
+    ATT_OK = 0,
+    ATT_ERR_ARGUMENT = -1,   /* NULL pointer or a setting out of range */
+    ATT_ERR_DEGENERATE = -2, /* a vector of (near) zero length or not finite: no direction */
+    ATT_ERR_COLLINEAR = -3   /* the two observed directions are (near) parallel: rotation not determined */
+};
+
+/* One triad's calibration: calibrated = matrix · (reading − offset). */
+typedef struct att_triad_calibration {
+    float matrix[3][3];
+    float offset[3];
+} att_triad_calibration;
+
+typedef struct att_settings {
+    float accelerometer_base_weight;    /* w_base in (0, 1]: accelerometer weight for a quiet sample, the
+                                           magnetometer's being 1; optimal ≈ (σ_mag/σ_acc)² of unit vectors */
+    float accelerometer_weight_constant; /* c of eq. 4.92 per g of norm difference (thesis example 20); 0 = off */
+} att_settings;
+
+/* Calibrated observations of one sample, physical units (uT, m/s²). */
+typedef struct att_observation {
+    float magnetometer_loom[3];
+    float accelerometer_loom[3];
+    float magnetometer_rigger[3];
+    float accelerometer_rigger[3];
+} att_observation;
+
+typedef struct att_estimate {
+    float rotation[3][3];       /* A: loom cluster axes (columns) in the rigger cluster frame */
+    float quaternion[4];        /* the same rotation, [w x y z], w ≥ 0 */
+    float accelerometer_weight; /* w_acc used (eq. 4.92, bounded) */
+    float residual_rad;         /* weighted RMS of |R_i − A r_i| over the two pairs (≈ angle, rad) */
+    bool reset;                 /* the reference was re-initialised by TRIAD at this sample */
+} att_estimate;
+
+typedef struct att_estimator {
+    float quaternion[4]; /* the previous estimate: the next sample's reference */
+    bool valid;
+} att_estimator;
+
+/* y = M (x − o). Never fails; cost 9 multiply-adds. */
+void att_calibrate(const att_triad_calibration *calibration, const float reading[3], float calibrated[3]);
+
+/* Eq. 4.92, bounded: base · min(1, 1 / (c |norm_loom − norm_rigger| / g)). Returns a value in
+ * [0, base]; 0 if an input is not finite; base if c ≤ 0 or the norms agree within g/c. */
+float att_accelerometer_weight(float norm_loom, float norm_rigger, float constant_per_g, float base_weight);
+
+/* Eq. 4.87, the two-accelerometer cancellation of the rotational term: with accelerometers 1 and 2
+ * on one rigid body, collinear with the joint, lever_ratio = ‖l₁‖/‖Δ‖ (joint-to-1 over 1-to-2),
+ * out = acc1 − (acc1 − acc2) · lever_ratio. out may alias acc1. */
+void att_two_accelerometer(const float acc1[3], const float acc2[3], float lever_ratio, float out[3]);
+
+/* Weighted least-squares Gibbs vector (eq. 4.50) of R_i = A r_i for n pairs of unit vectors.
+ * ATT_ERR_COLLINEAR if the normal matrix is singular (all directions parallel), ATT_ERR_ARGUMENT
+ * if n < 2 or a pointer is NULL. */
+int att_olae(float rigger[][3], float loom[][3], const float weight[], int n, float gibbs[3]);
+
+/* Cayley rotation of a Gibbs vector (DESIGN.md §8, correcting eq. 4.51). */
+void att_cayley(const float gibbs[3], float rotation[3][3]);
+
+/* TRIAD (Black 1964): rotation with A r1 = R1 exactly and A r2 in the plane of R1, R2.
+ * ATT_ERR_COLLINEAR / ATT_ERR_DEGENERATE on parallel or zero vectors. */
+int att_triad(const float rigger1[3], const float rigger2[3], const float loom1[3], const float loom2[3],
+              float rotation[3][3]);
+
+/* Sweep α, tilt γ, feather β (rad) of the loom cluster (Y along the loom) in the rigger frame
+ * (eq. 4.117-4.124, written with atan2 instead of arccos + sign: the same angles, full range and
+ * well-conditioned near 0 and 90°). α = atan2(−y₁, y₂), γ = atan2(y₃, ‖y_xy‖), β = atan2(z·x°, z·z°).
+ * starboard: the rigger frame's X points sternward, so the thesis's α and β read −sweep and
+ * −feather there; sweep and feather are returned in the rowing convention on both sides (catch
+ * negative, feathered +90°). */
+void att_angles(float rotation[3][3], bool starboard, float *sweep_rad, float *tilt_rad, float *feather_rad);
+
+/* Forget the reference (the next update starts from TRIAD). */
+void att_reset(att_estimator *estimator);
+
+/* One sample: steps 2-5 above. On failure the estimator is reset and *estimate untouched. */
+int att_update(att_estimator *estimator, const att_settings *settings, const att_observation *observation,
+               att_estimate *estimate);
+
+#endif /* ORAC_ATTITUDE_H */

@@ -1,0 +1,158 @@
+"""Numpy reference of the oar attitude estimator (nodes/core/estimators/attitude.c), in float64.
+
+Williams 2001 Ch. 4: the weighted least-squares Rodrigues (Gibbs) vector (eq. 4.50) solved
+relative to a reference rotation and composed, the Cayley rotation (DESIGN.md §8, not the
+misprinted eq. 4.51), the bounded dynamic accelerometer weight (eq. 4.92), the two-accelerometer
+cancellation (eq. 4.87), and sweep, tilt, feather (eq. 4.117-4.124). Also the baselines the
+benchmark compares against: TRIAD, the Wahba optimum (Davenport's q-method, and SVD), and the
+Cramér-Rao bound for two vector pairs with isotropic noise.
+
+Conventions as in the C header: ``A`` maps loom-cluster coordinates to rigger coordinates,
+``R = A r``; vectors are rows of (n, 3) arrays.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+G = 9.80665
+MAX_STEP_GIBBS = 0.58  # as ATT_MAX_STEP_GIBBS: restart from TRIAD beyond ~60 deg
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def cayley(b: np.ndarray) -> np.ndarray:
+    """C(b) = ((1 - b'b) I + 2 b b' + 2 [b]x) / (1 + b'b)."""
+    bb = float(b @ b)
+    out: np.ndarray = ((1 - bb) * np.eye(3) + 2 * np.outer(b, b) + 2 * skew(b)) / (1 + bb)
+    return out
+
+
+def olae(rigger: np.ndarray, loom: np.ndarray, weight: np.ndarray) -> np.ndarray:
+    """Eq. 4.50 stacked literally: Sigma_i = -[R_i + r_i]x, Delta_i = R_i - r_i, W = diag(w_i I)."""
+    sigma = np.vstack([-skew(R + r) for R, r in zip(rigger, loom, strict=True)])
+    delta = np.concatenate([R - r for R, r in zip(rigger, loom, strict=True)])
+    w = np.repeat(weight, 3)
+    lhs = sigma.T @ (w[:, None] * sigma)
+    out: np.ndarray = np.linalg.solve(lhs, sigma.T @ (w * delta))
+    return out
+
+
+def triad(rigger: np.ndarray, loom: np.ndarray) -> np.ndarray:
+    """TRIAD with the first pair exact."""
+
+    def frame(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        x = a / np.linalg.norm(a)
+        y = np.cross(x, b / np.linalg.norm(b))
+        y /= np.linalg.norm(y)
+        return np.column_stack([x, y, np.cross(x, y)])
+
+    out: np.ndarray = frame(rigger[0], rigger[1]) @ frame(loom[0], loom[1]).T
+    return out
+
+
+def wahba_svd(rigger: np.ndarray, loom: np.ndarray, weight: np.ndarray) -> np.ndarray:
+    """The Wahba optimum by SVD (Markley 1988): maximise sum w R' A r."""
+    b = sum(w * np.outer(R, r) for R, r, w in zip(rigger, loom, weight, strict=True))
+    u, _s, vt = np.linalg.svd(b)
+    d = np.diag([1.0, 1.0, np.linalg.det(u) * np.linalg.det(vt)])
+    out: np.ndarray = u @ d @ vt
+    return out
+
+
+def davenport(rigger: np.ndarray, loom: np.ndarray, weight: np.ndarray) -> np.ndarray:
+    """The Wahba optimum by Davenport's q-method (largest eigenvector of the 4x4 K matrix)."""
+    b = sum(w * np.outer(R, r) for R, r, w in zip(rigger, loom, weight, strict=True))
+    sigma = np.trace(b)
+    z = np.array([b[1, 2] - b[2, 1], b[2, 0] - b[0, 2], b[0, 1] - b[1, 0]])
+    k = np.zeros((4, 4))
+    k[0, 0] = sigma
+    k[0, 1:] = z
+    k[1:, 0] = z
+    k[1:, 1:] = b + b.T - sigma * np.eye(3)
+    vals, vecs = np.linalg.eigh(k)
+    q = vecs[:, int(np.argmax(vals))]
+    return quaternion_to_rotation(np.array([q[0], -q[1], -q[2], -q[3]]))
+
+
+def quaternion_to_rotation(q: np.ndarray) -> np.ndarray:
+    w, v = q[0], q[1:]
+    out: np.ndarray = (w * w - v @ v) * np.eye(3) + 2 * np.outer(v, v) + 2 * w * skew(v)
+    return out
+
+
+def accelerometer_weight(norm_loom: float, norm_rigger: float, constant_per_g: float, base: float) -> float:
+    """Eq. 4.92 bounded: base * min(1, 1 / (c |n_U - n_L| / g)), in [0, base], base <= 1."""
+    if not all(np.isfinite([norm_loom, norm_rigger, constant_per_g, base])) or base <= 0:
+        return 0.0
+    base = min(base, 1.0)
+    scaled = constant_per_g * abs(norm_loom - norm_rigger) / G
+    return base if not scaled > 1 else base / scaled
+
+
+def two_accelerometer(acc1: np.ndarray, acc2: np.ndarray, lever_ratio: float) -> np.ndarray:
+    """Eq. 4.87: acc* = acc1 - (acc1 - acc2) |l1| / |Delta|."""
+    out: np.ndarray = acc1 - (acc1 - acc2) * lever_ratio
+    return out
+
+
+def estimate(
+    observation: np.ndarray, reference: np.ndarray | None, base_weight: float = 1.0, constant_per_g: float = 0.0
+) -> tuple[np.ndarray, float, bool]:
+    """One att_update(): observation = 12 numbers (loom mag, loom acc, rigger mag, rigger acc).
+    Returns (A, accelerometer weight, reset)."""
+    o = np.asarray(observation, dtype=float).reshape(4, 3)
+    w_acc = accelerometer_weight(float(np.linalg.norm(o[1])), float(np.linalg.norm(o[3])), constant_per_g, base_weight)
+    w = np.array([1.0, max(w_acc, 1e-6)])
+    unit = o / np.linalg.norm(o, axis=1, keepdims=True)
+    loom, rigger = unit[[0, 1]], unit[[2, 3]]
+    reset = reference is None
+    for _attempt in range(2):
+        a = triad(rigger, loom) if reset else np.array(reference)
+        stale = False
+        for iteration in range(2):
+            b = olae(rigger, loom @ a.T, w)
+            if iteration == 0 and not reset and b @ b > MAX_STEP_GIBBS**2:
+                stale = True
+                break
+            a = cayley(b) @ a
+        if not stale:
+            break
+        reset = True
+    return a, w_acc, reset
+
+
+def angles(a: np.ndarray, starboard: bool = False) -> tuple[float, float, float]:
+    """Sweep, tilt, feather (rad) by eq. 4.117-4.124 in their arccos-and-sign form, literally."""
+    y, z = a[:, 1], a[:, 2]
+    yxy = np.array([y[0], y[1], 0.0])
+    h = float(np.linalg.norm(yxy))
+    alpha = float(np.arccos(np.clip(y[1] / h, -1, 1)))
+    alpha = alpha if y[0] < 0 else -alpha  # 4.119
+    gamma = float(np.arccos(np.clip(h, -1, 1)))
+    gamma = gamma if y[2] > 0 else -gamma  # 4.121
+    yo = yxy / h
+    zb = np.array([0.0, 0.0, 1.0])
+    zo = -(y @ zb) * yo + (y @ yo) * zb  # 4.122
+    beta = float(np.arccos(np.clip(z @ zo, -1, 1)))  # 4.123
+    xo = np.cross(yo, zb)  # 4.124
+    beta = beta if z @ xo > 0 else -beta
+    s = -1.0 if starboard else 1.0
+    return s * alpha, gamma, s * beta
+
+
+def rotation_angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Angle (rad) of a_k b_k' for stacks (n, 3, 3)."""
+    tr = np.einsum("nij,nij->n", a, b)  # trace(a b')
+    out: np.ndarray = np.arccos(np.clip((tr - 1) / 2, -1.0, 1.0))
+    return out
+
+
+def crb_rms(loom: np.ndarray, sigmas: np.ndarray) -> float:
+    """Cramer-Rao bound on the RMS rotation angle (rad) for unit-vector pairs with isotropic
+    per-component noise sigma_i in each frame (variance 2 sigma_i^2 per pair, the tangential part):
+    F = sum (I - r r') / (2 sigma_i^2), E[theta^2] >= trace(F^-1)."""
+    f = sum((np.eye(3) - np.outer(r, r)) / (2 * s**2) for r, s in zip(loom, sigmas, strict=True))
+    return float(np.sqrt(np.trace(np.linalg.inv(f))))
