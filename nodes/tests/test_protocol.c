@@ -357,15 +357,17 @@ static void test_sync_tpdo(void)
     encoder_counts += 1000;
     sync_frame(1, 9, 0);
     CHECK(port.sent[0].data[1] & OD_SEAT_SEAT_STATUS_ENCODER_JUMP);
-    /* beyond int16: position clipped, saturated */
-    for (int k = 0; k < 5; k++) {
+    /* beyond int16 at a plausible speed (20 counts = 2 mm per 10 ms): position clipped, saturated */
+    int saturated = 0;
+    while (encoder_counts < 40000) {
         fake_port_clear(&port);
-        encoder_counts = 40000;
+        encoder_counts += 20;
         sync_frame(1, 10, 0);
+        saturated |= port.sent[0].data[1] & OD_SEAT_SEAT_STATUS_SATURATED;
     }
-    CHECK(port.sent[0].data[1] & OD_SEAT_SEAT_STATUS_SATURATED);
+    CHECK(saturated);
     CHECK_EQ((int16_t)(port.sent[0].data[2] | (port.sent[0].data[3] << 8)), 32767);
-    CHECK_EQ((int32_t)u32(&port.sent[1].data[1]), 40000);
+    CHECK_EQ((int32_t)u32(&port.sent[1].data[1]), encoder_counts);
 
     /* sensor absent: flagged, values zero, then filter_reset when it returns */
     fake_port_clear(&port);
@@ -377,7 +379,8 @@ static void test_sync_tpdo(void)
     encoder_result = SEAT_INPUT_OK;
     encoder_counts = 100;
     sync_frame(1, 12, 0);
-    CHECK_EQ(port.sent[0].data[1], OD_SEAT_SEAT_STATUS_FILTER_RESET);
+    CHECK(port.sent[0].data[1] & OD_SEAT_SEAT_STATUS_FILTER_RESET);
+    CHECK((port.sent[0].data[1] & OD_SEAT_SEAT_STATUS_SENSOR_ABSENT) == 0);
 
     /* a malformed SYNC (2 bytes) is counted, nothing is sent */
     fake_port_clear(&port);

@@ -39,12 +39,6 @@ TABLES = NodeTables(
         Parameter('maximum_pulse_gap', 0x2100, 8, 'UNSIGNED32', '<I', 500000, 10000, 60000000, 'us'),
         Parameter('stuck_samples', 0x2100, 9, 'UNSIGNED16', '<H', 25, 2, 10000, 'samples'),
         Parameter('sample_period', 0x2100, 10, 'UNSIGNED32', '<I', 10000, 100, 1000000, 'us'),
-        Parameter('unsigned8', 0x5000, 1, 'UNSIGNED8', '<B', 0, None, None, ''),
-        Parameter('unsigned16', 0x5000, 2, 'UNSIGNED16', '<H', 0, None, None, ''),
-        Parameter('unsigned32', 0x5000, 3, 'UNSIGNED32', '<I', 0, None, None, ''),
-        Parameter('integer32', 0x5000, 4, 'INTEGER32', '<i', 0, -1000000, 1000000, ''),
-        Parameter('integer64', 0x5000, 6, 'INTEGER64', '<q', 0, None, None, ''),
-        Parameter('diagnostic_buffer', 0x5002, 0, 'OCTET_STRING', '<s', b'\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00', None, None, ''),
     ),
     flags={'boat_status': {0: 'sensor_absent', 1: 'accel_fault', 2: 'impeller_stopped', 3: 'pulse_missing', 4: 'saturated', 5: 'tilt_settling'}},
 )

@@ -28,12 +28,6 @@ TABLES = NodeTables(
         Parameter('maximum_change', 0x2100, 3, 'REAL32', '<f', 0.3, 0.01, 10.0, '1'),
         Parameter('beat_timeout', 0x2100, 4, 'REAL32', '<f', 3.0, 0.5, 60.0, 's'),
         Parameter('sample_period', 0x2100, 5, 'UNSIGNED32', '<I', 10000, 100, 1000000, 'us'),
-        Parameter('unsigned8', 0x5000, 1, 'UNSIGNED8', '<B', 0, None, None, ''),
-        Parameter('unsigned16', 0x5000, 2, 'UNSIGNED16', '<H', 0, None, None, ''),
-        Parameter('unsigned32', 0x5000, 3, 'UNSIGNED32', '<I', 0, None, None, ''),
-        Parameter('integer32', 0x5000, 4, 'INTEGER32', '<i', 0, -1000000, 1000000, ''),
-        Parameter('integer64', 0x5000, 6, 'INTEGER64', '<q', 0, None, None, ''),
-        Parameter('diagnostic_buffer', 0x5002, 0, 'OCTET_STRING', '<s', b'\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00', None, None, ''),
     ),
     flags={'hr_status': {0: 'sensor_absent', 1: 'interval_rejected', 2: 'new_beat', 3: 'beat_timeout', 4: 'saturated'}},
 )

@@ -41,12 +41,6 @@ TABLES = NodeTables(
         Parameter('tare_window', 0x2102, 2, 'UNSIGNED16', '<H', 50, 1, 60000, 'samples'),
         Parameter('tare_max_offset', 0x2102, 3, 'REAL32', '<f', 100.0, 0.1, 2500.0, 'N'),
         Parameter('tare_max_variation', 0x2102, 4, 'REAL32', '<f', 20.0, 0.1, 2500.0, 'N'),
-        Parameter('unsigned8', 0x5000, 1, 'UNSIGNED8', '<B', 0, None, None, ''),
-        Parameter('unsigned16', 0x5000, 2, 'UNSIGNED16', '<H', 0, None, None, ''),
-        Parameter('unsigned32', 0x5000, 3, 'UNSIGNED32', '<I', 0, None, None, ''),
-        Parameter('integer32', 0x5000, 4, 'INTEGER32', '<i', 0, -1000000, 1000000, ''),
-        Parameter('integer64', 0x5000, 6, 'INTEGER64', '<q', 0, None, None, ''),
-        Parameter('diagnostic_buffer', 0x5002, 0, 'OCTET_STRING', '<s', b'\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00', None, None, ''),
     ),
     flags={'oarlock_status': {0: 'sensor_absent', 1: 'saturated', 2: 'out_of_range', 3: 'extrapolated', 4: 'taring', 5: 'tare_refused', 6: 'sweep_absent', 7: 'not_calibrated'}},
 )

@@ -32,12 +32,6 @@ TABLES = NodeTables(
         Parameter('smoother_lag', 0x2100, 7, 'UNSIGNED8', '<B', 1, 0, 1, 'samples'),
         Parameter('gain_mode', 0x2100, 8, 'UNSIGNED8', '<B', 0, 0, 1, '1'),
         Parameter('maximum_speed', 0x2100, 9, 'REAL32', '<f', 5.0, 0.1, 100.0, 'm/s'),
-        Parameter('unsigned8', 0x5000, 1, 'UNSIGNED8', '<B', 0, None, None, ''),
-        Parameter('unsigned16', 0x5000, 2, 'UNSIGNED16', '<H', 0, None, None, ''),
-        Parameter('unsigned32', 0x5000, 3, 'UNSIGNED32', '<I', 0, None, None, ''),
-        Parameter('integer32', 0x5000, 4, 'INTEGER32', '<i', 0, -1000000, 1000000, ''),
-        Parameter('integer64', 0x5000, 6, 'INTEGER64', '<q', 0, None, None, ''),
-        Parameter('diagnostic_buffer', 0x5002, 0, 'OCTET_STRING', '<s', b'\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00', None, None, ''),
     ),
     flags={'seat_status': {0: 'sensor_absent', 1: 'encoder_jump', 2: 'saturated', 3: 'filter_reset'}},
 )

@@ -170,6 +170,9 @@ const struct od_seat_ram od_seat_defaults = {
     .seat_filter_configuration.process_noise_q = 1000000.0f, /* 0x2100:4 */
     .seat_filter_configuration.measurement_noise_r = 9.999999717180685e-10f, /* 0x2100:5 */
     .seat_filter_configuration.sample_period = 0x2710u, /* 0x2100:6 */
+    .seat_filter_configuration.smoother_lag = 1u, /* 0x2100:7 */
+    .seat_filter_configuration.gain_mode = 0u, /* 0x2100:8 */
+    .seat_filter_configuration.maximum_speed = 5.0f, /* 0x2100:9 */
     .diagnostic_loopback.unsigned8 = 0u, /* 0x5000:1 */
     .diagnostic_loopback.unsigned16 = 0u, /* 0x5000:2 */
     .diagnostic_loopback.unsigned32 = 0u, /* 0x5000:3 */
@@ -197,7 +200,7 @@ const struct od_seat_constants od_seat_constants = {
     .tpdo3_communication_parameter_highest_sub_index_supported = 6u, /* 0x1802:0 */
     .tpdo4_communication_parameter_highest_sub_index_supported = 6u, /* 0x1803:0 */
     .seat_sample_highest_sub_index_supported = 6u, /* 0x2000:0 */
-    .seat_filter_configuration_highest_sub_index_supported = 6u, /* 0x2100:0 */
+    .seat_filter_configuration_highest_sub_index_supported = 9u, /* 0x2100:0 */
     .diagnostic_loopback_highest_sub_index_supported = 6u, /* 0x5000:0 */
     .diagnostic_pattern = {
         0x07, 0x26, 0x45, 0x64, 0x83, 0xA2, 0xC1, 0xE0, 0xFF, 0x1E, 0x3D, 0x5C, 0x7B, 0x9A, 0xB9, 0xD8,
@@ -282,6 +285,12 @@ static const float min_2100_5 = 1.0000000036274937e-15f;
 static const float max_2100_5 = 1.0f;
 static const uint32_t min_2100_6 = 0x64u;
 static const uint32_t max_2100_6 = 0xF4240u;
+static const uint8_t min_2100_7 = 0u;
+static const uint8_t max_2100_7 = 1u;
+static const uint8_t min_2100_8 = 0u;
+static const uint8_t max_2100_8 = 1u;
+static const float min_2100_9 = 0.10000000149011612f;
+static const float max_2100_9 = 100.0f;
 static const int32_t min_5000_4 = -1000000;
 static const int32_t max_5000_4 = 1000000;
 static const co_od_limits limits[] = {
@@ -291,7 +300,10 @@ static const co_od_limits limits[] = {
     {&min_2100_4, &max_2100_4}, /* 4: 0x2100:4 */
     {&min_2100_5, &max_2100_5}, /* 5: 0x2100:5 */
     {&min_2100_6, &max_2100_6}, /* 6: 0x2100:6 */
-    {&min_5000_4, &max_5000_4}, /* 7: 0x5000:4 */
+    {&min_2100_7, &max_2100_7}, /* 7: 0x2100:7 */
+    {&min_2100_8, &max_2100_8}, /* 8: 0x2100:8 */
+    {&min_2100_9, &max_2100_9}, /* 9: 0x2100:9 */
+    {&min_5000_4, &max_5000_4}, /* 10: 0x5000:4 */
 };
 
 static const co_od_entry entries[] = {
@@ -477,11 +489,14 @@ static const co_od_entry entries[] = {
     {0x2100u, 4u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 4u, &od_seat.ram.seat_filter_configuration.process_noise_q},
     {0x2100u, 5u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 5u, &od_seat.ram.seat_filter_configuration.measurement_noise_r},
     {0x2100u, 6u, 0x07u /* UNSIGNED32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 6u, &od_seat.ram.seat_filter_configuration.sample_period},
+    {0x2100u, 7u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 7u, &od_seat.ram.seat_filter_configuration.smoother_lag},
+    {0x2100u, 8u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 8u, &od_seat.ram.seat_filter_configuration.gain_mode},
+    {0x2100u, 9u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 9u, &od_seat.ram.seat_filter_configuration.maximum_speed},
     {0x5000u, 0u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_CONSTANT, 0u, (void *)(uintptr_t)&od_seat_constants.diagnostic_loopback_highest_sub_index_supported},
     {0x5000u, 1u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_seat.ram.diagnostic_loopback.unsigned8},
     {0x5000u, 2u, 0x06u /* UNSIGNED16 */, 2u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_seat.ram.diagnostic_loopback.unsigned16},
     {0x5000u, 3u, 0x07u /* UNSIGNED32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_seat.ram.diagnostic_loopback.unsigned32},
-    {0x5000u, 4u, 0x04u /* INTEGER32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 7u, &od_seat.ram.diagnostic_loopback.integer32},
+    {0x5000u, 4u, 0x04u /* INTEGER32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 10u, &od_seat.ram.diagnostic_loopback.integer32},
     {0x5000u, 5u, 0x07u /* UNSIGNED32 */, 4u, CO_OD_WRITABLE, 0u, &od_seat.ram.diagnostic_loopback.write_only},
     {0x5000u, 6u, 0x15u /* INTEGER64 */, 8u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_seat.ram.diagnostic_loopback.integer64},
     {0x5001u, 0u, 0x0Fu /* DOMAIN */, 1024u, CO_OD_READABLE | CO_OD_CONSTANT, 0u, (void *)(uintptr_t)od_seat_constants.diagnostic_pattern},
@@ -491,7 +506,7 @@ static const co_od_entry entries[] = {
 
 const co_od od_seat_dictionary = {
     entries,
-    191u,
+    194u,
     limits,
     &od_seat.ram,
     &od_seat_defaults,

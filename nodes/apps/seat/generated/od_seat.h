@@ -45,6 +45,9 @@ struct od_seat_ram {
         float process_noise_q; /* 0x2100:4, Process noise Q, REAL32, rw, m^2/s^7, range [0.0, 1000000000000.0] */
         float measurement_noise_r; /* 0x2100:5, Measurement noise R, REAL32, rw, m^2, range [1e-15, 1.0] */
         uint32_t sample_period; /* 0x2100:6, Sample period, UNSIGNED32, rw, us, range [100, 1000000] */
+        uint8_t smoother_lag; /* 0x2100:7, Smoother lag, UNSIGNED8, rw, samples, range [0, 1] */
+        uint8_t gain_mode; /* 0x2100:8, Gain mode, UNSIGNED8, rw, 1, range [0, 1] */
+        float maximum_speed; /* 0x2100:9, Maximum speed, REAL32, rw, m/s, range [0.1, 100.0] */
     } seat_filter_configuration;
     struct od_seat_diagnostic_loopback { /* 0x5000 Diagnostic loopback */
         uint8_t unsigned8; /* 0x5000:1, Unsigned8, UNSIGNED8, rw, PDO */
