@@ -95,8 +95,10 @@ function(orac_libraries variant)
   add_library(orac_core${variant} STATIC ${ORAC_CORE_SOURCES})
   target_include_directories(orac_core${variant} PUBLIC core)
 
-  file(GLOB estimator_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/estimators/*.c)
-  add_library(orac_estimators${variant} STATIC ${estimator_sources})
+  add_library(orac_estimators${variant} STATIC core/estimators/kalman_differentiator.c
+      core/estimators/attitude.c
+      core/estimators/antialias.c core/estimators/quadratic_force.c core/estimators/stretcher_lsq.c
+      core/estimators/boat_conditioning.c core/estimators/heart_beat.c)
   target_include_directories(orac_estimators${variant} PUBLIC core)
 
   set(targets orac_core${variant} orac_estimators${variant})
@@ -163,12 +165,22 @@ endif()
 # --- node applications: one line each ---
 orac_node_app(seat LIBRARIES orac_estimators)
 orac_node_app(oarlock SOURCES oarlock_app.c oarlock_channel.c LIBRARIES orac_estimators)
+orac_node_app(stretcher SOURCES stretcher_app.c stretcher_channel.c LIBRARIES orac_estimators)
+orac_node_app(oarangle LIBRARIES orac_estimators)
 orac_node_app(boat LIBRARIES orac_estimators)
 orac_node_app(hr LIBRARIES orac_estimators)
 
 if(ORAC_HOST)
   add_executable(orac-oarlock-process apps/oarlock/oarlock_tool.c)
   target_link_libraries(orac-oarlock-process PRIVATE orac_oarlock_app m)
+  add_executable(orac-stretcher-process apps/stretcher/stretcher_tool.c)
+  target_link_libraries(orac-stretcher-process PRIVATE orac_stretcher_app m)
+
+  # the attitude estimator on text vectors, unsanitised -O2 (callgrind counts in orac bench attitude)
+  add_executable(orac-attitude-tool apps/oarangle/attitude_tool.c core/estimators/attitude.c)
+  target_include_directories(orac-attitude-tool PRIVATE core)
+  target_compile_options(orac-attitude-tool PRIVATE -O2)
+  target_link_libraries(orac-attitude-tool PRIVATE m)
 
   add_executable(orac-seat-filter apps/seat/seat_filter_tool.c)
   target_link_libraries(orac-seat-filter PRIVATE orac_estimators m)

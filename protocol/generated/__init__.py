@@ -8,9 +8,10 @@ from protocol.generated.hr import TABLES as HR
 from protocol.generated.oarangle import TABLES as OARANGLE
 from protocol.generated.oarlock import TABLES as OARLOCK
 from protocol.generated.seat import TABLES as SEAT
+from protocol.generated.stretcher import TABLES as STRETCHER
 from protocol.tables import NodeTables
 
-__all__ = ['BOAT', 'BY_KIND', 'HR', 'OARANGLE', 'OARLOCK', 'SEAT']
+__all__ = ['BOAT', 'BY_KIND', 'HR', 'OARANGLE', 'OARLOCK', 'SEAT', 'STRETCHER']
 
 BY_KIND: dict[str, NodeTables] = {
     'boat': BOAT,
@@ -18,4 +19,5 @@ BY_KIND: dict[str, NodeTables] = {
     'oarangle': OARANGLE,
     'oarlock': OARLOCK,
     'seat': SEAT,
+    'stretcher': STRETCHER,
 }
