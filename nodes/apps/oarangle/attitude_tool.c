@@ -74,7 +74,8 @@ static void jacobi_largest(float k[4][4], float vector[4])
 }
 
 /* Davenport q-method: A maximising Σ w Rᵀ A r. Quaternion [w x y z] of A (R = A r). */
-static int qmethod(const att_settings *settings, const att_observation *o, float rotation[3][3], float *weight_out)
+/* noinline: callgrind counts it as one function (orac bench attitude) */
+__attribute__((noinline)) static int qmethod(const att_settings *settings, const att_observation *o, float rotation[3][3], float *weight_out)
 {
     const float *raw[2][2] = {{o->magnetometer_rigger, o->magnetometer_loom},
                               {o->accelerometer_rigger, o->accelerometer_loom}};

@@ -95,7 +95,8 @@ void att_calibrate(const att_triad_calibration *calibration, const float reading
 float att_accelerometer_weight(float norm_loom, float norm_rigger, float constant_per_g, float base_weight);
 
 /* Eq. 4.87, the two-accelerometer cancellation of the rotational term: with accelerometers 1 and 2
- * on one rigid body, collinear with the joint, lever_ratio = ‖l₁‖/‖Δ‖ (joint-to-1 over 1-to-2),
+ * on one rigid body in line with the joint, 2 between the joint and 1 (Δ = l₁ − l₂ from 2 to 1),
+ * lever_ratio = ‖l₁‖/‖Δ‖,
  * out = acc1 − (acc1 − acc2) · lever_ratio. out may alias acc1. */
 void att_two_accelerometer(const float acc1[3], const float acc2[3], float lever_ratio, float out[3]);
 

@@ -1,0 +1,338 @@
+"""``orac calibrate oarangle``: calibrate an oar attitude node's four sensor triads from 12 orientations.
+
+The procedure is the thesis's (Williams 2001, 4.10.2). Each cluster sits in
+its cubic calibration enclosure on a level table, in three placements
+(0: X_C = X_F; 1: X_C = Y_F, Y_C = Z_F, Z_C = X_F; 2: X_C = Z_F, Y_C = X_F,
+Z_C = Y_F), each as placed and turned 180 deg about Z_F, X_F and Y_F: 12
+still poses. For each axis the four turns of a placement give a 4x4 system
+(eq. 4.102-4.105) for the offset and three products f_k m_i; the three
+placements give all nine (4.106). Then per axis the gain (4.107-4.109), the
+unit axis u_i (4.110, the products summed with the sign of each field
+component), Gram-Schmidt (4.111) and the rotation N into the enclosure
+frame (4.112-4.113); applied to outputs by (4.114-4.116). The node stores the
+composition as one matrix and offset per triad:
+
+    calibrated = M (reading - offset),   M = N L diag(1/g),
+
+L the lower-triangular matrix of eq. 4.116 (n = L u).
+
+Checks before fitting (each a clear error): every one of the 12 poses is
+present with enough samples; the enclosure was still in each (the spread of
+the accelerometer over the pose is near the sensor noise); and each pose is
+the expected one (gravity, and the magnetic field once the site field is
+estimated from all poses, point where that pose puts them). Reported: the
+residual non-orthogonality of each triad (angles between its calibrated
+axes and 90 deg, and how far the three products of each axis are from
+collinear), offsets and gains.
+
+Record format (CSV, '#' comments; what ``orac sim`` writes in
+``calibration/oarangle-<o>-12orient.csv``): ``orientation``, ``placement``,
+``turn`` and for each triad ``{oar,rig}_{mag,acc}_{x,y,z}`` raw codes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+G_M_S2 = 9.80665
+MAG_LSB_UT = 0.01  # oarangle.toml 0x2100:2
+ACC_LSB_M_S2 = 8 * G_M_S2 / 65536  # 0x2100:3
+CODE_MAX, CODE_MIN = 32767, -32768
+MIN_SAMPLES = 5
+STILL_ACC_SD_M_S2 = 0.1  # 5x the accelerometer noise (0.02 m/s^2): more means the enclosure moved
+POSE_TOLERANCE_DEG = 15.0  # misplacement error is ~0.2 deg, a wrong pose is >= 90 deg off
+TRIADS = {  # stimulus/record prefix -> (node parameter prefix, field kind)
+    "oar_mag": ("loom_magnetometer", "mag"),
+    "oar_acc": ("loom_accelerometer", "acc"),
+    "rig_mag": ("rigger_magnetometer", "mag"),
+    "rig_acc": ("rigger_accelerometer", "acc"),
+}
+# The 4x4 system of eq. 4.102: rows = turns (none, 180 about Z_F, X_F, Y_F).
+TURN_SIGNS = np.array([[1, 1, 1, 1], [-1, -1, 1, 1], [1, -1, -1, 1], [-1, 1, -1, 1]], dtype=float)
+
+
+class CalibrationError(ValueError):
+    """The record cannot give a calibration; the message says why and what to do."""
+
+
+def orientation_matrix(placement: int, turn: int) -> np.ndarray:
+    """Enclosure-to-fixed rotation of pose (placement, turn) (as in the thesis and sim.sensors)."""
+    ex, ey, ez = np.eye(3)
+    placements = [np.eye(3), np.column_stack([ey, ez, ex]), np.column_stack([ez, ex, ey])]
+    turns = [np.eye(3), np.diag([-1.0, -1.0, 1.0]), np.diag([1.0, -1.0, -1.0]), np.diag([-1.0, 1.0, -1.0])]
+    out: np.ndarray = turns[turn] @ placements[placement]
+    return out
+
+
+@dataclass
+class TriadFit:
+    name: str
+    offsets: np.ndarray  # (3,) physical units
+    gains: np.ndarray  # (3,) eq. 4.109
+    axes: np.ndarray  # (3, 3) rows u_i, eq. 4.110 (unit axes in the enclosure frame)
+    c21: float
+    c31: float
+    c32: float
+    n2: float
+    n3: float
+    rotation_n: np.ndarray  # N = [n1 n2 n3], eq. 4.112
+    matrix: np.ndarray  # M = N L diag(1/g)
+    nonorthogonality_deg: dict[str, float]  # 90 - angle between u_i, u_j
+    collinearity_deg: float  # largest angle between the products of one axis (ideally 0)
+    fit_rms: float  # RMS residual of the 4x4 systems (physical units)
+
+    def parameters(self, prefix: str) -> dict[str, float]:
+        out = {f"{prefix}_m{i + 1}{j + 1}": float(self.matrix[i, j]) for i in range(3) for j in range(3)}
+        out.update({f"{prefix}_offset_{a}": float(self.offsets[k]) for k, a in enumerate("xyz")})
+        return out
+
+
+def read_record(path: Path) -> dict[str, np.ndarray]:
+    if not path.exists():
+        raise CalibrationError(f"{path}: no such calibration record")
+    with path.open() as fh:
+        lines = [ln for ln in fh if ln.strip() and not ln.startswith("#")]
+    if len(lines) < 2:
+        raise CalibrationError(f"{path}: no data rows")
+    names = lines[0].strip().split(",")
+    data = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
+    out = {n: data[:, k] for k, n in enumerate(names)}
+    for col in ("placement", "turn", *(f"{t}_{a}" for t in TRIADS for a in "xyz")):
+        if col not in out:
+            raise CalibrationError(f"{path}: column {col!r} missing")
+    return out
+
+
+def pose_means(record: dict[str, np.ndarray], name: str, lsb: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per pose (placement, turn): mean reading (3, 4, 3) physical, spread (3, 4, 3), samples (3, 4).
+    CalibrationError on a missing pose, too few samples, or an axis at full scale."""
+    codes = np.column_stack([record[f"{name}_{a}"] for a in "xyz"])
+    mean = np.zeros((3, 4, 3))
+    sd = np.zeros((3, 4, 3))
+    count = np.zeros((3, 4), dtype=int)
+    for e in range(3):
+        for r in range(4):
+            sel = (record["placement"] == e) & (record["turn"] == r)
+            count[e, r] = int(sel.sum())
+            if count[e, r] < MIN_SAMPLES:
+                raise CalibrationError(
+                    f"pose {4 * e + r + 1} of 12 (placement {e}, turn {r}) is missing or has {count[e, r]} samples "
+                    f"(at least {MIN_SAMPLES} needed): place the enclosure in that pose and record it"
+                )
+            c = codes[sel]
+            if np.any(c >= CODE_MAX) or np.any(c <= CODE_MIN):
+                raise CalibrationError(
+                    f"{name}: an axis is at full scale in pose {4 * e + r + 1} (placement {e}, turn "
+                    f"{r}): saturated or disconnected sensor"
+                )
+            if np.any(np.ptp(c, axis=0) == 0) and c.shape[0] >= 20:
+                raise CalibrationError(f"{name}: an axis does not change at all in pose {4 * e + r + 1}: dead axis")
+            mean[e, r] = c.mean(axis=0) * lsb
+            sd[e, r] = c.std(axis=0) * lsb
+    return mean, sd, count
+
+
+def fit_triad(name: str, mean: np.ndarray, field_magnitude: float | None) -> TriadFit:
+    """Eq. 4.102-4.116 for one triad from its 12 pose means (3 placements, 4 turns, 3 axes)."""
+    d = np.zeros((3, 3, 4))  # placement, axis, [f_x (.), f_y (.), f_z (.), offset]
+    residuals = []
+    for e in range(3):
+        for i in range(3):
+            c = mean[e, :, i]
+            d[e, i] = np.linalg.solve(TURN_SIGNS, c)  # eq. 4.103 (A is square and non-singular)
+            residuals.append(c - TURN_SIGNS @ d[e, i])
+    offsets = d[:, :, 3].mean(axis=0)  # the three estimates of each offset, averaged
+    # eq. 4.106: products f_k m_i. Placement 0 gives [fx a, fy b, fz c]; 1 gives [fx c, fy a, fz b];
+    # 2 gives [fx b, fy c, fz a], with m_i = [a, b, c] in the enclosure frame.
+    products = np.zeros((3, 3, 3))  # axis i, field component k, enclosure component j
+    for i in range(3):
+        products[i, 0] = [d[0, i, 0], d[2, i, 0], d[1, i, 0]]
+        products[i, 1] = [d[1, i, 1], d[0, i, 1], d[2, i, 1]]
+        products[i, 2] = [d[2, i, 2], d[1, i, 2], d[0, i, 2]]
+    # Sign of each field component: the diagonal f_k m_k[k] has the sign of f_k (m_k is near e_k).
+    signs = np.sign(np.array([products[k, k, k] for k in range(3)]))
+    signs[signs == 0] = 1.0
+    sums = np.einsum("k,ikj->ij", signs, products)  # sum_k sign(f_k) f_k m_i = (|fx|+|fy|+|fz|) m_i
+    norms = np.linalg.norm(products, axis=2)  # ||f_k m_i||
+    f_sum = float(np.sum(np.abs(field_magnitude_components(products, signs))))
+    if field_magnitude is not None:
+        # |fx| + |fy| + |fz| is known from the field's direction; the products give it up to the gains' scale.
+        f_sum = f_sum / float(np.linalg.norm(field_magnitude_components(products, signs))) * field_magnitude
+    gains = norms.sum(axis=1) / f_sum  # eq. 4.109
+    u = sums / np.linalg.norm(sums, axis=1, keepdims=True)  # eq. 4.110
+    n1 = u[0]
+    c21 = float(u[1] @ n1)
+    v2 = u[1] - c21 * n1
+    n2_norm = float(np.linalg.norm(v2))
+    n2 = v2 / n2_norm
+    c31, c32 = float(u[2] @ n1), float(u[2] @ n2)
+    v3 = u[2] - c32 * n2 - c31 * n1
+    n3_norm = float(np.linalg.norm(v3))
+    n3 = v3 / n3_norm
+    if np.cross(n1, n2) @ n3 < 0:  # right-handed (4.111 note)
+        n3 = -n3
+        n3_norm = -n3_norm
+    rot_n = np.column_stack([n1, n2, n3])  # eq. 4.112
+    lower = np.array([[1.0, 0.0, 0.0], [-c21 / n2_norm, 1.0 / n2_norm, 0.0], [0.0, 0.0, 0.0]])
+    # eq. 4.116(c): n3 = (u3 - c32 n2 - c31 n1) / N3
+    lower[2] = (np.array([0.0, 0.0, 1.0]) - c32 * lower[1] - c31 * lower[0]) / n3_norm
+    matrix = rot_n @ lower @ np.diag(1.0 / gains)
+    nonorth = {
+        f"{a}{b}": float(90.0 - np.degrees(np.arccos(np.clip(u[i] @ u[j], -1, 1))))
+        for (i, a), (j, b) in (((0, "x"), (1, "y")), ((0, "x"), (2, "z")), ((1, "y"), (2, "z")))
+    }
+    col = 0.0
+    for i in range(3):
+        strong = [k for k in range(3) if norms[i, k] > 0.2 * norms[i].max()]
+        for k in strong:
+            cosang = abs(products[i, k] @ u[i]) / norms[i, k]
+            col = max(col, float(np.degrees(np.arccos(np.clip(cosang, -1, 1)))))
+    return TriadFit(
+        name,
+        offsets,
+        gains,
+        u,
+        c21,
+        c31,
+        c32,
+        n2_norm,
+        n3_norm,
+        rot_n,
+        matrix,
+        nonorth,
+        col,
+        float(np.sqrt(np.mean(np.square(residuals)))),
+    )
+
+
+def field_magnitude_components(products: np.ndarray, signs: np.ndarray) -> np.ndarray:
+    """The field in the fixed frame up to the (common) gain scale: f_k ~ sum_i m_i[i] f_k (m_i near e_i)."""
+    out: np.ndarray = np.array([np.linalg.norm(products[:, k, :], axis=1).mean() * signs[k] for k in range(3)])
+    return out
+
+
+def check_poses(name: str, mean: np.ndarray, sd: np.ndarray, fit: TriadFit, kind: str) -> tuple[float, np.ndarray]:
+    """Still and expected pose: each pose's calibrated field, rotated to the table frame, must agree with
+    the site field (gravity for an accelerometer; for a magnetometer the mean over the poses). Returns
+    (worst angle, site field)."""
+    if kind == "acc":
+        worst_sd = float(sd.max())
+        if worst_sd > STILL_ACC_SD_M_S2:
+            pe, pr, _ = (int(x) for x in np.unravel_index(int(np.argmax(sd)), sd.shape))
+            raise CalibrationError(
+                f"{name}: the enclosure was not still in pose {4 * pe + pr + 1} (placement {pe}, turn {pr}): "
+                f"accelerometer spread {worst_sd:.3f} m/s^2 > {STILL_ACC_SD_M_S2}; record it again"
+            )
+    fixed = np.zeros((3, 4, 3))
+    for e in range(3):
+        for r in range(4):
+            fixed[e, r] = orientation_matrix(e, r) @ (fit.matrix @ (mean[e, r] - fit.offsets))
+    site = np.array([0.0, 0.0, 1.0]) if kind == "acc" else fixed.reshape(-1, 3).mean(axis=0)
+    site = site / np.linalg.norm(site)
+    worst = 0.0
+    for e in range(3):
+        for r in range(4):
+            f = fixed[e, r] / np.linalg.norm(fixed[e, r])
+            ang = float(np.degrees(np.arccos(np.clip(f @ site, -1, 1))))
+            worst = max(worst, ang)
+            if ang > POSE_TOLERANCE_DEG:
+                raise CalibrationError(
+                    f"{name}: pose {4 * e + r + 1} (placement {e}, turn {r}) is not the expected one: its field is "
+                    f"{ang:.0f} deg from where that pose puts it; check the placement and turn and record it again"
+                )
+    return worst, site
+
+
+def calibrate(
+    record: dict[str, np.ndarray],
+    mag_lsb: float = MAG_LSB_UT,
+    acc_lsb: float = ACC_LSB_M_S2,
+    calibration_id: int = 1,
+    progress: Any = None,
+) -> tuple[dict[str, float | int], dict[str, Any]]:
+    """Node parameters and a report from a 12-orientation record. CalibrationError if it cannot."""
+    say = progress or (lambda _m: None)
+    params: dict[str, float | int] = {}
+    report: dict[str, Any] = {}
+    fields: list[float] = []
+    for prefix, (key, kind) in TRIADS.items():
+        lsb = mag_lsb if kind == "mag" else acc_lsb
+        mean, sd, count = pose_means(record, prefix, lsb)
+        say(f"{prefix}: 12 of 12 poses present ({int(count.min())}-{int(count.max())} samples each)")
+        fit = fit_triad(prefix, mean, G_M_S2 if kind == "acc" else None)
+        worst, _site = check_poses(prefix, mean, sd, fit, kind)
+        say(f"{prefix}: every pose still and as expected (worst {worst:.2f} deg from its expected field)")
+        params.update(fit.parameters(key))
+        report[prefix] = {
+            "offsets": fit.offsets.round(5).tolist(), "gains": fit.gains.round(6).tolist(),
+            "nonorthogonality_deg": {k: round(v, 4) for k, v in fit.nonorthogonality_deg.items()},
+            "collinearity_deg": round(fit.collinearity_deg, 4), "fit_rms": round(fit.fit_rms, 6),
+            "worst_pose_deg": round(worst, 3),
+        }  # fmt: skip
+        nonorth = max(abs(v) for v in fit.nonorthogonality_deg.values())
+        say(
+            f"{prefix}: residual non-orthogonality of the sensor axes {nonorth:.3f} deg (removed by Gram-Schmidt), "
+            f"products collinear within {fit.collinearity_deg:.3f} deg"
+        )
+        if kind == "mag":
+            fields.append(float(np.mean(np.linalg.norm((mean.reshape(-1, 3) - fit.offsets) @ fit.matrix.T, axis=1))))
+    params["earth_field"] = float(np.mean(fields))  # the site's field in the calibrated scale (0x2100:6)
+    params["calibration_id"] = int(calibration_id)
+    return params, report
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="orac calibrate oarangle", description=__doc__.split("\n\n")[0])
+    p.add_argument("record", type=Path, help="12-orientation record CSV (e.g. sim/calibration/oarangle-1-12orient.csv)")
+    p.add_argument("--mag-lsb", type=float, default=MAG_LSB_UT, help="magnetometer uT per code (default 0.01)")
+    p.add_argument("--acc-lsb", type=float, default=ACC_LSB_M_S2, help="accelerometer m/s^2 per code (8 g/2^16)")
+    p.add_argument("--id", type=int, default=1, help="calibration id stored with it (non-zero; default 1)")
+    p.add_argument("--out", type=Path, default=None, help="write the node parameters as JSON to this file")
+    p.add_argument("--write", action="store_true", help="write the calibration to the node over SDO and store it")
+    p.add_argument("--node-id", type=lambda s: int(s, 0), default=0x40, help="oarangle node id (default 0x40)")
+    p.add_argument("--iface", default="vcan0", help="CAN interface for --write (default vcan0)")
+    p.add_argument("--no-store", action="store_true", help="with --write: do not store (0x1010)")
+    p.add_argument("--json", action="store_true", help="end with one JSON line of the results")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+
+    def say(message: str) -> None:
+        print(f"calibrate oarangle: {message}", file=sys.stderr if args.json else sys.stdout, flush=True)
+
+    try:
+        say(f"reading {args.record}: 12 still poses (thesis 4.10.2) of both clusters")
+        params, report = calibrate(read_record(args.record), args.mag_lsb, args.acc_lsb, args.id, say)
+        if args.out is not None:
+            args.out.write_text(json.dumps(params, indent=1) + "\n")
+            say(f"wrote the node parameters to {args.out}")
+        if args.write:
+            from orac.calibrate_oarlock import write_to_node
+
+            write_to_node(
+                "oarangle", args.node_id, {k: v for k, v in params.items()}, args.iface, not args.no_store, say
+            )
+    except CalibrationError as exc:
+        print(f"calibrate oarangle: error: {exc}", file=sys.stderr)
+        return 1
+    except Exception as exc:  # the oarlock writer raises its own CalibrationError type
+        if type(exc).__name__ == "CalibrationError":
+            print(f"calibrate oarangle: error: {exc}", file=sys.stderr)
+            return 1
+        raise
+    if args.json:
+        print(json.dumps({"parameters": params, "report": report}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,151 @@
+"""The oar attitude node in the demo: calibrated from the simulator's 12-orientation data, judged against truth.
+
+``node_parameters`` configures the node as its user would: the calibration
+``orac calibrate oarangle`` fits from ``calibration/oarangle-<o>-12orient.csv``,
+the oar's side from the boat layout, and the accelerometer weights from the
+sensors' data-sheet noise. ``evaluate`` compares what shore stored with the
+simulator's sweep, tilt and feather; ``offline_errors`` runs the numpy
+reference of the same estimator on the raw stimulus with and without the
+calibration, to show what calibration buys.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orac import calibrate_oarangle
+from shore.subscriber import load_samples
+from sim.output import Manifest, read_stimulus, read_truth
+
+KIND = "oarangle"
+# Data-sheet white noise of the cluster sensors (uT, m/s^2 per axis) over the field they see: the
+# Wahba-optimal weight ratio of the two unit-vector pairs is (sigma_mag / sigma_acc)^2.
+MAG_NOISE_UT, ACC_NOISE_M_S2, EARTH_FIELD_UT = 0.05, 0.02, 57.0
+BASE_WEIGHT = ((MAG_NOISE_UT / EARTH_FIELD_UT) / (ACC_NOISE_M_S2 / calibrate_oarangle.G_M_S2)) ** 2
+WEIGHT_CONSTANT_PER_G = 20.0  # thesis 4.9: norms within 0.05 g count as free of the rotational term
+SETTLE_S = 0.0  # the estimator has no transient: every sample stands alone given its reference
+ANGLES = ("sweep", "tilt", "feather")
+# Flags after which a sample carries no estimate (its values are 0).
+NO_ESTIMATE = ("sensor_absent", "axis_saturated", "axis_dead")
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
+
+
+def _side(manifest: Manifest, instance: int) -> str:
+    for oar in manifest.parameters.get("oars", []):
+        if int(oar["oar"]) == instance:
+            return str(oar["side"])
+    return "port"
+
+
+def calibration_parameters(sim_dir: Path, instance: int) -> dict[str, float | int]:
+    record = calibrate_oarangle.read_record(sim_dir / "calibration" / f"oarangle-{instance}-12orient.csv")
+    params, _report = calibrate_oarangle.calibrate(record, calibration_id=instance)
+    return params
+
+
+def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float | int]:
+    params: dict[str, float | int] = {
+        "starboard": 1 if _side(manifest, instance) == "starboard" else 0,
+        "magnetometer_lsb": calibrate_oarangle.MAG_LSB_UT,
+        "accelerometer_lsb": calibrate_oarangle.ACC_LSB_M_S2,
+        "accelerometer_base_weight": BASE_WEIGHT,
+        "accelerometer_weight_constant": WEIGHT_CONSTANT_PER_G,
+    }
+    params.update(calibration_parameters(sim_dir, instance))
+    return params
+
+
+def _truth_angles(truth: dict[str, np.ndarray], instance: int) -> np.ndarray:
+    out: np.ndarray = np.column_stack([truth[f"oar{instance}_{a}_deg"] for a in ANGLES])
+    return out
+
+
+def _errors(estimated: np.ndarray, truth: np.ndarray) -> np.ndarray:
+    e: np.ndarray = estimated - truth
+    e[:, 2] = (e[:, 2] + 180.0) % 360.0 - 180.0
+    return e
+
+
+def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
+    """RMS errors of sweep, tilt and feather of every oar against truth, from what shore stored."""
+    truth, _units, _ = read_truth(sim_dir / "truth.parquet")
+    out: dict[str, Any] = {}
+    pooled: list[np.ndarray] = []
+    valid_total = 0
+    disturbed = 0
+    for node in (n for n in manifest.nodes if n.kind == KIND):
+        path = shore_dir / f"{KIND}{node.instance}.jsonl"
+        if not path.exists():
+            continue
+        rows = [r for r in load_samples(shore_dir, f"{KIND}{node.instance}") if r.get("valid")]
+        rows = [r for r in rows if not _flag(r, NO_ESTIMATE)]
+        if not rows:
+            continue
+        idx = np.array([int(r["seq"]) for r in rows], dtype=np.int64) - 1
+        keep = (idx >= 0) & (idx < manifest.n_samples)
+        idx = idx[keep]
+        est = np.array([[float(r["values"][a]) for a in ANGLES] for r, k in zip(rows, keep, strict=True) if k])
+        e = _errors(est, _truth_angles(truth, node.instance)[idx])
+        pooled.append(e)
+        valid_total += len(idx)
+        disturbed += sum(1 for r in rows if _flag(r, ("magnetic_disturbance",)))
+        for j, a in enumerate(ANGLES):
+            out[f"oar{node.instance}_{a}_rms_error_deg"] = round(_rms(e[:, j]), 4)
+    out["oarangle_samples_valid"] = valid_total
+    out["oarangle_samples_magnetic_disturbance"] = disturbed
+    if pooled:
+        e = np.vstack(pooled)
+        for j, a in enumerate(ANGLES):
+            out[f"{a}_rms_error_deg"] = round(_rms(e[:, j]), 4)
+    return out
+
+
+def _flag(row: dict[str, Any], names: tuple[str, ...]) -> bool:
+    """Whether a stored sample's status byte carries any of the named flags (oarangle.toml)."""
+    from protocol.generated import BY_KIND
+
+    status = int(row["values"].get("status", 0))
+    bits = {name: bit for bit, name in BY_KIND[KIND].flags.get("oarangle_status", {}).items()}
+    return any((status >> bits[n]) & 1 for n in names if n in bits)
+
+
+def offline_errors(
+    sim_dir: Path, manifest: Manifest, instance: int, calibrated: bool = True, samples: int | None = None
+) -> dict[str, float]:
+    """RMS sweep/tilt/feather errors of the numpy reference estimator on the raw stimulus of one oar,
+    with the fitted calibration or with none (identity, zero offsets)."""
+    from tests.reference import attitude as ref
+
+    stim = read_stimulus(sim_dir / "stimulus" / f"{KIND}-{instance}.csv")
+    params = node_parameters(sim_dir, manifest, instance)
+    names = [("oar_mag", "loom_magnetometer", calibrate_oarangle.MAG_LSB_UT),
+             ("oar_acc", "loom_accelerometer", calibrate_oarangle.ACC_LSB_M_S2),
+             ("rig_mag", "rigger_magnetometer", calibrate_oarangle.MAG_LSB_UT),
+             ("rig_acc", "rigger_accelerometer", calibrate_oarangle.ACC_LSB_M_S2)]  # fmt: skip
+    n = len(stim["oar_mag_x"]) if samples is None else min(samples, len(stim["oar_mag_x"]))
+    triads = []
+    for col, key, lsb in names:
+        raw = np.column_stack([stim[f"{col}_{a}"][:n] for a in "xyz"]).astype(float) * lsb
+        if calibrated:
+            m = np.array([[float(params[f"{key}_m{i}{j}"]) for j in (1, 2, 3)] for i in (1, 2, 3)])
+            o = np.array([float(params[f"{key}_offset_{a}"]) for a in "xyz"])
+            raw = (raw - o) @ m.T
+        triads.append(raw)
+    obs = np.hstack(triads)
+    starboard = bool(params["starboard"])
+    a_prev = None
+    est = np.zeros((n, 3))
+    for k in range(n):
+        a_prev, _w, _reset = ref.estimate(
+            obs[k], a_prev, float(params["accelerometer_base_weight"]), float(params["accelerometer_weight_constant"])
+        )
+        est[k] = np.degrees(ref.angles(a_prev, starboard))
+    truth, _u, _ = read_truth(sim_dir / "truth.parquet")
+    e = _errors(est, _truth_angles(truth, instance)[:n])
+    return {f"{a}_rms_error_deg": round(_rms(e[:, j]), 4) for j, a in enumerate(ANGLES)}
