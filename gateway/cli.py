@@ -12,7 +12,7 @@ from pathlib import Path
 import zenoh
 
 from gateway.config import ConfigError, load
-from gateway.publisher import BoatLink, recorded_history, session_config
+from gateway.publisher import BoatLink, recorded_history, secure_config, session_config
 from gateway.session import Gateway, GatewayError
 
 
@@ -40,7 +40,13 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     samples = round(args.seconds * config.sample_rate_hz) if args.seconds else None
     name = args.session or time.strftime("session-%Y%m%d-%H%M%S")
-    with zenoh.open(session_config(config.zenoh_listen, config.zenoh_connect)) as z:
+    try:
+        zconf = secure_config(session_config(config.zenoh_listen, config.zenoh_connect), config.squad, config.boat,
+                              listening=bool(config.zenoh_listen))
+    except ValueError as exc:
+        print(f"orac gateway: zenoh.squad: {exc}", file=sys.stderr)
+        return 2
+    with zenoh.open(zconf) as z:
         gateway = Gateway(config, allow_missing=args.allow_missing)
         link = BoatLink(z, config.boat, gateway.stream_names(), recorded_history(config.recording_dir))
         gateway.link = link

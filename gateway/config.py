@@ -61,6 +61,7 @@ class GatewayConfig:
     can_channel: str = "vcan0"
     zenoh_listen: tuple[str, ...] = ("tcp/127.0.0.1:7447",)
     zenoh_connect: tuple[str, ...] = ()
+    squad: Path | None = None  # squad directory (orac squad init): TLS, passwords, access rules
     heartbeat_ms: int = 100
     boot_timeout_s: float = 10.0
     nodes: tuple[NodeConfig, ...] = ()
@@ -134,10 +135,21 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
         can_channel=_get(can_t, "channel", "can.", str, "vcan0"),
         zenoh_listen=tuple(_get(zen, "listen", "zenoh.", list, ["tcp/127.0.0.1:7447"])),
         zenoh_connect=tuple(_get(zen, "connect", "zenoh.", list, [])),
+        squad=_squad_path(zen, base),
         heartbeat_ms=_get(raw, "heartbeat_ms", "", int, 100),
         boot_timeout_s=float(_get(raw, "boot_timeout_s", "", (int, float), 10.0)),
         nodes=tuple(nodes),
     )
+
+
+def _squad_path(zen: dict[str, Any], base: Path) -> Path | None:
+    value = _get(zen, "squad", "zenoh.", str, "")
+    if not value:
+        return None
+    path = Path(value) if Path(value).is_absolute() else base / value
+    if not (path / "squad.toml").exists():
+        raise ConfigError(f"zenoh.squad: {path} is not a squad directory (no squad.toml; see orac squad init)")
+    return path
 
 
 def load(path: Path) -> GatewayConfig:

@@ -34,7 +34,22 @@ def session_config(listen: tuple[str, ...] | list[str] = (), connect: tuple[str,
     conf.insert_json5("scouting/multicast/enabled", "false")
     conf.insert_json5("listen/endpoints", json.dumps(list(listen)))
     conf.insert_json5("connect/endpoints", json.dumps(list(connect)))
+    # a radio link comes and goes: retry connecting at least once a second, forever
+    conf.insert_json5("connect/retry", json.dumps({"period_init_ms": 250, "period_max_ms": 1000,
+                                                   "period_increase_factor": 1.5}))
     return conf
+
+
+def secure_config(conf: zenoh.Config, squad_dir: Path | None, identity: str, listening: bool) -> zenoh.Config:
+    """Apply a squad's TLS, passwords and access rules (gateway/security.py) when one is configured."""
+    if squad_dir is None:
+        return conf
+    from gateway.security import Squad, apply_client_security, apply_server_security
+
+    squad = Squad.load(squad_dir)
+    if listening:
+        return apply_server_security(conf, squad, identity)
+    return apply_client_security(conf, squad, identity)
 
 
 def _dumps(obj: Any) -> str:

@@ -249,6 +249,18 @@ def command_keys(boat: str) -> str:
     return f"orac/{boat}/command/**"
 
 
+def history_keys(boat: str) -> str:
+    return f"orac/{boat}/history/**"
+
+
+def ack_key(boat: str, shore: str) -> str:
+    return f"orac/{boat}/ack/{shore}"
+
+
+def ack_keys(boat: str) -> str:
+    return f"orac/{boat}/ack/**"
+
+
 # -- access control --------------------------------------------------------------------------------------------
 _PUBLISH = ["put", "delete"]
 
@@ -277,10 +289,21 @@ def identity_rules(ident: Identity) -> list[dict[str, Any]]:
         rules.append(_rule(f"{n}:publish", "ingress", [*_PUBLISH, "declare_queryable", "reply"], own))
         # and is told about subscribers and receives queries on its keys (queries are filtered on the querier)
         rules.append(_rule(f"{n}:publish-back", "egress", ["declare_subscriber", "query"], own))
+        # shore's acknowledgements of what it holds (the boat's backlog view)
+        acks = [ack_keys(b) for b in ident.publish]
+        rules.append(_rule(f"{n}:acks-in", "ingress", ["declare_subscriber"], acks))
+        rules.append(_rule(f"{n}:acks-out", "egress", _PUBLISH, acks))
     subs = [boat_keys(b) for b in ident.subscribe]
     if subs:
         rules.append(_rule(f"{n}:subscribe", "ingress", ["declare_subscriber"], subs))
         rules.append(_rule(f"{n}:receive", "egress", _PUBLISH, subs))
+        # catch-up: a subscriber may query the boat's record and acknowledge what it holds, as itself
+        history = [history_keys(b) for b in ident.subscribe]
+        rules.append(_rule(f"{n}:history", "ingress", ["query"], history))
+        rules.append(_rule(f"{n}:history-reply", "egress", ["reply", "declare_queryable"], history))
+        rules.append(_rule(f"{n}:ack", "ingress", _PUBLISH, [ack_key(b, n) for b in ident.subscribe]))
+        rules.append(_rule(f"{n}:ack-subscribers", "egress", ["declare_subscriber"],
+                           [ack_keys(b) for b in ident.subscribe]))
     cmds = [command_key(b, c) for b, names in ident.commands.items() for c in names]
     if cmds:
         rules.append(_rule(f"{n}:command", "ingress", ["query"], cmds))
@@ -326,10 +349,20 @@ def client_acl(squad: Squad, identity: str) -> dict[str, Any]:
         rules.append(_rule("own-subscribers", "ingress", ["declare_subscriber"], own))
         rules.append(_rule("own-commands", "ingress", ["query"],
                            [command_key(b, c) for b in ident.publish for c in COMMAND_NAMES]))
+        rules.append(_rule("own-history", "ingress", ["query"], [history_keys(b) for b in ident.publish]))
+        rules.append(_rule("own-acks", "ingress", _PUBLISH, [ack_keys(b) for b in ident.publish]))
+        rules.append(_rule("own-ack-subscriber", "egress", ["declare_subscriber"],
+                           [ack_keys(b) for b in ident.publish]))
     subs = [boat_keys(b) for b in ident.subscribe]
     if subs:
         rules.append(_rule("subscribe", "egress", ["declare_subscriber"], subs))
         rules.append(_rule("receive", "ingress", _PUBLISH, subs))
+        history = [history_keys(b) for b in ident.subscribe]
+        rules.append(_rule("history", "egress", ["query"], history))
+        rules.append(_rule("history-reply", "ingress", ["reply", "declare_queryable"], history))
+        rules.append(_rule("ack", "egress", _PUBLISH, [ack_key(b, identity) for b in ident.subscribe]))
+        rules.append(_rule("ack-subscribers", "ingress", ["declare_subscriber"],
+                           [ack_keys(b) for b in ident.subscribe]))
     cmds = [command_key(b, c) for b, names in ident.commands.items() for c in names]
     if cmds:
         rules.append(_rule("command", "egress", ["query"], cmds))

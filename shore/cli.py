@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import zenoh
@@ -17,6 +18,9 @@ def session_config(connect: list[str], listen: list[str]) -> zenoh.Config:
     conf.insert_json5("scouting/multicast/enabled", "false")
     conf.insert_json5("connect/endpoints", json.dumps(connect))
     conf.insert_json5("listen/endpoints", json.dumps(listen))
+    # a radio link comes and goes: retry connecting at least once a second, forever
+    conf.insert_json5("connect/retry", json.dumps({"period_init_ms": 250, "period_max_ms": 1000,
+                                                   "period_increase_factor": 1.5}))
     return conf
 
 
@@ -30,10 +34,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--timeout", type=float, default=30.0, help="give up after this many seconds of silence")
     parser.add_argument("--ready-file", type=Path, default=None, help="touch this file once subscribed")
     parser.add_argument("--id", default="shore", help="this shore station's name (its ack key segment)")
+    parser.add_argument("--squad", type=Path, default=None,
+                        help="squad directory (orac squad init): connect with TLS and the identity --id")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     args = parser.parse_args(argv)
     connect = args.connect or ["tcp/127.0.0.1:7447"]
-    with zenoh.open(session_config(connect, args.listen)) as z:
+    conf = session_config(connect, args.listen)
+    if args.squad is not None:
+        from gateway.security import Squad, SquadError, apply_client_security
+
+        try:
+            conf = apply_client_security(conf, Squad.load(args.squad), args.id)
+        except SquadError as exc:
+            print(f"orac shore: {exc}", file=sys.stderr)
+            return 2
+    with zenoh.open(conf) as z:
         sub = ShoreSubscriber(z, args.boat, args.out, shore_id=args.id)
         if args.ready_file:
             args.ready_file.touch()

@@ -163,7 +163,8 @@ class ShoreSubscriber:
         self.summary.history_queries += 1
         selector = f"{keys.history_key(self.boat, node)}?session={self.summary.session};from={first};to={last}"
         got = 0
-        for reply in self._session.get(selector, timeout=10.0):
+        # every reply carries a different batch under the same key: no consolidation
+        for reply in self._session.get(selector, timeout=10.0, consolidation=zenoh.ConsolidationMode.NONE):
             if reply.ok is None:
                 reason = reply.err.payload.to_string() if reply.err is not None else "no reply"
                 print(f"shore: history query {selector} failed: {reason}", file=sys.stderr)
@@ -181,35 +182,45 @@ class ShoreSubscriber:
         """Receive (and catch up) until the session ended and everything is in, or ``timeout_s`` of silence."""
         last_rx = last_fetch = last_report = time.monotonic()
         while True:
-            sample = self._sub.try_recv()
-            now = time.monotonic()
-            if sample is not None:
-                last_rx = now
+            drained = 0
+            while drained < 5000:  # bounded, so fetching and acknowledging never starve under load
+                sample = self._sub.try_recv()
+                if sample is None:
+                    break
                 self.handle(str(sample.key_expr), sample.payload.to_bytes())
-                continue
-            if now - last_fetch >= self._fetch_interval_s or self.summary.ended:
+                drained += 1
+            now = time.monotonic()
+            if drained:
+                last_rx = now
+            ended = self.summary.ended
+            if now - last_fetch >= self._fetch_interval_s or (ended and self._missing_now() > 0 and not drained):
                 last_fetch = now
                 if self.fetch_missing():
-                    last_rx = now
+                    last_rx = time.monotonic()
                     if self._missing_now() == 0 and self.summary.first_gap_s is not None:
-                        self.summary.caught_up_s = now - self.summary.first_gap_s
+                        self.summary.caught_up_s = time.monotonic() - self.summary.first_gap_s
                 self.acknowledge()
-            if until_complete and self.summary.ended and self._missing_now() == 0:
+            if until_complete and ended and self._missing_now() == 0:
                 break
             if now - last_rx > timeout_s:
                 break
             if progress and now - last_report >= 1.0:
                 last_report = now
                 got = sum(len(p.seen) for p in self.progress.values())
-                print(f"shore: {got} samples stored, {self._missing_now()} missing", file=sys.stderr, flush=True)
-            time.sleep(0.005)
+                print(f"shore: {got} samples stored, {self._behind()} behind the newest", file=sys.stderr, flush=True)
+            if not drained:
+                time.sleep(0.005)
         self._finish()
         return self.summary
 
     def _missing_now(self) -> int:
+        """Samples still missing of a session whose length is known (0 while it is not)."""
         n = self.summary.samples_expected or 0
-        return sum(max(0, n - p.contiguous) - sum(1 for s in p.seen if s > p.contiguous)
-                   for p in self.progress.values())
+        return sum(max(0, n - len(p.seen)) for p in self.progress.values())
+
+    def _behind(self) -> int:
+        newest = max((p.newest for p in self.progress.values()), default=0)
+        return sum(max(0, newest - len(p.seen)) for p in self.progress.values())
 
     def _finish(self) -> None:
         n = self.summary.samples_expected or 0
