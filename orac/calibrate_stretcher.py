@@ -37,7 +37,8 @@ from typing import Any
 
 import numpy as np
 
-from orac.calibrate_oarlock import CalibrationError, write_to_node
+from orac.calibrate_oarlock import CalibrationError as CalibrationError
+from orac.calibrate_oarlock import write_to_node
 
 G_M_S2 = 9.80665
 PLATE_LSB_V = 10.0 / 2**23  # the stretcher node's ADC (stretcher.toml 0x2102:7)
@@ -111,8 +112,8 @@ def fit(record: dict[str, np.ndarray], lsb_v: float = PLATE_LSB_V,
     load_id = record["load"].astype(int)
     ids = list(dict.fromkeys(load_id.tolist()))
     say(f"averaging {codes.shape[0]} readings into {len(ids)} loadings")
-    rows = []
-    volts = []
+    rows: list[tuple[float, float, float, float]] = []
+    volts: list[np.ndarray] = []
     for lv in ids:
         sel = load_id == lv
         f = float(record["normal_kgf"][sel].mean()) * G_M_S2
@@ -143,7 +144,7 @@ def fit(record: dict[str, np.ndarray], lsb_v: float = PLATE_LSB_V,
     fitted = design @ coef
     resid = v - fitted
     offsets = coef[8]
-    sets = []
+    sets: list[CoefficientSet] = []
     for name, sel, cols in (("push", push, slice(0, 4)), ("pull", pull, slice(4, 8))):
         c = coef[cols].T  # (6, 4)
         cond = scaled_condition(c)
@@ -151,17 +152,17 @@ def fit(record: dict[str, np.ndarray], lsb_v: float = PLATE_LSB_V,
         sets.append(CoefficientSet(name, c, rms, column_cosines(c), cond, int(sel.sum())))
         say(f"{name}: {int(sel.sum())} loadings, condition {cond:.3g}, worst channel residual {rms.max() * 1e3:.3f} mV")
     cal = StretcherCalibration(sets[0], sets[1], offsets)
-    for s in sets:
-        if not np.isfinite(s.condition) or s.condition > CONDITION_MAX:
-            raise CalibrationError(f"the {s.name} coefficient matrix is singular (condition {s.condition:.3g}): "
+    for cs in sets:
+        if not np.isfinite(cs.condition) or cs.condition > CONDITION_MAX:
+            raise CalibrationError(f"the {cs.name} coefficient matrix is singular (condition {cs.condition:.3g}): "
                                    "the node would refuse it; check that every channel is connected")
-        if s.condition > CONDITION_WARN:
-            cal.warnings.append(f"{s.name} set poorly conditioned (condition {s.condition:.3g} > {CONDITION_WARN:g})")
+        if cs.condition > CONDITION_WARN:
+            cal.warnings.append(f"{cs.name} set poorly conditioned (condition {cs.condition:.3g} > {CONDITION_WARN:g})")
         for a in range(4):
             for b in range(a + 1, 4):
-                if abs(s.cosines[a, b]) > COSINE_WARN:
-                    cal.warnings.append(f"{s.name}: columns {COLUMNS[a]} and {COLUMNS[b]} are nearly parallel "
-                                        f"(cos = {s.cosines[a, b]:+.3f}): the plate barely tells those loads apart")
+                if abs(cs.cosines[a, b]) > COSINE_WARN:
+                    cal.warnings.append(f"{cs.name}: columns {COLUMNS[a]} and {COLUMNS[b]} are nearly parallel "
+                                        f"(cos = {cs.cosines[a, b]:+.3f}): the plate barely tells those loads apart")
     return cal
 
 
@@ -216,7 +217,7 @@ def plot(cal: StretcherCalibration, record: dict[str, np.ndarray], path: Path, l
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="orac calibrate stretcher", description=__doc__.split("\n\n")[0])
     p.add_argument("record", type=Path, help="grid record CSV (e.g. runs/sim/calibration/stretcher-1-grid.csv)")
-    p.add_argument("--lsb", type=float, default=PLATE_LSB_V, help="ADC volts per code (default: the node's 10 V/2^23)")
+    p.add_argument("--lsb", type=float, default=PLATE_LSB_V, help="ADC volts per code (default: 10 V/2^23)")
     p.add_argument("--out", type=Path, default=None, help="report directory (default: beside the record)")
     p.add_argument("--write", action="store_true", help="write the coefficients to the node over SDO and store them")
     p.add_argument("--node-id", type=lambda s: int(s, 0), default=0x50, help="stretcher node id (default 0x50)")
