@@ -20,8 +20,10 @@ communication (CiA 301 pre-defined connection set).
 
 from __future__ import annotations
 
+import json
 import re
 import struct
+from pathlib import Path
 
 from protocol.model import BYTE_TYPES, DATA_TYPES, PDO_COUNT, PDO_MAX_MAPPED, Entry, Node, Object
 
@@ -458,6 +460,36 @@ def _object_check(obj: Object) -> None:
         raise ValueError(f"0x{obj.index:04X}: a VAR has exactly one entry")
 
 
+VECTORS_DIR = Path(__file__).resolve().parent / "vectors"
+
+
+def emit_vectors(node: Node) -> dict[str, str]:
+    """protocol/vectors/<node>.json as a C header for nodes/tests (the same vectors the Python tests decode)."""
+    path = VECTORS_DIR / f"{node.name}.json"
+    if not path.exists():
+        return {}
+    doc = json.loads(path.read_text())
+    name = identifier(node.name)
+    lines = [
+        f"/* generated from protocol/vectors/{node.name}.json by protocol/generate.py — do not edit */",
+        f"#ifndef ORAC_VECTORS_{name.upper()}_H",
+        f"#define ORAC_VECTORS_{name.upper()}_H",
+        "",
+        '#include "vectors.h"',
+        "",
+        f"static const pdo_vector {name}_pdo_vectors[] = {{",
+    ]
+    for case in doc["pdo"]:
+        pdo = next(p for p in node.tpdos if p.number == case["tpdo"])
+        frame = bytes.fromhex(case["frame"])
+        values = ", ".join(f"{{0x{e.index:04X}u, {e.sub}u, {int(case['raw'][e.key])}}}" for e in pdo.mapping)
+        data = ", ".join(f"0x{b:02X}" for b in frame)
+        head = f'"{case["name"]}", {pdo.number}u, {len(frame)}u'
+        lines.append(f"    {{{head}, {{{data}}}, {len(pdo.mapping)}u, {{{values}}}}},")
+    lines += ["};", "", f"#endif /* ORAC_VECTORS_{name.upper()}_H */", ""]
+    return {f"nodes/tests/generated/vectors_{name}.h": "\n".join(lines)}
+
+
 def emit(node: Node) -> dict[str, str]:
     """Return {repo-relative path: content} of the C dictionary files of ``node``."""
     _check_sorted(node)
@@ -466,4 +498,4 @@ def emit(node: Node) -> dict[str, str]:
     names = _member_names(node)
     name = identifier(node.name)
     base = f"nodes/apps/{node.name}/generated/od_{name}"
-    return {f"{base}.h": _header(node, names), f"{base}.c": _source(node, names)}
+    return {f"{base}.h": _header(node, names), f"{base}.c": _source(node, names), **emit_vectors(node)}

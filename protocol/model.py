@@ -191,8 +191,10 @@ Sub = tuple[str, str, str, int | float | str] | tuple[str, str, str, int | float
 
 
 def _record(index: int, name: str, entries: Sequence[Sub], sub0_access: str = "const",
-            sub0_name: str = "Highest sub-index supported", is_array: bool = False) -> Object:
-    subs = [Entry(index, 0, sub0_name, "UNSIGNED8", sub0_access, len(entries))]
+            sub0_name: str = "Highest sub-index supported", is_array: bool = False,
+            sub0_default: int | None = None) -> Object:
+    count = len(entries) if sub0_default is None else sub0_default
+    subs = [Entry(index, 0, sub0_name, "UNSIGNED8", sub0_access, count)]
     for i, item in enumerate(entries, start=1):
         extra: dict[str, object] = item[4] if len(item) == 5 else {}  # type: ignore[misc]
         subs.append(Entry(index, i, item[0], item[1], item[2], item[3], **extra))  # type: ignore[arg-type]
@@ -237,7 +239,7 @@ def communication_objects(node: dict[str, object], tpdos: list[Pdo], rpdos: list
         _var(0x1001, "Error register", "UNSIGNED8", "ro", 0),
         _record(0x1003, "Pre-defined error field",
                 [(f"Standard error field {i}", "UNSIGNED32", "ro", 0) for i in range(1, ERROR_HISTORY + 1)],
-                sub0_access="rw", sub0_name="Number of errors", is_array=True),
+                sub0_access="rw", sub0_name="Number of errors", is_array=True, sub0_default=0),
         _var(0x1005, "COB-ID SYNC", "UNSIGNED32", "rw", 0x80),
         _var(0x1006, "Communication cycle period", "UNSIGNED32", "rw", 0, unit="us"),
         _var(0x1007, "Synchronous window length", "UNSIGNED32", "rw", 0, unit="us"),

@@ -59,7 +59,7 @@ static void usage(FILE *out)
             "  --node-id ID      CANopen node id 1..127 (default %u)\n"
             "  --stimulus FILE   encoder stimulus: '#' comments, a header with column 'encoder_counts',\n"
             "                    then one record per SYNC received while OPERATIONAL\n"
-            "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"
+            "  --nv FILE         non-volatile storage file for 0x1010/0x1011 (none: store refused)\n"
             "  --verbose         report state changes and stimulus progress on stderr\n",
             (unsigned)OD_SEAT_DEFAULT_NODE_ID);
 }

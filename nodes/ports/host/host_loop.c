@@ -90,6 +90,11 @@ int host_loop_run(co_node *node, host_can *can, const char *name, bool verbose)
             status = 1;
             break;
         }
+        /* bring the node's timers up to now before it sees the frames (deadlines, SYNC window) */
+        now_us = host_monotonic_us();
+        elapsed = now_us - last_us;
+        last_us = now_us;
+        co_node_process(node, (elapsed > UINT32_MAX) ? UINT32_MAX : (uint32_t)elapsed, &next_us);
         if ((ready > 0) && ((watched.revents & POLLIN) != 0)) {
             /* drain what is queued, so a burst does not wait a poll() round each */
             for (int burst = 0; burst < 64; burst++) {

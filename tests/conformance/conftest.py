@@ -1,0 +1,187 @@
+"""python-canopen as master against the host-built C node on vcan0 (CiA 301 conformance, by test group).
+
+Every test here needs ``vcan0`` and is skipped without it; run the suite where it exists:
+
+    .venv/bin/orac sandbox -- .venv/bin/pytest tests/conformance -p no:cacheprovider
+
+(tests/integration/test_conformance.py does exactly that). The node executables carry
+UBSan only (AddressSanitizer cannot run inside User-Mode Linux); a UBSan report on the
+node's stderr fails the test that caused it. ORAC_NODE_BIN selects another build.
+"""
+
+from __future__ import annotations
+
+import os
+import struct
+import subprocess
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import can
+import canopen
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+BIN_DIR = Path(os.environ.get("ORAC_NODE_BIN", ROOT / "build" / "host" / "bin"))
+IFACE = "vcan0"
+NODE_ID = 0x20
+KIND = "seat"
+EDS = ROOT / "protocol" / "eds" / f"{KIND}.eds"
+
+
+def vcan_present() -> bool:
+    return Path(f"/sys/class/net/{IFACE}").exists()
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if vcan_present():
+        return
+    skip = pytest.mark.skip(reason=f"needs {IFACE} (run through `orac sandbox`)")
+    for item in items:
+        if any(name.startswith("node") for name in getattr(item, "fixturenames", ())):
+            item.add_marker(skip)
+
+
+class Node:
+    """One host-built node process, a python-canopen master and a raw frame bus."""
+
+    def __init__(self, nv: Path | None, tmp: Path) -> None:
+        self.nv = nv
+        self.tmp = tmp
+        self.proc: subprocess.Popen[str] | None = None
+        self.bus = can.Bus(interface="socketcan", channel=IFACE, receive_own_messages=False)
+        self.network = canopen.Network()
+        self.network.connect(interface="socketcan", channel=IFACE)
+        self.remote: Any = self.network.add_node(NODE_ID, str(EDS))
+        self.remote.sdo.RESPONSE_TIMEOUT = 1.0
+        self.stderr_path = tmp / "node-stderr.txt"
+        self.boot: can.Message | None = None
+        self.start()
+
+    # --- process ---
+    def start(self) -> None:
+        cmd = [str(BIN_DIR / f"orac-node-{KIND}"), "--iface", IFACE, "--node-id", str(NODE_ID)]
+        if self.nv is not None:
+            cmd += ["--nv", str(self.nv)]
+        self.drain()
+        with open(self.stderr_path, "a") as err:
+            self.proc = subprocess.Popen(cmd, stderr=err, text=True)
+        self.boot = self.wait_for(0x700 + NODE_ID, 3.0)
+        assert self.boot is not None and bytes(self.boot.data) == b"\x00", "no boot-up frame"
+
+    def stop(self) -> int:
+        assert self.proc is not None
+        self.proc.terminate()
+        status = self.proc.wait(timeout=5)
+        self.proc = None
+        return status
+
+    def power_cycle(self) -> None:
+        self.stop()
+        self.start()
+
+    def alive(self) -> bool:
+        return self.proc is not None and self.proc.poll() is None
+
+    def stderr(self) -> str:
+        return self.stderr_path.read_text() if self.stderr_path.exists() else ""
+
+    def close(self) -> None:
+        if self.proc is not None:
+            self.stop()
+        self.network.disconnect()
+        self.bus.shutdown()
+
+    # --- frames ---
+    def drain(self) -> None:
+        while self.bus.recv(timeout=0) is not None:
+            pass
+
+    def send(self, can_id: int, data: bytes | list[int]) -> None:
+        self.bus.send(can.Message(arbitration_id=can_id, data=bytes(data), is_extended_id=False))
+
+    def frames(self, seconds: float, ids: set[int] | None = None) -> list[can.Message]:
+        got: list[can.Message] = []
+        end = time.monotonic() + seconds
+        while (left := end - time.monotonic()) > 0:
+            msg = self.bus.recv(timeout=left)
+            if msg is not None and (ids is None or msg.arbitration_id in ids):
+                got.append(msg)
+        return got
+
+    def wait_for(self, can_id: int, seconds: float) -> can.Message | None:
+        end = time.monotonic() + seconds
+        while (left := end - time.monotonic()) > 0:
+            msg = self.bus.recv(timeout=left)
+            if msg is not None and msg.arbitration_id == can_id:
+                return msg
+        return None
+
+    def sdo_raw(self, data: bytes | list[int], seconds: float = 1.0) -> bytes | None:
+        """Send one raw SDO request frame, return the server's response (None if none)."""
+        self.drain()
+        self.send(0x600 + NODE_ID, bytes(data).ljust(8, b"\x00"))
+        msg = self.wait_for(0x580 + NODE_ID, seconds)
+        return None if msg is None else bytes(msg.data)
+
+    def nmt(self, command: int, target: int = NODE_ID) -> None:
+        self.send(0x000, [command, target])
+
+    def sync(self, counter: int | None = None) -> None:
+        self.send(0x080, [] if counter is None else [counter])
+
+    # --- SDO ---
+    def upload(self, index: int, sub: int = 0) -> bytes:
+        return bytes(self.remote.sdo.upload(index, sub))
+
+    def download(self, index: int, sub: int, data: bytes) -> None:
+        self.remote.sdo.download(index, sub, data)
+
+    def u(self, index: int, sub: int = 0) -> int:
+        return int.from_bytes(self.upload(index, sub), "little")
+
+    def put(self, index: int, sub: int, value: int, size: int) -> None:
+        self.download(index, sub, value.to_bytes(size, "little"))
+
+    def abort_code(self, index: int, sub: int, data: bytes | None = None) -> int | None:
+        try:
+            if data is None:
+                self.upload(index, sub)
+            else:
+                self.download(index, sub, data)
+        except canopen.SdoAbortedError as exc:
+            return int(exc.code)
+        return None
+
+    def heartbeat_state(self, seconds: float = 1.5) -> int | None:
+        msg = self.wait_for(0x700 + NODE_ID, seconds)
+        return None if msg is None else msg.data[0]
+
+
+def abort_of(response: bytes | None) -> int | None:
+    """The abort code in a raw SDO response, None when it is not an abort."""
+    if response is None or response[0] != 0x80:
+        return None
+    return int(struct.unpack_from("<I", response, 4)[0])
+
+
+@pytest.fixture
+def node(tmp_path: Path) -> Iterator[Node]:
+    n = Node(tmp_path / "node.nv", tmp_path)
+    try:
+        yield n
+        assert n.alive(), "the node process died"
+    finally:
+        n.close()
+        assert "runtime error" not in n.stderr(), n.stderr()[-2000:]
+
+
+@pytest.fixture
+def node_without_storage(tmp_path: Path) -> Iterator[Node]:
+    n = Node(None, tmp_path)
+    try:
+        yield n
+    finally:
+        n.close()

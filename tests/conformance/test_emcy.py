@@ -1,0 +1,63 @@
+"""EMCY producer, error register 0x1001 and pre-defined error field 0x1003."""
+
+from __future__ import annotations
+
+import struct
+import time
+
+from tests.conformance.conftest import NODE_ID, Node
+
+EMCY = 0x80 + NODE_ID
+
+
+def test_sync_length_error_raises_and_clears(node: Node) -> None:
+    node.nmt(0x01)
+    node.send(0x080, [1, 2])  # SYNC with 2 bytes
+    msg = node.wait_for(EMCY, 1.0)
+    assert msg is not None and len(msg.data) == 8
+    code, register = struct.unpack_from("<HB", bytes(msg.data))
+    assert code == 0x8240 and register == 0x11  # generic + communication
+    assert node.u(0x1001) == 0x11
+    assert node.u(0x1003, 0) == 1 and node.u(0x1003, 1) & 0xFFFF == 0x8240
+    node.sync(3)
+    reset = node.wait_for(EMCY, 1.0)
+    assert reset is not None and bytes(reset.data[:3]) == b"\x00\x00\x00"
+    assert node.u(0x1001) == 0
+
+
+def test_history_holds_the_newest_first_and_clears(node: Node) -> None:
+    node.nmt(0x01)
+    for _ in range(3):
+        node.send(0x080, [1, 2])
+        node.sync(1)
+        time.sleep(0.02)
+    node.send(0x300 + NODE_ID, [1])  # RPDO2 is not valid by default: ignored
+    assert node.u(0x1003, 0) == 3
+    node.put(0x1003, 0, 0, 1)
+    assert node.u(0x1003, 0) == 0
+    assert node.abort_code(0x1003, 1) == 0x08000024
+
+
+def test_python_canopen_emcy_consumer(node: Node) -> None:
+    node.nmt(0x01)
+    node.remote.emcy.reset()
+    node.send(0x080, [1, 2])
+    error = node.remote.emcy.wait(0x8240, timeout=1.0)
+    assert error is not None and error.register & 0x10
+
+
+def test_disabled_emcy_is_recorded_not_sent(node: Node) -> None:
+    node.put(0x1014, 0, 0x80000000 | EMCY, 4)
+    node.nmt(0x01)
+    node.send(0x080, [1, 2])
+    assert node.wait_for(EMCY, 0.3) is None
+    assert node.u(0x1003, 0) == 1
+
+
+def test_inhibit_time_spaces_emcys(node: Node) -> None:
+    node.put(0x1015, 0, 2000, 2)  # 200 ms
+    node.nmt(0x01)
+    node.send(0x080, [1, 2])
+    node.sync(1)
+    got = node.frames(0.6, {EMCY})
+    assert len(got) == 2 and got[1].timestamp - got[0].timestamp >= 0.19

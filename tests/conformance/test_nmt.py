@@ -1,0 +1,82 @@
+"""NMT states: boot-up, every command, what each state serves, resets."""
+
+from __future__ import annotations
+
+import time
+
+from tests.conformance.conftest import NODE_ID, Node
+
+TPDO1 = 0x180 + NODE_ID
+
+
+def test_boot_up_then_pre_operational(node: Node) -> None:
+    assert node.heartbeat_state() == 0x7F
+
+
+def test_every_command_and_the_heartbeat_state(node: Node) -> None:
+    for command, state in ((0x01, 0x05), (0x80, 0x7F), (0x02, 0x04), (0x01, 0x05), (0x02, 0x04), (0x80, 0x7F)):
+        node.drain()
+        node.nmt(command)
+        assert node.heartbeat_state(0.5) == state, hex(command)  # a heartbeat at once on each change
+
+
+def test_python_canopen_nmt_state_machine(node: Node) -> None:
+    node.remote.nmt.state = "OPERATIONAL"
+    node.remote.nmt.wait_for_heartbeat(2.0)
+    assert node.remote.nmt.state == "OPERATIONAL"
+    node.remote.nmt.state = "STOPPED"
+    node.remote.nmt.wait_for_heartbeat(2.0)
+    assert node.remote.nmt.state == "STOPPED"
+
+
+def test_broadcast_and_other_nodes(node: Node) -> None:
+    node.drain()
+    node.nmt(0x01, NODE_ID + 1)
+    assert node.wait_for(0x700 + NODE_ID, 0.3) is None
+    node.nmt(0x01, 0)
+    assert node.heartbeat_state(0.5) == 0x05
+
+
+def test_unknown_command_and_wrong_length_are_ignored(node: Node) -> None:
+    node.nmt(0x07)
+    node.send(0x000, [0x01])
+    node.send(0x000, [0x01, NODE_ID, 0])
+    assert node.frames(0.3, {0x700 + NODE_ID}) == []
+    assert node.u(0x1017) == 1000
+
+
+def test_pdos_only_in_operational_sdo_not_in_stopped(node: Node) -> None:
+    node.sync(1)
+    assert node.wait_for(TPDO1, 0.2) is None
+    node.nmt(0x01)
+    node.sync(2)
+    assert node.wait_for(TPDO1, 0.5) is not None
+    node.nmt(0x02)
+    node.sync(3)
+    assert node.wait_for(TPDO1, 0.2) is None
+    assert node.sdo_raw([0x40, 0x17, 0x10, 0x00], seconds=0.3) is None
+    node.nmt(0x80)
+    time.sleep(0.05)
+    assert node.u(0x1017) == 1000
+
+
+def test_reset_communication_keeps_the_application(node: Node) -> None:
+    node.put(0x1017, 0, 300, 2)
+    node.put(0x5000, 3, 77, 4)
+    node.drain()
+    node.nmt(0x82)
+    boot = node.wait_for(0x700 + NODE_ID, 1.0)
+    assert boot is not None and bytes(boot.data) == b"\x00"
+    assert node.u(0x1017) == 1000
+    assert node.u(0x5000, 3) == 77
+
+
+def test_reset_node_restores_both(node: Node) -> None:
+    node.put(0x1017, 0, 300, 2)
+    node.put(0x5000, 3, 77, 4)
+    node.drain()
+    node.nmt(0x81)
+    boot = node.wait_for(0x700 + NODE_ID, 1.0)
+    assert boot is not None and bytes(boot.data) == b"\x00"
+    assert (node.u(0x1017), node.u(0x5000, 3)) == (1000, 0)
+    assert node.heartbeat_state() == 0x7F

@@ -1,0 +1,76 @@
+"""Object dictionary services: identity, store/restore across a power cycle, TIME, 0x1013 writes."""
+
+from __future__ import annotations
+
+import struct
+import time
+
+from protocol import model
+from tests.conformance.conftest import NODE_ID, Node
+
+SAVE = b"save"
+LOAD = b"load"
+
+
+def test_identity_and_device_name(node: Node) -> None:
+    seat = next(n for n in model.load_all() if n.name == "seat")
+    assert node.u(0x1018, 1) == model.VENDOR_ID
+    assert node.u(0x1018, 2) == seat.product_code
+    assert node.u(0x1018, 3) == seat.revision
+    assert node.upload(0x1008).decode() == seat.device_name
+    assert node.u(0x1200, 1) == 0x600 + NODE_ID and node.u(0x1200, 2) == 0x580 + NODE_ID
+
+
+def test_store_reads_one(node: Node) -> None:
+    assert [node.u(0x1010, s) for s in (1, 2, 3)] == [1, 1, 1]
+    assert [node.u(0x1011, s) for s in (1, 2, 3)] == [1, 1, 1]
+
+
+def test_calibration_survives_a_power_cycle(node: Node) -> None:
+    node.download(0x2100, 1, struct.pack("<f", 5e-5))
+    node.put(0x1017, 0, 500, 2)
+    node.download(0x1010, 1, SAVE)
+    node.download(0x2100, 1, struct.pack("<f", 2e-5))  # not saved
+    node.power_cycle()
+    assert struct.unpack("<f", node.upload(0x2100, 1))[0] == struct.unpack("<f", struct.pack("<f", 5e-5))[0]
+    assert node.u(0x1017) == 500
+    node.nmt(0x81)  # reset node loads the stored values too
+    time.sleep(0.1)
+    assert node.u(0x1017) == 500
+
+
+def test_save_application_only(node: Node) -> None:
+    node.download(0x2100, 2, struct.pack("<f", 3.0))
+    node.put(0x1017, 0, 500, 2)
+    node.download(0x1010, 3, SAVE)
+    node.power_cycle()
+    assert struct.unpack("<f", node.upload(0x2100, 2))[0] == 3.0
+    assert node.u(0x1017) == 1000
+
+
+def test_restore_defaults_after_the_next_reset(node: Node) -> None:
+    node.put(0x1017, 0, 500, 2)
+    node.download(0x1010, 1, SAVE)
+    node.download(0x1011, 1, LOAD)
+    assert node.u(0x1017) == 500  # CiA 301: restored values apply after a reset
+    node.power_cycle()
+    assert node.u(0x1017) == 1000
+
+
+def test_no_storage_is_a_hardware_error(node_without_storage: Node) -> None:
+    assert node_without_storage.abort_code(0x1010, 1, SAVE) == 0x06060000
+
+
+def test_time_consumer_accepts_time_and_refuses_producing(node: Node) -> None:
+    assert node.u(0x1012) == 0x80000100
+    node.send(0x100, struct.pack("<IH", 12 * 3600 * 1000, 14000))
+    node.send(0x100, [1, 2, 3])  # wrong length: ignored
+    assert node.abort_code(0x1012, 0, struct.pack("<I", 0xC0000100)) == 0x06090030
+    assert node.u(0x1017) == 1000
+
+
+def test_high_resolution_timestamp_runs_from_a_written_value(node: Node) -> None:
+    node.put(0x1013, 0, 1_000_000, 4)
+    time.sleep(0.2)
+    elapsed = node.u(0x1013) - 1_000_000
+    assert 150_000 <= elapsed <= 400_000, elapsed

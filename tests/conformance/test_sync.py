@@ -1,0 +1,113 @@
+"""SYNC consumer: counter, COB-ID, cycle period timeout, synchronous window, the latched time stamp."""
+
+from __future__ import annotations
+
+import struct
+import time
+
+import can
+
+from tests.conformance.conftest import IFACE, NODE_ID, Node
+
+TPDO1, TPDO3 = 0x180 + NODE_ID, 0x380 + NODE_ID
+EMCY = 0x80 + NODE_ID
+
+
+def test_counter_in_every_tpdo(node: Node) -> None:
+    node.nmt(0x01)
+    node.drain()
+    for counter in (1, 2, 240, 1):
+        node.sync(counter)
+        msg = node.wait_for(TPDO1, 0.5)
+        assert msg is not None and msg.data[0] == counter
+    node.sync()
+    msg = node.wait_for(TPDO1, 0.5)
+    assert msg is not None and msg.data[0] == 0
+
+
+def test_sync_cob_id_change(node: Node) -> None:
+    node.put(0x1005, 0, 0x81, 4)
+    node.nmt(0x01)
+    node.drain()
+    node.sync(1)
+    assert node.wait_for(TPDO1, 0.2) is None
+    node.send(0x081, [7])
+    msg = node.wait_for(TPDO1, 0.5)
+    assert msg is not None and msg.data[0] == 7
+
+
+def test_python_canopen_sync_producer(node: Node) -> None:
+    node.nmt(0x01)
+    node.drain()
+    node.network.sync.start(0.01)
+    try:
+        got = node.frames(0.5, {TPDO1})
+    finally:
+        node.network.sync.stop()  # type: ignore[no-untyped-call]
+    assert 35 <= len(got) <= 55
+
+
+def test_cycle_period_timeout(node: Node) -> None:
+    node.put(0x1006, 0, 50000, 4)  # 50 ms: timeout after 75 ms
+    node.nmt(0x01)
+    node.sync(1)
+    msg = node.wait_for(EMCY, 1.0)
+    assert msg is not None and struct.unpack_from("<H", bytes(msg.data))[0] == 0x8100
+    node.sync(2)
+    reset = node.wait_for(EMCY, 1.0)
+    assert reset is not None and struct.unpack_from("<H", bytes(reset.data))[0] == 0
+
+
+def test_synchronous_window_discards_late_rpdos(node: Node) -> None:
+    node.put(0x1007, 0, 20000, 4)  # 20 ms
+    node.put(0x1400, 1, 0x80000000 | (0x200 + NODE_ID), 4)
+    node.put(0x1600, 0, 0, 1)
+    node.put(0x1600, 1, 0x50000320, 4)
+    node.put(0x1600, 0, 1, 1)
+    node.put(0x1400, 2, 1, 1)
+    node.put(0x1400, 1, 0x200 + NODE_ID, 4)
+    node.nmt(0x01)
+    node.sync(1)
+    time.sleep(0.1)  # the window has closed
+    node.send(0x200 + NODE_ID, struct.pack("<I", 99))
+    node.sync(2)
+    time.sleep(0.05)
+    assert node.u(0x5000, 3) == 0
+    node.sync(3)
+    node.send(0x200 + NODE_ID, struct.pack("<I", 42))  # inside the window
+    time.sleep(0.005)
+    node.sync(4)
+    time.sleep(0.05)
+    assert node.u(0x5000, 3) == 42
+
+
+def test_timestamp_is_latched_at_sync_reception(node: Node) -> None:
+    """0x1013 mapped into TPDO3 carries the kernel reception time of its SYNC (µs, low 32 bits)."""
+    node.put(0x1802, 1, 0x80000000 | TPDO3, 4)
+    node.put(0x1A02, 0, 0, 1)
+    node.put(0x1A02, 1, 0x10130020, 4)
+    node.put(0x1A02, 0, 1, 1)
+    node.put(0x1802, 2, 1, 1)
+    node.put(0x1802, 1, TPDO3, 4)
+    node.nmt(0x01)
+    echo = can.Bus(interface="socketcan", channel=IFACE, receive_own_messages=True)
+    try:
+        errors = []
+        for counter in range(1, 21):
+            echo.send(can.Message(arbitration_id=0x80, data=[counter], is_extended_id=False))
+            sync_us = tpdo_us = None
+            end = time.monotonic() + 0.5
+            while (sync_us is None or tpdo_us is None) and time.monotonic() < end:
+                msg = echo.recv(0.5)
+                if msg is None:
+                    continue
+                if msg.arbitration_id == 0x80:
+                    sync_us = round(msg.timestamp * 1e6) & 0xFFFFFFFF
+                elif msg.arbitration_id == TPDO3:
+                    tpdo_us = struct.unpack("<I", bytes(msg.data))[0]
+            assert sync_us is not None and tpdo_us is not None
+            errors.append(((tpdo_us - sync_us + 2**31) % 2**32) - 2**31)
+            time.sleep(0.01)
+    finally:
+        echo.shutdown()
+    assert max(abs(e) for e in errors) <= 50, errors  # the same kernel edge, not a later tick
