@@ -204,7 +204,7 @@ def fit(record: dict[str, np.ndarray], lever_ratio: float, lsb_v: float = BRIDGE
         recorded = np.array([record["lock_force_n"][level_id == lv.index].mean() for lv in levels])
         worst = float(np.max(np.abs(recorded / forces - 1)))
         if worst > 0.005:
-            cal.warnings.append(f"the record's lock_force_n differs from mass x g x lever ratio by {100 * worst:.1f} %: "
+            cal.warnings.append(f"the record's lock_force_n differs from mass x g x lever ratio by {100 * worst:.1f} % "
                                 "check the oar geometry")
     return cal
 
@@ -280,7 +280,8 @@ def write_to_node(kind: str, node_id: int, parameters: dict[str, float], channel
     network = canopen.Network()
     network.connect(interface="socketcan", channel=channel)
     try:
-        node = network.add_node(node_id, str(Path(__file__).resolve().parent.parent / "protocol" / "eds" / f"{kind}.eds"))
+        eds = Path(__file__).resolve().parent.parent / "protocol" / "eds" / f"{kind}.eds"
+        node = network.add_node(node_id, str(eds))
         for key, value in parameters.items():
             p = tables.parameter(key)
             data = p.encode(value)
@@ -307,7 +308,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--inboard", type=float, help="handle end to the oarlock pin, m")
     g.add_argument("--hang-from-tip", type=float, default=0.25, help="hanger from the blade tip, m (default 0.25)")
     g.add_argument("--lever-ratio", type=float, help="give the ratio directly instead of the geometry")
-    p.add_argument("--lsb", type=float, default=BRIDGE_LSB_V, help="ADC volts per code (default: the node's 2.5 V/2^23)")
+    p.add_argument("--lsb", type=float, default=BRIDGE_LSB_V, help="ADC volts per code (default: 2.5 V/2^23)")
     p.add_argument("--settle", type=float, default=0.0, help="seconds skipped at the start of each level")
     p.add_argument("--out", type=Path, default=None, help="report directory (default: beside the record)")
     p.add_argument("--write", action="store_true", help="write the calibration to the node over SDO and store it")

@@ -8,7 +8,7 @@
 const struct od_stretcher_ram od_stretcher_defaults = {
     .comm.device_type = 0u, /* 0x1000:0 */
     .comm.error_register = 0u, /* 0x1001:0 */
-    .comm.error_count = 8u, /* 0x1003:0 */
+    .comm.error_count = 0u, /* 0x1003:0 */
     .comm.error_field[0] = 0u, /* 0x1003:1 */
     .comm.error_field[1] = 0u, /* 0x1003:2 */
     .comm.error_field[2] = 0u, /* 0x1003:3 */
