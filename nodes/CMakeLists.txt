@@ -43,6 +43,10 @@ option(ORAC_SANITIZE "Build host code with AddressSanitizer and UndefinedBehavio
 set(ORAC_WARNINGS
     -Wall -Wextra -Werror -pedantic -Wdouble-promotion -Wswitch-enum -Wshadow
     -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wformat=2 -Wundef)
+option(ORAC_FUZZ "Build the libFuzzer targets in tests/ (needs clang); warnings stay warnings there" OFF)
+if(ORAC_FUZZ)
+  list(REMOVE_ITEM ORAC_WARNINGS -Werror)
+endif()
 add_compile_options(${ORAC_WARNINGS})
 
 # Sanitizers (host): the ctest executables get ASan + UBSan. The bin/ executables get UBSan
