@@ -35,3 +35,9 @@ foreach(target sdo pdo)
     add_test(NAME fuzz_${target}_random COMMAND fuzz_${target}_random --runs 20000)
   endif()
 endforeach()
+
+# Unsanitised -O2 build of the stack for instruction counts (orac bench, callgrind).
+list(TRANSFORM ORAC_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE bench_core_sources)
+add_executable(orac-bench-frames bench_frames.c ${bench_core_sources} ${PROJECT_SOURCE_DIR}/apps/seat/generated/od_seat.c)
+target_include_directories(orac-bench-frames PRIVATE ${PROJECT_SOURCE_DIR}/core ${PROJECT_SOURCE_DIR}/apps/seat/generated)
+target_compile_options(orac-bench-frames PRIVATE -O2)

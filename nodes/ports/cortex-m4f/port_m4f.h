@@ -18,5 +18,7 @@
 void port_m4f_init(void);
 co_time_us port_m4f_now_us(void);
 co_port port_m4f_interface(void);
+/* STUB: the next received frame (1) or none (0); a board port drains its RX queue here. */
+int port_m4f_receive(co_frame *frame);
 
 #endif /* ORAC_PORT_M4F_H */
