@@ -15,6 +15,14 @@ ROOT = Path(__file__).resolve().parent.parent
 # The node executables in build/host/bin carry UBSan only: AddressSanitizer's shadow memory does
 # not fit the address space of a User-Mode Linux process. The unit tests run with ASan too.
 BIN_DIR = Path(os.environ.get("ORAC_NODE_BIN", ROOT / "build" / "host" / "bin"))
+# Each node's non-volatile storage (0x1010 "save" writes it; it is read at every start), one file per
+# kind and node id, so calibration stored over SDO survives the process being restarted.
+NV_DIR = Path(os.environ.get("ORAC_NODE_NV_DIR", ROOT / "build" / "host" / "nv"))
+
+
+def nv_path(kind: str, node_id: int) -> Path:
+    """Where ``orac node KIND --node-id N`` keeps its stored parameters."""
+    return NV_DIR / f"{kind}-{node_id}.nv"
 
 
 class NodeBinaryMissing(FileNotFoundError):
@@ -44,7 +52,9 @@ def command(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | None
 def main(args: argparse.Namespace) -> int:
     try:
         node_id = args.node_id if args.node_id is not None else BY_KIND[args.kind].default_node_id
-        cmd = command(args.kind, node_id, args.iface, Path(args.stimulus) if args.stimulus else None)
+        nv = nv_path(args.kind, node_id)
+        nv.parent.mkdir(parents=True, exist_ok=True)
+        cmd = command(args.kind, node_id, args.iface, Path(args.stimulus) if args.stimulus else None, nv)
     except (KeyError, NodeBinaryMissing) as exc:
         print(f"orac node: {exc.args[0]}", file=sys.stderr)
         return 2
