@@ -22,7 +22,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, Protocol
 
-from orac.instruments import oarangle, oarlock, seat, stretcher
+from orac.instruments import boat, hr, oarangle, oarlock, seat, stretcher
 from sim.output import Manifest
 
 
@@ -34,4 +34,4 @@ class Instrument(Protocol):
     def evaluate(self, shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]: ...
 
 
-INSTRUMENTS: dict[str, ModuleType] = {m.KIND: m for m in (seat, oarlock, stretcher, oarangle)}
+INSTRUMENTS: dict[str, ModuleType] = {m.KIND: m for m in (seat, oarlock, stretcher, oarangle, boat, hr)}

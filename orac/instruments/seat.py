@@ -20,8 +20,17 @@ def _rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
 
 
+# The seat node's lag-1 smoother (seat.toml 0x2100:7): each sample carries the estimate of the
+# previous SYNC, 10 ms late at 100 Hz (under the 20 ms the seat issue allows); errors are taken
+# against the truth of the instant the estimate belongs to, and the lag is reported.
+SMOOTHER_LAG = 1
+
+
 def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float | int]:
-    return {"encoder_scale": float(manifest.parameters.get("encoder_scale_m", 1e-4))}
+    scale = float(manifest.parameters.get("encoder_scale_m", 1e-4))
+    # R = scale^2/12: the variance of a count's quantisation error (uniform over one count)
+    return {"encoder_scale": scale, "measurement_noise_r": scale**2 / 12.0, "smoother_lag": SMOOTHER_LAG,
+            "sample_period": round(1e6 / manifest.sample_rate_hz)}
 
 
 def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
@@ -30,15 +39,17 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     rows = [r for r in load_samples(shore_dir, "seat1") if r.get("valid")]
     if not rows:
         return {"seat_samples_valid": 0}
-    idx = np.array([int(r["seq"]) for r in rows], dtype=np.int64) - 1
+    raw_idx = np.array([int(r["seq"]) for r in rows], dtype=np.int64) - 1
+    idx = raw_idx - SMOOTHER_LAG  # the instant each estimate belongs to
     scale = float(manifest.parameters.get("encoder_scale_m", 1e-4))
     values = {k: np.array([r["values"][k] for r in rows]) for k in ("encoder_counts", "position", "velocity",
                                                                      "acceleration")}
     settled = idx >= round(SETTLE_S * manifest.sample_rate_hz)
     return {
         "seat_samples_valid": len(rows),
+        "seat_lag_ms": 1e3 * SMOOTHER_LAG / manifest.sample_rate_hz,
         "seat_encoder_max_error_counts": float(np.max(np.abs(values["encoder_counts"]
-                                                             - truth["seat1_position_m"][idx] / scale))),
+                                                             - truth["seat1_position_m"][raw_idx] / scale))),
         "seat_position_rms_error_m": _rms((values["position"] - truth["seat1_position_m"][idx])[settled]),
         "seat_velocity_rms_error_m_s": _rms((values["velocity"] - truth["seat1_velocity_m_s"][idx])[settled]),
         "seat_accel_rms_error_m_s2": _rms((values["acceleration"] - truth["seat1_accel_m_s2"][idx])[settled]),

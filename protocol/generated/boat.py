@@ -16,17 +16,6 @@ TABLES = NodeTables(
             Field('surge_acceleration', 0x2000, 3, 0.001, 'm/s^2', None),
             Field('distance', 0x2000, 4, 0.001, 'm', None),
         )),
-        PdoLayout(2, 0x280, '<Bih', (
-            Field('sync_counter', 0x2000, 1, 1.0, '', None),
-            Field('impeller_pulses', 0x2000, 5, 1.0, 'pulses', None),
-            Field('tilt', 0x2000, 6, 0.0001, 'rad', None),
-        )),
-        PdoLayout(3, 0x380, '<Bhhh', (
-            Field('sync_counter', 0x2000, 1, 1.0, '', None),
-            Field('accelerometer_x', 0x2000, 7, 1.0, 'code', None),
-            Field('accelerometer_y', 0x2000, 8, 1.0, 'code', None),
-            Field('accelerometer_z', 0x2000, 9, 1.0, 'code', None),
-        )),
     ),
     parameters=(
         Parameter('impeller_constant', 0x2100, 1, 'REAL32', '<f', 0.11, 0.0001, 10.0, 'm/pulse'),

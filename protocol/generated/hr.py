@@ -17,10 +17,6 @@ TABLES = NodeTables(
             Field('beat_interval', 0x2000, 4, 0.0001, 's', None),
             Field('beats_accepted', 0x2000, 5, 1.0, 'beats', None),
         )),
-        PdoLayout(2, 0x280, '<BH', (
-            Field('sync_counter', 0x2000, 1, 1.0, '', None),
-            Field('beats_rejected', 0x2000, 6, 1.0, 'beats', None),
-        )),
     ),
     parameters=(
         Parameter('minimum_interval', 0x2100, 1, 'REAL32', '<f', 0.25, 0.1, 2.0, 's'),

@@ -55,3 +55,28 @@ def run(z: np.ndarray, omega: float, zeta: float, q: float, r: float, dt: float,
         p = ikh @ p @ ikh.T + r * (kgain @ kgain.T)  # Joseph form: stays symmetric positive definite
         out[k] = x
     return out
+
+
+def run_lagged(z: np.ndarray, omega: float, zeta: float, q: float, r: float, dt: float) -> np.ndarray:
+    """The seat node's lag-1 output: row k is the smoothed estimate of sample k-1 given z[0..k]
+    (row 0 the initial state), by the RTS step x(k-1|k) = x(k-1|k-1) + P(k-1|k-1) Phi^T P(k|k-1)^-1
+    (x(k|k) - x(k|k-1)) with an explicit inverse (the node uses the equivalent inverse-free form)."""
+    phi, qd = discretise(omega, zeta, q, dt)
+    h = np.array([[1.0, 0.0, 0.0, 0.0]])
+    x = np.array([z[0], 0.0, 0.0, 0.0])
+    p = np.diag([r, 1.0, 10.0, 100.0])
+    out = np.empty((len(z), 4))
+    out[0] = x
+    eye = np.eye(4)
+    for k in range(1, len(z)):
+        x_prev, p_prev = x, p
+        x_prior = phi @ x
+        p_prior = phi @ p @ phi.T + qd
+        s = float(p_prior[0, 0]) + r
+        kgain = (p_prior @ h.T) / s
+        x = x_prior + kgain[:, 0] * (z[k] - x_prior[0])
+        ikh = eye - kgain @ h
+        p = ikh @ p_prior @ ikh.T + r * (kgain @ kgain.T)
+        c = p_prev @ phi.T @ np.linalg.inv(p_prior)
+        out[k] = x_prev + c @ (x - x_prior)
+    return out

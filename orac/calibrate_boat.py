@@ -1,0 +1,121 @@
+"""``orac calibrate boat``: the boat node's calibration (impeller constant, accelerometer at rest).
+
+Impeller (thesis eq. 5.33, distance = c x pulses): row a measured course in
+still water and divide its length by the pulses counted,
+``c = course_m / pulses``. The impeller sits in the hull's boundary layer and
+misses pulses, so c is larger than the blade pitch suggests (the simulator's
+impeller reads 3 % low and misses 1 % of pulses: c = 0.1146 m, not 0.11).
+
+Accelerometer (the static tilt): with the boat at rest and level (on the
+water, crew still), record the node's raw codes for ~10 s. The mean specific
+force is gravity seen through the mount: tilt = atan2(mean f_x, mean f_z)
+(this also absorbs the x axis's offset, which at rest is indistinguishable
+from a tilt and has the same effect on the surge output). Written as
+``mounting_tilt`` with ``tilt_time_constant = 0`` (fixed tilt), which is
+better than the node's running estimate for short sessions: that one needs
+about 20 s of rowing to settle and wanders by ~0.005 m/s^2 meanwhile.
+
+    orac calibrate boat --course-m 2000 --pulses 17453
+    orac calibrate boat --rest rest.csv            (columns acc_x, acc_y, acc_z: raw codes)
+    orac calibrate boat --sim SIM_DIR              (both, from a simulated session's truth/stimulus)
+
+Prints the node parameters as TOML (``[nodes.parameters]`` keys of boat.toml).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ACC_LSB = 8 * 9.80665 / 65536
+
+
+def impeller_constant(course_m: float, pulses: int) -> float:
+    if course_m <= 0 or pulses <= 0:
+        raise ValueError("the course length and the pulse count must be positive")
+    return course_m / pulses
+
+
+def rest_tilt(acc_codes: np.ndarray, lsb: float = ACC_LSB) -> float:
+    """Mounting tilt (rad, bow up) from raw codes (N x 3) recorded at rest, level."""
+    f = np.asarray(acc_codes, dtype=float) * lsb
+    if f.ndim != 2 or f.shape[1] != 3 or len(f) < 10:
+        raise ValueError("need at least 10 rows of x, y, z codes")
+    spread = float(np.max(np.std(f, axis=0)))
+    if spread > 0.2:
+        raise ValueError(f"the boat was not at rest: specific force varies by {spread:.2f} m/s^2 (sd)")
+    return float(math.atan2(float(np.mean(f[:, 0])), float(np.mean(f[:, 2]))))
+
+
+def rest_recording_from_manifest(instance: dict[str, Any], seconds: float = 10.0, rate_hz: float = 100.0,
+                                 seed: int = 0) -> np.ndarray:
+    """Codes the simulated boat accelerometer (its drawn axes, gains, offsets, mount) reads at rest, level.
+
+    The simulator writes no rest recording of the boat node; this is what one would contain."""
+    from sim import sensors as sn
+
+    acc = instance["accelerometer"]
+    triad = sn.Triad(np.array(acc["axes_in_enclosure"]), np.array(acc["gains"]), np.array(acc["offsets"]),
+                     np.array(acc["enclosure_in_mount"]), float(acc["noise"]), float(acc["lsb"]), 16)
+    n = round(seconds * rate_hz)
+    field = np.tile(np.array([0.0, 0.0, sn.G]), (n, 1))
+    return triad.read(field, np.random.default_rng(seed))
+
+
+def from_sim(sim_dir: Path, instance: int = 1) -> dict[str, float | int]:
+    from sim.output import read_manifest, read_stimulus, read_truth
+
+    manifest = read_manifest(sim_dir)
+    truth, _, _ = read_truth(sim_dir / "truth.parquet")
+    if abs(float(manifest.parameters.get("current_m_s", 0.0))) > 0.0:
+        raise ValueError("calibrate the impeller in still water (this session has a current)")
+    stim = read_stimulus(sim_dir / f"stimulus/boat-{instance}.csv")
+    pulses = np.asarray(stim["impeller_pulses"], dtype=np.int64)
+    course = float(np.asarray(truth["boat_distance_m"])[-1])
+    rest = rest_recording_from_manifest(manifest.parameters["instances"][f"boat-{instance}"])
+    return {"impeller_constant": impeller_constant(course, int(pulses[-1] - pulses[0])),
+            "mounting_tilt": rest_tilt(rest), "tilt_time_constant": 0.0}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="orac calibrate boat", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--course-m", type=float, help="length of the measured course rowed, m")
+    parser.add_argument("--pulses", type=int, help="impeller pulses counted over it")
+    parser.add_argument("--rest", type=Path, help="CSV of raw accelerometer codes at rest (acc_x, acc_y, acc_z)")
+    parser.add_argument("--sim", type=Path, help="a simulated session directory (still water)")
+    args = parser.parse_args(argv)
+    out: dict[str, float | int] = {}
+    try:
+        if args.sim is not None:
+            out.update(from_sim(args.sim))
+        if args.course_m is not None or args.pulses is not None:
+            if args.course_m is None or args.pulses is None:
+                raise ValueError("--course-m and --pulses go together")
+            out["impeller_constant"] = impeller_constant(args.course_m, args.pulses)
+        if args.rest is not None:
+            with open(args.rest, newline="") as f:
+                rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
+            codes = np.array([[int(r["acc_x"]), int(r["acc_y"]), int(r["acc_z"])] for r in rows])
+            out["mounting_tilt"] = rest_tilt(codes)
+            out["tilt_time_constant"] = 0.0
+    except (ValueError, KeyError, OSError) as exc:
+        print(f"orac calibrate boat: {exc}", file=sys.stderr)
+        return 1
+    if not out:
+        parser.print_usage(sys.stderr)
+        print("orac calibrate boat: give --course-m/--pulses, --rest or --sim", file=sys.stderr)
+        return 2
+    print("# boat node parameters (protocol/nodes/boat.toml 0x2100)")
+    for k, v in out.items():
+        print(f"{k} = {v!r}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,122 @@
+"""The boat node and the gateway's ``motion`` stream in the demo, judged against truth.
+
+Node configuration as a crew would set it (``orac calibrate boat``): the
+impeller constant from a measured course rowed in still water (a separate
+simulated 120 s row; not the session being judged), the accelerometer's tilt
+from a 10 s recording at rest.
+
+Figures (``orac demo --json``), each beside the single-sensor estimate it improves on:
+``boat_velocity_rms_error_m_s`` (fused) vs ``boat_velocity_rms_error_impeller_only_m_s``
+and ``boat_velocity_rms_error_accel_only_m_s``; ``boat_distance_error_pct`` (fused) vs
+``boat_distance_error_impeller_only_pct`` (c x pulses) and ``..._accel_only_pct``;
+``com_velocity_rms_error_m_s`` (eq. 5.37 against the simulator's system centre of mass).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orac.calibrate_boat import impeller_constant, rest_recording_from_manifest, rest_tilt
+from shore.subscriber import load_samples
+from sim.output import Manifest, read_truth
+
+KIND = "boat"
+SETTLE_S = 2.0  # the fusion starts from v = 0 and needs about a second of impeller pulses
+CALIBRATION_SEED = 4242
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
+
+
+@lru_cache(maxsize=4)
+def measured_course_constant(rate_hz: float, seconds: float = 120.0) -> float:
+    """c = course / pulses from a still-water row of a measured course (a simulated one)."""
+    from sim.scenario import simulate
+
+    s = simulate("single-steady", "1x", seconds, 30.0, rate_hz, CALIBRATION_SEED, calibration=False)
+    pulses = np.asarray(s.stimulus["stimulus/boat-1.csv"][1]["impeller_pulses"][0])
+    course = float(np.asarray(s.truth["boat_distance_m"].values)[-1])
+    return impeller_constant(course, int(pulses[-1] - pulses[0]))
+
+
+def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float | int]:
+    rest = rest_recording_from_manifest(manifest.parameters["instances"][f"boat-{instance}"],
+                                        rate_hz=manifest.sample_rate_hz)
+    return {"impeller_constant": measured_course_constant(manifest.sample_rate_hz),
+            "mounting_tilt": rest_tilt(rest), "tilt_time_constant": 0.0,
+            "sample_period": round(1e6 / manifest.sample_rate_hz)}
+
+
+def _series(rows: list[dict[str, Any]], key: str, lag: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    idx = np.array([int(r["seq"]) - 1 - lag for r in rows if key in r["values"]], dtype=np.int64)
+    val = np.array([float(r["values"][key]) for r in rows if key in r["values"]])
+    return idx, val
+
+
+def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
+    truth, _units, _ = read_truth(sim_dir / "truth.parquet")
+    fs = manifest.sample_rate_hz
+    dt = 1.0 / fs
+    out: dict[str, Any] = {}
+    raw = [r for r in load_samples(shore_dir, "boat1") if r.get("valid")]
+    out["boat_samples_valid"] = len(raw)
+    v_true = np.asarray(truth["boat_velocity_m_s"])
+    d_true = np.asarray(truth["boat_distance_m"])
+    settle = round(SETTLE_S * fs)
+    # single-sensor estimates from the node's own values
+    if raw:
+        idx, dist = _series(raw, "distance")
+        _, acc = _series(raw, "surge_acceleration")
+        span = d_true[idx[-1]] - d_true[idx[0]]
+        out["boat_distance_error_impeller_only_pct"] = float(100 * ((dist[-1] - dist[0]) - span) / span)
+        # impeller only: the same model without the accelerometer (the best one can do with it alone)
+        from gateway.fusion import H_IMPELLER, BoatFilter, MotionSettings
+
+        f = BoatFilter(MotionSettings(), dt, with_current=False)
+        f.start(float(dist[0]))
+        v_imp = [0.0]
+        for z in dist[1:]:
+            f.predict()
+            f.update(float(z), H_IMPELLER, f.settings.impeller_noise_m2)
+            v_imp.append(float(f.x[1]))
+        ok = idx >= settle
+        out["boat_velocity_rms_error_impeller_only_m_s"] = _rms((np.array(v_imp) - v_true[idx])[ok])
+        # accelerometer only: integrate from the true speed at the settling time (its best case)
+        start = int(np.argmax(ok))
+        v_acc = v_true[idx[start]] + np.concatenate([[0.0], np.cumsum(acc[start + 1:]) * dt])
+        d_acc = np.concatenate([[0.0], np.cumsum(v_acc[1:]) * dt])
+        out["boat_velocity_rms_error_accel_only_m_s"] = _rms(v_acc - v_true[idx[start:]])
+        span_acc = d_true[idx[-1]] - d_true[idx[start]]
+        out["boat_distance_error_accel_only_pct"] = float(100 * (d_acc[-1] - span_acc) / span_acc)
+    try:
+        motion = load_samples(shore_dir, "motion")
+    except FileNotFoundError:
+        out["motion_samples"] = 0
+        return out
+    out["motion_samples"] = len(motion)
+    if not motion:
+        return out
+    lag = int(motion[-1]["values"].get("lag_samples", 0))
+    idx, v = _series(motion, "velocity", lag)
+    ok = (idx >= settle) & (idx < len(v_true))
+    out["boat_velocity_rms_error_m_s"] = _rms(v[ok] - v_true[idx[ok]])
+    idx, d = _series(motion, "distance_water", lag)
+    span = d_true[idx[-1]] - d_true[idx[0]]
+    out["boat_distance_m"] = float(span)
+    out["boat_distance_error_pct"] = float(100 * ((d[-1] - d[0]) - span) / span)
+    idx, c = _series(motion, "com_velocity", lag)
+    if len(idx):
+        ok = (idx >= settle) & (idx < len(v_true))
+        com = np.asarray(truth["com_velocity_m_s"])
+        out["com_velocity_rms_error_m_s"] = _rms(c[ok] - com[idx[ok]])
+    statuses = [int(r["values"].get("status", 0)) for r in motion]
+    from gateway.fusion import FLAGS
+
+    out["motion_flags"] = {name: sum(1 for s in statuses if s & (1 << b)) for b, name in FLAGS.items()
+                           if any(s & (1 << b) for s in statuses)}
+    return out

@@ -1,0 +1,102 @@
+"""Simulated sessions turned into gateway records without a bus (for the fusion tests).
+
+The nodes' outputs come from the numpy references of their estimators
+(tests/reference), quantised to their PDO scaling as the wire does; the C
+nodes are checked against the same references end to end on vcan0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from gateway.assembler import NodeSample, Record
+from gateway.config import GatewayConfig, NodeConfig
+from sim.scenario import Session, simulate
+from tests.reference import boat_node
+from tests.reference import kalman_differentiator as kd
+
+EPOCH_S = 1_780_000_000.0  # UTC of the session's first SYNC (any fixed instant)
+SEAT_OMEGA, SEAT_ZETA, SEAT_Q = 4.0, 1e-4, 1e6
+
+
+@dataclass
+class Prepared:
+    session: Session
+    truth: dict[str, np.ndarray]
+    records: list[Record]
+    boat: boat_node.BoatNodeOutput
+    impeller_m_per_pulse: float
+    dt: float
+
+
+def truth_of(session: Session) -> dict[str, np.ndarray]:
+    return {k: np.asarray(c.values) for k, c in session.truth.items()}
+
+
+def calibrated_impeller_constant(seed: int = 99, seconds: float = 120.0) -> float:
+    """c of eq. 5.33 as a crew would fit it: row a measured course in still water, c = metres / pulses."""
+    s = simulate("single-steady", "1x", seconds, 30.0, 100.0, seed, 1e-4, calibration=False)
+    t = truth_of(s)
+    pulses = s.stimulus["stimulus/boat-1.csv"][1]["impeller_pulses"][0]
+    return float(t["boat_distance_m"][-1] / pulses[-1])
+
+
+def prepare(seconds: float = 60.0, rate: float = 34.0, seed: int = 3, current_m_s: float = 0.0,
+            impeller_m_per_pulse: float | None = None, encoder_scale_m: float = 1e-4,
+            mutate: Any = None) -> Prepared:
+    s = simulate("single-steady", "1x", seconds, rate, 100.0, seed, encoder_scale_m, calibration=False,
+                 current_m_s=current_m_s)
+    t = truth_of(s)
+    dt = 1.0 / s.manifest.sample_rate_hz
+    c = calibrated_impeller_constant() if impeller_m_per_pulse is None else impeller_m_per_pulse
+    cols = s.stimulus["stimulus/boat-1.csv"][1]
+    acc = np.column_stack([cols[f"acc_{a}"][0] for a in "xyz"]).astype(np.int64)
+    pulses = np.asarray(cols["impeller_pulses"][0], dtype=np.int64)
+    counts = np.asarray(s.stimulus["stimulus/seat-1.csv"][1]["encoder_counts"][0], dtype=np.int64)
+    if mutate is not None:
+        acc, pulses, counts = mutate(acc, pulses, counts)
+    from orac.calibrate_boat import rest_recording_from_manifest, rest_tilt
+
+    tilt = rest_tilt(rest_recording_from_manifest(s.manifest.parameters["instances"]["boat-1"]))
+    boat = boat_node.run(acc, pulses, c, dt=dt, tilt_time_constant_s=0.0, mounting_tilt_rad=tilt)
+    z = (counts + 0.5) * encoder_scale_m
+    seat = kd.run_lagged(z, SEAT_OMEGA, SEAT_ZETA, SEAT_Q, encoder_scale_m**2 / 12, dt)
+    jumps = np.zeros(len(z), dtype=bool)
+    jumps[1:] = np.abs(np.diff(counts)) * encoder_scale_m > 5.0 * dt
+    records: list[Record] = []
+    for k in range(len(pulses)):
+        bstatus = (2 if boat.accel_fault[k] else 0) | (4 if boat.impeller_stopped[k] else 0)
+        bvalues = {"status": float(bstatus),
+                   "surge_acceleration": round(boat.surge_acceleration_m_s2[k], 3),
+                   "distance": round(boat.distance_m[k], 3), "impeller_pulses": float(pulses[k])}
+        svalues = {"status": 2.0 if jumps[k] else 0.0, "position": round(seat[k, 0], 4),
+                   "velocity": round(seat[k, 1], 4), "acceleration": round(seat[k, 2], 3)}
+        records.append(Record(k + 1, (k % 240) + 1, EPOCH_S + k * dt,
+                              {"boat1": NodeSample("boat1", bvalues), "seat1": NodeSample("seat1", svalues)}))
+    return Prepared(s, t, records, boat, c, dt)
+
+
+def config(motion: dict[str, Any] | None = None, seats: bool = True) -> GatewayConfig:
+    nodes = [NodeConfig("boat", 1, 0x10)]
+    if seats:
+        nodes.append(NodeConfig("seat", 1, 0x20, parameters={"smoother_lag": 1}))
+    cfg = GatewayConfig("test", 100.0, __import__("pathlib").Path("/tmp"), nodes=tuple(nodes))
+    if motion is not None:
+        object.__setattr__(cfg, "motion", motion)
+    return cfg
+
+
+def rms(x: np.ndarray) -> float:
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    return float(np.sqrt(np.mean(np.square(x)))) if x.size else float("nan")
+
+
+def stream(outputs: list[dict[str, float] | None], key: str, lag: int) -> tuple[np.ndarray, np.ndarray]:
+    """(truth index, values) of one field of the motion stream; row k describes SYNC k - lag."""
+    idx = [k - lag for k, o in enumerate(outputs) if o is not None and key in o]
+    val = [o[key] for o in outputs if o is not None and key in o]
+    return np.array(idx, dtype=np.int64), np.array(val, dtype=float)
