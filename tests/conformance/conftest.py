@@ -124,6 +124,9 @@ class Node:
         self.drain()
         self.send(0x600 + NODE_ID, bytes(data).ljust(8, b"\x00"))
         msg = self.wait_for(0x580 + NODE_ID, seconds)
+        # python-canopen's SDO client queues every 0x580+id frame it sees; let its notifier thread
+        # take this one before the next python-canopen request clears the queue (UML is slow)
+        time.sleep(0.03)
         return None if msg is None else bytes(msg.data)
 
     def nmt(self, command: int, target: int = NODE_ID) -> None:
