@@ -98,6 +98,7 @@ GPS_TIMEOUT_S = 2.0
 DEAD_RECKONING_LIMIT_S = 2.0
 GATE_SIGMAS = 6.0  # impeller innovations beyond this many standard deviations are not used
 REANCHOR_S = 0.5  # after this long of gated impeller readings that move again, re-anchor on them
+STOPPED_SPEED_M_S = 0.3  # a silent impeller is believed below this speed through the water
 
 W, V, A, J, B, U, S, E = range(8)
 N_STATES = 8
@@ -188,6 +189,7 @@ class Measurement:
     distance_m: float | None = None
     accel_m_s2: float | None = None
     speed_over_ground_m_s: float | None = None
+    impeller_stopped: bool = False  # the node reports no pulse for longer than its maximum gap
 
 
 class BoatFilter:
@@ -302,12 +304,10 @@ class MotionProcessor:
         node_status = int(values.get("status", 0))
         pdo1_ok = f"{self.boat}.tpdo1" not in missing and "distance" in values
         if pdo1_ok and not node_status & bit["sensor_absent"]:
-            if not node_status & bit["impeller_stopped"]:
-                m.distance_m = float(values["distance"])
+            m.distance_m = float(values["distance"])
+            m.impeller_stopped = bool(node_status & bit["impeller_stopped"])
             if not node_status & bit["accel_fault"]:
                 m.accel_m_s2 = float(values["surge_acceleration"])
-        if m.distance_m is None:
-            status |= BIT["impeller_unused"]
         if m.accel_m_s2 is None:
             status |= BIT["accel_unused"]
         return m, status
@@ -346,7 +346,13 @@ class MotionProcessor:
             return 0
         f.predict()
         rows: list[tuple[float, np.ndarray, float]] = []  # (z, H row, R): one stacked update per SYNC
-        if m.distance_m is not None:
+        if m.distance_m is not None and m.impeller_stopped and abs(float(f.x[V] - f.x[U])) > STOPPED_SPEED_M_S:
+            # no pulses for the node's maximum gap while the boat moves through the water: a fouled or
+            # broken impeller, not a boat at rest (at rest a silent impeller is right, and is used)
+            m.distance_m = None
+        if m.distance_m is None:
+            status |= BIT["impeller_unused"]
+        else:
             z = m.distance_m - self._impeller_offset
             predicted, sigma = f.innovation_sigma(H_IMPELLER, s.impeller_noise_m2)
             settled = self._samples * self.dt >= SETTLE_S

@@ -116,10 +116,13 @@ def write(path: str | os.PathLike[str], epochs: Sequence[tuple[float, str]]) -> 
             f.write(lines)
 
 
-def serve_pty(epochs: Sequence[tuple[float, str]], pace_s: float | None = None) -> tuple[str, threading.Thread]:
+def serve_pty(epochs: Sequence[tuple[float, str]], pace_s: float | None = None,
+              start_delay_s: float = 0.5) -> tuple[str, threading.Thread]:
     """Open a pseudo-terminal and write the sentences to it from a thread; returns the device path
     the receiver opens (``SerialReceiver(path)``) and the thread. ``pace_s``: seconds of wall time
-    per second of session time (None: as fast as the reader takes them)."""
+    per second of session time (None: as fast as the reader takes them). Writing starts after
+    ``start_delay_s``: pyserial flushes the input when it opens a port, like a receiver that was
+    plugged in late."""
     import tty
 
     master, slave = os.openpty()
@@ -127,6 +130,7 @@ def serve_pty(epochs: Sequence[tuple[float, str]], pace_s: float | None = None) 
     path = os.ttyname(slave)
 
     def run() -> None:
+        time.sleep(start_delay_s)
         start = time.monotonic()
         try:
             for t, lines in epochs:

@@ -25,7 +25,7 @@ TABLES = NodeTables(
         Parameter('accelerometer_offset_z', 0x2100, 5, 'REAL32', '<f', 0.0, -5.0, 5.0, 'm/s^2'),
         Parameter('tilt_time_constant', 0x2100, 6, 'REAL32', '<f', 20.0, 0.0, 3600.0, 's'),
         Parameter('mounting_tilt', 0x2100, 7, 'REAL32', '<f', 0.0, -0.5, 0.5, 'rad'),
-        Parameter('maximum_pulse_gap', 0x2100, 8, 'UNSIGNED32', '<I', 500000, 10000, 60000000, 'us'),
+        Parameter('maximum_pulse_gap', 0x2100, 8, 'UNSIGNED32', '<I', 250000, 10000, 60000000, 'us'),
         Parameter('stuck_samples', 0x2100, 9, 'UNSIGNED16', '<H', 25, 2, 10000, 'samples'),
         Parameter('sample_period', 0x2100, 10, 'UNSIGNED32', '<I', 10000, 100, 1000000, 'us'),
     ),

@@ -27,7 +27,7 @@ class BoatNodeOutput:
 
 
 def run(acc_codes: np.ndarray, pulses: np.ndarray, impeller_m_per_pulse: float = 0.11, lsb: float = ACC_LSB,
-        tilt_time_constant_s: float = 20.0, dt: float = 0.01, maximum_gap_s: float = 0.5,
+        tilt_time_constant_s: float = 20.0, dt: float = 0.01, maximum_gap_s: float = 0.25,
         stuck_samples: int = 25, mounting_tilt_rad: float = 0.0,
         offsets: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> BoatNodeOutput:
     n = len(pulses)
