@@ -81,3 +81,42 @@ def test_quantised_encoder_tracking_against_reference_truth() -> None:
     s = slice(200, None)
     assert rms(est[s, 0] - d[s]) < 1e-4
     assert rms(est[s, 1] - v[s]) < 0.01
+
+
+def _c_filter_modes(z: np.ndarray, steady: int, lag: int, omega: float = 4.0, zeta: float = 1e-4, q: float = 1e6,
+                    r: float = 1e-4**2 / 12) -> np.ndarray:
+    text = "\n".join(f"{v:.17g}" for v in z) + "\n"
+    out = subprocess.run([str(TOOL), "--omega", str(omega), "--zeta", str(zeta), "--q", str(q), "--r", str(r),
+                          "--dt", str(DT), "--steady", str(steady), "--lag", str(lag)],
+                         input=text, capture_output=True, text=True, check=True)
+    return np.loadtxt(out.stdout.splitlines(), delimiter=",")
+
+
+def _seat_positions(seconds: float = 20.0) -> np.ndarray:
+    t = np.arange(0.0, seconds, DT)
+    return (np.floor((0.5 + 0.3 * np.sin(3.56 * t) + 0.05 * np.sin(7.12 * t)) / 1e-4) + 0.5) * 1e-4
+
+
+def test_c_lag1_smoother_matches_numpy_reference() -> None:
+    """The node's inverse-free lag-1 step equals the RTS step with an explicit inverse."""
+    if not TOOL.exists():
+        pytest.fail(f"{TOOL} is not built: run `make build`")
+    z = _seat_positions()
+    c = _c_filter_modes(z, steady=0, lag=1)[:, 3:]
+    ref = reference.run_lagged(z, 4.0, 1e-4, 1e6, 1e-4**2 / 12, DT)[:, :3]
+    scale = np.max(np.abs(ref), axis=0)
+    # 1e-6 relative: the reference inverts P(k|k-1) (condition number ~1e10 with R = 8e-10 m^2),
+    # losing ~10 of double's 16 digits; the node's form needs no inverse
+    assert np.max(np.abs(c - ref) / scale) < 1e-6
+
+
+def test_c_steady_state_mode_converges_to_the_full_filter() -> None:
+    if not TOOL.exists():
+        pytest.fail(f"{TOOL} is not built: run `make build`")
+    z = _seat_positions()
+    full = _c_filter_modes(z, steady=0, lag=1)
+    steady = _c_filter_modes(z, steady=1, lag=1)
+    late = slice(1000, None)  # after 10 s the full filter's gain has reached its fixed point
+    # float arithmetic: ~1e-5 m/s and ~1e-3 m/s^2 (see nodes/tests/test_kalman_differentiator.c)
+    assert np.max(np.abs(full[late, 1] - steady[late, 1])) < 1e-4
+    assert np.max(np.abs(full[late, 5] - steady[late, 5])) < 1e-2

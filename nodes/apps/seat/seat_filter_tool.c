@@ -4,6 +4,8 @@
  *
  *   orac-seat-filter --omega W --zeta Z --q Q --r R --dt DT_SECONDS [--steady 0|1] [--lag 0|1] < positions > d,v,a
  *
+ * --benchmark N: no input; N updates on a synthetic stroke, prints "ns_per_update,<value>"
+ * (host CPU time by clock(); for comparing the gain modes, orac bench seat).
  * --steady 1 selects the steady-state-gain mode, --lag 1 adds three columns:
  * the lag-1 smoothed d,v,a of the previous line (see kalman_differentiator.h).
  *
@@ -16,6 +18,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <math.h>
 
 #include "estimators/kalman_differentiator.h"
 
@@ -36,16 +40,16 @@ static int parse_double(const char *text, double *value)
 
 int main(int argc, char **argv)
 {
-    const char *names[7] = {"--omega", "--zeta", "--q", "--r", "--dt", "--steady", "--lag"};
-    double values[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    bool given[7] = {false, false, false, false, false, true, true}; /* the last two are optional */
+    const char *names[8] = {"--omega", "--zeta", "--q", "--r", "--dt", "--steady", "--lag", "--benchmark"};
+    double values[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    bool given[8] = {false, false, false, false, false, true, true, true}; /* the last three are optional */
     for (int i = 1; i < argc; i++) {
         if ((strcmp(argv[i], "--help") == 0) || (strcmp(argv[i], "-h") == 0)) {
             usage(stdout);
             return 0;
         }
         int which = -1;
-        for (int k = 0; k < 7; k++) {
+        for (int k = 0; k < 8; k++) {
             if (strcmp(argv[i], names[k]) == 0) {
                 which = k;
             }
@@ -75,6 +79,21 @@ int main(int argc, char **argv)
     if (kd_configure(&filter, &settings) != KD_OK) {
         fprintf(stderr, PROGRAM ": invalid settings (need omega > 0, zeta >= 0, q >= 0, r > 0, dt > 0)\n");
         return 2;
+    }
+    if (values[7] > 0.0) {
+        long n = (long)values[7];
+        double sink = 0.0;
+        clock_t start = clock();
+        for (long k = 0; k < n; k++) {
+            double t = (double)k * values[4];
+            double z = floor((0.5 + (0.3 * sin(3.56 * t))) / 1e-4) * 1e-4;
+            kd_estimate estimate;
+            kd_update(&filter, z, &estimate);
+            sink += estimate.lagged_acceleration_m_per_s2;
+        }
+        double seconds = (double)(clock() - start) / (double)CLOCKS_PER_SEC;
+        printf("ns_per_update,%.1f\nchecksum,%.6g\n", 1e9 * seconds / (double)n, sink);
+        return 0;
     }
     char line[256];
     unsigned long number = 0;

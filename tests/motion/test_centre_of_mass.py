@@ -1,0 +1,74 @@
+"""Centre of mass by eq. 5.37 and the momentum effect of thesis 5.4, in the fused stream.
+
+(m_r + m_b) a_sys = m_r (a_r + a_b) + m_b a_b with the seat standing in for the
+rower's motion relative to the boat (scaled by com_seat_ratio, the body's
+centre-of-mass travel over the slide), as the thesis did.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from gateway import fusion
+from tests.motion import harness as h
+
+SETTLE = 200
+
+
+@pytest.fixture(scope="module")
+def rowed() -> tuple[h.Prepared, list[dict[str, float] | None]]:
+    p = h.prepare(seconds=40.0, seed=2)
+    proc = fusion.processor_for(h.config())
+    assert proc is not None and proc.lag_samples == 1
+    return p, fusion.replay(p.records, proc)
+
+
+def test_centre_of_mass_velocity_against_truth(rowed: tuple[h.Prepared, list[dict[str, float] | None]]) -> None:
+    p, out = rowed
+    idx, c = h.stream(out, "com_velocity", 1)
+    ok = idx >= SETTLE
+    truth = p.truth["com_velocity_m_s"]
+    err = h.rms(c[ok] - truth[idx[ok]])
+    boat_err = h.rms(p.truth["boat_velocity_m_s"][idx[ok]] - truth[idx[ok]])  # the boat's speed as the COM's
+    # per-stroke means: the rower's relative motion is periodic, so the centre of mass's mean speed is the
+    # boat's; the instantaneous error is the seat standing in for the body (the trunk swings ahead of it)
+    drive = p.truth["rower1_drive"].astype(int)
+    starts = np.flatnonzero(np.diff(drive) == 1)
+    starts = starts[starts > SETTLE + 1]
+    means = [(np.mean(c[(idx >= a) & (idx < b)]), np.mean(truth[a:b])) for a, b in itertools.pairwise(starts)]
+    stroke_err = h.rms(np.array([m - t for m, t in means]))
+    print(f"\ncentre-of-mass velocity RMS error {err:.3f} m/s (the boat's own speed as an estimate: {boat_err:.3f});"
+          f" per-stroke mean error {stroke_err:.4f} m/s over {len(means)} strokes")
+    # Stated bounds: measured 0.21 m/s instantaneous against the boat speed's 0.45, and 0.024 m/s per
+    # stroke. The instantaneous bound is what a seat encoder can give: the body's centre of mass moves
+    # with the trunk and arms, which the seat does not see (0.2 m/s RMS of the rower's relative velocity
+    # is uncorrelated with the seat's in the simulator's body model).
+    assert err < 0.3 and err < boat_err
+    assert stroke_err < 0.03
+
+
+def test_momentum_effect_boat_speed_trough_at_peak_force(
+        rowed: tuple[h.Prepared, list[dict[str, float] | None]]) -> None:
+    """Thesis 5.4 (Fig. 5.34): when the oar force peaks the boat speed is in a trough, and when the
+    rower's absolute acceleration is most positive the boat decelerates."""
+    p, out = rowed
+    idx, v = h.stream(out, "velocity", 1)
+    _, rower_a = h.stream(out, "rower1_acceleration", 1)
+    _, boat_a = h.stream(out, "acceleration", 1)
+    force = p.truth["propulsive_force_n"]  # the oarlock node's force; its timing is the simulator's
+    drive = p.truth["rower1_drive"].astype(int)
+    starts = np.flatnonzero(np.diff(drive) == 1)
+    starts = starts[starts > SETTLE + 1]
+    low = []
+    for a, b in itertools.pairwise(starts):
+        seg = slice(a - idx[0], b - idx[0])
+        k = a + int(np.argmax(force[a:b])) - idx[0]
+        span = v[seg].max() - v[seg].min()
+        low.append((v[k] - v[seg].min()) / span)
+        j = int(np.argmax(rower_a[seg]))
+        assert boat_a[seg][j] < 0.0
+    print(f"\nboat speed at peak force: {100 * np.mean(low):.0f} % of the way from the stroke's trough to its peak")
+    assert max(low) < 0.25
