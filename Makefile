@@ -11,7 +11,8 @@ HOST_BUILD := build/host
 M4F_BUILD := build/m4f
 
 DEBIAN_PACKAGES := build-essential cmake ninja-build pkg-config can-utils user-mode-linux kmod iproute2 \
-                   gcc-arm-none-eabi libnewlib-arm-none-eabi valgrind python3-venv
+                   gcc-arm-none-eabi libnewlib-arm-none-eabi valgrind python3-venv \
+                   clang libclang-rt-14-dev openssl
 
 .PHONY: all deps build host m4f generate check-generated lint test test-c test-py test-integration \
         demo bench size clean

@@ -19,6 +19,7 @@ import can
 
 SO_RXQ_OVFL = 40  # include/uapi/asm-generic/socket.h
 SO_TIMESTAMP = 29
+SO_RCVBUFFORCE = 33
 CAN_FRAME = struct.Struct("=IB3x8s")  # struct can_frame: can_id, len, pad, data
 CAN_EFF_FLAG = 0x80000000
 CAN_RTR_FLAG = 0x40000000
@@ -40,9 +41,12 @@ class FrameSource:
 
 
 class SocketCanSource(FrameSource):
-    def __init__(self, channel: str, rcvbuf_bytes: int = 1 << 20) -> None:
+    def __init__(self, channel: str, rcvbuf_bytes: int = 8 << 20) -> None:
         self._sock = socket.socket(socket.PF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
-        self._sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, rcvbuf_bytes)
+        try:  # as root, past net.core.rmem_max: a queue of thousands of frames while SDO holds the loop
+            self._sock.setsockopt(socket.SOL_SOCKET, SO_RCVBUFFORCE, rcvbuf_bytes)
+        except PermissionError:
+            self._sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, rcvbuf_bytes)
         self._sock.setsockopt(socket.SOL_SOCKET, SO_RXQ_OVFL, 1)
         self._sock.setsockopt(socket.SOL_SOCKET, SO_TIMESTAMP, 1)
         self._sock.bind((channel,))

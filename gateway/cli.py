@@ -28,6 +28,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="start even when a required node is absent (its samples are marked missing)")
     parser.add_argument("--wait-shore", type=float, default=0.0,
                         help="seconds to wait for a shore subscriber before starting (default: do not wait)")
+    parser.add_argument("--time-scale", type=float, default=1.0,
+                        help="run SYNC this many times slower than real time (simulations; estimates unchanged)")
     parser.add_argument("--json", action="store_true", help="print the session summary as JSON")
     args = parser.parse_args(argv)
     try:
@@ -47,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"orac gateway: zenoh.squad: {exc}", file=sys.stderr)
         return 2
     with zenoh.open(zconf) as z:
-        gateway = Gateway(config, allow_missing=args.allow_missing)
+        gateway = Gateway(config, allow_missing=args.allow_missing, time_scale=args.time_scale)
         link = BoatLink(z, config.boat, gateway.stream_names(), recorded_history(config.recording_dir))
         gateway.link = link
         if args.wait_shore > 0 and not link.wait_for_subscribers(args.wait_shore):

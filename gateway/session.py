@@ -62,8 +62,14 @@ def _log(msg: str) -> None:
 
 class Gateway:
     def __init__(self, config: GatewayConfig, link: BoatLink | None = None, allow_missing: bool = False,
-                 derived: list[DerivedProcessor] | None = None) -> None:
+                 derived: list[DerivedProcessor] | None = None, time_scale: float = 1.0) -> None:
+        if not 0.1 <= time_scale <= 100:
+            raise GatewayError(f"time scale {time_scale} outside 0.1..100")
         self.config = config
+        # Wall-clock stretch of the SYNC period (a simulation on a slow machine may run slower than real
+        # time). Nodes and estimators keep the nominal period from the configuration (DESIGN §3), so no
+        # estimate changes; only the wall time per sample does.
+        self.time_scale = time_scale
         self.derived = processors_for(config) if derived is None else derived
         self.link = link
         self.allow_missing = allow_missing
@@ -143,6 +149,7 @@ class Gateway:
             present = self._wait_present(source, recorder, pipeline)
             for n in present:
                 self._configure(network, n)
+                self._drain(source, recorder, pipeline)  # the SDO exchange is on the bus too: keep up
             self._wait_operational(source, recorder, pipeline, [n.name for n in present], timeout_s=3.0)
             pipeline.booted.clear()
             if self.link is not None:
@@ -170,6 +177,11 @@ class Gateway:
         if self.link is not None:
             self.link.event("end", **{k: v for k, v in asdict(summary).items() if k != "nodes"})
         return summary
+
+    def _drain(self, source: FrameSource, recorder: Recorder, pipeline: Pipeline) -> None:
+        while (msg := source.recv(0.0)) is not None:
+            recorder.frame(msg)
+            pipeline.feed(msg)
 
     def _wait_operational(self, source: FrameSource, recorder: Recorder, pipeline: Pipeline, names: list[str],
                           timeout_s: float) -> None:
@@ -209,9 +221,11 @@ class Gateway:
                      pipeline: Pipeline, samples: int | None, summary: SessionSummary,
                      stop_file: Path | None) -> None:
         cfg = self.config
-        sync = SyncProducer(bus, cfg.sample_period_s)
+        wall_period_s = cfg.sample_period_s * self.time_scale
+        sync = SyncProducer(bus, wall_period_s)
         sync.start(count=samples)
-        _log(f"SYNC started: {samples if samples else 'until stopped'} at {cfg.sample_rate_hz:g} Hz")
+        slower = f" (wall clock {1 / wall_period_s:g} Hz, time scale {self.time_scale:g})" * (self.time_scale != 1)
+        _log(f"SYNC started: {samples if samples else 'until stopped'} at {cfg.sample_rate_hz:g} Hz{slower}")
         last_report = last_sync = time.monotonic()
         try:
             while True:
@@ -231,7 +245,7 @@ class Gateway:
                     break
                 if samples is None and stop_file is not None and stop_file.exists():
                     break
-                if now - last_sync > 2.0 + 10 * cfg.sample_period_s:
+                if now - last_sync > 2.0 + 10 * wall_period_s:
                     raise GatewayError(f"SYNC stopped after {pipeline.sequence} of {samples}")
                 if now - last_report >= 1.0:
                     last_report = now

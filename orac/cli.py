@@ -70,6 +70,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--rate", type=float, default=34.0, help="stroke rate, strokes per minute")
     p.add_argument("--boat", default="demo", help="boat id on the Zenoh key space")
     p.add_argument("--no-sandbox", action="store_true", help="run here even if vcan0 is missing (fails)")
+    p.add_argument("--time-scale", type=float, default=None,
+                   help="run the bus this many times slower than real time (default: 1 natively, more inside "
+                        "User-Mode Linux, whose one virtual CPU carries every node, the gateway and shore)")
     p.set_defaults(func=_cmd_demo)
 
     for name, func, text in (

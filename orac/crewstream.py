@@ -49,9 +49,9 @@ def run(out: Path, seconds: float, cut_at_s: float | None, outage_s: float, rate
     n = round(seconds * rate_hz)
     with zenoh.open(session_config([f"tcp/127.0.0.1:{port}"])) as z:
         link = BoatLink(z, boat, nodes, recorded_history(sessions))
-        shore = subprocess.Popen([sys.executable, "-m", "orac.cli", "shore", "--boat", boat, "--connect", radio.endpoint,
-                                  "--out", str(shore_dir), "--timeout", str(shore_timeout_s), "--json"],
-                                 stdout=subprocess.PIPE)
+        shore = subprocess.Popen([sys.executable, "-m", "orac.cli", "shore", "--boat", boat, "--connect",
+                                  radio.endpoint, "--out", str(shore_dir), "--timeout", str(shore_timeout_s),
+                                  "--json"], stdout=subprocess.PIPE)
         try:
             if not link.wait_for_subscribers(20):
                 raise RuntimeError("shore did not subscribe within 20 s")

@@ -39,11 +39,28 @@ def _log(msg: str) -> None:
     print(f"demo: {msg}", file=sys.stderr, flush=True)
 
 
+# Frames per second one User-Mode Linux CPU carries through the whole chain (nodes, python-can,
+# recording, Zenoh, shore) without kernel drops; DESIGN §9 measured ~1,700 frames/s through
+# python-can alone, and the demo's chain does much more per frame.
+UML_FRAMES_PER_S = 600.0
+
+
+def _time_scale(args: argparse.Namespace, n_nodes: int) -> float:
+    if args.time_scale is not None:
+        return float(args.time_scale)
+    if not sandbox.in_sandbox():
+        return 1.0
+    frames_per_s = 100.0 * (1 + 2 * n_nodes)  # SYNC + about two TPDOs per node per SYNC
+    return max(1.0, round(frames_per_s / UML_FRAMES_PER_S, 1))
+
+
 def _reexec_in_sandbox(args: argparse.Namespace, out: Path) -> int:
     argv = [sys.executable, "-m", "orac.cli", "demo", "--seconds", str(args.seconds), "--out", str(out),
             "--seed", str(args.seed), "--rate", str(args.rate), "--boat", args.boat]
     if args.json:
         argv.append("--json")
+    if args.time_scale is not None:
+        argv += ["--time-scale", str(args.time_scale)]
     _log("this kernel has no vcan0: running the session inside User-Mode Linux")
     return sandbox.run(argv)
 
@@ -83,7 +100,7 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     result: dict[str, Any] = {}
     with zenoh.open(session_config(config.zenoh_listen)) as z:
         recordings = out / "gateway"
-        gateway = Gateway(config)
+        gateway = Gateway(config, time_scale=_time_scale(args, len(run_nodes)))
         publisher = BoatLink(z, config.boat, gateway.stream_names(), recorded_history(recordings))
         gateway.link = publisher
         shore_dir = out / "shore"

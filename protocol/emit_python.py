@@ -46,7 +46,13 @@ def emit(node: Node) -> dict[str, str]:
             f"{e.default!r}, {e.min!r}, {e.max!r}, {e.unit!r}),"
         )
     lines.append("    ),")
-    lines.append(f"    flags={node.flags!r},")
+    lines.append("    flags={")
+    for fname, bits in node.flags.items():
+        lines.append(f"        {fname!r}: {{")
+        for bit, bname in sorted(bits.items()):
+            lines.append(f"            {bit}: {bname!r},")
+        lines.append("        },")
+    lines.append("    },")
     lines.append(")")
     return {f"protocol/generated/{node.name}.py": "\n".join(lines) + "\n"}
 

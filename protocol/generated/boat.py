@@ -29,5 +29,14 @@ TABLES = NodeTables(
         Parameter('stuck_samples', 0x2100, 9, 'UNSIGNED16', '<H', 25, 2, 10000, 'samples'),
         Parameter('sample_period', 0x2100, 10, 'UNSIGNED32', '<I', 10000, 100, 1000000, 'us'),
     ),
-    flags={'boat_status': {0: 'sensor_absent', 1: 'accel_fault', 2: 'impeller_stopped', 3: 'pulse_missing', 4: 'saturated', 5: 'tilt_settling'}},
+    flags={
+        'boat_status': {
+            0: 'sensor_absent',
+            1: 'accel_fault',
+            2: 'impeller_stopped',
+            3: 'pulse_missing',
+            4: 'saturated',
+            5: 'tilt_settling',
+        },
+    },
 )

@@ -25,5 +25,13 @@ TABLES = NodeTables(
         Parameter('beat_timeout', 0x2100, 4, 'REAL32', '<f', 3.0, 0.5, 60.0, 's'),
         Parameter('sample_period', 0x2100, 5, 'UNSIGNED32', '<I', 10000, 100, 1000000, 'us'),
     ),
-    flags={'hr_status': {0: 'sensor_absent', 1: 'interval_rejected', 2: 'new_beat', 3: 'beat_timeout', 4: 'saturated'}},
+    flags={
+        'hr_status': {
+            0: 'sensor_absent',
+            1: 'interval_rejected',
+            2: 'new_beat',
+            3: 'beat_timeout',
+            4: 'saturated',
+        },
+    },
 )

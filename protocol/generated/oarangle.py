@@ -84,5 +84,16 @@ TABLES = NodeTables(
         Parameter('rigger_accelerometer_offset_y', 0x2104, 11, 'REAL32', '<f', 0.0, -1000.0, 1000.0, 'm/s^2'),
         Parameter('rigger_accelerometer_offset_z', 0x2104, 12, 'REAL32', '<f', 0.0, -1000.0, 1000.0, 'm/s^2'),
     ),
-    flags={'oarangle_status': {0: 'sensor_absent', 1: 'axis_saturated', 2: 'axis_dead', 3: 'magnetic_disturbance', 4: 'accelerometer_dynamic', 5: 'estimate_reset', 6: 'uncalibrated', 7: 'clipped'}},
+    flags={
+        'oarangle_status': {
+            0: 'sensor_absent',
+            1: 'axis_saturated',
+            2: 'axis_dead',
+            3: 'magnetic_disturbance',
+            4: 'accelerometer_dynamic',
+            5: 'estimate_reset',
+            6: 'uncalibrated',
+            7: 'clipped',
+        },
+    },
 )

@@ -42,5 +42,16 @@ TABLES = NodeTables(
         Parameter('tare_max_offset', 0x2102, 3, 'REAL32', '<f', 100.0, 0.1, 2500.0, 'N'),
         Parameter('tare_max_variation', 0x2102, 4, 'REAL32', '<f', 20.0, 0.1, 2500.0, 'N'),
     ),
-    flags={'oarlock_status': {0: 'sensor_absent', 1: 'saturated', 2: 'out_of_range', 3: 'extrapolated', 4: 'taring', 5: 'tare_refused', 6: 'sweep_absent', 7: 'not_calibrated'}},
+    flags={
+        'oarlock_status': {
+            0: 'sensor_absent',
+            1: 'saturated',
+            2: 'out_of_range',
+            3: 'extrapolated',
+            4: 'taring',
+            5: 'tare_refused',
+            6: 'sweep_absent',
+            7: 'not_calibrated',
+        },
+    },
 )

@@ -33,5 +33,12 @@ TABLES = NodeTables(
         Parameter('gain_mode', 0x2100, 8, 'UNSIGNED8', '<B', 0, 0, 1, '1'),
         Parameter('maximum_speed', 0x2100, 9, 'REAL32', '<f', 5.0, 0.1, 100.0, 'm/s'),
     ),
-    flags={'seat_status': {0: 'sensor_absent', 1: 'encoder_jump', 2: 'saturated', 3: 'filter_reset'}},
+    flags={
+        'seat_status': {
+            0: 'sensor_absent',
+            1: 'encoder_jump',
+            2: 'saturated',
+            3: 'filter_reset',
+        },
+    },
 )

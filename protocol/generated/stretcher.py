@@ -84,5 +84,15 @@ TABLES = NodeTables(
         Parameter('cof_force_threshold', 0x2102, 10, 'REAL32', '<f', 100.0, 0.0, 10000.0, 'N'),
         Parameter('normal_force_range', 0x2102, 11, 'REAL32', '<f', 3000.0, 1.0, 10000.0, 'N'),
     ),
-    flags={'stretcher_status': {0: 'sensor_absent', 1: 'saturated', 2: 'cof_undefined', 3: 'pull', 4: 'out_of_range', 5: 'not_calibrated', 6: 'poor_fit'}},
+    flags={
+        'stretcher_status': {
+            0: 'sensor_absent',
+            1: 'saturated',
+            2: 'cof_undefined',
+            3: 'pull',
+            4: 'out_of_range',
+            5: 'not_calibrated',
+            6: 'poor_fit',
+        },
+    },
 )

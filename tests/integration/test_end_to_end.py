@@ -8,7 +8,6 @@ stored and what the gateway recorded.
 from __future__ import annotations
 
 import json
-import subprocess
 from pathlib import Path
 from typing import Any
 
@@ -18,10 +17,8 @@ import pytest
 
 from shore.subscriber import load_samples
 from sim.output import read_truth
+from tests.integration.conftest import DEMO_SECONDS as SECONDS
 
-ROOT = Path(__file__).resolve().parents[2]
-ORAC = str(ROOT / ".venv" / "bin" / "orac")
-SECONDS = 21.0
 pytestmark = pytest.mark.integration
 
 # Bounds on the seat estimate against truth, after the first 2 s of filter settling.
@@ -37,17 +34,6 @@ VELOCITY_RMS_BOUND_M_S = 0.02
 # signal RMS) leaves room for seeds and catches a broken filter (finite differencing is
 # above 10 m/s²). The seat issue tightens this with the seat's own model tuning.
 ACCEL_RMS_BOUND_M_S2 = 1.5
-
-
-@pytest.fixture(scope="module")
-def demo(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
-    out = tmp_path_factory.mktemp("demo")
-    r = subprocess.run([ORAC, "demo", "--seconds", str(SECONDS), "--json", "--out", str(out)],
-                       capture_output=True, text=True, timeout=300, cwd=ROOT)
-    assert r.returncode == 0, f"demo failed:\n{r.stdout}\n{r.stderr[-3000:]}"
-    result: dict[str, Any] = json.loads(r.stdout.strip().splitlines()[-1])
-    result["_out"] = out
-    return result
 
 
 def test_every_sync_produced_a_sample_at_shore(demo: dict[str, Any]) -> None:

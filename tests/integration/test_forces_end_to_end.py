@@ -9,22 +9,15 @@ configuration over SDO or the decoding lost something, not the estimators.
 
 from __future__ import annotations
 
-import json
-import subprocess
-from pathlib import Path
+from typing import Any
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-ORAC = str(ROOT / ".venv" / "bin" / "orac")
 pytestmark = pytest.mark.integration
 
 
-def test_demo_reports_force_errors_within_budget(tmp_path: Path) -> None:
-    res = subprocess.run([ORAC, "demo", "--seconds", "20", "--json", "--out", str(tmp_path)],
-                         capture_output=True, text=True, timeout=600)
-    assert res.returncode == 0, res.stderr[-3000:]
-    summary = json.loads(res.stdout.strip().splitlines()[-1])
+def test_demo_reports_force_errors_within_budget(demo: dict[str, Any]) -> None:
+    summary = demo
     print({k: v for k, v in summary.items() if "force" in k or "cof" in k})
     assert summary["pin_force_rms_error_pct_fs"] < 1.0
     assert summary["stretcher_cof_rms_error_mm"] < 5.0
