@@ -71,7 +71,9 @@ static const double P0_diagonal[N] = {0.0 /* R, set at use */, 1.0, 10.0, 100.0}
  * symmetry and positive definiteness when R is tiny against P⁻ (R = 1e-9 m²
  * here): the Joseph form is a sum of two positive semi-definite terms and
  * stays a valid covariance. */
-static void covariance_step(double Phi[N][N], double Qd[N][N], double R, double Pk[N][N], double K[N],
+/* Pointer-to-row parameters, not double M[N][N]: arm-none-eabi-gcc 12 at -Os mis-sizes the
+ * array-parameter access bounds after inlining and reports a false -Wstringop-overflow. */
+static void covariance_step(double (*Phi)[N], double (*Qd)[N], double R, double (*Pk)[N], double *K,
                             double *S_out)
 {
     double PhiP[N][N];
@@ -107,7 +109,7 @@ static void covariance_step(double Phi[N][N], double Qd[N][N], double R, double 
 }
 
 /* G = P Φᵀ Cᵀ / S: the lag-1 smoothing gain (Φᵀ Cᵀ is Φ's first row). */
-static void smoothing_gain(double Phi[N][N], double P[N][N], double S, double G[N])
+static void smoothing_gain(double (*Phi)[N], double (*P)[N], double S, double *G)
 {
     for (int i = 0; i < N; i++) {
         double sum = 0.0;
