@@ -93,7 +93,7 @@ FLAGS: dict[int, str] = {
 }
 BIT = {name: 1 << b for b, name in FLAGS.items()}
 
-SETTLE_S = 2.0
+SETTLE_S = 5.0  # from v = 0 the filter needs ~2 strokes of impeller pulses to find the speed (flagged)
 GPS_TIMEOUT_S = 2.0
 DEAD_RECKONING_LIMIT_S = 2.0
 GATE_SIGMAS = 6.0  # impeller innovations beyond this many standard deviations are not used

@@ -25,7 +25,11 @@ from shore.subscriber import load_samples
 from sim.output import Manifest, read_truth
 
 KIND = "boat"
-SETTLE_S = 2.0  # the fusion starts from v = 0 and needs about a second of impeller pulses
+# The live filter starts from v = 0 and needs ~5 s (two strokes of impeller pulses, against the
+# impeller's missed-pulse noise) to converge; it flags those samples "settling" (gateway/fusion.py).
+# The RTS-smoothed figure (recorded sessions) is counted after 2 s.
+SETTLE_S = 5.0
+SMOOTHED_SETTLE_S = 2.0
 CALIBRATION_SEED = 4242
 
 
@@ -56,6 +60,32 @@ def _series(rows: list[dict[str, Any]], key: str, lag: int = 0) -> tuple[np.ndar
     idx = np.array([int(r["seq"]) - 1 - lag for r in rows if key in r["values"]], dtype=np.int64)
     val = np.array([float(r["values"][key]) for r in rows if key in r["values"]])
     return idx, val
+
+
+def _smoothed_velocity(shore_dir: Path, manifest: Manifest) -> np.ndarray | None:
+    """The recorded session's boat velocity, forward filter + RTS smoother (gateway.fusion.smooth),
+    rebuilt from the stored boat and seat samples."""
+    from gateway.assembler import NodeSample, Record
+    from gateway.config import GatewayConfig, NodeConfig
+    from gateway.fusion import V, processor_for, smooth
+
+    boat_rows = load_samples(shore_dir, "boat1")
+    if not boat_rows:
+        return None
+    config = GatewayConfig("replay", manifest.sample_rate_hz, shore_dir, nodes=(NodeConfig("boat", 1, 0x10),))
+    proc = processor_for(config, record_history=True)
+    if proc is None:
+        return None
+    for r in boat_rows:
+        rec = Record(int(r["seq"]), int(r["sync_counter"]), float(r["t"]), missing=list(r.get("missing", [])))
+        if r.get("values"):
+            rec.samples["boat1"] = NodeSample("boat1", dict(r["values"]))
+        proc.process(rec)
+    states = smooth(proc)
+    first = int(boat_rows[0]["seq"]) - 1
+    velocity = np.full(first + len(states), np.nan)
+    velocity[first:] = states[:, V]
+    return velocity
 
 
 def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
@@ -114,6 +144,12 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
         ok = (idx >= settle) & (idx < len(v_true))
         com = np.asarray(truth["com_velocity_m_s"])
         out["com_velocity_rms_error_m_s"] = _rms(c[ok] - com[idx[ok]])
+    smoothed = _smoothed_velocity(shore_dir, manifest)
+    if smoothed is not None:
+        ok = np.arange(len(smoothed)) >= round(SMOOTHED_SETTLE_S * fs)
+        ok &= np.isfinite(smoothed)
+        n = min(len(smoothed), len(v_true))
+        out["boat_velocity_rms_error_smoothed_m_s"] = _rms((smoothed[:n] - v_true[:n])[ok[:n]])
     statuses = [int(r["values"].get("status", 0)) for r in motion]
     from gateway.fusion import FLAGS
 

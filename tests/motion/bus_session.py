@@ -29,11 +29,26 @@ from sim.output import read_manifest
 INSTRUMENTS = {m.KIND: m for m in (seat, boat, hr)}
 
 
+def _slip_seat_wheel(path: Path, row: int, counts: int) -> None:
+    """Add ``counts`` to the seat encoder from stimulus record ``row`` on (a slipping wheel)."""
+    lines = path.read_text().splitlines()
+    data = [i for i, line in enumerate(lines) if line and not line.startswith("#")]
+    header, records = data[0], data[1:]
+    column = lines[header].split(",").index("encoder_counts")
+    for i in records[row:]:
+        fields = lines[i].split(",")
+        fields[column] = str(int(fields[column]) + counts)
+        lines[i] = ",".join(fields)
+    path.write_text("\n".join(lines) + "\n")
+
+
 def run(out: Path, seconds: float, rate: float, seed: int, current_m_s: float, encoder_scale_m: float,
-        motion: dict[str, Any] | None = None) -> dict[str, Any]:
+        motion: dict[str, Any] | None = None, seat_jump: tuple[int, int] | None = None) -> dict[str, Any]:
     sim_dir = out / "sim"
     scenario.generate(sim_dir, seconds=seconds, rate_spm=rate, seed=seed, encoder_scale_m=encoder_scale_m,
                       current_m_s=current_m_s)
+    if seat_jump is not None:
+        _slip_seat_wheel(sim_dir / "stimulus" / "seat-1.csv", *seat_jump)
     manifest = read_manifest(sim_dir)
     run_nodes = [n for n in manifest.nodes if n.kind in INSTRUMENTS]
     raw: dict[str, Any] = {
@@ -81,8 +96,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--current", type=float, default=0.0)
     p.add_argument("--encoder-scale", type=float, default=1e-4)
+    p.add_argument("--seat-jump", type=int, nargs=2, metavar=("SAMPLE", "COUNTS"),
+                   help="the seat wheel slips COUNTS counts at stimulus record SAMPLE")
     args = p.parse_args(argv)
-    result = run(args.out, args.seconds, args.rate, args.seed, args.current, args.encoder_scale)
+    result = run(args.out, args.seconds, args.rate, args.seed, args.current, args.encoder_scale,
+                 seat_jump=tuple(args.seat_jump) if args.seat_jump else None)
     print(json.dumps(result, sort_keys=True))
     return 0
 
