@@ -64,6 +64,7 @@ class GatewayConfig:
     squad: Path | None = None  # squad directory (orac squad init): TLS, passwords, access rules
     heartbeat_ms: int = 100
     boot_timeout_s: float = 10.0
+    tare_at_start: bool = False  # tare every force node when SYNC starts (oars must be unloaded)
     nodes: tuple[NodeConfig, ...] = ()
 
     @property
@@ -138,6 +139,7 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
         squad=_squad_path(zen, base),
         heartbeat_ms=_get(raw, "heartbeat_ms", "", int, 100),
         boot_timeout_s=float(_get(raw, "boot_timeout_s", "", (int, float), 10.0)),
+        tare_at_start=_get(raw, "tare_at_start", "", bool, False),
         nodes=tuple(nodes),
     )
 

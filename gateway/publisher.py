@@ -77,6 +77,7 @@ class BoatLink:
     def __init__(self, session: zenoh.Session, boat: str, node_names: list[str],
                  history: HistorySource | None = None) -> None:
         self._session = session
+        self.session = session
         self.boat = boat
         self._live = {n: session.declare_publisher(keys.sample_key(boat, n),
                                                    congestion_control=zenoh.CongestionControl.DROP,

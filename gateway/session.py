@@ -10,8 +10,10 @@ are marked in the records, never filled.
 
 from __future__ import annotations
 
+import queue
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -21,15 +23,19 @@ import canopen
 
 from gateway.assembler import ExpectedNode, Record
 from gateway.canio import FrameSource, open_source
+from gateway.commands import CommandError, CommandServer
 from gateway.config import GatewayConfig, NodeConfig
 from gateway.derived import DerivedProcessor, apply, processors_for
-from gateway.pipeline import Pipeline
+from gateway.pipeline import Event, Pipeline
 from gateway.publisher import BoatLink
 from gateway.recorder import Recorder
 from gateway.sync import SyncProducer
 from protocol.generated import BY_KIND
 
 EDS_DIR = Path(__file__).resolve().parent.parent / "protocol" / "eds"
+# Final values of a node's ``tare_status`` field (protocol/nodes/oarlock.toml, 0x2000:6); 1 = running.
+TARE_OUTCOMES = {2: "done", 3: "refused: the oar is loaded", 4: "refused: bridge missing or saturated",
+                 5: "refused: tare settings"}
 
 
 class GatewayError(RuntimeError):
@@ -77,6 +83,11 @@ class Gateway:
         self._by_id = {n.node_id: n for n in config.nodes}
         self._by_name = {n.name: n for n in config.nodes}
         self._remote: dict[str, canopen.RemoteNode] = {}
+        # commands from shore arrive on a Zenoh thread; the sample loop carries them out
+        self._requests: queue.Queue[tuple[str, dict[str, str]]] = queue.Queue()
+        self._taring: dict[str, bool] = {}  # node -> seen the tare running
+        self._stop_requested = False
+        self.tare_results: dict[str, str] = {}
 
     def stream_names(self) -> list[str]:
         """Every stream this gateway records and publishes: one per node, then the derived ones."""
@@ -152,10 +163,15 @@ class Gateway:
                 self._drain(source, recorder, pipeline)  # the SDO exchange is on the bus too: keep up
             self._wait_operational(source, recorder, pipeline, [n.name for n in present], timeout_s=3.0)
             pipeline.booted.clear()
+            commands = self._serve_commands()
             if self.link is not None:
                 self.link.event("start", session=session, samples_expected=samples,
                                 nodes=[e.name for e in self.expected], sample_rate_hz=cfg.sample_rate_hz)
-            self._sample_loop(source, bus, network, recorder, pipeline, samples, summary, stop_file)
+            try:
+                self._sample_loop(source, bus, network, recorder, pipeline, samples, summary, stop_file)
+            finally:
+                if commands is not None:
+                    commands.close()
             for remote in self._remote.values():
                 remote.nmt.send_command(0x80)  # back to pre-operational: configuration stays
         finally:
@@ -178,6 +194,73 @@ class Gateway:
             self.link.event("end", **{k: v for k, v in asdict(summary).items() if k != "nodes"})
         return summary
 
+    # --- commands from shore ----------------------------------------------------------------
+    def tare_capable(self) -> list[str]:
+        return [n.name for n in self.config.nodes
+                if any(p.key == "tare_command" for p in BY_KIND[n.kind].parameters) and n.name in self._remote]
+
+    def _serve_commands(self) -> CommandServer | None:
+        if self.link is None:
+            return None
+
+        def queued(name: str) -> Callable[..., dict[str, Any]]:
+            def handler(**args: str) -> dict[str, Any]:
+                if name == "start_session":
+                    raise CommandError("a session is already running on this gateway")
+                if name == "tare" and args.get("node") not in self.tare_capable():
+                    raise CommandError(f"{args.get('node')} cannot tare (only force nodes can)")
+                self._requests.put((name, args))
+                return {"queued": True}
+            return handler
+
+        names = ("start_session", "stop_session", "tare", "mark")
+        return CommandServer(self.link.session, self.config.boat, {n: queued(n) for n in names},
+                             nodes=[n.name for n in self.config.nodes], log=_log)
+
+    def _start_tare(self, name: str, pipeline: Pipeline) -> None:
+        node = self._remote[name]
+        tables = BY_KIND[self._by_name[name].kind]
+        window = tables.parameter("tare_window")
+        command = tables.parameter("tare_command")
+        try:
+            node.sdo.download(window.index, window.sub, window.encode(50))
+            node.sdo.download(command.index, command.sub, command.encode(1))
+        except (canopen.SdoAbortedError, canopen.SdoCommunicationError) as exc:
+            self.tare_results[name] = f"refused: {exc}"
+            pipeline.events.append(Event(time.time(), "tare", name, f"could not start: {exc}"))
+            return
+        self._taring[name] = False
+        pipeline.events.append(Event(time.time(), "tare", name, "started (50 samples)"))
+
+    def _follow_tares(self, records: list[Record], pipeline: Pipeline) -> None:
+        """A tare's outcome is in the node's own samples (tare_status): no SDO polling from this loop."""
+        for rec in records:
+            for name in list(self._taring):
+                sample = rec.samples.get(name)
+                if sample is None or "tare_status" not in sample.values:
+                    continue
+                state = int(sample.values["tare_status"])
+                if state == 1:
+                    self._taring[name] = True
+                elif self._taring[name] and state in TARE_OUTCOMES:
+                    del self._taring[name]
+                    self.tare_results[name] = TARE_OUTCOMES[state]
+                    pipeline.events.append(Event(rec.sync_time_s, "tare", name, TARE_OUTCOMES[state]))
+
+    def _handle_requests(self, pipeline: Pipeline) -> None:
+        while True:
+            try:
+                name, args = self._requests.get_nowait()
+            except queue.Empty:
+                return
+            if name == "mark":
+                pipeline.events.append(Event(time.time(), "mark", "", args.get("label", "")))
+            elif name == "tare":
+                self._start_tare(args["node"], pipeline)
+            elif name == "stop_session":
+                pipeline.events.append(Event(time.time(), "command", "", "stop_session from shore"))
+                self._stop_requested = True
+
     def _drain(self, source: FrameSource, recorder: Recorder, pipeline: Pipeline) -> None:
         while (msg := source.recv(0.0)) is not None:
             recorder.frame(msg)
@@ -196,7 +279,9 @@ class Gateway:
         late = [n for n in names if pipeline.health[n].state != "OPERATIONAL"]
         raise GatewayError(f"node(s) did not reach OPERATIONAL within {timeout_s:g} s: {', '.join(late)}")
 
-    def _emit(self, records: list[Record], recorder: Recorder) -> None:
+    def _emit(self, records: list[Record], recorder: Recorder, pipeline: Pipeline | None = None) -> None:
+        if self._taring and pipeline is not None:
+            self._follow_tares(records, pipeline)
         for rec in records:
             apply(self.derived, rec)
             items = recorder.record(rec)
@@ -224,6 +309,9 @@ class Gateway:
         wall_period_s = cfg.sample_period_s * self.time_scale
         sync = SyncProducer(bus, wall_period_s)
         sync.start(count=samples)
+        if cfg.tare_at_start:
+            for name in self.tare_capable():
+                self._start_tare(name, pipeline)
         slower = f" (wall clock {1 / wall_period_s:g} Hz, time scale {self.time_scale:g})" * (self.time_scale != 1)
         _log(f"SYNC started: {samples if samples else 'until stopped'} at {cfg.sample_rate_hz:g} Hz{slower}")
         last_report = last_sync = time.monotonic()
@@ -235,15 +323,20 @@ class Gateway:
                     recorder.frame(msg)
                     if msg.arbitration_id == 0x80:
                         last_sync = now
-                    self._emit(pipeline.feed(msg), recorder)
+                    self._emit(pipeline.feed(msg), recorder, pipeline)
                 if pipeline.booted:
                     self._reconfigure(network, pipeline, summary)
+                if not self._requests.empty():
+                    self._handle_requests(pipeline)
+                stop_now = self._stop_requested or (stop_file is not None and stop_file.exists())
+                if stop_now and (samples is None or pipeline.sequence < samples):
+                    sync.stop()  # end here, but collect the PDOs of the SYNCs already sent
+                    samples = pipeline.sequence
+                    _log(f"stopping after SYNC {samples}")
                 if pipeline.events:
                     self._drain_events(pipeline, recorder, summary)
                 recorder.maybe_sync()
                 if samples is not None and pipeline.sequence >= samples and now - last_sync > 0.3:
-                    break
-                if samples is None and stop_file is not None and stop_file.exists():
                     break
                 if now - last_sync > 2.0 + 10 * wall_period_s:
                     raise GatewayError(f"SYNC stopped after {pipeline.sequence} of {samples}")

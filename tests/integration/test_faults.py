@@ -20,7 +20,7 @@ def test_vcan_faults() -> None:
                        timeout=600, cwd=ROOT)
     print(r.stdout[-4000:])
     assert r.returncode == 0, r.stdout[-4000:] + r.stderr[-3000:]
-    assert "3 passed" in r.stdout
+    assert "4 passed" in r.stdout
 
 
 def test_radio_cut_for_60_s_while_a_crew_streams(tmp_path: Path) -> None:

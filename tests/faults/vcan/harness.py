@@ -74,3 +74,12 @@ def wait_for(predicate: Any, timeout_s: float, what: str) -> None:
             return
         time.sleep(0.05)
     raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
+
+
+def write_boat(out: Path, nodes_toml: str, zenoh_listen: str = "", boat: str = "faults") -> Path:
+    """A boat configuration with the given ``[[nodes]]`` tables."""
+    path = out / "boat.toml"
+    listen = f'["{zenoh_listen}"]' if zenoh_listen else "[]"
+    path.write_text(f'boat = "{boat}"\nsample_rate_hz = 100\nrecording_dir = "{out / "recordings"}"\n'
+                    f'boot_timeout_s = 5\n[zenoh]\nlisten = {listen}\n' + nodes_toml)
+    return path

@@ -1,0 +1,68 @@
+"""Commands from shore reach a running gateway: mark, tare (refused under load, never silently), stop."""
+
+from __future__ import annotations
+
+import json
+import socket
+import subprocess
+import time
+from pathlib import Path
+
+import can
+import zenoh
+
+from gateway.commands import send_command
+from gateway.recorder import SessionReader
+from gateway.session import TARE_OUTCOMES
+from orac import nodes
+from orac.instruments import oarlock
+from shore.cli import session_config
+from sim.output import read_manifest
+from tests.faults.vcan.harness import finish, needs_vcan, simulate, start_gateway, stop, wait_for, write_boat
+
+pytestmark = needs_vcan
+
+
+def _port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def test_mark_tare_and_stop_from_shore(tmp_path: Path) -> None:
+    sim_dir = simulate(tmp_path, 30)
+    manifest = read_manifest(sim_dir)
+    params = oarlock.node_parameters(sim_dir, manifest, 1)
+    node = subprocess.Popen(nodes.command("oarlock", 0x30, stimulus=sim_dir / "stimulus" / "oarlock-1.csv"),
+                            stderr=subprocess.DEVNULL)
+    port = _port()
+    nodes_toml = "[[nodes]]\nkind = \"oarlock\"\ninstance = 1\nnode_id = 0x30\n[nodes.parameters]\n" + "".join(
+        f"{k} = {json.dumps(v)}\n" for k, v in params.items())
+    config = write_boat(tmp_path, nodes_toml, zenoh_listen=f"tcp/127.0.0.1:{port}")
+    gw = start_gateway(config, "commands")
+    bus = can.Bus(interface="socketcan", channel="vcan0")
+    try:
+        wait_for(lambda: (m := bus.recv(0.1)) is not None and m.arbitration_id == 0x1B0, 20, "the session to start")
+        with zenoh.open(session_config([f"tcp/127.0.0.1:{port}"], [])) as z:
+            time.sleep(0.5)
+            mark = send_command(z, "faults", "mark", label="start of piece 1")
+            tare = send_command(z, "faults", "tare", node="oarlock1")
+            wrong = send_command(z, "faults", "tare", node="seat9")
+            time.sleep(2.0)
+            stopped = send_command(z, "faults", "stop_session")
+        summary, _ = finish(gw, timeout_s=30)
+    finally:
+        bus.shutdown()
+        stop(node)
+        stop(gw)
+    assert mark.accepted and tare.accepted and stopped.accepted
+    assert not wrong.accepted and "seat9" in (wrong.reason or "")
+    reader = SessionReader(Path(summary["recording"]))
+    events = reader.events()
+    reader.close()
+    marks = [e for e in events if e["kind"] == "mark"]
+    tares = [e["detail"] for e in events if e["kind"] == "tare"]
+    print(f"\ntare events: {tares}")
+    assert marks and marks[0]["detail"] == "start of piece 1"
+    assert any(t in TARE_OUTCOMES.values() for t in tares), "the tare's outcome is recorded, whatever it is"
+    assert summary["records_complete"] == summary["syncs_seen"] > 0
