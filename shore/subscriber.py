@@ -69,6 +69,7 @@ class ShoreSummary:
     ended: bool = False
     first_gap_s: float | None = None
     caught_up_s: float | None = None
+    latency_ms: dict[str, float] = field(default_factory=dict)  # SYNC on the boat's bus → live arrival here
 
     @property
     def complete(self) -> bool:
@@ -106,6 +107,7 @@ class ShoreSubscriber:
         self._fetch_interval_s = fetch_interval_s
         self._margin = in_flight_margin  # newest samples may still be in flight: do not fetch those yet
         self.status: dict[str, Any] = {}
+        self._latencies: list[float] = []  # seconds, live samples (the first 200 000)
 
     def _file(self, node: str) -> IO[str]:
         fh = self._files.get(node)
@@ -130,7 +132,10 @@ class ShoreSubscriber:
     def handle(self, key: str, data: bytes) -> None:
         rel = key[len(self._prefix):]
         if rel.startswith("sample/"):
-            self._store(rel.split("/", 1)[1], json.loads(data), data.decode(), live=True)
+            payload = json.loads(data)
+            if len(self._latencies) < 200_000 and isinstance(payload.get("t"), (int, float)):
+                self._latencies.append(time.time() - float(payload["t"]))
+            self._store(rel.split("/", 1)[1], payload, data.decode(), live=True)
         elif rel == "session":
             ev = json.loads(data)
             if ev.get("event") == "start":
@@ -229,6 +234,11 @@ class ShoreSubscriber:
             self.summary.live[node] = p.live
             self.summary.fetched[node] = p.fetched
             self.summary.missing[node] = [s for s in range(1, n + 1) if s not in p.seen]
+        if self._latencies:
+            lat = sorted(self._latencies)
+            self.summary.latency_ms = {"median": round(1e3 * lat[len(lat) // 2], 3),
+                                       "p99": round(1e3 * lat[min(len(lat) - 1, int(0.99 * len(lat)))], 3),
+                                       "max": round(1e3 * lat[-1], 3), "samples": len(lat)}
         for fh in self._files.values():
             fh.close()
         self.acknowledge()
@@ -245,6 +255,7 @@ class ShoreSubscriber:
             "duplicates": self.summary.duplicates,
             "history_queries": self.summary.history_queries,
             "caught_up_s": self.summary.caught_up_s,
+            "latency_ms": self.summary.latency_ms,
             "ended": self.summary.ended,
         }
         (self.directory / "shore-summary.json").write_text(json.dumps(summary, indent=2) + "\n")
