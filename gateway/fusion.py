@@ -30,12 +30,19 @@ variance, v is the speed through the water and the stream says so
 fixes the filter estimates the current and the speed over ground.
 
 Combined seat + boat filter (6.5): when the seat carries an accelerometer (a
-seat sample field ``absolute_acceleration``, m/s^2, the rower's acceleration
-in the boat's direction = a_boat + a_seat), it is a second measurement of the
-boat's acceleration once the seat's own relative acceleration (from the
-encoder) is subtracted: z = a + a_seat + b_seat, with its own bias state.
-:class:`CombinedFilter` adds those states; the gateway uses it when a seat
-accelerometer is present (none of ORAC's seat nodes has one yet).
+seat sample field ``absolute_acceleration``, m/s^2, the seat's acceleration in
+the boat's direction at this SYNC), one filter holds the boat and the seat
+(bow seat): the states grow by the seat's shaping model [d_s, v_s, a_s, j_s]
+(eq. 5.27, the node's omega) and the seat accelerometer's bias b_s, with two
+more measurements each SYNC::
+
+    encoder        z = d_s          (the raw count, ``encoder_counts`` x scale; R = scale^2/12)
+    seat accel     z = a + a_s + b_s
+
+so the seat's accelerometer is a second, independent reading of the boat's
+acceleration once the encoder has told the filter the seat's own motion. The
+gateway builds it when ``[motion] seat_accelerometer = true`` (none of ORAC's
+seat nodes has one yet; tests/motion/test_combined_filter.py simulates one).
 
 Centre of mass (5.4, eq. 5.37): (m_r + m_b) a_sys = m_r (a_r + a_b) + m_b a_b,
 so a_sys = a_b + sum(m_r a_r) / M and likewise for the velocity, with a_r the
@@ -100,8 +107,9 @@ GATE_SIGMAS = 6.0  # impeller innovations beyond this many standard deviations a
 REANCHOR_S = 0.5  # after this long of gated impeller readings that move again, re-anchor on them
 STOPPED_SPEED_M_S = 0.3  # a silent impeller is believed below this speed through the water
 
-W, V, A, J, B, U, S, E = range(8)
-N_STATES = 8
+W, V, A, J, B, U, S, E, DS, VS, AS, JS, BS = range(13)
+N_BOAT = 8  # the boat block; the combined filter adds the seat block DS..BS
+N_STATES = 13
 
 
 @dataclass(frozen=True)
@@ -129,6 +137,13 @@ class MotionSettings:
     gps_speed_noise_m2_s2: float = 0.05**2  # R3: the receiver's Doppler speed noise
     initial_bias_sd: float = 0.01  # m/s^2: after the rest calibration of the tilt (orac calibrate boat)
     gps_port: str = ""  # serial device of an NMEA receiver; "" = no GPS
+    seat_accelerometer: bool = False  # the bow seat reports absolute_acceleration: use the combined filter
+    seat_frequency_rad_s: float = 4.0  # the seat block's shaping filter (as the seat node, seat.toml 0x2100)
+    seat_damping_ratio: float = 1e-4
+    seat_jerk_noise_density: float = 1.0e6
+    encoder_scale_m: float = 1e-4  # the bow seat's 0x2100:1, for its raw counts and R = scale^2/12
+    seat_accel_noise_m2_s4: float = 1.0e-3
+    seat_accel_bias_sd: float = 0.3
     gps_baudrate: int = 9600
 
     @staticmethod
@@ -161,7 +176,8 @@ def discretise(a: np.ndarray, qc: np.ndarray, dt: float) -> tuple[np.ndarray, np
     return phi, 0.5 * (qd + qd.T)
 
 
-def continuous_model(settings: MotionSettings, with_current: bool) -> tuple[np.ndarray, np.ndarray]:
+def continuous_model(settings: MotionSettings, with_current: bool,
+                     with_seat: bool = False) -> tuple[np.ndarray, np.ndarray]:
     w, z = settings.stroke_frequency_rad_s, settings.damping_ratio
     a = np.zeros((N_STATES, N_STATES))
     a[W, V], a[W, U] = 1.0, -1.0
@@ -174,12 +190,27 @@ def continuous_model(settings: MotionSettings, with_current: bool) -> tuple[np.n
     qc[B, B] = settings.bias_noise_density
     qc[U, U] = settings.current_noise_density if with_current else 0.0
     qc[E, E] = settings.impeller_slip_density
+    if with_seat:
+        ws, zs = settings.seat_frequency_rad_s, settings.seat_damping_ratio
+        a[DS, VS], a[VS, AS], a[AS, JS] = 1.0, 1.0, 1.0
+        a[JS, AS], a[JS, JS] = -(ws**2), -2.0 * zs * ws
+        qc[JS, JS] = settings.seat_jerk_noise_density
+        qc[BS, BS] = settings.bias_noise_density
     return a, qc
 
 
-H_IMPELLER = np.array([[1.0, 0, 0, 0, 0, 0, 0, 1.0]])
-H_ACCEL = np.array([[0, 0, 1.0, 0, 1.0, 0, 0, 0]])
-H_SOG = np.array([[0, 1.0, 0, 0, 0, 0, 0, 0]])
+def _row(*ones: int) -> np.ndarray:
+    h = np.zeros((1, N_STATES))
+    for i in ones:
+        h[0, i] = 1.0
+    return h
+
+
+H_IMPELLER = _row(W, E)
+H_ACCEL = _row(A, B)
+H_SOG = _row(V)
+H_ENCODER = _row(DS)
+H_SEAT_ACCEL = _row(A, AS, BS)
 
 
 @dataclass
@@ -189,17 +220,20 @@ class Measurement:
     distance_m: float | None = None
     accel_m_s2: float | None = None
     speed_over_ground_m_s: float | None = None
+    seat_position_m: float | None = None  # combined filter: the bow seat's raw encoder reading
+    seat_accel_m_s2: float | None = None  # combined filter: the bow seat's accelerometer
     impeller_stopped: bool = False  # the node reports no pulse for longer than its maximum gap
 
 
 class BoatFilter:
     """The boat-motion Kalman filter (filterpy) over impeller, accelerometer and optional GPS speed."""
 
-    def __init__(self, settings: MotionSettings, dt: float, with_current: bool) -> None:
+    def __init__(self, settings: MotionSettings, dt: float, with_current: bool, with_seat: bool = False) -> None:
         self.settings = settings
         self.dt = dt
         self.with_current = with_current
-        a, qc = continuous_model(settings, with_current)
+        self.with_seat = with_seat
+        a, qc = continuous_model(settings, with_current, with_seat)
         phi, qd = discretise(a, qc, dt)
         self.kf = KalmanFilter(dim_x=N_STATES, dim_z=1)
         self.kf.F = phi
@@ -212,8 +246,9 @@ class BoatFilter:
     def start(self, distance_m: float) -> None:
         self.kf.x = np.zeros((N_STATES, 1))
         self.kf.x[W, 0] = distance_m
+        seat = [1.0, 4.0, 100.0, 1e4, self.settings.seat_accel_bias_sd**2] if self.with_seat else [0.0] * 5
         p0 = np.diag([self.settings.impeller_noise_m2, 25.0, 25.0, 1e3, self.settings.initial_bias_sd**2,
-                      0.5**2 if self.with_current else 0.0, 0.0, 0.0])
+                      0.5**2 if self.with_current else 0.0, 0.0, 0.0, *seat])
         self.kf.P = p0
         self.started = True
 
@@ -275,7 +310,8 @@ class MotionProcessor:
     record_history: bool = False
 
     def __post_init__(self) -> None:
-        self.filter = BoatFilter(self.settings, self.dt, with_current=self.gps is not None)
+        self.filter = BoatFilter(self.settings, self.dt, with_current=self.gps is not None,
+                                 with_seat=self.settings.seat_accelerometer and bool(self.seats))
         self.filter.keep_history = self.record_history
         self._pending: deque[Fix] = deque()
         self._held: deque[tuple[np.ndarray, int, float]] = deque()
@@ -310,6 +346,13 @@ class MotionProcessor:
                 m.accel_m_s2 = float(values["surge_acceleration"])
         if m.accel_m_s2 is None:
             status |= BIT["accel_unused"]
+        if self.filter.with_seat:
+            seat = record.samples.get(self.seats[0].name)
+            sv = seat.values if seat is not None else {}
+            if "encoder_counts" in sv and f"{self.seats[0].name}.tpdo2" not in missing:
+                m.seat_position_m = (float(sv["encoder_counts"]) + 0.5) * self.settings.encoder_scale_m
+            if "absolute_acceleration" in sv:
+                m.seat_accel_m_s2 = float(sv["absolute_acceleration"])
         return m, status
 
     def _gps_measurement(self, record: Record, m: Measurement) -> int:
@@ -341,6 +384,8 @@ class MotionProcessor:
             if m.distance_m is None:
                 return BIT["dead_reckoning"]
             f.start(m.distance_m)
+            if f.with_seat and m.seat_position_m is not None:
+                f.kf.x[DS, 0] = m.seat_position_m
             self._impeller_offset = 0.0
             self._last_distance = m.distance_m
             return 0
@@ -375,6 +420,10 @@ class MotionProcessor:
             rows.append((m.accel_m_s2, H_ACCEL, s.accel_noise_m2_s4))
         if m.speed_over_ground_m_s is not None:
             rows.append((m.speed_over_ground_m_s, H_SOG, s.gps_speed_noise_m2_s2))
+        if m.seat_position_m is not None:
+            rows.append((m.seat_position_m, H_ENCODER, s.encoder_scale_m**2 / 12.0))
+        if m.seat_accel_m_s2 is not None:
+            rows.append((m.seat_accel_m_s2, H_SEAT_ACCEL, s.seat_accel_noise_m2_s4))
         used = bool(rows)
         if rows:
             f.update_many(rows)
@@ -509,7 +558,9 @@ def smooth(processor: MotionProcessor) -> np.ndarray:
     first = next((i for i, x in enumerate(f.history_x) if x is not None), n_total)
     # Without a current the states u (held at 0) and s (= w + constant) carry no information of
     # their own and make P singular: smooth the rest, then s follows w.
-    keep = list(range(N_STATES)) if f.with_current else [W, V, A, J, B, E]
+    keep = list(range(N_BOAT)) if f.with_current else [W, V, A, J, B, E]
+    if f.with_seat:
+        keep += [DS, VS, AS, JS, BS]
     sub = np.ix_(keep, keep)
     xs = np.array([x[keep, 0] for x in f.history_x[first:] if x is not None])
     ps = np.array([p[sub] for p in f.history_p[first:] if p is not None])

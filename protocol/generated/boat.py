@@ -19,7 +19,7 @@ TABLES = NodeTables(
     ),
     parameters=(
         Parameter('impeller_constant', 0x2100, 1, 'REAL32', '<f', 0.11, 0.0001, 10.0, 'm/pulse'),
-        Parameter('accelerometer_lsb', 0x2100, 2, 'REAL32', '<f', 0.0011970825, 1e-06, 1.0, 'm/s^2/code'),
+        Parameter('accelerometer_lsb', 0x2100, 2, 'REAL32', '<f', 0.0011971008, 1e-06, 1.0, 'm/s^2/code'),
         Parameter('accelerometer_offset_x', 0x2100, 3, 'REAL32', '<f', 0.0, -5.0, 5.0, 'm/s^2'),
         Parameter('accelerometer_offset_y', 0x2100, 4, 'REAL32', '<f', 0.0, -5.0, 5.0, 'm/s^2'),
         Parameter('accelerometer_offset_z', 0x2100, 5, 'REAL32', '<f', 0.0, -5.0, 5.0, 'm/s^2'),

@@ -67,7 +67,7 @@ def test_seat_against_truth(session: tuple[Path, dict[str, Any]]) -> None:
 
 def test_encoder_jump_flagged_and_kept_out_of_the_motion(session: tuple[Path, dict[str, Any]]) -> None:
     out, _ = session
-    rows = _rows(out, "seat1")
+    rows = [x for x in _rows(out, "seat1") if "status" in x["values"]]  # samples the bus delivered
     truth, _, _ = read_truth(out / "sim" / "truth.parquet")
     flagged = [int(x["seq"]) - 1 for x in rows if int(x["values"]["status"]) & 0b10]
     assert flagged == [JUMP_SAMPLE]
@@ -114,7 +114,8 @@ def test_c_boat_node_matches_its_reference(session: tuple[Path, dict[str, Any]])
     k = np.array([int(x["seq"]) - 1 for x in rows])
     dist = np.array([x["values"]["distance"] for x in rows])
     surge = np.array([x["values"]["surge_acceleration"] for x in rows])
-    # the wire's resolution: 1 mm and 1 mm/s^2 (half an LSB of rounding, plus float32 of the constants)
+    # the wire's resolution: 1 mm and 1 mm/s^2 (half an LSB of rounding; the constants are float32 on
+    # the node, and so here)
     assert np.max(np.abs(dist - ref.distance_m[k])) <= 0.0005 + 1e-6
     assert np.max(np.abs(surge - ref.surge_acceleration_m_s2[k])) <= 0.0005 + 1e-6
 

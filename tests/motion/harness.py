@@ -46,7 +46,7 @@ def calibrated_impeller_constant(seed: int = 99, seconds: float = 120.0) -> floa
 
 def prepare(seconds: float = 60.0, rate: float = 34.0, seed: int = 3, current_m_s: float = 0.0,
             impeller_m_per_pulse: float | None = None, encoder_scale_m: float = 1e-4,
-            mutate: Any = None) -> Prepared:
+            mutate: Any = None, seat_accelerometer: bool = False) -> Prepared:
     s = simulate("single-steady", "1x", seconds, rate, 100.0, seed, encoder_scale_m, calibration=False,
                  current_m_s=current_m_s)
     t = truth_of(s)
@@ -66,6 +66,10 @@ def prepare(seconds: float = 60.0, rate: float = 34.0, seed: int = 3, current_m_
     seat = kd.run_lagged(z, SEAT_OMEGA, SEAT_ZETA, SEAT_Q, encoder_scale_m**2 / 12, dt)
     jumps = np.zeros(len(z), dtype=bool)
     jumps[1:] = np.abs(np.diff(counts)) * encoder_scale_m > 5.0 * dt
+    seat_abs = None
+    if seat_accelerometer:  # a hypothetical seat accelerometer: bias 0.1 m/s^2, noise 0.03 m/s^2 (as the boat's)
+        noise = np.random.default_rng(seed + 100).normal(0.0, 0.03, len(z))
+        seat_abs = t["boat_accel_m_s2"] + t["seat1_accel_m_s2"] + 0.1 + noise
     records: list[Record] = []
     for k in range(len(pulses)):
         bstatus = (2 if boat.accel_fault[k] else 0) | (4 if boat.impeller_stopped[k] else 0)
@@ -73,7 +77,10 @@ def prepare(seconds: float = 60.0, rate: float = 34.0, seed: int = 3, current_m_
                    "surge_acceleration": round(boat.surge_acceleration_m_s2[k], 3),
                    "distance": round(boat.distance_m[k], 3), "impeller_pulses": float(pulses[k])}
         svalues = {"status": 2.0 if jumps[k] else 0.0, "position": round(seat[k, 0], 4),
-                   "velocity": round(seat[k, 1], 4), "acceleration": round(seat[k, 2], 3)}
+                   "velocity": round(seat[k, 1], 4), "acceleration": round(seat[k, 2], 3),
+                   "encoder_counts": float(counts[k])}
+        if seat_abs is not None:
+            svalues["absolute_acceleration"] = round(float(seat_abs[k]), 3)
         records.append(Record(k + 1, (k % 240) + 1, EPOCH_S + k * dt,
                               {"boat1": NodeSample("boat1", bvalues), "seat1": NodeSample("seat1", svalues)}))
     return Prepared(s, t, records, boat, c, dt)
