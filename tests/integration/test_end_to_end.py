@@ -29,11 +29,12 @@ POSITION_RMS_BOUND_M = 1.0e-3
 # noise; the differentiator must be well inside 0.02 m/s (the goal the seat issue sets).
 VELOCITY_RMS_BOUND_M_S = 0.02
 # Acceleration: the simulated seat's acceleration is ~7.6 m/s² RMS with peaks of -26 m/s²
-# and jerks up to ~800 m/s³ at the catch, differentiated twice from 0.1 mm counts; the
-# numpy reference of the same filter reaches ~1.0 m/s² on it, so 1.5 m/s² (20 % of the
-# signal RMS) leaves room for seeds and catches a broken filter (finite differencing is
-# above 10 m/s²). The seat issue tightens this with the seat's own model tuning.
-ACCEL_RMS_BOUND_M_S2 = 1.5
+# and jerks up to ~800 m/s³ at the catch, differentiated twice from 0.1 mm counts. The seat
+# node's lag-1 smoother (one period late, 10 ms) brings the filter from 1.0 to 0.37 m/s² on it
+# (orac bench seat; measured 0.36 end to end), so 0.5 m/s² leaves room for seeds and catches
+# a node that lost the smoother (1.0). The issue's 0.3 m/s² needs a 0.05 mm/count encoder:
+# tests/integration/test_motion_end_to_end.py runs that one (0.23 m/s²).
+ACCEL_RMS_BOUND_M_S2 = 0.5
 
 
 def test_every_sync_produced_a_sample_at_shore(demo: dict[str, Any]) -> None:
