@@ -26,7 +26,12 @@ KIND = "oarangle"
 MAG_NOISE_UT, ACC_NOISE_M_S2, EARTH_FIELD_UT = 0.05, 0.02, 57.0
 BASE_WEIGHT = ((MAG_NOISE_UT / EARTH_FIELD_UT) / (ACC_NOISE_M_S2 / calibrate_oarangle.G_M_S2)) ** 2
 WEIGHT_CONSTANT_PER_G = 20.0  # thesis 4.9: norms within 0.05 g count as free of the rotational term
-SETTLE_S = 0.0  # the estimator has no transient: every sample stands alone given its reference
+# Recursive filter (0x2105, attitude.h att_filter_update): white angular jerk density, and the per-axis
+# sigma of the field/specific-force differences between the clusters: sensor noise (0.07 uT, 0.03 m/s^2
+# for two clusters) plus what calibration and mounting leave (~1 deg of 57 uT and of g); tuned on simulated
+# rowing (tests/attitude/test_filter.py): 1e6 / 0.5 / 0.5.
+FILTER_JERK_DENSITY, FILTER_MAG_NOISE_UT, FILTER_ACC_NOISE_M_S2 = 1.0e6, 0.5, 0.5
+SETTLE_S = 1.0  # the filter starts from the static estimate with unknown rates: judged after its transient
 ANGLES = ("sweep", "tilt", "feather")
 # Flags after which a sample carries no estimate (its values are 0).
 NO_ESTIMATE = ("sensor_absent", "axis_saturated", "axis_dead")
@@ -57,6 +62,15 @@ def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[st
         "accelerometer_base_weight": BASE_WEIGHT,
         "accelerometer_weight_constant": WEIGHT_CONSTANT_PER_G,
     }
+    # the lever arm is measured on the oar (tape: the cluster from the pin, in its own frame)
+    instances = manifest.parameters.get("instances", {})
+    lever = instances.get(f"{KIND}-{instance}", {}).get("loom_cluster_m", [0.0, 0.25, 0.03])
+    params.update({
+        "filter_jerk_density": FILTER_JERK_DENSITY, "filter_magnetometer_noise": FILTER_MAG_NOISE_UT,
+        "filter_accelerometer_noise": FILTER_ACC_NOISE_M_S2, "lever_arm_x": float(lever[0]),
+        "lever_arm_y": float(lever[1]), "lever_arm_z": float(lever[2]),
+        "filter_sample_period": 1.0 / float(manifest.sample_rate_hz),
+    })  # fmt: skip
     params.update(calibration_parameters(sim_dir, instance))
     return params
 
@@ -88,7 +102,7 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
         if not rows:
             continue
         idx = np.array([int(r["seq"]) for r in rows], dtype=np.int64) - 1
-        keep = (idx >= 0) & (idx < manifest.n_samples)
+        keep = (idx >= round(SETTLE_S * manifest.sample_rate_hz)) & (idx < manifest.n_samples)
         idx = idx[keep]
         est = np.array([[float(r["values"][a]) for a in ANGLES] for r, k in zip(rows, keep, strict=True) if k])
         e = _errors(est, _truth_angles(truth, node.instance)[idx])

@@ -11,6 +11,9 @@
  * att_result code, the other columns then 0).
  * --fresh resets the estimator before every line (independent samples: TRIAD start then two OLAE
  * steps); otherwise each line is the next sample of one sequence.
+ * --filter Q,SM,SA,RX,RY,RZ,T runs the recursive filter (att_filter_update) instead, with jerk density Q,
+ * noise SM (magnetometer) and SA (accelerometer), lever arm (RX, RY, RZ) m and sample period T s; the
+ * static settings above give its start and reported weight.
  * --qmethod runs the baseline instead: Davenport's q-method (the Wahba optimum, 4×4 symmetric
  * eigenproblem by cyclic Jacobi) with the same weights; the benchmark compares their
  * instructions per update under callgrind.
@@ -142,7 +145,8 @@ __attribute__((noinline)) static int qmethod(const att_settings *settings, const
 int main(int argc, char **argv)
 {
     att_settings settings = {.accelerometer_base_weight = 1.0f, .accelerometer_weight_constant = 0.0f};
-    int fresh = 0, starboard = 0, baseline = 0;
+    int fresh = 0, starboard = 0, baseline = 0, filtered = 0;
+    att_filter_settings fs = {0};
     for (int i = 1; i < argc; i++) {
         if ((strcmp(argv[i], "--base-weight") == 0) && (i + 1 < argc)) {
             settings.accelerometer_base_weight = strtof(argv[++i], NULL);
@@ -152,15 +156,25 @@ int main(int argc, char **argv)
             fresh = 1;
         } else if (strcmp(argv[i], "--starboard") == 0) {
             starboard = 1;
+        } else if ((strcmp(argv[i], "--filter") == 0) && (i + 1 < argc)) {
+            filtered = 1;
+            if (sscanf(argv[++i], "%g,%g,%g,%g,%g,%g,%g", &fs.jerk_density, &fs.magnetometer_noise,
+                       &fs.accelerometer_noise, &fs.lever_arm[0], &fs.lever_arm[1], &fs.lever_arm[2],
+                       &fs.sample_period_s) != 7) {
+                fprintf(stderr, "orac-attitude-tool: --filter Q,SM,SA,RX,RY,RZ,T\n");
+                return 2;
+            }
         } else if (strcmp(argv[i], "--qmethod") == 0) {
             baseline = 1;
         } else {
             fprintf(stderr, "usage: orac-attitude-tool [--base-weight W] [--constant C] [--fresh] [--starboard] "
-                            "[--qmethod] < vectors\n");
+                            "[--filter Q,SM,SA,RX,RY,RZ,T] [--qmethod] < vectors\n");
             return 2;
         }
     }
     att_estimator estimator = {{1.0f, 0.0f, 0.0f, 0.0f}, false};
+    static att_filter filter;
+    att_filter_reset(&filter);
     char line[1024];
     unsigned long number = 0;
     while (fgets(line, sizeof line, stdin) != NULL) {
@@ -188,7 +202,9 @@ int main(int argc, char **argv)
         att_estimate e;
         memset(&e, 0, sizeof e);
         int status;
-        if (baseline) {
+        if (filtered) {
+            status = att_filter_update(&filter, &fs, &settings, &o, &e);
+        } else if (baseline) {
             status = qmethod(&settings, &o, e.rotation, &e.accelerometer_weight);
         } else {
             if (fresh) {

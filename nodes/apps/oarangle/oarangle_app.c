@@ -26,7 +26,17 @@ static void configure(oarangle_app *app)
     COPY_TRIAD(&app->calibration[1], loom_accelerometer_calibration, loom_accelerometer);
     COPY_TRIAD(&app->calibration[2], rigger_magnetometer_calibration, rigger_magnetometer);
     COPY_TRIAD(&app->calibration[3], rigger_accelerometer_calibration, rigger_accelerometer);
+    const struct od_oarangle_attitude_filter *fc = &od_oarangle.ram.attitude_filter;
+    app->filter_settings.jerk_density = fc->filter_jerk_density;
+    app->filter_settings.magnetometer_noise = fc->filter_magnetometer_noise;
+    app->filter_settings.accelerometer_noise = fc->filter_accelerometer_noise;
+    app->filter_settings.lever_arm[0] = fc->lever_arm_x;
+    app->filter_settings.lever_arm[1] = fc->lever_arm_y;
+    app->filter_settings.lever_arm[2] = fc->lever_arm_z;
+    app->filter_settings.sample_period_s = fc->filter_sample_period;
+    app->filtered = fc->filter_jerk_density > 0.0f;
     att_reset(&app->estimator);
+    att_filter_reset(&app->filter);
     app->have_previous = false;
     memset(app->unchanged, 0, sizeof app->unchanged);
 }
@@ -105,6 +115,7 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     if (input != OARANGLE_INPUT_OK) {
         status |= OD_OARANGLE_OARANGLE_STATUS_SENSOR_ABSENT;
         att_reset(&app->estimator);
+        att_filter_reset(&app->filter);
         app->have_previous = false;
         clear_sample(sample);
         sample->status = status;
@@ -115,6 +126,7 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     if (faults != 0u) {
         status |= faults;
         att_reset(&app->estimator);
+        att_filter_reset(&app->filter);
         clear_sample(sample);
         sample->status = status;
         if (faults & OD_OARANGLE_OARANGLE_STATUS_AXIS_SATURATED) {
@@ -155,7 +167,10 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     memcpy(observation.magnetometer_rigger, triad[2], sizeof triad[2]);
     memcpy(observation.accelerometer_rigger, triad[3], sizeof triad[3]);
     att_estimate *estimate = &app->last_estimate;
-    if (att_update(&app->estimator, &app->settings, &observation, estimate) != ATT_OK) {
+    int result = app->filtered
+                     ? att_filter_update(&app->filter, &app->filter_settings, &app->settings, &observation, estimate)
+                     : att_update(&app->estimator, &app->settings, &observation, estimate);
+    if (result != ATT_OK) {
         status |= OD_OARANGLE_OARANGLE_STATUS_SENSOR_ABSENT; /* no direction: not a measurement */
         clear_sample(sample);
         sample->status = status;
@@ -205,6 +220,7 @@ static void on_reset_application(void *context, co_node *node)
     oarangle_app *app = context;
     (void)node;
     att_reset(&app->estimator);
+    att_filter_reset(&app->filter);
     app->have_previous = false;
 }
 

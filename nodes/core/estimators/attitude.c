@@ -374,3 +374,282 @@ int att_update(att_estimator *estimator, const att_settings *settings, const att
     estimate->reset = reset;
     return ATT_OK;
 }
+
+/* ---- recursive filter ---------------------------------------------------------------------- */
+
+/* Initial standard deviations at a (re)start: attitude from the static estimate (≈ 2°), rate and
+ * acceleration unknown within a stroke's range (3 rad/s, 100 rad/s²). */
+#define ATT_FILTER_P0_ATTITUDE (0.03f * 0.03f)
+#define ATT_FILTER_P0_RATE 10.0f
+#define ATT_FILTER_P0_ACCELERATION 1e4f
+
+void att_filter_reset(att_filter *filter)
+{
+    if (filter != NULL) {
+        filter->valid = false;
+    }
+}
+
+/* q ← exp(θ) ⊗ q: A ← Rot(θ) A for a rotation vector θ (rigger frame). */
+static void quaternion_rotate_vector(const float theta[3], float q[4])
+{
+    float angle = norm3(theta);
+    float c = cosf(0.5f * angle);
+    float s = (angle > 1e-9f) ? sinf(0.5f * angle) / angle : 0.5f;
+    float p[4] = {c, s * theta[0], s * theta[1], s * theta[2]};
+    float w = q[0], x = q[1], y = q[2], z = q[3];
+    float r[4] = {
+        p[0] * w - p[1] * x - p[2] * y - p[3] * z,
+        p[0] * x + p[1] * w + p[2] * z - p[3] * y,
+        p[0] * y - p[1] * z + p[2] * w + p[3] * x,
+        p[0] * z + p[1] * y - p[2] * x + p[3] * w,
+    };
+    memcpy(q, r, sizeof r);
+    quaternion_normalise(q);
+}
+
+static bool filter_settings_ok(const att_filter_settings *s)
+{
+    return isfinite(s->jerk_density) && (s->jerk_density > 0.0f) && isfinite(s->magnetometer_noise) &&
+           (s->magnetometer_noise > 0.0f) && isfinite(s->accelerometer_noise) && (s->accelerometer_noise > 0.0f) &&
+           isfinite(s->sample_period_s) && (s->sample_period_s > 0.0f) && finite3(s->lever_arm);
+}
+
+/* Rotational term at the cluster, rigger frame: α × rr + ω × (ω × rr). */
+static void rotational_term(const float omega[3], const float alpha[3], const float rr[3], float out[3])
+{
+    float a[3], wr[3], wwr[3];
+    cross3(alpha, rr, a);
+    cross3(omega, rr, wr);
+    cross3(omega, wr, wwr);
+    for (int i = 0; i < 3; i++) {
+        out[i] = a[i] + wwr[i];
+    }
+}
+
+static void filter_predict(att_filter *f, const att_filter_settings *s)
+{
+    const float t = s->sample_period_s;
+    float (*p)[ATT_FILTER_STATES] = f->covariance;
+    /* Φ = [[Φ11, Φ12, T²/2 I], [0, I, T I], [0, 0, I]], Φ11 = I + W T + W² T²/2, Φ12 = I T + W T²/2. */
+    float w[3][3] = {{0.0f, -f->omega[2], f->omega[1]}, {f->omega[2], 0.0f, -f->omega[0]},
+                     {-f->omega[1], f->omega[0], 0.0f}};
+    float phi[ATT_FILTER_STATES][ATT_FILTER_STATES];
+    memset(phi, 0, sizeof phi);
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            float w2 = w[i][0] * w[0][j] + w[i][1] * w[1][j] + w[i][2] * w[2][j];
+            float eye = (i == j) ? 1.0f : 0.0f;
+            phi[i][j] = eye + w[i][j] * t + w2 * t * t * 0.5f;
+            phi[i][3 + j] = eye * t + w[i][j] * t * t * 0.5f;
+        }
+        phi[i][6 + i] = 0.5f * t * t;
+        phi[3 + i][3 + i] = 1.0f;
+        phi[3 + i][6 + i] = t;
+        phi[6 + i][6 + i] = 1.0f;
+    }
+    /* the mean: A ← Rot(ω T + α T²/2) A, ω ← ω + α T */
+    float theta[3];
+    for (int i = 0; i < 3; i++) {
+        theta[i] = f->omega[i] * t + 0.5f * f->alpha[i] * t * t;
+        f->omega[i] += f->alpha[i] * t;
+    }
+    quaternion_rotate_vector(theta, f->quaternion);
+    /* P ← Φ P Φᵀ + Q */
+    float tmp[ATT_FILTER_STATES][ATT_FILTER_STATES];
+    for (int i = 0; i < ATT_FILTER_STATES; i++) {
+        for (int j = 0; j < ATT_FILTER_STATES; j++) {
+            float sum = 0.0f;
+            for (int k = 0; k < ATT_FILTER_STATES; k++) {
+                sum += phi[i][k] * p[k][j];
+            }
+            tmp[i][j] = sum;
+        }
+    }
+    const float q = s->jerk_density;
+    const float qb[3][3] = {{q * t * t * t * t * t / 20.0f, q * t * t * t * t / 8.0f, q * t * t * t / 6.0f},
+                            {q * t * t * t * t / 8.0f, q * t * t * t / 3.0f, q * t * t / 2.0f},
+                            {q * t * t * t / 6.0f, q * t * t / 2.0f, q * t}};
+    for (int i = 0; i < ATT_FILTER_STATES; i++) {
+        for (int j = i; j < ATT_FILTER_STATES; j++) {
+            float sum = ((i % 3) == (j % 3)) ? qb[i / 3][j / 3] : 0.0f;
+            for (int k = 0; k < ATT_FILTER_STATES; k++) {
+                sum += tmp[i][k] * phi[j][k];
+            }
+            p[i][j] = sum;
+            p[j][i] = sum;
+        }
+    }
+}
+
+/* [v]× into rows 0..2 of h at column offset c, scaled by sign. */
+static void put_skew(float h[6][ATT_FILTER_STATES], int row, int c, const float v[3], float sign)
+{
+    h[row + 0][c + 1] = -sign * v[2];
+    h[row + 0][c + 2] = sign * v[1];
+    h[row + 1][c + 0] = sign * v[2];
+    h[row + 1][c + 2] = -sign * v[0];
+    h[row + 2][c + 0] = -sign * v[1];
+    h[row + 2][c + 1] = sign * v[0];
+}
+
+static void filter_correct(att_filter *f, const att_filter_settings *s, const att_observation *obs)
+{
+    float (*p)[ATT_FILTER_STATES] = f->covariance;
+    float a[3][3], rr[3], arot[3], amu[3], afu[3];
+    quaternion_to_rotation(f->quaternion, a);
+    rotate3(a, s->lever_arm, rr);
+    rotational_term(f->omega, f->alpha, rr, arot);
+    rotate3(a, obs->magnetometer_loom, amu);
+    rotate3(a, obs->accelerometer_loom, afu);
+    float nu[6];
+    for (int i = 0; i < 3; i++) {
+        nu[i] = obs->magnetometer_rigger[i] - amu[i];
+        nu[3 + i] = obs->accelerometer_rigger[i] - (afu[i] - arot[i]);
+    }
+    float h[6][ATT_FILTER_STATES];
+    memset(h, 0, sizeof h);
+    put_skew(h, 0, 0, amu, -1.0f); /* ∂(A m_u)/∂δθ = −[A m_u]× */
+    /* ∂h_f/∂δθ = −[A f_u]× + ([α]× + [ω]×[ω]×)[rr]× */
+    const float *wv = f->omega, *al = f->alpha;
+    float sk_r[3][3] = {{0.0f, -rr[2], rr[1]}, {rr[2], 0.0f, -rr[0]}, {-rr[1], rr[0], 0.0f}};
+    float sk_a[3][3] = {{0.0f, -al[2], al[1]}, {al[2], 0.0f, -al[0]}, {-al[1], al[0], 0.0f}};
+    float sk_w[3][3] = {{0.0f, -wv[2], wv[1]}, {wv[2], 0.0f, -wv[0]}, {-wv[1], wv[0], 0.0f}};
+    float wr = dot3(wv, rr);
+    float mm[3][3]; /* [α]× + [ω]×² */
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            mm[i][j] = sk_a[i][j] + sk_w[i][0] * sk_w[0][j] + sk_w[i][1] * sk_w[1][j] + sk_w[i][2] * sk_w[2][j];
+        }
+    }
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            float mr = mm[i][0] * sk_r[0][j] + mm[i][1] * sk_r[1][j] + mm[i][2] * sk_r[2][j];
+            h[3 + i][j] = mr;
+            /* ∂h_f/∂δω = −(ω rrᵀ + (ω·rr) I − 2 rr ωᵀ) */
+            h[3 + i][3 + j] = -(wv[i] * rr[j] + ((i == j) ? wr : 0.0f) - 2.0f * rr[i] * wv[j]);
+            h[3 + i][6 + j] = sk_r[i][j]; /* ∂h_f/∂δα = [rr]× */
+        }
+    }
+    float afu_skew[6][ATT_FILTER_STATES];
+    memset(afu_skew, 0, sizeof afu_skew);
+    put_skew(afu_skew, 3, 0, afu, -1.0f);
+    for (int i = 3; i < 6; i++) {
+        for (int j = 0; j < 3; j++) {
+            h[i][j] += afu_skew[i][j];
+        }
+    }
+    const float r_mag = s->magnetometer_noise * s->magnetometer_noise;
+    const float r_acc = s->accelerometer_noise * s->accelerometer_noise;
+    float dx[ATT_FILTER_STATES] = {0};
+    for (int m = 0; m < 6; m++) {
+        float ph[ATT_FILTER_STATES];
+        float hs = 0.0f, hdx = 0.0f;
+        for (int i = 0; i < ATT_FILTER_STATES; i++) {
+            float sum = 0.0f;
+            for (int k = 0; k < ATT_FILTER_STATES; k++) {
+                sum += p[i][k] * h[m][k];
+            }
+            ph[i] = sum;
+        }
+        for (int i = 0; i < ATT_FILTER_STATES; i++) {
+            hs += h[m][i] * ph[i];
+            hdx += h[m][i] * dx[i];
+        }
+        float sv = hs + ((m < 3) ? r_mag : r_acc);
+        float innovation = nu[m] - hdx;
+        for (int i = 0; i < ATT_FILTER_STATES; i++) {
+            dx[i] += ph[i] / sv * innovation;
+        }
+        for (int i = 0; i < ATT_FILTER_STATES; i++) {
+            for (int j = i; j < ATT_FILTER_STATES; j++) {
+                float v = p[i][j] - ph[i] * ph[j] / sv;
+                p[i][j] = v;
+                p[j][i] = v;
+            }
+        }
+    }
+    float half[3] = {0.5f * dx[0], 0.5f * dx[1], 0.5f * dx[2]};
+    quaternion_compose_gibbs(half, f->quaternion);
+    for (int i = 0; i < 3; i++) {
+        f->omega[i] += dx[3 + i];
+        f->alpha[i] += dx[6 + i];
+    }
+}
+
+static bool filter_finite(const att_filter *f)
+{
+    for (int i = 0; i < ATT_FILTER_STATES; i++) {
+        if (!isfinite(f->covariance[i][i]) || !(f->covariance[i][i] >= 0.0f)) {
+            return false;
+        }
+    }
+    return isfinite(f->quaternion[0]) && finite3(&f->quaternion[1]) && finite3(f->omega) && finite3(f->alpha);
+}
+
+int att_filter_update(att_filter *filter, const att_filter_settings *settings, const att_settings *static_settings,
+                      const att_observation *observation, att_estimate *estimate)
+{
+    if ((filter == NULL) || (settings == NULL) || (static_settings == NULL) || (observation == NULL) ||
+        (estimate == NULL) || !filter_settings_ok(settings)) {
+        return ATT_ERR_ARGUMENT;
+    }
+    if (!finite3(observation->magnetometer_loom) || !finite3(observation->accelerometer_loom) ||
+        !finite3(observation->magnetometer_rigger) || !finite3(observation->accelerometer_rigger)) {
+        att_filter_reset(filter);
+        return ATT_ERR_DEGENERATE;
+    }
+    bool reset = !filter->valid;
+    if (reset) {
+        att_estimator start;
+        att_estimate first;
+        att_reset(&start);
+        int result = att_update(&start, static_settings, observation, &first);
+        if (result != ATT_OK) {
+            att_filter_reset(filter);
+            return result;
+        }
+        memcpy(filter->quaternion, first.quaternion, sizeof filter->quaternion);
+        memset(filter->omega, 0, sizeof filter->omega);
+        memset(filter->alpha, 0, sizeof filter->alpha);
+        memset(filter->covariance, 0, sizeof filter->covariance);
+        for (int i = 0; i < 3; i++) {
+            filter->covariance[i][i] = ATT_FILTER_P0_ATTITUDE;
+            filter->covariance[3 + i][3 + i] = ATT_FILTER_P0_RATE;
+            filter->covariance[6 + i][6 + i] = ATT_FILTER_P0_ACCELERATION;
+        }
+        filter->valid = true;
+    } else {
+        filter_predict(filter, settings);
+    }
+    filter_correct(filter, settings, observation);
+    if (!filter_finite(filter)) {
+        att_filter_reset(filter);
+        return ATT_ERR_DEGENERATE;
+    }
+    /* Quality: the static residual and eq. 4.92 weight on the compensated loom accelerometer. */
+    float a[3][3], rr[3], arot[3], arot_loom[3], compensated[3];
+    quaternion_to_rotation(filter->quaternion, a);
+    rotate3(a, settings->lever_arm, rr);
+    rotational_term(filter->omega, filter->alpha, rr, arot);
+    for (int i = 0; i < 3; i++) { /* Aᵀ arot */
+        arot_loom[i] = a[0][i] * arot[0] + a[1][i] * arot[1] + a[2][i] * arot[2];
+        compensated[i] = observation->accelerometer_loom[i] - arot_loom[i];
+    }
+    float rigger[2][3], loom[2][3];
+    if (!normalise3(observation->magnetometer_rigger, rigger[0]) ||
+        !normalise3(observation->accelerometer_rigger, rigger[1]) ||
+        !normalise3(observation->magnetometer_loom, loom[0]) || !normalise3(compensated, loom[1])) {
+        att_filter_reset(filter);
+        return ATT_ERR_DEGENERATE;
+    }
+    float weight[2] = {1.0f, att_accelerometer_weight(norm3(compensated), norm3(observation->accelerometer_rigger),
+                                                      static_settings->accelerometer_weight_constant,
+                                                      static_settings->accelerometer_base_weight)};
+    memcpy(estimate->quaternion, filter->quaternion, sizeof filter->quaternion);
+    memcpy(estimate->rotation, a, sizeof a);
+    estimate->accelerometer_weight = weight[1];
+    estimate->residual_rad = residual(rigger, loom, weight, a);
+    estimate->reset = reset;
+    return ATT_OK;
+}

@@ -128,4 +128,52 @@ void att_reset(att_estimator *estimator);
 int att_update(att_estimator *estimator, const att_settings *settings, const att_observation *observation,
                att_estimate *estimate);
 
+/*
+ * Recursive attitude filter (ORAC, beyond the thesis). The loom accelerometer sits at the lever arm r
+ * from the pin and reads, besides the boat's specific force f (what the rigger accelerometer reads),
+ * the rotational term α × (A r) + ω × (ω × (A r)) (eq. 4.67-4.68): up to 20 m/s² in a racing stroke,
+ * which no weighting (4.92) removes and which, with the field only 21.5° from the vertical, turns
+ * into tens of degrees of sweep. This filter carries x = [A, ω, α] (A as a quaternion, ω and
+ * α = ω̇ in the rigger frame), predicts the rotational term from its own ω and α and subtracts it:
+ *   dynamics: Ȧ = [ω]× A, ω̇ = α, α̇ = w (white angular jerk, density q per axis);
+ *   measurements (rigger frame, raw units, not normalised):
+ *     m_r = A m_u + n_m,           f_r = A f_u − α × (A r) − ω × (ω × (A r)) + n_f;
+ *   error state [δθ, δω, δα] (A = exp([δθ]×) Â), Φ = I + F T + F² T²/2 with
+ *   F = [[ω]×, I, 0; 0, 0, I; 0, 0, 0], Q = q [T⁵/20 T⁴/8 T³/6; T⁴/8 T³/3 T²/2; T³/6 T²/2 T] ⊗ I₃;
+ *   the six scalar measurements processed one after another (R diagonal: the same as the batch
+ *   update, no matrix inverse).
+ * The noise settings are the per-axis σ of the differences A m_u − m_r and A f_u − … − f_r: sensor
+ * noise of both clusters plus what calibration and mounting leave (≈ 0.5 uT, 0.5 m/s²).
+ * Started (and restarted after a fault) from att_update()'s static estimate with ω = α = 0.
+ * Cost: one 9×9 covariance propagation (≈ 1.5 k multiply-adds) and six scalar updates (≈ 1 k).
+ * Memory: sizeof(att_filter) ≈ 100 floats.
+ */
+#define ATT_FILTER_STATES 9
+
+typedef struct att_filter_settings {
+    float jerk_density;        /* q, (rad/s³)²/Hz per axis; > 0 */
+    float magnetometer_noise;  /* σ per axis, uT (same unit as the magnetometer observations) */
+    float accelerometer_noise; /* σ per axis, m/s² */
+    float lever_arm[3];        /* the loom cluster from the pin, loom cluster frame, m */
+    float sample_period_s;     /* T, nominal (from configuration, never measured) */
+} att_filter_settings;
+
+typedef struct att_filter {
+    float quaternion[4]; /* A, [w x y z] */
+    float omega[3];      /* rad/s, rigger frame */
+    float alpha[3];      /* rad/s², rigger frame */
+    float covariance[ATT_FILTER_STATES][ATT_FILTER_STATES];
+    bool valid;
+} att_filter;
+
+/* Forget the state (the next update starts from the static estimate). */
+void att_filter_reset(att_filter *filter);
+
+/* One sample: predict (if running), then update with the observation. The static settings give the
+ * start (att_update) and the reported accelerometer weight, computed on the compensated loom
+ * accelerometer. estimate->reset is true at a (re)start. On failure the filter is reset and
+ * *estimate untouched; ATT_ERR_ARGUMENT for NULL or settings out of range. */
+int att_filter_update(att_filter *filter, const att_filter_settings *settings, const att_settings *static_settings,
+                      const att_observation *observation, att_estimate *estimate);
+
 #endif /* ORAC_ATTITUDE_H */

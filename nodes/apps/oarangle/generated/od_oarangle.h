@@ -126,6 +126,15 @@ struct od_oarangle_ram {
         float rigger_accelerometer_offset_y; /* 0x2104:11, Rigger accelerometer offset y, REAL32, rw, m/s^2, range [-1000.0, 1000.0] */
         float rigger_accelerometer_offset_z; /* 0x2104:12, Rigger accelerometer offset z, REAL32, rw, m/s^2, range [-1000.0, 1000.0] */
     } rigger_accelerometer_calibration;
+    struct od_oarangle_attitude_filter { /* 0x2105 Attitude filter */
+        float filter_jerk_density; /* 0x2105:1, Filter jerk density, REAL32, rw, rad^2/s^5, range [0.0, 1000000000000.0] */
+        float filter_magnetometer_noise; /* 0x2105:2, Filter magnetometer noise, REAL32, rw, uT, range [0.0001, 100.0] */
+        float filter_accelerometer_noise; /* 0x2105:3, Filter accelerometer noise, REAL32, rw, m/s^2, range [1e-05, 100.0] */
+        float lever_arm_x; /* 0x2105:4, Lever arm x, REAL32, rw, m, range [-5.0, 5.0] */
+        float lever_arm_y; /* 0x2105:5, Lever arm y, REAL32, rw, m, range [-5.0, 5.0] */
+        float lever_arm_z; /* 0x2105:6, Lever arm z, REAL32, rw, m, range [-5.0, 5.0] */
+        float filter_sample_period; /* 0x2105:7, Filter sample period, REAL32, rw, s, range [0.0001, 1.0] */
+    } attitude_filter;
     struct od_oarangle_diagnostic_loopback { /* 0x5000 Diagnostic loopback */
         uint8_t unsigned8; /* 0x5000:1, Unsigned8, UNSIGNED8, rw, PDO */
         uint16_t unsigned16; /* 0x5000:2, Unsigned16, UNSIGNED16, rw, PDO */
@@ -161,6 +170,7 @@ struct od_oarangle_constants {
     uint8_t loom_accelerometer_calibration_highest_sub_index_supported; /* 0x2102:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t rigger_magnetometer_calibration_highest_sub_index_supported; /* 0x2103:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t rigger_accelerometer_calibration_highest_sub_index_supported; /* 0x2104:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t attitude_filter_highest_sub_index_supported; /* 0x2105:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_loopback_highest_sub_index_supported; /* 0x5000:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_pattern[1024]; /* 0x5001:0, Diagnostic pattern, DOMAIN, const */
 };
