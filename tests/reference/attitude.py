@@ -156,3 +156,106 @@ def crb_rms(loom: np.ndarray, sigmas: np.ndarray) -> float:
     F = sum (I - r r') / (2 sigma_i^2), E[theta^2] >= trace(F^-1)."""
     f = sum((np.eye(3) - np.outer(r, r)) / (2 * s**2) for r, s in zip(loom, sigmas, strict=True))
     return float(np.sqrt(np.trace(np.linalg.inv(f))))
+
+
+# -- the recursive filter (att_filter_update) ---------------------------------------------------
+
+P0 = (0.03**2, 10.0, 1.0e4)  # ATT_FILTER_P0_ATTITUDE, _RATE, _ACCELERATION
+
+
+def quaternion_product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Hamilton product, A(p q) = A(p) A(q)."""
+    w1, v1, w2, v2 = p[0], p[1:], q[0], q[1:]
+    return np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
+
+
+def rotation_to_quaternion(a: np.ndarray) -> np.ndarray:
+    """A unit quaternion [w x y z], w >= 0, of a rotation matrix (via its largest eigenvector)."""
+    k = np.array(
+        [
+            [a[0, 0] + a[1, 1] + a[2, 2], a[2, 1] - a[1, 2], a[0, 2] - a[2, 0], a[1, 0] - a[0, 1]],
+            [a[2, 1] - a[1, 2], a[0, 0] - a[1, 1] - a[2, 2], a[0, 1] + a[1, 0], a[0, 2] + a[2, 0]],
+            [a[0, 2] - a[2, 0], a[0, 1] + a[1, 0], a[1, 1] - a[0, 0] - a[2, 2], a[1, 2] + a[2, 1]],
+            [a[1, 0] - a[0, 1], a[0, 2] + a[2, 0], a[1, 2] + a[2, 1], a[2, 2] - a[0, 0] - a[1, 1]],
+        ]
+    )
+    vals, vecs = np.linalg.eigh(k)
+    q: np.ndarray = vecs[:, int(np.argmax(vals))]
+    return q if q[0] >= 0 else -q
+
+
+def rotational_term(omega: np.ndarray, alpha: np.ndarray, rr: np.ndarray) -> np.ndarray:
+    """alpha x rr + omega x (omega x rr) (eq. 4.67-4.68), rigger frame."""
+    out: np.ndarray = np.cross(alpha, rr) + np.cross(omega, np.cross(omega, rr))
+    return out
+
+
+class Filter:
+    """att_filter_update() in float64: x = [A, omega, alpha] (rigger frame), error state [dtheta, domega, dalpha],
+    constant angular acceleration driven by white jerk, the rotational term at the loom accelerometer predicted
+    from the lever arm and subtracted; the six measurement components processed sequentially (as the C)."""
+
+    def __init__(self, jerk_density: float, mag_noise: float, acc_noise: float, lever_arm: np.ndarray,
+                 period_s: float, base_weight: float = 1.0, constant_per_g: float = 0.0) -> None:  # fmt: skip
+        self.q, self.rm, self.ra = jerk_density, mag_noise**2, acc_noise**2
+        self.r, self.t = np.asarray(lever_arm, dtype=float), period_s
+        self.base, self.c = base_weight, constant_per_g
+        self.valid = False
+        self.quat = np.array([1.0, 0.0, 0.0, 0.0])
+        self.omega, self.alpha, self.p = np.zeros(3), np.zeros(3), np.zeros((9, 9))
+
+    def _predict(self) -> None:
+        t, w = self.t, skew(self.omega)
+        phi = np.eye(9)
+        phi[0:3, 0:3] += w * t + w @ w * t * t / 2
+        phi[0:3, 3:6] = np.eye(3) * t + w * t * t / 2
+        phi[0:3, 6:9] = np.eye(3) * t * t / 2
+        phi[3:6, 6:9] = np.eye(3) * t
+        theta = self.omega * t + 0.5 * self.alpha * t * t
+        self.omega = self.omega + self.alpha * t
+        angle = float(np.linalg.norm(theta))
+        s = np.sin(angle / 2) / angle if angle > 1e-9 else 0.5
+        self.quat = quaternion_product(np.concatenate([[np.cos(angle / 2)], s * theta]), self.quat)
+        self.quat /= np.linalg.norm(self.quat) * (1 if self.quat[0] >= 0 else -1)
+        qb = self.q * np.array(
+            [[t**5 / 20, t**4 / 8, t**3 / 6], [t**4 / 8, t**3 / 3, t**2 / 2], [t**3 / 6, t**2 / 2, t]]
+        )
+        self.p = phi @ self.p @ phi.T + np.kron(qb, np.eye(3))
+
+    def _correct(self, mu: np.ndarray, fu: np.ndarray, mr: np.ndarray, fr: np.ndarray) -> None:
+        a = quaternion_to_rotation(self.quat)
+        rr = a @ self.r
+        amu, afu = a @ mu, a @ fu
+        nu = np.concatenate([mr - amu, fr - (afu - rotational_term(self.omega, self.alpha, rr))])
+        h = np.zeros((6, 9))
+        h[0:3, 0:3] = -skew(amu)
+        h[3:6, 0:3] = -skew(afu) + (skew(self.alpha) + skew(self.omega) @ skew(self.omega)) @ skew(rr)
+        w = self.omega
+        h[3:6, 3:6] = -(np.outer(w, rr) + (w @ rr) * np.eye(3) - 2 * np.outer(rr, w))
+        h[3:6, 6:9] = skew(rr)
+        dx = np.zeros(9)
+        for m in range(6):
+            ph = self.p @ h[m]
+            s = h[m] @ ph + (self.rm if m < 3 else self.ra)
+            dx = dx + ph / s * (nu[m] - h[m] @ dx)
+            self.p = self.p - np.outer(ph, ph) / s
+        half = 0.5 * dx[0:3]
+        q = quaternion_product(np.concatenate([[1.0], half]), self.quat)
+        self.quat = q / (np.linalg.norm(q) * (1 if q[0] >= 0 else -1))
+        self.omega = self.omega + dx[3:6]
+        self.alpha = self.alpha + dx[6:9]
+
+    def update(self, observation: np.ndarray) -> tuple[np.ndarray, bool]:
+        """One sample (12 numbers as estimate()); returns (A, reset)."""
+        o = np.asarray(observation, dtype=float).reshape(4, 3)
+        reset = not self.valid
+        if reset:
+            a0, _w, _r = estimate(o.ravel(), None, self.base, self.c)
+            self.quat = rotation_to_quaternion(a0)
+            self.omega, self.alpha = np.zeros(3), np.zeros(3)
+            self.p = np.diag(np.repeat(P0, 3))
+            self.valid = True
+        else:
+            self._predict()
+        self._correct(o[0], o[1], o[2], o[3])
+        return quaternion_to_rotation(self.quat), reset

@@ -1,0 +1,94 @@
+"""The recursive attitude filter (att_filter_update): C against its numpy reference, and against simulated rowing.
+
+The loom cluster sits 0.25 m from the pin; in a racing stroke its accelerometer reads up to ~20 m/s^2 of
+rotational term (eq. 4.67-4.68), which turns the per-sample estimator's sweep into tens of degrees. The
+filter predicts that term from its own angular rate and acceleration and the lever arm. Here the sensors are
+ideal apart from white noise (the simulator's truth field and specific force in each cluster frame, noise as
+the data sheet: 0.05 uT, 0.02 m/s^2 per axis): what remains is the estimator's own error, not mounting or
+calibration (those are in the end-to-end test).
+"""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from orac import bench_attitude as bench
+from orac.instruments import oarangle as inst
+from sim import scenario
+from sim.output import read_manifest, read_truth
+from tests.reference import attitude as ref
+
+pytestmark = pytest.mark.skipif(not bench.TOOL.exists(), reason="build/host not built (cmake --build build/host)")
+
+SETTINGS = (inst.FILTER_JERK_DENSITY, inst.FILTER_MAG_NOISE_UT, inst.FILTER_ACC_NOISE_M_S2)
+LEVER = np.array([0.0, 0.25, 0.03])  # sim.sensors.SensorSuite.loom_cluster_m
+
+
+@pytest.fixture(scope="module")
+def rowing(tmp_path_factory: pytest.TempPathFactory) -> tuple[np.ndarray, np.ndarray, bool]:
+    """(observations (n, 12), true angles (n, 3) deg, starboard) of oar 1 over 8 s of 34 spm rowing."""
+    out = tmp_path_factory.mktemp("sim")
+    scenario.generate(out, seconds=8.0, rate_spm=34.0, seed=11, calibration=False)
+    truth, _u, _ = read_truth(out / "truth.parquet")
+    manifest = read_manifest(out)
+    side = -1 if inst._side(manifest, 1) == "starboard" else 1
+    rot = scenario.oar_rotation(side, truth["oar1_sweep_rad"], truth["oar1_tilt_rad"], truth["oar1_feather_rad"])
+    f_oar = np.column_stack([truth[f"oar1_loom_specific_force_{a}_m_s2"] for a in "xyz"])
+    b_oar = np.column_stack([truth[f"oar1_loom_field_{a}_ut"] for a in "xyz"])
+    om = np.column_stack([truth[f"oar1_omega_{a}_rad_s"] for a in "xyz"])
+    od = np.column_stack([truth[f"oar1_omega_dot_{a}_rad_s2"] for a in "xyz"])
+    rr = np.einsum("nij,j->ni", rot, LEVER)
+    f_rig = np.einsum("nij,nj->ni", rot, f_oar) - (np.cross(od, rr) + np.cross(om, np.cross(om, rr)))
+    b_rig = np.einsum("nij,nj->ni", rot, b_oar)
+    rng = np.random.default_rng(3)
+    obs = np.hstack([b_oar + rng.normal(0, 0.05, b_oar.shape), f_oar + rng.normal(0, 0.02, f_oar.shape),
+                     b_rig + rng.normal(0, 0.05, b_rig.shape), f_rig + rng.normal(0, 0.02, f_rig.shape)])  # fmt: skip
+    angles = np.column_stack([truth[f"oar1_{a}_deg"] for a in ("sweep", "tilt", "feather")])
+    return obs, angles, side < 0
+
+
+def _c_filter(obs: np.ndarray, starboard: bool) -> np.ndarray:
+    spec = ",".join(str(x) for x in (*SETTINGS, *LEVER, 0.01))
+    text = "\n".join(" ".join(f"{x:.9g}" for x in row) for row in obs) + "\n"
+    args = [str(bench.TOOL), "--base-weight", str(inst.BASE_WEIGHT), "--constant", "20", "--filter", spec]
+    out = subprocess.run(args + (["--starboard"] if starboard else []), input=text, capture_output=True, text=True,
+                         check=True)  # fmt: skip
+    rows: np.ndarray = np.loadtxt(out.stdout.splitlines(), ndmin=2)
+    assert np.all(rows[:, -1] == 0), "the filter refused a sample"
+    return rows
+
+
+def _rms_errors(est_deg: np.ndarray, truth_deg: np.ndarray, skip: int = 100) -> np.ndarray:
+    e = est_deg - truth_deg
+    e[:, 2] = (e[:, 2] + 180.0) % 360.0 - 180.0
+    out: np.ndarray = np.sqrt(np.mean(e[skip:] ** 2, axis=0))
+    return out
+
+
+def test_c_filter_matches_numpy_reference(rowing: tuple[np.ndarray, np.ndarray, bool]) -> None:
+    obs, _truth, starboard = rowing
+    n = 300  # 3 s: through a whole stroke (catch, drive, feathering, recovery)
+    rows = _c_filter(obs[:n], starboard)
+    f = ref.Filter(*SETTINGS, LEVER, 0.01, inst.BASE_WEIGHT, 20.0)
+    a_ref = np.array([f.update(o)[0] for o in obs[:n]])
+    # float (C) against float64: the estimate is re-linearised every sample, so rounding does not accumulate;
+    # 2e-4 (0.01 deg) is ~20x the per-sample float error seen, 30x below the filter's own error.
+    assert np.abs(rows[:, :9].reshape(-1, 3, 3) - a_ref).max() < 2e-4
+    assert rows[0, 11] == 1 and not rows[1:, 11].any()  # started once, never reset
+
+
+def test_filter_removes_the_rotational_term(rowing: tuple[np.ndarray, np.ndarray, bool]) -> None:
+    obs, truth, starboard = rowing
+    filtered = _rms_errors(_c_filter(obs, starboard)[:, 12:15] * 180 / np.pi, truth)
+    per_sample = np.array([np.degrees(ref.angles(ref.estimate(o, None, inst.BASE_WEIGHT, 20.0)[0], starboard))
+                           for o in obs])  # fmt: skip
+    static = _rms_errors(per_sample, truth)
+    print(f"\nper-sample estimator RMS sweep/tilt/feather {static.round(3)} deg; filter {filtered.round(3)} deg")
+    assert static[0] > 10.0  # the rotational term ruins the per-sample estimate (47 deg in 30 s of 34 spm)
+    # measured 0.36-0.45 / 0.12-0.16 / 0.12-0.14 deg over seeds and 8-30 s: the targets 0.5/0.5/1.5 deg with
+    # margin for the seed; the per-sample noise floor alone is 0.53 deg of sweep (the filter averages below it)
+    assert filtered[0] < 0.6 and filtered[1] < 0.3 and filtered[2] < 0.4
