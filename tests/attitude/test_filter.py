@@ -11,7 +11,6 @@ calibration (those are in the end-to-end test).
 from __future__ import annotations
 
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
