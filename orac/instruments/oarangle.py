@@ -132,8 +132,8 @@ def _flag(row: dict[str, Any], names: tuple[str, ...]) -> bool:
 def offline_errors(
     sim_dir: Path, manifest: Manifest, instance: int, calibrated: bool = True, samples: int | None = None
 ) -> dict[str, float]:
-    """RMS sweep/tilt/feather errors of the numpy reference estimator on the raw stimulus of one oar,
-    with the fitted calibration or with none (identity, zero offsets)."""
+    """RMS sweep/tilt/feather errors of the numpy reference of the node's filter on the raw stimulus of one
+    oar, with the fitted calibration or with none (identity, zero offsets), after SETTLE_S."""
     from tests.reference import attitude as ref
 
     stim = read_stimulus(sim_dir / "stimulus" / f"{KIND}-{instance}.csv")
@@ -153,13 +153,16 @@ def offline_errors(
         triads.append(raw)
     obs = np.hstack(triads)
     starboard = bool(params["starboard"])
-    a_prev = None
+    lever = np.array([float(params[f"lever_arm_{a}"]) for a in "xyz"])
+    keys = ("filter_jerk_density", "filter_magnetometer_noise", "filter_accelerometer_noise")
+    q, sm, sa = (float(params[k]) for k in keys)
+    weights = float(params["accelerometer_base_weight"]), float(params["accelerometer_weight_constant"])
+    flt = ref.Filter(q, sm, sa, lever, float(params["filter_sample_period"]), *weights)
     est = np.zeros((n, 3))
     for k in range(n):
-        a_prev, _w, _reset = ref.estimate(
-            obs[k], a_prev, float(params["accelerometer_base_weight"]), float(params["accelerometer_weight_constant"])
-        )
-        est[k] = np.degrees(ref.angles(a_prev, starboard))
+        a, _reset = flt.update(obs[k])
+        est[k] = np.degrees(ref.angles(a, starboard))
     truth, _u, _ = read_truth(sim_dir / "truth.parquet")
-    e = _errors(est, _truth_angles(truth, instance)[:n])
+    skip = min(round(SETTLE_S * manifest.sample_rate_hz), n - 1)
+    e = _errors(est, _truth_angles(truth, instance)[:n])[skip:]
     return {f"{a}_rms_error_deg": round(_rms(e[:, j]), 4) for j, a in enumerate(ANGLES)}
