@@ -49,7 +49,7 @@ class ExpectedNode:
 
 
 class Assembler:
-    def __init__(self, nodes: list[ExpectedNode], late_after: int = 5) -> None:
+    def __init__(self, nodes: list[ExpectedNode], late_after: int = 50) -> None:
         self._nodes = nodes
         self._late_after = late_after
         self._open: OrderedDict[int, Record] = OrderedDict()

@@ -62,7 +62,9 @@ class Counters:
 class Pipeline:
     nodes: list[ExpectedNode]
     heartbeat_timeout_s: float = 0.35  # 3.5 heartbeat periods at the configured 100 ms
-    late_after: int = 5
+    # SYNCs a record waits for a late PDO before it is emitted marked incomplete: 0.5 s at 100 Hz, well
+    # inside the 240-count SYNC cycle, so a node that stalls briefly is late, not lost
+    late_after: int = 50
     health: dict[str, NodeHealth] = field(default_factory=dict)
     counters: Counters = field(default_factory=Counters)
     events: list[Event] = field(default_factory=list)

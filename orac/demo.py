@@ -23,6 +23,7 @@ from gateway.publisher import BoatLink, recorded_history, session_config
 from gateway.session import Gateway, GatewayError
 from orac import nodes, sandbox
 from orac.instruments import INSTRUMENTS
+from shore.subscriber import load_samples
 from sim import scenario
 from sim.output import read_manifest
 
@@ -126,12 +127,16 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
             for name, proc in reversed(procs):
                 _stop(proc, name)
             publisher.close()
-    received = min(shore_result["received"].values()) if shore_result["received"] else 0
+    received = _complete_at_shore(shore_dir, [n.name for n in config.nodes], manifest.n_samples)
     result = {
         "samples_expected": manifest.n_samples,
         "samples_received": received,
         "samples_lost": manifest.n_samples - received,
         "records_complete": summary.records_complete,
+        "records_incomplete": summary.records_incomplete,
+        "kernel_drops": summary.kernel_drops,
+        "time_scale": gateway.time_scale,
+        "shore_fetched_from_history": sum(shore_result.get("fetched", {}).values()),
         "sync_gaps": summary.sync_gaps,
         "session_wall_s": round(wall, 2),
         "recording": summary.recording,
@@ -140,6 +145,16 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     for kind in sorted({n.kind for n in run_nodes}):
         result.update(INSTRUMENTS[kind].evaluate(shore_dir, sim_dir, manifest))
     return result
+
+
+def _complete_at_shore(shore_dir: Path, nodes: list[str], n: int) -> int:
+    """SYNCs for which shore holds a valid sample of every node: what 'received' means to a user."""
+    valid: set[int] | None = None
+    for node in nodes:
+        seqs = {int(r["seq"]) for r in load_samples(shore_dir, node) if r.get("valid")} if (
+            shore_dir / f"{node}.jsonl").exists() else set()
+        valid = seqs if valid is None else valid & seqs
+    return len({s for s in (valid or set()) if 1 <= s <= n})
 
 
 def _human(result: dict[str, Any]) -> str:
