@@ -30,7 +30,7 @@ import itertools
 import math
 import zlib
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -579,6 +579,11 @@ def _instrument(
         dn = _rng(seed, f"oarangle-{o}-draw")
         triads = {"oar_mag": sn.Triad.draw(suite.mag, dn), "oar_acc": sn.Triad.draw(suite.acc, dn),
                   "rig_mag": sn.Triad.draw(suite.mag, dn), "rig_acc": sn.Triad.draw(suite.acc, dn)}  # fmt: skip
+        # A cluster's magnetometer and accelerometer share one enclosure, so one mounting rotation:
+        # their misalignment relative to the enclosure is in their axes (which the 12-orientation
+        # calibration of 4.10.2 measures), the enclosure's on the oar or rigger is common to both.
+        for cluster in ("oar", "rig"):
+            triads[f"{cluster}_acc"] = replace(triads[f"{cluster}_acc"], mount=triads[f"{cluster}_mag"].mount)
         an = _rng(seed, f"oarangle-{o}-noise")
         inputs = {"oar_mag": b_oar, "oar_acc": f_oar, "rig_mag": b_rig, "rig_acc": f_rig}
         readings = {name: triads[name].read(inputs[name], an) for name in triads}
