@@ -41,3 +41,4 @@ list(TRANSFORM ORAC_CORE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE 
 add_executable(orac-bench-frames bench_frames.c ${bench_core_sources} ${PROJECT_SOURCE_DIR}/apps/seat/generated/od_seat.c)
 target_include_directories(orac-bench-frames PRIVATE ${PROJECT_SOURCE_DIR}/core ${PROJECT_SOURCE_DIR}/apps/seat/generated)
 target_compile_options(orac-bench-frames PRIVATE -O2)
+orac_test(test_oarangle orac_oarangle_app_test m)
