@@ -31,7 +31,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--pressure", type=float, default=None, help="fraction of race pressure (0.1-1.3)")
     p.add_argument("--current", type=float, default=0.0, help="water current along the course, m/s (+ = following)")
     p.add_argument("--heading", type=float, default=45.0, help="course heading, degrees from true north")
-    p.add_argument("--encoder-scale", type=float, default=1e-4, help="seat encoder scale, m/count")
+    p.add_argument("--encoder-scale", type=float, default=5e-5, help="seat encoder scale, m/count (default 5e-5)")
     p.add_argument("--no-calibration", action="store_true", help="do not write calibration data sets")
     p.add_argument("--out", type=Path, default=Path("runs/sim"), help="output directory (default runs/sim)")
     p.add_argument("--json", action="store_true", help="end with one JSON object summarising the session")

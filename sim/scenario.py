@@ -47,7 +47,9 @@ OARLOCK_NODE_BASE = 0x30
 OARANGLE_NODE_BASE = 0x40
 STRETCHER_NODE_BASE = 0x50
 HR_NODE_BASE = 0x60
-DEFAULT_ENCODER_SCALE_M = 1e-4  # metres per count, as configured in the seat node
+# metres per count: a 0.05 mm magnetic strip/encoder, the resolution the seat's acceleration
+# estimate needs to reach 0.3 m/s² RMS (orac bench seat: 0.37 m/s² at 0.1 mm, 0.22 at 0.05 mm)
+DEFAULT_ENCODER_SCALE_M = 5e-5
 
 # Waterline length and beam (m) for the hydrostatic pitch stiffness.
 _WATERLINE = {"1x": (7.6, 0.29), "2x": (9.5, 0.36), "2-": (9.5, 0.36), "4x": (12.0, 0.47), "4-": (12.0, 0.47),

@@ -23,7 +23,7 @@ oarangle       ``{oar,rig}_acc_{x,y,z}``   16-bit signed, LSB = 8 g / 65536 (1.1
 stretcher      ``ch1`` .. ``ch6``          24-bit signed, LSB = 10 V / 2^23 (1.19 uV) of each
                                            half-bridge channel voltage (Tables 3.1-3.3: V per
                                            kgf, per kgf*cm; see FootPlate)
-seat           ``encoder_counts``          counts = floor(position / scale), scale 1e-4 m
+seat           ``encoder_counts``          counts = floor(position / scale), scale 5e-5 m
 boat           ``acc_{x,y,z}``             as oarangle accelerometers, boat frame (x bow, y port,
                                            z up)
 boat           ``impeller_pulses``         cumulative pulses, nominal 0.11 m of water per pulse
@@ -438,7 +438,7 @@ class SensorSuite:
     plate: FootPlateConfig = field(default_factory=FootPlateConfig)
     impeller: ImpellerConfig = field(default_factory=ImpellerConfig)
     heart: HeartConfig = field(default_factory=HeartConfig)
-    encoder_scale_m: float = 1e-4
+    encoder_scale_m: float = 5e-5
     earth_field_ut: float = 57.0  # Christchurch, approximately (IGRF near 2020)
     earth_dip_deg: float = -68.5  # inclination: negative = field points upward (southern hemisphere)
     earth_declination_deg: float = 24.0

@@ -25,16 +25,15 @@ pytestmark = pytest.mark.integration
 # Encoder quantisation is 0.1 mm (uniform error, RMS 0.029 mm); the filter should not
 # add more than a fraction of a millimetre of lag error at seat speeds up to ~1.5 m/s.
 POSITION_RMS_BOUND_M = 1.0e-3
-# Velocity: finite differencing a 0.1 mm quantised signal at 100 Hz has ~4 mm/s RMS
+# Velocity: finite differencing a 0.05 mm quantised signal at 100 Hz has ~2 mm/s RMS
 # noise; the differentiator must be well inside 0.02 m/s (the goal the seat issue sets).
 VELOCITY_RMS_BOUND_M_S = 0.02
 # Acceleration: the simulated seat's acceleration is ~7.6 m/s² RMS with peaks of -26 m/s²
-# and jerks up to ~800 m/s³ at the catch, differentiated twice from 0.1 mm counts. The seat
-# node's lag-1 smoother (one period late, 10 ms) brings the filter from 1.0 to 0.37 m/s² on it
-# (orac bench seat; measured 0.36 end to end), so 0.5 m/s² leaves room for seeds and catches
-# a node that lost the smoother (1.0). The issue's 0.3 m/s² needs a 0.05 mm/count encoder:
-# tests/integration/test_motion_end_to_end.py runs that one (0.23 m/s²).
-ACCEL_RMS_BOUND_M_S2 = 0.5
+# and jerks up to ~800 m/s³ at the catch, differentiated twice from the counts of the
+# simulator's default 0.05 mm/count encoder. With the node's lag-1 smoother (10 ms late) the
+# numpy reference reaches 0.22 m/s² on it (0.37 at 0.1 mm; orac bench seat), so the seat
+# issue's 0.3 m/s² holds with room for seeds and fails a node that lost the smoother (~1.0).
+ACCEL_RMS_BOUND_M_S2 = 0.3
 
 
 def test_every_sync_produced_a_sample_at_shore(demo: dict[str, Any]) -> None:

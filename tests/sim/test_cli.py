@@ -21,7 +21,7 @@ def test_default_scenario_contract(default_dir: Path) -> None:
     for name in ("t_s", "seat1_position_m", "seat1_velocity_m_s", "seat1_accel_m_s2", "seat1_encoder_counts"):
         assert name in cols and units[name]
     counts = read_stimulus(default_dir / "stimulus" / "seat-1.csv")["encoder_counts"]
-    np.testing.assert_array_equal(counts, np.floor(cols["seat1_position_m"] / 1e-4).astype(np.int64))
+    np.testing.assert_array_equal(counts, np.floor(cols["seat1_position_m"] / 5e-5).astype(np.int64))
     np.testing.assert_array_equal(counts, cols["seat1_encoder_counts"])
     assert m2.n_samples == manifest.n_samples
 
