@@ -327,6 +327,12 @@ class MotionProcessor:
         self.measurements: list[Measurement] = []
 
     # -- inputs ------------------------------------------------------------------------------------
+    def close(self) -> None:
+        """Release the GPS receiver (its serial port and reader thread), if there is one."""
+        close = getattr(self.gps, "close", None)
+        if callable(close):
+            close()
+
     def _boat_measurement(self, record: Record) -> tuple[Measurement, int]:
         from protocol.generated import BOAT
 

@@ -24,6 +24,7 @@ from __future__ import annotations
 import calendar
 import math
 import queue
+import sys
 import threading
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -166,6 +167,7 @@ class SerialReceiver:
         self._queue: queue.Queue[Fix] = queue.Queue()
         self._serial = serial.Serial(port, baudrate=baudrate, timeout=0.2)
         self._stop = threading.Event()
+        self.error: BaseException | None = None  # why the reader stopped, if it did (never silently)
         self._thread = threading.Thread(target=self._run, name="gps-reader", daemon=True)
         self._thread.start()
 
@@ -174,7 +176,9 @@ class SerialReceiver:
         while not self._stop.is_set():
             try:
                 chunk = self._serial.read(256)
-            except Exception:  # a vanished port ends the reader (the fusion then reports no fix)
+            except Exception as exc:  # a vanished port ends the reader; the fusion then reports no fix
+                self.error = exc
+                print(f"gateway: GPS receiver on {self._serial.port} stopped: {exc!r}", file=sys.stderr, flush=True)
                 break
             if not chunk:
                 continue

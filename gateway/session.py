@@ -187,6 +187,10 @@ class Gateway:
                 summary.published = self.link.published
             recorder.write_summary(asdict(summary))
             recorder.close()
+            for processor in self.derived:
+                close = getattr(processor, "close", None)
+                if callable(close):
+                    close()
             network.disconnect()
             source.close()
             bus.shutdown()
