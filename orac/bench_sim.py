@@ -1,0 +1,10 @@
+"""``orac bench sim``: how many times faster than real time the simulator generates a single, a quad and an eight."""
+
+from __future__ import annotations
+
+import sim.bench
+
+
+def main(argv: list[str] | None = None) -> int:
+    sim.bench.main()
+    return 0
