@@ -111,6 +111,7 @@ function(orac_libraries variant)
   set(targets orac_core${variant} orac_estimators${variant})
   if(ORAC_HOST)
     add_library(orac_port_host${variant} STATIC
+        ports/host/host_args.c
         ports/host/host_can.c
         ports/host/host_loop.c
         ports/host/host_nv.c

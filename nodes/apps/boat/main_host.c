@@ -7,17 +7,22 @@
  * missing, stimulus file unreadable, socket error), 2 on bad arguments.
  */
 #define _GNU_SOURCE
-#include <errno.h>
-#include <getopt.h>
 #include <stdio.h>
-#include <stdlib.h>
 
+#include "host_args.h"
 #include "host_loop.h"
 #include "host_port.h"
 #include "host_stimulus.h"
 #include "boat_app.h"
 
 #define PROGRAM "orac-node-boat"
+
+/* this node's --stimulus columns and --nv, for host_node_args_parse's usage text */
+#define STIMULUS_HELP \
+    "  --stimulus FILE   stimulus: '#' comments, a header with columns 'acc_x', 'acc_y', 'acc_z',\n" \
+    "                    'impeller_pulses',\n" \
+    "                    then one record per SYNC received while OPERATIONAL\n" \
+    "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"
 
 typedef struct stimulus_source {
     host_stimulus stimulus;
@@ -63,87 +68,20 @@ static int read_stimulus(void *context, int32_t acc_codes[3], int32_t *pulses)
     return BOAT_INPUT_OK;
 }
 
-static void usage(FILE *out)
-{
-    fprintf(out,
-            "usage: " PROGRAM " --iface IFACE [--node-id ID] [--stimulus FILE] [--nv FILE] [--verbose]\n"
-            "  --iface IFACE     SocketCAN interface, e.g. vcan0 (required)\n"
-            "  --node-id ID      CANopen node id 1..127 (default %u)\n"
-            "  --stimulus FILE   stimulus: '#' comments, a header with columns 'acc_x', 'acc_y', 'acc_z',\n"
-            "                    'impeller_pulses',\n"
-            "                    then one record per SYNC received while OPERATIONAL\n"
-            "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"
-            "  --verbose         report state changes and stimulus progress on stderr\n",
-            (unsigned)OD_BOAT_DEFAULT_NODE_ID);
-}
-
-static int bad_arguments(const char *message, const char *value)
-{
-    fprintf(stderr, PROGRAM ": %s%s%s\n", message, (value != NULL) ? ": " : "", (value != NULL) ? value : "");
-    usage(stderr);
-    return 2;
-}
-
 int main(int argc, char **argv)
 {
-    static const struct option options[] = {
-        {"iface", required_argument, NULL, 'i'},   {"node-id", required_argument, NULL, 'n'},
-        {"stimulus", required_argument, NULL, 's'}, {"nv", required_argument, NULL, 'v'},
-        {"verbose", no_argument, NULL, 'V'},        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0},
-    };
-    const char *interface = NULL;
-    const char *stimulus_path = NULL;
-    const char *nv_path = NULL;
-    long node_id = (long)OD_BOAT_DEFAULT_NODE_ID;
-    bool verbose = false;
-    opterr = 0;
-    int option;
-    while ((option = getopt_long(argc, argv, ":i:n:s:v:Vh", options, NULL)) != -1) {
-        switch (option) {
-        case 'i':
-            interface = optarg;
-            break;
-        case 'n': {
-            char *end = NULL;
-            errno = 0;
-            node_id = strtol(optarg, &end, 0);
-            if ((errno != 0) || (end == optarg) || (*end != '\0') || (node_id < 1) || (node_id > 127)) {
-                return bad_arguments("--node-id must be an integer 1..127", optarg);
-            }
-            break;
-        }
-        case 's':
-            stimulus_path = optarg;
-            break;
-        case 'v':
-            nv_path = optarg;
-            break;
-        case 'V':
-            verbose = true;
-            break;
-        case 'h':
-            usage(stdout);
-            return 0;
-        case ':':
-            return bad_arguments("option needs a value", argv[optind - 1]);
-        default:
-            return bad_arguments("unknown option", argv[optind - 1]);
-        }
-    }
-    if (optind < argc) {
-        return bad_arguments("unexpected argument", argv[optind]);
-    }
-    if (interface == NULL) {
-        return bad_arguments("--iface is required", NULL);
+    host_node_args args;
+    int parsed = host_node_args_parse(argc, argv, PROGRAM, OD_BOAT_DEFAULT_NODE_ID, STIMULUS_HELP, &args);
+    if (parsed != HOST_NODE_ARGS_RUN) {
+        return parsed;
     }
 
     static stimulus_source source; /* static: the line buffer stays off the stack */
-    source.verbose = verbose;
-    if (stimulus_path != NULL) {
+    source.verbose = args.verbose;
+    if (args.stimulus_path != NULL) {
         static const char *const columns[] = {OD_BOAT_STIMULUS_COLUMN_ACC_X, OD_BOAT_STIMULUS_COLUMN_ACC_Y, OD_BOAT_STIMULUS_COLUMN_ACC_Z,
                                               OD_BOAT_STIMULUS_COLUMN_IMPELLER_PULSES};
-        if (host_stimulus_open_columns(&source.stimulus, stimulus_path, columns,
+        if (host_stimulus_open_columns(&source.stimulus, args.stimulus_path, columns,
                                        (int)(sizeof columns / sizeof columns[0])) != HOST_STIMULUS_OK) {
             return 1;
         }
@@ -152,20 +90,20 @@ int main(int argc, char **argv)
 
     static host_port host;
     char message[160];
-    if (host_can_open(&host.can, interface, message, sizeof message) != CO_OK) {
+    if (host_can_open(&host.can, args.interface, message, sizeof message) != CO_OK) {
         fprintf(stderr, PROGRAM ": %s\n", message);
         return 1;
     }
-    host.nv.path = nv_path;
+    host.nv.path = args.nv_path;
     co_port port = host_port_interface(&host);
     boat_inputs inputs = {.context = &source, .read = read_stimulus};
     static boat_app app;
-    if (boat_app_init(&app, &port, &inputs, (uint8_t)node_id) != CO_OK) {
+    if (boat_app_init(&app, &port, &inputs, args.node_id) != CO_OK) {
         fprintf(stderr, PROGRAM ": cannot initialise the node\n");
         return 1;
     }
-    int status = host_loop_run(&app.node, &host.can, PROGRAM, verbose);
-    if (verbose) {
+    int status = host_loop_run(&app.node, &host.can, PROGRAM, args.verbose);
+    if (args.verbose) {
         fprintf(stderr,
                 PROGRAM ": %lu stimulus records used, %lu malformed, %u without reading, %u accelerometer faults, "
                         "%u impeller stopped, %u suspected missing pulses\n",
