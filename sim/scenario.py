@@ -627,6 +627,27 @@ def _instrument(
                 flat, "12-orientation calibration (thesis 4.10.2): placement 0 X_C=X_F, 1 X_C=Y_F Y_C=Z_F, 2 X_C=Z_F "
                 "Y_C=X_F; turn 0 none, 1 180deg about Z_F, 2 about X_F, 3 about Y_F; table frame x north y west z up",
             )  # fmt: skip
+            # In-boat mounting alignment (boat at rest, level): the oar held in known poses; its own stream,
+            # so every other output is as before.
+            mn = _rng(seed, f"oarangle-{o}-mount")
+            poses_deg = sn.MOUNT_POSES
+            poses = np.radians(np.array(poses_deg))
+            rots = [oar_rotation(side, p[:1], p[1:2], p[2:3])[0] for p in poses]
+            rest = {"mag": b_h @ sm, "acc": np.array([0.0, 0.0, g]) @ sm}
+            mdata = sn.mount_alignment_data(triads, rots, rest, mn)
+            mflat: dict[str, np.ndarray] = {"pose": mdata["pose"]}
+            mflat["side"] = np.full(mdata["pose"].size, side, dtype=np.int64)
+            for j, angle in enumerate(("sweep_deg", "tilt_deg", "feather_deg")):
+                mflat[angle] = np.array(sn.MOUNT_POSES)[mdata["pose"] - 1, j]
+            mflat["sample"] = mdata["sample"]
+            for name in triads:
+                for j, ax in enumerate("xyz"):
+                    mflat[f"{name}_{ax}"] = mdata[name][:, j]
+            cal[f"calibration/oarangle-{o}-mount.csv"] = (
+                mflat, "in-boat mounting alignment: boat at rest, oar held still in each pose (sweep, tilt, "
+                f"feather deg, rowing convention; side +1 port, -1 starboard) for {mdata['sample'].max() + 1} "
+                f"samples; poses {'; '.join(f'{k + 1}: {a:g} {b:g} {c:g}' for k, (a, b, c) in enumerate(poses_deg))}",
+            )  # fmt: skip
     return cols, stim, cal, instances
 
 

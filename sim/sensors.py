@@ -250,6 +250,43 @@ def twelve_orientation_data(
     return {name: np.concatenate(v) for name, v in cols.items()}
 
 
+# In-boat mounting alignment of the oarangle clusters: the boat at rest, the oar held still in known
+# poses (sweep, tilt, feather in deg, the rowing convention of the module docstring). The feathered pose
+# is needed: with sweeps alone a common yaw of both mounts about the pin is unobservable.
+MOUNT_POSES: tuple[tuple[float, float, float], ...] = (
+    (-45.0, 0.0, 0.0),
+    (0.0, 0.0, 0.0),
+    (45.0, 0.0, 0.0),
+    (0.0, 0.0, 90.0),
+)
+
+
+def mount_alignment_data(
+    triads: dict[str, Triad],
+    rotations: list[np.ndarray],
+    rigger_fields: dict[str, np.ndarray],
+    rng: np.random.Generator,
+    samples: int = 200,
+    pose_error_deg: float = 0.1,
+) -> dict[str, np.ndarray]:
+    """Static readings of both clusters with the oar held in each pose (``rotations``: the oar frame in
+    the rigger frame for the nominal pose). ``rigger_fields`` gives the field and specific force in the
+    rigger frame ("mag", "acc"): the boat at rest. The rower holds each pose to ``pose_error_deg`` (sd,
+    a small rotation of the oar about the nominal pose). Triads named ``oar_*`` see the rotated fields."""
+    cols: dict[str, list[np.ndarray]] = {"pose": [], "sample": []}
+    for name in triads:
+        cols[name] = []
+    for k, rot in enumerate(rotations):
+        held = rot @ _small_rotation(rng, pose_error_deg / np.sqrt(3))
+        cols["pose"].append(np.full(samples, k + 1))
+        cols["sample"].append(np.arange(samples))
+        for name, triad in triads.items():
+            f = rigger_fields[name.split("_")[1]]
+            f = held.T @ f if name.startswith("oar") else f
+            cols[name].append(triad.read(np.tile(f, (samples, 1)), rng))
+    return {name: np.concatenate(v) for name, v in cols.items()}
+
+
 # -- foot plate (thesis 3.4-3.9) ----------------------------------------------------------
 
 # Table 3.1 (normal force calibration): columns C_f, C_fx, C_fy per channel 1..6.
