@@ -25,6 +25,20 @@ residual non-orthogonality of each triad (angles between its calibrated
 axes and 90 deg, and how far the three products of each axis are from
 collinear), offsets and gains.
 
+Mounting alignment (``--mount FILE``, :func:`align_mounts`): the bench calibration gives each triad
+in its enclosure's frame, but not how the enclosure sits on the oar loom or the rigger (~1 deg). With
+the boat at rest the oar is held still in known poses (``MOUNT_POSES``: the loom at the sweep marks
+-45, 0, +45 deg, blade square, handle level, then feathered 90 deg at 0), a couple of seconds each.
+With C_o, C_r the loom and rigger enclosures in the oar and rigger frames and R_k the pose's oar
+rotation (``oar_rotation``), each calibrated unit vector (gravity, Earth field) of pose k obeys
+C_o u_oar = R_k^T C_r u_rig: no heading, level or field needed. Gauss-Newton on the two rotations over
+all poses and both vectors; the feathered pose makes a common yaw about the pin observable. The
+corrections are folded into the node's matrices (calibrated = C M (reading - offset): M' = C M, the
+offsets unchanged), so the node is unchanged. Checks: every pose present and still, the boat at rest
+(the rigger cluster's vectors agree over the poses), each pose plausible before and after the fit.
+Record (``calibration/oarangle-<o>-mount.csv``): ``pose``, ``side`` (+1 port, -1 starboard),
+``sweep_deg``, ``tilt_deg``, ``feather_deg`` (the nominal pose) and the raw codes as below.
+
 Record format (CSV, '#' comments; what ``orac sim`` writes in
 ``calibration/oarangle-<o>-12orient.csv``): ``orientation``, ``placement``,
 ``turn`` and for each triad ``{oar,rig}_{mag,acc}_{x,y,z}`` raw codes.
@@ -288,9 +302,225 @@ def calibrate(
     return params, report
 
 
+# -- in-boat mounting alignment ----------------------------------------------------------------
+
+MOUNT_POSES: tuple[tuple[float, float, float], ...] = (
+    (-45.0, 0.0, 0.0),
+    (0.0, 0.0, 0.0),
+    (45.0, 0.0, 0.0),
+    (0.0, 0.0, 90.0),
+)
+STILL_MAG_SD_UT = 0.5  # 10x the magnetometer noise (0.05 uT)
+BOAT_REST_DEG = 1.0  # the rigger cluster's vectors may differ by this much between poses (boat at rest)
+MOUNT_PLAUSIBLE_DEG = 15.0  # before the fit: enclosure misalignment is ~1 deg, a wrong pose is >= 45 deg off
+MOUNT_RESIDUAL_DEG = 1.0  # after the fit: poses are held to ~0.1 deg; more means a pose is not as described
+MOUNT_MIN_SINGULAR = 0.05  # smallest/largest singular value of the Jacobian: below, the poses leave a rotation free
+CLUSTERS = {"oar": ("oar_mag", "oar_acc"), "rig": ("rig_mag", "rig_acc")}
+
+
+def oar_rotation(side: int, sweep: float, tilt: float, feather: float) -> np.ndarray:
+    """Oar frame in the rigger frame (rad): Rz(s sweep) Rx(tilt) Ry(s feather), s = +1 port, -1 starboard
+    (the convention of att_angles and sim.sensors)."""
+    a, b = side * sweep, side * feather
+    rz = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(tilt), -np.sin(tilt)], [0.0, np.sin(tilt), np.cos(tilt)]])
+    ry = np.array([[np.cos(b), 0.0, np.sin(b)], [0.0, 1.0, 0.0], [-np.sin(b), 0.0, np.cos(b)]])
+    out: np.ndarray = rz @ rx @ ry
+    return out
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _expm(v: np.ndarray) -> np.ndarray:
+    angle = float(np.linalg.norm(v))
+    if angle < 1e-15:
+        return np.eye(3)
+    k = _skew(v / angle)
+    out: np.ndarray = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+    return out
+
+
+def _rotation_vector_deg(r: np.ndarray) -> np.ndarray:
+    angle = float(np.arccos(np.clip((np.trace(r) - 1) / 2, -1, 1)))
+    axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    n = float(np.linalg.norm(axis))
+    out: np.ndarray = np.zeros(3) if n < 1e-15 else np.degrees(angle) * axis / n
+    return out
+
+
+def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.degrees(np.arccos(np.clip(a @ b / (np.linalg.norm(a) * np.linalg.norm(b)), -1, 1))))
+
+
+def read_mount_record(path: Path) -> dict[str, np.ndarray]:
+    if not path.exists():
+        raise CalibrationError(f"{path}: no such mounting-alignment record")
+    with path.open() as fh:
+        lines = [ln for ln in fh if ln.strip() and not ln.startswith("#")]
+    if len(lines) < 2:
+        raise CalibrationError(f"{path}: no data rows")
+    names = lines[0].strip().split(",")
+    data = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
+    out = {n: data[:, k] for k, n in enumerate(names)}
+    for col in ("side", "sweep_deg", "tilt_deg", "feather_deg", *(f"{t}_{a}" for t in TRIADS for a in "xyz")):
+        if col not in out:
+            raise CalibrationError(f"{path}: column {col!r} missing")
+    return out
+
+
+def _triad_matrix(params: dict[str, float | int], key: str) -> tuple[np.ndarray, np.ndarray]:
+    m = np.array([[float(params[f"{key}_m{i}{j}"]) for j in (1, 2, 3)] for i in (1, 2, 3)])
+    return m, np.array([float(params[f"{key}_offset_{a}"]) for a in "xyz"])
+
+
+def align_mounts(
+    record: dict[str, np.ndarray],
+    params: dict[str, float | int],
+    mag_lsb: float = MAG_LSB_UT,
+    acc_lsb: float = ACC_LSB_M_S2,
+    poses: tuple[tuple[float, float, float], ...] = MOUNT_POSES,
+    progress: Any = None,
+) -> tuple[dict[str, float | int], dict[str, Any]]:
+    """The bench calibration ``params`` with the two clusters' mounting rotations folded in (M' = C M),
+    and a report (rotations and residuals in deg). CalibrationError on a missing, moving or implausible
+    pose, a boat that moved, or poses that do not determine both rotations."""
+    say = progress or (lambda _m: None)
+    sides = np.unique(record["side"])
+    if sides.size != 1 or int(sides[0]) not in (1, -1):
+        raise CalibrationError(f"side column must be one value, +1 (port) or -1 (starboard); found {sides.tolist()}")
+    side = int(sides[0])
+    # unit vectors per pose, per triad, after the bench calibration
+    vec: dict[str, list[np.ndarray]] = {name: [] for name in TRIADS}
+    rots: list[np.ndarray] = []
+    for k, (sw, ti, fe) in enumerate(poses):
+        label = f"mounting pose {k + 1} of {len(poses)} (sweep {sw:g}, tilt {ti:g}, feather {fe:g} deg)"
+        sel = (
+            (np.abs(record["sweep_deg"] - sw) < 1e-3)
+            & (np.abs(record["tilt_deg"] - ti) < 1e-3)
+            & (np.abs(record["feather_deg"] - fe) < 1e-3)
+        )
+        count = int(sel.sum())
+        if count < MIN_SAMPLES:
+            raise CalibrationError(
+                f"{label} is missing or has {count} samples (at least {MIN_SAMPLES} needed): hold the oar "
+                "still in that pose and record it"
+            )
+        for name, (key, kind) in TRIADS.items():
+            lsb = mag_lsb if kind == "mag" else acc_lsb
+            codes = np.column_stack([record[f"{name}_{a}"][sel] for a in "xyz"])
+            if np.any(codes >= CODE_MAX) or np.any(codes <= CODE_MIN):
+                raise CalibrationError(f"{name}: an axis is at full scale in {label}: saturated or disconnected")
+            spread = float((codes * lsb).std(axis=0).max())
+            limit = STILL_MAG_SD_UT if kind == "mag" else STILL_ACC_SD_M_S2
+            if spread > limit:
+                unit = "uT" if kind == "mag" else "m/s^2"
+                raise CalibrationError(
+                    f"the oar or boat was not still in {label}: {name} spread {spread:.3f} {unit} > {limit}; "
+                    "hold the pose still and record it again"
+                )
+            m, o = _triad_matrix(params, key)
+            v = m @ (codes.mean(axis=0) * lsb - o)
+            vec[name].append(v / np.linalg.norm(v))
+        rots.append(oar_rotation(side, *np.radians([sw, ti, fe])))
+    say(f"{len(poses)} of {len(poses)} mounting poses present and still")
+    for name in ("rig_mag", "rig_acc"):
+        worst = max(_angle_deg(v, vec[name][0]) for v in vec[name])
+        if worst > BOAT_REST_DEG:
+            raise CalibrationError(
+                f"{name}: the rigger cluster's field turned by {worst:.2f} deg between poses (> {BOAT_REST_DEG}): "
+                "the boat was not at rest; record again with the boat still"
+            )
+    pairs = [(k, kind) for k in range(len(poses)) for kind in ("mag", "acc")]
+
+    def residuals(c_oar: np.ndarray, c_rig: np.ndarray) -> np.ndarray:
+        return np.array(
+            [c_oar @ vec[f"oar_{kind}"][k] - rots[k].T @ c_rig @ vec[f"rig_{kind}"][k] for k, kind in pairs]
+        )
+
+    for k, kind in pairs:
+        ang = _angle_deg(vec[f"oar_{kind}"][k], rots[k].T @ vec[f"rig_{kind}"][k])
+        if ang > MOUNT_PLAUSIBLE_DEG:
+            sw, ti, fe = poses[k]
+            raise CalibrationError(
+                f"mounting pose {k + 1} (sweep {sw:g}, tilt {ti:g}, feather {fe:g} deg) is not the one described: "
+                f"the loom cluster's {'field' if kind == 'mag' else 'gravity'} is {ang:.0f} deg from where that pose "
+                "puts it; check the marks, the side and the feather and record it again"
+            )
+    c_oar, c_rig = np.eye(3), np.eye(3)
+    singular = np.zeros(6)
+    for _ in range(10):
+        r = residuals(c_oar, c_rig).reshape(-1)
+        jac = np.vstack(
+            [
+                np.hstack([-_skew(c_oar @ vec[f"oar_{kind}"][k]), rots[k].T @ _skew(c_rig @ vec[f"rig_{kind}"][k])])
+                for k, kind in pairs
+            ]
+        )
+        singular = np.linalg.svd(jac, compute_uv=False)
+        if singular[-1] < MOUNT_MIN_SINGULAR * singular[0]:
+            raise CalibrationError(
+                f"the {len(poses)} poses do not determine both mounting rotations (a rotation is left free, "
+                f"singular value ratio {singular[-1] / singular[0]:.3g}): include a feathered pose and sweeps"
+            )
+        step = np.linalg.lstsq(jac, -r, rcond=None)[0]
+        c_oar, c_rig = _expm(step[:3]) @ c_oar, _expm(step[3:]) @ c_rig
+        if float(np.linalg.norm(step)) < 1e-12:
+            break
+    res = residuals(c_oar, c_rig)
+    res_deg = np.degrees(np.arcsin(np.clip(np.linalg.norm(res, axis=1), 0, 1)))
+    per_pose = {f"pose{k + 1}_{kind}_deg": round(float(d), 4) for (k, kind), d in zip(pairs, res_deg, strict=True)}
+    worst_k = int(np.argmax(res_deg))
+    if res_deg[worst_k] > MOUNT_RESIDUAL_DEG:
+        k, kind = pairs[worst_k]
+        sw, ti, fe = poses[k]
+        raise CalibrationError(
+            f"mounting pose {k + 1} (sweep {sw:g}, tilt {ti:g}, feather {fe:g} deg) disagrees with the others by "
+            f"{res_deg[worst_k]:.2f} deg after the fit (> {MOUNT_RESIDUAL_DEG}): the oar was not in that pose; "
+            "check the marks and record it again"
+        )
+    out = dict(params)
+    for cluster, c in (("oar", c_oar), ("rig", c_rig)):
+        for name in CLUSTERS[cluster]:
+            key = TRIADS[name][0]
+            m, _o = _triad_matrix(params, key)
+            mc = c @ m
+            out.update({f"{key}_m{i + 1}{j + 1}": float(mc[i, j]) for i in range(3) for j in range(3)})
+    report: dict[str, Any] = {
+        "side": side,
+        "loom_mount_rotation_deg": _rotation_vector_deg(c_oar).round(4).tolist(),
+        "rigger_mount_rotation_deg": _rotation_vector_deg(c_rig).round(4).tolist(),
+        "loom_mount_angle_deg": round(_angle_deg_of(c_oar), 4),
+        "rigger_mount_angle_deg": round(_angle_deg_of(c_rig), 4),
+        "residual_rms_deg": round(float(np.sqrt(np.mean(np.square(res_deg)))), 4),
+        "residual_worst_deg": round(float(res_deg.max()), 4),
+        "singular_value_ratio": round(float(singular[-1] / singular[0]), 4),
+        "residuals_deg": per_pose,
+        "loom_mount": c_oar.round(8).tolist(),
+        "rigger_mount": c_rig.round(8).tolist(),
+    }
+    say(
+        f"mounting: loom cluster turned {report['loom_mount_angle_deg']:.2f} deg on the oar "
+        f"(rotation vector {report['loom_mount_rotation_deg']} deg), rigger cluster "
+        f"{report['rigger_mount_angle_deg']:.2f} deg on the rigger ({report['rigger_mount_rotation_deg']} deg); "
+        f"residual {report['residual_rms_deg']:.3f} deg RMS, worst {report['residual_worst_deg']:.3f} deg"
+    )
+    return out, report
+
+
+def _angle_deg_of(r: np.ndarray) -> float:
+    return float(np.degrees(np.arccos(np.clip((np.trace(r) - 1) / 2, -1, 1))))
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="orac calibrate oarangle", description=__doc__.split("\n\n")[0])
     p.add_argument("record", type=Path, help="12-orientation record CSV (e.g. sim/calibration/oarangle-1-12orient.csv)")
+    p.add_argument(
+        "--mount", type=Path, default=None,
+        help="in-boat mounting-alignment record (e.g. sim/calibration/oarangle-1-mount.csv): fold the clusters' "
+        "mounting rotations into the calibration",
+    )  # fmt: skip
     p.add_argument("--mag-lsb", type=float, default=MAG_LSB_UT, help="magnetometer uT per code (default 0.01)")
     p.add_argument("--acc-lsb", type=float, default=ACC_LSB_M_S2, help="accelerometer m/s^2 per code (8 g/2^16)")
     p.add_argument("--id", type=int, default=1, help="calibration id stored with it (non-zero; default 1)")
@@ -312,6 +542,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         say(f"reading {args.record}: 12 still poses (thesis 4.10.2) of both clusters")
         params, report = calibrate(read_record(args.record), args.mag_lsb, args.acc_lsb, args.id, say)
+        if args.mount is not None:
+            say(f"reading {args.mount}: the oar held still in {len(MOUNT_POSES)} known poses, the boat at rest")
+            params, report["mount"] = align_mounts(
+                read_mount_record(args.mount), params, args.mag_lsb, args.acc_lsb, progress=say
+            )
         if args.out is not None:
             args.out.write_text(json.dumps(params, indent=1) + "\n")
             say(f"wrote the node parameters to {args.out}")
