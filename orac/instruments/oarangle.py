@@ -1,7 +1,8 @@
 """The oar attitude node in the demo: calibrated from the simulator's 12-orientation data, judged against truth.
 
 ``node_parameters`` configures the node as its user would: the calibration
-``orac calibrate oarangle`` fits from ``calibration/oarangle-<o>-12orient.csv``,
+``orac calibrate oarangle`` fits from ``calibration/oarangle-<o>-12orient.csv``
+and, when present, the in-boat mounting alignment of ``calibration/oarangle-<o>-mount.csv``;
 the oar's side from the boat layout, and the accelerometer weights from the
 sensors' data-sheet noise. ``evaluate`` compares what shore stored with the
 simulator's sweep, tilt and feather; ``offline_errors`` runs the numpy
@@ -49,8 +50,12 @@ def _side(manifest: Manifest, instance: int) -> str:
 
 
 def calibration_parameters(sim_dir: Path, instance: int) -> dict[str, float | int]:
+    """The bench calibration, with the in-boat mounting alignment folded in when the simulator wrote it."""
     record = calibrate_oarangle.read_record(sim_dir / "calibration" / f"oarangle-{instance}-12orient.csv")
     params, _report = calibrate_oarangle.calibrate(record, calibration_id=instance)
+    mount = sim_dir / "calibration" / f"oarangle-{instance}-mount.csv"
+    if mount.exists():
+        params, _mount_report = calibrate_oarangle.align_mounts(calibrate_oarangle.read_mount_record(mount), params)
     return params
 
 
