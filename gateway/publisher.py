@@ -16,28 +16,21 @@ import json
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import zenoh
 
 from protocol import zenoh_keys as keys
+from protocol.zenoh_link import peer_config
 
 HistorySource = Callable[[str, str, int, int], Iterator[dict[str, Any]]]
 
 
-def session_config(listen: tuple[str, ...] | list[str] = (), connect: tuple[str, ...] | list[str] = ()) -> zenoh.Config:
-    """A peer on explicit endpoints, without multicast scouting (radio links and sandboxes have none)."""
-    conf = zenoh.Config()
-    conf.insert_json5("mode", json.dumps("peer"))
-    conf.insert_json5("scouting/multicast/enabled", "false")
-    conf.insert_json5("listen/endpoints", json.dumps(list(listen)))
-    conf.insert_json5("connect/endpoints", json.dumps(list(connect)))
-    # a radio link comes and goes: retry connecting at least once a second, forever
-    conf.insert_json5("connect/retry", json.dumps({"period_init_ms": 250, "period_max_ms": 1000,
-                                                   "period_increase_factor": 1.5}))
-    return conf
+def session_config(listen: Sequence[str] = (), connect: Sequence[str] = ()) -> zenoh.Config:
+    """The boat's Zenoh peer configuration (protocol/zenoh_link.py)."""
+    return peer_config(listen=listen, connect=connect)
 
 
 def secure_config(conf: zenoh.Config, squad_dir: Path | None, identity: str, listening: bool) -> zenoh.Config:

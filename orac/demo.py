@@ -105,9 +105,8 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         publisher = BoatLink(z, config.boat, gateway.stream_names(), recorded_history(recordings))
         gateway.link = publisher
         shore_dir = out / "shore"
-        ready = out / "shore.ready"
         shore = subprocess.Popen([sys.executable, "-m", "orac.cli", "shore", "--boat", config.boat,
-                                  "--connect", endpoint, "--out", str(shore_dir), "--ready-file", str(ready),
+                                  "--connect", endpoint, "--out", str(shore_dir),
                                   "--timeout", "20", "--json"], stdout=subprocess.PIPE)
         procs.append(("shore", shore))
         try:

@@ -9,19 +9,8 @@ from pathlib import Path
 
 import zenoh
 
+from protocol.zenoh_link import peer_config
 from shore.subscriber import ShoreSubscriber
-
-
-def session_config(connect: list[str], listen: list[str]) -> zenoh.Config:
-    conf = zenoh.Config()
-    conf.insert_json5("mode", json.dumps("peer"))
-    conf.insert_json5("scouting/multicast/enabled", "false")
-    conf.insert_json5("connect/endpoints", json.dumps(connect))
-    conf.insert_json5("listen/endpoints", json.dumps(listen))
-    # a radio link comes and goes: retry connecting at least once a second, forever
-    conf.insert_json5("connect/retry", json.dumps({"period_init_ms": 250, "period_max_ms": 1000,
-                                                   "period_increase_factor": 1.5}))
-    return conf
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -39,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     args = parser.parse_args(argv)
     connect = args.connect or ["tcp/127.0.0.1:7447"]
-    conf = session_config(connect, args.listen)
+    conf = peer_config(listen=args.listen, connect=connect)
     if args.squad is not None:
         from gateway.security import Squad, SquadError, apply_client_security
 

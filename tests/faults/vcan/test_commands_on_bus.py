@@ -16,7 +16,7 @@ from gateway.recorder import SessionReader
 from gateway.session import TARE_OUTCOMES
 from orac import nodes
 from orac.instruments import oarlock
-from shore.cli import session_config
+from protocol.zenoh_link import peer_config
 from sim.output import read_manifest
 from tests.faults.vcan.harness import finish, needs_vcan, simulate, start_gateway, stop, wait_for, write_boat
 
@@ -43,7 +43,7 @@ def test_mark_tare_and_stop_from_shore(tmp_path: Path) -> None:
     bus = can.Bus(interface="socketcan", channel="vcan0")
     try:
         wait_for(lambda: (m := bus.recv(0.1)) is not None and m.arbitration_id == 0x1B0, 20, "the session to start")
-        with zenoh.open(session_config([f"tcp/127.0.0.1:{port}"], [])) as z:
+        with zenoh.open(peer_config(connect=[f"tcp/127.0.0.1:{port}"])) as z:
             time.sleep(0.5)
             mark = send_command(z, "faults", "mark", label="start of piece 1")
             tare = send_command(z, "faults", "tare", node="oarlock1")
