@@ -22,6 +22,11 @@ from pathlib import Path
 from typing import BinaryIO
 
 UML_KERNEL = "linux.uml"
+ROOT = Path(__file__).resolve().parents[1]
+# ptrace() wrapper preloaded into linux.uml so that UML 6.1 boots on hosts with a larger XSAVE area
+# than it makes room for (AMX); see its source. Built here on first use, beside the other builds.
+XSTATE_SHIM_SOURCE = ROOT / "tools" / "uml-xstate" / "xstate_shim.c"
+XSTATE_SHIM = ROOT / "build" / "uml" / "libxstate_shim.so"
 UML_MODULES = Path("/usr/lib/uml/modules")
 CAN_MODULES = (
     "net/can/can.ko",
@@ -69,6 +74,27 @@ def uml_modules_dir() -> Path | None:
         return None
     versions = sorted(p for p in UML_MODULES.iterdir() if (p / "kernel" / CAN_MODULES[-1]).exists())
     return versions[-1] if versions else None
+
+
+def xstate_shim() -> Path:
+    """The preload library for linux.uml, compiled when missing or older than its source."""
+    if XSTATE_SHIM.exists() and XSTATE_SHIM.stat().st_mtime >= XSTATE_SHIM_SOURCE.stat().st_mtime:
+        return XSTATE_SHIM
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        raise SandboxError("no C compiler to build the User-Mode Linux ptrace shim (make deps installs one)")
+    XSTATE_SHIM.parent.mkdir(parents=True, exist_ok=True)
+    partial = XSTATE_SHIM.with_name(f".{XSTATE_SHIM.name}.{os.getpid()}")
+    made = subprocess.run(
+        [cc, "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared", "-o", str(partial),
+         str(XSTATE_SHIM_SOURCE), "-ldl"],
+        capture_output=True, text=True, check=False,
+    )  # fmt: skip
+    if made.returncode != 0:
+        partial.unlink(missing_ok=True)
+        raise SandboxError(f"building {XSTATE_SHIM_SOURCE.name} failed:\n{made.stderr[-2000:]}")
+    partial.replace(XSTATE_SHIM)  # atomic: concurrent sandboxes never load half a file
+    return XSTATE_SHIM
 
 
 def _init_script(work: Path, argv: Sequence[str], modules: Path) -> str:
@@ -161,8 +187,11 @@ def run_in_uml(argv: Sequence[str], memory_mb: int = 1024) -> int:
         for f in followers:
             f.start()
         log = work / "kernel.log"
+        env = dict(os.environ, LD_PRELOAD=str(xstate_shim()))
         with log.open("wb") as kernel_log:
-            proc = subprocess.Popen(cmd, stdout=kernel_log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+            proc = subprocess.Popen(
+                cmd, stdout=kernel_log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=env
+            )
             try:
                 proc.wait()
             except KeyboardInterrupt:

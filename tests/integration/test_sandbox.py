@@ -29,3 +29,19 @@ def test_exit_status_and_streams_pass_through() -> None:
 def test_no_command_is_a_clear_error() -> None:
     r = subprocess.run([ORAC, "sandbox"], capture_output=True, text=True, timeout=60)
     assert r.returncode != 0 and "no command given" in r.stderr
+
+
+def test_guest_threads_keep_their_own_avx512_registers(tmp_path: Path) -> None:
+    """The ptrace shim that lets UML boot on AMX hosts (tools/uml-xstate) must not mix threads' vector state."""
+    from orac import sandbox
+
+    if sandbox.native_vcan():
+        pytest.skip("vcan is native here: no User-Mode Linux, no shim")
+    src = sandbox.ROOT / "tools" / "uml-xstate" / "xstate_check.c"
+    exe = tmp_path / "xstate_check"
+    subprocess.run(["cc", "-O1", "-Wall", "-Wextra", "-Werror", "-pthread", "-o", str(exe), str(src)], check=True)
+    r = subprocess.run([ORAC, "sandbox", "--", str(exe)], capture_output=True, text=True, timeout=180)
+    if r.returncode == 77:
+        pytest.skip(r.stdout.strip())
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "0 times" in r.stdout
