@@ -168,6 +168,24 @@ def _human(result: dict[str, Any]) -> str:
         "from truth",
         f"  recording: {result['recording']}",
     ]
+    nan = float("nan")
+    if "pin_force_rms_error_pct_fs" in result:
+        lines.insert(-1, f"  pin force RMS error {result['pin_force_rms_error_pct_fs']:.2f} % of full scale; stretcher "
+                     f"{result.get('stretcher_force_rms_error_pct_fs', nan):.2f} %, centre of force "
+                     f"{result.get('stretcher_cof_rms_error_mm', nan):.2f} mm")  # fmt: skip
+    if "boat_velocity_rms_error_m_s" in result:
+        lines.insert(-1, f"  boat velocity RMS error {result['boat_velocity_rms_error_m_s']:.3f} m/s "
+                     f"(impeller alone {result.get('boat_velocity_rms_error_impeller_only_m_s', nan):.3f}), distance "
+                     f"{result.get('boat_distance_error_pct', nan):+.3f} %")  # fmt: skip
+    if "sweep_rms_error_deg" in result:
+
+        def angles(prefix: str) -> str:
+            keys = (f"{prefix}{a}_rms_error_deg" for a in ("sweep", "tilt", "feather"))
+            return "/".join(f"{result.get(k, nan):.2f}" for k in keys)
+
+        bench, bare = angles("bench_only_"), angles("uncalibrated_")
+        lines.insert(-1, f"  oar angles RMS error sweep/tilt/feather {angles('')} deg (bench calibration, no "
+                     f"mounting alignment {bench}; uncalibrated {bare})")  # fmt: skip
     return "\n".join(lines)
 
 

@@ -41,10 +41,16 @@ def emit(node: Node) -> dict[str, str]:
               for e in o.entries if e.access == "rw"]
     _unique_keys(node, params, "parameter")
     for e in params:
-        lines.append(
+        line = (
             f"        Parameter({e.key!r}, 0x{e.index:04X}, {e.sub}, {e.type!r}, '<{e.struct_code}', "
             f"{e.default!r}, {e.min!r}, {e.max!r}, {e.unit!r}),"
         )
+        if len(line) > 120:  # the project's line length: the limits on a line of their own
+            line = (
+                f"        Parameter({e.key!r}, 0x{e.index:04X}, {e.sub}, {e.type!r}, '<{e.struct_code}', "
+                f"{e.default!r},\n                  {e.min!r}, {e.max!r}, {e.unit!r}),"
+            )
+        lines.append(line)
     lines.append("    ),")
     lines.append("    flags={")
     for fname, bits in node.flags.items():

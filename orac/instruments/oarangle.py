@@ -27,12 +27,20 @@ KIND = "oarangle"
 MAG_NOISE_UT, ACC_NOISE_M_S2, EARTH_FIELD_UT = 0.05, 0.02, 57.0
 BASE_WEIGHT = ((MAG_NOISE_UT / EARTH_FIELD_UT) / (ACC_NOISE_M_S2 / calibrate_oarangle.G_M_S2)) ** 2
 WEIGHT_CONSTANT_PER_G = 20.0  # thesis 4.9: norms within 0.05 g count as free of the rotational term
-# Recursive filter (0x2105, attitude.h att_filter_update): white angular jerk density, and the per-axis
-# sigma of the field/specific-force differences between the clusters: sensor noise (0.07 uT, 0.03 m/s^2
-# for two clusters) plus what calibration and mounting leave (~1 deg of 57 uT and of g); tuned on simulated
-# rowing (tests/attitude/test_filter.py): 1e6 / 0.5 / 0.5.
-FILTER_JERK_DENSITY, FILTER_MAG_NOISE_UT, FILTER_ACC_NOISE_M_S2 = 1.0e6, 0.5, 0.5
-SETTLE_S = 1.0  # the filter starts from the static estimate with unknown rates: judged after its transient
+# Recursive filter (0x2105, attitude.h att_filter_update): white angular jerk densities about the pin (sweep),
+# the shaft (feather) and the tilt axis, and the per-axis sigma of the field/specific-force differences
+# between the clusters: sensor noise (0.07 uT, 0.03 m/s^2 for two clusters) plus what calibration and
+# mounting leave (~1 deg of 57 uT and of g). The densities are ~25x (sweep), ~9x (feather) and ~20x (tilt)
+# the mean square jerk x T of simulated racing strokes (1.2e3, 3.4e4, 5e3 (rad/s^3)^2/Hz): the jerk comes in
+# bursts at the catch and the feathering, 8-10x its RMS. Chosen over 5 simulated sessions (18-38 spm, 1x and
+# 2x, both oars) for the smallest worst sweep error after the start transient; tests/attitude/test_filter.py.
+FILTER_JERK_DENSITY: tuple[float, float, float] = (3.0e4, 3.0e5, 1.0e5)
+FILTER_MAG_NOISE_UT, FILTER_ACC_NOISE_M_S2 = 0.5, 0.5
+# The filter starts from the static estimate, which mid-stroke is tens of degrees off (the rotational term),
+# with unknown rates; measured over the same 5 sessions it is within 1 deg after ~1.5 s (about one stroke)
+# and at its steady error after 2 s: judged after that. A node that boots with the boat at rest starts
+# from a good static estimate instead.
+SETTLE_S = 2.0
 ANGLES = ("sweep", "tilt", "feather")
 # Flags after which a sample carries no estimate (its values are 0).
 NO_ESTIMATE = ("sensor_absent", "axis_saturated", "axis_dead")
@@ -49,12 +57,12 @@ def _side(manifest: Manifest, instance: int) -> str:
     return "port"
 
 
-def calibration_parameters(sim_dir: Path, instance: int) -> dict[str, float | int]:
+def calibration_parameters(sim_dir: Path, instance: int, mount_alignment: bool = True) -> dict[str, float | int]:
     """The bench calibration, with the in-boat mounting alignment folded in when the simulator wrote it."""
     record = calibrate_oarangle.read_record(sim_dir / "calibration" / f"oarangle-{instance}-12orient.csv")
     params, _report = calibrate_oarangle.calibrate(record, calibration_id=instance)
     mount = sim_dir / "calibration" / f"oarangle-{instance}-mount.csv"
-    if mount.exists():
+    if mount_alignment and mount.exists():
         params, _mount_report = calibrate_oarangle.align_mounts(calibrate_oarangle.read_mount_record(mount), params)
     return params
 
@@ -71,7 +79,8 @@ def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[st
     instances = manifest.parameters.get("instances", {})
     lever = instances.get(f"{KIND}-{instance}", {}).get("loom_cluster_m", [0.0, 0.25, 0.03])
     params.update({
-        "filter_jerk_density": FILTER_JERK_DENSITY, "filter_magnetometer_noise": FILTER_MAG_NOISE_UT,
+        "filter_jerk_density_sweep": FILTER_JERK_DENSITY[0], "filter_jerk_density_feather": FILTER_JERK_DENSITY[1],
+        "filter_jerk_density_tilt": FILTER_JERK_DENSITY[2], "filter_magnetometer_noise": FILTER_MAG_NOISE_UT,
         "filter_accelerometer_noise": FILTER_ACC_NOISE_M_S2, "lever_arm_x": float(lever[0]),
         "lever_arm_y": float(lever[1]), "lever_arm_z": float(lever[2]),
         "filter_sample_period": 1.0 / float(manifest.sample_rate_hz),
@@ -122,6 +131,15 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
         e = np.vstack(pooled)
         for j, a in enumerate(ANGLES):
             out[f"{a}_rms_error_deg"] = round(_rms(e[:, j]), 4)
+    # What calibration buys: the same filter (its numpy reference) on the same raw stimulus, with the bench
+    # calibration but no mounting alignment, and with no calibration at all (pooled over the oars).
+    for label, calibration in (("bench_only", "bench"), ("uncalibrated", "none")):
+        per_oar = [offline_errors(sim_dir, manifest, n.instance, calibration=calibration, pooled=True)
+                   for n in manifest.nodes if n.kind == KIND]  # fmt: skip
+        if per_oar:
+            stacked = np.vstack(per_oar)
+            for j, a in enumerate(ANGLES):
+                out[f"{label}_{a}_rms_error_deg"] = round(_rms(stacked[:, j]), 4)
     return out
 
 
@@ -135,14 +153,28 @@ def _flag(row: dict[str, Any], names: tuple[str, ...]) -> bool:
 
 
 def offline_errors(
-    sim_dir: Path, manifest: Manifest, instance: int, calibrated: bool = True, samples: int | None = None
-) -> dict[str, float]:
+    sim_dir: Path,
+    manifest: Manifest,
+    instance: int,
+    calibrated: bool = True,
+    samples: int | None = None,
+    *,
+    calibration: str | None = None,
+    pooled: bool = False,
+) -> Any:
     """RMS sweep/tilt/feather errors of the numpy reference of the node's filter on the raw stimulus of one
-    oar, with the fitted calibration or with none (identity, zero offsets), after SETTLE_S."""
+    oar after SETTLE_S, with ``calibration`` "full" (bench + mounting alignment, as the node), "bench" (no
+    mounting alignment) or "none" (identity, zero offsets); ``calibrated`` False means "none". With
+    ``pooled`` the per-sample errors (n, 3) deg are returned instead of the RMS figures."""
     from tests.reference import attitude as ref
 
+    mode = calibration or ("full" if calibrated else "none")
+    if mode not in ("full", "bench", "none"):
+        raise ValueError(f"calibration must be full, bench or none, not {mode!r}")
     stim = read_stimulus(sim_dir / "stimulus" / f"{KIND}-{instance}.csv")
     params = node_parameters(sim_dir, manifest, instance)
+    if mode == "bench":
+        params.update(calibration_parameters(sim_dir, instance, mount_alignment=False))
     names = [("oar_mag", "loom_magnetometer", calibrate_oarangle.MAG_LSB_UT),
              ("oar_acc", "loom_accelerometer", calibrate_oarangle.ACC_LSB_M_S2),
              ("rig_mag", "rigger_magnetometer", calibrate_oarangle.MAG_LSB_UT),
@@ -151,7 +183,7 @@ def offline_errors(
     triads = []
     for col, key, lsb in names:
         raw = np.column_stack([stim[f"{col}_{a}"][:n] for a in "xyz"]).astype(float) * lsb
-        if calibrated:
+        if mode != "none":
             m = np.array([[float(params[f"{key}_m{i}{j}"]) for j in (1, 2, 3)] for i in (1, 2, 3)])
             o = np.array([float(params[f"{key}_offset_{a}"]) for a in "xyz"])
             raw = (raw - o) @ m.T
@@ -159,10 +191,10 @@ def offline_errors(
     obs = np.hstack(triads)
     starboard = bool(params["starboard"])
     lever = np.array([float(params[f"lever_arm_{a}"]) for a in "xyz"])
-    keys = ("filter_jerk_density", "filter_magnetometer_noise", "filter_accelerometer_noise")
-    q, sm, sa = (float(params[k]) for k in keys)
+    q = tuple(float(params[f"filter_jerk_density_{a}"]) for a in ("sweep", "feather", "tilt"))
+    sm, sa = float(params["filter_magnetometer_noise"]), float(params["filter_accelerometer_noise"])
     weights = float(params["accelerometer_base_weight"]), float(params["accelerometer_weight_constant"])
-    flt = ref.Filter(q, sm, sa, lever, float(params["filter_sample_period"]), *weights)
+    flt = ref.Filter((q[0], q[1], q[2]), sm, sa, lever, float(params["filter_sample_period"]), *weights)
     est = np.zeros((n, 3))
     for k in range(n):
         a, _reset = flt.update(obs[k])
@@ -170,4 +202,6 @@ def offline_errors(
     truth, _u, _ = read_truth(sim_dir / "truth.parquet")
     skip = min(round(SETTLE_S * manifest.sample_rate_hz), n - 1)
     e = _errors(est, _truth_angles(truth, instance)[:n])[skip:]
+    if pooled:
+        return e
     return {f"{a}_rms_error_deg": round(_rms(e[:, j]), 4) for j, a in enumerate(ANGLES)}

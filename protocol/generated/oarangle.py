@@ -83,13 +83,16 @@ TABLES = NodeTables(
         Parameter('rigger_accelerometer_offset_x', 0x2104, 10, 'REAL32', '<f', 0.0, -1000.0, 1000.0, 'm/s^2'),
         Parameter('rigger_accelerometer_offset_y', 0x2104, 11, 'REAL32', '<f', 0.0, -1000.0, 1000.0, 'm/s^2'),
         Parameter('rigger_accelerometer_offset_z', 0x2104, 12, 'REAL32', '<f', 0.0, -1000.0, 1000.0, 'm/s^2'),
-        Parameter('filter_jerk_density', 0x2105, 1, 'REAL32', '<f', 1000000.0, 0.0, 1000000000000.0, 'rad^2/s^5'),
+        Parameter('filter_jerk_density_sweep', 0x2105, 1, 'REAL32', '<f', 30000.0, 0.0, 1000000000000.0, 'rad^2/s^5'),
         Parameter('filter_magnetometer_noise', 0x2105, 2, 'REAL32', '<f', 0.5, 0.0001, 100.0, 'uT'),
         Parameter('filter_accelerometer_noise', 0x2105, 3, 'REAL32', '<f', 0.5, 1e-05, 100.0, 'm/s^2'),
         Parameter('lever_arm_x', 0x2105, 4, 'REAL32', '<f', 0.0, -5.0, 5.0, 'm'),
         Parameter('lever_arm_y', 0x2105, 5, 'REAL32', '<f', 0.25, -5.0, 5.0, 'm'),
         Parameter('lever_arm_z', 0x2105, 6, 'REAL32', '<f', 0.03, -5.0, 5.0, 'm'),
         Parameter('filter_sample_period', 0x2105, 7, 'REAL32', '<f', 0.01, 0.0001, 1.0, 's'),
+        Parameter('filter_jerk_density_feather', 0x2105, 8, 'REAL32', '<f', 300000.0,
+                  0.001, 1000000000000.0, 'rad^2/s^5'),
+        Parameter('filter_jerk_density_tilt', 0x2105, 9, 'REAL32', '<f', 100000.0, 0.001, 1000000000000.0, 'rad^2/s^5'),
     ),
     flags={
         'oarangle_status': {

@@ -51,7 +51,7 @@ def rowing(tmp_path_factory: pytest.TempPathFactory) -> tuple[np.ndarray, np.nda
 
 
 def _c_filter(obs: np.ndarray, starboard: bool) -> np.ndarray:
-    spec = ",".join(str(x) for x in (*SETTINGS, *LEVER, 0.01))
+    spec = ",".join(str(x) for x in (*inst.FILTER_JERK_DENSITY, *SETTINGS[1:], *LEVER, 0.01))
     text = "\n".join(" ".join(f"{x:.9g}" for x in row) for row in obs) + "\n"
     args = [str(bench.TOOL), "--base-weight", str(inst.BASE_WEIGHT), "--constant", "20", "--filter", spec]
     out = subprocess.run(args + (["--starboard"] if starboard else []), input=text, capture_output=True, text=True,
@@ -61,7 +61,7 @@ def _c_filter(obs: np.ndarray, starboard: bool) -> np.ndarray:
     return rows
 
 
-def _rms_errors(est_deg: np.ndarray, truth_deg: np.ndarray, skip: int = 100) -> np.ndarray:
+def _rms_errors(est_deg: np.ndarray, truth_deg: np.ndarray, skip: int = round(inst.SETTLE_S * 100)) -> np.ndarray:
     e = est_deg - truth_deg
     e[:, 2] = (e[:, 2] + 180.0) % 360.0 - 180.0
     out: np.ndarray = np.sqrt(np.mean(e[skip:] ** 2, axis=0))
@@ -88,6 +88,7 @@ def test_filter_removes_the_rotational_term(rowing: tuple[np.ndarray, np.ndarray
     static = _rms_errors(per_sample, truth)
     print(f"\nper-sample estimator RMS sweep/tilt/feather {static.round(3)} deg; filter {filtered.round(3)} deg")
     assert static[0] > 10.0  # the rotational term ruins the per-sample estimate (47 deg in 30 s of 34 spm)
-    # measured 0.36-0.45 / 0.12-0.16 / 0.12-0.14 deg over seeds and 8-30 s: the targets 0.5/0.5/1.5 deg with
-    # margin for the seed; the per-sample noise floor alone is 0.53 deg of sweep (the filter averages below it)
-    assert filtered[0] < 0.6 and filtered[1] < 0.3 and filtered[2] < 0.4
+    # measured 0.13-0.24 / 0.05-0.08 / 0.10-0.12 deg over seeds 11-14 at 24-38 spm (with one jerk density for
+    # all axes it was 0.36-0.45 / 0.12-0.16 / 0.12-0.14): bounds at ~1.5x the worst, well inside the targets
+    # 0.5/0.5/1.5 deg; the per-sample noise floor alone is 0.53 deg of sweep (the filter averages below it)
+    assert filtered[0] < 0.35 and filtered[1] < 0.15 and filtered[2] < 0.2

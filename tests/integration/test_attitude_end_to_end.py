@@ -19,6 +19,8 @@ from typing import Any
 
 import pytest
 
+from orac.instruments import oarangle
+
 pytestmark = pytest.mark.integration
 
 SWEEP_BOUND_DEG = 0.95
@@ -29,7 +31,8 @@ FEATHER_BOUND_DEG = 0.32
 def test_oar_angles_against_truth(demo: dict[str, Any]) -> None:
     print(f"\nattitude RMS errors: sweep {demo['sweep_rms_error_deg']:.2f}°, tilt {demo['tilt_rms_error_deg']:.2f}°, "
           f"feather {demo['feather_rms_error_deg']:.2f}°")
-    assert demo["oarangle_samples_valid"] > 0.9 * 2 * demo["samples_expected"]
+    judged = demo["samples_expected"] - round(oarangle.SETTLE_S * 100)  # after the filter's start transient
+    assert demo["oarangle_samples_valid"] > 0.95 * 2 * judged
     assert demo["sweep_rms_error_deg"] < SWEEP_BOUND_DEG
     assert demo["tilt_rms_error_deg"] < TILT_BOUND_DEG
     assert demo["feather_rms_error_deg"] < FEATHER_BOUND_DEG

@@ -192,35 +192,53 @@ def rotational_term(omega: np.ndarray, alpha: np.ndarray, rr: np.ndarray) -> np.
 
 class Filter:
     """att_filter_update() in float64: x = [A, omega, alpha] (rigger frame), error state [dtheta, domega, dalpha],
-    constant angular acceleration driven by white jerk, the rotational term at the loom accelerometer predicted
-    from the lever arm and subtracted; the six measurement components processed sequentially (as the C)."""
+    constant angular acceleration driven by white jerk with its own density about the pin (sweep), the shaft's
+    horizontal direction (feather) and the horizontal normal to it (tilt); the rotational term at the loom
+    accelerometer predicted from the lever arm and subtracted; the six measurement components processed
+    sequentially (as the C). ``jerk_density``: one value for all three axes, or (sweep, feather, tilt)."""
 
-    def __init__(self, jerk_density: float, mag_noise: float, acc_noise: float, lever_arm: np.ndarray,
-                 period_s: float, base_weight: float = 1.0, constant_per_g: float = 0.0) -> None:  # fmt: skip
-        self.q, self.rm, self.ra = jerk_density, mag_noise**2, acc_noise**2
+    def __init__(self, jerk_density: float | tuple[float, float, float], mag_noise: float, acc_noise: float,
+                 lever_arm: np.ndarray, period_s: float, base_weight: float = 1.0,
+                 constant_per_g: float = 0.0) -> None:  # fmt: skip
+        q = (jerk_density,) * 3 if isinstance(jerk_density, (int, float)) else tuple(jerk_density)
+        self.q: tuple[float, ...] = tuple(float(x) for x in q)
+        self.rm, self.ra = mag_noise**2, acc_noise**2
         self.r, self.t = np.asarray(lever_arm, dtype=float), period_s
         self.base, self.c = base_weight, constant_per_g
         self.valid = False
         self.quat = np.array([1.0, 0.0, 0.0, 0.0])
         self.omega, self.alpha, self.p = np.zeros(3), np.zeros(3), np.zeros((9, 9))
 
+    def process_axes(self) -> np.ndarray:
+        """q_sweep z z' + q_feather s s' + q_tilt t t' (rigger frame), s the shaft's horizontal direction."""
+        a = quaternion_to_rotation(self.quat)
+        s = np.array([a[0, 1], a[1, 1], 0.0])
+        n = float(np.linalg.norm(s))
+        if n <= 1e-3:
+            return np.eye(3) * max(self.q)
+        s /= n
+        t = np.array([-s[1], s[0], 0.0])
+        z = np.array([0.0, 0.0, 1.0])
+        out: np.ndarray = self.q[0] * np.outer(z, z) + self.q[1] * np.outer(s, s) + self.q[2] * np.outer(t, t)
+        return out
+
     def _predict(self) -> None:
         t, w = self.t, skew(self.omega)
+        theta = self.omega * t + 0.5 * self.alpha * t * t
+        th = skew(theta)
         phi = np.eye(9)
-        phi[0:3, 0:3] += w * t + w @ w * t * t / 2
+        phi[0:3, 0:3] += th + th @ th / 2
         phi[0:3, 3:6] = np.eye(3) * t + w * t * t / 2
         phi[0:3, 6:9] = np.eye(3) * t * t / 2
         phi[3:6, 6:9] = np.eye(3) * t
-        theta = self.omega * t + 0.5 * self.alpha * t * t
+        axes = self.process_axes()
         self.omega = self.omega + self.alpha * t
         angle = float(np.linalg.norm(theta))
         s = np.sin(angle / 2) / angle if angle > 1e-9 else 0.5
         self.quat = quaternion_product(np.concatenate([[np.cos(angle / 2)], s * theta]), self.quat)
         self.quat /= np.linalg.norm(self.quat) * (1 if self.quat[0] >= 0 else -1)
-        qb = self.q * np.array(
-            [[t**5 / 20, t**4 / 8, t**3 / 6], [t**4 / 8, t**3 / 3, t**2 / 2], [t**3 / 6, t**2 / 2, t]]
-        )
-        self.p = phi @ self.p @ phi.T + np.kron(qb, np.eye(3))
+        qb = np.array([[t**5 / 20, t**4 / 8, t**3 / 6], [t**4 / 8, t**3 / 3, t**2 / 2], [t**3 / 6, t**2 / 2, t]])
+        self.p = phi @ self.p @ phi.T + np.kron(qb, axes)
 
     def _correct(self, mu: np.ndarray, fu: np.ndarray, mr: np.ndarray, fr: np.ndarray) -> None:
         a = quaternion_to_rotation(self.quat)

@@ -11,7 +11,8 @@
  * att_result code, the other columns then 0).
  * --fresh resets the estimator before every line (independent samples: TRIAD start then two OLAE
  * steps); otherwise each line is the next sample of one sequence.
- * --filter Q,SM,SA,RX,RY,RZ,T runs the recursive filter (att_filter_update) instead, with jerk density Q,
+ * --filter QS,QF,QT,SM,SA,RX,RY,RZ,T runs the recursive filter (att_filter_update) instead, with jerk densities
+ * QS, QF, QT about the pin, the shaft and the tilt axis,
  * noise SM (magnetometer) and SA (accelerometer), lever arm (RX, RY, RZ) m and sample period T s; the
  * static settings above give its start and reported weight.
  * --qmethod runs the baseline instead: Davenport's q-method (the Wahba optimum, 4×4 symmetric
@@ -158,17 +159,18 @@ int main(int argc, char **argv)
             starboard = 1;
         } else if ((strcmp(argv[i], "--filter") == 0) && (i + 1 < argc)) {
             filtered = 1;
-            if (sscanf(argv[++i], "%g,%g,%g,%g,%g,%g,%g", &fs.jerk_density, &fs.magnetometer_noise,
+            if (sscanf(argv[++i], "%g,%g,%g,%g,%g,%g,%g,%g,%g", &fs.jerk_density[ATT_AXIS_SWEEP],
+                       &fs.jerk_density[ATT_AXIS_FEATHER], &fs.jerk_density[ATT_AXIS_TILT], &fs.magnetometer_noise,
                        &fs.accelerometer_noise, &fs.lever_arm[0], &fs.lever_arm[1], &fs.lever_arm[2],
-                       &fs.sample_period_s) != 7) {
-                fprintf(stderr, "orac-attitude-tool: --filter Q,SM,SA,RX,RY,RZ,T\n");
+                       &fs.sample_period_s) != 9) {
+                fprintf(stderr, "orac-attitude-tool: --filter QS,QF,QT,SM,SA,RX,RY,RZ,T\n");
                 return 2;
             }
         } else if (strcmp(argv[i], "--qmethod") == 0) {
             baseline = 1;
         } else {
             fprintf(stderr, "usage: orac-attitude-tool [--base-weight W] [--constant C] [--fresh] [--starboard] "
-                            "[--filter Q,SM,SA,RX,RY,RZ,T] [--qmethod] < vectors\n");
+                            "[--filter QS,QF,QT,SM,SA,RX,RY,RZ,T] [--qmethod] < vectors\n");
             return 2;
         }
     }

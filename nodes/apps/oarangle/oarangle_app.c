@@ -27,14 +27,16 @@ static void configure(oarangle_app *app)
     COPY_TRIAD(&app->calibration[2], rigger_magnetometer_calibration, rigger_magnetometer);
     COPY_TRIAD(&app->calibration[3], rigger_accelerometer_calibration, rigger_accelerometer);
     const struct od_oarangle_attitude_filter *fc = &od_oarangle.ram.attitude_filter;
-    app->filter_settings.jerk_density = fc->filter_jerk_density;
+    app->filter_settings.jerk_density[ATT_AXIS_SWEEP] = fc->filter_jerk_density_sweep;
+    app->filter_settings.jerk_density[ATT_AXIS_FEATHER] = fc->filter_jerk_density_feather;
+    app->filter_settings.jerk_density[ATT_AXIS_TILT] = fc->filter_jerk_density_tilt;
     app->filter_settings.magnetometer_noise = fc->filter_magnetometer_noise;
     app->filter_settings.accelerometer_noise = fc->filter_accelerometer_noise;
     app->filter_settings.lever_arm[0] = fc->lever_arm_x;
     app->filter_settings.lever_arm[1] = fc->lever_arm_y;
     app->filter_settings.lever_arm[2] = fc->lever_arm_z;
     app->filter_settings.sample_period_s = fc->filter_sample_period;
-    app->filtered = fc->filter_jerk_density > 0.0f;
+    app->filtered = fc->filter_jerk_density_sweep > 0.0f;
     att_reset(&app->estimator);
     att_filter_reset(&app->filter);
     app->have_previous = false;

@@ -410,7 +410,8 @@ static void quaternion_rotate_vector(const float theta[3], float q[4])
 
 static bool filter_settings_ok(const att_filter_settings *s)
 {
-    return isfinite(s->jerk_density) && (s->jerk_density > 0.0f) && isfinite(s->magnetometer_noise) &&
+    return finite3(s->jerk_density) && (s->jerk_density[0] > 0.0f) && (s->jerk_density[1] > 0.0f) &&
+           (s->jerk_density[2] > 0.0f) && isfinite(s->magnetometer_noise) &&
            (s->magnetometer_noise > 0.0f) && isfinite(s->accelerometer_noise) && (s->accelerometer_noise > 0.0f) &&
            isfinite(s->sample_period_s) && (s->sample_period_s > 0.0f) && finite3(s->lever_arm);
 }
@@ -427,20 +428,53 @@ static void rotational_term(const float omega[3], const float alpha[3], const fl
     }
 }
 
+/* The spatial part of the process noise, rigger frame: q_sweep about the pin (z), q_feather about the
+ * shaft's horizontal direction s (A ŷ projected), q_tilt about z × s. Shaft vertical (never in rowing):
+ * the largest density on every axis. */
+static void process_axes(float a[3][3], const float q[3], float out[3][3])
+{
+    float s[3] = {a[0][1], a[1][1], 0.0f};
+    float n = norm3(s);
+    if (!(n > 1e-3f)) {
+        float big = fmaxf(q[0], fmaxf(q[1], q[2]));
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++) {
+                out[i][j] = (i == j) ? big : 0.0f;
+            }
+        }
+        return;
+    }
+    s[0] /= n;
+    s[1] /= n;
+    const float t[3] = {-s[1], s[0], 0.0f}; /* z × s */
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            out[i][j] = q[1] * s[i] * s[j] + q[2] * t[i] * t[j];
+        }
+    }
+    out[2][2] += q[0];
+}
+
 static void filter_predict(att_filter *f, const att_filter_settings *s)
 {
     const float t = s->sample_period_s;
     float (*p)[ATT_FILTER_STATES] = f->covariance;
-    /* Φ = [[Φ11, Φ12, T²/2 I], [0, I, T I], [0, 0, I]], Φ11 = I + W T + W² T²/2, Φ12 = I T + W T²/2. */
+    /* Φ = [[Φ11, Φ12, T²/2 I], [0, I, T I], [0, 0, I]]: Φ11 = I + [θ]× + [θ]×²/2 with θ = ω T + α T²/2, the
+     * rotation of this step (an error in the rigger frame turns with it), Φ12 = I T + [ω]× T²/2. */
+    float theta[3];
+    for (int i = 0; i < 3; i++) {
+        theta[i] = f->omega[i] * t + 0.5f * f->alpha[i] * t * t;
+    }
+    float th[3][3] = {{0.0f, -theta[2], theta[1]}, {theta[2], 0.0f, -theta[0]}, {-theta[1], theta[0], 0.0f}};
     float w[3][3] = {{0.0f, -f->omega[2], f->omega[1]}, {f->omega[2], 0.0f, -f->omega[0]},
                      {-f->omega[1], f->omega[0], 0.0f}};
     float phi[ATT_FILTER_STATES][ATT_FILTER_STATES];
     memset(phi, 0, sizeof phi);
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
-            float w2 = w[i][0] * w[0][j] + w[i][1] * w[1][j] + w[i][2] * w[2][j];
+            float th2 = th[i][0] * th[0][j] + th[i][1] * th[1][j] + th[i][2] * th[2][j];
             float eye = (i == j) ? 1.0f : 0.0f;
-            phi[i][j] = eye + w[i][j] * t + w2 * t * t * 0.5f;
+            phi[i][j] = eye + th[i][j] + th2 * 0.5f;
             phi[i][3 + j] = eye * t + w[i][j] * t * t * 0.5f;
         }
         phi[i][6 + i] = 0.5f * t * t;
@@ -448,14 +482,15 @@ static void filter_predict(att_filter *f, const att_filter_settings *s)
         phi[3 + i][6 + i] = t;
         phi[6 + i][6 + i] = 1.0f;
     }
+    float a[3][3], axes[3][3];
+    quaternion_to_rotation(f->quaternion, a);
+    process_axes(a, s->jerk_density, axes);
     /* the mean: A ← Rot(ω T + α T²/2) A, ω ← ω + α T */
-    float theta[3];
     for (int i = 0; i < 3; i++) {
-        theta[i] = f->omega[i] * t + 0.5f * f->alpha[i] * t * t;
         f->omega[i] += f->alpha[i] * t;
     }
     quaternion_rotate_vector(theta, f->quaternion);
-    /* P ← Φ P Φᵀ + Q */
+    /* P ← Φ P Φᵀ + Q, Q = [T⁵/20 T⁴/8 T³/6; T⁴/8 T³/3 T²/2; T³/6 T²/2 T] ⊗ axes */
     float tmp[ATT_FILTER_STATES][ATT_FILTER_STATES];
     for (int i = 0; i < ATT_FILTER_STATES; i++) {
         for (int j = 0; j < ATT_FILTER_STATES; j++) {
@@ -466,13 +501,12 @@ static void filter_predict(att_filter *f, const att_filter_settings *s)
             tmp[i][j] = sum;
         }
     }
-    const float q = s->jerk_density;
-    const float qb[3][3] = {{q * t * t * t * t * t / 20.0f, q * t * t * t * t / 8.0f, q * t * t * t / 6.0f},
-                            {q * t * t * t * t / 8.0f, q * t * t * t / 3.0f, q * t * t / 2.0f},
-                            {q * t * t * t / 6.0f, q * t * t / 2.0f, q * t}};
+    const float qb[3][3] = {{t * t * t * t * t / 20.0f, t * t * t * t / 8.0f, t * t * t / 6.0f},
+                            {t * t * t * t / 8.0f, t * t * t / 3.0f, t * t / 2.0f},
+                            {t * t * t / 6.0f, t * t / 2.0f, t}};
     for (int i = 0; i < ATT_FILTER_STATES; i++) {
         for (int j = i; j < ATT_FILTER_STATES; j++) {
-            float sum = ((i % 3) == (j % 3)) ? qb[i / 3][j / 3] : 0.0f;
+            float sum = qb[i / 3][j / 3] * axes[i % 3][j % 3];
             for (int k = 0; k < ATT_FILTER_STATES; k++) {
                 sum += tmp[i][k] * phi[j][k];
             }

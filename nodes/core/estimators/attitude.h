@@ -135,23 +135,35 @@ int att_update(att_estimator *estimator, const att_settings *settings, const att
  * which no weighting (4.92) removes and which, with the field only 21.5° from the vertical, turns
  * into tens of degrees of sweep. This filter carries x = [A, ω, α] (A as a quaternion, ω and
  * α = ω̇ in the rigger frame), predicts the rotational term from its own ω and α and subtracts it:
- *   dynamics: Ȧ = [ω]× A, ω̇ = α, α̇ = w (white angular jerk, density q per axis);
+ *   dynamics: Ȧ = [ω]× A, ω̇ = α, α̇ = w (white angular jerk, with its own density about each of the
+ *   oar's three physical axes: the pin (sweep), the shaft (feather) and the horizontal normal to the
+ *   shaft (tilt); see below);
  *   measurements (rigger frame, raw units, not normalised):
  *     m_r = A m_u + n_m,           f_r = A f_u − α × (A r) − ω × (ω × (A r)) + n_f;
  *   error state [δθ, δω, δα] (A = exp([δθ]×) Â), Φ = I + F T + F² T²/2 with
- *   F = [[ω]×, I, 0; 0, 0, I; 0, 0, 0], Q = q [T⁵/20 T⁴/8 T³/6; T⁴/8 T³/3 T²/2; T³/6 T²/2 T] ⊗ I₃;
+ *   F = [[ω]×, I, 0; 0, 0, I; 0, 0, 0] (Φ11 from this step's rotation θ = ω T + α T²/2),
+ *   Q = [T⁵/20 T⁴/8 T³/6; T⁴/8 T³/3 T²/2; T³/6 T²/2 T] ⊗ (q_s z zᵀ + q_f s sᵀ + q_t t tᵀ), z the pin
+ *   axis (rigger z), s the shaft's horizontal direction, t = z × s;
  *   the six scalar measurements processed one after another (R diagonal: the same as the batch
  *   update, no matrix inverse).
  * The noise settings are the per-axis σ of the differences A m_u − m_r and A f_u − … − f_r: sensor
  * noise of both clusters plus what calibration and mounting leave (≈ 0.5 uT, 0.5 m/s²).
+ * Why three densities. An oar feathers fast (≈ 70 rad/s² RMS about the shaft in a racing stroke) but
+ * sweeps smoothly (≈ 11 rad/s² about the pin). With one density sized for feathering, the sweep
+ * acceleration is free enough to soak up accelerometer innovations (α × r at the 0.25 m lever arm),
+ * and with the field 21.5° from the vertical a rotation about the field, mostly sweep, is then seen
+ * by nothing else: sweep wanders by tenths of a degree. A density per axis keeps sweep stiff.
  * Started (and restarted after a fault) from att_update()'s static estimate with ω = α = 0.
  * Cost: one 9×9 covariance propagation (≈ 1.5 k multiply-adds) and six scalar updates (≈ 1 k).
  * Memory: sizeof(att_filter) ≈ 100 floats.
  */
 #define ATT_FILTER_STATES 9
+#define ATT_AXIS_SWEEP 0   /* the pin axis, rigger z */
+#define ATT_AXIS_FEATHER 1 /* the shaft, horizontal part */
+#define ATT_AXIS_TILT 2    /* horizontal, normal to the shaft */
 
 typedef struct att_filter_settings {
-    float jerk_density;        /* q, (rad/s³)²/Hz per axis; > 0 */
+    float jerk_density[3];     /* (rad/s³)²/Hz about ATT_AXIS_SWEEP, _FEATHER, _TILT; each > 0 */
     float magnetometer_noise;  /* σ per axis, uT (same unit as the magnetometer observations) */
     float accelerometer_noise; /* σ per axis, m/s² */
     float lever_arm[3];        /* the loom cluster from the pin, loom cluster frame, m */

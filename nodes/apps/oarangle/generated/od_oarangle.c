@@ -224,13 +224,15 @@ const struct od_oarangle_ram od_oarangle_defaults = {
     .rigger_accelerometer_calibration.rigger_accelerometer_offset_x = 0.0f, /* 0x2104:10 */
     .rigger_accelerometer_calibration.rigger_accelerometer_offset_y = 0.0f, /* 0x2104:11 */
     .rigger_accelerometer_calibration.rigger_accelerometer_offset_z = 0.0f, /* 0x2104:12 */
-    .attitude_filter.filter_jerk_density = 1000000.0f, /* 0x2105:1 */
+    .attitude_filter.filter_jerk_density_sweep = 30000.0f, /* 0x2105:1 */
     .attitude_filter.filter_magnetometer_noise = 0.5f, /* 0x2105:2 */
     .attitude_filter.filter_accelerometer_noise = 0.5f, /* 0x2105:3 */
     .attitude_filter.lever_arm_x = 0.0f, /* 0x2105:4 */
     .attitude_filter.lever_arm_y = 0.25f, /* 0x2105:5 */
     .attitude_filter.lever_arm_z = 0.029999999329447746f, /* 0x2105:6 */
     .attitude_filter.filter_sample_period = 0.009999999776482582f, /* 0x2105:7 */
+    .attitude_filter.filter_jerk_density_feather = 300000.0f, /* 0x2105:8 */
+    .attitude_filter.filter_jerk_density_tilt = 100000.0f, /* 0x2105:9 */
     .diagnostic_loopback.unsigned8 = 0u, /* 0x5000:1 */
     .diagnostic_loopback.unsigned16 = 0u, /* 0x5000:2 */
     .diagnostic_loopback.unsigned32 = 0u, /* 0x5000:3 */
@@ -263,7 +265,7 @@ const struct od_oarangle_constants od_oarangle_constants = {
     .loom_accelerometer_calibration_highest_sub_index_supported = 0xCu, /* 0x2102:0 */
     .rigger_magnetometer_calibration_highest_sub_index_supported = 0xCu, /* 0x2103:0 */
     .rigger_accelerometer_calibration_highest_sub_index_supported = 0xCu, /* 0x2104:0 */
-    .attitude_filter_highest_sub_index_supported = 7u, /* 0x2105:0 */
+    .attitude_filter_highest_sub_index_supported = 9u, /* 0x2105:0 */
     .diagnostic_loopback_highest_sub_index_supported = 6u, /* 0x5000:0 */
     .diagnostic_pattern = {
         0x07, 0x26, 0x45, 0x64, 0x83, 0xA2, 0xC1, 0xE0, 0xFF, 0x1E, 0x3D, 0x5C, 0x7B, 0x9A, 0xB9, 0xD8,
@@ -464,6 +466,10 @@ static const float min_2105_6 = -5.0f;
 static const float max_2105_6 = 5.0f;
 static const float min_2105_7 = 9.999999747378752e-05f;
 static const float max_2105_7 = 1.0f;
+static const float min_2105_8 = 0.0010000000474974513f;
+static const float max_2105_8 = 999999995904.0f;
+static const float min_2105_9 = 0.0010000000474974513f;
+static const float max_2105_9 = 999999995904.0f;
 static const int32_t min_5000_4 = -1000000;
 static const int32_t max_5000_4 = 1000000;
 static const co_od_limits limits[] = {
@@ -531,7 +537,9 @@ static const co_od_limits limits[] = {
     {&min_2105_5, &max_2105_5}, /* 62: 0x2105:5 */
     {&min_2105_6, &max_2105_6}, /* 63: 0x2105:6 */
     {&min_2105_7, &max_2105_7}, /* 64: 0x2105:7 */
-    {&min_5000_4, &max_5000_4}, /* 65: 0x5000:4 */
+    {&min_2105_8, &max_2105_8}, /* 65: 0x2105:8 */
+    {&min_2105_9, &max_2105_9}, /* 66: 0x2105:9 */
+    {&min_5000_4, &max_5000_4}, /* 67: 0x5000:4 */
 };
 
 static const co_od_entry entries[] = {
@@ -776,18 +784,20 @@ static const co_od_entry entries[] = {
     {0x2104u, 11u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 56u, &od_oarangle.ram.rigger_accelerometer_calibration.rigger_accelerometer_offset_y},
     {0x2104u, 12u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 57u, &od_oarangle.ram.rigger_accelerometer_calibration.rigger_accelerometer_offset_z},
     {0x2105u, 0u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_CONSTANT, 0u, (void *)(uintptr_t)&od_oarangle_constants.attitude_filter_highest_sub_index_supported},
-    {0x2105u, 1u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 58u, &od_oarangle.ram.attitude_filter.filter_jerk_density},
+    {0x2105u, 1u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 58u, &od_oarangle.ram.attitude_filter.filter_jerk_density_sweep},
     {0x2105u, 2u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 59u, &od_oarangle.ram.attitude_filter.filter_magnetometer_noise},
     {0x2105u, 3u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 60u, &od_oarangle.ram.attitude_filter.filter_accelerometer_noise},
     {0x2105u, 4u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 61u, &od_oarangle.ram.attitude_filter.lever_arm_x},
     {0x2105u, 5u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 62u, &od_oarangle.ram.attitude_filter.lever_arm_y},
     {0x2105u, 6u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 63u, &od_oarangle.ram.attitude_filter.lever_arm_z},
     {0x2105u, 7u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 64u, &od_oarangle.ram.attitude_filter.filter_sample_period},
+    {0x2105u, 8u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 65u, &od_oarangle.ram.attitude_filter.filter_jerk_density_feather},
+    {0x2105u, 9u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 66u, &od_oarangle.ram.attitude_filter.filter_jerk_density_tilt},
     {0x5000u, 0u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_CONSTANT, 0u, (void *)(uintptr_t)&od_oarangle_constants.diagnostic_loopback_highest_sub_index_supported},
     {0x5000u, 1u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.diagnostic_loopback.unsigned8},
     {0x5000u, 2u, 0x06u /* UNSIGNED16 */, 2u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.diagnostic_loopback.unsigned16},
     {0x5000u, 3u, 0x07u /* UNSIGNED32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.diagnostic_loopback.unsigned32},
-    {0x5000u, 4u, 0x04u /* INTEGER32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 65u, &od_oarangle.ram.diagnostic_loopback.integer32},
+    {0x5000u, 4u, 0x04u /* INTEGER32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 67u, &od_oarangle.ram.diagnostic_loopback.integer32},
     {0x5000u, 5u, 0x07u /* UNSIGNED32 */, 4u, CO_OD_WRITABLE, 0u, &od_oarangle.ram.diagnostic_loopback.write_only},
     {0x5000u, 6u, 0x15u /* INTEGER64 */, 8u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.diagnostic_loopback.integer64},
     {0x5001u, 0u, 0x0Fu /* DOMAIN */, 1024u, CO_OD_READABLE | CO_OD_CONSTANT, 0u, (void *)(uintptr_t)od_oarangle_constants.diagnostic_pattern},
@@ -797,7 +807,7 @@ static const co_od_entry entries[] = {
 
 const co_od od_oarangle_dictionary = {
     entries,
-    257u,
+    259u,
     limits,
     &od_oarangle.ram,
     &od_oarangle_defaults,

@@ -127,13 +127,15 @@ struct od_oarangle_ram {
         float rigger_accelerometer_offset_z; /* 0x2104:12, Rigger accelerometer offset z, REAL32, rw, m/s^2, range [-1000.0, 1000.0] */
     } rigger_accelerometer_calibration;
     struct od_oarangle_attitude_filter { /* 0x2105 Attitude filter */
-        float filter_jerk_density; /* 0x2105:1, Filter jerk density, REAL32, rw, rad^2/s^5, range [0.0, 1000000000000.0] */
+        float filter_jerk_density_sweep; /* 0x2105:1, Filter jerk density sweep, REAL32, rw, rad^2/s^5, range [0.0, 1000000000000.0] */
         float filter_magnetometer_noise; /* 0x2105:2, Filter magnetometer noise, REAL32, rw, uT, range [0.0001, 100.0] */
         float filter_accelerometer_noise; /* 0x2105:3, Filter accelerometer noise, REAL32, rw, m/s^2, range [1e-05, 100.0] */
         float lever_arm_x; /* 0x2105:4, Lever arm x, REAL32, rw, m, range [-5.0, 5.0] */
         float lever_arm_y; /* 0x2105:5, Lever arm y, REAL32, rw, m, range [-5.0, 5.0] */
         float lever_arm_z; /* 0x2105:6, Lever arm z, REAL32, rw, m, range [-5.0, 5.0] */
         float filter_sample_period; /* 0x2105:7, Filter sample period, REAL32, rw, s, range [0.0001, 1.0] */
+        float filter_jerk_density_feather; /* 0x2105:8, Filter jerk density feather, REAL32, rw, rad^2/s^5, range [0.001, 1000000000000.0] */
+        float filter_jerk_density_tilt; /* 0x2105:9, Filter jerk density tilt, REAL32, rw, rad^2/s^5, range [0.001, 1000000000000.0] */
     } attitude_filter;
     struct od_oarangle_diagnostic_loopback { /* 0x5000 Diagnostic loopback */
         uint8_t unsigned8; /* 0x5000:1, Unsigned8, UNSIGNED8, rw, PDO */
