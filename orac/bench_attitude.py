@@ -118,20 +118,31 @@ def instructions(samples: int, seed: int) -> dict[str, Any]:
     """Instructions per update under callgrind (host -O2 build): ORAC's att_update vs a C q-method."""
     if shutil.which("valgrind") is None:
         return {"callgrind": "valgrind not installed"}
+    from orac.instruments import oarangle as inst
+    from tests.reference.attitude import cayley
+
     rng = np.random.default_rng(seed)
     obs = observations(rng, _rotations(rng, 0, 180, samples))
     text = "\n".join(" ".join(f"{v:.9g}" for v in row) for row in obs) + "\n"
+    # the recursive filter needs a sequence an oar could make: a sweep of +-50 deg at 0.55 Hz, 100 Hz samples
+    sweep = np.radians(50.0) * np.sin(2 * np.pi * 0.55 * np.arange(samples) / 100.0)
+    smooth = observations(rng, np.array([cayley(np.array([0.0, 0.0, np.tan(x / 2)])) for x in sweep]))
+    smooth_text = "\n".join(" ".join(f"{v:.9g}" for v in row) for row in smooth) + "\n"
+    spec = ",".join(str(x) for x in (*inst.FILTER_JERK_DENSITY, inst.FILTER_MAG_NOISE_UT,
+                                     inst.FILTER_ACC_NOISE_M_S2, 0.0, 0.25, 0.03, 0.01))  # fmt: skip
     out: dict[str, Any] = {}
     for label, extra, function in (
         ("orac", ["--fresh"], "att_update"),
         ("orac_tracking", [], "att_update"),
+        ("orac_filter", ["--filter", spec], "att_filter_update"),
         ("qmethod", ["--qmethod"], "qmethod"),
     ):
+        data = smooth_text if label == "orac_filter" else text
         with tempfile.TemporaryDirectory() as tmp:
             cg = Path(tmp) / "cg.out"
             subprocess.run(
                 ["valgrind", "--tool=callgrind", f"--callgrind-out-file={cg}", str(TOOL), *extra],
-                input=text,
+                input=data,
                 capture_output=True,
                 text=True,
                 check=True,
@@ -149,6 +160,10 @@ def instructions(samples: int, seed: int) -> dict[str, Any]:
     if out.get("orac_instructions_per_update") and out.get("qmethod_instructions_per_update"):
         out["orac_over_qmethod"] = round(
             out["orac_instructions_per_update"] / out["qmethod_instructions_per_update"], 3
+        )
+    if out.get("orac_filter_instructions_per_update") and out.get("qmethod_instructions_per_update"):
+        out["orac_filter_over_qmethod"] = round(
+            out["orac_filter_instructions_per_update"] / out["qmethod_instructions_per_update"], 3
         )
     return out
 

@@ -145,6 +145,7 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         float reading[3] = {(float)codes[3 * t] * lsb, (float)codes[3 * t + 1] * lsb, (float)codes[3 * t + 2] * lsb};
         att_calibrate(&app->calibration[t], reading, triad[t]);
     }
+    att_filter_settings filter_settings = app->filter_settings;
     if ((cfg->second_accelerometer_lever_ratio > 0.0f) && (app->inputs.read_second_accelerometer != NULL)) {
         int32_t second[3];
         if (app->inputs.read_second_accelerometer(app->inputs.context, second) == OARANGLE_INPUT_OK) {
@@ -154,6 +155,8 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
             float acc2[3];
             att_calibrate(&app->calibration[1], reading, acc2);
             att_two_accelerometer(triad[1], acc2, cfg->second_accelerometer_lever_ratio, triad[1]);
+            /* cancelled: the loom reading is now the boat's specific force, as if at the pin */
+            memset(filter_settings.lever_arm, 0, sizeof filter_settings.lever_arm);
         }
     }
     float loom_field = norm3f(triad[0]);
@@ -170,7 +173,7 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     memcpy(observation.accelerometer_rigger, triad[3], sizeof triad[3]);
     att_estimate *estimate = &app->last_estimate;
     int result = app->filtered
-                     ? att_filter_update(&app->filter, &app->filter_settings, &app->settings, &observation, estimate)
+                     ? att_filter_update(&app->filter, &filter_settings, &app->settings, &observation, estimate)
                      : att_update(&app->estimator, &app->settings, &observation, estimate);
     if (result != ATT_OK) {
         status |= OD_OARANGLE_OARANGLE_STATUS_SENSOR_ABSENT; /* no direction: not a measurement */
