@@ -515,7 +515,17 @@ def _angle_deg_of(r: np.ndarray) -> float:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="orac calibrate oarangle", description=__doc__.split("\n\n")[0])
-    p.add_argument("record", type=Path, help="12-orientation record CSV (e.g. sim/calibration/oarangle-1-12orient.csv)")
+    p.add_argument("record", type=Path, nargs="?", default=None,
+                   help="12-orientation record CSV (e.g. sim/calibration/oarangle-1-12orient.csv); omit with --live")
+    live = p.add_argument_group("live: record the 12 poses through the node (guided), then fit and store")
+    live.add_argument("--live", action="store_true", help="guide the 12 poses on the node at --node-id on --iface")
+    live.add_argument("--samples", type=int, default=50, help="samples per pose (default 50, one per SYNC)")
+    live.add_argument("--no-prompt", action="store_true",
+                      help="do not wait for Enter between poses (a rig that turns the cube by itself)")
+    live.add_argument("--external-sync", action="store_true",
+                      help="another SYNC producer is on the bus: do not send SYNC, wait for its samples")
+    live.add_argument("--save-record", type=Path, default=None, help="keep the raw record as CSV here")
+    live.add_argument("--no-write", action="store_true", help="with --live: fit and report, but do not write")
     p.add_argument(
         "--mount", type=Path, default=None,
         help="in-boat mounting-alignment record (e.g. sim/calibration/oarangle-1-mount.csv): fold the clusters' "
@@ -539,9 +549,20 @@ def main(argv: list[str] | None = None) -> int:
     def say(message: str) -> None:
         print(f"calibrate oarangle: {message}", file=sys.stderr if args.json else sys.stdout, flush=True)
 
+    if (args.record is None) == (not args.live):
+        print("calibrate oarangle: error: give a record file, or --live to record one through the node",
+              file=sys.stderr)
+        return 2
     try:
-        say(f"reading {args.record}: 12 still poses (thesis 4.10.2) of both clusters")
-        params, report = calibrate(read_record(args.record), args.mag_lsb, args.acc_lsb, args.id, say)
+        if args.live:
+            from orac.calibrate_oarangle_live import run_live
+
+            record = run_live(args, say)
+            args.write = args.write or not args.no_write
+        else:
+            say(f"reading {args.record}: 12 still poses (thesis 4.10.2) of both clusters")
+            record = read_record(args.record)
+        params, report = calibrate(record, args.mag_lsb, args.acc_lsb, args.id, say)
         if args.mount is not None:
             say(f"reading {args.mount}: the oar held still in {len(MOUNT_POSES)} known poses, the boat at rest")
             params, report["mount"] = align_mounts(

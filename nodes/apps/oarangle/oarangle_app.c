@@ -102,6 +102,23 @@ static float norm3f(const float v[3])
     return sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
+/* 0x2001: the raw codes of this sample (16-bit sensors: clipped to int16 only if a driver gave more) and a
+ * count of samples read, for the live bench calibration over SDO. */
+static void publish_raw(const int32_t codes[OARANGLE_AXES])
+{
+    struct od_oarangle_raw_sensor_codes *raw = &od_oarangle.ram.raw_sensor_codes;
+    int16_t *out[OARANGLE_AXES] = {
+        &raw->raw_loom_magnetometer_x,    &raw->raw_loom_magnetometer_y,    &raw->raw_loom_magnetometer_z,
+        &raw->raw_loom_accelerometer_x,   &raw->raw_loom_accelerometer_y,   &raw->raw_loom_accelerometer_z,
+        &raw->raw_rigger_magnetometer_x,  &raw->raw_rigger_magnetometer_y,  &raw->raw_rigger_magnetometer_z,
+        &raw->raw_rigger_accelerometer_x, &raw->raw_rigger_accelerometer_y, &raw->raw_rigger_accelerometer_z};
+    for (int i = 0; i < OARANGLE_AXES; i++) {
+        int32_t c = codes[i];
+        *out[i] = (int16_t)((c > INT16_MAX) ? INT16_MAX : ((c < INT16_MIN) ? INT16_MIN : c));
+    }
+    raw->raw_sample_count++;
+}
+
 static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx_time_us)
 {
     oarangle_app *app = context;
@@ -124,6 +141,7 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         app->err.sensor_absent++;
         return;
     }
+    publish_raw(codes);
     uint8_t faults = check_axes(app, codes);
     if (faults != 0u) {
         status |= faults;

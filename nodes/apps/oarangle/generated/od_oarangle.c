@@ -166,6 +166,19 @@ const struct od_oarangle_ram od_oarangle_defaults = {
     .oar_attitude_sample.residual = 0u, /* 0x2000:6 */
     .oar_attitude_sample.accelerometer_weight = 0u, /* 0x2000:7 */
     .oar_attitude_sample.loom_field_magnitude = 0u, /* 0x2000:8 */
+    .raw_sensor_codes.raw_loom_magnetometer_x = 0, /* 0x2001:1 */
+    .raw_sensor_codes.raw_loom_magnetometer_y = 0, /* 0x2001:2 */
+    .raw_sensor_codes.raw_loom_magnetometer_z = 0, /* 0x2001:3 */
+    .raw_sensor_codes.raw_loom_accelerometer_x = 0, /* 0x2001:4 */
+    .raw_sensor_codes.raw_loom_accelerometer_y = 0, /* 0x2001:5 */
+    .raw_sensor_codes.raw_loom_accelerometer_z = 0, /* 0x2001:6 */
+    .raw_sensor_codes.raw_rigger_magnetometer_x = 0, /* 0x2001:7 */
+    .raw_sensor_codes.raw_rigger_magnetometer_y = 0, /* 0x2001:8 */
+    .raw_sensor_codes.raw_rigger_magnetometer_z = 0, /* 0x2001:9 */
+    .raw_sensor_codes.raw_rigger_accelerometer_x = 0, /* 0x2001:10 */
+    .raw_sensor_codes.raw_rigger_accelerometer_y = 0, /* 0x2001:11 */
+    .raw_sensor_codes.raw_rigger_accelerometer_z = 0, /* 0x2001:12 */
+    .raw_sensor_codes.raw_sample_count = 0u, /* 0x2001:13 */
     .attitude_configuration.starboard = 0u, /* 0x2100:1 */
     .attitude_configuration.magnetometer_lsb = 0.009999999776482582f, /* 0x2100:2 */
     .attitude_configuration.accelerometer_lsb = 0.0011971008498221636f, /* 0x2100:3 */
@@ -260,6 +273,7 @@ const struct od_oarangle_constants od_oarangle_constants = {
     .tpdo3_communication_parameter_highest_sub_index_supported = 6u, /* 0x1802:0 */
     .tpdo4_communication_parameter_highest_sub_index_supported = 6u, /* 0x1803:0 */
     .oar_attitude_sample_highest_sub_index_supported = 8u, /* 0x2000:0 */
+    .raw_sensor_codes_highest_sub_index_supported = 0xDu, /* 0x2001:0 */
     .attitude_configuration_highest_sub_index_supported = 0xAu, /* 0x2100:0 */
     .loom_magnetometer_calibration_highest_sub_index_supported = 0xCu, /* 0x2101:0 */
     .loom_accelerometer_calibration_highest_sub_index_supported = 0xCu, /* 0x2102:0 */
@@ -720,6 +734,20 @@ static const co_od_entry entries[] = {
     {0x2000u, 6u, 0x06u /* UNSIGNED16 */, 2u, CO_OD_READABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.oar_attitude_sample.residual},
     {0x2000u, 7u, 0x06u /* UNSIGNED16 */, 2u, CO_OD_READABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.oar_attitude_sample.accelerometer_weight},
     {0x2000u, 8u, 0x06u /* UNSIGNED16 */, 2u, CO_OD_READABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.oar_attitude_sample.loom_field_magnitude},
+    {0x2001u, 0u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_CONSTANT, 0u, (void *)(uintptr_t)&od_oarangle_constants.raw_sensor_codes_highest_sub_index_supported},
+    {0x2001u, 1u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_loom_magnetometer_x},
+    {0x2001u, 2u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_loom_magnetometer_y},
+    {0x2001u, 3u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_loom_magnetometer_z},
+    {0x2001u, 4u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_loom_accelerometer_x},
+    {0x2001u, 5u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_loom_accelerometer_y},
+    {0x2001u, 6u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_loom_accelerometer_z},
+    {0x2001u, 7u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_rigger_magnetometer_x},
+    {0x2001u, 8u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_rigger_magnetometer_y},
+    {0x2001u, 9u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_rigger_magnetometer_z},
+    {0x2001u, 10u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_rigger_accelerometer_x},
+    {0x2001u, 11u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_rigger_accelerometer_y},
+    {0x2001u, 12u, 0x03u /* INTEGER16 */, 2u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_rigger_accelerometer_z},
+    {0x2001u, 13u, 0x07u /* UNSIGNED32 */, 4u, CO_OD_READABLE, 0u, &od_oarangle.ram.raw_sensor_codes.raw_sample_count},
     {0x2100u, 0u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_CONSTANT, 0u, (void *)(uintptr_t)&od_oarangle_constants.attitude_configuration_highest_sub_index_supported},
     {0x2100u, 1u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 1u, &od_oarangle.ram.attitude_configuration.starboard},
     {0x2100u, 2u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 2u, &od_oarangle.ram.attitude_configuration.magnetometer_lsb},
@@ -807,7 +835,7 @@ static const co_od_entry entries[] = {
 
 const co_od od_oarangle_dictionary = {
     entries,
-    259u,
+    273u,
     limits,
     &od_oarangle.ram,
     &od_oarangle_defaults,

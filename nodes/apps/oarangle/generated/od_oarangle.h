@@ -58,6 +58,21 @@ struct od_oarangle_ram {
         uint16_t accelerometer_weight; /* 0x2000:7, Accelerometer weight, UNSIGNED16, ro, x 0.0001 1, PDO */
         uint16_t loom_field_magnitude; /* 0x2000:8, Loom field magnitude, UNSIGNED16, ro, x 0.01 uT, PDO */
     } oar_attitude_sample;
+    struct od_oarangle_raw_sensor_codes { /* 0x2001 Raw sensor codes */
+        int16_t raw_loom_magnetometer_x; /* 0x2001:1, Raw loom magnetometer x, INTEGER16, ro, code */
+        int16_t raw_loom_magnetometer_y; /* 0x2001:2, Raw loom magnetometer y, INTEGER16, ro, code */
+        int16_t raw_loom_magnetometer_z; /* 0x2001:3, Raw loom magnetometer z, INTEGER16, ro, code */
+        int16_t raw_loom_accelerometer_x; /* 0x2001:4, Raw loom accelerometer x, INTEGER16, ro, code */
+        int16_t raw_loom_accelerometer_y; /* 0x2001:5, Raw loom accelerometer y, INTEGER16, ro, code */
+        int16_t raw_loom_accelerometer_z; /* 0x2001:6, Raw loom accelerometer z, INTEGER16, ro, code */
+        int16_t raw_rigger_magnetometer_x; /* 0x2001:7, Raw rigger magnetometer x, INTEGER16, ro, code */
+        int16_t raw_rigger_magnetometer_y; /* 0x2001:8, Raw rigger magnetometer y, INTEGER16, ro, code */
+        int16_t raw_rigger_magnetometer_z; /* 0x2001:9, Raw rigger magnetometer z, INTEGER16, ro, code */
+        int16_t raw_rigger_accelerometer_x; /* 0x2001:10, Raw rigger accelerometer x, INTEGER16, ro, code */
+        int16_t raw_rigger_accelerometer_y; /* 0x2001:11, Raw rigger accelerometer y, INTEGER16, ro, code */
+        int16_t raw_rigger_accelerometer_z; /* 0x2001:12, Raw rigger accelerometer z, INTEGER16, ro, code */
+        uint32_t raw_sample_count; /* 0x2001:13, Raw sample count, UNSIGNED32, ro, samples */
+    } raw_sensor_codes;
     struct od_oarangle_attitude_configuration { /* 0x2100 Attitude configuration */
         uint8_t starboard; /* 0x2100:1, Starboard, UNSIGNED8, rw, 1, range [0, 1] */
         float magnetometer_lsb; /* 0x2100:2, Magnetometer LSB, REAL32, rw, uT, range [1e-06, 10.0] */
@@ -167,6 +182,7 @@ struct od_oarangle_constants {
     uint8_t tpdo3_communication_parameter_highest_sub_index_supported; /* 0x1802:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t tpdo4_communication_parameter_highest_sub_index_supported; /* 0x1803:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t oar_attitude_sample_highest_sub_index_supported; /* 0x2000:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t raw_sensor_codes_highest_sub_index_supported; /* 0x2001:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t attitude_configuration_highest_sub_index_supported; /* 0x2100:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t loom_magnetometer_calibration_highest_sub_index_supported; /* 0x2101:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t loom_accelerometer_calibration_highest_sub_index_supported; /* 0x2102:0, Highest sub-index supported, UNSIGNED8, const */

@@ -1,0 +1,197 @@
+"""Live bench calibration of the oar attitude node: guide a person through the 12 poses of thesis 4.10.2.
+
+`orac calibrate oarangle --live` talks to the node over CANopen (SDO, python-canopen as the client): it
+starts the node, tells the person how to place the calibration cube for each pose, and on each reading
+sends one SYNC (the node samples on SYNC) and reads the sensors' raw codes of that sample (0x2001). Each
+pose is checked as it is recorded: every axis inside its range, the cube still (accelerometer spread),
+and gravity where that pose puts it; a pose that fails is explained and recorded again (interactive) or
+ends the run with the reason (``--no-prompt``). The record then goes to the same fit as a recorded file
+(``calibrate_oarangle.calibrate``), and can be kept as a CSV (``--save-record``) so nothing is lost.
+"""
+
+from __future__ import annotations
+
+import struct
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orac.calibrate_oarangle import (
+    ACC_LSB_M_S2,
+    CODE_MAX,
+    CODE_MIN,
+    POSE_TOLERANCE_DEG,
+    STILL_ACC_SD_M_S2,
+    TRIADS,
+    CalibrationError,
+    orientation_matrix,
+)
+
+RAW_INDEX = 0x2001  # protocol/nodes/oarangle.toml: subs 1-12 raw codes in TRIADS order, 13 the sample count
+RAW_COUNT_SUB = 13
+COLUMNS = tuple(f"{t}_{a}" for t in TRIADS for a in "xyz")
+SAMPLE_TIMEOUT_S = 1.0  # a node answers a SYNC within one sample period; this is 100 of them
+ATTEMPTS = 3  # per pose, interactive: then give up with the reason
+AXIS_NAMES = ("X", "Y", "Z")
+
+
+def pose_instructions(placement: int, turn: int) -> str:
+    """How to place the cube for pose (placement, turn): which enclosure axis points up and which along
+    the table's X edge (the rig's marked edge)."""
+    o = orientation_matrix(placement, turn)  # enclosure axes in the table frame (columns)
+
+    def axis_along(row: int) -> str:
+        j = int(np.argmax(np.abs(o[row])))
+        return ("+" if o[row, j] > 0 else "-") + AXIS_NAMES[j]
+
+    return f"enclosure {axis_along(2)} up, {axis_along(0)} along the rig's X edge"
+
+
+class LiveNode:
+    """The node's raw sensor codes over SDO, one sample per SYNC this tool sends."""
+
+    def __init__(self, node_id: int, channel: str = "vcan0", send_sync: bool = True) -> None:
+        import canopen
+
+        self._canopen = canopen
+        self.node_id, self.channel, self.send_sync = node_id, channel, send_sync
+        self.network = canopen.Network()
+        self.network.connect(interface="socketcan", channel=channel)
+        eds = Path(__file__).resolve().parent.parent / "protocol" / "eds" / "oarangle.eds"
+        self.node = self.network.add_node(node_id, str(eds))
+        try:
+            self._count()  # answers at all?
+        except canopen.SdoCommunicationError as exc:
+            self.close()
+            raise CalibrationError(f"oarangle node {node_id:#x} does not answer SDO on {channel}: {exc}") from None
+        self.node.nmt.state = "OPERATIONAL"  # it samples on SYNC only when operational
+
+    def _count(self) -> int:
+        return int(struct.unpack("<I", self.node.sdo.upload(RAW_INDEX, RAW_COUNT_SUB))[0])
+
+    def read(self) -> np.ndarray:
+        """One sample's 12 raw codes, in COLUMNS order."""
+        canopen = self._canopen
+        try:
+            before = self._count()
+            if self.send_sync:
+                self.network.sync.transmit()
+            deadline = time.monotonic() + SAMPLE_TIMEOUT_S
+            while self._count() == before:
+                if time.monotonic() > deadline:
+                    raise CalibrationError(
+                        f"oarangle node {self.node_id:#x} took no sample within {SAMPLE_TIMEOUT_S} s of "
+                        + ("this tool's SYNC" if self.send_sync else "waiting for the bus's SYNC")
+                        + ": is it connected to its sensors (and is a SYNC producer running, with --external-sync)?"
+                    )
+                time.sleep(0.001)
+            raw = [struct.unpack("<h", self.node.sdo.upload(RAW_INDEX, sub))[0] for sub in range(1, 13)]
+        except canopen.SdoAbortedError as exc:
+            raise CalibrationError(f"oarangle node {self.node_id:#x} refused the raw-code read: {exc}") from None
+        except canopen.SdoCommunicationError as exc:
+            raise CalibrationError(f"oarangle node {self.node_id:#x} stopped answering: {exc}") from None
+        return np.array(raw, dtype=float)
+
+    def close(self) -> None:
+        try:
+            self.node.nmt.state = "PRE-OPERATIONAL"  # back out of sampling: the bench session is over
+        except Exception as exc:  # on the way out of another error too: say it, do not mask that one
+            print(f"calibrate oarangle: could not return node {self.node_id:#x} to pre-operational: {exc}",
+                  file=sys.stderr)  # fmt: skip
+        self.network.disconnect()
+
+
+def check_pose(codes: np.ndarray, placement: int, turn: int, acc_lsb: float = ACC_LSB_M_S2) -> str | None:
+    """Why the readings of one pose cannot be used, or None: an axis at full scale, the cube moving, or
+    gravity not where this pose puts it (uncalibrated axes are within a few degrees of their nominal)."""
+    k = 4 * placement + turn + 1
+    if np.any(codes >= CODE_MAX) or np.any(codes <= CODE_MIN):
+        bad = [COLUMNS[j] for j in range(codes.shape[1]) if np.any(codes[:, j] >= CODE_MAX)
+               or np.any(codes[:, j] <= CODE_MIN)]  # fmt: skip
+        return f"pose {k}: {', '.join(bad)} at full scale (saturated or disconnected sensor)"
+    expected = orientation_matrix(placement, turn).T @ np.array([0.0, 0.0, 1.0])  # up, in the enclosure frame
+    for prefix in ("oar_acc", "rig_acc"):
+        j = COLUMNS.index(f"{prefix}_x")
+        acc = codes[:, j : j + 3] * acc_lsb
+        spread = float(acc.std(axis=0).max())
+        if spread > STILL_ACC_SD_M_S2:
+            return f"pose {k}: the cube moved ({prefix} spread {spread:.3f} m/s^2 > {STILL_ACC_SD_M_S2}); hold it still"
+        g = acc.mean(axis=0)
+        ang = float(np.degrees(np.arccos(np.clip(g @ expected / max(np.linalg.norm(g), 1e-9), -1, 1))))
+        if ang > POSE_TOLERANCE_DEG:
+            up = int(np.argmax(np.abs(g)))
+            found = ("+" if g[up] > 0 else "-") + AXIS_NAMES[up]
+            return (
+                f"pose {k}: gravity is {ang:.0f} deg from where this pose puts it (the cube's {found} is up); "
+                f"place it {pose_instructions(placement, turn)}"
+            )
+    return None
+
+
+def guided_record(
+    read: Callable[[], np.ndarray],
+    samples: int,
+    prompt: Callable[[str], None] | None,
+    say: Callable[[str], None],
+    acc_lsb: float = ACC_LSB_M_S2,
+) -> dict[str, np.ndarray]:
+    """The 12-pose record, one pose at a time: ``prompt`` waits for the person (None: no waiting, the
+    poses come in order), ``read`` gives one sample's 12 raw codes. CalibrationError when a pose cannot be
+    recorded (at once without a prompt; after ATTEMPTS tries with one)."""
+    cols: dict[str, list[np.ndarray]] = {c: [] for c in ("orientation", "placement", "turn", "sample", *COLUMNS)}
+    for k in range(12):
+        e, r = divmod(k, 4)
+        text = f"pose {k + 1} of 12: {pose_instructions(e, r)}"
+        for attempt in range(1, ATTEMPTS + 1):
+            if prompt is not None:
+                prompt(f"{text}; hold it still and press Enter")
+            else:
+                say(text)
+            codes = np.array([read() for _ in range(samples)])
+            problem = check_pose(codes, e, r, acc_lsb)
+            if problem is None:
+                break
+            if prompt is None or attempt == ATTEMPTS:
+                raise CalibrationError(problem + ("" if prompt is None else f" ({ATTEMPTS} attempts)"))
+            say(f"{problem}: recording pose {k + 1} again")
+        say(f"pose {k + 1} of 12 recorded ({samples} samples, still, gravity as expected)")
+        cols["orientation"].append(np.full(samples, k, dtype=float))
+        cols["placement"].append(np.full(samples, e, dtype=float))
+        cols["turn"].append(np.full(samples, r, dtype=float))
+        cols["sample"].append(np.arange(samples, dtype=float))
+        for j, c in enumerate(COLUMNS):
+            cols[c].append(codes[:, j])
+    return {c: np.concatenate(v) for c, v in cols.items()}
+
+
+def save_record(record: dict[str, np.ndarray], path: Path) -> None:
+    """The record as calibrate_oarangle.read_record reads it (and as the simulator writes it)."""
+    names = list(record)
+    data = np.column_stack([record[n] for n in names])
+    header = "# oarangle 12-orientation record (thesis 4.10.2), raw codes, recorded live by orac calibrate\n"
+    path.write_text(header + ",".join(names) + "\n" + "\n".join(",".join(f"{v:.0f}" for v in row) for row in data)
+                    + "\n")  # fmt: skip
+
+
+def run_live(args: Any, say: Callable[[str], None]) -> dict[str, np.ndarray]:
+    """The ``--live`` part of ``orac calibrate oarangle``: the record, recorded through the node."""
+    if args.samples < 5:
+        raise CalibrationError(f"--samples must be at least 5 per pose, not {args.samples}")
+    node = LiveNode(args.node_id, args.iface, send_sync=not args.external_sync)
+    try:
+        say(f"node {args.node_id:#x} on {args.iface} answers; {args.samples} samples per pose")
+
+        def ask(text: str) -> None:
+            input(f"calibrate oarangle: {text} ")
+
+        record = guided_record(node.read, args.samples, None if args.no_prompt else ask, say, args.acc_lsb)
+    finally:
+        node.close()
+    if args.save_record is not None:
+        save_record(record, args.save_record)
+        say(f"kept the raw record in {args.save_record}")
+    return record
