@@ -49,3 +49,20 @@ def test_unreadable_files_are_named(tmp_path: Path) -> None:
     bad.write_text("boat = \n")
     with pytest.raises(ConfigError, match="not valid TOML"):
         load(bad)
+
+
+def test_check_reports_the_bus_load_and_warns_above_60_percent(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from gateway import cli
+
+    single = tmp_path / "single.toml"
+    single.write_text('boat = "b"\n[[nodes]]\nkind = "seat"\ninstance = 1\nnode_id = 0x20\n')
+    assert cli.main(["--config", str(single), "--check"]) == 0
+    out = capsys.readouterr()
+    assert "CAN bus load" in out.out and "warning" not in out.err
+    crowded = tmp_path / "crowded.toml"
+    crowded.write_text('boat = "b"\nsample_rate_hz = 500\n' + "".join(
+        f'[[nodes]]\nkind = "oarangle"\ninstance = {i}\nnode_id = {0x40 + i}\n' for i in range(1, 9)))
+    assert cli.main(["--config", str(crowded), "--check"]) == 0
+    assert "above 60 %" in capsys.readouterr().err

@@ -1,0 +1,74 @@
+"""CAN bus load of whole crews at 100 Hz from the protocol tables, and the demo's recorded bus beside it.
+
+The calculation (protocol/busload.py) counts every frame a crew's nodes and the gateway put on the bus:
+SYNC, TIME, each node's TPDOs and heartbeat; nominal (no stuff bits) and with worst-case bit stuffing.
+DESIGN §10 asks for an eight within 60 % of a 1 Mbit/s bus. Given a recorded session (``--record``,
+a gateway's ``raw.log``), the frames counted there are printed beside the calculation for that boat.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections import Counter
+from pathlib import Path
+
+from protocol.busload import bus_load, crew_kinds
+
+CREWS = (("1x", 1, True), ("2x", 2, True), ("4-", 4, False), ("4x", 4, True), ("8+", 8, False))
+GOAL_PCT = 60.0
+
+
+def recorded_frames_per_s(raw_log: Path, sample_rate_hz: float = 100.0) -> tuple[float, dict[str, int]]:
+    """Frames per second in a candump -L log (timestamps may run slower than real time: the sample rate
+    and the SYNC count give the session's nominal length), and the count per CAN identifier class."""
+    classes: Counter[str] = Counter()
+    syncs = 0
+    for line in raw_log.read_text().splitlines():
+        parts = line.split()
+        if len(parts) < 3 or "#" not in parts[2]:
+            continue
+        can_id = int(parts[2].split("#")[0], 16)
+        cls = {0x080: "sync", 0x100: "time"}.get(can_id) or (
+            "heartbeat" if 0x700 <= can_id < 0x780 else "emcy" if 0x081 <= can_id < 0x100 else
+            "tpdo" if 0x180 <= can_id < 0x580 else "sdo/other")  # fmt: skip
+        classes[cls] += 1
+        syncs += cls == "sync"
+    seconds = syncs / sample_rate_hz if syncs else float("nan")
+    return sum(classes.values()) / seconds, dict(classes)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="orac bench bus", description=__doc__.split("\n\n")[0] if __doc__ else None)
+    p.add_argument("--rate", type=float, default=100.0, help="sample (SYNC) rate, Hz (default 100)")
+    p.add_argument("--heartbeat-ms", type=float, default=100.0, help="heartbeat period (default 100, the gateway's)")
+    p.add_argument("--record", type=Path, default=None, help="a recorded raw.log of a single (e.g. the demo's)")
+    args = p.parse_args(argv)
+    out: dict[str, object] = {}
+    print(f"bus load at {args.rate:g} Hz, heartbeats every {args.heartbeat_ms:g} ms, 1 Mbit/s "
+          f"(DESIGN goal for an eight: within {GOAL_PCT:g} %)")  # fmt: skip
+    for name, rowers, sculling in CREWS:
+        kinds = crew_kinds(rowers, sculling)
+        load = bus_load(kinds, args.rate, args.heartbeat_ms)
+        print(f"  {name:<3} {len(kinds):>3} nodes: {load.describe()}")
+        out[name] = {"nodes": len(kinds), "frames_per_s": round(load.frames_per_s, 1),
+                     "nominal_pct": round(load.nominal_pct, 2), "worst_pct": round(load.worst_pct, 2)}  # fmt: skip
+    if args.record is not None:
+        if not args.record.exists():
+            print(f"orac bench bus: {args.record}: no such recording", file=sys.stderr)
+            return 1
+        _fps, classes = recorded_frames_per_s(args.record, args.rate)
+        from protocol.generated import BY_KIND
+
+        calc = sum(len(BY_KIND[k].tpdos) for k in crew_kinds(1, True))
+        per_sync = classes.get("tpdo", 0) / max(classes.get("sync", 0), 1)
+        print(f"  recorded single ({args.record}): {per_sync:.2f} TPDOs per SYNC vs {calc} calculated; all frames "
+              f"{classes} (heartbeats and SDO run in wall time, SYNC may be slowed by --time-scale)")  # fmt: skip
+        out["recorded_single_tpdos_per_sync"] = round(per_sync, 3)
+    print(json.dumps(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

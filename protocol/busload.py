@@ -1,0 +1,77 @@
+"""CAN bus load of a boat's configuration, from the protocol tables (DESIGN §10: an eight, ~40 nodes, at
+100 Hz within 60 % of a 1 Mbit/s bus).
+
+Per SYNC period the bus carries the SYNC frame and every node's TPDOs (all transmission type 1: one per
+SYNC); besides, each node's heartbeat (1 byte, every ``heartbeat_ms``) and the gateway's TIME frame (6
+bytes, once a second). A classic CAN frame with an 11-bit identifier and n data bytes is 47 + 8n bits
+(SOF, identifier, RTR, IDE, r0, DLC, data, CRC and its delimiter, ACK, EOF, intermission); bit stuffing
+adds one bit after five equal ones among the 34 + 8n bits from SOF to the CRC, at most (33 + 8n) // 4.
+The nominal figure counts no stuff bits, the worst case the most there can be.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+from protocol.generated import BY_KIND
+
+TIME_PERIOD_S = 1.0  # the gateway's TIME producer (gateway/session.py)
+TIME_BYTES = 6
+HEARTBEAT_BYTES = 1
+SYNC_BYTES = 0
+
+
+def frame_bits(data_bytes: int, worst_case: bool = False) -> int:
+    """Bits on the wire of one classic CAN frame, 11-bit identifier (interframe space included)."""
+    if not 0 <= data_bytes <= 8:
+        raise ValueError(f"a classic CAN frame carries 0 to 8 data bytes, not {data_bytes}")
+    bits = 47 + 8 * data_bytes
+    return bits + ((33 + 8 * data_bytes) // 4 if worst_case else 0)
+
+
+@dataclass(frozen=True)
+class BusLoad:
+    frames_per_s: float
+    bits_per_s_nominal: float
+    bits_per_s_worst: float
+    bitrate: float
+
+    @property
+    def nominal_pct(self) -> float:
+        return 100.0 * self.bits_per_s_nominal / self.bitrate
+
+    @property
+    def worst_pct(self) -> float:
+        return 100.0 * self.bits_per_s_worst / self.bitrate
+
+    def describe(self) -> str:
+        return (f"{self.frames_per_s:,.0f} frames/s, {self.nominal_pct:.1f} % of {self.bitrate / 1e6:g} Mbit/s "
+                f"(worst-case bit stuffing {self.worst_pct:.1f} %)")  # fmt: skip
+
+
+def bus_load(kinds: Iterable[str], sample_rate_hz: float, heartbeat_ms: float = 100.0,
+             bitrate: float = 1e6) -> BusLoad:  # fmt: skip
+    """Load of one node of each entry of ``kinds`` (repeat a kind for several instances) sampling on SYNC
+    at ``sample_rate_hz``, with heartbeats every ``heartbeat_ms`` and the gateway's SYNC and TIME."""
+    if sample_rate_hz <= 0 or heartbeat_ms <= 0 or bitrate <= 0:
+        raise ValueError("sample rate, heartbeat period and bitrate must be positive")
+    frames: list[tuple[float, int]] = [(sample_rate_hz, SYNC_BYTES), (1.0 / TIME_PERIOD_S, TIME_BYTES)]
+    for kind in kinds:
+        if kind not in BY_KIND:
+            raise ValueError(f"unknown node kind {kind!r}; known: {', '.join(sorted(BY_KIND))}")
+        frames += [(sample_rate_hz, pdo.length) for pdo in BY_KIND[kind].tpdos]
+        frames.append((1000.0 / heartbeat_ms, HEARTBEAT_BYTES))
+    return BusLoad(
+        frames_per_s=sum(rate for rate, _n in frames),
+        bits_per_s_nominal=sum(rate * frame_bits(n) for rate, n in frames),
+        bits_per_s_worst=sum(rate * frame_bits(n, worst_case=True) for rate, n in frames),
+        bitrate=bitrate,
+    )
+
+
+def crew_kinds(rowers: int, sculling: bool) -> list[str]:
+    """The node kinds of a full crew: per rower a seat, a stretcher and a heart-rate node; per oar an oarlock
+    and an oar attitude node (two oars per sculler); one boat node."""
+    oars = rowers * (2 if sculling else 1)
+    return ["boat"] + ["seat", "stretcher", "hr"] * rowers + ["oarlock", "oarangle"] * oars
