@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 from pathlib import Path
 
@@ -20,7 +21,8 @@ def test_vcan_faults() -> None:
                        timeout=600, cwd=ROOT)
     print(r.stdout[-4000:])
     assert r.returncode == 0, r.stdout[-4000:] + r.stderr[-3000:]
-    assert "4 passed" in r.stdout
+    summary = r.stdout.strip().splitlines()[-1]  # every test ran on the bus: none skipped for want of vcan0
+    assert re.search(r"\b\d+ passed\b", summary) and "skipped" not in summary, summary
 
 
 def test_radio_cut_for_60_s_while_a_crew_streams(tmp_path: Path) -> None:
