@@ -116,6 +116,7 @@ function(orac_libraries variant)
         ports/host/host_loop.c
         ports/host/host_nv.c
         ports/host/host_port.c
+        ports/host/host_source.c
         ports/host/host_stimulus.c)
     target_include_directories(orac_port_host${variant} PUBLIC ports/host)
     target_link_libraries(orac_port_host${variant} PUBLIC orac_core${variant})

@@ -12,7 +12,7 @@
 #include "host_args.h"
 #include "host_loop.h"
 #include "host_port.h"
-#include "host_stimulus.h"
+#include "host_source.h"
 #include "boat_app.h"
 
 #define PROGRAM "orac-node-boat"
@@ -24,41 +24,11 @@
     "                    then one record per SYNC received while OPERATIONAL\n" \
     "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"
 
-typedef struct stimulus_source {
-    host_stimulus stimulus;
-    bool open;
-    bool exhausted;
-    bool verbose;
-    unsigned long records;
-    unsigned long malformed;
-} stimulus_source;
-
-static int next_record(stimulus_source *source, int32_t values[])
-{
-    if (!source->open || source->exhausted) {
-        return -1;
-    }
-    int result = host_stimulus_next_columns(&source->stimulus, values);
-    if (result == HOST_STIMULUS_OK) {
-        source->records++;
-        return 0;
-    }
-    if (result == HOST_STIMULUS_END) {
-        source->exhausted = true;
-        if (source->verbose) {
-            fprintf(stderr, PROGRAM ": stimulus exhausted after %lu records; samples now flagged sensor_absent\n",
-                    source->records);
-        }
-    } else {
-        source->malformed++; /* the reader has named file and line on stderr */
-    }
-    return -1;
-}
-
+/* One record: the three accelerometer codes, then the impeller pulse count. */
 static int read_stimulus(void *context, int32_t acc_codes[3], int32_t *pulses)
 {
     int32_t values[4];
-    if (next_record(context, values) != 0) {
+    if (!host_source_next(context, values)) {
         return BOAT_INPUT_ABSENT;
     }
     acc_codes[0] = values[0];
@@ -76,26 +46,19 @@ int main(int argc, char **argv)
         return parsed;
     }
 
-    static stimulus_source source; /* static: the line buffer stays off the stack */
-    source.verbose = args.verbose;
-    if (args.stimulus_path != NULL) {
-        static const char *const columns[] = {OD_BOAT_STIMULUS_COLUMN_ACC_X, OD_BOAT_STIMULUS_COLUMN_ACC_Y, OD_BOAT_STIMULUS_COLUMN_ACC_Z,
-                                              OD_BOAT_STIMULUS_COLUMN_IMPELLER_PULSES};
-        if (host_stimulus_open_columns(&source.stimulus, args.stimulus_path, columns,
-                                       (int)(sizeof columns / sizeof columns[0])) != HOST_STIMULUS_OK) {
-            return 1;
-        }
-        source.open = true;
+    static host_source source; /* static: the line buffer stays off the stack */
+    static const char *const columns[] = {OD_BOAT_STIMULUS_COLUMN_ACC_X, OD_BOAT_STIMULUS_COLUMN_ACC_Y,
+                                          OD_BOAT_STIMULUS_COLUMN_ACC_Z, OD_BOAT_STIMULUS_COLUMN_IMPELLER_PULSES};
+    if (host_source_open(&source, PROGRAM, args.stimulus_path, columns, (int)(sizeof columns / sizeof columns[0]),
+                         args.verbose) != HOST_STIMULUS_OK) {
+        return 1;
     }
 
     static host_port host;
-    char message[160];
-    if (host_can_open(&host.can, args.interface, message, sizeof message) != CO_OK) {
-        fprintf(stderr, PROGRAM ": %s\n", message);
+    co_port port;
+    if (host_node_open(&host, &args, PROGRAM, &port) != CO_OK) {
         return 1;
     }
-    host.nv.path = args.nv_path;
-    co_port port = host_port_interface(&host);
     boat_inputs inputs = {.context = &source, .read = read_stimulus};
     static boat_app app;
     if (boat_app_init(&app, &port, &inputs, args.node_id) != CO_OK) {
@@ -110,7 +73,7 @@ int main(int argc, char **argv)
                 source.records, source.malformed, (unsigned)app.err.sensor_absent, (unsigned)app.err.accel_fault,
                 (unsigned)app.err.impeller_stopped, (unsigned)app.err.pulse_missing);
     }
-    host_stimulus_close(&source.stimulus);
+    host_source_close(&source);
     host_can_close(&host.can);
     return status;
 }

@@ -12,7 +12,7 @@
 #include "host_args.h"
 #include "host_loop.h"
 #include "host_port.h"
-#include "host_stimulus.h"
+#include "host_source.h"
 #include "hr_app.h"
 
 #define PROGRAM "orac-node-hr"
@@ -23,41 +23,11 @@
     "                    then one record per SYNC received while OPERATIONAL\n" \
     "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"
 
-typedef struct stimulus_source {
-    host_stimulus stimulus;
-    bool open;
-    bool exhausted;
-    bool verbose;
-    unsigned long records;
-    unsigned long malformed;
-} stimulus_source;
-
-static int next_record(stimulus_source *source, int32_t values[])
-{
-    if (!source->open || source->exhausted) {
-        return -1;
-    }
-    int result = host_stimulus_next_columns(&source->stimulus, values);
-    if (result == HOST_STIMULUS_OK) {
-        source->records++;
-        return 0;
-    }
-    if (result == HOST_STIMULUS_END) {
-        source->exhausted = true;
-        if (source->verbose) {
-            fprintf(stderr, PROGRAM ": stimulus exhausted after %lu records; samples now flagged sensor_absent\n",
-                    source->records);
-        }
-    } else {
-        source->malformed++; /* the reader has named file and line on stderr */
-    }
-    return -1;
-}
-
+/* One record: the beat count, then the age of the last beat. */
 static int read_stimulus(void *context, int32_t *beat_count, int32_t *last_beat_age_us)
 {
     int32_t values[2];
-    if (next_record(context, values) != 0) {
+    if (!host_source_next(context, values)) {
         return HR_INPUT_ABSENT;
     }
     *beat_count = values[0];
@@ -73,25 +43,18 @@ int main(int argc, char **argv)
         return parsed;
     }
 
-    static stimulus_source source; /* static: the line buffer stays off the stack */
-    source.verbose = args.verbose;
-    if (args.stimulus_path != NULL) {
-        static const char *const columns[] = {OD_HR_STIMULUS_COLUMN_BEAT_COUNT, OD_HR_STIMULUS_COLUMN_LAST_BEAT_AGE_US};
-        if (host_stimulus_open_columns(&source.stimulus, args.stimulus_path, columns,
-                                       (int)(sizeof columns / sizeof columns[0])) != HOST_STIMULUS_OK) {
-            return 1;
-        }
-        source.open = true;
+    static host_source source; /* static: the line buffer stays off the stack */
+    static const char *const columns[] = {OD_HR_STIMULUS_COLUMN_BEAT_COUNT, OD_HR_STIMULUS_COLUMN_LAST_BEAT_AGE_US};
+    if (host_source_open(&source, PROGRAM, args.stimulus_path, columns, (int)(sizeof columns / sizeof columns[0]),
+                         args.verbose) != HOST_STIMULUS_OK) {
+        return 1;
     }
 
     static host_port host;
-    char message[160];
-    if (host_can_open(&host.can, args.interface, message, sizeof message) != CO_OK) {
-        fprintf(stderr, PROGRAM ": %s\n", message);
+    co_port port;
+    if (host_node_open(&host, &args, PROGRAM, &port) != CO_OK) {
         return 1;
     }
-    host.nv.path = args.nv_path;
-    co_port port = host_port_interface(&host);
     hr_inputs inputs = {.context = &source, .read = read_stimulus};
     static hr_app app;
     if (hr_app_init(&app, &port, &inputs, args.node_id) != CO_OK) {
@@ -103,7 +66,7 @@ int main(int argc, char **argv)
         fprintf(stderr, PROGRAM ": %lu stimulus records used, %lu malformed, %u samples without reading\n",
                 source.records, source.malformed, (unsigned)app.err.sensor_absent);
     }
-    host_stimulus_close(&source.stimulus);
+    host_source_close(&source);
     host_can_close(&host.can);
     return status;
 }

@@ -12,7 +12,7 @@
 #include "host_args.h"
 #include "host_loop.h"
 #include "host_port.h"
-#include "host_stimulus.h"
+#include "host_source.h"
 #include "oarangle_app.h"
 
 #define PROGRAM "orac-node-oarangle"
@@ -24,36 +24,9 @@
     "                    then one record per SYNC received while OPERATIONAL\n" \
     "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"
 
-typedef struct axes_source {
-    host_stimulus stimulus;
-    bool open;
-    bool exhausted;
-    bool verbose;
-    unsigned long records;
-    unsigned long malformed;
-} axes_source;
-
 static int read_axes(void *context, int32_t codes[OARANGLE_AXES])
 {
-    axes_source *source = context;
-    if (!source->open || source->exhausted) {
-        return OARANGLE_INPUT_ABSENT;
-    }
-    int result = host_stimulus_next_columns(&source->stimulus, codes);
-    if (result == HOST_STIMULUS_OK) {
-        source->records++;
-        return OARANGLE_INPUT_OK;
-    }
-    if (result == HOST_STIMULUS_END) {
-        source->exhausted = true;
-        if (source->verbose) {
-            fprintf(stderr, PROGRAM ": stimulus exhausted after %lu records; samples now flagged sensor_absent\n",
-                    source->records);
-        }
-    } else {
-        source->malformed++; /* the reader has named file and line on stderr */
-    }
-    return OARANGLE_INPUT_ABSENT;
+    return host_source_next(context, codes) ? OARANGLE_INPUT_OK : OARANGLE_INPUT_ABSENT;
 }
 
 int main(int argc, char **argv)
@@ -64,31 +37,24 @@ int main(int argc, char **argv)
         return parsed;
     }
 
-    static axes_source source; /* static: the line buffer stays off the stack */
-    source.verbose = args.verbose;
-    if (args.stimulus_path != NULL) {
-        static const char *const columns[OARANGLE_AXES] = {
-            OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_X, OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_Y,
-            OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_Z, OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC_X,
-            OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC_Y, OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC_Z,
-            OD_OARANGLE_STIMULUS_COLUMN_RIG_MAG_X, OD_OARANGLE_STIMULUS_COLUMN_RIG_MAG_Y,
-            OD_OARANGLE_STIMULUS_COLUMN_RIG_MAG_Z, OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_X,
-            OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_Y, OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_Z};
-        if (host_stimulus_open_columns(&source.stimulus, args.stimulus_path, columns, OARANGLE_AXES) !=
-            HOST_STIMULUS_OK) {
-            return 1;
-        }
-        source.open = true;
+    static host_source source; /* static: the line buffer stays off the stack */
+    static const char *const columns[OARANGLE_AXES] = {
+        OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_X, OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_Y,
+        OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_Z, OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC_X,
+        OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC_Y, OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC_Z,
+        OD_OARANGLE_STIMULUS_COLUMN_RIG_MAG_X, OD_OARANGLE_STIMULUS_COLUMN_RIG_MAG_Y,
+        OD_OARANGLE_STIMULUS_COLUMN_RIG_MAG_Z, OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_X,
+        OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_Y, OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_Z};
+    if (host_source_open(&source, PROGRAM, args.stimulus_path, columns, OARANGLE_AXES, args.verbose) !=
+        HOST_STIMULUS_OK) {
+        return 1;
     }
 
     static host_port host;
-    char message[160];
-    if (host_can_open(&host.can, args.interface, message, sizeof message) != CO_OK) {
-        fprintf(stderr, PROGRAM ": %s\n", message);
+    co_port port;
+    if (host_node_open(&host, &args, PROGRAM, &port) != CO_OK) {
         return 1;
     }
-    host.nv.path = args.nv_path;
-    co_port port = host_port_interface(&host);
     oarangle_inputs inputs = {.context = &source, .read_axes = read_axes, .read_second_accelerometer = NULL};
     static oarangle_app app;
     if (oarangle_app_init(&app, &port, &inputs, args.node_id) != CO_OK) {
@@ -100,7 +66,7 @@ int main(int argc, char **argv)
         fprintf(stderr, PROGRAM ": %lu stimulus records used, %lu malformed, %u samples without reading\n",
                 source.records, source.malformed, (unsigned)app.err.sensor_absent);
     }
-    host_stimulus_close(&source.stimulus);
+    host_source_close(&source);
     host_can_close(&host.can);
     return status;
 }

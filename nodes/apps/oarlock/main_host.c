@@ -14,7 +14,7 @@
 #include "host_args.h"
 #include "host_loop.h"
 #include "host_port.h"
-#include "host_stimulus.h"
+#include "host_source.h"
 #include "oarlock_app.h"
 
 #define PROGRAM "orac-node-oarlock"
@@ -26,15 +26,10 @@
     "  --nv FILE         non-volatile storage file (store/restore)\n"
 
 typedef struct bridge_source {
-    host_stimulus stimulus;
-    bool open;
+    host_source input;
     bool has_sweep;
-    bool exhausted;
-    bool verbose;
     bool record_valid; /* the record of this SYNC was read (by read_bridge) */
     int32_t values[2];
-    unsigned long records;
-    unsigned long malformed;
 } bridge_source;
 
 static int read_bridge(void *context, int32_t *codes, uint32_t capacity, uint32_t *count)
@@ -42,27 +37,13 @@ static int read_bridge(void *context, int32_t *codes, uint32_t capacity, uint32_
     bridge_source *source = context;
     source->record_valid = false;
     *count = 0;
-    if (!source->open || source->exhausted || (capacity < 1u)) {
+    if ((capacity < 1u) || !host_source_next(&source->input, source->values)) {
         return OARLOCK_INPUT_ABSENT;
     }
-    int result = host_stimulus_next_columns(&source->stimulus, source->values);
-    if (result == HOST_STIMULUS_OK) {
-        source->records++;
-        source->record_valid = true;
-        codes[0] = source->values[0];
-        *count = 1;
-        return OARLOCK_INPUT_OK;
-    }
-    if (result == HOST_STIMULUS_END) {
-        source->exhausted = true;
-        if (source->verbose) {
-            fprintf(stderr, PROGRAM ": stimulus exhausted after %lu records; samples now flagged sensor_absent\n",
-                    source->records);
-        }
-    } else {
-        source->malformed++; /* the reader has named file and line on stderr */
-    }
-    return OARLOCK_INPUT_ABSENT;
+    source->record_valid = true;
+    codes[0] = source->values[0];
+    *count = 1;
+    return OARLOCK_INPUT_OK;
 }
 
 /* The sweep code of the record read_bridge took this SYNC (called after it). */
@@ -85,29 +66,22 @@ int main(int argc, char **argv)
     }
 
     static bridge_source source; /* static: the line buffer stays off the stack */
-    source.verbose = args.verbose;
-    if (args.stimulus_path != NULL) {
-        /* a file without the sweep column is fine: try both, then the bridge alone */
-        static const char *const both[] = {OD_OARLOCK_STIMULUS_COLUMN_BRIDGE_CODE,
-                                           OD_OARLOCK_STIMULUS_COLUMN_SWEEP_CODE};
-        if (host_stimulus_open_columns(&source.stimulus, args.stimulus_path, both, 2) == HOST_STIMULUS_OK) {
-            source.has_sweep = true;
-        } else if (host_stimulus_open_columns(&source.stimulus, args.stimulus_path, both, 1) != HOST_STIMULUS_OK) {
-            return 1;
-        } else if (args.verbose) {
-            fprintf(stderr, PROGRAM ": no sweep_code column; sweep flagged sweep_absent\n");
-        }
-        source.open = true;
+    /* a file without the sweep column is fine: try both, then the bridge alone */
+    static const char *const both[] = {OD_OARLOCK_STIMULUS_COLUMN_BRIDGE_CODE, OD_OARLOCK_STIMULUS_COLUMN_SWEEP_CODE};
+    if (host_source_open(&source.input, PROGRAM, args.stimulus_path, both, 2, args.verbose) == HOST_STIMULUS_OK) {
+        source.has_sweep = source.input.open;
+    } else if (host_source_open(&source.input, PROGRAM, args.stimulus_path, both, 1, args.verbose) !=
+               HOST_STIMULUS_OK) {
+        return 1;
+    } else if (args.verbose) {
+        fprintf(stderr, PROGRAM ": no sweep_code column; sweep flagged sweep_absent\n");
     }
 
     static host_port host;
-    char message[160];
-    if (host_can_open(&host.can, args.interface, message, sizeof message) != CO_OK) {
-        fprintf(stderr, PROGRAM ": %s\n", message);
+    co_port port;
+    if (host_node_open(&host, &args, PROGRAM, &port) != CO_OK) {
         return 1;
     }
-    host.nv.path = args.nv_path;
-    co_port port = host_port_interface(&host);
     oarlock_inputs inputs = {.context = &source, .read_bridge = read_bridge, .read_sweep = read_sweep};
     static oarlock_app app;
     if (oarlock_app_init(&app, &port, &inputs, args.node_id) != CO_OK) {
@@ -119,10 +93,11 @@ int main(int argc, char **argv)
         fprintf(stderr,
                 PROGRAM ": %lu stimulus records used, %lu malformed; %u without reading, %u saturated, "
                         "%u out of range, %u tares done, %u refused\n",
-                source.records, source.malformed, (unsigned)app.err.sensor_absent, (unsigned)app.err.saturated,
-                (unsigned)app.err.out_of_range, (unsigned)app.err.tare_done, (unsigned)app.err.tare_refused);
+                source.input.records, source.input.malformed, (unsigned)app.err.sensor_absent,
+                (unsigned)app.err.saturated, (unsigned)app.err.out_of_range, (unsigned)app.err.tare_done,
+                (unsigned)app.err.tare_refused);
     }
-    host_stimulus_close(&source.stimulus);
+    host_source_close(&source.input);
     host_can_close(&host.can);
     return status;
 }
