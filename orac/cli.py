@@ -84,6 +84,7 @@ def build_parser() -> argparse.ArgumentParser:
         ("squad", _cmd_squad, "make or show a squad's keys, certificates and access rules"),
         ("sessions", _cmd_sessions, "list, export (CSV, Parquet) and re-process recorded sessions"),
         ("replay", _cmd_replay, "play a recorded raw CAN log back onto a bus"),
+        ("dashboard", _cmd_dashboard, "serve the coach's live web dashboard over a shore store"),
     ):
         p = sub.add_parser(name, help=text, add_help=False)
         p.add_argument("rest", nargs=argparse.REMAINDER)
@@ -140,9 +141,13 @@ def _cmd_replay(args: argparse.Namespace) -> int:
     return _module_main("orac.replay", list(args.rest))
 
 
+def _cmd_dashboard(args: argparse.Namespace) -> int:
+    return _module_main("shore.dashboard", list(args.rest))
+
+
 PASS_THROUGH: dict[str, Callable[[argparse.Namespace], int]] = {
     "sim": _cmd_sim, "gateway": _cmd_gateway, "shore": _cmd_shore, "calibrate": _cmd_calibrate, "bench": _cmd_bench,
-    "squad": _cmd_squad, "sessions": _cmd_sessions, "replay": _cmd_replay,
+    "squad": _cmd_squad, "sessions": _cmd_sessions, "replay": _cmd_replay, "dashboard": _cmd_dashboard,
 }
 
 
