@@ -143,6 +143,10 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     }
     for kind in sorted({n.kind for n in run_nodes}):
         result.update(INSTRUMENTS[kind].evaluate(shore_dir, sim_dir, manifest))
+    if {"oarangle", "oarlock"} <= {n.kind for n in run_nodes}:
+        from orac.instruments import strokes
+
+        result.update(strokes.evaluate(shore_dir, sim_dir, manifest))
     return result
 
 
@@ -173,6 +177,10 @@ def _human(result: dict[str, Any]) -> str:
         lines.insert(-1, f"  pin force RMS error {result['pin_force_rms_error_pct_fs']:.2f} % of full scale; stretcher "
                      f"{result.get('stretcher_force_rms_error_pct_fs', nan):.2f} %, centre of force "
                      f"{result.get('stretcher_cof_rms_error_mm', nan):.2f} mm")  # fmt: skip
+    if "stroke_work_error_pct_worst" in result:
+        mean, worst = result["stroke_work_error_pct_mean"], result["stroke_work_error_pct_worst"]
+        lines.insert(-1, f"  work per stroke (pin force x oar angle, shore/strokes.py) against truth: mean "
+                     f"{mean:+.2f} %, worst {worst:+.2f} % over {result['stroke_work_strokes_judged']} strokes")  # fmt: skip
     if "boat_velocity_rms_error_m_s" in result:
         lines.insert(-1, f"  boat velocity RMS error {result['boat_velocity_rms_error_m_s']:.3f} m/s "
                      f"(impeller alone {result.get('boat_velocity_rms_error_impeller_only_m_s', nan):.3f}), distance "

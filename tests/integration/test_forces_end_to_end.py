@@ -22,3 +22,13 @@ def test_demo_reports_force_errors_within_budget(demo: dict[str, Any]) -> None:
     assert summary["pin_force_rms_error_pct_fs"] < 1.0
     assert summary["stretcher_cof_rms_error_mm"] < 5.0
     assert summary["stretcher_force_rms_error_pct_fs"] < 1.0
+
+
+def test_work_per_stroke_against_truth(demo: dict[str, Any]) -> None:
+    """DESIGN §10: power within ±2 % of simulated truth (commercial systems: -8 % to -48 %, Holt 2021).
+    Shore's work per stroke (moment arm x pin force over the oar angle, both from the nodes) against the
+    simulator's handle power over the drive. Measured (21 s demo): mean -0.35 %, worst -0.84 %, 20 strokes."""
+    print(f"\nwork per stroke: mean {demo['stroke_work_error_pct_mean']:+.2f} %, worst "
+          f"{demo['stroke_work_error_pct_worst']:+.2f} % over {demo['stroke_work_strokes_judged']} strokes")
+    assert demo["stroke_work_strokes_judged"] >= 16  # ~9.5 strokes per oar after the 2 s start
+    assert abs(demo["stroke_work_error_pct_worst"]) < 2.0

@@ -1,0 +1,75 @@
+"""Per-stroke power in the demo: what shore computes from the nodes' pin force and oar angle
+(shore/strokes.py) against the simulator's truth (DESIGN §10: within ±2 % of simulated truth).
+
+Truth per stroke is the handle power the simulator integrates over the drive (catch to finish of the
+truth's sweep): the work the rower puts into the oar. Measured is the moment arm (from the boat's rig in
+the manifest) times the integral of the oarlock node's pin force over the oar attitude node's sweep.
+Strokes are matched by their catch time (within 0.1 s); the first SETTLE_S are the attitude filter's start.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shore import strokes as st
+from shore.subscriber import load_samples
+from sim.output import Manifest, read_truth
+
+SETTLE_S = 2.0  # orac.instruments.oarangle.SETTLE_S: the attitude filter's start transient
+MATCH_S = 0.1
+
+
+def _series(shore_dir: Path, node: str, key: str, n: int) -> np.ndarray:
+    out = np.full(n, np.nan)
+    for r in load_samples(shore_dir, node):
+        seq = int(r["seq"]) - 1
+        if 0 <= seq < n and r.get("valid") and key in r["values"]:
+            out[seq] = float(r["values"][key])
+    return out
+
+
+def _arm(manifest: Manifest) -> float:
+    rig = manifest.parameters.get("rigging", {})
+    if "oar_length_m" in rig and "inboard_m" in rig:
+        return st.handle_moment_arm_m(float(rig["oar_length_m"]), float(rig["inboard_m"]),
+                                      float(rig.get("hand_from_end_m", 0.06)),
+                                      float(rig.get("blade_centre_from_tip_m", 0.22)))  # fmt: skip
+    return st.DEFAULT_MOMENT_ARM_M
+
+
+def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
+    n, fs = manifest.n_samples, float(manifest.sample_rate_hz)
+    truth, _u, _ = read_truth(sim_dir / "truth.parquet")
+    t = np.arange(n) / fs
+    arm = _arm(manifest)
+    errors: list[float] = []
+    out: dict[str, Any] = {}
+    oars = sorted(int(node.instance) for node in manifest.nodes if node.kind == "oarangle")
+    for o in oars:
+        if not (shore_dir / f"oarangle{o}.jsonl").exists() or not (shore_dir / f"oarlock{o}.jsonl").exists():
+            continue
+        measured = st.strokes(t, _series(shore_dir, f"oarangle{o}", "sweep", n),
+                              _series(shore_dir, f"oarlock{o}", "pin_force", n), moment_arm_m=arm)  # fmt: skip
+        true_sweep = np.asarray(truth[f"oar{o}_sweep_deg"][:n], dtype=float)
+        power = np.asarray(truth[f"oar{o}_handle_power_w"][:n], dtype=float)
+        reference = st.strokes(t, true_sweep, np.asarray(truth[f"oarlock{o}_pin_force_n"][:n], dtype=float),
+                               moment_arm_m=arm)  # fmt: skip
+        for s in measured:
+            if not s.complete or s.t_catch_s < SETTLE_S:
+                continue
+            ref = [r for r in reference if r.complete and abs(r.t_catch_s - s.t_catch_s) < MATCH_S]
+            if not ref:
+                continue
+            i0, i1 = ref[0].i_catch, ref[0].i_finish
+            true_work = float(np.trapezoid(power[i0 : i1 + 1], dx=1.0 / fs))
+            errors.append(100.0 * (s.work_j - true_work) / true_work)
+        out[f"oar{o}_strokes"] = sum(1 for s in measured if s.complete)
+    if errors:
+        e = np.array(errors)
+        out["stroke_work_error_pct_mean"] = round(float(e.mean()), 3)
+        out["stroke_work_error_pct_worst"] = round(float(e[np.argmax(np.abs(e))]), 3)
+        out["stroke_work_strokes_judged"] = len(errors)
+    return out
