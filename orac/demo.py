@@ -171,8 +171,10 @@ def _human(result: dict[str, Any]) -> str:
         f"  encoder: worst raw reading {result.get('seat_encoder_max_error_counts', float('nan')):.2f} counts "
         "from truth",
         f"  recording: {result['recording']}",
+        f"  strokes and curves in the browser: orac dashboard --store {result['shore']}",
     ]
     nan = float("nan")
+    lines, tail = lines[:-1], lines[-1]
     if "pin_force_rms_error_pct_fs" in result:
         lines.insert(-1, f"  pin force RMS error {result['pin_force_rms_error_pct_fs']:.2f} % of full scale; stretcher "
                      f"{result.get('stretcher_force_rms_error_pct_fs', nan):.2f} %, centre of force "
@@ -195,7 +197,7 @@ def _human(result: dict[str, Any]) -> str:
         bench, bare = angles("bench_only_"), angles("uncalibrated_")
         lines.insert(-1, f"  oar angles RMS error sweep/tilt/feather {angles('')} deg (bench calibration, no "
                      f"mounting alignment {bench}; uncalibrated {bare})")  # fmt: skip
-    return "\n".join(lines)
+    return "\n".join([*lines, tail])
 
 
 def main(args: argparse.Namespace) -> int:
