@@ -40,7 +40,13 @@ CREATE TABLE IF NOT EXISTS samples (
     valid INTEGER NOT NULL, payload TEXT NOT NULL, PRIMARY KEY (node, seq)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS syncs (seq INTEGER PRIMARY KEY, sync_counter INTEGER NOT NULL, t REAL NOT NULL);
 CREATE TABLE IF NOT EXISTS events (t REAL NOT NULL, kind TEXT NOT NULL, node TEXT NOT NULL, detail TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS keysets (id INTEGER PRIMARY KEY, node TEXT NOT NULL, keys TEXT NOT NULL);
 """
+# How ``samples.payload`` is written (meta ``payload_format``). 1: the whole published payload as JSON (~275
+# bytes a row). 2: only what the row's columns do not hold: ``[keyset, [values...]]`` or ``[keyset, [values...],
+# [missing...]]``, the value names once per node in ``keysets`` and the session in ``meta`` (~4x smaller).
+# SessionReader gives the same payload for both; a session first written as 1 stays 1 when appended to.
+PAYLOAD_FORMAT = 2
 
 
 def sample_payload(rec: Record, node: str, session: str) -> dict[str, Any]:
@@ -91,7 +97,14 @@ class Recorder:
         self._db.execute("PRAGMA synchronous=NORMAL")
         self._db.executescript(SCHEMA)
         self._db.execute("BEGIN")
-        base = {"session": session, "nodes": json.dumps(nodes), "started": str(time.time())}
+        fmt = self._db.execute("SELECT value FROM meta WHERE key = 'payload_format'").fetchone()
+        has_rows = self._db.execute("SELECT 1 FROM samples LIMIT 1").fetchone() is not None
+        self._format = int(fmt[0]) if fmt else (1 if has_rows else PAYLOAD_FORMAT)
+        self._keysets: dict[tuple[str, tuple[str, ...]], int] = {
+            (node, tuple(json.loads(keys))): kid for kid, node, keys in self._db.execute("SELECT * FROM keysets")
+        }
+        base = {"session": session, "nodes": json.dumps(nodes), "started": str(time.time()),
+                "payload_format": str(self._format)}  # fmt: skip
         for k, v in {**base, **{k: json.dumps(v) for k, v in (meta or {}).items()}}.items():
             self._db.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (k, v))
         self._sync_interval_s = sync_interval_s
@@ -111,11 +124,25 @@ class Recorder:
         out = []
         for node in self.nodes:
             payload = sample_payload(rec, node, self.session)
+            stored = payload if self._format == 1 else self._compact(node, payload)
             self._db.execute("INSERT OR REPLACE INTO samples VALUES (?, ?, ?, ?, ?, ?)",
                              (node, rec.sequence, rec.sync_counter, rec.sync_time_s, int(payload["valid"]),
-                              json.dumps(payload, separators=(",", ":"))))
+                              json.dumps(stored, separators=(",", ":"))))
             out.append((node, payload))
         return out
+
+    def _compact(self, node: str, payload: dict[str, Any]) -> list[Any]:
+        values: dict[str, Any] = payload["values"]
+        keys = tuple(values)
+        kid = self._keysets.get((node, keys))
+        if kid is None:
+            kid = len(self._keysets) + 1
+            self._db.execute("INSERT INTO keysets VALUES (?, ?, ?)", (kid, node, json.dumps(list(keys))))
+            self._keysets[(node, keys)] = kid
+        row: list[Any] = [kid, list(values.values())]
+        if payload["missing"]:
+            row.append(payload["missing"])
+        return row
 
     def event(self, ev: Event) -> None:
         self._db.execute("INSERT INTO events VALUES (?, ?, ?, ?)", (ev.t, ev.kind, ev.node, ev.detail))
@@ -169,11 +196,27 @@ class SessionReader:
         return list(json.loads(self.meta().get("nodes", "[]")))
 
     def samples(self, node: str, first: int = 1, last: int | None = None) -> Iterator[dict[str, Any]]:
+        """The node's samples, seq first..last, each the payload that was published (either format)."""
         hi = last if last is not None else 1 << 62
-        for (payload,) in self._db.execute(
-            "SELECT payload FROM samples WHERE node = ? AND seq BETWEEN ? AND ? ORDER BY seq", (node, first, hi)
-        ):
-            yield json.loads(payload)
+        meta = self.meta()
+        compact = int(meta.get("payload_format", "1")) >= 2
+        session = meta.get("session", self.directory.name)
+        keysets: dict[int, list[str]] = {}
+        rows = self._db.execute(
+            "SELECT seq, sync_counter, t, valid, payload FROM samples WHERE node = ? AND seq BETWEEN ? AND ? "
+            "ORDER BY seq", (node, first, hi)
+        )  # fmt: skip
+        for seq, counter, t, valid, payload in rows:
+            if not compact:
+                yield json.loads(payload)
+                continue
+            row = json.loads(payload)
+            kid = int(row[0])
+            if kid not in keysets:  # new ones appear while a session is being written: look again
+                keysets.update((int(i), json.loads(k)) for i, k in self._db.execute("SELECT id, keys FROM keysets"))
+            yield {"seq": seq, "sync_counter": counter, "t": t, "valid": bool(valid),
+                   "missing": row[2] if len(row) > 2 else [], "values": dict(zip(keysets[kid], row[1], strict=True)),
+                   "session": session}  # fmt: skip
 
     def count(self, node: str | None = None) -> int:
         if node is None:

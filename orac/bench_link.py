@@ -119,6 +119,17 @@ def main(argv: list[str] | None = None) -> int:
               f" recording {r['recording_mb_per_hour']:7.1f} MB/h")
     print(f"  eight vs single: {eight['cpu_ms_per_stream_s'] / single['cpu_ms_per_stream_s']:.2f}x the CPU for "
           f"{eight['nodes'] / single['nodes']:.1f}x the nodes")
+    from gateway import recorder as recorder_module
+
+    compact = recorder_module.PAYLOAD_FORMAT
+    recorder_module.PAYLOAD_FORMAT = 1  # the baseline beside it: the whole payload as JSON per row
+    with zenoh.open(session_config([])) as z:
+        eight_v1 = gateway_cost(EIGHT, args.seconds, z)
+    recorder_module.PAYLOAD_FORMAT = compact
+    results["eight_payload_format_1"] = eight_v1
+    print(f"  recording of the eight: {eight['recording_mb_per_hour']:.0f} MB/h (sample format {compact}) vs "
+          f"{eight_v1['recording_mb_per_hour']:.0f} MB/h (format 1, whole JSON payloads) "
+          f"(x{eight['recording_mb_per_hour'] / eight_v1['recording_mb_per_hour']:.2f})")
     hours_per_32gb = 32e3 / eight["recording_mb_per_hour"]
     print(f"  storage: an eight at full rate fills 32 GB in {hours_per_32gb:.0f} h (Peach: 4 h of an eight)")
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
@@ -135,3 +146,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps(results))
     return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
