@@ -2,9 +2,15 @@
 
 from __future__ import annotations
 
+import sys
+
 import sim.bench
 
 
 def main(argv: list[str] | None = None) -> int:
     sim.bench.main()
     return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
