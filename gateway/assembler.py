@@ -46,6 +46,12 @@ class ExpectedNode:
     name: str
     node_id: int
     tables: NodeTables
+    every: dict[int, int] = field(default_factory=dict)  # TPDO number -> on every Nth SYNC (from counter 1)
+
+    def expects(self, pdo: PdoLayout, counter: int) -> bool:
+        """Whether ``pdo`` belongs to the SYNC with this counter (0 = a SYNC without counter: every PDO)."""
+        n = self.every.get(pdo.number, 1)
+        return n == 1 or counter == 0 or (counter - 1) % n == 0
 
 
 class Assembler:
@@ -87,7 +93,8 @@ class Assembler:
     def _is_complete(self, rec: Record) -> bool:
         for n in self._nodes:
             s = rec.samples.get(n.name)
-            if s is None or len(s.pdos_received) < len(n.tables.tpdos):
+            if s is None or any(p.number not in s.pdos_received for p in n.tables.tpdos
+                                if n.expects(p, rec.sync_counter)):  # fmt: skip
                 return False
         return True
 
@@ -95,7 +102,8 @@ class Assembler:
         for n in self._nodes:
             s = rec.samples.get(n.name)
             got = s.pdos_received if s else set()
-            rec.missing += [f"{n.name}.tpdo{p.number}" for p in n.tables.tpdos if p.number not in got]
+            rec.missing += [f"{n.name}.tpdo{p.number}" for p in n.tables.tpdos
+                            if p.number not in got and n.expects(p, rec.sync_counter)]  # fmt: skip
         return rec
 
     def flush(self) -> list[Record]:

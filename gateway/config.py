@@ -22,6 +22,14 @@ Example::
     encoder_scale = 1e-4
     natural_frequency = 4.0
 
+    # A large crew: secondary TPDOs on every Nth SYNC only (N divides 240; TPDO 1, the status and primary
+    # values, always every SYNC). A node's own ``tpdo_every`` table overrides its kind's. With these and
+    # ``heartbeat_ms = 1000`` an eight at 100 Hz loads a 1 Mbit/s bus 60.4 % instead of 76.7 %
+    # (``orac bench bus``; ``--check`` prints the figure for this file).
+    [tpdo_every]
+    oarlock = { 2 = 10 }      # raw bridge code and tare state
+    oarangle = { 2 = 10 }     # residual, accelerometer weight, field magnitude
+
 Every mistake is reported with the key that holds it.
 """
 
@@ -46,6 +54,7 @@ class NodeConfig:
     node_id: int
     required: bool = True
     parameters: dict[str, float | int] = field(default_factory=dict)
+    tpdo_every: dict[int, int] = field(default_factory=dict)  # TPDO number -> sent on every Nth SYNC only
 
     @property
     def name(self) -> str:
@@ -86,6 +95,35 @@ def _get(table: dict[str, Any], key: str, where: str, kind: type | tuple[type, .
     return value
 
 
+# Divisors of the SYNC counter's overflow (gateway/sync.py, 240): a TPDO sent on every Nth SYNC from counter 1
+# (0x1800+n:2 = N, :6 = 1) then lands on the same counters in every cycle of the counter.
+TPDO_EVERY_ALLOWED = tuple(n for n in range(1, 241) if 240 % n == 0)
+
+
+def _tpdo_every(table: Any, where: str, kind: str) -> dict[int, int]:
+    """``{2 = 10}``: TPDO 2 of this kind on every 10th SYNC. TPDO 1 (status and the primary values) always
+    goes every SYNC, so every node still has a sample for every SYNC; only secondary fields thin out."""
+    if not isinstance(table, dict):
+        raise ConfigError(f"{where}: expected a table of TPDO number = every N SYNCs, e.g. {{ 2 = 10 }}")
+    numbers = {p.number for p in BY_KIND[kind].tpdos}
+    out: dict[int, int] = {}
+    for key, every in table.items():
+        try:
+            number = int(key)
+        except ValueError:
+            raise ConfigError(f"{where}.{key}: a TPDO number, not {key!r}") from None
+        if number not in numbers:
+            raise ConfigError(f"{where}.{key}: {kind} has no TPDO {number} (it has {sorted(numbers)})")
+        if number == 1:
+            raise ConfigError(f"{where}.1: TPDO 1 carries the status and primary values of every sample: it "
+                              "cannot be thinned")  # fmt: skip
+        if isinstance(every, bool) or not isinstance(every, int) or every not in TPDO_EVERY_ALLOWED:
+            raise ConfigError(f"{where}.{key}: {every!r} must divide 240 (the SYNC counter's cycle): one of "
+                              f"{', '.join(map(str, TPDO_EVERY_ALLOWED))}")  # fmt: skip
+        out[number] = every
+    return out
+
+
 def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
     """Validate a parsed TOML document and build the configuration."""
     boat = _get(raw, "boat", "", str)
@@ -97,6 +135,10 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
     rec = Path(_get(raw, "recording_dir", "", str, "runs/gateway"))
     can_t = _get(raw, "can", "", dict, {})
     zen = _get(raw, "zenoh", "", dict, {})
+    every_by_kind = _get(raw, "tpdo_every", "", dict, {})
+    for kind in every_by_kind:
+        if kind not in BY_KIND:
+            raise ConfigError(f"tpdo_every.{kind}: unknown node kind; known: {', '.join(sorted(BY_KIND))}")
     nodes = []
     seen_ids: dict[int, str] = {}
     seen_names: set[str] = set()
@@ -127,7 +169,10 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
                 raise ConfigError(f"{where}parameters.{key}: {exc.args[0]}") from None
             except (ValueError, TypeError) as exc:
                 raise ConfigError(f"{where}parameters.{key}: {exc}") from None
-        nodes.append(NodeConfig(kind, instance, node_id, bool(n.get("required", True)), dict(params)))
+        every = _tpdo_every(every_by_kind.get(kind, {}), f"tpdo_every.{kind}", kind)
+        every.update(_tpdo_every(_get(n, "tpdo_every", where, dict, {}), f"{where}tpdo_every", kind))
+        every = {number: e for number, e in every.items() if e > 1}  # the node's own setting wins, 1 = every SYNC
+        nodes.append(NodeConfig(kind, instance, node_id, bool(n.get("required", True)), dict(params), every))
     return GatewayConfig(
         boat=boat,
         sample_rate_hz=rate,

@@ -29,7 +29,7 @@ from gateway.derived import DerivedProcessor, apply, processors_for
 from gateway.pipeline import Event, Pipeline
 from gateway.publisher import BoatLink
 from gateway.recorder import Recorder
-from gateway.sync import SyncProducer
+from gateway.sync import DEFAULT_OVERFLOW, SyncProducer
 from protocol.generated import BY_KIND
 
 EDS_DIR = Path(__file__).resolve().parent.parent / "protocol" / "eds"
@@ -79,7 +79,7 @@ class Gateway:
         self.derived = processors_for(config) if derived is None else derived
         self.link = link
         self.allow_missing = allow_missing
-        self.expected = [ExpectedNode(n.name, n.node_id, BY_KIND[n.kind]) for n in config.nodes]
+        self.expected = [ExpectedNode(n.name, n.node_id, BY_KIND[n.kind], dict(n.tpdo_every)) for n in config.nodes]
         self._by_id = {n.node_id: n for n in config.nodes}
         self._by_name = {n.name: n for n in config.nodes}
         self._remote: dict[str, canopen.RemoteNode] = {}
@@ -136,12 +136,28 @@ class Gateway:
                 back = node.sdo.upload(p.index, p.sub)
                 if back != data:
                     raise GatewayError(f"{node_cfg.name}: {key} reads back {back.hex()} after writing {data.hex()}")
+            if node_cfg.tpdo_every:
+                self._thin_tpdos(node, node_cfg)
         except canopen.SdoAbortedError as exc:
             raise GatewayError(f"{node_cfg.name} (id {node_cfg.node_id}) refused its configuration: {exc}") from exc
         except canopen.SdoCommunicationError as exc:
             raise GatewayError(f"{node_cfg.name} (id {node_cfg.node_id}) does not answer SDO: {exc}") from exc
         node.nmt.send_command(0x01)  # start remote node
         _log(f"configured and started {node_cfg.name} (id {node_cfg.node_id}): {len(params)} parameters")
+
+    @staticmethod
+    def _thin_tpdos(node: canopen.RemoteNode, node_cfg: NodeConfig) -> None:
+        """Secondary TPDOs on every Nth SYNC only (config ``tpdo_every``): the node counts SYNCs by the counter
+        (0x1019 = 240, before the PDOs are re-armed) and starts each at counter 1 (0x1800+n:6, which CiA 301
+        lets change only while the PDO is disabled), so the gateway knows which SYNCs carry it."""
+        node.sdo.download(0x1019, 0, bytes([DEFAULT_OVERFLOW]))
+        for number, every in sorted(node_cfg.tpdo_every.items()):
+            index = 0x1800 + number - 1
+            cob = int.from_bytes(node.sdo.upload(index, 1), "little")
+            node.sdo.download(index, 1, (cob | 0x80000000).to_bytes(4, "little"))
+            node.sdo.download(index, 2, bytes([every]))
+            node.sdo.download(index, 6, bytes([1]))
+            node.sdo.download(index, 1, (cob & ~0x80000000).to_bytes(4, "little"))
 
     # --- the session ------------------------------------------------------------------------
     def run(self, samples: int | None, directory: Path, stop_file: Path | None = None) -> SessionSummary:

@@ -14,7 +14,7 @@ import sys
 from collections import Counter
 from pathlib import Path
 
-from protocol.busload import bus_load, crew_kinds
+from protocol.busload import THINNED_FOR_LARGE_CREWS, bus_load, crew_kinds
 
 CREWS = (("1x", 1, True), ("2x", 2, True), ("4-", 4, False), ("4x", 4, True), ("8+", 8, False))
 GOAL_PCT = 60.0
@@ -54,6 +54,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {name:<3} {len(kinds):>3} nodes: {load.describe()}")
         out[name] = {"nodes": len(kinds), "frames_per_s": round(load.frames_per_s, 1),
                      "nominal_pct": round(load.nominal_pct, 2), "worst_pct": round(load.worst_pct, 2)}  # fmt: skip
+    thin = ", ".join(f"{k} TPDO {n} every {e}" for k, m in THINNED_FOR_LARGE_CREWS.items() for n, e in m.items())
+    print(f"  with [tpdo_every] for large crews ({thin}) and heartbeats every 1000 ms:")
+    for name, rowers, sculling in CREWS[2:]:
+        kinds = crew_kinds(rowers, sculling)
+        thinned = bus_load(kinds, args.rate, 1000.0, every=THINNED_FOR_LARGE_CREWS)
+        base = bus_load(kinds, args.rate, args.heartbeat_ms)
+        print(f"  {name:<3} {len(kinds):>3} nodes: {thinned.describe()} (x{thinned.nominal_pct / base.nominal_pct:.2f} "
+              "of the load above)")  # fmt: skip
+        out[f"{name}_thinned"] = {"nominal_pct": round(thinned.nominal_pct, 2),
+                                  "worst_pct": round(thinned.worst_pct, 2)}  # fmt: skip
     if args.record is not None:
         if not args.record.exists():
             print(f"orac bench bus: {args.record}: no such recording", file=sys.stderr)

@@ -96,9 +96,9 @@ def reprocess(session: Path, out: Path) -> dict[str, Any]:
     nodes_config = json.loads(meta.get("nodes_config", "[]"))
     rate = float(json.loads(meta.get("sample_rate_hz", "100")))
     config = parse({"boat": json.loads(meta.get("boat", '"boat"')), "sample_rate_hz": rate,
-                    "nodes": [{k: n[k] for k in ("kind", "instance", "node_id", "required", "parameters")}
-                              for n in nodes_config]})
-    expected = [ExpectedNode(n.name, n.node_id, BY_KIND[n.kind]) for n in config.nodes]
+                    "nodes": [{k: n[k] for k in ("kind", "instance", "node_id", "required", "parameters", "tpdo_every")
+                               if k in n} for n in nodes_config]})  # fmt: skip
+    expected = [ExpectedNode(n.name, n.node_id, BY_KIND[n.kind], dict(n.tpdo_every)) for n in config.nodes]
     derived = processors_for(config)
     pipeline = Pipeline(expected, heartbeat_timeout_s=3.5 * config.heartbeat_ms / 1000)
     repair_raw_log(session / "raw.log")

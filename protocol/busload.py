@@ -11,7 +11,7 @@ The nominal figure counts no stuff bits, the worst case the most there can be.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 from protocol.generated import BY_KIND
@@ -50,17 +50,20 @@ class BusLoad:
                 f"(worst-case bit stuffing {self.worst_pct:.1f} %)")  # fmt: skip
 
 
-def bus_load(kinds: Iterable[str], sample_rate_hz: float, heartbeat_ms: float = 100.0,
-             bitrate: float = 1e6) -> BusLoad:  # fmt: skip
+def bus_load(kinds: Iterable[str | tuple[str, Mapping[int, int]]], sample_rate_hz: float, heartbeat_ms: float = 100.0,
+             bitrate: float = 1e6, every: Mapping[str, Mapping[int, int]] | None = None) -> BusLoad:  # fmt: skip
     """Load of one node of each entry of ``kinds`` (repeat a kind for several instances) sampling on SYNC
-    at ``sample_rate_hz``, with heartbeats every ``heartbeat_ms`` and the gateway's SYNC and TIME."""
+    at ``sample_rate_hz``, with heartbeats every ``heartbeat_ms`` and the gateway's SYNC and TIME. A TPDO
+    sent on every Nth SYNC only (the boat configuration's ``tpdo_every``) comes from ``every`` by kind, or
+    per node as an entry ``(kind, {tpdo number: N})``."""
     if sample_rate_hz <= 0 or heartbeat_ms <= 0 or bitrate <= 0:
         raise ValueError("sample rate, heartbeat period and bitrate must be positive")
     frames: list[tuple[float, int]] = [(sample_rate_hz, SYNC_BYTES), (1.0 / TIME_PERIOD_S, TIME_BYTES)]
-    for kind in kinds:
+    for entry in kinds:
+        kind, thinned = (entry, (every or {}).get(entry, {})) if isinstance(entry, str) else entry
         if kind not in BY_KIND:
             raise ValueError(f"unknown node kind {kind!r}; known: {', '.join(sorted(BY_KIND))}")
-        frames += [(sample_rate_hz, pdo.length) for pdo in BY_KIND[kind].tpdos]
+        frames += [(sample_rate_hz / thinned.get(pdo.number, 1), pdo.length) for pdo in BY_KIND[kind].tpdos]
         frames.append((1000.0 / heartbeat_ms, HEARTBEAT_BYTES))
     return BusLoad(
         frames_per_s=sum(rate for rate, _n in frames),
@@ -68,6 +71,13 @@ def bus_load(kinds: Iterable[str], sample_rate_hz: float, heartbeat_ms: float = 
         bits_per_s_worst=sum(rate * frame_bits(n, worst_case=True) for rate, n in frames),
         bitrate=bitrate,
     )
+
+
+# Secondary TPDOs a large crew can thin without losing a primary value of any sample: the oarlock's raw bridge
+# code and tare state, the oar attitude node's quality figures (its status flags stay in TPDO 1, every sample).
+# The seat's raw encoder counts (the boat-motion fusion's measurement) and the stretcher's centre of force y
+# stay every SYNC.
+THINNED_FOR_LARGE_CREWS: dict[str, dict[int, int]] = {"oarlock": {2: 10}, "oarangle": {2: 10}}
 
 
 def crew_kinds(rowers: int, sculling: bool) -> list[str]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from protocol.busload import bus_load, crew_kinds, frame_bits
+from protocol.busload import THINNED_FOR_LARGE_CREWS, bus_load, crew_kinds, frame_bits
 
 
 def test_frame_bits_classic_can_11_bit() -> None:
@@ -29,6 +29,18 @@ def test_an_eight_at_100_hz_is_reported_against_the_design_goal() -> None:
     print(f"\neight at 100 Hz: {load.describe()}")
     # Not yet within DESIGN's 60 %: every node but the boat and heart rate sends two TPDOs per SYNC.
     assert 70.0 < load.nominal_pct < 80.0
+
+
+def test_thinning_secondary_tpdos_brings_an_eight_to_the_design_goal() -> None:
+    kinds = crew_kinds(8, sculling=False)
+    thinned = bus_load(kinds, 100.0, heartbeat_ms=1000.0, every=THINNED_FOR_LARGE_CREWS)
+    print(f"\neight at 100 Hz, oarlock and oar attitude TPDO 2 every 10th SYNC, heartbeats 1 s: {thinned.describe()}")
+    # 60.4 %: at the goal, not under it; the heart-rate node's TPDO every SYNC (8.9 points for a slow signal)
+    # and the seat's raw encoder counts in a TPDO of their own (7 points) are what is left to win
+    assert thinned.nominal_pct < 61.0
+    per_node = bus_load([("oarlock", {2: 10})] * 8 + [("oarangle", {2: 10})] * 8 + [k for k in kinds if
+                        k not in ("oarlock", "oarangle")], 100.0, heartbeat_ms=1000.0)  # fmt: skip
+    assert per_node.bits_per_s_nominal == pytest.approx(thinned.bits_per_s_nominal)
 
 
 def test_bad_configuration_is_a_clear_error() -> None:

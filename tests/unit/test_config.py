@@ -32,6 +32,11 @@ def test_valid_configuration_loads_with_defaults() -> None:
         (lambda c: c["nodes"][0].update(parameters={"encoder_scale": 5.0}), "nodes[0].parameters.encoder_scale:"),
         (lambda c: c["nodes"][0].update(parameters={"warp": 1}), "nodes[0].parameters.warp: seat has no parameter"),
         (lambda c: c["nodes"][0].update(node_id="32"), "nodes[0].node_id: expected int"),
+        (lambda c: c.update(tpdo_every={"rudder": {"2": 10}}), "tpdo_every.rudder: unknown node kind"),
+        (lambda c: c.update(tpdo_every={"seat": {"3": 10}}), "tpdo_every.seat.3: seat has no TPDO 3"),
+        (lambda c: c.update(tpdo_every={"seat": {"1": 10}}), "tpdo_every.seat.1: TPDO 1 carries the status"),
+        (lambda c: c.update(tpdo_every={"seat": {"2": 7}}), "tpdo_every.seat.2: 7 must divide 240"),
+        (lambda c: c["nodes"][0].update(tpdo_every={"x": 2}), "nodes[0].tpdo_every.x: a TPDO number"),
     ],
 )
 def test_mistakes_are_named(mutate: Any, message: str) -> None:
@@ -66,3 +71,11 @@ def test_check_reports_the_bus_load_and_warns_above_60_percent(
         f'[[nodes]]\nkind = "oarangle"\ninstance = {i}\nnode_id = {0x40 + i}\n' for i in range(1, 9)))
     assert cli.main(["--config", str(crowded), "--check"]) == 0
     assert "above 60 %" in capsys.readouterr().err
+
+
+def test_tpdo_every_by_kind_and_per_node() -> None:
+    cfg = _base()
+    cfg["nodes"].append({"kind": "seat", "instance": 2, "node_id": 0x21, "tpdo_every": {"2": 1}})
+    cfg["tpdo_every"] = {"seat": {"2": 10}}
+    nodes = parse(cfg).nodes
+    assert nodes[0].tpdo_every == {2: 10} and nodes[1].tpdo_every == {}  # the node's own setting wins

@@ -80,3 +80,18 @@ def test_pdo_for_a_closed_sync_is_counted_not_filed_elsewhere() -> None:
     asm = Assembler([node])
     assert asm.add(99, node, SEAT.tpdos[0], _seat_values(99)) is None
     assert asm.orphans == 1
+
+
+def test_a_thinned_tpdo_is_expected_only_on_its_syncs() -> None:
+    node = ExpectedNode("seat1", 0x20, SEAT, {2: 10})
+    tpdo1, tpdo2 = SEAT.tpdos
+    assert node.expects(tpdo1, 5) and node.expects(tpdo2, 1) and node.expects(tpdo2, 231)
+    assert not node.expects(tpdo2, 5) and not node.expects(tpdo2, 240)
+    asm = Assembler([node], late_after=3)
+    asm.open(1, 5, 0.0)  # counter 5: TPDO 2 not due
+    done = asm.add(1, node, tpdo1, {"sync_counter": 5.0, "status": 0.0})
+    assert done is not None and done.complete
+    asm.open(2, 11, 0.01)  # counter 11: due, and it never comes
+    asm.add(2, node, tpdo1, {"sync_counter": 11.0, "status": 0.0})
+    late = [r for s in range(3, 7) for r in asm.open(s, 11 + s, 0.01 * s)]
+    assert late[0].sequence == 2 and late[0].missing == ["seat1.tpdo2"]
