@@ -15,7 +15,7 @@ Every other query gets an error reply naming the reason. The handler table is fi
 nothing here interprets a payload as an object index, a node id or bytes to write: there is no path from
 a command to an SDO write other than through a handler the gateway chose to register.
 
-Who may send which command is enforced by Zenoh access control (gateway/security.py): a query from an
+Who may send which command is enforced by Zenoh access control (protocol/security.py): a query from an
 identity without the right is dropped by the listening side before it reaches any queryable. The
 requester's identity is not visible here: zenoh-python's ``Query`` carries ``key_expr``, ``parameters``,
 ``payload``, ``attachment`` and an optional, sender-declared (unauthenticated) ``source_info``; the
@@ -37,7 +37,7 @@ from typing import Any
 
 import zenoh
 
-from gateway.security import COMMAND_NAMES, command_key, command_keys
+from protocol.security import COMMAND_NAMES, command_key, command_keys
 
 MAX_PAYLOAD = 1024
 MAX_LABEL = 64
@@ -66,7 +66,7 @@ COMMANDS: dict[str, dict[str, Arg]] = {
     "mark": {"label": Arg(str, max_len=MAX_LABEL)},
 }
 if tuple(COMMANDS) != COMMAND_NAMES:  # the ACL (security.py) and this table must name the same commands
-    raise ImportError("gateway.commands.COMMANDS and gateway.security.COMMAND_NAMES disagree")
+    raise ImportError("gateway.commands.COMMANDS and protocol.security.COMMAND_NAMES disagree")
 
 
 def parse_arguments(name: str, payload: bytes, nodes: Iterable[str]) -> dict[str, Any]:

@@ -34,10 +34,10 @@ def session_config(listen: Sequence[str] = (), connect: Sequence[str] = ()) -> z
 
 
 def secure_config(conf: zenoh.Config, squad_dir: Path | None, identity: str, listening: bool) -> zenoh.Config:
-    """Apply a squad's TLS, passwords and access rules (gateway/security.py) when one is configured."""
+    """Apply a squad's TLS, passwords and access rules (protocol/security.py) when one is configured."""
     if squad_dir is None:
         return conf
-    from gateway.security import Squad, apply_client_security, apply_server_security
+    from protocol.security import Squad, apply_client_security, apply_server_security
 
     squad = Squad.load(squad_dir)
     if listening:

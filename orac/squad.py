@@ -1,7 +1,7 @@
 """``orac squad``: make the keys, certificates, passwords and rules of a new squad.
 
 ``orac squad init DIR --boat ID ... --coach NAME ... [--analyst NAME ...] [--router NAME] [--host H ...]``
-writes a squad directory (layout in :mod:`gateway.security`); ``orac squad show DIR`` summarises one.
+writes a squad directory (layout in :mod:`protocol.security`); ``orac squad show DIR`` summarises one.
 Certificates are made with the ``openssl`` command line (ECDSA P-256, X.509 v3); private keys and
 passwords are written 0600 and never pass through a file with wider permissions.
 """
@@ -20,7 +20,7 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
-from gateway.security import (
+from protocol.security import (
     SQUAD_FILE,
     USRPWD_FILE,
     Squad,

@@ -30,7 +30,7 @@ def main(argv: list[str] | None = None) -> int:
     connect = args.connect or ["tcp/127.0.0.1:7447"]
     conf = peer_config(listen=args.listen, connect=connect)
     if args.squad is not None:
-        from gateway.security import Squad, SquadError, apply_client_security
+        from protocol.security import Squad, SquadError, apply_client_security
 
         try:
             conf = apply_client_security(conf, Squad.load(args.squad), args.id)

@@ -10,8 +10,8 @@ from collections.abc import Callable, Iterator
 import pytest
 import zenoh
 
-from gateway.security import Squad
 from orac.squad import init_squad
+from protocol.security import Squad
 
 BOATS = ("A", "B")
 NODES = ("seat1", "oar1")

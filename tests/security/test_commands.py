@@ -10,7 +10,7 @@ import pytest
 import zenoh
 
 from gateway.commands import COMMANDS, CommandServer, parse_arguments, send_command
-from gateway.security import COMMAND_NAMES
+from protocol.security import COMMAND_NAMES
 from tests.security.conftest import NODES, base_config
 
 

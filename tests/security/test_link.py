@@ -19,7 +19,7 @@ import pytest
 import zenoh
 
 from gateway.commands import NO_REPLY, CommandServer, send_command
-from gateway.security import Squad, apply_client_security, apply_server_security
+from protocol.security import Squad, apply_client_security, apply_server_security
 from tests.security.conftest import NODES, Sessions, base_config, free_port, wait_until
 
 N_SAMPLES = 300

@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 import zenoh
 
-from gateway.security import (
+from orac import squad as squad_cmd
+from protocol.security import (
     COMMAND_NAMES,
     Squad,
     SquadError,
@@ -20,7 +21,6 @@ from gateway.security import (
     server_acl,
     tls_endpoint,
 )
-from orac import squad as squad_cmd
 from tests.security.conftest import base_config
 
 
