@@ -123,9 +123,13 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
+    """``orac bench NAME [OPTIONS]``: a benchmark module of its own (orac/bench_NAME.py) with its options;
+    otherwise the registry (orac/bench.py): all, or the benchmarks named."""
+    import importlib.util
+
     rest = list(args.rest)
-    if rest and not rest[0].startswith("-"):
-        return _module_main(f"orac.bench_{rest[0]}", rest[1:])
+    if len(rest) >= 1 and not rest[0].startswith("-") and importlib.util.find_spec(f"orac.bench_{rest[0]}"):
+        return _module_main(f"orac.bench_{rest[0].replace('-', '_')}", rest[1:])
     return _module_main("orac.bench", rest)
 
 
