@@ -68,6 +68,8 @@ TRIADS = {  # stimulus/record prefix -> (node parameter prefix, field kind)
     "rig_mag": ("rigger_magnetometer", "mag"),
     "rig_acc": ("rigger_accelerometer", "acc"),
 }
+# A second loom accelerometer (eq. 4.87), calibrated with the others when the record has its columns.
+OPTIONAL_TRIADS = {"oar_acc2": ("loom_second_accelerometer", "acc")}
 # The 4x4 system of eq. 4.102: rows = turns (none, 180 about Z_F, X_F, Y_F).
 TURN_SIGNS = np.array([[1, 1, 1, 1], [-1, -1, 1, 1], [1, -1, -1, 1], [-1, 1, -1, 1]], dtype=float)
 
@@ -276,7 +278,8 @@ def calibrate(
     params: dict[str, float | int] = {}
     report: dict[str, Any] = {}
     fields: list[float] = []
-    for prefix, (key, kind) in TRIADS.items():
+    present = {p: v for p, v in OPTIONAL_TRIADS.items() if all(f"{p}_{a}" in record for a in "xyz")}
+    for prefix, (key, kind) in {**TRIADS, **present}.items():
         lsb = mag_lsb if kind == "mag" else acc_lsb
         mean, sd, count = pose_means(record, prefix, lsb)
         say(f"{prefix}: 12 of 12 poses present ({int(count.min())}-{int(count.max())} samples each)")
@@ -481,9 +484,10 @@ def align_mounts(
             "check the marks and record it again"
         )
     out = dict(params)
+    seconds = tuple(n for n, (k, _kind) in OPTIONAL_TRIADS.items() if f"{k}_m11" in params)  # on the loom cluster
     for cluster, c in (("oar", c_oar), ("rig", c_rig)):
-        for name in CLUSTERS[cluster]:
-            key = TRIADS[name][0]
+        for name in CLUSTERS[cluster] + (seconds if cluster == "oar" else ()):
+            key = {**TRIADS, **OPTIONAL_TRIADS}[name][0]
             m, _o = _triad_matrix(params, key)
             mc = c @ m
             out.update({f"{key}_m{i + 1}{j + 1}": float(mc[i, j]) for i in range(3) for j in range(3)})

@@ -69,6 +69,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=1, help="simulator seed")
     p.add_argument("--rate", type=float, default=34.0, help="stroke rate, strokes per minute")
     p.add_argument("--boat", default="demo", help="boat id on the Zenoh key space")
+    p.add_argument("--second-accelerometer", action="store_true",
+                   help="give each oar attitude node a second loom accelerometer half way to the pin and use the "
+                        "two-accelerometer cancellation (eq. 4.87) instead of the filter's rotational term")
     p.add_argument("--no-sandbox", action="store_true", help="run here even if vcan0 is missing (fails)")
     p.add_argument("--time-scale", type=float, default=None,
                    help="run the bus this many times slower than real time (default: 1 natively, more inside "

@@ -55,11 +55,16 @@ def _time_scale(args: argparse.Namespace, n_nodes: int) -> float:
     return max(1.0, round(frames_per_s / UML_FRAMES_PER_S, 1))
 
 
+SECOND_ACCELEROMETER_M = (0.0, 0.125, 0.015)  # half way from the pin to the loom cluster, in line (eq. 4.87)
+
+
 def _reexec_in_sandbox(args: argparse.Namespace, out: Path) -> int:
     argv = [sys.executable, "-m", "orac.cli", "demo", "--seconds", str(args.seconds), "--out", str(out),
             "--seed", str(args.seed), "--rate", str(args.rate), "--boat", args.boat]
     if args.json:
         argv.append("--json")
+    if getattr(args, "second_accelerometer", False):
+        argv.append("--second-accelerometer")
     if args.time_scale is not None:
         argv += ["--time-scale", str(args.time_scale)]
     _log("this kernel has no vcan0: running the session inside User-Mode Linux")
@@ -81,7 +86,9 @@ def _stop(proc: subprocess.Popen[bytes], name: str, timeout_s: float = 5.0) -> i
 def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     sim_dir = out / "sim"
     _log(f"simulating {args.seconds:g} s at {args.rate:g} spm into {sim_dir}")
-    scenario.generate(sim_dir, seconds=args.seconds, rate_spm=args.rate, seed=args.seed)
+    second = SECOND_ACCELEROMETER_M if getattr(args, "second_accelerometer", False) else None
+    scenario.generate(sim_dir, seconds=args.seconds, rate_spm=args.rate, seed=args.seed,
+                      second_accelerometer_m=second)  # fmt: skip
     manifest = read_manifest(sim_dir)
     run_nodes = [n for n in manifest.nodes if n.kind in INSTRUMENTS]
     port = _free_port()

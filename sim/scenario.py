@@ -281,8 +281,10 @@ def simulate(
     suite: sn.SensorSuite | None = None,
     calibration: bool = True,
     progress: Callable[[float], None] | None = None,
+    second_accelerometer_m: tuple[float, float, float] | None = None,
 ) -> Session:
-    """Run a scenario in memory (see :func:`generate` to write it)."""
+    """Run a scenario in memory (see :func:`generate` to write it). ``second_accelerometer_m``: give each oar
+    attitude node a second loom accelerometer there (oar frame, from the pin; eq. 4.87)."""
     if scenario not in SCENARIOS:
         raise ValueError(f"unknown scenario {scenario!r}; choose one of {', '.join(sorted(SCENARIOS))}")
     spec = SCENARIOS[scenario]
@@ -306,6 +308,9 @@ def simulate(
     if substeps is None:
         substeps = max(1, math.ceil(200.0 / sample_rate_hz))  # integrate at >= 200 Hz
     suite = suite or sn.SensorSuite(encoder_scale_m=encoder_scale_m, heading_deg=heading_deg)
+    if second_accelerometer_m is not None:
+        x, y, z = (float(v) for v in second_accelerometer_m)
+        suite = replace(suite, loom_second_accelerometer_m=(x, y, z))
     n = round(seconds * sample_rate_hz)
     if n < 2:
         raise ValueError("a session needs at least two samples")
@@ -589,6 +594,17 @@ def _instrument(
         an = _rng(seed, f"oarangle-{o}-noise")
         inputs = {"oar_mag": b_oar, "oar_acc": f_oar, "rig_mag": b_rig, "rig_acc": f_rig}
         readings = {name: triads[name].read(inputs[name], an) for name in triads}
+        second: sn.Triad | None = None
+        if suite.loom_second_accelerometer_m is not None:
+            # eq. 4.86-4.87: a second accelerometer on a rigid extension of the loom cluster (its mount), with
+            # errors of its own; its own random streams, so every other output is as without it
+            r2 = np.array(suite.loom_second_accelerometer_m)
+            r2_rig = np.einsum("nij,j->ni", rot, r2)
+            a_rot2 = np.cross(omega_dot, r2_rig) + np.cross(omega, np.cross(omega, r2_rig))
+            f_oar2 = np.einsum("nji,nj->ni", rot, f_rig + a_rot2)
+            second = replace(sn.Triad.draw(suite.acc, _rng(seed, f"oarangle-{o}-acc2-draw")),
+                             mount=triads["oar_mag"].mount)  # fmt: skip
+            readings["oar_acc2"] = second.read(f_oar2, _rng(seed, f"oarangle-{o}-acc2-noise"))
         columns: dict[str, tuple[np.ndarray, str]] = {}
         for name, codes in readings.items():
             for j, ax in enumerate("xyz"):
@@ -610,6 +626,9 @@ def _instrument(
             "side": "port" if side > 0 else "starboard",
             "loom_cluster_m": list(suite.loom_cluster_m),
         }
+        if second is not None:
+            instances[f"oarangle-{o}"]["oar_acc2"] = second.describe()
+            instances[f"oarangle-{o}"]["loom_second_accelerometer_m"] = list(suite.loom_second_accelerometer_m or ())
         if calibration:
             site = np.array([b_world[0], b_world[1], b_world[2]])  # table frame = world frame at the calibration site
             fields = {
@@ -623,6 +642,11 @@ def _instrument(
             for name in triads:
                 for j, ax in enumerate("xyz"):
                     flat[f"{name}_{ax}"] = data[name][:, j]
+            if second is not None:  # calibrated in a cube of its own: its own placement errors
+                data2 = sn.twelve_orientation_data({"oar_acc2": second}, {"oar_acc2": fields["oar_acc"]},
+                                                   _rng(seed, f"oarangle-{o}-acc2-cal"))  # fmt: skip
+                for j, ax in enumerate("xyz"):
+                    flat[f"oar_acc2_{ax}"] = data2["oar_acc2"][:, j]
             cal[f"calibration/oarangle-{o}-12orient.csv"] = (
                 flat, "12-orientation calibration (thesis 4.10.2): placement 0 X_C=X_F, 1 X_C=Y_F Y_C=Z_F, 2 X_C=Z_F "
                 "Y_C=X_F; turn 0 none, 1 180deg about Z_F, 2 about X_F, 3 about Y_F; table frame x north y west z up",

@@ -481,6 +481,9 @@ class SensorSuite:
     earth_declination_deg: float = 24.0
     heading_deg: float = 45.0  # boat course, clockwise from true north
     loom_cluster_m: tuple[float, float, float] = (0.0, 0.25, 0.03)  # loom cluster from the pin, oar frame
+    # optional second loom accelerometer (eq. 4.87), from the pin in the oar frame: between the pin and the
+    # cluster and collinear with both for the cancellation to be exact, e.g. (0, 0.125, 0.015), half way
+    loom_second_accelerometer_m: tuple[float, float, float] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)

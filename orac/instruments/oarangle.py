@@ -85,6 +85,13 @@ def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[st
         "lever_arm_y": float(lever[1]), "lever_arm_z": float(lever[2]),
         "filter_sample_period": 1.0 / float(manifest.sample_rate_hz),
     })  # fmt: skip
+    second = instances.get(f"{KIND}-{instance}", {}).get("loom_second_accelerometer_m")
+    if second is not None:  # eq. 4.87: |l1| / |l1 - l2|, the second accelerometer between the pin and the cluster
+        l1, l2 = np.array(lever, dtype=float), np.array(second, dtype=float)
+        if not np.linalg.norm(l2) < np.linalg.norm(l1):
+            raise ValueError(f"oarangle-{instance}: the second accelerometer ({l2.tolist()} m) must sit between the "
+                             f"pin and the loom cluster ({l1.tolist()} m) for eq. 4.87")  # fmt: skip
+        params["second_accelerometer_lever_ratio"] = float(np.linalg.norm(l1) / np.linalg.norm(l1 - l2))
     params.update(calibration_parameters(sim_dir, instance))
     return params
 
@@ -191,6 +198,16 @@ def offline_errors(
     obs = np.hstack(triads)
     starboard = bool(params["starboard"])
     lever = np.array([float(params[f"lever_arm_{a}"]) for a in "xyz"])
+    ratio = float(params.get("second_accelerometer_lever_ratio", 0.0))
+    if ratio > 0 and "oar_acc2_x" in stim:  # as the node: cancel, then predict no rotational term
+        lsb = calibrate_oarangle.ACC_LSB_M_S2
+        raw2 = np.column_stack([stim[f"oar_acc2_{a}"][:n] for a in "xyz"]).astype(float) * lsb
+        if mode != "none":
+            key = "loom_second_accelerometer"
+            m2 = np.array([[float(params[f"{key}_m{i}{j}"]) for j in (1, 2, 3)] for i in (1, 2, 3)])
+            raw2 = (raw2 - np.array([float(params[f"{key}_offset_{a}"]) for a in "xyz"])) @ m2.T
+        obs[:, 3:6] = ref.two_accelerometer(obs[:, 3:6], raw2, ratio)
+        lever = np.zeros(3)
     q = tuple(float(params[f"filter_jerk_density_{a}"]) for a in ("sweep", "feather", "tilt"))
     sm, sa = float(params["filter_magnetometer_noise"]), float(params["filter_accelerometer_noise"])
     weights = float(params["accelerometer_base_weight"]), float(params["accelerometer_weight_constant"])

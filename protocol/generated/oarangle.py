@@ -93,6 +93,18 @@ TABLES = NodeTables(
         Parameter('filter_jerk_density_feather', 0x2105, 8, 'REAL32', '<f', 300000.0,
                   0.001, 1000000000000.0, 'rad^2/s^5'),
         Parameter('filter_jerk_density_tilt', 0x2105, 9, 'REAL32', '<f', 100000.0, 0.001, 1000000000000.0, 'rad^2/s^5'),
+        Parameter('loom_second_accelerometer_m11', 0x2106, 1, 'REAL32', '<f', 1.0, -10.0, 10.0, '1'),
+        Parameter('loom_second_accelerometer_m12', 0x2106, 2, 'REAL32', '<f', 0.0, -10.0, 10.0, '1'),
+        Parameter('loom_second_accelerometer_m13', 0x2106, 3, 'REAL32', '<f', 0.0, -10.0, 10.0, '1'),
+        Parameter('loom_second_accelerometer_m21', 0x2106, 4, 'REAL32', '<f', 0.0, -10.0, 10.0, '1'),
+        Parameter('loom_second_accelerometer_m22', 0x2106, 5, 'REAL32', '<f', 1.0, -10.0, 10.0, '1'),
+        Parameter('loom_second_accelerometer_m23', 0x2106, 6, 'REAL32', '<f', 0.0, -10.0, 10.0, '1'),
+        Parameter('loom_second_accelerometer_m31', 0x2106, 7, 'REAL32', '<f', 0.0, -10.0, 10.0, '1'),
+        Parameter('loom_second_accelerometer_m32', 0x2106, 8, 'REAL32', '<f', 0.0, -10.0, 10.0, '1'),
+        Parameter('loom_second_accelerometer_m33', 0x2106, 9, 'REAL32', '<f', 1.0, -10.0, 10.0, '1'),
+        Parameter('loom_second_accelerometer_offset_x', 0x2106, 10, 'REAL32', '<f', 0.0, -1000.0, 1000.0, 'm/s^2'),
+        Parameter('loom_second_accelerometer_offset_y', 0x2106, 11, 'REAL32', '<f', 0.0, -1000.0, 1000.0, 'm/s^2'),
+        Parameter('loom_second_accelerometer_offset_z', 0x2106, 12, 'REAL32', '<f', 0.0, -1000.0, 1000.0, 'm/s^2'),
     ),
     flags={
         'oarangle_status': {

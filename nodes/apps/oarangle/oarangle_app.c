@@ -26,6 +26,7 @@ static void configure(oarangle_app *app)
     COPY_TRIAD(&app->calibration[1], loom_accelerometer_calibration, loom_accelerometer);
     COPY_TRIAD(&app->calibration[2], rigger_magnetometer_calibration, rigger_magnetometer);
     COPY_TRIAD(&app->calibration[3], rigger_accelerometer_calibration, rigger_accelerometer);
+    COPY_TRIAD(&app->calibration[4], loom_second_accelerometer_calibration, loom_second_accelerometer);
     const struct od_oarangle_attitude_filter *fc = &od_oarangle.ram.attitude_filter;
     app->filter_settings.jerk_density[ATT_AXIS_SWEEP] = fc->filter_jerk_density_sweep;
     app->filter_settings.jerk_density[ATT_AXIS_FEATHER] = fc->filter_jerk_density_feather;
@@ -167,11 +168,11 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     if ((cfg->second_accelerometer_lever_ratio > 0.0f) && (app->inputs.read_second_accelerometer != NULL)) {
         int32_t second[3];
         if (app->inputs.read_second_accelerometer(app->inputs.context, second) == OARANGLE_INPUT_OK) {
-            /* the second accelerometer is assumed calibrated like the first (same triad type) */
+            /* calibrated by its own bench fit (0x2106), into the loom cluster's frame */
             float reading[3] = {(float)second[0] * cfg->accelerometer_lsb, (float)second[1] * cfg->accelerometer_lsb,
                                 (float)second[2] * cfg->accelerometer_lsb};
             float acc2[3];
-            att_calibrate(&app->calibration[1], reading, acc2);
+            att_calibrate(&app->calibration[4], reading, acc2);
             att_two_accelerometer(triad[1], acc2, cfg->second_accelerometer_lever_ratio, triad[1]);
             /* cancelled: the loom reading is now the boat's specific force, as if at the pin */
             memset(filter_settings.lever_arm, 0, sizeof filter_settings.lever_arm);

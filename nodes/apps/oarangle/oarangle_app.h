@@ -64,7 +64,7 @@ typedef struct oarangle_app {
     att_filter filter;                 /* the recursive filter (0x2105), used when its jerk density > 0 */
     att_filter_settings filter_settings;
     bool filtered;
-    att_triad_calibration calibration[4]; /* loom mag, loom acc, rigger mag, rigger acc */
+    att_triad_calibration calibration[5]; /* loom mag, loom acc, rigger mag, rigger acc, second loom acc */
     oarangle_inputs inputs;
     int32_t previous_codes[OARANGLE_AXES];
     uint16_t unchanged[OARANGLE_AXES]; /* consecutive samples each axis code stayed the same */

@@ -6,13 +6,19 @@
 int host_source_open(host_source *source, const char *program, const char *path, const char *const columns[],
                      int count, bool verbose)
 {
+    return host_source_open_optional(source, program, path, columns, count, count, verbose);
+}
+
+int host_source_open_optional(host_source *source, const char *program, const char *path,
+                              const char *const columns[], int required, int count, bool verbose)
+{
     memset(source, 0, sizeof *source); /* also a stimulus with no file: close is then a no-op */
     source->program = program;
     source->verbose = verbose;
     if (path == NULL) {
         return HOST_STIMULUS_OK;
     }
-    if (host_stimulus_open_columns(&source->stimulus, path, columns, count) != HOST_STIMULUS_OK) {
+    if (host_stimulus_open_columns_optional(&source->stimulus, path, columns, required, count) != HOST_STIMULUS_OK) {
         return HOST_STIMULUS_ERROR;
     }
     source->open = true;

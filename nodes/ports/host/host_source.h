@@ -44,6 +44,16 @@ int host_source_open(host_source *source, const char *program, const char *path,
  */
 bool host_source_next(host_source *source, int32_t values[]);
 
+/* As host_source_open, with columns[required..count-1] optional (all or none, no message when absent);
+ * host_source_columns() then says how many each record gives. */
+int host_source_open_optional(host_source *source, const char *program, const char *path,
+                              const char *const columns[], int required, int count, bool verbose);
+
+static inline int host_source_columns(const host_source *source)
+{
+    return source->open ? source->stimulus.selected_count : 0;
+}
+
 void host_source_close(host_source *source);
 
 /*

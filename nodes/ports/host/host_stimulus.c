@@ -50,6 +50,12 @@ static char *trim(char *text)
 
 int host_stimulus_open_columns(host_stimulus *stimulus, const char *path, const char *const names[], int count)
 {
+    return host_stimulus_open_columns_optional(stimulus, path, names, count, count);
+}
+
+int host_stimulus_open_columns_optional(host_stimulus *stimulus, const char *path, const char *const names[],
+                                        int required, int count)
+{
     memset(stimulus, 0, sizeof *stimulus);
     stimulus->path = path;
     if ((count < 1) || (count > HOST_STIMULUS_COLUMNS_MAX)) {
@@ -90,11 +96,17 @@ int host_stimulus_open_columns(host_stimulus *stimulus, const char *path, const 
         }
         cursor = comma + 1;
     }
-    for (int i = 0; i < count; i++) {
+    for (int i = 0; i < required; i++) {
         if (stimulus->selected[i] < 0) {
             fprintf(stderr, "%s:%lu: header has no column '%s'\n", path, stimulus->line_number, names[i]);
             host_stimulus_close(stimulus);
             return HOST_STIMULUS_ERROR;
+        }
+    }
+    for (int i = required; i < count; i++) {
+        if (stimulus->selected[i] < 0) { /* the optional columns come all together or not at all */
+            stimulus->selected_count = required;
+            break;
         }
     }
     stimulus->column = stimulus->selected[0];

@@ -49,6 +49,11 @@ int host_stimulus_next_int32(host_stimulus *stimulus, int32_t *value);
  * header. HOST_STIMULUS_OK or _ERROR (a missing column is named on stderr). */
 int host_stimulus_open_columns(host_stimulus *stimulus, const char *path, const char *const names[], int count);
 
+/* As host_stimulus_open_columns, with names[required..count-1] optional, all or none: when one is missing
+ * (no message) only the required ones are read; stimulus->selected_count says which. */
+int host_stimulus_open_columns_optional(host_stimulus *stimulus, const char *path, const char *const names[],
+                                        int required, int count);
+
 /* Next record's values of the selected columns, in the order they were named, into
  * values[0..selected_count-1]. HOST_STIMULUS_OK/_END/_MALFORMED; on _MALFORMED values are untouched. */
 int host_stimulus_next_columns(host_stimulus *stimulus, int32_t values[]);

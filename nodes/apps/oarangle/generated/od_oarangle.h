@@ -24,6 +24,9 @@
 #define OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_X "rig_acc_x"
 #define OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_Y "rig_acc_y"
 #define OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_Z "rig_acc_z"
+#define OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC2_X "oar_acc2_x"
+#define OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC2_Y "oar_acc2_y"
+#define OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC2_Z "oar_acc2_z"
 
 /* [flags.oarangle_status] bit masks */
 #define OD_OARANGLE_OARANGLE_STATUS_SENSOR_ABSENT (1u << 0)
@@ -152,6 +155,20 @@ struct od_oarangle_ram {
         float filter_jerk_density_feather; /* 0x2105:8, Filter jerk density feather, REAL32, rw, rad^2/s^5, range [0.001, 1000000000000.0] */
         float filter_jerk_density_tilt; /* 0x2105:9, Filter jerk density tilt, REAL32, rw, rad^2/s^5, range [0.001, 1000000000000.0] */
     } attitude_filter;
+    struct od_oarangle_loom_second_accelerometer_calibration { /* 0x2106 Loom second accelerometer calibration */
+        float loom_second_accelerometer_m11; /* 0x2106:1, Loom second accelerometer M11, REAL32, rw, 1, range [-10.0, 10.0] */
+        float loom_second_accelerometer_m12; /* 0x2106:2, Loom second accelerometer M12, REAL32, rw, 1, range [-10.0, 10.0] */
+        float loom_second_accelerometer_m13; /* 0x2106:3, Loom second accelerometer M13, REAL32, rw, 1, range [-10.0, 10.0] */
+        float loom_second_accelerometer_m21; /* 0x2106:4, Loom second accelerometer M21, REAL32, rw, 1, range [-10.0, 10.0] */
+        float loom_second_accelerometer_m22; /* 0x2106:5, Loom second accelerometer M22, REAL32, rw, 1, range [-10.0, 10.0] */
+        float loom_second_accelerometer_m23; /* 0x2106:6, Loom second accelerometer M23, REAL32, rw, 1, range [-10.0, 10.0] */
+        float loom_second_accelerometer_m31; /* 0x2106:7, Loom second accelerometer M31, REAL32, rw, 1, range [-10.0, 10.0] */
+        float loom_second_accelerometer_m32; /* 0x2106:8, Loom second accelerometer M32, REAL32, rw, 1, range [-10.0, 10.0] */
+        float loom_second_accelerometer_m33; /* 0x2106:9, Loom second accelerometer M33, REAL32, rw, 1, range [-10.0, 10.0] */
+        float loom_second_accelerometer_offset_x; /* 0x2106:10, Loom second accelerometer offset x, REAL32, rw, m/s^2, range [-1000.0, 1000.0] */
+        float loom_second_accelerometer_offset_y; /* 0x2106:11, Loom second accelerometer offset y, REAL32, rw, m/s^2, range [-1000.0, 1000.0] */
+        float loom_second_accelerometer_offset_z; /* 0x2106:12, Loom second accelerometer offset z, REAL32, rw, m/s^2, range [-1000.0, 1000.0] */
+    } loom_second_accelerometer_calibration;
     struct od_oarangle_diagnostic_loopback { /* 0x5000 Diagnostic loopback */
         uint8_t unsigned8; /* 0x5000:1, Unsigned8, UNSIGNED8, rw, PDO */
         uint16_t unsigned16; /* 0x5000:2, Unsigned16, UNSIGNED16, rw, PDO */
@@ -189,6 +206,7 @@ struct od_oarangle_constants {
     uint8_t rigger_magnetometer_calibration_highest_sub_index_supported; /* 0x2103:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t rigger_accelerometer_calibration_highest_sub_index_supported; /* 0x2104:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t attitude_filter_highest_sub_index_supported; /* 0x2105:0, Highest sub-index supported, UNSIGNED8, const */
+    uint8_t loom_second_accelerometer_calibration_highest_sub_index_supported; /* 0x2106:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_loopback_highest_sub_index_supported; /* 0x5000:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_pattern[1024]; /* 0x5001:0, Diagnostic pattern, DOMAIN, const */
 };
