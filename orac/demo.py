@@ -190,7 +190,9 @@ def _human(result: dict[str, Any]) -> str:
         mean, worst = result["stroke_work_error_pct_mean"], result["stroke_work_error_pct_worst"]
         judged = result["stroke_work_strokes_judged"]
         lines.insert(-1, f"  work per stroke (pin force x oar angle, shore/strokes.py) against truth: mean "
-                     f"{mean:+.2f} %, worst {worst:+.2f} % over {judged} strokes")  # fmt: skip
+                     f"{mean:+.2f} %, worst {worst:+.2f} % over {judged} strokes; catch factor "
+                     f"{result.get('catch_factor_error_ms_rms', nan):.1f} ms RMS, peak foot force "
+                     f"{result.get('peak_foot_force_error_pct_worst', nan):+.2f} % worst")  # fmt: skip
     if "boat_velocity_rms_error_m_s" in result:
         lines.insert(-1, f"  boat velocity RMS error {result['boat_velocity_rms_error_m_s']:.3f} m/s "
                      f"(impeller alone {result.get('boat_velocity_rms_error_impeller_only_m_s', nan):.3f}), distance "

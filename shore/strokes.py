@@ -7,6 +7,10 @@ Inputs, one value per SYNC (the shore store's samples, or the simulator's truth)
 * ``force_n``: pin force normal to the oar (``oarlockN`` value ``pin_force``);
 * ``boat_velocity_m_s`` (optional): the gateway's fused boat velocity (derived stream ``motion``, value
   ``velocity``; gateway/fusion.py).
+* ``seat_velocity_m_s`` (optional): the rower's seat velocity relative to the boat (``seatN`` value ``velocity``),
+  for the catch factor; ``foot_force_n`` (optional): the stretcher's normal force (``stretcherN`` value
+  ``normal_force``); ``com_velocity_m_s`` (optional): the crew's centre-of-mass velocity (``motion`` value
+  ``com_velocity``).
 
 A missing sample is NaN (or a jump in ``t_s``). Segmentation: the catch is a minimum of the sweep, the finish a
 maximum, one stroke runs from a catch to the next catch. Extremes are found with a hysteresis (the angle must
@@ -38,6 +42,11 @@ boat speed                  distance per stroke / stroke period
 distance per stroke         integral of the boat velocity (trapezoid) from catch to next catch
 split                       500 m / boat speed, seconds per 500 m
 speed variation             (max - min) / mean of the boat velocity over the stroke, percent
+catch factor                seat's change of direction (its velocity's zero crossing nearest the catch, within
+                            0.3 s, interpolated) minus the handle's (the catch), ms: negative = the seat first
+                            (Kleshnev's targets: about -25 ms sweep, -15 ms sculling)
+peak / average foot force   maximum / time average of the stretcher's normal force over the drive
+centre-of-mass speed        time average of the centre-of-mass velocity over the stroke
 ==========================  ===================================================================================
 
 Moment arm: the pin force is turned into the moment of the rower's hands about the pin with thesis eq. 1.3
@@ -131,6 +140,10 @@ class Stroke:
     split_500m_s: float = NAN
     distance_per_stroke_m: float = NAN
     speed_variation_pct: float = NAN
+    catch_factor_ms: float = NAN
+    peak_foot_force_n: float = NAN
+    average_foot_force_n: float = NAN
+    com_speed_m_s: float = NAN
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready: NaN becomes None, tuples lists."""
@@ -221,6 +234,9 @@ def strokes(
     hysteresis_deg: float = HYSTERESIS_DEG,
     min_stroke_s: float = MIN_STROKE_S,
     max_stroke_s: float = MAX_STROKE_S,
+    seat_velocity_m_s: npt.ArrayLike | None = None,
+    foot_force_n: npt.ArrayLike | None = None,
+    com_velocity_m_s: npt.ArrayLike | None = None,
 ) -> list[Stroke]:
     """Every stroke (catch to next catch) of one oar; definitions in the module docstring."""
     t = _as_array("t_s", t_s)
@@ -231,6 +247,11 @@ def strokes(
     if boat_velocity_m_s is not None:
         vel = _as_array("boat_velocity_m_s", boat_velocity_m_s)
         arrays["boat_velocity_m_s"] = vel
+    extra: dict[str, FloatArray] = {}
+    for name, values in (("seat_velocity_m_s", seat_velocity_m_s), ("foot_force_n", foot_force_n),
+                         ("com_velocity_m_s", com_velocity_m_s)):  # fmt: skip
+        if values is not None:
+            extra[name] = arrays[name] = _as_array(name, values)
     lengths = {k: a.size for k, a in arrays.items()}
     if len(set(lengths.values())) > 1:
         raise ValueError("arrays of different lengths (one value per sample is needed): "
@@ -298,9 +319,42 @@ def strokes(
                 metrics.update(distance_per_stroke_m=dist, boat_speed_m_s=mean,
                                split_500m_s=500.0 / mean if mean > 0 else NAN,
                                speed_variation_pct=float(v.max() - v.min()) / mean * 100.0 if mean > 0 else NAN)
+        if angles_known:
+            metrics.update(_extra_metrics(t, extra, c0, f, c1, hole))
         out.append(Stroke(index=len(out), complete=not DATA_FLAGS.intersection(flags), flags=tuple(flags),
                           i_catch=c0, i_finish=f, i_next_catch=c1, t_catch_s=tc, t_finish_s=tf, t_next_catch_s=tn,
                           **timing, **metrics))
+    return out
+
+
+CATCH_FACTOR_WINDOW_S = 0.3
+
+
+def _extra_metrics(t: FloatArray, extra: Mapping[str, FloatArray], c0: int, f: int, c1: int,
+                   hole: npt.NDArray[np.bool_]) -> dict[str, float]:  # fmt: skip
+    """Catch factor, foot force and centre-of-mass speed, where those inputs are given and whole (else NaN)."""
+    out: dict[str, float] = {}
+    seat = extra.get("seat_velocity_m_s")
+    if seat is not None:
+        w = (t >= t[c0] - CATCH_FACTOR_WINDOW_S) & (t <= t[c0] + CATCH_FACTOR_WINDOW_S)
+        idx = np.flatnonzero(w)
+        best = NAN
+        if idx.size >= 2 and np.all(np.isfinite(seat[idx])) and not bool(hole[idx[0]:idx[-1]].any()):
+            for i in idx[:-1]:
+                a, b = float(seat[i]), float(seat[i + 1])
+                if (a == 0.0) or (a < 0.0) != (b < 0.0):
+                    tz = float(t[i]) if a == b else float(t[i] + (t[i + 1] - t[i]) * a / (a - b))
+                    if math.isnan(best) or abs(tz - t[c0]) < abs(best):
+                        best = tz - float(t[c0])
+        out["catch_factor_ms"] = 1e3 * best
+    foot = extra.get("foot_force_n")
+    if foot is not None and np.all(np.isfinite(foot[c0:f + 1])) and not bool(hole[c0:f].any()):
+        drive = foot[c0:f + 1]
+        out["peak_foot_force_n"] = float(drive.max())
+        out["average_foot_force_n"] = float(np.trapezoid(drive, t[c0:f + 1]) / (t[f] - t[c0]))
+    com = extra.get("com_velocity_m_s")
+    if com is not None and np.all(np.isfinite(com[c0:c1 + 1])) and not bool(hole[c0:c1].any()):
+        out["com_speed_m_s"] = float(np.trapezoid(com[c0:c1 + 1], t[c0:c1 + 1]) / (t[c1] - t[c0]))
     return out
 
 

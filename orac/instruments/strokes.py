@@ -3,7 +3,8 @@
 
 Truth per stroke is the handle power the simulator integrates over the drive (catch to finish of the
 truth's sweep): the work the rower puts into the oar. Measured is the moment arm (from the boat's rig in
-the manifest) times the integral of the oarlock node's pin force over the oar attitude node's sweep.
+the manifest) times the integral of the oarlock node's pin force over the oar attitude node's sweep. The
+catch factor (seat node) and the peak foot force (stretcher node) of the same strokes are compared likewise.
 Strokes are matched by their catch time (within 0.1 s); the first SETTLE_S are the attitude filter's start.
 """
 
@@ -46,17 +47,23 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     t = np.arange(n) / fs
     arm = _arm(manifest)
     errors: list[float] = []
+    catch_factor: list[float] = []
+    foot: list[float] = []
     out: dict[str, Any] = {}
+    seat = _series(shore_dir, "seat1", "velocity", n) if (shore_dir / "seat1.jsonl").exists() else None
+    plate = _series(shore_dir, "stretcher1", "normal_force", n) if (shore_dir / "stretcher1.jsonl").exists() else None
     oars = sorted(int(node.instance) for node in manifest.nodes if node.kind == "oarangle")
     for o in oars:
         if not (shore_dir / f"oarangle{o}.jsonl").exists() or not (shore_dir / f"oarlock{o}.jsonl").exists():
             continue
         measured = st.strokes(t, _series(shore_dir, f"oarangle{o}", "sweep", n),
-                              _series(shore_dir, f"oarlock{o}", "pin_force", n), moment_arm_m=arm)  # fmt: skip
+                              _series(shore_dir, f"oarlock{o}", "pin_force", n), moment_arm_m=arm,
+                              seat_velocity_m_s=seat, foot_force_n=plate)  # fmt: skip
         true_sweep = np.asarray(truth[f"oar{o}_sweep_deg"][:n], dtype=float)
         power = np.asarray(truth[f"oar{o}_handle_power_w"][:n], dtype=float)
         reference = st.strokes(t, true_sweep, np.asarray(truth[f"oarlock{o}_pin_force_n"][:n], dtype=float),
-                               moment_arm_m=arm)  # fmt: skip
+                               moment_arm_m=arm, seat_velocity_m_s=np.asarray(truth["seat1_velocity_m_s"][:n]),
+                               foot_force_n=np.asarray(truth["stretcher1_normal_force_n"][:n]))  # fmt: skip
         for s in measured:
             if not s.complete or s.t_catch_s < SETTLE_S:
                 continue
@@ -66,10 +73,22 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
             i0, i1 = ref[0].i_catch, ref[0].i_finish
             true_work = float(np.trapezoid(power[i0 : i1 + 1], dx=1.0 / fs))
             errors.append(100.0 * (s.work_j - true_work) / true_work)
+            if seat is not None:
+                catch_factor.append(s.catch_factor_ms - ref[0].catch_factor_ms)
+            if plate is not None:
+                foot.append(100.0 * (s.peak_foot_force_n - ref[0].peak_foot_force_n) / ref[0].peak_foot_force_n)
         out[f"oar{o}_strokes"] = sum(1 for s in measured if s.complete)
     if errors:
         e = np.array(errors)
         out["stroke_work_error_pct_mean"] = round(float(e.mean()), 3)
         out["stroke_work_error_pct_worst"] = round(float(e[np.argmax(np.abs(e))]), 3)
         out["stroke_work_strokes_judged"] = len(errors)
+    # catch factor (seat node velocity vs oar attitude node sweep) and peak foot force, against the same
+    # metrics of the truth (the simulated rower's catch factor is about +50 ms: its seat turns after the handle)
+    cf = np.array([x for x in catch_factor if np.isfinite(x)])
+    if cf.size:
+        out["catch_factor_error_ms_rms"] = round(float(np.sqrt(np.mean(cf**2))), 2)
+    ff = np.array([x for x in foot if np.isfinite(x)])
+    if ff.size:
+        out["peak_foot_force_error_pct_worst"] = round(float(ff[np.argmax(np.abs(ff))]), 3)
     return out

@@ -32,3 +32,7 @@ def test_work_per_stroke_against_truth(demo: dict[str, Any]) -> None:
           f"{demo['stroke_work_error_pct_worst']:+.2f} % over {demo['stroke_work_strokes_judged']} strokes")
     assert demo["stroke_work_strokes_judged"] >= 16  # ~9.5 strokes per oar after the 2 s start
     assert abs(demo["stroke_work_error_pct_worst"]) < 2.0
+    # catch factor: the seat node's velocity against the oar attitude node's catch, vs the same from truth;
+    # measured 6.8 ms RMS (the seat filter's ~10 ms lag and the catch's sample); peak foot force 0.05 %
+    assert demo["catch_factor_error_ms_rms"] < 15.0
+    assert abs(demo["peak_foot_force_error_pct_worst"]) < 1.0

@@ -297,3 +297,39 @@ def test_mismatched_lengths_raise() -> None:
         t = d["t"].copy()
         t[5] = np.nan
         st.strokes(t, d["sweep"], d["force"])
+
+
+def test_catch_factor_foot_force_and_centre_of_mass(
+    truth: tuple[dict[str, np.ndarray], float, dict[str, object]],
+) -> None:
+    cols, fs, _summary = truth
+    n = len(cols["oar1_sweep_deg"])
+    t = np.arange(n) / fs
+    found = st.strokes(t, cols["oar1_sweep_deg"], cols["oarlock1_pin_force_n"], cols["boat_velocity_m_s"],
+                       seat_velocity_m_s=cols["seat1_velocity_m_s"], foot_force_n=cols["stretcher1_normal_force_n"],
+                       com_velocity_m_s=cols["com_velocity_m_s"])
+    done = [s for s in found if s.complete]
+    assert done
+    seat = np.asarray(cols["seat1_velocity_m_s"])
+    for s in done:
+        # the seat's reversal, found independently: the sign change of its velocity nearest the catch
+        flips = np.flatnonzero(np.diff(np.sign(seat)) != 0)
+        nearest = flips[np.argmin(np.abs(flips - s.i_catch))]
+        assert abs(s.catch_factor_ms - 1e3 * (t[nearest] - t[s.i_catch])) <= 1e3 / fs  # within a sample
+        drive = np.asarray(cols["stretcher1_normal_force_n"])[s.i_catch:s.i_finish + 1]
+        assert s.peak_foot_force_n == pytest.approx(float(drive.max()))
+        # over a whole stroke the seat returns to where it was: the centre of mass moves with the boat on average
+        assert s.com_speed_m_s == pytest.approx(s.boat_speed_m_s, rel=2e-3)
+    print(f"\nsimulated rower's catch factor {np.mean([s.catch_factor_ms for s in done]):+.1f} ms")
+
+
+def test_extra_inputs_are_checked_and_gaps_give_nan() -> None:
+    t = np.arange(500) / 100.0
+    sweep = -10 + 50 * np.sin(2 * np.pi * 0.5 * t - np.pi / 2)
+    force = np.clip(400 * np.sin(2 * np.pi * 0.5 * t), 0, None)
+    with pytest.raises(ValueError, match="seat_velocity_m_s has 3"):
+        st.strokes(t, sweep, force, seat_velocity_m_s=np.zeros(3))
+    foot = np.full(500, 300.0)
+    foot[:] = np.nan
+    s = st.strokes(t, sweep, force, foot_force_n=foot)
+    assert s and all(math.isnan(x.peak_foot_force_n) for x in s)
