@@ -379,6 +379,28 @@ class BoatStore:
         lag = int((motion.latest or {}).get("values", {}).get("lag_samples", 0) or 0)
         return motion.column(key, lo + lag, hi + lag)
 
+    def seat_of(self, oar: int) -> int:
+        """The seat an oar belongs to: sculling (twice as many oars as seats) oars 2s-1 and 2s, else oar s
+        (sim/boats.py oar_layout, the ORAC numbering)."""
+        seats = sum(1 for node in self.nodes if node.startswith("seat"))
+        oars = len(self.oar_numbers())
+        return (oar + 1) // 2 if seats and oars == 2 * seats else oar
+
+    def extras(self, oar: int, lo: int, hi: int) -> dict[str, FloatArray]:
+        """The optional stroke inputs this store has for ``oar``'s rower: seat velocity (catch factor), foot
+        force, centre-of-mass velocity; NaN where a sample is missing."""
+        out: dict[str, FloatArray] = {}
+        seat = self.seat_of(oar)
+        for name, node, key in (("seat_velocity_m_s", f"seat{seat}", "velocity"),
+                                ("foot_force_n", f"stretcher{seat}", "normal_force")):  # fmt: skip
+            store = self.nodes.get(node)
+            if store is not None and key in store.columns:
+                out[name] = store.column(key, lo, hi)
+        com = self.velocity(lo, hi, "com_velocity")
+        if com is not None:
+            out["com_velocity_m_s"] = com
+        return out
+
     def times(self, lo: int, hi: int) -> FloatArray:
         return np.arange(lo, hi, dtype=np.float64) / self.rate_hz
 
@@ -405,8 +427,9 @@ class BoatStore:
                 start = max(0, keep[-1].i_next_catch - 2) if keep else 0
                 sweep, force = self.signals(oar, start, n)
                 vel = self.velocity(start, n)
+                extra = self.extras(oar, start, n)
                 t = self.times(start, n)
-            new = self._strokes(t, sweep, force, vel, start)
+            new = self._strokes(t, sweep, force, vel, start, extra)
             if keep:
                 boundary = keep[-1].i_next_catch
                 new = [s for s in new if s.i_catch >= boundary]
@@ -414,8 +437,9 @@ class BoatStore:
                     with lock:
                         sweep, force = self.signals(oar, 0, n)
                         vel = self.velocity(0, n)
+                        extra = self.extras(oar, 0, n)
                         t = self.times(0, n)
-                    keep, new = [], self._strokes(t, sweep, force, vel, 0)
+                    keep, new = [], self._strokes(t, sweep, force, vel, 0, extra)
             if keep:
                 self.partial_updates += 1
             else:
@@ -428,8 +452,11 @@ class BoatStore:
             self.stroke_seconds += time.perf_counter() - started
 
     def _strokes(self, t: FloatArray, sweep: FloatArray, force: FloatArray, vel: FloatArray | None,
-                 start: int) -> list[Stroke]:
-        found = strokes(t, sweep, force, vel, moment_arm_m=self.moment_arm_m)
+                 start: int, extra: dict[str, FloatArray] | None = None) -> list[Stroke]:
+        e = extra or {}
+        found = strokes(t, sweep, force, vel, moment_arm_m=self.moment_arm_m,
+                        seat_velocity_m_s=e.get("seat_velocity_m_s"), foot_force_n=e.get("foot_force_n"),
+                        com_velocity_m_s=e.get("com_velocity_m_s"))  # fmt: skip
         return [replace(s, i_catch=s.i_catch + start, i_finish=s.i_finish + start,
                         i_next_catch=s.i_next_catch + start) for s in found]
 
@@ -843,7 +870,7 @@ function drawStrokes(st) {
   const refRows = (st.oars[st.reference] || {strokes: []}).strokes;
   const head = ["#", "t (s)", "rate (spm)", "drive (s)", "ratio", "catch (deg)", "finish (deg)", "total",
     "catch slip", "release slip", "eff. angle", "peak F (N)", "avg F (N)", "angle pk F", "work (J)", "power (W)",
-    "split /500m", "dist/stroke (m)", "speed var %", "sync (ms)", "flags"];
+    "split /500m", "dist/stroke (m)", "speed var %", "catch factor (ms)", "peak foot F (N)", "sync (ms)", "flags"];
   const rows = o.strokes.slice().reverse().map(s => {
     let off = null;
     for (const r of refRows)
@@ -854,7 +881,7 @@ function drawStrokes(st) {
       fmt(s.catch_angle_deg, 1), fmt(s.finish_angle_deg, 1), fmt(s.total_angle_deg, 1), fmt(s.catch_slip_deg, 1),
       fmt(s.release_slip_deg, 1), fmt(s.effective_angle_deg, 1), fmt(s.peak_force_n, 0), fmt(s.average_force_n, 0),
       fmt(s.angle_peak_force_deg, 1), fmt(s.work_j, 0), fmt(s.power_w, 0), split, fmt(s.distance_per_stroke_m, 2),
-      fmt(s.speed_variation_pct, 1), fmt(off, 0)];
+      fmt(s.speed_variation_pct, 1), fmt(s.catch_factor_ms, 0), fmt(s.peak_foot_force_n, 0), fmt(off, 0)];
     return `<tr class="${s.complete ? "" : "bad"}">` + cells.map(c => `<td>${c}</td>`).join("") +
       `<td class=l>${esc(s.flags.join(", "))}</td></tr>`;
   });

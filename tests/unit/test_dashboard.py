@@ -301,3 +301,31 @@ def test_empty_store_then_a_boat(tmp_path: Path, truth: dict[str, np.ndarray]) -
         wait_for(lambda: len(get(f"{base}/api/boats")[1]["boats"]) == 1)
         _, c = get(f"{base}/api/late/curves")
         assert c["stroke"] is None and c["oars"] == {}
+
+
+def test_stroke_table_has_the_rowers_catch_factor_and_foot_force(
+    tmp_path: Path, truth: dict[str, np.ndarray]
+) -> None:
+    """With the rower's seat and stretcher in the store, the table carries catch factor and peak foot force,
+    the same as shore/strokes.py computes from those columns (a single: both oars belong to seat 1)."""
+    store = tmp_path / "boat"
+    write_store(store, truth, range(1, 1201))
+    for node, key, col in (("seat1", "velocity", "seat1_velocity_m_s"),
+                           ("stretcher1", "normal_force", "stretcher1_normal_force_n")):  # fmt: skip
+        with (store / f"{node}.jsonl").open("w") as fh:
+            for i in range(1200):
+                payload = {"seq": i + 1, "sync_counter": i % 240 + 1, "t": 1.7e9 + i / 100, "valid": True,
+                           "missing": [], "values": {"status": 0, key: float(truth[col][i])}, "session": "session-1"}
+                fh.write(json.dumps(payload) + "\n")
+    with serving(store) as (base, _d):
+        wait_for(lambda: get(f"{base}/api/boat/strokes")[1]["samples_used"] == 1200)
+        _, s = get(f"{base}/api/boat/strokes")
+        t = np.arange(1200) / 100.0
+        for oar in (1, 2):
+            direct = st.strokes(t, np.round(truth[f"oar{oar}_sweep_deg"], 2),
+                                np.round(truth[f"oarlock{oar}_pin_force_n"], 1), truth["boat_velocity_m_s"],
+                                seat_velocity_m_s=truth["seat1_velocity_m_s"],
+                                foot_force_n=truth["stretcher1_normal_force_n"])  # fmt: skip
+            got = s["oars"][f"oar{oar}"]["strokes"]
+            assert [g["catch_factor_ms"] for g in got] == pytest.approx([x.catch_factor_ms for x in direct])
+            assert [g["peak_foot_force_n"] for g in got] == pytest.approx([x.peak_foot_force_n for x in direct])
