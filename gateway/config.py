@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from gateway.sync import DEFAULT_OVERFLOW
 from protocol.generated import BY_KIND
 
 
@@ -95,9 +96,9 @@ def _get(table: dict[str, Any], key: str, where: str, kind: type | tuple[type, .
     return value
 
 
-# Divisors of the SYNC counter's overflow (gateway/sync.py, 240): a TPDO sent on every Nth SYNC from counter 1
+# Divisors of the SYNC counter's overflow (gateway/sync.py): a TPDO sent on every Nth SYNC from counter 1
 # (0x1800+n:2 = N, :6 = 1) then lands on the same counters in every cycle of the counter.
-TPDO_EVERY_ALLOWED = tuple(n for n in range(1, 241) if 240 % n == 0)
+TPDO_EVERY_ALLOWED = tuple(n for n in range(1, DEFAULT_OVERFLOW + 1) if DEFAULT_OVERFLOW % n == 0)
 
 
 def _tpdo_every(table: Any, where: str, kind: str) -> dict[int, int]:
@@ -118,8 +119,8 @@ def _tpdo_every(table: Any, where: str, kind: str) -> dict[int, int]:
             raise ConfigError(f"{where}.1: TPDO 1 carries the status and primary values of every sample: it "
                               "cannot be thinned")  # fmt: skip
         if isinstance(every, bool) or not isinstance(every, int) or every not in TPDO_EVERY_ALLOWED:
-            raise ConfigError(f"{where}.{key}: {every!r} must divide 240 (the SYNC counter's cycle): one of "
-                              f"{', '.join(map(str, TPDO_EVERY_ALLOWED))}")  # fmt: skip
+            raise ConfigError(f"{where}.{key}: {every!r} must divide {DEFAULT_OVERFLOW} (the SYNC counter's cycle): "
+                              f"one of {', '.join(map(str, TPDO_EVERY_ALLOWED))}")  # fmt: skip
         out[number] = every
     return out
 

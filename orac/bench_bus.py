@@ -20,11 +20,9 @@ CREWS = (("1x", 1, True), ("2x", 2, True), ("4-", 4, False), ("4x", 4, True), ("
 GOAL_PCT = 60.0
 
 
-def recorded_frames_per_s(raw_log: Path, sample_rate_hz: float = 100.0) -> tuple[float, dict[str, int]]:
-    """Frames per second in a candump -L log (timestamps may run slower than real time: the sample rate
-    and the SYNC count give the session's nominal length), and the count per CAN identifier class."""
+def recorded_frames(raw_log: Path) -> dict[str, int]:
+    """Frames in a candump -L log, counted per CAN identifier class (sync, time, heartbeat, emcy, tpdo, ...)."""
     classes: Counter[str] = Counter()
-    syncs = 0
     for line in raw_log.read_text().splitlines():
         parts = line.split()
         if len(parts) < 3 or "#" not in parts[2]:
@@ -34,9 +32,7 @@ def recorded_frames_per_s(raw_log: Path, sample_rate_hz: float = 100.0) -> tuple
             "heartbeat" if 0x700 <= can_id < 0x780 else "emcy" if 0x081 <= can_id < 0x100 else
             "tpdo" if 0x180 <= can_id < 0x580 else "sdo/other")  # fmt: skip
         classes[cls] += 1
-        syncs += cls == "sync"
-    seconds = syncs / sample_rate_hz if syncs else float("nan")
-    return sum(classes.values()) / seconds, dict(classes)
+    return dict(classes)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -68,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
         if not args.record.exists():
             print(f"orac bench bus: {args.record}: no such recording", file=sys.stderr)
             return 1
-        _fps, classes = recorded_frames_per_s(args.record, args.rate)
+        classes = recorded_frames(args.record)
         from protocol.generated import BY_KIND
 
         calc = sum(len(BY_KIND[k].tpdos) for k in crew_kinds(1, True))

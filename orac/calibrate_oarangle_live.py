@@ -109,9 +109,9 @@ def check_pose(codes: np.ndarray, placement: int, turn: int, acc_lsb: float = AC
     """Why the readings of one pose cannot be used, or None: an axis at full scale, the cube moving, or
     gravity not where this pose puts it (uncalibrated axes are within a few degrees of their nominal)."""
     k = 4 * placement + turn + 1
-    if np.any(codes >= CODE_MAX) or np.any(codes <= CODE_MIN):
-        bad = [COLUMNS[j] for j in range(codes.shape[1]) if np.any(codes[:, j] >= CODE_MAX)
-               or np.any(codes[:, j] <= CODE_MIN)]  # fmt: skip
+    rail = np.any((codes >= CODE_MAX) | (codes <= CODE_MIN), axis=0)
+    if rail.any():
+        bad = [c for c, r in zip(COLUMNS, rail, strict=True) if r]
         return f"pose {k}: {', '.join(bad)} at full scale (saturated or disconnected sensor)"
     expected = orientation_matrix(placement, turn).T @ np.array([0.0, 0.0, 1.0])  # up, in the enclosure frame
     for prefix in ("oar_acc", "rig_acc"):

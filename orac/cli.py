@@ -131,8 +131,9 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     import importlib.util
 
     rest = list(args.rest)
-    if len(rest) >= 1 and not rest[0].startswith("-") and importlib.util.find_spec(f"orac.bench_{rest[0]}"):
-        return _module_main(f"orac.bench_{rest[0].replace('-', '_')}", rest[1:])
+    module = f"orac.bench_{rest[0].replace('-', '_')}" if rest and not rest[0].startswith("-") else ""
+    if module and importlib.util.find_spec(module):
+        return _module_main(module, rest[1:])
     return _module_main("orac.bench", rest)
 
 

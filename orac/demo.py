@@ -63,7 +63,7 @@ def _reexec_in_sandbox(args: argparse.Namespace, out: Path) -> int:
             "--seed", str(args.seed), "--rate", str(args.rate), "--boat", args.boat]
     if args.json:
         argv.append("--json")
-    if getattr(args, "second_accelerometer", False):
+    if args.second_accelerometer:
         argv.append("--second-accelerometer")
     if args.time_scale is not None:
         argv += ["--time-scale", str(args.time_scale)]
@@ -86,7 +86,7 @@ def _stop(proc: subprocess.Popen[bytes], name: str, timeout_s: float = 5.0) -> i
 def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     sim_dir = out / "sim"
     _log(f"simulating {args.seconds:g} s at {args.rate:g} spm into {sim_dir}")
-    second = SECOND_ACCELEROMETER_M if getattr(args, "second_accelerometer", False) else None
+    second = SECOND_ACCELEROMETER_M if args.second_accelerometer else None
     scenario.generate(sim_dir, seconds=args.seconds, rate_spm=args.rate, seed=args.seed,
                       second_accelerometer_m=second)  # fmt: skip
     manifest = read_manifest(sim_dir)
@@ -168,33 +168,29 @@ def _complete_at_shore(shore_dir: Path, nodes: list[str], n: int) -> int:
 
 
 def _human(result: dict[str, Any]) -> str:
+    nan = float("nan")
     lines = [
         "ORAC demo: simulated single scull, end to end",
         f"  samples: {result['samples_received']}/{result['samples_expected']} at shore, "
         f"{result['samples_lost']} lost, {result['sync_gaps']} SYNC gaps",
-        f"  seat position RMS error {result.get('seat_position_rms_error_m', float('nan')) * 1000:.3f} mm, "
-        f"velocity {result.get('seat_velocity_rms_error_m_s', float('nan')):.4f} m/s, "
-        f"acceleration {result.get('seat_accel_rms_error_m_s2', float('nan')):.3f} m/s²",
-        f"  encoder: worst raw reading {result.get('seat_encoder_max_error_counts', float('nan')):.2f} counts "
-        "from truth",
-        f"  recording: {result['recording']}",
-        f"  strokes and curves in the browser: orac dashboard --store {result['shore']}",
+        f"  seat position RMS error {result.get('seat_position_rms_error_m', nan) * 1000:.3f} mm, "
+        f"velocity {result.get('seat_velocity_rms_error_m_s', nan):.4f} m/s, "
+        f"acceleration {result.get('seat_accel_rms_error_m_s2', nan):.3f} m/s²",
+        f"  encoder: worst raw reading {result.get('seat_encoder_max_error_counts', nan):.2f} counts from truth",
     ]
-    nan = float("nan")
-    lines, tail = lines[:-1], lines[-1]
     if "pin_force_rms_error_pct_fs" in result:
-        lines.insert(-1, f"  pin force RMS error {result['pin_force_rms_error_pct_fs']:.2f} % of full scale; stretcher "
+        lines.append(f"  pin force RMS error {result['pin_force_rms_error_pct_fs']:.2f} % of full scale; stretcher "
                      f"{result.get('stretcher_force_rms_error_pct_fs', nan):.2f} %, centre of force "
                      f"{result.get('stretcher_cof_rms_error_mm', nan):.2f} mm")  # fmt: skip
     if "stroke_work_error_pct_worst" in result:
         mean, worst = result["stroke_work_error_pct_mean"], result["stroke_work_error_pct_worst"]
         judged = result["stroke_work_strokes_judged"]
-        lines.insert(-1, f"  work per stroke (pin force x oar angle, shore/strokes.py) against truth: mean "
+        lines.append(f"  work per stroke (pin force x oar angle, shore/strokes.py) against truth: mean "
                      f"{mean:+.2f} %, worst {worst:+.2f} % over {judged} strokes; catch factor "
                      f"{result.get('catch_factor_error_ms_rms', nan):.1f} ms RMS, peak foot force "
                      f"{result.get('peak_foot_force_error_pct_worst', nan):+.2f} % worst")  # fmt: skip
     if "boat_velocity_rms_error_m_s" in result:
-        lines.insert(-1, f"  boat velocity RMS error {result['boat_velocity_rms_error_m_s']:.3f} m/s "
+        lines.append(f"  boat velocity RMS error {result['boat_velocity_rms_error_m_s']:.3f} m/s "
                      f"(impeller alone {result.get('boat_velocity_rms_error_impeller_only_m_s', nan):.3f}), distance "
                      f"{result.get('boat_distance_error_pct', nan):+.3f} %")  # fmt: skip
     if "sweep_rms_error_deg" in result:
@@ -204,9 +200,11 @@ def _human(result: dict[str, Any]) -> str:
             return "/".join(f"{result.get(k, nan):.2f}" for k in keys)
 
         bench, bare = angles("bench_only_"), angles("uncalibrated_")
-        lines.insert(-1, f"  oar angles RMS error sweep/tilt/feather {angles('')} deg (bench calibration, no "
+        lines.append(f"  oar angles RMS error sweep/tilt/feather {angles('')} deg (bench calibration, no "
                      f"mounting alignment {bench}; uncalibrated {bare})")  # fmt: skip
-    return "\n".join([*lines, tail])
+    lines += [f"  recording: {result['recording']}",
+              f"  strokes and curves in the browser: orac dashboard --store {result['shore']}"]  # fmt: skip
+    return "\n".join(lines)
 
 
 def main(args: argparse.Namespace) -> int:

@@ -163,19 +163,18 @@ def offline_errors(
     sim_dir: Path,
     manifest: Manifest,
     instance: int,
-    calibrated: bool = True,
     samples: int | None = None,
     *,
-    calibration: str | None = None,
+    calibration: str = "full",
     pooled: bool = False,
 ) -> Any:
     """RMS sweep/tilt/feather errors of the numpy reference of the node's filter on the raw stimulus of one
     oar after SETTLE_S, with ``calibration`` "full" (bench + mounting alignment, as the node), "bench" (no
-    mounting alignment) or "none" (identity, zero offsets); ``calibrated`` False means "none". With
-    ``pooled`` the per-sample errors (n, 3) deg are returned instead of the RMS figures."""
+    mounting alignment) or "none" (identity, zero offsets). With ``pooled`` the per-sample errors (n, 3) deg
+    are returned instead of the RMS figures."""
     from tests.reference import attitude as ref
 
-    mode = calibration or ("full" if calibrated else "none")
+    mode = calibration
     if mode not in ("full", "bench", "none"):
         raise ValueError(f"calibration must be full, bench or none, not {mode!r}")
     stim = read_stimulus(sim_dir / "stimulus" / f"{KIND}-{instance}.csv")

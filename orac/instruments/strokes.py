@@ -15,11 +15,11 @@ from typing import Any
 
 import numpy as np
 
+from orac.instruments.oarangle import SETTLE_S  # the attitude filter's start transient
 from shore import strokes as st
 from shore.subscriber import load_samples
 from sim.output import Manifest, read_truth
 
-SETTLE_S = 2.0  # orac.instruments.oarangle.SETTLE_S: the attitude filter's start transient
 MATCH_S = 0.1
 
 
@@ -34,11 +34,8 @@ def _series(shore_dir: Path, node: str, key: str, n: int) -> np.ndarray:
 
 def _arm(manifest: Manifest) -> float:
     rig = manifest.parameters.get("rigging", {})
-    if "oar_length_m" in rig and "inboard_m" in rig:
-        return st.handle_moment_arm_m(float(rig["oar_length_m"]), float(rig["inboard_m"]),
-                                      float(rig.get("hand_from_end_m", 0.06)),
-                                      float(rig.get("blade_centre_from_tip_m", 0.22)))  # fmt: skip
-    return st.DEFAULT_MOMENT_ARM_M
+    keys = ("oar_length_m", "inboard_m", "hand_from_end_m", "blade_centre_from_tip_m")  # handle_moment_arm_m's
+    return st.handle_moment_arm_m(**{k: float(rig[k]) for k in keys if k in rig})
 
 
 def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
