@@ -35,6 +35,11 @@ class Record:
     sync_time_s: float  # kernel timestamp of the SYNC on this bus
     samples: dict[str, NodeSample] = field(default_factory=dict)
     missing: list[str] = field(default_factory=list)  # "seat1.tpdo2" ...
+    # False for a SYNC the gateway did not receive (a counter gap): its record still exists, so late PDOs of
+    # nodes that did see it land in it, the history can answer for it, and its time is interpolated
+    sync_seen: bool = True
+    expected: int = 0  # PDOs this SYNC should bring (every node's, as its tpdo_every says)
+    received: int = 0  # of those, how many arrived (a duplicate counts once)
 
     @property
     def complete(self) -> bool:
@@ -64,10 +69,12 @@ class Assembler:
             for p in n.tables.tpdos:
                 self.by_cob[p.cob_id(n.node_id)] = (n, p)
         self.orphans = 0  # PDOs whose SYNC is no longer open (or never was)
+        # PDOs expected per SYNC counter (0 = a SYNC without counter), so completeness is a count, O(1) a PDO
+        self._expected = [sum(1 for n in nodes for p in n.tables.tpdos if n.expects(p, c)) for c in range(256)]
 
-    def open(self, sequence: int, counter: int, time_s: float) -> list[Record]:
-        """A SYNC was seen: open its record; return records that are now overdue."""
-        self._open[sequence] = Record(sequence, counter, time_s)
+    def open(self, sequence: int, counter: int, time_s: float, seen: bool = True) -> list[Record]:
+        """A SYNC was seen (or, ``seen=False``, is known missed): open its record; return records now overdue."""
+        self._open[sequence] = Record(sequence, counter, time_s, sync_seen=seen, expected=self._expected[counter])
         done: list[Record] = []
         while self._open:
             first = next(iter(self._open))
@@ -82,21 +89,18 @@ class Assembler:
         if rec is None:
             self.orphans += 1
             return None
-        sample = rec.samples.setdefault(node.name, NodeSample(node.name))
+        sample = rec.samples.get(node.name)
+        if sample is None:
+            sample = rec.samples[node.name] = NodeSample(node.name)
         sample.values.update(values)
-        sample.pdos_received.add(pdo.number)
-        if self._is_complete(rec):
+        if pdo.number not in sample.pdos_received:
+            sample.pdos_received.add(pdo.number)
+            if node.expects(pdo, rec.sync_counter):
+                rec.received += 1
+        if rec.received >= rec.expected:
             del self._open[sequence]
             return rec
         return None
-
-    def _is_complete(self, rec: Record) -> bool:
-        for n in self._nodes:
-            s = rec.samples.get(n.name)
-            if s is None or any(p.number not in s.pdos_received for p in n.tables.tpdos
-                                if n.expects(p, rec.sync_counter)):  # fmt: skip
-                return False
-        return True
 
     def _finish(self, rec: Record) -> Record:
         for n in self._nodes:

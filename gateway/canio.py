@@ -95,9 +95,28 @@ class BusSource(FrameSource):
         return self._bus.recv(timeout=timeout_s)
 
 
+SOL_CAN_RAW = 101  # SOL_CAN_BASE + CAN_RAW
+CAN_RAW_FILTER = 1
+# What python-canopen's Network needs to read: SDO responses (0x581-0x5FF) and nothing else. The sample
+# path reads every frame on its own socket; a second unfiltered reader (canopen's Notifier thread) doubled
+# the per-frame work and, on one CPU, left the gateway behind the bus (DESIGN §4, "one reader per frame").
+SDO_RESPONSE_FILTER = [{"can_id": 0x580, "can_mask": 0x780, "extended": False}]
+
+
+def reject_all(bus: can.BusABC) -> None:
+    """Give a send-only SocketCAN bus an empty kernel filter: its socket queues no frame at all."""
+    sock = getattr(bus, "socket", None)
+    if isinstance(sock, socket.socket):
+        sock.setsockopt(SOL_CAN_RAW, CAN_RAW_FILTER, b"")
+
+
 def open_source(interface: str, channel: str) -> tuple[FrameSource, can.BusABC]:
-    """The receive path and a python-can bus for sending (SYNC through the broadcast manager)."""
+    """The receive path and a python-can bus for sending (SYNC through the broadcast manager).
+
+    On SocketCAN the two are separate sockets and the sending one receives nothing (one reader per
+    frame); elsewhere the one bus does both."""
     bus = can.Bus(interface=interface, channel=channel)
     if interface == "socketcan":
+        reject_all(bus)
         return SocketCanSource(channel), bus
     return BusSource(bus), bus

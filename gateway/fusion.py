@@ -324,7 +324,6 @@ class MotionProcessor:
         self.counts: dict[str, int] = {name: 0 for name in FLAGS.values()}
         self.gps_fixes_used = 0
         self.gps_fixes_stale = 0
-        self.measurements: list[Measurement] = []
 
     # -- inputs ------------------------------------------------------------------------------------
     def close(self) -> None:
@@ -442,7 +441,6 @@ class MotionProcessor:
         status |= self._gps_measurement(record, m)
         status |= self._step(m)
         self._samples += 1
-        self.measurements.append(m)
         self.filter.record()
         if status & BIT["dead_reckoning"]:
             self._dead_reckoning += 1

@@ -56,6 +56,7 @@ class Counters:
     orphan_pdos: int = 0
     unexpected_frames: int = 0
     bad_syncs: int = 0
+    placeholder_records: int = 0  # records opened for SYNCs the gateway missed (counter gaps)
 
 
 @dataclass
@@ -77,6 +78,7 @@ class Pipeline:
         for n in self.nodes:
             self.health.setdefault(n.name, NodeHealth())
         self.booted: list[str] = []  # node names that sent a boot-up since last drained
+        self._last_sync_t = 0.0
 
     @property
     def sequence(self) -> int:
@@ -124,9 +126,19 @@ class Pipeline:
         if len(msg.data) != 1 or not 1 <= msg.data[0] <= self._sync.overflow:
             self.counters.bad_syncs += 1
             return []
-        seq, missed = self._sync.observe(msg.data[0])
+        counter = msg.data[0]
+        seq, missed = self._sync.observe(counter)
+        done: list[Record] = []
         if missed:
             self._event(msg.timestamp, "sync_gap", "", f"{missed} SYNC(s) missing before sequence {seq}")
+            # every sequence number gets a record: the missed SYNCs' ones are marked, their time interpolated
+            prev = self._last_sync_t or msg.timestamp
+            for k in range(missed, 0, -1):
+                t = prev + (msg.timestamp - prev) * (missed + 1 - k) / (missed + 1)
+                c = (counter - k - 1) % self._sync.overflow + 1
+                done += self._assembler.open(seq - k, c, t, seen=False)
+            self.counters.placeholder_records += missed
+        self._last_sync_t = msg.timestamp
         self.counters.syncs = seq
         self.counters.sync_gaps = self._sync.gaps
         self.counters.syncs_missed = self._sync.missed
@@ -137,7 +149,7 @@ class Pipeline:
                 h.heartbeat_losses += 1
                 self._event(msg.timestamp, "heartbeat_lost", name,
                             f"no heartbeat for {msg.timestamp - h.last_heartbeat_s:.2f} s")
-        return self._count(self._assembler.open(seq, msg.data[0], msg.timestamp))
+        return self._count(done + self._assembler.open(seq, counter, msg.timestamp))
 
     def _on_heartbeat(self, msg: can.Message) -> None:
         node = self._by_id.get(msg.arbitration_id - 0x700)

@@ -49,21 +49,63 @@ def _dumps(obj: Any) -> str:
     return json.dumps(obj, separators=(",", ":"))
 
 
-def recorded_history(sessions_dir: Path) -> HistorySource:
-    """History served from recorded sessions under ``sessions_dir`` (``<session>/samples.sqlite``)."""
-    from gateway.recorder import SessionReader
+CLOSED = 1 << 62  # ``recorded_upto`` of a session whose recording has ended
 
-    def source(session: str, node: str, first: int, last: int) -> Iterator[dict[str, Any]]:
-        directory = sessions_dir / session
-        if "/" in session or not (directory / "samples.sqlite").exists():
-            return
-        reader = SessionReader(directory)
-        try:
-            yield from reader.samples(node, first, last)
-        finally:
-            reader.close()
 
-    return source
+class RecordedHistory:
+    """History served from recorded sessions under ``sessions_dir`` (``<session>/samples.sqlite``).
+
+    One reader per session, opened on first use and kept (a query must not open SQLite afresh: shore asks
+    every second while it lacks anything); the few most recent sessions stay open."""
+
+    KEEP = 4
+
+    def __init__(self, sessions_dir: Path) -> None:
+        self.sessions_dir = sessions_dir
+        self._readers: dict[str, Any] = {}
+        self._lock = threading.Lock()
+
+    def _reader(self, session: str) -> Any:
+        from gateway.recorder import SessionReader
+
+        if not session or "/" in session or session.startswith("."):
+            return None
+        reader = self._readers.get(session)
+        if reader is None:
+            directory = self.sessions_dir / session
+            if not (directory / "samples.sqlite").exists():
+                return None
+            reader = SessionReader(directory)
+            self._readers[session] = reader
+            while len(self._readers) > self.KEEP:
+                self._readers.pop(next(iter(self._readers))).close()
+        return reader
+
+    def __call__(self, session: str, node: str, first: int, last: int) -> Iterator[dict[str, Any]]:
+        with self._lock:
+            reader = self._reader(session)
+            rows = list(reader.samples(node, first, last)) if reader is not None else []
+        yield from rows
+
+    def recorded_upto(self, session: str) -> int:
+        """Every sequence up to this one is durably in the record (0: none, or no such session); once the
+        session's recording is closed, everything it will ever hold is in it: a very large number."""
+        with self._lock:
+            reader = self._reader(session)
+            if reader is None:
+                return 0
+            return CLOSED if "closed" in reader.meta() else int(reader.last_seq())
+
+    def close(self) -> None:
+        with self._lock:
+            for reader in self._readers.values():
+                reader.close()
+            self._readers.clear()
+
+
+def recorded_history(sessions_dir: Path) -> RecordedHistory:
+    """History served from recorded sessions under ``sessions_dir``."""
+    return RecordedHistory(sessions_dir)
 
 
 class BoatLink:
@@ -120,25 +162,42 @@ class BoatLink:
 
     # --- history and acknowledgements -----------------------------------------------------------
     def _on_history(self, query: zenoh.Query) -> None:
+        """Answer a history query: ``history/<node>?session=S;from=A;to=B``, or one query for many nodes and
+        ranges, ``history/*?session=S`` with the payload ``{"ranges": {node: [[first, last], ...]}}``. Each
+        node's answer ends with a reply marked ``final`` that carries ``recorded_upto``: shore knows that
+        whatever it asked for below that and did not get is not in the record, and does not ask again."""
         self.history_queries += 1
         try:
-            node = str(query.key_expr).rsplit("/", 1)[1]
             params = query.parameters
             session = str(params.get("session") or "")
-            first = int(params.get("from") or 1)
-            last = int(params.get("to") or first)
             if self._history is None:
                 query.reply_err("this gateway serves no history")
                 return
-            batch: list[dict[str, Any]] = []
-            for payload in self._history(session, node, first, last):
-                batch.append(payload)
-                if len(batch) >= keys.HISTORY_BATCH:
-                    query.reply(query.key_expr, _dumps({"samples": batch}))
-                    self.history_samples += len(batch)
-                    batch = []
-            query.reply(query.key_expr, _dumps({"samples": batch, "final": True}))
-            self.history_samples += len(batch)
+            ranges: dict[str, list[tuple[int, int]]]
+            if query.payload is not None:
+                body = json.loads(query.payload.to_bytes())
+                ranges = {str(n): [(int(a), int(b)) for a, b in rs] for n, rs in dict(body["ranges"]).items()}
+            else:
+                node = str(query.key_expr).rsplit("/", 1)[1]
+                first = int(params.get("from") or 1)
+                ranges = {node: [(first, int(params.get("to") or first))]}
+            upto_of = getattr(self._history, "recorded_upto", None)
+            upto = int(upto_of(session)) if callable(upto_of) else None
+            for node, spans in ranges.items():
+                key = keys.history_key(self.boat, node)
+                batch: list[dict[str, Any]] = []
+                for first, last in spans:
+                    for payload in self._history(session, node, first, last):
+                        batch.append(payload)
+                        if len(batch) >= keys.HISTORY_BATCH:
+                            query.reply(key, _dumps({"samples": batch}))
+                            self.history_samples += len(batch)
+                            batch = []
+                final: dict[str, Any] = {"samples": batch, "final": True}
+                if upto is not None:
+                    final["recorded_upto"] = upto
+                query.reply(key, _dumps(final))
+                self.history_samples += len(batch)
         except Exception as exc:  # a bad query must not kill Zenoh's callback thread; it is counted and answered
             self.history_errors += 1
             print(f"gateway: history query {query.selector} failed: {exc!r}", file=sys.stderr)
@@ -172,3 +231,6 @@ class BoatLink:
         for q in self._queryables:
             q.undeclare()
         self._ack_sub.undeclare()
+        close = getattr(self._history, "close", None)
+        if callable(close):
+            close()

@@ -53,7 +53,7 @@ def sample_payload(rec: Record, node: str, session: str) -> dict[str, Any]:
     """The payload of one node's sample: recorded, published and served from history alike."""
     s = rec.samples.get(node)
     missing = [m for m in rec.missing if m.startswith(node + ".")]
-    return {
+    payload = {
         "seq": rec.sequence,
         "sync_counter": rec.sync_counter,
         "t": rec.sync_time_s,
@@ -62,6 +62,9 @@ def sample_payload(rec: Record, node: str, session: str) -> dict[str, Any]:
         "values": s.values if s else {},
         "session": session,
     }
+    if not rec.sync_seen:
+        payload["sync_missed"] = True  # the gateway did not see this SYNC: ``t`` is interpolated
+    return payload
 
 
 def repair_raw_log(path: Path) -> int:
@@ -107,6 +110,7 @@ class Recorder:
                 "payload_format": str(self._format)}  # fmt: skip
         for k, v in {**base, **{k: json.dumps(v) for k, v in (meta or {}).items()}}.items():
             self._db.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (k, v))
+        self._db.execute("DELETE FROM meta WHERE key = 'closed'")  # appended to again: open until closed
         self._sync_interval_s = sync_interval_s
         self._last_sync = time.monotonic()
         self.records = 0
@@ -140,8 +144,10 @@ class Recorder:
             self._db.execute("INSERT INTO keysets VALUES (?, ?, ?)", (kid, node, json.dumps(list(keys))))
             self._keysets[(node, keys)] = kid
         row: list[Any] = [kid, list(values.values())]
-        if payload["missing"]:
+        if payload["missing"] or payload.get("sync_missed"):
             row.append(payload["missing"])
+        if payload.get("sync_missed"):
+            row.append(1)
         return row
 
     def event(self, ev: Event) -> None:
@@ -168,6 +174,8 @@ class Recorder:
         tmp.replace(path)
 
     def close(self) -> None:
+        # the record is final: history can say that whatever it lacks now it will never hold
+        self._db.execute("INSERT OR REPLACE INTO meta VALUES ('closed', ?)", (str(time.time()),))
         self.sync()
         self._db.execute("COMMIT")
         self._db.close()
@@ -214,9 +222,12 @@ class SessionReader:
             kid = int(row[0])
             if kid not in keysets:  # new ones appear while a session is being written: look again
                 keysets.update((int(i), json.loads(k)) for i, k in self._db.execute("SELECT id, keys FROM keysets"))
-            yield {"seq": seq, "sync_counter": counter, "t": t, "valid": bool(valid),
+            out = {"seq": seq, "sync_counter": counter, "t": t, "valid": bool(valid),
                    "missing": row[2] if len(row) > 2 else [], "values": dict(zip(keysets[kid], row[1], strict=True)),
                    "session": session}  # fmt: skip
+            if len(row) > 3 and row[3]:
+                out["sync_missed"] = True
+            yield out
 
     def count(self, node: str | None = None) -> int:
         if node is None:

@@ -22,7 +22,7 @@ import can
 import canopen
 
 from gateway.assembler import ExpectedNode, Record
-from gateway.canio import FrameSource, open_source
+from gateway.canio import SDO_RESPONSE_FILTER, FrameSource, open_source
 from gateway.commands import CommandError, CommandServer
 from gateway.config import GatewayConfig, NodeConfig
 from gateway.derived import DerivedProcessor, apply, processors_for
@@ -55,6 +55,7 @@ class SessionSummary:
     orphan_pdos: int = 0
     unexpected_frames: int = 0
     kernel_drops: int | None = None
+    lag_max_s: float = 0.0  # the most the gateway fell behind the bus (wall time - kernel time of a frame)
     reconfigurations: int = 0
     published: int = 0
     recording: str = ""
@@ -64,6 +65,35 @@ class SessionSummary:
 
 def _log(msg: str) -> None:
     print(f"gateway: {msg}", file=sys.stderr, flush=True)
+
+
+# Behind the bus by more than this, the gateway says so: the socket queue is filling and will overflow.
+LAG_WARNING_S = 1.0
+
+
+@dataclass
+class Lag:
+    """How far the sample loop is behind the bus: wall time now minus the kernel time of the frame it is at."""
+
+    now_s: float = 0.0
+    window_max_s: float = 0.0  # since the last report
+    max_s: float = 0.0  # whole session
+
+    def observe(self, frame_time_s: float, wall_s: float) -> None:
+        if frame_time_s <= 0:
+            return
+        lag = wall_s - frame_time_s
+        self.now_s = lag
+        if lag > self.window_max_s:
+            self.window_max_s = lag
+            if lag > self.max_s:
+                self.max_s = lag
+
+    def report(self) -> tuple[float, float]:
+        """(lag now, worst since the last report); starts a new window."""
+        out = (self.now_s, self.window_max_s)
+        self.window_max_s = self.now_s
+        return out
 
 
 class Gateway:
@@ -88,6 +118,7 @@ class Gateway:
         self._taring: dict[str, bool] = {}  # node -> seen the tare running
         self._stop_requested = False
         self.tare_results: dict[str, str] = {}
+        self.lag = Lag()
 
     def stream_names(self) -> list[str]:
         """Every stream this gateway records and publishes: one per node, then the derived ones."""
@@ -172,7 +203,8 @@ class Gateway:
                             meta={"boat": cfg.boat, "sample_rate_hz": cfg.sample_rate_hz,
                                   "nodes_config": [asdict(n) for n in cfg.nodes]})
         try:
-            network.connect(interface=cfg.can_interface, channel=cfg.can_channel)
+            # canopen reads SDO responses only: the sample loop is the one reader of everything else
+            network.connect(interface=cfg.can_interface, channel=cfg.can_channel, can_filters=SDO_RESPONSE_FILTER)
             present = self._wait_present(source, recorder, pipeline)
             for n in present:
                 self._configure(network, n)
@@ -197,6 +229,7 @@ class Gateway:
             summary.records_incomplete, summary.orphan_pdos = c.records_incomplete, c.orphan_pdos
             summary.unexpected_frames = c.unexpected_frames
             summary.kernel_drops = source.kernel_drops
+            summary.lag_max_s = round(self.lag.max_s, 4)
             summary.nodes = {name: asdict(h) for name, h in pipeline.health.items()}
             self._drain_events(pipeline, recorder, summary)
             if self.link is not None:
@@ -299,6 +332,13 @@ class Gateway:
         late = [n for n in names if pipeline.health[n].state != "OPERATIONAL"]
         raise GatewayError(f"node(s) did not reach OPERATIONAL within {timeout_s:g} s: {', '.join(late)}")
 
+    def process(self, msg: can.Message, recorder: Recorder, pipeline: Pipeline) -> None:
+        """One frame of the session, as the sample loop handles it (and the soak benchmark replays it):
+        recorded, assembled, and every record it completes derived, recorded and published."""
+        self.lag.observe(msg.timestamp, time.time())
+        recorder.frame(msg)
+        self._emit(pipeline.feed(msg), recorder, pipeline)
+
     def _emit(self, records: list[Record], recorder: Recorder, pipeline: Pipeline | None = None) -> None:
         if self._taring and pipeline is not None:
             self._follow_tares(records, pipeline)
@@ -316,9 +356,11 @@ class Gateway:
                 _log(f"{ev.kind} {ev.node}: {ev.detail}")
         pipeline.events.clear()
 
-    def _status(self, pipeline: Pipeline, source: FrameSource, summary: SessionSummary) -> dict[str, Any]:
+    def _status(self, pipeline: Pipeline, source: FrameSource, summary: SessionSummary,
+                lag: tuple[float, float]) -> dict[str, Any]:
         return {"session": summary.session, "sequence": pipeline.sequence,
                 "counters": asdict(pipeline.counters), "kernel_drops": source.kernel_drops,
+                "lag_s": round(lag[0], 4), "lag_max_s": round(lag[1], 4),
                 "reconfigurations": summary.reconfigurations,
                 "nodes": {n: asdict(h) for n, h in pipeline.health.items()}}
 
@@ -340,10 +382,9 @@ class Gateway:
                 msg = source.recv(0.05)
                 now = time.monotonic()
                 if msg is not None:
-                    recorder.frame(msg)
+                    self.process(msg, recorder, pipeline)
                     if msg.arbitration_id == 0x80:
                         last_sync = now
-                    self._emit(pipeline.feed(msg), recorder, pipeline)
                 if pipeline.booted:
                     self._reconfigure(network, pipeline, summary)
                 if not self._requests.empty():
@@ -362,12 +403,17 @@ class Gateway:
                     raise GatewayError(f"SYNC stopped after {pipeline.sequence} of {samples}")
                 if now - last_report >= 1.0:
                     last_report = now
-                    status = self._status(pipeline, source, summary)
+                    lag = self.lag.report()
+                    status = self._status(pipeline, source, summary, lag)
                     if self.link is not None:
                         self.link.status(status)
                     c = pipeline.counters
                     _log(f"{c.syncs}/{samples or '-'} SYNCs, {c.records_complete} complete records, "
-                         f"{c.records_incomplete} incomplete, kernel drops {source.kernel_drops}")
+                         f"{c.records_incomplete} incomplete, kernel drops {source.kernel_drops}, "
+                         f"lag {lag[0]:.3f} s (max {lag[1]:.3f})")
+                    if lag[1] > LAG_WARNING_S:
+                        _log(f"WARNING: {lag[1]:.1f} s behind the bus: this computer does not keep up; the "
+                             f"socket queue fills and will drop frames")
         except KeyboardInterrupt:
             _log("stopped by the operator")
         finally:

@@ -40,19 +40,28 @@ def _log(msg: str) -> None:
     print(f"demo: {msg}", file=sys.stderr, flush=True)
 
 
-# Frames per second one User-Mode Linux CPU carries through the whole chain (nodes, python-can,
-# recording, Zenoh, shore) without kernel drops; DESIGN §9 measured ~1,700 frames/s through
-# python-can alone, and the demo's chain does much more per frame.
+# Frames per second the demo lets one User-Mode Linux CPU carry through the whole chain (nodes,
+# gateway, recording, Zenoh, shore). Measured with one reader per frame (gateway/canio.py): a single
+# scull at 607 frames/s kept the guest's CPU busy about half the time (UML process: 183 s of host CPU
+# in 386 s), so this leaves it a margin of about 2x for a busy host and for catch-up work.
 UML_FRAMES_PER_S = 600.0
 
 
-def _time_scale(args: argparse.Namespace, n_nodes: int) -> float:
+def frames_per_sync(kinds: list[str]) -> int:
+    """Frames the bus carries per SYNC: the SYNC and every TPDO of every node (protocol tables)."""
+    from protocol.generated import BY_KIND
+
+    return 1 + sum(len(BY_KIND[k].tpdos) for k in kinds)
+
+
+def _time_scale(args: argparse.Namespace, kinds: list[str], sample_rate_hz: float,
+                heartbeat_ms: float = 100.0) -> float:
     if args.time_scale is not None:
         return float(args.time_scale)
     if not sandbox.in_sandbox():
         return 1.0
-    frames_per_s = 100.0 * (1 + 2 * n_nodes)  # SYNC + about two TPDOs per node per SYNC
-    return max(1.0, round(frames_per_s / UML_FRAMES_PER_S, 1))
+    frames_per_s = sample_rate_hz * frames_per_sync(kinds) + len(kinds) * 1000.0 / heartbeat_ms
+    return max(1.0, round(frames_per_s / UML_FRAMES_PER_S + 0.05, 1))
 
 
 SECOND_ACCELEROMETER_M = (0.0, 0.125, 0.015)  # half way from the pin to the loom cluster, in line (eq. 4.87)
@@ -83,6 +92,36 @@ def _stop(proc: subprocess.Popen[bytes], name: str, timeout_s: float = 5.0) -> i
     return proc.returncode
 
 
+# After the session's end, shore fetches what it lacks from the boat's record and stops; given this long
+# it is stopped (SIGTERM: it still writes its summary) and the demo reports what it lacked.
+SHORE_FINISH_S = 60.0
+
+
+def _wait_for_shore(shore: subprocess.Popen[bytes], timeout_s: float) -> dict[str, Any]:
+    """Shore's JSON summary line; a shore that does not finish in time is stopped and says what it lacks."""
+    late = False
+    try:
+        out, _ = shore.communicate(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        late = True
+        _log(f"shore did not finish within {timeout_s:g} s of the session's end; stopping it")
+        shore.terminate()
+        try:
+            out, _ = shore.communicate(timeout=15)
+        except subprocess.TimeoutExpired:
+            shore.kill()
+            out, _ = shore.communicate()
+    lines = out.decode(errors="replace").strip().splitlines()
+    try:
+        result: dict[str, Any] = json.loads(lines[-1]) if lines else {}
+    except ValueError:
+        result = {}
+    if not result:
+        _log(f"shore ended (exit status {shore.returncode}) without a summary")
+    result["finished_in_time"] = not late
+    return result
+
+
 def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     sim_dir = out / "sim"
     _log(f"simulating {args.seconds:g} s at {args.rate:g} spm into {sim_dir}")
@@ -108,7 +147,8 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     result: dict[str, Any] = {}
     with zenoh.open(session_config(config.zenoh_listen)) as z:
         recordings = out / "gateway"
-        gateway = Gateway(config, time_scale=_time_scale(args, len(run_nodes)))
+        gateway = Gateway(config, time_scale=_time_scale(args, [n.kind for n in run_nodes], manifest.sample_rate_hz,
+                                                             config.heartbeat_ms))
         publisher = BoatLink(z, config.boat, gateway.stream_names(), recorded_history(recordings))
         gateway.link = publisher
         shore_dir = out / "shore"
@@ -127,8 +167,7 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
             t0 = time.monotonic()
             summary = gateway.run(manifest.n_samples, recordings / "session-1")
             wall = time.monotonic() - t0
-            shore_out, _ = shore.communicate(timeout=60)
-            shore_result = json.loads(shore_out.decode().strip().splitlines()[-1])
+            shore_result = _wait_for_shore(shore, SHORE_FINISH_S)
         finally:
             for name, proc in reversed(procs):
                 _stop(proc, name)
@@ -143,6 +182,10 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "kernel_drops": summary.kernel_drops,
         "time_scale": gateway.time_scale,
         "shore_fetched_from_history": sum(shore_result.get("fetched", {}).values()),
+        "shore_finished": bool(shore_result.get("finished_in_time")) and bool(shore_result.get("ended")),
+        "shore_history_queries": shore_result.get("history_queries"),
+        "gateway_lag_max_s": summary.lag_max_s,
+        "syncs_missed": summary.syncs_missed,
         "sync_gaps": summary.sync_gaps,
         "session_wall_s": round(wall, 2),
         "recording": summary.recording,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from pathlib import Path
 
@@ -37,6 +38,11 @@ def main(argv: list[str] | None = None) -> int:
         except SquadError as exc:
             print(f"orac shore: {exc}", file=sys.stderr)
             return 2
+
+    def stop(_signum: int, _frame: object) -> None:  # SIGTERM ends like Ctrl-C: summary written, lacks reported
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, stop)
     with zenoh.open(conf) as z:
         sub = ShoreSubscriber(z, args.boat, args.out, shore_id=args.id)
         if args.ready_file:
@@ -45,7 +51,8 @@ def main(argv: list[str] | None = None) -> int:
     missing = sum(len(v) for v in summary.missing.values())
     if args.json:
         print(json.dumps({"received": summary.received, "live": summary.live, "fetched": summary.fetched,
-                          "missing": missing, "ended": summary.ended, "samples_expected": summary.samples_expected,
+                          "missing": missing, "absent_at_boat": sum(summary.absent_at_boat.values()),
+                          "ended": summary.ended, "samples_expected": summary.samples_expected,
                           "history_queries": summary.history_queries, "caught_up_s": summary.caught_up_s}))
     else:
         print(f"shore: {sum(summary.received.values())} samples stored in {args.out}, {missing} missing, "

@@ -24,35 +24,108 @@ from protocol import zenoh_keys as keys
 
 @dataclass
 class NodeProgress:
-    seen: set[int] = field(default_factory=set)
-    contiguous: int = 0  # every sequence 1..contiguous is stored
+    """Which sequences of one stream shore holds, in memory that does not grow with the session.
+
+    Everything at or below ``done_upto`` is stored or known absent from the boat's record; only what
+    arrived above it (out of order, after a gap) is kept as a set, and it shrinks as the gap fills."""
+
+    done_upto: int = 0
+    above: set[int] = field(default_factory=set)
+    stored: int = 0
     newest: int = 0
     live: int = 0
     fetched: int = 0
+    absent: list[tuple[int, int]] = field(default_factory=list)  # ranges the boat's record does not hold
+
+    @property
+    def contiguous(self) -> int:
+        """Every sequence 1..contiguous is settled (stored, or answered as not in the record)."""
+        return self.done_upto
+
+    def has(self, seq: int) -> bool:
+        return seq <= self.done_upto or seq in self.above
+
+    def _advance(self) -> None:
+        while self.done_upto + 1 in self.above:
+            self.done_upto += 1
+            self.above.discard(self.done_upto)
 
     def add(self, seq: int) -> bool:
-        if seq in self.seen:
+        if seq < 1 or self.has(seq):
             return False
-        self.seen.add(seq)
+        self.above.add(seq)
+        self.stored += 1
         self.newest = max(self.newest, seq)
-        while self.contiguous + 1 in self.seen:
-            self.contiguous += 1
+        self._advance()
         return True
 
-    def gaps(self, upto: int) -> list[tuple[int, int]]:
-        """Missing ranges (inclusive) in contiguous+1..upto."""
-        out: list[tuple[int, int]] = []
+    def mark_absent(self, first: int, last: int) -> int:
+        """The boat answered for first..last and lacks what of it shore does not hold: never ask again."""
+        n = 0
         start: int | None = None
-        for s in range(self.contiguous + 1, upto + 1):
-            if s not in self.seen:
-                if start is None:
-                    start = s
-            elif start is not None:
-                out.append((start, s - 1))
-                start = None
+        for s in range(max(first, self.done_upto + 1), last + 1):
+            if s in self.above:
+                if start is not None:
+                    self.absent.append((start, s - 1))
+                    start = None
+                continue
+            self.above.add(s)
+            n += 1
+            if start is None:
+                start = s
         if start is not None:
-            out.append((start, upto))
+            self.absent.append((start, last))
+        self._advance()
+        return n
+
+    def gaps(self, upto: int) -> list[tuple[int, int]]:
+        """Missing ranges (inclusive) in done_upto+1..upto."""
+        out: list[tuple[int, int]] = []
+        nxt = self.done_upto + 1
+        for s in sorted(x for x in self.above if x <= upto):
+            if s > nxt:
+                out.append((nxt, s - 1))
+            nxt = s + 1
+        if nxt <= upto:
+            out.append((nxt, upto))
         return out
+
+    def missing(self, upto: int) -> list[tuple[int, int]]:
+        """Everything 1..upto shore does not hold: the absent ranges and the gaps not yet settled."""
+        return sorted([r for r in self.absent if r[0] <= upto] + self.gaps(upto))
+
+
+class LatencyHistogram:
+    """SYNC → arrival latencies in fixed 0.1 ms bins up to 10 s (beyond: the last bin); flat memory."""
+
+    BIN_S = 1e-4
+    BINS = 100_000
+
+    def __init__(self) -> None:
+        self.counts = [0] * self.BINS
+        self.n = 0
+        self.max_s = 0.0
+
+    def add(self, latency_s: float) -> None:
+        i = min(self.BINS - 1, max(0, int(latency_s / self.BIN_S)))
+        self.counts[i] += 1
+        self.n += 1
+        self.max_s = max(self.max_s, latency_s)
+
+    def quantile(self, q: float) -> float:
+        target = q * self.n
+        seen = 0
+        for i, c in enumerate(self.counts):
+            seen += c
+            if c and seen >= target:
+                return (i + 0.5) * self.BIN_S
+        return self.max_s
+
+    def summary(self) -> dict[str, float]:
+        if not self.n:
+            return {}
+        return {"median": round(1e3 * self.quantile(0.5), 3), "p99": round(1e3 * self.quantile(0.99), 3),
+                "max": round(1e3 * self.max_s, 3), "samples": self.n}
 
 
 @dataclass
@@ -64,6 +137,7 @@ class ShoreSummary:
     live: dict[str, int] = field(default_factory=dict)
     fetched: dict[str, int] = field(default_factory=dict)
     missing: dict[str, list[int]] = field(default_factory=dict)
+    absent_at_boat: dict[str, int] = field(default_factory=dict)  # answered by the boat as not in its record
     duplicates: int = 0
     history_queries: int = 0
     ended: bool = False
@@ -92,22 +166,30 @@ def _ranges(seqs: list[int]) -> str:
 
 
 class ShoreSubscriber:
+    # samples asked of the boat per round at most, so live samples keep being drained during a long catch-up
+    FETCH_LIMIT = 20_000
+
     def __init__(self, session: zenoh.Session, boat: str, directory: Path, shore_id: str = "shore",
                  fetch_interval_s: float = 1.0, in_flight_margin: int = 20) -> None:
         directory.mkdir(parents=True, exist_ok=True)
         self.directory = directory
         self.boat = boat
+        self.shore_id = shore_id
         self.summary = ShoreSummary(boat)
         self._session = session
         self._files: dict[str, IO[str]] = {}
         self.progress: dict[str, NodeProgress] = {}
         self._prefix = keys.boat_prefix(boat) + "/"
+        # what the boat publishes: samples, session events, status (not the acks, this shore's own among them)
         self._sub = session.declare_subscriber(f"{keys.boat_prefix(boat)}/**", zenoh.handlers.FifoChannel(1 << 18))
         self._ack = session.declare_publisher(keys.ack_key(boat, shore_id))
         self._fetch_interval_s = fetch_interval_s
         self._margin = in_flight_margin  # newest samples may still be in flight: do not fetch those yet
         self.status: dict[str, Any] = {}
-        self._latencies: list[float] = []  # seconds, live samples (the first 200 000)
+        self.latency = LatencyHistogram()  # seconds, live samples
+        self.history_rounds = 0
+        self.history_failures = 0
+        self._settled_total = 0  # sum of done_upto after the last fetch round (did it bring anything?)
 
     def _file(self, node: str) -> IO[str]:
         fh = self._files.get(node)
@@ -129,12 +211,13 @@ class ShoreSubscriber:
             prog.fetched += 1
         self._file(node).write(raw + "\n")
 
-    def handle(self, key: str, data: bytes) -> None:
+    def handle(self, key: str, data: bytes) -> bool:
+        """One message from the boat; False for what is not the boat's (acks) and so is no sign of life."""
         rel = key[len(self._prefix):]
         if rel.startswith("sample/"):
             payload = json.loads(data)
-            if len(self._latencies) < 200_000 and isinstance(payload.get("t"), (int, float)):
-                self._latencies.append(time.time() - float(payload["t"]))
+            if isinstance(payload.get("t"), (int, float)):
+                self.latency.add(time.time() - float(payload["t"]))
             self._store(rel.split("/", 1)[1], payload, data.decode(), live=True)
         elif rel == "session":
             ev = json.loads(data)
@@ -151,94 +234,141 @@ class ShoreSubscriber:
                 fh.write(data.decode() + "\n")
         elif rel == "status":
             self.status = json.loads(data)
+        else:
+            return False
+        return True
 
-    def fetch_missing(self) -> int:
-        """Ask the boat's record for every range this shore lacks; return samples fetched."""
-        got = 0
+    def wanted(self) -> dict[str, list[tuple[int, int]]]:
+        """The ranges to ask the boat for now, per node (at most FETCH_LIMIT samples in all)."""
         final = self.summary.ended
+        out: dict[str, list[tuple[int, int]]] = {}
+        budget = self.FETCH_LIMIT
         for node, prog in self.progress.items():
             upto = (self.summary.samples_expected or prog.newest) if final else prog.newest - self._margin
             for first, last in prog.gaps(upto):
-                if self.summary.first_gap_s is None:
-                    self.summary.first_gap_s = time.monotonic()
-                got += self._fetch(node, first, last)
-        return got
+                if budget <= 0:
+                    return out
+                last = min(last, first + budget - 1)
+                out.setdefault(node, []).append((first, last))
+                budget -= last - first + 1
+        return out
 
-    def _fetch(self, node: str, first: int, last: int) -> int:
+    def fetch_missing(self) -> int:
+        """Ask the boat's record, in one query, for every range this shore lacks; return samples fetched."""
+        wanted = self.wanted()
+        if not wanted:
+            return 0
+        if self.summary.first_gap_s is None:
+            self.summary.first_gap_s = time.monotonic()
         self.summary.history_queries += 1
-        selector = f"{keys.history_key(self.boat, node)}?session={self.summary.session};from={first};to={last}"
+        self.history_rounds += 1
+        selector = f"{keys.boat_prefix(self.boat)}/history/*?session={self.summary.session}"
+        body = json.dumps({"ranges": {n: [list(r) for r in rs] for n, rs in wanted.items()}})
         got = 0
-        # every reply carries a different batch under the same key: no consolidation
-        for reply in self._session.get(selector, timeout=10.0, consolidation=zenoh.ConsolidationMode.NONE):
+        answered: dict[str, int] = {}  # node -> recorded_upto of its final reply
+        # every reply carries a different batch: no consolidation
+        for reply in self._session.get(selector, payload=body, timeout=10.0,
+                                       consolidation=zenoh.ConsolidationMode.NONE):
             if reply.ok is None:
                 reason = reply.err.payload.to_string() if reply.err is not None else "no reply"
                 print(f"shore: history query {selector} failed: {reason}", file=sys.stderr)
+                self.history_failures += 1
                 continue
+            node = str(reply.ok.key_expr).rsplit("/", 1)[1]
             batch = json.loads(reply.ok.payload.to_bytes())
             for payload in batch.get("samples", []):
+                before = self.progress.setdefault(node, NodeProgress()).stored
                 self._store(node, payload, json.dumps(payload, separators=(",", ":")), live=False)
-                got += 1
+                got += self.progress[node].stored - before
+            if batch.get("final") and "recorded_upto" in batch:
+                answered[node] = int(batch["recorded_upto"])
+        for node, upto in answered.items():  # asked, answered, not there: settled, never asked again
+            prog = self.progress[node]
+            for first, last in wanted.get(node, []):
+                if first <= upto:
+                    prog.mark_absent(first, min(last, upto))
         return got
 
     def acknowledge(self) -> None:
         self._ack.put(json.dumps({"contiguous": {n: p.contiguous for n, p in self.progress.items()}}))
 
     def run(self, timeout_s: float, progress: bool = True, until_complete: bool = True) -> ShoreSummary:
-        """Receive (and catch up) until the session ended and everything is in, or ``timeout_s`` of silence."""
+        """Receive (and catch up) until the session ended and everything is settled, or ``timeout_s`` of
+        silence from the boat; a stop by signal (KeyboardInterrupt) also ends with the summary written."""
         last_rx = last_fetch = last_report = time.monotonic()
-        while True:
-            drained = 0
-            while drained < 5000:  # bounded, so fetching and acknowledging never starve under load
-                sample = self._sub.try_recv()
-                if sample is None:
-                    break
-                self.handle(str(sample.key_expr), sample.payload.to_bytes())
-                drained += 1
-            now = time.monotonic()
-            if drained:
-                last_rx = now
-            ended = self.summary.ended
-            if now - last_fetch >= self._fetch_interval_s or (ended and self._missing_now() > 0 and not drained):
-                last_fetch = now
-                if self.fetch_missing():
-                    last_rx = time.monotonic()
-                    if self._missing_now() == 0 and self.summary.first_gap_s is not None:
+        moved = False
+        try:
+            while True:
+                drained = 0
+                heard = False
+                while drained < 5000:  # bounded, so fetching and acknowledging never starve under load
+                    sample = self._sub.try_recv()
+                    if sample is None:
+                        break
+                    heard |= self.handle(str(sample.key_expr), sample.payload.to_bytes())
+                    drained += 1
+                now = time.monotonic()
+                if heard:
+                    last_rx = now
+                ended = self.summary.ended
+                # after the end everything is in the boat's record: the next round goes at once while rounds
+                # bring something (a long catch-up in FETCH_LIMIT pieces), else after the interval
+                interval = 0.0 if ended and moved and not drained else self._fetch_interval_s
+                if now - last_fetch >= interval:
+                    last_fetch = now
+                    if self.fetch_missing():
+                        last_rx = time.monotonic()
+                    if self.summary.first_gap_s is not None and self._missing_now() == 0 \
+                            and self.summary.caught_up_s is None:
                         self.summary.caught_up_s = time.monotonic() - self.summary.first_gap_s
-                self.acknowledge()
-            if until_complete and ended and self._missing_now() == 0:
-                break
-            if now - last_rx > timeout_s:
-                break
-            if progress and now - last_report >= 1.0:
-                last_report = now
-                got = sum(len(p.seen) for p in self.progress.values())
-                print(f"shore: {got} samples stored, {self._behind()} behind the newest", file=sys.stderr, flush=True)
-            if not drained:
-                time.sleep(0.005)
+                    self.acknowledge()
+                    moved = self._progressed()
+                if until_complete and ended and not self._unsettled():
+                    break
+                if now - last_rx > timeout_s:
+                    print(f"shore: nothing from the boat for {timeout_s:g} s; stopping", file=sys.stderr)
+                    break
+                if progress and now - last_report >= 1.0:
+                    last_report = now
+                    got = sum(p.stored for p in self.progress.values())
+                    print(f"shore: {got} samples stored, {self._behind()} behind the newest",
+                          file=sys.stderr, flush=True)
+                if not drained:
+                    time.sleep(0.005)
+        except KeyboardInterrupt:
+            print("shore: stopped; writing what it holds and what it lacks", file=sys.stderr)
         self._finish()
         return self.summary
+
+    def _progressed(self) -> bool:
+        total = sum(p.done_upto for p in self.progress.values())
+        moved = total != self._settled_total
+        self._settled_total = total
+        return moved
+
+    def _unsettled(self) -> bool:
+        """After the end: some stream has sequences neither stored nor answered as absent."""
+        n = self.summary.samples_expected or 0
+        return any(p.done_upto < n for p in self.progress.values())
 
     def _missing_now(self) -> int:
         """Samples still missing of a session whose length is known (0 while it is not)."""
         n = self.summary.samples_expected or 0
-        return sum(max(0, n - len(p.seen)) for p in self.progress.values())
+        return sum(max(0, n - p.stored) for p in self.progress.values())
 
     def _behind(self) -> int:
         newest = max((p.newest for p in self.progress.values()), default=0)
-        return sum(max(0, newest - len(p.seen)) for p in self.progress.values())
+        return sum(max(0, newest - p.stored) for p in self.progress.values())
 
     def _finish(self) -> None:
-        n = self.summary.samples_expected or 0
+        n = self.summary.samples_expected or max((p.newest for p in self.progress.values()), default=0)
         for node, p in self.progress.items():
-            self.summary.received[node] = len(p.seen)
+            self.summary.received[node] = p.stored
             self.summary.live[node] = p.live
             self.summary.fetched[node] = p.fetched
-            self.summary.missing[node] = [s for s in range(1, n + 1) if s not in p.seen]
-        if self._latencies:
-            lat = sorted(self._latencies)
-            self.summary.latency_ms = {"median": round(1e3 * lat[len(lat) // 2], 3),
-                                       "p99": round(1e3 * lat[min(len(lat) - 1, int(0.99 * len(lat)))], 3),
-                                       "max": round(1e3 * lat[-1], 3), "samples": len(lat)}
+            self.summary.missing[node] = [s for a, b in p.missing(n) for s in range(a, b + 1)]
+            self.summary.absent_at_boat[node] = sum(b - a + 1 for a, b in p.absent if a <= n)
+        self.summary.latency_ms = self.latency.summary()
         for fh in self._files.values():
             fh.close()
         self.acknowledge()
@@ -252,8 +382,11 @@ class ShoreSubscriber:
             "live": self.summary.live,
             "fetched": self.summary.fetched,
             "missing": {k: _ranges(v) for k, v in self.summary.missing.items()},
+            "missing_count": {k: len(v) for k, v in self.summary.missing.items()},
+            "absent_at_boat": self.summary.absent_at_boat,
             "duplicates": self.summary.duplicates,
             "history_queries": self.summary.history_queries,
+            "history_failures": self.history_failures,
             "caught_up_s": self.summary.caught_up_s,
             "latency_ms": self.summary.latency_ms,
             "ended": self.summary.ended,
