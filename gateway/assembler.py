@@ -15,17 +15,49 @@ from dataclasses import dataclass, field
 from protocol.tables import NodeTables, PdoLayout
 
 
-@dataclass
 class NodeSample:
-    """What one node reported for one SYNC."""
+    """What one node reported for one SYNC: each TPDO's bytes as received, decoded to physical values
+    only when something reads ``values`` (the wire and the record carry the bytes)."""
 
-    node: str  # e.g. "seat1"
-    values: dict[str, float] = field(default_factory=dict)
-    pdos_received: set[int] = field(default_factory=set)
+    __slots__ = ("_layouts", "_values", "node", "pdos_received", "raw")
+
+    def __init__(self, node: str, values: dict[str, float] | None = None, pdos_received: set[int] | None = None,
+                 layouts: dict[int, PdoLayout] | None = None) -> None:
+        self.node = node  # e.g. "seat1"
+        self._values = values
+        self.pdos_received = pdos_received if pdos_received is not None else set()
+        self.raw: dict[int, bytes] = {}
+        self._layouts = layouts
+
+    def add(self, pdo: PdoLayout, data: bytes) -> None:
+        self.raw[pdo.number] = data
+        self.pdos_received.add(pdo.number)
+        if self._layouts is None:
+            self._layouts = {}
+        if pdo.number not in self._layouts:
+            self._layouts[pdo.number] = pdo
+        self._values = None
+
+    @property
+    def values(self) -> dict[str, float]:
+        if self._values is None:
+            values: dict[str, float] = {}
+            layouts = self._layouts or {}
+            for number in sorted(self.raw):
+                values.update(layouts[number].decode(self.raw[number]))
+            self._values = values
+        return self._values
+
+    @values.setter
+    def values(self, values: dict[str, float] | None) -> None:
+        self._values = values  # None: decode from ``raw`` when next read
 
     @property
     def status(self) -> int:
         return int(self.values.get("status", 0))
+
+    def __repr__(self) -> str:
+        return f"NodeSample({self.node!r}, pdos {sorted(self.pdos_received)})"
 
 
 @dataclass
@@ -64,6 +96,7 @@ class Assembler:
         self._nodes = nodes
         self._late_after = late_after
         self._open: OrderedDict[int, Record] = OrderedDict()
+        self.open_records = self._open  # the pipeline's batched path files PDOs straight into these
         self.by_cob: dict[int, tuple[ExpectedNode, PdoLayout]] = {}
         for n in nodes:
             for p in n.tables.tpdos:
@@ -83,20 +116,19 @@ class Assembler:
             done.append(self._finish(self._open.pop(first)))
         return done
 
-    def add(self, sequence: int, node: ExpectedNode, pdo: PdoLayout, values: dict[str, float]) -> Record | None:
-        """File a decoded PDO; return its record when that completes it."""
+    def add(self, sequence: int, node: ExpectedNode, pdo: PdoLayout, data: bytes) -> Record | None:
+        """File a PDO's bytes (length checked by the caller); return its record when that completes it."""
         rec = self._open.get(sequence)
         if rec is None:
             self.orphans += 1
             return None
         sample = rec.samples.get(node.name)
         if sample is None:
-            sample = rec.samples[node.name] = NodeSample(node.name)
-        sample.values.update(values)
-        if pdo.number not in sample.pdos_received:
-            sample.pdos_received.add(pdo.number)
-            if node.expects(pdo, rec.sync_counter):
-                rec.received += 1
+            sample = rec.samples[node.name] = NodeSample(node.name, layouts={p.number: p for p in node.tables.tpdos})
+        new = pdo.number not in sample.pdos_received
+        sample.add(pdo, data)
+        if new and node.expects(pdo, rec.sync_counter):
+            rec.received += 1
         if rec.received >= rec.expected:
             del self._open[sequence]
             return rec

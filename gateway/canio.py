@@ -11,11 +11,15 @@ back to ``bus.recv`` with drop counting reported as unavailable.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import select
 import socket
 import struct
+from dataclasses import dataclass
 
 import can
+import numpy as np
 
 SO_RXQ_OVFL = 40  # include/uapi/asm-generic/socket.h
 SO_TIMESTAMP = 29
@@ -28,6 +32,59 @@ TIMEVAL = struct.Struct("@ll")
 U32 = struct.Struct("@I")
 
 
+# struct can_frame as numpy sees a batch of them: can_id (with the EFF/RTR/ERR flags), len, pad, data
+CAN_FRAME_DTYPE = np.dtype([("can_id", "<u4"), ("len", "u1"), ("pad", "u1", (3,)), ("data", "u1", (8,))])
+SPECIAL_FLAGS = CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG
+
+
+@dataclass
+class FrameBatch:
+    """Frames received together, in bus order: numpy columns for the raw log, Python lists for the pipeline.
+
+    ``can_id`` keeps the kernel's flag bits (EFF/RTR/ERR); ``cob`` is the identifier without them and
+    ``special`` is non-zero for a frame that is not a standard data frame."""
+
+    sec: np.ndarray  # int64, kernel time, whole seconds
+    usec: np.ndarray  # int64, microseconds
+    can_id: np.ndarray  # uint32
+    dlc: np.ndarray  # uint8
+    payload: np.ndarray  # (n, 8) uint8
+    channel: str = "can0"
+
+    def __post_init__(self) -> None:
+        self.t: list[float] = (self.sec + self.usec * 1e-6).tolist()
+        ids = self.can_id
+        self.special: list[int] = (ids & SPECIAL_FLAGS).tolist()
+        eff = (ids & CAN_EFF_FLAG) != 0
+        self.cob: list[int] = np.where(eff, ids & 0x1FFFFFFF, ids & 0x7FF).tolist()
+        raw = self.payload.tobytes()
+        self.data: list[bytes] = [raw[8 * i:8 * i + min(n, 8)] for i, n in enumerate(self.dlc.tolist())]
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def message(self, i: int) -> can.Message:
+        flags = self.special[i]
+        return can.Message(timestamp=self.t[i], arbitration_id=self.cob[i], is_extended_id=bool(flags & CAN_EFF_FLAG),
+                           is_remote_frame=bool(flags & CAN_RTR_FLAG), is_error_frame=bool(flags & CAN_ERR_FLAG),
+                           dlc=int(self.dlc[i]), data=self.data[i], channel=self.channel)
+
+    @classmethod
+    def of(cls, messages: list[can.Message]) -> FrameBatch:
+        """A batch from python-can messages (other interfaces, replay, tests)."""
+        n = len(messages)
+        us = np.array([round(m.timestamp * 1e6) for m in messages], dtype=np.int64)
+        ids = np.array([(m.arbitration_id | (CAN_EFF_FLAG if m.is_extended_id else 0)
+                         | (CAN_RTR_FLAG if m.is_remote_frame else 0) | (CAN_ERR_FLAG if m.is_error_frame else 0))
+                        for m in messages], dtype=np.uint32)  # fmt: skip
+        payload = np.zeros((n, 8), dtype=np.uint8)
+        for i, m in enumerate(messages):
+            payload[i, :len(m.data)] = np.frombuffer(bytes(m.data[:8]), dtype=np.uint8)
+        dlc = np.array([min(len(m.data), 8) if not m.is_remote_frame else m.dlc for m in messages], dtype=np.uint8)
+        channel = messages[0].channel if n and isinstance(messages[0].channel, str) else "can0"
+        return cls(us // 1_000_000, us % 1_000_000, ids, dlc, payload, channel)
+
+
 class FrameSource:
     """Frames with kernel timestamps; ``kernel_drops`` is None where it cannot be known."""
 
@@ -36,8 +93,68 @@ class FrameSource:
     def recv(self, timeout_s: float) -> can.Message | None:
         raise NotImplementedError
 
+    def recv_batch(self, timeout_s: float, max_frames: int = 256) -> FrameBatch | None:
+        """Every frame waiting (up to ``max_frames``), after waiting up to ``timeout_s`` for the first."""
+        first = self.recv(timeout_s)
+        if first is None:
+            return None
+        out = [first]
+        while len(out) < max_frames and (msg := self.recv(0.0)) is not None:
+            out.append(msg)
+        return FrameBatch.of(out)
+
     def close(self) -> None:
         pass
+
+
+class _IoVec(ctypes.Structure):
+    _fields_ = [("iov_base", ctypes.c_void_p), ("iov_len", ctypes.c_size_t)]
+
+
+class _MsgHdr(ctypes.Structure):
+    _fields_ = [("msg_name", ctypes.c_void_p), ("msg_namelen", ctypes.c_uint32), ("msg_iov", ctypes.c_void_p),
+                ("msg_iovlen", ctypes.c_size_t), ("msg_control", ctypes.c_void_p),
+                ("msg_controllen", ctypes.c_size_t), ("msg_flags", ctypes.c_int)]
+
+
+class _MMsgHdr(ctypes.Structure):
+    _fields_ = [("msg_hdr", _MsgHdr), ("msg_len", ctypes.c_uint)]
+
+
+_libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+_recvmmsg = _libc.recvmmsg
+_recvmmsg.argtypes = [ctypes.c_int, ctypes.POINTER(_MMsgHdr), ctypes.c_uint, ctypes.c_int, ctypes.c_void_p]
+_recvmmsg.restype = ctypes.c_int
+MSG_DONTWAIT = 0x40
+CONTROL_BYTES = 64  # CMSG_SPACE(timeval) + CMSG_SPACE(u32) = 32 + 24
+CMSGHDR = struct.Struct("@NiI")  # cmsg_len, cmsg_level, cmsg_type
+
+
+class _BatchBuffers:
+    """recvmmsg's vectors: ``n`` frames and their control messages, allocated once and reused."""
+
+    def __init__(self, n: int) -> None:
+        self.n = n
+        self.frames = (ctypes.c_char * (16 * n))()
+        self.control = (ctypes.c_char * (CONTROL_BYTES * n))()
+        self.iov = (_IoVec * n)()
+        self.hdrs = (_MMsgHdr * n)()
+        base_f = ctypes.addressof(self.frames)
+        base_c = ctypes.addressof(self.control)
+        for i in range(n):
+            self.iov[i].iov_base = base_f + 16 * i
+            self.iov[i].iov_len = 16
+            h = self.hdrs[i].msg_hdr
+            h.msg_iov = ctypes.addressof(self.iov[i])
+            h.msg_iovlen = 1
+            h.msg_control = base_c + CONTROL_BYTES * i
+        self.frame_view = np.frombuffer(memoryview(self.frames).cast("B"), dtype=CAN_FRAME_DTYPE)
+        self.control_view = np.frombuffer(memoryview(self.control).cast("B"), dtype=np.uint8).reshape(n, CONTROL_BYTES)
+
+    def rearm(self, count: int) -> None:
+        for i in range(count):
+            self.hdrs[i].msg_hdr.msg_controllen = CONTROL_BYTES
+            self.hdrs[i].msg_hdr.msg_flags = 0
 
 
 class SocketCanSource(FrameSource):
@@ -53,6 +170,51 @@ class SocketCanSource(FrameSource):
         self.channel = channel
         self.kernel_drops = 0
         self._anc = socket.CMSG_SPACE(TIMEVAL.size) + socket.CMSG_SPACE(U32.size)
+        self._buffers: _BatchBuffers | None = None
+
+    def recv_batch(self, timeout_s: float, max_frames: int = 256) -> FrameBatch | None:
+        """Up to ``max_frames`` frames in one system call (recvmmsg), each with its kernel timestamp;
+        the kernel's drop counter from the last control message that carries one."""
+        ready, _, _ = select.select([self._sock], [], [], timeout_s)
+        if not ready:
+            return None
+        buf = self._buffers
+        if buf is None or buf.n < max_frames:
+            buf = self._buffers = _BatchBuffers(max_frames)
+        buf.rearm(max_frames)
+        count = _recvmmsg(self._sock.fileno(), buf.hdrs, max_frames, MSG_DONTWAIT, None)
+        if count < 0:
+            err = ctypes.get_errno()
+            if err in (11,):  # EAGAIN: taken by nobody else, but be safe
+                return None
+            raise OSError(err, f"recvmmsg on {self.channel} failed")
+        if count == 0:
+            return None
+        frames = buf.frame_view[:count].copy()
+        control = buf.control_view[:count]
+        sec, usec = self._timestamps(control, count)
+        self._drops(buf, control, count)
+        return FrameBatch(sec, usec, frames["can_id"], frames["len"], frames["data"], self.channel)
+
+    @staticmethod
+    def _timestamps(control: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+        # the kernel puts SO_TIMESTAMP first: cmsghdr (16 bytes) then struct timeval (two longs)
+        level = control[:, 8:12].copy().view("<i4")[:, 0]
+        kind = control[:, 12:16].copy().view("<i4")[:, 0]
+        tv = control[:, 16:32].copy().view("<i8")
+        ok = (level == socket.SOL_SOCKET) & (kind == SO_TIMESTAMP)
+        sec = np.where(ok, tv[:, 0], 0).astype(np.int64)
+        usec = np.where(ok, tv[:, 1], 0).astype(np.int64)
+        return sec, usec
+
+    def _drops(self, buf: _BatchBuffers, control: np.ndarray, count: int) -> None:
+        # SO_RXQ_OVFL comes second, and only once the socket has dropped something
+        for i in range(count - 1, -1, -1):
+            if buf.hdrs[i].msg_hdr.msg_controllen > 32:
+                level, kind = struct.unpack_from("@iI", bytes(control[i, 40:48]))
+                if level == socket.SOL_SOCKET and kind == SO_RXQ_OVFL:
+                    self.kernel_drops = int(struct.unpack_from("@I", bytes(control[i, 48:52]))[0])
+                return
 
     def recv(self, timeout_s: float) -> can.Message | None:
         ready, _, _ = select.select([self._sock], [], [], timeout_s)

@@ -325,6 +325,15 @@ class MotionProcessor:
         self.gps_fixes_used = 0
         self.gps_fixes_stale = 0
 
+    @property
+    def fields(self) -> tuple[str, ...]:
+        """Every value this stream can carry (the wire's f32 layout, protocol/wire.py)."""
+        out = ["velocity", "velocity_sd", "water_speed", "acceleration", "distance_water", "distance_ground",
+               "accel_bias", "current_observable", "current", "lag_samples"]
+        for seat in self.seats:
+            out += [f"rower{seat.seat}_velocity", f"rower{seat.seat}_acceleration"]
+        return (*out, "com_velocity", "com_acceleration", "status")
+
     # -- inputs ------------------------------------------------------------------------------------
     def close(self) -> None:
         """Release the GPS receiver (its serial port and reader thread), if there is one."""

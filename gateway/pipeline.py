@@ -16,8 +16,10 @@ from typing import Any
 import can
 from canopen.emcy import EmcyError
 
-from gateway.assembler import Assembler, ExpectedNode, Record
+from gateway.assembler import Assembler, ExpectedNode, NodeSample, Record
+from gateway.canio import FrameBatch
 from gateway.sync import SYNC_COB_ID, SyncCounter
+from protocol.tables import PdoLayout
 
 NMT_STATES = {0x00: "BOOTUP", 0x04: "STOPPED", 0x05: "OPERATIONAL", 0x7F: "PRE-OPERATIONAL"}
 
@@ -75,6 +77,15 @@ class Pipeline:
         self._sync = SyncCounter()
         self._by_id = {n.node_id: n for n in self.nodes}
         self._by_cob = self._assembler.by_cob
+        # cob -> what feed_batch needs of a TPDO, looked up once per frame
+        self._fast: dict[int, tuple[str, int, int, int, dict[int, PdoLayout], tuple[ExpectedNode, PdoLayout]]] = {}
+        for n in self.nodes:
+            layouts = {p.number: p for p in n.tables.tpdos}
+            for p in n.tables.tpdos:
+                if not p.struct_format.startswith("<B") or p.fields[0].key != "sync_counter":
+                    raise ValueError(f"{n.name} TPDO{p.number} does not start with its SYNC counter")
+                self._fast[p.cob_id(n.node_id)] = (n.name, p.number, p.length, n.every.get(p.number, 1), layouts,
+                                                   (n, p))
         for n in self.nodes:
             self.health.setdefault(n.name, NodeHealth())
         self.booted: list[str] = []  # node names that sent a boot-up since last drained
@@ -97,21 +108,71 @@ class Pipeline:
             return self._on_sync(msg)
         hit = self._by_cob.get(cob)
         if hit is not None:
-            node, pdo = hit
-            try:
-                values = pdo.decode(bytes(msg.data))
-            except struct.error:
-                self.health[node.name].bad_pdos += 1
-                self._event(msg.timestamp, "bad_pdo", node.name,
-                            f"TPDO{pdo.number} of {len(msg.data)} bytes, expected {pdo.length}")
-                return []
-            counter = int(values["sync_counter"])
-            if not 1 <= counter <= self._sync.overflow or self._sync.sequence == 0:
-                self._assembler.orphans += 1
-                self.counters.orphan_pdos = self._assembler.orphans
-                return []
-            done = self._assembler.add(self._sync.sequence_of(counter), node, pdo, values)
-            return self._count([done] if done is not None else [])
+            return self._pdo(hit, bytes(msg.data), msg.timestamp)
+        return self._other(msg)
+
+    def feed_batch(self, batch: FrameBatch) -> list[Record]:
+        """Process a batch of frames in order (the live receive path); the records they completed.
+
+        The same as ``feed`` frame by frame, with the common case (a well-formed TPDO of an open SYNC)
+        inlined: this loop runs for every frame on the bus."""
+        out: list[Record] = []
+        fast = self._fast
+        opened = self._assembler.open_records
+        sync = self._sync
+        overflow = sync.overflow
+        special = batch.special
+        datas = batch.data
+        for i, cob in enumerate(batch.cob):
+            hit = fast.get(cob)
+            if hit is not None and not special[i]:
+                data = datas[i]
+                name, number, length, every, layouts, pair = hit
+                c = data[0] if data else 0
+                if len(data) != length or not 1 <= c <= overflow or sync.sequence == 0:
+                    out += self._pdo(pair, data, batch.t[i])  # the full path says what is wrong
+                    continue
+                seq = sync.sequence - (sync.last_counter - c) % overflow
+                rec = opened.get(seq)
+                if rec is None:
+                    self._assembler.orphans += 1
+                    self.counters.orphan_pdos = self._assembler.orphans
+                    continue
+                sample = rec.samples.get(name)
+                if sample is None:
+                    sample = rec.samples[name] = NodeSample(name, layouts=layouts)
+                if number not in sample.raw:
+                    sc = rec.sync_counter
+                    if every == 1 or sc == 0 or (sc - 1) % every == 0:
+                        rec.received += 1
+                    sample.pdos_received.add(number)
+                sample.raw[number] = data
+                sample.values = None  # decoded again when read
+                if rec.received >= rec.expected:
+                    del opened[seq]
+                    out += self._count([rec])
+            elif special[i]:
+                self.counters.unexpected_frames += 1
+            elif cob == SYNC_COB_ID or not 0x581 <= cob <= 0x67F:
+                out += self.feed(batch.message(i))  # SYNC, heartbeat, EMCY, the rest: rare, the full path
+        return out
+
+    def _pdo(self, hit: tuple[ExpectedNode, PdoLayout], data: bytes, t: float) -> list[Record]:
+        node, pdo = hit
+        if len(data) != pdo.length:
+            self.health[node.name].bad_pdos += 1
+            self._event(t, "bad_pdo", node.name, f"TPDO{pdo.number} of {len(data)} bytes, expected {pdo.length}")
+            return []
+        counter = data[0]  # every TPDO starts with its SYNC's counter (protocol/nodes/*.toml)
+        if not 1 <= counter <= self._sync.overflow or self._sync.sequence == 0:
+            self._assembler.orphans += 1
+            self.counters.orphan_pdos = self._assembler.orphans
+            return []
+        done = self._assembler.add(self._sync.sequence_of(counter), node, pdo, data)
+        return self._count([done]) if done is not None else []
+
+    def _other(self, msg: can.Message) -> list[Record]:
+        cob = msg.arbitration_id
         if 0x701 <= cob <= 0x77F:
             self._on_heartbeat(msg)
         elif 0x081 <= cob <= 0x0FF:

@@ -16,16 +16,17 @@ import json
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import zenoh
 
+from protocol import wire
 from protocol import zenoh_keys as keys
 from protocol.zenoh_link import peer_config
 
-HistorySource = Callable[[str, str, int, int], Iterator[dict[str, Any]]]
+HistorySource = Callable[[str, int, int], list[bytes]]
 
 
 def session_config(listen: Sequence[str] = (), connect: Sequence[str] = ()) -> zenoh.Config:
@@ -50,6 +51,11 @@ def _dumps(obj: Any) -> str:
 
 
 CLOSED = 1 << 62  # ``recorded_upto`` of a session whose recording has ended
+
+
+def wire_closed() -> int:
+    """``recorded_upto`` for a history source that cannot say: treat what it answers as all it holds."""
+    return CLOSED
 
 
 class RecordedHistory:
@@ -81,11 +87,17 @@ class RecordedHistory:
                 self._readers.pop(next(iter(self._readers))).close()
         return reader
 
-    def __call__(self, session: str, node: str, first: int, last: int) -> Iterator[dict[str, Any]]:
+    def __call__(self, session: str, first: int, last: int) -> list[bytes]:
+        """The recorded wire messages of sequences first..last (protocol/wire.py)."""
         with self._lock:
             reader = self._reader(session)
-            rows = list(reader.samples(node, first, last)) if reader is not None else []
-        yield from rows
+            return reader.messages(first, last) if reader is not None else []
+
+    def schema(self, session: str) -> str | None:
+        """The session's wire schema (JSON), or None for no such session."""
+        with self._lock:
+            reader = self._reader(session)
+            return reader.meta().get("wire_schema") if reader is not None else None
 
     def recorded_upto(self, session: str) -> int:
         """Every sequence up to this one is durably in the record (0: none, or no such session); once the
@@ -114,10 +126,10 @@ class BoatLink:
         self._session = session
         self.session = session
         self.boat = boat
-        self._live = {n: session.declare_publisher(keys.sample_key(boat, n),
-                                                   congestion_control=zenoh.CongestionControl.DROP,
-                                                   reliability=zenoh.Reliability.RELIABLE)
-                      for n in node_names}
+        self.streams = list(node_names)
+        # one message per SYNC with every stream (protocol/wire.py)
+        self._live = session.declare_publisher(keys.sync_key(boat), congestion_control=zenoh.CongestionControl.DROP,
+                                               reliability=zenoh.Reliability.RELIABLE)
         reliable: dict[str, Any] = {"congestion_control": zenoh.CongestionControl.BLOCK,
                                     "reliability": zenoh.Reliability.RELIABLE}
         self._events = session.declare_publisher(keys.session_key(boat), **reliable)
@@ -135,11 +147,13 @@ class BoatLink:
         self.latest_seq = 0
 
     # --- live ---------------------------------------------------------------------------------
-    def samples(self, items: list[tuple[str, dict[str, Any]]]) -> None:
-        for node, payload in items:
-            self._live[node].put(_dumps(payload))
-            self.published += 1
-            self.latest_seq = max(self.latest_seq, int(payload["seq"]))
+    def publish(self, message: bytes) -> None:
+        """One SYNC's wire message, as recorded."""
+        self._live.put(message)
+        self.published += 1
+        seq = wire.message_seq(message)
+        if seq > self.latest_seq:
+            self.latest_seq = seq
 
     def event(self, event: str, **fields: Any) -> None:
         self._events.put(_dumps({"event": event, **fields}))
@@ -158,14 +172,16 @@ class BoatLink:
 
     def matching(self) -> bool:
         # the stubs say bool; zenoh 1.x returns a MatchingStatus with .matching
-        return all(bool(getattr(p.matching_status, "matching", p.matching_status)) for p in self._live.values())
+        status = self._live.matching_status
+        return bool(getattr(status, "matching", status))
 
     # --- history and acknowledgements -----------------------------------------------------------
     def _on_history(self, query: zenoh.Query) -> None:
-        """Answer a history query: ``history/<node>?session=S;from=A;to=B``, or one query for many nodes and
-        ranges, ``history/*?session=S`` with the payload ``{"ranges": {node: [[first, last], ...]}}``. Each
-        node's answer ends with a reply marked ``final`` that carries ``recorded_upto``: shore knows that
-        whatever it asked for below that and did not get is not in the record, and does not ask again."""
+        """Answer a history query on ``history/*?session=S`` whose payload is ``{"ranges": [[first, last],
+        ...]}``: the recorded wire messages of those SYNCs, in binary replies of up to HISTORY_BATCH messages
+        (protocol/wire.py ``pack_history``), the last marked final with ``recorded_upto`` so shore knows that
+        what it asked for below that and did not get is not in the record. ``history/schema?session=S``
+        answers the session's wire schema (JSON)."""
         self.history_queries += 1
         try:
             params = query.parameters
@@ -173,31 +189,32 @@ class BoatLink:
             if self._history is None:
                 query.reply_err("this gateway serves no history")
                 return
-            ranges: dict[str, list[tuple[int, int]]]
-            if query.payload is not None:
-                body = json.loads(query.payload.to_bytes())
-                ranges = {str(n): [(int(a), int(b)) for a, b in rs] for n, rs in dict(body["ranges"]).items()}
-            else:
-                node = str(query.key_expr).rsplit("/", 1)[1]
-                first = int(params.get("from") or 1)
-                ranges = {node: [(first, int(params.get("to") or first))]}
+            if str(query.key_expr).endswith("/history/schema"):
+                schema_of = getattr(self._history, "schema", None)
+                text = schema_of(session) if callable(schema_of) else None
+                if text is None:
+                    query.reply_err(f"no session {session!r} in this boat's record")
+                else:
+                    query.reply(query.key_expr, text)
+                return
+            if query.payload is None:
+                query.reply_err("a history query carries its ranges as payload: {\"ranges\": [[first, last], ...]}")
+                return
+            body = json.loads(query.payload.to_bytes())
+            ranges = [(int(a), int(b)) for a, b in body["ranges"]]
             upto_of = getattr(self._history, "recorded_upto", None)
-            upto = int(upto_of(session)) if callable(upto_of) else None
-            for node, spans in ranges.items():
-                key = keys.history_key(self.boat, node)
-                batch: list[dict[str, Any]] = []
-                for first, last in spans:
-                    for payload in self._history(session, node, first, last):
-                        batch.append(payload)
-                        if len(batch) >= keys.HISTORY_BATCH:
-                            query.reply(key, _dumps({"samples": batch}))
-                            self.history_samples += len(batch)
-                            batch = []
-                final: dict[str, Any] = {"samples": batch, "final": True}
-                if upto is not None:
-                    final["recorded_upto"] = upto
-                query.reply(key, _dumps(final))
-                self.history_samples += len(batch)
+            upto = int(upto_of(session)) if callable(upto_of) else wire_closed()
+            key = f"{keys.boat_prefix(self.boat)}/history/sync"
+            batch: list[bytes] = []
+            for first, last in ranges:
+                for message in self._history(session, first, last):
+                    batch.append(message)
+                    if len(batch) >= keys.HISTORY_BATCH:
+                        query.reply(key, wire.pack_history(batch, False, upto))
+                        self.history_samples += len(batch)
+                        batch = []
+            query.reply(key, wire.pack_history(batch, True, upto))
+            self.history_samples += len(batch)
         except Exception as exc:  # a bad query must not kill Zenoh's callback thread; it is counted and answered
             self.history_errors += 1
             print(f"gateway: history query {query.selector} failed: {exc!r}", file=sys.stderr)
@@ -224,8 +241,7 @@ class BoatLink:
                 "history_samples": self.history_samples}
 
     def close(self) -> None:
-        for p in self._live.values():
-            p.undeclare()
+        self._live.undeclare()
         self._events.undeclare()
         self._status.undeclare()
         for q in self._queryables:

@@ -22,15 +22,16 @@ import can
 import canopen
 
 from gateway.assembler import ExpectedNode, Record
-from gateway.canio import SDO_RESPONSE_FILTER, FrameSource, open_source
+from gateway.canio import SDO_RESPONSE_FILTER, FrameBatch, FrameSource, open_source
 from gateway.commands import CommandError, CommandServer
 from gateway.config import GatewayConfig, NodeConfig
 from gateway.derived import DerivedProcessor, apply, processors_for
 from gateway.pipeline import Event, Pipeline
 from gateway.publisher import BoatLink
 from gateway.recorder import Recorder
-from gateway.sync import DEFAULT_OVERFLOW, SyncProducer
+from gateway.sync import DEFAULT_OVERFLOW, SYNC_COB_ID, SyncProducer
 from protocol.generated import BY_KIND
+from protocol.wire import Schema, StreamSpec
 
 EDS_DIR = Path(__file__).resolve().parent.parent / "protocol" / "eds"
 # Final values of a node's ``tare_status`` field (protocol/nodes/oarlock.toml, 0x2000:6); 1 = running.
@@ -124,6 +125,11 @@ class Gateway:
         """Every stream this gateway records and publishes: one per node, then the derived ones."""
         return [e.name for e in self.expected] + [p.name for p in self.derived]
 
+    def stream_specs(self) -> list[StreamSpec]:
+        """The streams of the wire and the record (protocol/wire.py): node TPDOs, then derived JSON."""
+        return ([StreamSpec(n.name, n.kind, dict(n.tpdo_every)) for n in self.config.nodes]
+                + [StreamSpec(p.name, None, fields=tuple(getattr(p, "fields", ()))) for p in self.derived])
+
     # --- CANopen services -------------------------------------------------------------------
     def _wait_present(self, source: FrameSource, recorder: Recorder, pipeline: Pipeline) -> list[NodeConfig]:
         """Wait for boot-up or heartbeat of every node; refuse when a required one is absent."""
@@ -199,7 +205,7 @@ class Gateway:
         source, bus = open_source(cfg.can_interface, cfg.can_channel)
         network = canopen.Network()
         pipeline = Pipeline(self.expected, heartbeat_timeout_s=3.5 * cfg.heartbeat_ms / 1000)
-        recorder = Recorder(directory, session, self.stream_names(),
+        recorder = Recorder(directory, session, self.stream_specs(),
                             meta={"boat": cfg.boat, "sample_rate_hz": cfg.sample_rate_hz,
                                   "nodes_config": [asdict(n) for n in cfg.nodes]})
         try:
@@ -214,7 +220,8 @@ class Gateway:
             commands = self._serve_commands()
             if self.link is not None:
                 self.link.event("start", session=session, samples_expected=samples,
-                                nodes=[e.name for e in self.expected], sample_rate_hz=cfg.sample_rate_hz)
+                                nodes=[e.name for e in self.expected], sample_rate_hz=cfg.sample_rate_hz,
+                                schema=Schema(self.stream_specs()).as_dict())
             try:
                 self._sample_loop(source, bus, network, recorder, pipeline, samples, summary, stop_file)
             finally:
@@ -332,21 +339,21 @@ class Gateway:
         late = [n for n in names if pipeline.health[n].state != "OPERATIONAL"]
         raise GatewayError(f"node(s) did not reach OPERATIONAL within {timeout_s:g} s: {', '.join(late)}")
 
-    def process(self, msg: can.Message, recorder: Recorder, pipeline: Pipeline) -> None:
-        """One frame of the session, as the sample loop handles it (and the soak benchmark replays it):
-        recorded, assembled, and every record it completes derived, recorded and published."""
-        self.lag.observe(msg.timestamp, time.time())
-        recorder.frame(msg)
-        self._emit(pipeline.feed(msg), recorder, pipeline)
+    def process_batch(self, batch: FrameBatch, recorder: Recorder, pipeline: Pipeline) -> None:
+        """Frames of the session as the sample loop receives them (and the soak benchmark replays them):
+        logged, assembled, and every record they complete derived, recorded and published."""
+        self.lag.observe(batch.t[-1], time.time())
+        recorder.frames_batch(batch)
+        self._emit(pipeline.feed_batch(batch), recorder, pipeline)
 
     def _emit(self, records: list[Record], recorder: Recorder, pipeline: Pipeline | None = None) -> None:
         if self._taring and pipeline is not None:
             self._follow_tares(records, pipeline)
         for rec in records:
             apply(self.derived, rec)
-            items = recorder.record(rec)
+            message = recorder.record(rec)
             if self.link is not None:
-                self.link.samples(items)
+                self.link.publish(message)
 
     def _drain_events(self, pipeline: Pipeline, recorder: Recorder, summary: SessionSummary) -> None:
         for ev in pipeline.events:
@@ -379,11 +386,11 @@ class Gateway:
         last_report = last_sync = time.monotonic()
         try:
             while True:
-                msg = source.recv(0.05)
+                batch = source.recv_batch(0.05)
                 now = time.monotonic()
-                if msg is not None:
-                    self.process(msg, recorder, pipeline)
-                    if msg.arbitration_id == 0x80:
+                if batch is not None:
+                    self.process_batch(batch, recorder, pipeline)
+                    if SYNC_COB_ID in batch.cob:
                         last_sync = now
                 if pipeline.booted:
                     self._reconfigure(network, pipeline, summary)

@@ -3,7 +3,7 @@
 The calculation (protocol/busload.py) counts every frame a crew's nodes and the gateway put on the bus:
 SYNC, TIME, each node's TPDOs and heartbeat; nominal (no stuff bits) and with worst-case bit stuffing.
 DESIGN §10 asks for an eight within 60 % of a 1 Mbit/s bus. Given a recorded session (``--record``,
-a gateway's ``raw.log``), the frames counted there are printed beside the calculation for that boat.
+a gateway's recorded session), the frames counted there are printed beside the calculation for that boat.
 """
 
 from __future__ import annotations
@@ -21,13 +21,13 @@ GOAL_PCT = 60.0
 
 
 def recorded_frames(raw_log: Path) -> dict[str, int]:
-    """Frames in a candump -L log, counted per CAN identifier class (sync, time, heartbeat, emcy, tpdo, ...)."""
+    """Frames in a candump -L log (a file, or a session directory's segments), counted per CAN identifier
+    class (sync, time, heartbeat, emcy, tpdo, ...)."""
+    from gateway.recorder import raw_frames, read_log
+
     classes: Counter[str] = Counter()
-    for line in raw_log.read_text().splitlines():
-        parts = line.split()
-        if len(parts) < 3 or "#" not in parts[2]:
-            continue
-        can_id = int(parts[2].split("#")[0], 16)
+    for msg in raw_frames(raw_log) if raw_log.is_dir() else read_log(raw_log):
+        can_id = msg.arbitration_id
         cls = {0x080: "sync", 0x100: "time"}.get(can_id) or (
             "heartbeat" if 0x700 <= can_id < 0x780 else "emcy" if 0x081 <= can_id < 0x100 else
             "tpdo" if 0x180 <= can_id < 0x580 else "sdo/other")  # fmt: skip
@@ -39,7 +39,8 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="orac bench bus", description=__doc__.split("\n\n")[0] if __doc__ else None)
     p.add_argument("--rate", type=float, default=100.0, help="sample (SYNC) rate, Hz (default 100)")
     p.add_argument("--heartbeat-ms", type=float, default=100.0, help="heartbeat period (default 100, the gateway's)")
-    p.add_argument("--record", type=Path, default=None, help="a recorded raw.log of a single (e.g. the demo's)")
+    p.add_argument("--record", type=Path, default=None,
+                   help="a recorded session (directory or candump log) of a single")
     args = p.parse_args(argv)
     out: dict[str, object] = {}
     print(f"bus load at {args.rate:g} Hz, heartbeats every {args.heartbeat_ms:g} ms, 1 Mbit/s "

@@ -1,15 +1,18 @@
-"""``orac bench link``: the gateway's cost and the shore link's latency, with baselines.
+"""``orac bench link``: the gateway's cost, its record's size and the shore link's latency, with baselines.
 
-- Gateway CPU per second of stream: a synthetic raw log of a single scull (8 nodes) and
-  of an eight (41 nodes), at 100 Hz with every node's TPDOs, fed as fast as possible
-  through the gateway's real pipeline and recorder (and publisher, with nobody
-  listening); the real-time factor is simulated seconds per CPU second on one core,
-  the eight beside the single as baseline.
-- Recording size per hour, single and eight, from the same runs (raw candump log +
-  SQLite samples), against Peach's "4 h of an eight" as the storage yardstick.
-- SYNC → shore latency: one ``orac demo`` session (on vcan0, in User-Mode Linux where
-  needed); shore measures each live sample's arrival against the kernel time of its
-  SYNC; baseline is the 10 ms sample period.
+- Gateway CPU per second of stream: synthetic bus traffic (orac/synthetic.py) of a single scull (8
+  nodes) and of an eight (41 nodes), at 100 Hz with every node's TPDOs and heartbeats, fed as fast as
+  possible through the gateway's real per-frame path (``Gateway.process_batch``: batches as the receive
+  path hands them on, assembly, the derived streams, the recorder, the publisher with nobody
+  listening); the real-time factor is stream seconds per CPU second on one core. Beside it, the same
+  traffic through the pipeline as it landed before the batched path (commit ``BASELINE``, run from a
+  copy of that commit's tree in a subprocess), so the ratio is measured in one run on one machine.
+- A slow core: the same eight confined to a fraction of one core (``--slow-share``, default 0.25,
+  by running it beside busy siblings on one CPU with ``taskset``), for the headroom on a boat computer.
+- Recording size per hour, single and eight, from the same runs (raw candump log, compressed as its
+  segments close, plus the SQLite record), against the baseline's, and Peach's "4 h of an eight".
+- SYNC -> shore latency: one ``orac demo`` session (on vcan0, in User-Mode Linux where needed); shore
+  measures each live sample's arrival against the kernel time of its SYNC; baseline is the 10 ms period.
 """
 
 from __future__ import annotations
@@ -25,67 +28,123 @@ import time
 from pathlib import Path
 from typing import Any
 
-import can
 import zenoh
 
-from gateway.assembler import ExpectedNode
+from gateway.config import parse
 from gateway.pipeline import Pipeline
 from gateway.publisher import BoatLink, session_config
 from gateway.recorder import Recorder
-from protocol.generated import BY_KIND
+from gateway.session import Gateway
+from orac import synthetic
+from orac.synthetic import EIGHT, SINGLE, Crew
 
 ROOT = Path(__file__).resolve().parent.parent
-SINGLE = [("boat", 1, 0x10), ("seat", 1, 0x20), ("oarlock", 1, 0x30), ("oarlock", 2, 0x31), ("oarangle", 1, 0x40),
-          ("oarangle", 2, 0x41), ("stretcher", 1, 0x50), ("hr", 1, 0x60)]
-EIGHT = ([("boat", 1, 0x10)] + [("seat", s, 0x20 + s - 1) for s in range(1, 9)]
-         + [("oarlock", o, 0x30 + o - 1) for o in range(1, 9)] + [("oarangle", o, 0x40 + o - 1) for o in range(1, 9)]
-         + [("stretcher", s, 0x50 + s - 1) for s in range(1, 9)] + [("hr", s, 0x60 + s - 1) for s in range(1, 9)])
+BASELINE = "7971af9"  # main before the batched hot path, the binary wire format and the compact record
 
 
-def synthetic_frames(crew: list[tuple[str, int, int]], seconds: float, rate_hz: float = 100.0) -> list[can.Message]:
-    """SYNC plus every node's TPDOs per sample, with heartbeats at 100 ms: what the bus carries."""
-    frames: list[can.Message] = []
-    t = 1.7e9
-    for k in range(round(seconds * rate_hz)):
-        counter = k % 240 + 1
-        t_k = t + k / rate_hz
-        frames.append(can.Message(timestamp=t_k, arbitration_id=0x80, data=[counter], is_extended_id=False))
-        for j, (kind, _inst, node_id) in enumerate(crew):
-            for pdo in BY_KIND[kind].tpdos:
-                data = bytearray(pdo.length)
-                data[0] = counter
-                frames.append(can.Message(timestamp=t_k + 1e-4 * (j + 1), arbitration_id=pdo.cob_id(node_id),
-                                          data=bytes(data), is_extended_id=False))
-            if k % 10 == 0:
-                frames.append(can.Message(timestamp=t_k + 5e-3, arbitration_id=0x700 + node_id, data=[0x05],
-                                          is_extended_id=False))
-    return frames
+def _config(crew: Crew, directory: Path) -> Any:
+    return parse({"boat": "bench", "sample_rate_hz": 100.0, "recording_dir": str(directory),
+                  "nodes": [{"kind": k, "instance": i, "node_id": nid} for k, i, nid in crew]})
 
 
-def gateway_cost(crew: list[tuple[str, int, int]], seconds: float, z: zenoh.Session) -> dict[str, float]:
-    expected = [ExpectedNode(f"{k}{i}", nid, BY_KIND[k]) for k, i, nid in crew]
-    frames = synthetic_frames(crew, seconds)
+def gateway_cost(crew: Crew, seconds: float, z: zenoh.Session) -> dict[str, float]:
+    samples = round(seconds * 100)
+    frames = synthetic.frames(crew, 0, samples)
+    batches = synthetic.batches(frames)
     with tempfile.TemporaryDirectory(prefix="orac-bench-") as tmp:
         directory = Path(tmp) / "session"
-        names = [e.name for e in expected]
-        link = BoatLink(z, "bench", names)
-        recorder = Recorder(directory, "bench", names)
-        pipeline = Pipeline(expected)
-        cpu0 = time.process_time()
-        for msg in frames:
-            recorder.frame(msg)
-            for rec in pipeline.feed(msg):
-                link.samples(recorder.record(rec))
+        gateway = Gateway(_config(crew, Path(tmp)))
+        link = BoatLink(z, "bench", gateway.stream_names())
+        gateway.link = link
+        recorder = Recorder(directory, "bench", gateway.stream_specs())
+        pipeline = Pipeline(gateway.expected)
+        cpu0, wall0 = time.process_time(), time.monotonic()
+        for batch in batches:
+            gateway.process_batch(batch, recorder, pipeline)
             recorder.maybe_sync()
-        for rec in pipeline.finish():
-            link.samples(recorder.record(rec))
-        recorder.close()
-        cpu = time.process_time() - cpu0
+        gateway._emit(pipeline.finish(), recorder, pipeline)
+        cpu, wall = time.process_time() - cpu0, time.monotonic() - wall0
+        recorder.close()  # the last segment compressed, as at a session's end
         link.close()
         size = sum(f.stat().st_size for f in directory.iterdir())
-    return {"nodes": len(crew), "frames": len(frames), "cpu_s": cpu, "real_time_factor": seconds / cpu,
+        raw = sum(f.stat().st_size for f in directory.glob("raw-*"))
+    return {"nodes": len(crew), "frames": len(frames), "cpu_s": cpu, "wall_s": wall, "real_time_factor": seconds / cpu,
             "cpu_ms_per_stream_s": 1e3 * cpu / seconds, "recording_mb_per_hour": size / seconds * 3600 / 1e6,
-            "records": pipeline.counters.records_complete}
+            "raw_log_mb_per_hour": raw / seconds * 3600 / 1e6, "records": pipeline.counters.records_complete}
+
+
+_BASELINE_SCRIPT = """
+import json, sys, zenoh
+import orac.bench_link as old
+from orac import synthetic
+seconds = float(sys.argv[1])
+def frames(crew, seconds, rate_hz=100.0):  # the same traffic as the new run, as can.Message
+    return synthetic.messages(synthetic.frames(crew, 0, round(seconds * rate_hz)))
+old.synthetic_frames = frames
+with zenoh.open(old.session_config([])) as z:
+    out = {"single": old.gateway_cost(old.SINGLE, seconds, z), "eight": old.gateway_cost(old.EIGHT, seconds, z)}
+print(json.dumps(out))
+"""
+
+
+def baseline_cost(seconds: float) -> dict[str, Any]:
+    """The landed pipeline (commit BASELINE) on the same synthetic traffic, in its own process."""
+    with tempfile.TemporaryDirectory(prefix="orac-baseline-") as tmp:
+        try:
+            archive = subprocess.run(["git", "-C", str(ROOT), "archive", BASELINE, "gateway", "protocol", "orac"],
+                                     capture_output=True, check=True, timeout=60).stdout
+        except (subprocess.CalledProcessError, FileNotFoundError, subprocess.TimeoutExpired) as exc:
+            return {"error": f"baseline commit {BASELINE} not available ({exc})"}
+        subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
+        (Path(tmp) / "orac" / "synthetic.py").write_text((ROOT / "orac" / "synthetic.py").read_text())
+        # the new synthetic module imports the receive path's FrameBatch, which the baseline lacks
+        text = (Path(tmp) / "orac" / "synthetic.py").read_text()
+        (Path(tmp) / "orac" / "synthetic.py").write_text(text.replace("from gateway.canio import FrameBatch\n",
+                                                                    "FrameBatch = None  # type: ignore\n"))
+        env = {**os.environ, "PYTHONPATH": tmp}
+        r = subprocess.run([sys.executable, "-c", _BASELINE_SCRIPT, str(seconds)], capture_output=True, text=True,
+                           env=env, cwd=tmp, timeout=1800)
+        if r.returncode != 0:
+            return {"error": r.stderr[-800:]}
+        return dict(json.loads(r.stdout.strip().splitlines()[-1]))
+
+
+_SLOW_SCRIPT = """
+import json, sys, zenoh
+from orac.bench_link import gateway_cost
+from orac.synthetic import EIGHT
+from gateway.publisher import session_config
+with zenoh.open(session_config([])) as z:
+    print(json.dumps(gateway_cost(EIGHT, float(sys.argv[1]), z)))
+"""
+
+
+def slow_core(seconds: float, share: float) -> dict[str, Any]:
+    """The eight on one CPU shared with busy processes, so it gets about ``share`` of that core: a
+    measured stand-in for a slower boat computer (CPU time is counted on the process, so the real-time
+    factor it reports is per CPU second; what the slow core changes is wall time and cache pressure)."""
+    cpu = sorted(os.sched_getaffinity(0))[-1]
+    siblings = max(0, round(1 / share) - 1)
+    busy = [subprocess.Popen(["taskset", "-c", str(cpu), sys.executable, "-c", "while True: pass"])
+            for _ in range(siblings)]
+    try:
+        t0 = time.monotonic()
+        r = subprocess.run(["taskset", "-c", str(cpu), sys.executable, "-c", _SLOW_SCRIPT, str(seconds)],
+                           capture_output=True, text=True, timeout=3600, cwd=ROOT)
+        wall = time.monotonic() - t0  # with start-up; the figure uses the processing loop's own wall time
+    finally:
+        for p in busy:
+            p.kill()
+            p.wait()
+    if r.returncode != 0:
+        return {"error": r.stderr[-800:]}
+    out = dict(json.loads(r.stdout.strip().splitlines()[-1]))
+    out["process_wall_s"] = wall
+    out["share"] = share
+    # stream seconds per wall second of the processing while getting ``share`` of a core: how far a core
+    # that much slower keeps ahead of the bus
+    out["wall_real_time_factor"] = seconds / out["wall_s"]
+    return out
 
 
 def latency(seconds: float) -> dict[str, Any]:
@@ -103,8 +162,10 @@ def latency(seconds: float) -> dict[str, Any]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="orac bench link", description=__doc__.splitlines()[0] if __doc__ else "")
-    parser.add_argument("--seconds", type=float, default=30.0, help="simulated seconds per cost run")
+    parser.add_argument("--seconds", type=float, default=30.0, help="stream seconds per cost run")
     parser.add_argument("--no-latency", action="store_true", help="skip the vcan demo (latency)")
+    parser.add_argument("--no-baseline", action="store_true", help="skip the landed pipeline's run beside it")
+    parser.add_argument("--slow-share", type=float, default=0.25, help="share of one core for the slow-core run")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     results: dict[str, Any] = {}
@@ -112,32 +173,46 @@ def main(argv: list[str] | None = None) -> int:
         single = gateway_cost(SINGLE, args.seconds, z)
         eight = gateway_cost(EIGHT, args.seconds, z)
     results["single"], results["eight"] = single, eight
-    print("gateway pipeline + recorder + publisher, as fast as possible on one core:")
+    base = {} if args.no_baseline else baseline_cost(args.seconds)
+    results["baseline"] = base
+    print(f"gateway per-frame path + recorder + publisher, as fast as possible on one core ({args.seconds:g} s of "
+          f"stream; baseline: commit {BASELINE}, the same traffic):")
     for name, r in (("single scull", single), ("eight", eight)):
+        b = base.get(name.split()[0])
+        vs = (f"   vs baseline {b['real_time_factor']:6.1f}x (x{r['real_time_factor'] / b['real_time_factor']:.1f}); "
+              f"recording {b['recording_mb_per_hour']:.0f} MB/h") if b else ""
         print(f"  {name:<13} {r['nodes']:>2} nodes, {r['frames'] / args.seconds:>6.0f} frames/s: "
-              f"{r['cpu_ms_per_stream_s']:7.1f} ms CPU per second of stream = {r['real_time_factor']:6.1f}x real time;"
-              f" recording {r['recording_mb_per_hour']:7.1f} MB/h")
-    print(f"  eight vs single: {eight['cpu_ms_per_stream_s'] / single['cpu_ms_per_stream_s']:.2f}x the CPU for "
-          f"{eight['nodes'] / single['nodes']:.1f}x the nodes")
-    from gateway import recorder as recorder_module
-
-    compact = recorder_module.PAYLOAD_FORMAT
-    recorder_module.PAYLOAD_FORMAT = 1  # the baseline beside it: the whole payload as JSON per row
-    with zenoh.open(session_config([])) as z:
-        eight_v1 = gateway_cost(EIGHT, args.seconds, z)
-    recorder_module.PAYLOAD_FORMAT = compact
-    results["eight_payload_format_1"] = eight_v1
-    print(f"  recording of the eight: {eight['recording_mb_per_hour']:.0f} MB/h (sample format {compact}) vs "
-          f"{eight_v1['recording_mb_per_hour']:.0f} MB/h (format 1, whole JSON payloads) "
-          f"(x{eight['recording_mb_per_hour'] / eight_v1['recording_mb_per_hour']:.2f})")
+              f"{r['cpu_ms_per_stream_s']:6.1f} ms CPU per s of stream = {r['real_time_factor']:6.1f}x real time; "
+              f"recording {r['recording_mb_per_hour']:6.0f} MB/h (raw log {r['raw_log_mb_per_hour']:.0f}){vs}")
+    if "error" in base:
+        print(f"  baseline not measured: {base['error']}")
+    slow = slow_core(args.seconds, args.slow_share)
+    results["slow_core"] = slow
+    if "error" in slow:
+        print(f"  slow core not measured: {slow['error']}")
+    else:
+        print(f"  the eight on {slow['share']:.0%} of one core (taskset, beside busy siblings): "
+              f"{slow['wall_real_time_factor']:.1f}x real time in wall time ({slow['real_time_factor']:.1f}x per CPU "
+              f"second): a boat computer {1 / slow['share']:.0f}x slower than this core would keep up "
+              f"{slow['wall_real_time_factor']:.1f}x over")
     hours_per_32gb = 32e3 / eight["recording_mb_per_hour"]
     print(f"  storage: an eight at full rate fills 32 GB in {hours_per_32gb:.0f} h (Peach: 4 h of an eight)")
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"  peak memory of this process: {peak:.0f} MB")
+    results["gateway_realtime_factor_eight"] = round(eight["real_time_factor"], 2)
+    results["gateway_realtime_factor_single"] = round(single["real_time_factor"], 2)
+    results["recording_gb_per_hour_eight"] = round(eight["recording_mb_per_hour"] / 1e3, 3)
+    results["recording_gb_per_hour_single"] = round(single["recording_mb_per_hour"] / 1e3, 3)
+    if "eight" in base:
+        results["baseline_realtime_factor_eight"] = round(base["eight"]["real_time_factor"], 2)
+        results["baseline_recording_gb_per_hour_eight"] = round(base["eight"]["recording_mb_per_hour"] / 1e3, 3)
+    if "wall_real_time_factor" in slow:
+        results["gateway_realtime_factor_eight_slow_core"] = round(slow["wall_real_time_factor"], 2)
     if not args.no_latency and os.environ.get("ORAC_BENCH_NO_VCAN") is None:
         results["latency_ms"] = latency(10.0)
         lat = results["latency_ms"]
         if "median" in lat:
+            results["sync_to_shore_latency_ms_p99_single"] = lat["p99"]
             print(f"SYNC -> sample at shore (loopback, single scull): median {lat['median']:.1f} ms, "
                   f"p99 {lat['p99']:.1f} ms, max {lat['max']:.1f} ms over {lat['samples']} samples "
                   f"(sample period 10 ms: x{lat['median'] / 10:.2f} median)")

@@ -122,19 +122,19 @@ def run(crew_name: str, samples: int, chunk: int = 3000, out: Path | None = None
                 if not link.wait_for_subscribers(30):
                     raise RuntimeError("shore did not subscribe within 30 s")
                 session = "session-1"
-                recorder = Recorder(base / "boat" / session, session, gateway.stream_names(),
+                recorder = Recorder(base / "boat" / session, session, gateway.stream_specs(),
                                     meta={"boat": BOAT, "sample_rate_hz": 100.0})
                 pipeline = Pipeline(gateway.expected)
                 link.event("start", session=session, samples_expected=samples, nodes=gateway.stream_names(),
-                           sample_rate_hz=100.0)
+                           sample_rate_hz=100.0, schema=recorder.schema.as_dict())
                 t0 = time.monotonic()
                 for frames in synthetic.chunks(crew, samples, chunk):
-                    msgs = synthetic.messages(frames)
+                    batches = synthetic.batches(frames)
                     first = pipeline.sequence + 1
                     shore_cpu0 = _cpu_s(shore.pid)
                     cpu0 = time.process_time()
-                    for msg in msgs:
-                        gateway.process(msg, recorder, pipeline)
+                    for batch in batches:
+                        gateway.process_batch(batch, recorder, pipeline)
                         recorder.maybe_sync()
                     cpu = time.process_time() - cpu0
                     wait0 = time.monotonic()

@@ -56,7 +56,8 @@ def run(out: Path, seconds: float, cut_at_s: float | None, outage_s: float, rate
             if not link.wait_for_subscribers(20):
                 raise RuntimeError("shore did not subscribe within 20 s")
             recorder = Recorder(sessions / session, session, nodes)
-            link.event("start", session=session, nodes=nodes, samples_expected=n, sample_rate_hz=rate_hz)
+            link.event("start", session=session, nodes=nodes, samples_expected=n, sample_rate_hz=rate_hz,
+                       schema=recorder.schema.as_dict())
             t0 = time.monotonic()
             cut_done = restored = False
             cut_time = restore_time = None
@@ -69,7 +70,7 @@ def run(out: Path, seconds: float, cut_at_s: float | None, outage_s: float, rate
                 for i, name in enumerate(nodes):
                     rec.samples[name] = NodeSample(name, {"sync_counter": rec.sync_counter, "status": 0,
                                                           "value": (seq * 31 + i) % 1000 / 10.0})
-                link.samples(recorder.record(rec))
+                link.publish(recorder.record(rec))
                 recorder.maybe_sync()
                 elapsed = time.monotonic() - t0
                 if cut_at_s is not None and not cut_done and elapsed >= cut_at_s:

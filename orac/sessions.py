@@ -2,7 +2,7 @@
 
     orac sessions list [DIR]                          # sessions under DIR (default runs/gateway)
     orac sessions export SESSION [--format csv|parquet] [--out DIR]
-    orac sessions reprocess SESSION [--out DIR]       # raw.log → records again, compared with the recording
+    orac sessions reprocess SESSION [--out DIR]       # raw log → records again, compared with the recording
 
 Re-processing feeds the recorded raw frames through the same pipeline the
 live gateway ran (gateway/pipeline.py), with the node configuration stored
@@ -19,7 +19,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-import can
 import pyarrow as pa
 import pyarrow.parquet as pq
 
@@ -27,7 +26,7 @@ from gateway.assembler import ExpectedNode
 from gateway.config import parse
 from gateway.derived import apply, processors_for
 from gateway.pipeline import Pipeline
-from gateway.recorder import Recorder, SessionReader, repair_raw_log
+from gateway.recorder import Recorder, SessionReader, raw_frames
 from protocol.generated import BY_KIND
 
 
@@ -90,7 +89,7 @@ def export(session: Path, fmt: str, out: Path, progress: bool = True) -> list[Pa
 
 
 def reprocess(session: Path, out: Path) -> dict[str, Any]:
-    """Re-run the pipeline over ``session``'s raw.log into ``out`` and compare with the recording."""
+    """Re-run the pipeline over ``session``'s raw log into ``out`` and compare with the recording."""
     original = SessionReader(session)
     meta = original.meta()
     nodes_config = json.loads(meta.get("nodes_config", "[]"))
@@ -101,11 +100,14 @@ def reprocess(session: Path, out: Path) -> dict[str, Any]:
     expected = [ExpectedNode(n.name, n.node_id, BY_KIND[n.kind], dict(n.tpdo_every)) for n in config.nodes]
     derived = processors_for(config)
     pipeline = Pipeline(expected, heartbeat_timeout_s=3.5 * config.heartbeat_ms / 1000)
-    repair_raw_log(session / "raw.log")
-    recorder = Recorder(out, original.session, original.nodes, sync_interval_s=5.0)
+    streams = original.schema.streams if original.format >= 3 else original.nodes
+    if out.exists():  # an earlier re-processing's output: this one replaces it
+        for old in [*out.glob("samples.sqlite*"), *out.glob("raw-*.log*")]:
+            old.unlink()
+    recorder = Recorder(out, original.session, streams, sync_interval_s=5.0)
     frames = 0
     t0 = time.monotonic()
-    for msg in can.LogReader(str(session / "raw.log")):
+    for msg in raw_frames(session):
         frames += 1
         for rec in pipeline.feed(msg):
             apply(derived, rec)

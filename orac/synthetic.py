@@ -10,10 +10,12 @@ session never sits in memory.
 from __future__ import annotations
 
 from collections.abc import Iterator
+from itertools import pairwise
 
 import can
 import numpy as np
 
+from gateway.canio import FrameBatch
 from protocol.generated import BY_KIND
 from protocol.tables import PdoLayout
 
@@ -91,3 +93,19 @@ def chunks(crew: Crew, samples: int, chunk: int = 6000, rate_hz: float = 100.0, 
     """The whole session, ``chunk`` SYNCs at a time."""
     for first in range(0, samples, chunk):
         yield frames(crew, first, min(chunk, samples - first), rate_hz, seed)
+
+
+def batches(chunk: list[Frame]) -> list[FrameBatch]:
+    """The chunk as the receive path hands it on: one batch per SYNC and the frames that follow it."""
+    n = len(chunk)
+    us = np.array([round(t * 1e6) for t, _, _ in chunk], dtype=np.int64)
+    ids = np.array([c for _, c, _ in chunk], dtype=np.uint32)
+    dlc = np.array([len(d) for _, _, d in chunk], dtype=np.uint8)
+    payload = np.zeros((n, 8), dtype=np.uint8)
+    flat = b"".join(d.ljust(8, b"\0") for _, _, d in chunk)
+    payload[:] = np.frombuffer(flat, dtype=np.uint8).reshape(n, 8)
+    starts = [i for i, (_, c, _) in enumerate(chunk) if c == 0x80] + [n]
+    if starts[0] != 0:
+        starts.insert(0, 0)
+    sec, usec = us // 1_000_000, us % 1_000_000
+    return [FrameBatch(sec[a:b], usec[a:b], ids[a:b], dlc[a:b], payload[a:b]) for a, b in pairwise(starts) if b > a]

@@ -3,29 +3,35 @@
 Gateway and shore meet only through this module and the wire.
 
 =======================================  ==========  ======================================================
-key                                      kind        payload (JSON, UTF-8)
+key                                      kind        payload
 =======================================  ==========  ======================================================
-``orac/<boat>/sample/<node>``            put         one sample of one node per SYNC: ``seq`` (1-based SYNC
-                                                     sequence of the session), ``sync_counter``, ``t`` (kernel
-                                                     time of the SYNC, s), ``valid``, ``missing`` (PDOs that
-                                                     did not arrive), ``values`` (physical units, see the
-                                                     node's EDS/TOML), ``session``
+``orac/<boat>/sync``                     put         binary (protocol/wire.py): one message per SYNC with
+                                                     every stream of the boat, each node's TPDOs as on the
+                                                     bus; decoded with the session's schema to one payload
+                                                     per stream: ``seq`` (1-based SYNC sequence), ``sync_counter``,
+                                                     ``t`` (kernel time of the SYNC, s), ``valid``, ``missing``
+                                                     (PDOs that did not arrive), ``values`` (physical units,
+                                                     the node's EDS/TOML), ``session``, ``sync_missed`` when
+                                                     the gateway did not see that SYNC
+``orac/<boat>/sample/<node>``            put         (JSON) reserved: per-node samples of earlier versions
 ``orac/<boat>/derived/<stream>``         put         gateway-derived streams (fusion, centre of mass) per SYNC
 ``orac/<boat>/stroke/<seat>``            put         per-stroke summaries
 ``orac/<boat>/status``                   put, 1 Hz   gateway status: node health, counters (heartbeat losses,
                                                      EMCY, SYNC gaps, bad PDOs, kernel drops), link backlog
-``orac/<boat>/session``                  put         session events: ``start`` (``session``, ``nodes``,
-                                                     ``samples_expected`` if known), ``end`` (final counts)
-``orac/<boat>/history/<node>``           queryable   the boat's durable record: parameters ``session``,
-                                                     ``from``, ``to`` (sequence numbers, inclusive); replies
-                                                     with batches ``{"samples": [...]}`` of sample payloads
+``orac/<boat>/session``                  put         (JSON) session events: ``start`` (``session``, ``nodes``,
+                                                     ``samples_expected`` if known, ``schema``: the wire
+                                                     schema), ``end`` (final counts)
+``orac/<boat>/history/*``                queryable   the boat's durable record: parameter ``session``, payload
+                                                     ``{"ranges": [[first, last], ...]}``; binary replies
+                                                     (wire.pack_history) of recorded SYNC messages, the last
+                                                     ``final`` with ``recorded_upto``; on ``history/schema``
+                                                     the session's wire schema (JSON)
 ``orac/<boat>/ack/<shore>``              put         shore's progress: per node, the highest sequence below
                                                      which it holds everything (the boat's backlog view)
 ``orac/<boat>/command/<name>``           queryable   whitelisted commands from authorised coaches
 =======================================  ==========  ======================================================
 
-Sample payloads are the recorded samples, so a live sample and one fetched
-from history are the same bytes.
+A live SYNC message and one fetched from history are the same bytes, the ones recorded.
 """
 
 from __future__ import annotations
@@ -42,6 +48,14 @@ def check_segment(name: str, what: str) -> str:
 
 def boat_prefix(boat: str) -> str:
     return f"{ROOT}/{check_segment(boat, 'boat')}"
+
+
+def sync_key(boat: str) -> str:
+    return f"{boat_prefix(boat)}/sync"
+
+
+def schema_key(boat: str) -> str:
+    return f"{boat_prefix(boat)}/history/schema"
 
 
 def sample_key(boat: str, node: str) -> str:
@@ -83,4 +97,4 @@ def boat_of(key: str) -> str:
     return parts[1]
 
 
-HISTORY_BATCH = 500  # samples per history reply
+HISTORY_BATCH = 500  # SYNC messages per history reply

@@ -1,16 +1,18 @@
 """The shore station's subscriber: receive a boat's samples, store them, and fetch what it lacks.
 
-Live samples arrive on ``orac/<boat>/sample/*`` (protocol/zenoh_keys.py).
-Every sample carries its SYNC sequence number, so a gap is a fact, not a
-guess: once a second the subscriber asks the boat's history queryable for
-every range it lacks below the newest sequence it has seen (and, after the
-session's ``end`` event, up to the last one), and publishes its progress on
-``orac/<boat>/ack/<shore>`` so the boat can show its backlog.
+Live SYNC messages arrive on ``orac/<boat>/sync`` (protocol/zenoh_keys.py, binary: protocol/wire.py,
+decoded with the session's schema from the ``start`` event or the boat's history), one per SYNC with
+every stream. Every message carries its SYNC sequence number, so a gap is a fact, not a guess: once a
+second the subscriber asks the boat's history queryable, in one query, for every range it lacks below
+the newest sequence it has seen (and, after the session's ``end`` event, up to the last one), never
+again for a range the boat answered, and publishes its progress on ``orac/<boat>/ack/<shore>`` so the
+boat can show its backlog.
 """
 
 from __future__ import annotations
 
 import json
+import struct
 import sys
 import time
 from dataclasses import dataclass, field
@@ -19,6 +21,7 @@ from typing import IO, Any
 
 import zenoh
 
+from protocol import wire
 from protocol import zenoh_keys as keys
 
 
@@ -189,7 +192,11 @@ class ShoreSubscriber:
         self.latency = LatencyHistogram()  # seconds, live samples
         self.history_rounds = 0
         self.history_failures = 0
-        self._settled_total = 0  # sum of done_upto after the last fetch round (did it bring anything?)
+        self._settled_total = 0  # done_upto after the last fetch round (did it bring anything?)
+        self.syncs = NodeProgress()  # which SYNC messages shore holds (each has every stream)
+        self.schema: wire.Schema | None = None
+        self._early: list[bytes] = []  # messages that came before the schema (bounded)
+        self.undecodable = 0
 
     def _file(self, node: str) -> IO[str]:
         fh = self._files.get(node)
@@ -211,14 +218,58 @@ class ShoreSubscriber:
             prog.fetched += 1
         self._file(node).write(raw + "\n")
 
+    def _message(self, msg: bytes, live: bool) -> int:
+        """File one SYNC message: every stream's payload stored; returns 1 if it was new."""
+        if not self.syncs.add(wire.message_seq(msg)):
+            self.summary.duplicates += 1
+            return 0
+        assert self.schema is not None
+        _seq, payloads = self.schema.decode(msg, self.summary.session)
+        for node, payload in payloads.items():
+            self._store(node, payload, json.dumps(payload, separators=(",", ":")), live=live)
+        return 1
+
+    def _live(self, msg: bytes) -> None:
+        try:
+            if self.schema is None:
+                self._get_schema()
+            if self.schema is None:
+                if len(self._early) < 10_000:
+                    self._early.append(msg)
+                return
+            t = wire.HEADER.unpack_from(msg, 0)[4]
+            self.latency.add(time.time() - t)
+            self._message(msg, live=True)
+        except (wire.WireError, struct.error, ValueError) as exc:
+            self.undecodable += 1
+            if self.undecodable <= 10:
+                print(f"shore: undecodable SYNC message ({len(msg)} bytes): {exc}", file=sys.stderr)
+
+    def _set_schema(self, schema: dict[str, Any]) -> None:
+        self.schema = wire.Schema.from_dict(schema)
+        for name in self.schema.names:
+            self.progress.setdefault(name, NodeProgress())
+        early, self._early = self._early, []
+        for msg in early:
+            self._live(msg)
+
+    def _get_schema(self) -> None:
+        """Ask the boat's record for the session's schema (shore started after the ``start`` event)."""
+        if not self.summary.session and self.status.get("session"):
+            self.summary.session = str(self.status["session"])
+        if not self.summary.session:
+            return
+        selector = f"{keys.schema_key(self.boat)}?session={self.summary.session}"
+        for reply in self._session.get(selector, timeout=5.0):
+            if reply.ok is not None:
+                self._set_schema(json.loads(reply.ok.payload.to_bytes()))
+                return
+
     def handle(self, key: str, data: bytes) -> bool:
         """One message from the boat; False for what is not the boat's (acks) and so is no sign of life."""
         rel = key[len(self._prefix):]
-        if rel.startswith("sample/"):
-            payload = json.loads(data)
-            if isinstance(payload.get("t"), (int, float)):
-                self.latency.add(time.time() - float(payload["t"]))
-            self._store(rel.split("/", 1)[1], payload, data.decode(), live=True)
+        if rel == "sync":
+            self._live(data)
         elif rel == "session":
             ev = json.loads(data)
             if ev.get("event") == "start":
@@ -227,6 +278,8 @@ class ShoreSubscriber:
                     self.summary.samples_expected = int(ev["samples_expected"])
                 for node in ev.get("nodes", []):
                     self.progress.setdefault(node, NodeProgress())
+                if isinstance(ev.get("schema"), dict):
+                    self._set_schema(ev["schema"])
             elif ev.get("event") == "end":
                 self.summary.ended = True
                 self.summary.samples_expected = int(ev.get("syncs_seen") or ev.get("samples_expected") or 0)
@@ -238,23 +291,27 @@ class ShoreSubscriber:
             return False
         return True
 
-    def wanted(self) -> dict[str, list[tuple[int, int]]]:
-        """The ranges to ask the boat for now, per node (at most FETCH_LIMIT samples in all)."""
+    def wanted(self) -> list[tuple[int, int]]:
+        """The SYNC ranges to ask the boat for now (at most FETCH_LIMIT messages in all)."""
         final = self.summary.ended
-        out: dict[str, list[tuple[int, int]]] = {}
+        prog = self.syncs
+        upto = (self.summary.samples_expected or prog.newest) if final else prog.newest - self._margin
+        out: list[tuple[int, int]] = []
         budget = self.FETCH_LIMIT
-        for node, prog in self.progress.items():
-            upto = (self.summary.samples_expected or prog.newest) if final else prog.newest - self._margin
-            for first, last in prog.gaps(upto):
-                if budget <= 0:
-                    return out
-                last = min(last, first + budget - 1)
-                out.setdefault(node, []).append((first, last))
-                budget -= last - first + 1
+        for first, last in prog.gaps(upto):
+            if budget <= 0:
+                break
+            last = min(last, first + budget - 1)
+            out.append((first, last))
+            budget -= last - first + 1
         return out
 
     def fetch_missing(self) -> int:
-        """Ask the boat's record, in one query, for every range this shore lacks; return samples fetched."""
+        """Ask the boat's record, in one query, for every range this shore lacks; return SYNCs fetched."""
+        if self.schema is None:
+            self._get_schema()
+            if self.schema is None:
+                return 0
         wanted = self.wanted()
         if not wanted:
             return 0
@@ -263,9 +320,9 @@ class ShoreSubscriber:
         self.summary.history_queries += 1
         self.history_rounds += 1
         selector = f"{keys.boat_prefix(self.boat)}/history/*?session={self.summary.session}"
-        body = json.dumps({"ranges": {n: [list(r) for r in rs] for n, rs in wanted.items()}})
+        body = json.dumps({"ranges": [list(r) for r in wanted]})
         got = 0
-        answered: dict[str, int] = {}  # node -> recorded_upto of its final reply
+        upto: int | None = None
         # every reply carries a different batch: no consolidation
         for reply in self._session.get(selector, payload=body, timeout=10.0,
                                        consolidation=zenoh.ConsolidationMode.NONE):
@@ -274,23 +331,24 @@ class ShoreSubscriber:
                 print(f"shore: history query {selector} failed: {reason}", file=sys.stderr)
                 self.history_failures += 1
                 continue
-            node = str(reply.ok.key_expr).rsplit("/", 1)[1]
-            batch = json.loads(reply.ok.payload.to_bytes())
-            for payload in batch.get("samples", []):
-                before = self.progress.setdefault(node, NodeProgress()).stored
-                self._store(node, payload, json.dumps(payload, separators=(",", ":")), live=False)
-                got += self.progress[node].stored - before
-            if batch.get("final") and "recorded_upto" in batch:
-                answered[node] = int(batch["recorded_upto"])
-        for node, upto in answered.items():  # asked, answered, not there: settled, never asked again
-            prog = self.progress[node]
-            for first, last in wanted.get(node, []):
+            try:
+                messages, final, recorded_upto = wire.unpack_history(reply.ok.payload.to_bytes())
+                for msg in messages:
+                    got += self._message(msg, live=False)
+            except (wire.WireError, struct.error, ValueError) as exc:
+                self.undecodable += 1
+                print(f"shore: undecodable history reply: {exc}", file=sys.stderr)
+                continue
+            if final:
+                upto = recorded_upto
+        if upto is not None:  # asked, answered, not there: settled, never asked again
+            for first, last in wanted:
                 if first <= upto:
-                    prog.mark_absent(first, min(last, upto))
+                    self.syncs.mark_absent(first, min(last, upto))
         return got
 
     def acknowledge(self) -> None:
-        self._ack.put(json.dumps({"contiguous": {n: p.contiguous for n, p in self.progress.items()}}))
+        self._ack.put(json.dumps({"contiguous": {"sync": self.syncs.contiguous}}))
 
     def run(self, timeout_s: float, progress: bool = True, until_complete: bool = True) -> ShoreSummary:
         """Receive (and catch up) until the session ended and everything is settled, or ``timeout_s`` of
@@ -331,7 +389,7 @@ class ShoreSubscriber:
                 if progress and now - last_report >= 1.0:
                     last_report = now
                     got = sum(p.stored for p in self.progress.values())
-                    print(f"shore: {got} samples stored, {self._behind()} behind the newest",
+                    print(f"shore: {got} samples stored, {self._behind()} SYNCs behind the newest",
                           file=sys.stderr, flush=True)
                 if not drained:
                     time.sleep(0.005)
@@ -341,33 +399,32 @@ class ShoreSubscriber:
         return self.summary
 
     def _progressed(self) -> bool:
-        total = sum(p.done_upto for p in self.progress.values())
+        total = self.syncs.done_upto
         moved = total != self._settled_total
         self._settled_total = total
         return moved
 
     def _unsettled(self) -> bool:
-        """After the end: some stream has sequences neither stored nor answered as absent."""
-        n = self.summary.samples_expected or 0
-        return any(p.done_upto < n for p in self.progress.values())
+        """After the end: sequences neither stored nor answered as absent."""
+        return self.syncs.done_upto < (self.summary.samples_expected or 0)
 
     def _missing_now(self) -> int:
-        """Samples still missing of a session whose length is known (0 while it is not)."""
-        n = self.summary.samples_expected or 0
-        return sum(max(0, n - p.stored) for p in self.progress.values())
+        """SYNCs still missing of a session whose length is known (0 while it is not)."""
+        return max(0, (self.summary.samples_expected or 0) - self.syncs.stored)
 
     def _behind(self) -> int:
-        newest = max((p.newest for p in self.progress.values()), default=0)
-        return sum(max(0, newest - p.stored) for p in self.progress.values())
+        return max(0, self.syncs.newest - self.syncs.stored)
 
     def _finish(self) -> None:
-        n = self.summary.samples_expected or max((p.newest for p in self.progress.values()), default=0)
+        n = self.summary.samples_expected or self.syncs.newest
+        lacking = [s for a, b in self.syncs.missing(n) for s in range(a, b + 1)]
+        absent = sum(b - a + 1 for a, b in self.syncs.absent if a <= n)
         for node, p in self.progress.items():
             self.summary.received[node] = p.stored
             self.summary.live[node] = p.live
             self.summary.fetched[node] = p.fetched
-            self.summary.missing[node] = [s for a, b in p.missing(n) for s in range(a, b + 1)]
-            self.summary.absent_at_boat[node] = sum(b - a + 1 for a, b in p.absent if a <= n)
+            self.summary.missing[node] = lacking
+            self.summary.absent_at_boat[node] = absent
         self.summary.latency_ms = self.latency.summary()
         for fh in self._files.values():
             fh.close()
@@ -385,6 +442,7 @@ class ShoreSubscriber:
             "missing_count": {k: len(v) for k, v in self.summary.missing.items()},
             "absent_at_boat": self.summary.absent_at_boat,
             "duplicates": self.summary.duplicates,
+            "undecodable": self.undecodable,
             "history_queries": self.summary.history_queries,
             "history_failures": self.history_failures,
             "caught_up_s": self.summary.caught_up_s,

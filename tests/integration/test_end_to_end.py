@@ -11,10 +11,10 @@ import json
 from pathlib import Path
 from typing import Any
 
-import can
 import numpy as np
 import pytest
 
+from gateway.recorder import raw_frames
 from shore.subscriber import load_samples
 from sim.output import read_truth
 from tests.integration.conftest import DEMO_SECONDS as SECONDS
@@ -68,8 +68,7 @@ def test_filtered_estimates_against_truth(demo: dict[str, Any]) -> None:
 
 
 def test_recording_holds_every_frame_and_replays(demo: dict[str, Any]) -> None:
-    raw = Path(demo["recording"]) / "raw.log"
-    frames = list(can.LogReader(str(raw)))
+    frames = list(raw_frames(Path(demo["recording"])))
     syncs = [f for f in frames if f.arbitration_id == 0x80]
     tpdo1 = [f for f in frames if f.arbitration_id == 0x1A0]
     assert len(syncs) == demo["samples_expected"]

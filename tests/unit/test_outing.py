@@ -105,9 +105,9 @@ def _free_port() -> int:
 def _record(rec: Recorder, link: BoatLink | None, seq: int) -> None:
     r = Record(seq, (seq - 1) % 240 + 1, 1.7e9 + seq / 100)
     r.samples["seat1"] = NodeSample("seat1", {"position": 0.001 * seq}, {1, 2})
-    items = rec.record(r)
+    message = rec.record(r)
     if link is not None:
-        link.samples(items)
+        link.publish(message)
 
 
 class _Counting:
@@ -117,12 +117,16 @@ class _Counting:
         self.inner = inner
         self.asked: list[tuple[str, int, int]] = []
 
-    def __call__(self, session: str, node: str, first: int, last: int) -> Any:
-        self.asked.append((node, first, last))
-        return self.inner(session, node, first, last)
+    def __call__(self, session: str, first: int, last: int) -> Any:
+        self.asked.append(("sync", first, last))
+        return self.inner(session, first, last)
 
     def recorded_upto(self, session: str) -> int:
         return int(self.inner.recorded_upto(session))
+
+    def schema(self, session: str) -> str | None:
+        text: str | None = self.inner.schema(session)
+        return text
 
 
 def test_shore_catches_up_once_per_range_ignores_its_acks_and_finishes(tmp_path: Path) -> None:
@@ -131,7 +135,7 @@ def test_shore_catches_up_once_per_range_ignores_its_acks_and_finishes(tmp_path:
     boat_dir = tmp_path / "boat"
     with zenoh.open(peer_config(listen=[endpoint])) as zb, zenoh.open(peer_config(connect=[endpoint])) as zs:
         history = _Counting(recorded_history(boat_dir))
-        link = BoatLink(zb, "b1", ["seat1", "stream2"], history)
+        link = BoatLink(zb, "b1", ["seat1", "motion"], history)
         shore = ShoreSubscriber(zs, "b1", tmp_path / "shore", fetch_interval_s=0.2, in_flight_margin=5)
         result: dict[str, Any] = {}
 
@@ -144,8 +148,8 @@ def test_shore_catches_up_once_per_range_ignores_its_acks_and_finishes(tmp_path:
         thread = threading.Thread(target=run_shore)
         thread.start()
         assert link.wait_for_subscribers(10)
-        rec = Recorder(boat_dir / "session-1", "session-1", ["seat1", "stream2"])
-        link.event("start", session="session-1", nodes=["seat1", "stream2"])
+        rec = Recorder(boat_dir / "session-1", "session-1", ["seat1", "motion"])
+        link.event("start", session="session-1", nodes=["seat1", "motion"], schema=rec.schema.as_dict())
         n = 400
         for seq in range(1, n + 1):
             _record(rec, None if 100 <= seq < 200 else link, seq)  # a radio cut: 100..199 never went out
@@ -162,7 +166,7 @@ def test_shore_catches_up_once_per_range_ignores_its_acks_and_finishes(tmp_path:
         finished_s = time.monotonic() - t_end
         link.close()
     assert summary.ended and summary.complete
-    assert summary.received == {"seat1": n, "stream2": n}
+    assert summary.received == {"seat1": n, "motion": n}
     assert summary.fetched["seat1"] == 100 and summary.live["seat1"] == 300
     # each range was asked for once: the queries never overlap
     seen: set[tuple[str, int]] = set()
@@ -170,7 +174,7 @@ def test_shore_catches_up_once_per_range_ignores_its_acks_and_finishes(tmp_path:
         span = {(node, s) for s in range(first, last + 1)}
         assert not span & seen, f"range {first}-{last} asked again"
         seen |= span
-    assert summary.history_queries <= 4, "one query per round for both streams"
+    assert summary.history_queries <= 4, "one query per round for every stream"
     assert finished_s < 5.0, "shore does not wait out its silence timeout after the end"
     stored = [json.loads(line)["seq"] for line in (tmp_path / "shore" / "seat1.jsonl").read_text().splitlines()]
     assert sorted(stored) == list(range(1, n + 1))
@@ -186,7 +190,7 @@ def test_shore_settles_what_the_boat_does_not_hold(tmp_path: Path) -> None:
         shore = ShoreSubscriber(zs, "b2", tmp_path / "shore", fetch_interval_s=0.2)
         assert link.wait_for_subscribers(10)
         rec = Recorder(tmp_path / "boat" / "s", "s", ["seat1"])
-        link.event("start", session="s", nodes=["seat1"])
+        link.event("start", session="s", nodes=["seat1"], schema=rec.schema.as_dict())
         for seq in range(1, 51):
             _record(rec, link, seq)
         rec.close()

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import can
 
-from gateway.recorder import SessionReader, repair_raw_log
+from gateway.recorder import SessionReader, raw_frames
 from tests.faults.vcan.harness import (
     finish,
     needs_vcan,
@@ -92,13 +92,12 @@ def test_gateway_kill9_leaves_a_readable_recording_losing_at_most_one_second(tmp
     finally:
         listener.shutdown()
     session = tmp_path / "recordings" / "crash"
-    repair_raw_log(session / "raw.log")
-    frames = list(can.LogReader(str(session / "raw.log")))  # every line parses
+    frames = list(raw_frames(session))  # every line of every segment parses (a partial last line is cut)
     recorded_syncs = sum(1 for f in frames if f.arbitration_id == 0x80)
     reader = SessionReader(session)
     stored = reader.count("seat1")
     reader.close()
-    print(f"\nkill -9: {syncs} SYNCs on the bus, {recorded_syncs} in raw.log, {stored} samples in the database")
+    print(f"\nkill -9: {syncs} SYNCs on the bus, {recorded_syncs} in the raw log, {stored} samples in the database")
     assert syncs - recorded_syncs <= RATE_HZ
     assert syncs - stored <= RATE_HZ
     # and the gateway starts again: a new session with the node that stayed up

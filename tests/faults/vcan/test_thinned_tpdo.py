@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from gateway.recorder import SessionReader
+from gateway.recorder import SessionReader, raw_frames
 
 from .harness import finish, needs_vcan, simulate, start_gateway, start_node, stop, write_config
 
@@ -34,5 +34,5 @@ def test_seat_encoder_counts_every_tenth_sync(tmp_path: Path) -> None:
     assert with_counts == [c for c in (r["sync_counter"] for r in rows) if (c - 1) % EVERY == 0]
     assert len(with_counts) == 500 // EVERY
     assert all("velocity" in r["values"] for r in rows)  # TPDO 1 still every SYNC
-    frames = (Path(summary["recording"]) / "raw.log").read_text()
-    assert frames.count(" 2A0#") == 500 // EVERY and frames.count(" 1A0#") == 500
+    ids = [m.arbitration_id for m in raw_frames(Path(summary["recording"]))]
+    assert ids.count(0x2A0) == 500 // EVERY and ids.count(0x1A0) == 500
