@@ -7,7 +7,8 @@ bookkeeping, assembly, the derived streams, the recorder and the publisher) to a
 never falls more than a few seconds of stream behind. Printed per crew: the gateway's CPU per SYNC and
 resident memory, and shore's, in the first and the last ``--window`` minutes of the session, and their
 ratio (the baseline is the session's own first window: a cost that grows with the session shows as a
-ratio above 1). Generating the synthetic frames is not counted.
+ratio above 1). Generating the synthetic frames is not counted. The loop's figure is its own thread's CPU
+time; the process's adds Zenoh's threads and the history queries the gateway answers for shore.
 """
 
 from __future__ import annotations
@@ -64,7 +65,8 @@ def _free_port() -> int:
 class Chunk:
     first_seq: int
     syncs: int
-    cpu_s: float
+    cpu_s: float  # the sample loop's own thread
+    process_cpu_s: float  # the whole gateway process: with Zenoh's threads and the history it serves
     rss_mb: float
     shore_cpu_s: float
     shore_rss_mb: float
@@ -93,6 +95,7 @@ class SoakResult:
         n = sum(c.syncs for c in picked) or 1
         return {
             "gateway_us_per_sync": 1e6 * sum(c.cpu_s for c in picked) / n,
+            "gateway_process_us_per_sync": 1e6 * sum(c.process_cpu_s for c in picked) / n,
             "gateway_us_per_sync_median_chunk": 1e6 * statistics.median(c.cpu_s / c.syncs for c in picked),
             "gateway_rss_mb": max(c.rss_mb for c in picked),
             "shore_us_per_sync": 1e6 * sum(c.shore_cpu_s for c in picked) / n,
@@ -132,11 +135,11 @@ def run(crew_name: str, samples: int, chunk: int = 3000, out: Path | None = None
                     batches = synthetic.batches(frames)
                     first = pipeline.sequence + 1
                     shore_cpu0 = _cpu_s(shore.pid)
-                    cpu0 = time.process_time()
+                    cpu0, pcpu0 = time.thread_time(), time.process_time()
                     for batch in batches:
                         gateway.process_batch(batch, recorder, pipeline)
                         recorder.maybe_sync()
-                    cpu = time.process_time() - cpu0
+                    cpu, pcpu = time.thread_time() - cpu0, time.process_time() - pcpu0
                     wait0 = time.monotonic()
                     # paced by shore: never more than ``max_backlog`` SYNCs ahead of what it acknowledged
                     while time.monotonic() - wait0 < 120:
@@ -144,7 +147,7 @@ def run(crew_name: str, samples: int, chunk: int = 3000, out: Path | None = None
                         if backlog and max(backlog.values()) <= max_backlog:
                             break
                         time.sleep(0.02)
-                    result.chunks.append(Chunk(first, pipeline.sequence - first + 1, cpu, _rss_mb(),
+                    result.chunks.append(Chunk(first, pipeline.sequence - first + 1, cpu, pcpu, _rss_mb(),
                                                _cpu_s(shore.pid) - shore_cpu0, _rss_mb(shore.pid),
                                                time.monotonic() - wait0))
                     if log and len(result.chunks) % 20 == 0:
@@ -179,7 +182,9 @@ def _report(r: SoakResult, window_syncs: int) -> dict[str, Any]:
           f"fetched {sum(dict(r.shore.get('fetched', {})).values())}")
     print(f"  {'':<34}{'first ' + format(minutes, 'g') + ' min':>14}{'last ' + format(minutes, 'g') + ' min':>14}"
           f"{'last/first':>12}")
-    for key, label in (("gateway_us_per_sync", "gateway CPU per SYNC (us)"), ("gateway_rss_mb", "gateway RSS (MB)"),
+    for key, label in (("gateway_us_per_sync", "gateway loop CPU per SYNC (us)"),
+                       ("gateway_process_us_per_sync", "gateway process CPU per SYNC (us)"),
+                       ("gateway_rss_mb", "gateway RSS (MB)"),
                        ("shore_us_per_sync", "shore CPU per SYNC (us)"), ("shore_rss_mb", "shore RSS (MB)")):
         print(f"  {label:<34}{first[key]:>14.1f}{last[key]:>14.1f}{ratio[key]:>12.2f}")
     return {"crew": r.crew, "nodes": r.nodes, "samples": r.samples, "wall_s": round(r.wall_s, 1), "first": first,

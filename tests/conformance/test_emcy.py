@@ -42,7 +42,13 @@ def test_python_canopen_emcy_consumer(node: Node) -> None:
     node.nmt(0x01)
     node.remote.emcy.reset()
     node.send(0x080, [1, 2])
-    error = node.remote.emcy.wait(0x8240, timeout=1.0)
+    # canopen's emcy.wait() only sees an EMCY that arrives after it is called; the node can answer before
+    # that (it did under load), so look in the consumer's log, which keeps every one since the reset
+    deadline = time.monotonic() + 2.0
+    error = None
+    while error is None and time.monotonic() < deadline:
+        error = next((e for e in node.remote.emcy.log if e.code == 0x8240), None)
+        time.sleep(0.01)
     assert error is not None and error.register & 0x10
 
 
