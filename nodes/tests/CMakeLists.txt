@@ -42,3 +42,13 @@ add_executable(orac-bench-frames bench_frames.c ${bench_core_sources} ${PROJECT_
 target_include_directories(orac-bench-frames PRIVATE ${PROJECT_SOURCE_DIR}/core ${PROJECT_SOURCE_DIR}/apps/seat/generated)
 target_compile_options(orac-bench-frames PRIVATE -O2)
 orac_test(test_oarangle orac_oarangle_app_test m)
+
+# The bxCAN driver of the STM32F405 board against a register-level model of the peripheral.
+add_executable(test_bxcan test_bxcan.c bxcan_model.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/bxcan.c)
+target_compile_definitions(test_bxcan PRIVATE REG_MODEL)
+target_include_directories(test_bxcan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/ports/stm32f405
+                           ${PROJECT_SOURCE_DIR}/core)
+target_compile_options(test_bxcan PRIVATE ${ORAC_SANITIZE_TEST})
+target_link_options(test_bxcan PRIVATE ${ORAC_SANITIZE_TEST})
+set_target_properties(test_bxcan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME test_bxcan COMMAND test_bxcan)

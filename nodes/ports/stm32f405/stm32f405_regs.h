@@ -1,0 +1,235 @@
+/*
+ * STM32F405 registers used by the ORAC board port, written from the
+ * reference manual RM0090 (Rev 19): addresses from its memory map (table 1,
+ * section 2.3) and each peripheral's register map; bit names as RM0090 spells
+ * them. No vendor header: only what this port touches is here.
+ *
+ * Access goes through REG_RD/REG_WR (reg_access.h) so the bxCAN driver can be
+ * run on the host against a register-level model of the peripheral.
+ */
+#ifndef ORAC_STM32F405_REGS_H
+#define ORAC_STM32F405_REGS_H
+
+#include <stdint.h>
+
+#define BIT(n) (1u << (n))
+
+/* --- RCC (RM0090 7.3), base 0x4002 3800 --- */
+#define RCC_BASE 0x40023800u
+#define RCC_CR (RCC_BASE + 0x00u)
+#define RCC_CR_HSION BIT(0)
+#define RCC_CR_HSIRDY BIT(1)
+#define RCC_CR_HSEON BIT(16)
+#define RCC_CR_HSERDY BIT(17)
+#define RCC_CR_PLLON BIT(24)
+#define RCC_CR_PLLRDY BIT(25)
+#define RCC_PLLCFGR (RCC_BASE + 0x04u)
+#define RCC_PLLCFGR_PLLM_SHIFT 0u  /* [5:0] VCO input = source / PLLM (1-2 MHz) */
+#define RCC_PLLCFGR_PLLN_SHIFT 6u  /* [14:6] VCO = input x PLLN (100-432 MHz) */
+#define RCC_PLLCFGR_PLLP_SHIFT 16u /* [17:16] SYSCLK = VCO / (2, 4, 6, 8) */
+#define RCC_PLLCFGR_PLLSRC_HSE BIT(22)
+#define RCC_PLLCFGR_PLLQ_SHIFT 24u /* [27:24] 48 MHz domain = VCO / PLLQ */
+#define RCC_CFGR (RCC_BASE + 0x08u)
+#define RCC_CFGR_SW_PLL 0x2u        /* [1:0] */
+#define RCC_CFGR_SWS_MASK (0x3u << 2)
+#define RCC_CFGR_SWS_PLL (0x2u << 2)
+#define RCC_CFGR_HPRE_DIV1 (0x0u << 4)
+#define RCC_CFGR_PPRE1_DIV4 (0x5u << 10) /* APB1 = HCLK / 4 = 42 MHz (max 42) */
+#define RCC_CFGR_PPRE2_DIV2 (0x4u << 13) /* APB2 = HCLK / 2 = 84 MHz (max 84) */
+#define RCC_AHB1ENR (RCC_BASE + 0x30u)
+#define RCC_AHB1ENR_GPIOAEN BIT(0)
+#define RCC_AHB1ENR_GPIOBEN BIT(1)
+#define RCC_AHB1ENR_GPIOCEN BIT(2)
+#define RCC_APB1ENR (RCC_BASE + 0x40u)
+#define RCC_APB1ENR_TIM2EN BIT(0)
+#define RCC_APB1ENR_TIM3EN BIT(1)
+#define RCC_APB1ENR_CAN1EN BIT(25)
+#define RCC_APB2ENR (RCC_BASE + 0x44u)
+#define RCC_APB2ENR_USART1EN BIT(4)
+#define RCC_CSR (RCC_BASE + 0x74u)
+#define RCC_CSR_LSION BIT(0)
+#define RCC_CSR_LSIRDY BIT(1)
+#define RCC_CSR_IWDGRSTF BIT(29)
+#define RCC_CSR_RMVF BIT(24)
+
+/* --- Flash interface (RM0090 3.9), base 0x4002 3C00 --- */
+#define FLASH_BASE_R 0x40023C00u
+#define FLASH_ACR (FLASH_BASE_R + 0x00u)
+#define FLASH_ACR_LATENCY_5WS 0x5u /* 168 MHz at 2.7-3.6 V: 5 wait states (table 10) */
+#define FLASH_ACR_PRFTEN BIT(8)
+#define FLASH_ACR_ICEN BIT(9)
+#define FLASH_ACR_DCEN BIT(10)
+#define FLASH_KEYR (FLASH_BASE_R + 0x04u)
+#define FLASH_KEY1 0x45670123u
+#define FLASH_KEY2 0xCDEF89ABu
+#define FLASH_SR (FLASH_BASE_R + 0x0Cu)
+#define FLASH_SR_EOP BIT(0)
+#define FLASH_SR_OPERR BIT(1)
+#define FLASH_SR_WRPERR BIT(4)
+#define FLASH_SR_PGAERR BIT(5)
+#define FLASH_SR_PGPERR BIT(6)
+#define FLASH_SR_PGSERR BIT(7)
+#define FLASH_SR_BSY BIT(16)
+#define FLASH_SR_ERRORS (FLASH_SR_OPERR | FLASH_SR_WRPERR | FLASH_SR_PGAERR | FLASH_SR_PGPERR | FLASH_SR_PGSERR)
+#define FLASH_CR (FLASH_BASE_R + 0x10u)
+#define FLASH_CR_PG BIT(0)
+#define FLASH_CR_SER BIT(1)
+#define FLASH_CR_SNB_SHIFT 3u      /* [6:3] sector number */
+#define FLASH_CR_PSIZE_X32 (0x2u << 8) /* 32-bit parallelism (2.7-3.6 V) */
+#define FLASH_CR_STRT BIT(16)
+#define FLASH_CR_LOCK BIT(31)
+
+/* --- Independent watchdog (RM0090 19.4), base 0x4000 3000, clocked by LSI (~32 kHz) --- */
+#define IWDG_BASE 0x40003000u
+#define IWDG_KR (IWDG_BASE + 0x00u)
+#define IWDG_KEY_START 0xCCCCu
+#define IWDG_KEY_RELOAD 0xAAAAu
+#define IWDG_KEY_ACCESS 0x5555u
+#define IWDG_PR (IWDG_BASE + 0x04u)
+#define IWDG_RLR (IWDG_BASE + 0x08u)
+#define IWDG_SR (IWDG_BASE + 0x0Cu)
+#define IWDG_SR_PVU BIT(0)
+#define IWDG_SR_RVU BIT(1)
+
+/* --- General-purpose timers TIM2 (32-bit) and TIM3 (16-bit) (RM0090 18.4) --- */
+#define TIM2_BASE 0x40000000u
+#define TIM3_BASE 0x40000400u
+#define TIM_CR1(base) ((base) + 0x00u)
+#define TIM_CR1_CEN BIT(0)
+#define TIM_SMCR(base) ((base) + 0x08u)
+#define TIM_SMCR_SMS_ENCODER3 0x3u /* counts on both TI1 and TI2 edges (x4) */
+#define TIM_DIER(base) ((base) + 0x0Cu)
+#define TIM_SR(base) ((base) + 0x10u)
+#define TIM_EGR(base) ((base) + 0x14u)
+#define TIM_EGR_UG BIT(0)
+#define TIM_CCMR1(base) ((base) + 0x18u)
+#define TIM_CCMR1_CC1S_TI1 (0x1u << 0)
+#define TIM_CCMR1_IC1F_N8 (0x3u << 4) /* input filter fCK_INT, N = 8 */
+#define TIM_CCMR1_CC2S_TI2 (0x1u << 8)
+#define TIM_CCMR1_IC2F_N8 (0x3u << 12)
+#define TIM_CCER(base) ((base) + 0x20u)
+#define TIM_CNT(base) ((base) + 0x24u)
+#define TIM_PSC(base) ((base) + 0x28u)
+#define TIM_ARR(base) ((base) + 0x2Cu)
+
+/* --- GPIO (RM0090 8.4) --- */
+#define GPIOA_BASE 0x40020000u
+#define GPIOB_BASE 0x40020400u
+#define GPIOC_BASE 0x40020800u
+#define GPIO_MODER(base) ((base) + 0x00u)
+#define GPIO_MODE_OUTPUT 0x1u
+#define GPIO_MODE_AF 0x2u
+#define GPIO_PUPDR(base) ((base) + 0x0Cu)
+#define GPIO_PUPD_UP 0x1u
+#define GPIO_BSRR(base) ((base) + 0x18u)
+#define GPIO_AFRL(base) ((base) + 0x20u)
+#define GPIO_AFRH(base) ((base) + 0x24u)
+#define GPIO_AF2_TIM3 0x2u
+#define GPIO_AF7_USART1 0x7u
+#define GPIO_AF9_CAN1 0x9u
+
+/* --- USART1 (RM0090 30.6), base 0x4001 1000 --- */
+#define USART1_BASE 0x40011000u
+#define USART_SR(base) ((base) + 0x00u)
+#define USART_SR_ORE BIT(3)
+#define USART_SR_RXNE BIT(5)
+#define USART_SR_TXE BIT(7)
+#define USART_DR(base) ((base) + 0x04u)
+#define USART_BRR(base) ((base) + 0x08u)
+#define USART_CR1(base) ((base) + 0x0Cu)
+#define USART_CR1_RE BIT(2)
+#define USART_CR1_TE BIT(3)
+#define USART_CR1_RXNEIE BIT(5)
+#define USART_CR1_UE BIT(13)
+
+/* --- bxCAN (RM0090 32.9), CAN1 base 0x4000 6400 --- */
+#define CAN1_BASE 0x40006400u
+#define CAN_MCR 0x000u
+#define CAN_MCR_INRQ BIT(0)
+#define CAN_MCR_SLEEP BIT(1)
+#define CAN_MCR_TXFP BIT(2) /* transmit in request order (not by identifier) */
+#define CAN_MCR_RFLM BIT(3)
+#define CAN_MCR_NART BIT(4)
+#define CAN_MCR_AWUM BIT(5)
+#define CAN_MCR_ABOM BIT(6)
+#define CAN_MCR_TTCM BIT(7)
+#define CAN_MCR_RESET BIT(15)
+#define CAN_MCR_DBF BIT(16)
+#define CAN_MSR 0x004u
+#define CAN_MSR_INAK BIT(0)
+#define CAN_MSR_SLAK BIT(1)
+#define CAN_MSR_ERRI BIT(2)
+#define CAN_TSR 0x008u
+#define CAN_TSR_RQCP(n) BIT(8u * (n))
+#define CAN_TSR_TXOK(n) BIT(8u * (n) + 1u)
+#define CAN_TSR_ALST(n) BIT(8u * (n) + 2u)
+#define CAN_TSR_TERR(n) BIT(8u * (n) + 3u)
+#define CAN_TSR_ABRQ(n) BIT(8u * (n) + 7u)
+#define CAN_TSR_TME(n) BIT(26u + (n))
+#define CAN_RF0R 0x00Cu
+#define CAN_RFR_FMP_MASK 0x3u
+#define CAN_RFR_FULL BIT(3)
+#define CAN_RFR_FOVR BIT(4)
+#define CAN_RFR_RFOM BIT(5)
+#define CAN_IER 0x014u
+#define CAN_IER_TMEIE BIT(0)
+#define CAN_IER_FMPIE0 BIT(1)
+#define CAN_IER_FOVIE0 BIT(3)
+#define CAN_IER_EWGIE BIT(8)
+#define CAN_IER_EPVIE BIT(9)
+#define CAN_IER_BOFIE BIT(10)
+#define CAN_IER_ERRIE BIT(15)
+#define CAN_ESR 0x018u
+#define CAN_ESR_EWGF BIT(0)
+#define CAN_ESR_EPVF BIT(1)
+#define CAN_ESR_BOFF BIT(2)
+#define CAN_ESR_LEC_SHIFT 4u
+#define CAN_ESR_TEC_SHIFT 16u
+#define CAN_ESR_REC_SHIFT 24u
+#define CAN_BTR 0x01Cu
+#define CAN_BTR_BRP_SHIFT 0u  /* [9:0] tq = (BRP + 1) / fAPB1 */
+#define CAN_BTR_TS1_SHIFT 16u /* [19:16] tBS1 = (TS1 + 1) tq */
+#define CAN_BTR_TS2_SHIFT 20u /* [22:20] tBS2 = (TS2 + 1) tq */
+#define CAN_BTR_SJW_SHIFT 24u /* [25:24] */
+#define CAN_BTR_LBKM BIT(30)
+#define CAN_BTR_SILM BIT(31)
+#define CAN_TIR(n) (0x180u + 0x10u * (n))
+#define CAN_TDTR(n) (0x184u + 0x10u * (n))
+#define CAN_TDLR(n) (0x188u + 0x10u * (n))
+#define CAN_TDHR(n) (0x18Cu + 0x10u * (n))
+#define CAN_TIR_TXRQ BIT(0)
+#define CAN_RIR_RTR BIT(1) /* also TIxR */
+#define CAN_RIR_IDE BIT(2)
+#define CAN_RIR_STID_SHIFT 21u
+#define CAN_RI0R 0x1B0u
+#define CAN_RDT0R 0x1B4u
+#define CAN_RDL0R 0x1B8u
+#define CAN_RDH0R 0x1BCu
+#define CAN_FMR 0x200u
+#define CAN_FMR_FINIT BIT(0)
+#define CAN_FMR_CAN2SB_SHIFT 8u
+#define CAN_FM1R 0x204u  /* 1 = identifier list mode */
+#define CAN_FS1R 0x20Cu  /* 1 = single 32-bit scale, 0 = dual 16-bit */
+#define CAN_FFA1R 0x214u /* 0 = FIFO 0 */
+#define CAN_FA1R 0x21Cu  /* 1 = bank active */
+#define CAN_FR1(bank) (0x240u + 8u * (bank))
+#define CAN_FR2(bank) (0x244u + 8u * (bank))
+#define CAN_FILTER_BANKS 28u     /* shared by CAN1 and CAN2 */
+#define CAN1_FILTER_BANKS 14u    /* reset value of CAN2SB: banks 0-13 belong to CAN1 */
+/* 16-bit filter word: STID[10:0] in [15:5], RTR bit 4, IDE bit 3, EXID[17:15] in [2:0] */
+#define CAN_FILTER16_STID_SHIFT 5u
+#define CAN_FILTER16_RTR BIT(4)
+
+/* --- NVIC / SCB (ARMv7-M architecture reference) --- */
+#define NVIC_ISER(n) (0xE000E100u + 4u * (n))
+#define NVIC_IPR_BYTE(irq) (0xE000E400u + (irq))
+#define SCB_AIRCR 0xE000ED0Cu
+#define SCB_AIRCR_SYSRESETREQ (0x05FA0000u | BIT(2))
+
+/* STM32F405 interrupt numbers (RM0090 table 61) */
+#define IRQ_CAN1_TX 19u
+#define IRQ_CAN1_RX0 20u
+#define IRQ_CAN1_SCE 22u
+#define IRQ_USART1 37u
+
+#endif /* ORAC_STM32F405_REGS_H */
