@@ -85,7 +85,8 @@ set(ORAC_CORE_SOURCES
     core/co_time.c
     core/co_emcy.c
     core/co_storage.c
-    core/co_node.c)
+    core/co_node.c
+    core/co_leds.c)
 
 function(orac_apply_flags variant)
   foreach(target IN LISTS ARGN)
@@ -139,6 +140,10 @@ function(orac_node_app kind)
     set(APP_SOURCES ${kind}_app.c)
   endif()
   list(TRANSFORM APP_SOURCES PREPEND apps/${kind}/)
+  # the app's descriptor (core/co_app.h) for the emulator and board mains
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/${kind}/${kind}_descriptor.c)
+    list(APPEND APP_SOURCES apps/${kind}/${kind}_descriptor.c)
+  endif()
   foreach(source IN LISTS APP_SOURCES ITEMS apps/${kind}/generated/od_${kind}.c)
     if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
       message(WARNING "node app ${kind}: ${source} is missing; the app is not built")
@@ -198,4 +203,5 @@ if(ORAC_HOST)
   add_subdirectory(tests)
 else()
   add_subdirectory(ports/cortex-m4f)
+  add_subdirectory(ports/stm32f405)
 endif()

@@ -30,13 +30,16 @@ enum co_emcy_condition {
     CO_EMCY_RPDO_TIMEOUT = 4,     /* 0x8250 RPDO deadline (event timer) expired */
     CO_EMCY_HEARTBEAT = 5,        /* 0x8130 a consumed heartbeat (0x1016) stopped */
     CO_EMCY_SYNC_TIMEOUT = 6,     /* 0x8100 no SYNC for 1.5 x 0x1006 */
+    CO_EMCY_CAN_BUS = 7,          /* 0x8120 CAN error passive, 0x8140 recovered from bus-off (raised by the port) */
     CO_EMCY_APPLICATION = 8       /* first condition number free for applications */
 };
 
 #define CO_EMCY_CODE_RESET 0x0000u
 #define CO_EMCY_CODE_COMMUNICATION 0x8100u
 #define CO_EMCY_CODE_CAN_OVERRUN 0x8110u
+#define CO_EMCY_CODE_CAN_PASSIVE 0x8120u
 #define CO_EMCY_CODE_HEARTBEAT 0x8130u
+#define CO_EMCY_CODE_BUS_OFF_RECOVERED 0x8140u
 #define CO_EMCY_CODE_PDO_LENGTH 0x8210u
 #define CO_EMCY_CODE_PDO_LENGTH_EXCEEDED 0x8220u
 #define CO_EMCY_CODE_SYNC_LENGTH 0x8240u

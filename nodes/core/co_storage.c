@@ -92,6 +92,12 @@ static int save_area(const co_od *od, const co_port *port, uint8_t area)
     return (port->nv_write(port->context, offset, header, sizeof header) == CO_OK) ? CO_OK : CO_ERR_NV;
 }
 
+/* A port whose storage needs whole-page writes (flash) commits what nv_write gathered. */
+static int flush(const co_port *port)
+{
+    return ((port->nv_flush == NULL) || (port->nv_flush(port->context) == CO_OK)) ? CO_OK : CO_ERR_NV;
+}
+
 int co_storage_save(const co_od *od, const co_port *port, uint8_t areas)
 {
     if ((port == NULL) || (port->nv_write == NULL)) {
@@ -102,7 +108,7 @@ int co_storage_save(const co_od *od, const co_port *port, uint8_t areas)
             return CO_ERR_NV;
         }
     }
-    return CO_OK;
+    return flush(port);
 }
 
 /* Read the image: check (apply false) or copy into the entries (apply true). */
@@ -166,5 +172,5 @@ int co_storage_invalidate(const co_od *od, const co_port *port, uint8_t areas)
             return CO_ERR_NV;
         }
     }
-    return CO_OK;
+    return flush(port);
 }

@@ -32,6 +32,14 @@ typedef struct co_port {
      */
     int (*nv_read)(void *context, uint32_t offset, void *buffer, size_t size);
     int (*nv_write)(void *context, uint32_t offset, const void *data, size_t size);
+
+    /*
+     * Optional (NULL: every nv_write is final). Called once after a complete
+     * store (0x1010) or restore-defaults (0x1011): a port whose storage is
+     * written in whole pages (flash) gathers the nv_writes and commits them
+     * here. Return 0 or CO_ERR_NV (the SDO write is then aborted).
+     */
+    int (*nv_flush)(void *context);
 } co_port;
 
 #endif /* ORAC_PORT_H */

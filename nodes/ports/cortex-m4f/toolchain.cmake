@@ -6,7 +6,7 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 set(ORAC_SIZE_TOOL arm-none-eabi-size CACHE STRING "size utility for the firmware image")
 
 set(ORAC_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
-set(CMAKE_C_FLAGS_INIT "${ORAC_CPU_FLAGS} -ffunction-sections -fdata-sections")
+set(CMAKE_C_FLAGS_INIT "${ORAC_CPU_FLAGS} -ffunction-sections -fdata-sections -fstack-usage")
 set(CMAKE_C_FLAGS_MINSIZEREL_INIT "-Os -DNDEBUG")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${ORAC_CPU_FLAGS} -specs=nano.specs -specs=nosys.specs -Wl,--gc-sections")
 

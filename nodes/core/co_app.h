@@ -1,0 +1,46 @@
+/*
+ * ORAC application descriptor: what a port's main needs to run one node
+ * kind, so the emulator main and the board main are one file each for every
+ * kind (apps/<kind>/<kind>_descriptor.c defines `co_app_<kind>`).
+ *
+ * The sensor inputs of every app are one record of raw integer codes per
+ * SYNC, in the order of the app's stimulus columns (protocol/nodes/<kind>.toml):
+ * from the simulator's stimulus file on the host and in the emulator, from
+ * the board's drivers (latched at SYNC) on the reference board.
+ */
+#ifndef ORAC_CO_APP_H
+#define ORAC_CO_APP_H
+
+#include <stdint.h>
+
+#include "co_node.h"
+#include "port.h"
+
+#define CO_APP_VALUES_MAX 16
+
+typedef struct co_app_source {
+    void *context;
+    /* This SYNC's record into values[0..]: returns how many values it holds (the app's required
+     * columns at least, optional ones all or none), or 0 when there is no sample. */
+    int (*next)(void *context, int32_t values[CO_APP_VALUES_MAX]);
+} co_app_source;
+
+typedef struct co_app {
+    const char *kind;
+    uint8_t default_node_id;
+    const char *const *columns; /* stimulus column names, in record order */
+    uint8_t required;           /* columns every record must have */
+    uint8_t count;              /* required + optional */
+    /* Initialise the app's (static) instance on `port` with `source` (both copied); sends boot-up. */
+    int (*init)(const co_port *port, const co_app_source *source, uint8_t node_id);
+    co_node *(*node)(void);
+} co_app;
+
+extern const co_app co_app_seat;
+extern const co_app co_app_oarlock;
+extern const co_app co_app_stretcher;
+extern const co_app co_app_oarangle;
+extern const co_app co_app_boat;
+extern const co_app co_app_hr;
+
+#endif /* ORAC_CO_APP_H */

@@ -1,0 +1,39 @@
+# STM32F405 reference board: one firmware image per node kind (ELF, BIN, map), and the same
+# node on the emulated board of QEMU's netduinoplus2 (CAN carried over USART1 as SLCAN, stimulus
+# and store over semihosting). `ninja firmware` builds them; `make firmware` also prints flash,
+# RAM and worst-case stack per image (python -m orac.firmware).
+set(F405_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(F405_LD ${F405_DIR}/stm32f405.ld)
+set(ORAC_OBJCOPY_TOOL arm-none-eabi-objcopy)
+
+add_library(orac_f405_common STATIC fw_loop.c)
+target_include_directories(orac_f405_common PUBLIC ${F405_DIR})
+target_link_libraries(orac_f405_common PUBLIC orac_core)
+
+set(ORAC_FIRMWARE_KINDS seat oarlock stretcher oarangle boat hr)
+set(firmware_targets "")
+foreach(kind IN LISTS ORAC_FIRMWARE_KINDS)
+  if(NOT TARGET orac_${kind}_app)
+    continue()
+  endif()
+  string(TOUPPER ${kind} KIND)
+  foreach(flavour board qemu)
+    if(flavour STREQUAL board)
+      set(image orac-${kind}-f405)
+      set(sources startup_f405.c board.c bxcan.c flash_nv.c main_board.c)
+    else()
+      set(image orac-${kind}-qemu)
+      set(sources startup_f405.c board.c semihost.c slcan.c main_qemu.c)
+    endif()
+    add_executable(${image}.elf ${sources})
+    target_compile_definitions(${image}.elf PRIVATE ORAC_APP=co_app_${kind} ORAC_KIND_${KIND})
+    target_link_libraries(${image}.elf PRIVATE orac_${kind}_app orac_f405_common)
+    target_link_options(${image}.elf PRIVATE -T${F405_LD} -Wl,-Map=${CMAKE_BINARY_DIR}/bin/${image}.map)
+    set_target_properties(${image}.elf PROPERTIES LINK_DEPENDS ${F405_LD})
+    add_custom_command(TARGET ${image}.elf POST_BUILD
+        COMMAND ${ORAC_OBJCOPY_TOOL} -O binary $<TARGET_FILE:${image}.elf> ${CMAKE_BINARY_DIR}/bin/${image}.bin
+        VERBATIM)
+    list(APPEND firmware_targets ${image}.elf)
+  endforeach()
+endforeach()
+add_custom_target(firmware DEPENDS ${firmware_targets})

@@ -1,0 +1,154 @@
+/* Reference board drivers: clock tree, 1 MHz timer, watchdog, LEDs, encoder, CAN pins (RM0090). */
+#include "board.h"
+
+#include "reg_access.h"
+#include "stm32f405_regs.h"
+
+#define WAIT_LIMIT 1000000u
+
+static bool wait_bits(uint32_t address, uint32_t mask, uint32_t value)
+{
+    for (uint32_t i = 0; i < WAIT_LIMIT; i++) {
+        if ((REG_RD(address) & mask) == value) {
+            return true;
+        }
+    }
+    return false;
+}
+
+bool board_clock_init(void)
+{
+    REG_SET(RCC_CR, RCC_CR_HSEON);
+    bool hse = wait_bits(RCC_CR, RCC_CR_HSERDY, RCC_CR_HSERDY);
+    uint32_t pllm = hse ? (BOARD_HSE_HZ / 1000000u) : 16u; /* VCO input 1 MHz */
+    REG_WR(RCC_PLLCFGR, (pllm << RCC_PLLCFGR_PLLM_SHIFT) | (336u << RCC_PLLCFGR_PLLN_SHIFT) |
+                            (0u << RCC_PLLCFGR_PLLP_SHIFT) /* /2 */ | (7u << RCC_PLLCFGR_PLLQ_SHIFT) |
+                            (hse ? RCC_PLLCFGR_PLLSRC_HSE : 0u));
+    REG_SET(RCC_CR, RCC_CR_PLLON);
+    if (!wait_bits(RCC_CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY)) {
+        return hse; /* stays on HSI 16 MHz; the timer prescaler below assumes 84 MHz: the board reports it */
+    }
+    /* wait states before the clock goes up (RM0090 3.5.1) */
+    REG_WR(FLASH_ACR, FLASH_ACR_LATENCY_5WS | FLASH_ACR_PRFTEN | FLASH_ACR_ICEN | FLASH_ACR_DCEN);
+    REG_WR(RCC_CFGR, RCC_CFGR_HPRE_DIV1 | RCC_CFGR_PPRE1_DIV4 | RCC_CFGR_PPRE2_DIV2);
+    REG_WR(RCC_CFGR, RCC_CFGR_HPRE_DIV1 | RCC_CFGR_PPRE1_DIV4 | RCC_CFGR_PPRE2_DIV2 | RCC_CFGR_SW_PLL);
+    (void)wait_bits(RCC_CFGR, RCC_CFGR_SWS_MASK, RCC_CFGR_SWS_PLL);
+    return hse;
+}
+
+static uint32_t timer_high;
+static uint32_t timer_last;
+
+void board_timer_us_init(uint32_t timer_hz)
+{
+    REG_SET(RCC_APB1ENR, RCC_APB1ENR_TIM2EN);
+    REG_WR(TIM_CR1(TIM2_BASE), 0u);
+    REG_WR(TIM_PSC(TIM2_BASE), (timer_hz / 1000000u) - 1u);
+    REG_WR(TIM_ARR(TIM2_BASE), 0xFFFFFFFFu);
+    REG_WR(TIM_EGR(TIM2_BASE), TIM_EGR_UG); /* load the prescaler now */
+    REG_WR(TIM_CR1(TIM2_BASE), TIM_CR1_CEN);
+    timer_high = 0;
+    timer_last = 0;
+}
+
+co_time_us board_now_us(void)
+{
+    REG_CRITICAL_ENTER();
+    uint32_t counter = REG_RD(TIM_CNT(TIM2_BASE));
+    if (counter < timer_last) {
+        timer_high++;
+    }
+    timer_last = counter;
+    co_time_us now = ((co_time_us)timer_high << 32) | counter;
+    REG_CRITICAL_EXIT();
+    return now;
+}
+
+void board_watchdog_start(uint32_t timeout_ms)
+{
+    REG_SET(RCC_CSR, RCC_CSR_LSION);
+    REG_WR(IWDG_KR, IWDG_KEY_START);
+    REG_WR(IWDG_KR, IWDG_KEY_ACCESS);
+    (void)wait_bits(IWDG_SR, IWDG_SR_PVU | IWDG_SR_RVU, 0u);
+    REG_WR(IWDG_PR, 3u); /* /32: one count per ms at the nominal 32 kHz */
+    REG_WR(IWDG_RLR, (timeout_ms > 4095u) ? 4095u : timeout_ms);
+    (void)wait_bits(IWDG_SR, IWDG_SR_PVU | IWDG_SR_RVU, 0u);
+    REG_WR(IWDG_KR, IWDG_KEY_RELOAD);
+}
+
+void board_watchdog_kick(void) { REG_WR(IWDG_KR, IWDG_KEY_RELOAD); }
+
+bool board_reset_was_watchdog(void)
+{
+    bool watchdog = (REG_RD(RCC_CSR) & RCC_CSR_IWDGRSTF) != 0u;
+    REG_SET(RCC_CSR, RCC_CSR_RMVF);
+    return watchdog;
+}
+
+static void gpio_mode(uint32_t base, uint32_t pin, uint32_t mode)
+{
+    REG_WR(GPIO_MODER(base), (REG_RD(GPIO_MODER(base)) & ~(0x3u << (2u * pin))) | (mode << (2u * pin)));
+}
+
+static void gpio_af(uint32_t base, uint32_t pin, uint32_t af)
+{
+    uint32_t address = (pin < 8u) ? GPIO_AFRL(base) : GPIO_AFRH(base);
+    uint32_t shift = 4u * (pin % 8u);
+    REG_WR(address, (REG_RD(address) & ~(0xFu << shift)) | (af << shift));
+    gpio_mode(base, pin, GPIO_MODE_AF);
+}
+
+void board_leds_init(void)
+{
+    REG_SET(RCC_AHB1ENR, RCC_AHB1ENR_GPIOCEN);
+    gpio_mode(GPIOC_BASE, 0u, GPIO_MODE_OUTPUT);
+    gpio_mode(GPIOC_BASE, 1u, GPIO_MODE_OUTPUT);
+    board_leds_set(false, false);
+}
+
+void board_leds_set(bool green, bool red)
+{
+    /* BSRR: low half sets, high half resets, atomically */
+    REG_WR(GPIO_BSRR(GPIOC_BASE), (green ? BIT(0) : BIT(16)) | (red ? BIT(1) : BIT(17)));
+}
+
+static uint16_t encoder_last;
+static int32_t encoder_count;
+
+void board_encoder_init(void)
+{
+    REG_SET(RCC_AHB1ENR, RCC_AHB1ENR_GPIOAEN);
+    REG_SET(RCC_APB1ENR, RCC_APB1ENR_TIM3EN);
+    gpio_af(GPIOA_BASE, 6u, GPIO_AF2_TIM3);
+    gpio_af(GPIOA_BASE, 7u, GPIO_AF2_TIM3);
+    REG_WR(GPIO_PUPDR(GPIOA_BASE), REG_RD(GPIO_PUPDR(GPIOA_BASE)) | (GPIO_PUPD_UP << 12) | (GPIO_PUPD_UP << 14));
+    REG_WR(TIM_CCMR1(TIM3_BASE), TIM_CCMR1_CC1S_TI1 | TIM_CCMR1_IC1F_N8 | TIM_CCMR1_CC2S_TI2 | TIM_CCMR1_IC2F_N8);
+    REG_WR(TIM_CCER(TIM3_BASE), 0u); /* both inputs non-inverted */
+    REG_WR(TIM_SMCR(TIM3_BASE), TIM_SMCR_SMS_ENCODER3);
+    REG_WR(TIM_ARR(TIM3_BASE), 0xFFFFu);
+    REG_WR(TIM_CNT(TIM3_BASE), 0u);
+    REG_WR(TIM_CR1(TIM3_BASE), TIM_CR1_CEN);
+    encoder_last = 0;
+    encoder_count = 0;
+}
+
+int32_t board_encoder_read(void)
+{
+    /* the signed 16-bit difference since the last read: at most 32767 counts between SYNCs */
+    uint16_t now = (uint16_t)REG_RD(TIM_CNT(TIM3_BASE));
+    encoder_count += (int16_t)(uint16_t)(now - encoder_last);
+    encoder_last = now;
+    return encoder_count;
+}
+
+void board_can_pins_init(void)
+{
+    REG_SET(RCC_AHB1ENR, RCC_AHB1ENR_GPIOBEN);
+    REG_SET(RCC_APB1ENR, RCC_APB1ENR_CAN1EN);
+    gpio_af(GPIOB_BASE, 8u, GPIO_AF9_CAN1);
+    gpio_af(GPIOB_BASE, 9u, GPIO_AF9_CAN1);
+    static const uint32_t irqs[] = {IRQ_CAN1_TX, IRQ_CAN1_RX0, IRQ_CAN1_SCE};
+    for (unsigned i = 0; i < 3u; i++) {
+        REG_WR(NVIC_ISER(irqs[i] / 32u), BIT(irqs[i] % 32u));
+    }
+}

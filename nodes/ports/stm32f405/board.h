@@ -1,0 +1,52 @@
+/*
+ * ORAC reference board (hardware/README.md): STM32F405RG, 8 MHz crystal,
+ * TJA1051T/3 on CAN1 (PB8 RX, PB9 TX), CiA 303-3 LEDs (green RUN PC0, red
+ * ERR PC1), seat encoder on TIM3 (PA6/PA7), USART1 (PA9/PA10) for service.
+ *
+ * Clock tree (RM0090 6.2): HSE 8 MHz -> PLL (M 8, N 336, P 2, Q 7) ->
+ * SYSCLK 168 MHz, AHB 168 MHz, APB1 42 MHz (timers 84 MHz), APB2 84 MHz,
+ * 48 MHz for USB; flash 5 wait states with prefetch and caches. Without a
+ * crystal (HSE does not start) the same PLL runs from HSI 16 MHz (M 16).
+ */
+#ifndef ORAC_BOARD_H
+#define ORAC_BOARD_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "co_types.h"
+
+#define BOARD_HSE_HZ 8000000u
+#define BOARD_SYSCLK_HZ 168000000u
+#define BOARD_APB1_HZ 42000000u
+#define BOARD_APB1_TIMER_HZ 84000000u /* APB1 prescaler != 1: timers run at twice PCLK1 */
+
+/* Clock tree as above. Returns false when it ran from HSI (no crystal), true from HSE. */
+bool board_clock_init(void);
+
+/*
+ * TIM2 as a free-running 32-bit counter at 1 MHz from `timer_hz` (the timer
+ * input clock), extended to 64 bits in software: board_now_us() may be called
+ * from interrupts and the main loop; it must be called at least once per
+ * 71 minutes (the main loop does, every few ms).
+ */
+void board_timer_us_init(uint32_t timer_hz);
+co_time_us board_now_us(void);
+
+/* Independent watchdog from LSI (~32 kHz, 17-47 kHz over the range): timeout in ms (<= 4095). */
+void board_watchdog_start(uint32_t timeout_ms);
+void board_watchdog_kick(void);
+bool board_reset_was_watchdog(void);
+
+/* CiA 303-3 LEDs on PC0 (green) and PC1 (red), active high. */
+void board_leds_init(void);
+void board_leds_set(bool green, bool red);
+
+/* TIM3 in encoder mode 3 (x4) on PA6/PA7 with input filter; the 16-bit count extended to 32 bits. */
+void board_encoder_init(void);
+int32_t board_encoder_read(void);
+
+/* CAN1 pins (PB8/PB9 AF9), clock enable and the NVIC lines of CAN1 TX, RX0 and SCE. */
+void board_can_pins_init(void);
+
+#endif /* ORAC_BOARD_H */

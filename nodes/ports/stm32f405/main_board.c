@@ -1,0 +1,141 @@
+/*
+ * Board main for every node kind (ORAC_APP names the descriptor, e.g.
+ * co_app_seat): the reference board's drivers under the app, bxCAN as the
+ * bus. The node's inputs are latched in the CAN receive interrupt at SYNC
+ * (the seat's encoder count); kinds whose front-end drivers are not written
+ * yet report no sample (sensor_absent), as a node with an unplugged sensor.
+ */
+#include "board.h"
+#include "bxcan.h"
+#include "co_app.h"
+#include "flash_nv.h"
+#include "fw_loop.h"
+#include "reg_access.h"
+#include "stm32f405_regs.h"
+
+#ifndef ORAC_APP
+#error "ORAC_APP must name the app descriptor (co_app_<kind>)"
+#endif
+
+#define CAN_KBIT_S 1000u
+#define WATCHDOG_MS 1000u /* above the 500 ms worst-case sector erase of a store */
+
+#define SYST_CSR 0xE000E010u
+#define SYST_RVR 0xE000E014u
+
+static bxcan can;
+static flash_nv nv;
+static volatile uint16_t sync_id = 0x080u; /* the main loop follows 0x1005 */
+static volatile bool sample_latched;
+static volatile int32_t latched_counts;
+
+void CAN1_RX0_IRQHandler(void);
+void CAN1_TX_IRQHandler(void);
+void CAN1_SCE_IRQHandler(void);
+void SysTick_Handler(void);
+
+void CAN1_RX0_IRQHandler(void)
+{
+    uint32_t head = can.rx_head;
+    bxcan_rx0_isr(&can);
+    for (uint32_t i = head; i != can.rx_head; i++) {
+        if (can.rx[i & (BXCAN_RX_QUEUE - 1u)].frame.id == sync_id) {
+            latched_counts = board_encoder_read(); /* the sample belongs to this SYNC */
+            sample_latched = true;
+        }
+    }
+}
+
+void CAN1_TX_IRQHandler(void) { bxcan_tx_isr(&can); }
+void CAN1_SCE_IRQHandler(void) { bxcan_sce_isr(&can); }
+void SysTick_Handler(void) {} /* wakes the main loop every millisecond */
+
+/* The record of this SYNC in the app's column order; 0 = no sample. */
+static int board_sample(void *context, int32_t values[CO_APP_VALUES_MAX])
+{
+    (void)context;
+#ifdef ORAC_KIND_SEAT
+    if (sample_latched) {
+        values[0] = latched_counts;
+        return 1;
+    }
+#else
+    (void)values; /* front-end driver not written yet (hardware/README.md) */
+#endif
+    return 0;
+}
+
+/* one co_port context for the CAN driver and the flash store */
+typedef struct board_port_context {
+    bxcan *can;
+    flash_nv *nv;
+} board_port_context;
+static board_port_context board_port = {&can, &nv};
+
+static int can_send(void *context, const co_frame *frame)
+{
+    return bxcan_send(((board_port_context *)context)->can, frame);
+}
+static int nv_read(void *context, uint32_t offset, void *buffer, size_t size)
+{
+    return flash_nv_read(((board_port_context *)context)->nv, offset, buffer, size);
+}
+static int nv_write(void *context, uint32_t offset, const void *data, size_t size)
+{
+    return flash_nv_write(((board_port_context *)context)->nv, offset, data, size);
+}
+static int nv_flush(void *context)
+{
+    board_watchdog_kick(); /* the sector erase stalls the CPU up to 500 ms */
+    int result = flash_nv_flush(((board_port_context *)context)->nv);
+    board_watchdog_kick();
+    return result;
+}
+static bool can_receive(void *context, co_frame *frame, co_time_us *rx_time_us)
+{
+    return bxcan_receive(context, frame, rx_time_us);
+}
+static int can_filters(void *context, const uint16_t *ids, size_t count)
+{
+    return bxcan_set_filters(context, ids, count);
+}
+static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
+{
+    bxcan *driver = context;
+    bxcan_poll(driver, elapsed_us);
+    bxcan_state state = bxcan_error_state(driver, NULL, NULL);
+    status->warning = (state == BXCAN_ERROR_WARNING) || (state == BXCAN_ERROR_PASSIVE);
+    status->bus_off = state == BXCAN_BUS_OFF;
+    status->recoveries = driver->counters.recoveries;
+    /* the SYNC COB-ID the interrupt latches on */
+    co_node *node = ORAC_APP.node();
+    sync_id = (uint16_t)(node->sync.communication->sync_cob_id & 0x7FFu);
+}
+static void idle(void) { __asm volatile("wfi"); }
+
+int main(void)
+{
+    (void)board_clock_init();
+    board_timer_us_init(BOARD_APB1_TIMER_HZ);
+    board_leds_init();
+    board_watchdog_start(WATCHDOG_MS);
+#ifdef ORAC_KIND_SEAT
+    board_encoder_init();
+#endif
+    flash_nv_init(&nv);
+    REG_WR(SYST_RVR, BOARD_SYSCLK_HZ / 1000u - 1u);
+    REG_WR(SYST_CSR, 0x7u); /* core clock, interrupt, enable */
+
+    board_can_pins_init();
+    static const uint16_t boot_ids[] = {0x000u};
+    (void)bxcan_init(&can, CAN1_BASE, BOARD_APB1_HZ, CAN_KBIT_S, boot_ids, 1u, board_now_us);
+
+    co_port port = {.context = &board_port, .can_send = can_send, .nv_read = nv_read, .nv_write = nv_write,
+                    .nv_flush = nv_flush};
+    co_app_source source = {.context = NULL, .next = board_sample};
+    (void)ORAC_APP.init(&port, &source, ORAC_APP.default_node_id);
+    fw_transport transport = {.context = &can, .receive = can_receive, .set_filters = can_filters, .poll = can_poll};
+    fw_board board = {.now_us = board_now_us, .idle = idle, .kick = board_watchdog_kick, .leds = board_leds_set};
+    fw_run(ORAC_APP.node(), &transport, &board);
+    return 0;
+}

@@ -1,0 +1,397 @@
+/*
+ * Emulator main for every node kind (ORAC_APP names the descriptor): the
+ * node on QEMU's netduinoplus2 (an STM32F405). QEMU has no CAN controller
+ * there, so CAN frames travel over USART1 as SLCAN (slcan.c), bridged to
+ * vcan0 by `orac node KIND --target qemu`; the USART receive interrupt
+ * latches the 1 MHz timer (TIM2) when a frame's line completes, as the
+ * bxCAN receive interrupt does on the board, and applies the node's
+ * acceptance filter. Sensor inputs are the simulator's stimulus file, read
+ * over semihosting one record per SYNC; the store (0x1010) is a host file.
+ * Everything above this file (fw_loop.c, the core, the app) is the board
+ * image's code, built with the board image's flags.
+ *
+ * Command line (QEMU -semihosting-config enable=on,target=native,arg=...):
+ *   --node-id N  --stimulus FILE  --nv FILE  --timer-hz HZ (TIM2 input clock, QEMU's: 1 GHz)  --verbose
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "board.h"
+#include "co_app.h"
+#include "fw_loop.h"
+#include "reg_access.h"
+#include "semihost.h"
+#include "slcan.h"
+#include "stm32f405_regs.h"
+
+#ifndef ORAC_APP
+#error "ORAC_APP must name the app descriptor (co_app_<kind>)"
+#endif
+
+#define QEMU_TIMER_HZ 1000000000u /* QEMU's STM32F2xx timer model counts at 1 GHz before the prescaler */
+#define RX_QUEUE 64u              /* power of two */
+#define REPLY_QUEUE 8u            /* power of two */
+#define NV_SIZE 2048u
+#define LINE_MAX 1024u
+#define FILTER_MAX 16u
+
+#define SYST_CSR 0xE000E010u
+#define SYST_RVR 0xE000E014u
+
+typedef struct rx_entry {
+    co_frame frame;
+    co_time_us rx_time_us;
+} rx_entry;
+
+/* --- USART1: SLCAN in, latched and filtered, in the interrupt --- */
+static slcan_parser parser;
+static rx_entry rx[RX_QUEUE];
+static volatile uint32_t rx_head, rx_tail;
+static char replies[REPLY_QUEUE][8];
+static volatile uint32_t reply_head, reply_tail;
+static uint16_t filter_ids[FILTER_MAX];
+static volatile uint32_t filter_count;
+static volatile uint32_t rx_filtered, rx_overruns, rx_rejected, usart_overruns;
+
+static bool accepted(uint16_t id)
+{
+    uint32_t count = filter_count;
+    for (uint32_t i = 0; i < count; i++) {
+        if (filter_ids[i] == id) {
+            return true;
+        }
+    }
+    return false;
+}
+
+void USART1_IRQHandler(void);
+void USART1_IRQHandler(void)
+{
+    uint32_t sr;
+    while (((sr = REG_RD(USART_SR(USART1_BASE))) & USART_SR_RXNE) != 0u) {
+        if ((sr & USART_SR_ORE) != 0u) {
+            usart_overruns++;
+        }
+        char c = (char)REG_RD(USART_DR(USART1_BASE));
+        co_frame frame;
+        char reply[8];
+        slcan_event event = slcan_feed(&parser, c, &frame, reply);
+        if (event == SLCAN_FRAME) {
+            co_time_us now = board_now_us(); /* the end of the frame: the SYNC instant */
+            if (!accepted(frame.id)) {
+                rx_filtered++;
+            } else if ((rx_head - rx_tail) >= RX_QUEUE) {
+                rx_overruns++;
+            } else {
+                rx[rx_head & (RX_QUEUE - 1u)] = (rx_entry){frame, now};
+                rx_head = rx_head + 1u;
+            }
+        } else if ((event == SLCAN_REPLY) || (event == SLCAN_REJECTED)) {
+            rx_rejected += (event == SLCAN_REJECTED) ? 1u : 0u;
+            if ((reply_head - reply_tail) < REPLY_QUEUE) {
+                memcpy(replies[reply_head & (REPLY_QUEUE - 1u)], reply, sizeof reply);
+                reply_head = reply_head + 1u;
+            }
+        } else {
+            /* SLCAN_NONE: the line goes on */
+        }
+    }
+}
+
+static void usart_write(const char *text, size_t length)
+{
+    for (size_t i = 0; i < length; i++) {
+        while ((REG_RD(USART_SR(USART1_BASE)) & USART_SR_TXE) == 0u) {
+        }
+        REG_WR(USART_DR(USART1_BASE), (uint8_t)text[i]);
+    }
+}
+
+static void usart_init(void)
+{
+    REG_SET(RCC_APB2ENR, RCC_APB2ENR_USART1EN);
+    REG_WR(USART_BRR(USART1_BASE), 0x2Du); /* 1.8 Mbaud at 84 MHz on the board; QEMU ignores it */
+    REG_WR(USART_CR1(USART1_BASE), USART_CR1_UE | USART_CR1_TE | USART_CR1_RE | USART_CR1_RXNEIE);
+    REG_WR(NVIC_ISER(IRQ_USART1 / 32u), BIT(IRQ_USART1 % 32u));
+}
+
+/* --- transport for fw_loop --- */
+static int can_send(void *context, const co_frame *frame)
+{
+    (void)context;
+    char text[SLCAN_FRAME_TEXT_MAX];
+    usart_write(text, slcan_format(frame, text));
+    return CO_OK;
+}
+
+static bool can_receive(void *context, co_frame *frame, co_time_us *rx_time_us)
+{
+    (void)context;
+    if (rx_tail == rx_head) {
+        return false;
+    }
+    const rx_entry *entry = &rx[rx_tail & (RX_QUEUE - 1u)];
+    *frame = entry->frame;
+    *rx_time_us = entry->rx_time_us;
+    rx_tail = rx_tail + 1u;
+    return true;
+}
+
+static int can_filters(void *context, const uint16_t *ids, size_t count)
+{
+    (void)context;
+    if (count > FILTER_MAX) {
+        return CO_ERR_ARGUMENT;
+    }
+    REG_CRITICAL_ENTER();
+    memcpy(filter_ids, ids, count * sizeof ids[0]);
+    filter_count = (uint32_t)count;
+    REG_CRITICAL_EXIT();
+    return CO_OK;
+}
+
+static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
+{
+    (void)context;
+    (void)elapsed_us;
+    while (reply_tail != reply_head) { /* command answers go out from the main loop only */
+        const char *reply = replies[reply_tail & (REPLY_QUEUE - 1u)];
+        usart_write(reply, strlen(reply));
+        reply_tail = reply_tail + 1u;
+    }
+    *status = (fw_can_status){0}; /* the SLCAN link has no error counters */
+}
+
+/* --- stimulus over semihosting --- */
+static struct {
+    int handle;
+    char buffer[512];
+    int buffered, position;
+    char line[LINE_MAX];
+    int column_of[CO_APP_VALUES_MAX]; /* field index of each app column, -1 absent */
+    int columns;                      /* app columns present (required, or all) */
+    unsigned long records, malformed;
+} stimulus = {.handle = -1};
+
+/* The next line (without end of line) into stimulus.line; false at the end of the file. */
+static bool next_line(void)
+{
+    size_t n = 0;
+    bool any = false;
+    for (;;) {
+        if (stimulus.position >= stimulus.buffered) {
+            stimulus.buffered = semihost_read(stimulus.handle, stimulus.buffer, sizeof stimulus.buffer);
+            stimulus.position = 0;
+            if (stimulus.buffered <= 0) {
+                stimulus.line[n] = '\0';
+                return any;
+            }
+        }
+        char c = stimulus.buffer[stimulus.position++];
+        any = true;
+        if (c == '\n') {
+            if ((n > 0u) && (stimulus.line[n - 1u] == '\r')) {
+                n--;
+            }
+            stimulus.line[n] = '\0';
+            return true;
+        }
+        if (n < LINE_MAX - 1u) {
+            stimulus.line[n++] = c;
+        }
+    }
+}
+
+/* A data line: not empty, not a comment. */
+static bool next_data_line(void)
+{
+    while (next_line()) {
+        if ((stimulus.line[0] != '\0') && (stimulus.line[0] != '#')) {
+            return true;
+        }
+    }
+    return false;
+}
+
+static bool stimulus_open(const char *path)
+{
+    stimulus.handle = semihost_open(path, SEMIHOST_MODE_READ_BINARY);
+    if ((stimulus.handle < 0) || !next_data_line()) {
+        semihost_print("orac-qemu: cannot open the stimulus, or it has no header\n");
+        return false;
+    }
+    for (int k = 0; k < CO_APP_VALUES_MAX; k++) {
+        stimulus.column_of[k] = -1;
+    }
+    int field = 0;
+    for (char *name = stimulus.line; name != NULL; field++) {
+        char *comma = strchr(name, ',');
+        if (comma != NULL) {
+            *comma = '\0';
+        }
+        for (int k = 0; k < ORAC_APP.count; k++) {
+            if (strcmp(name, ORAC_APP.columns[k]) == 0) {
+                stimulus.column_of[k] = field;
+            }
+        }
+        name = (comma != NULL) ? comma + 1 : NULL;
+    }
+    for (int k = 0; k < ORAC_APP.required; k++) {
+        if (stimulus.column_of[k] < 0) {
+            semihost_print("orac-qemu: the stimulus lacks a required column\n");
+            return false;
+        }
+    }
+    stimulus.columns = ORAC_APP.count;
+    for (int k = ORAC_APP.required; k < ORAC_APP.count; k++) {
+        if (stimulus.column_of[k] < 0) {
+            stimulus.columns = ORAC_APP.required; /* optional columns: all or none */
+        }
+    }
+    return true;
+}
+
+static int stimulus_next(void *context, int32_t values[CO_APP_VALUES_MAX])
+{
+    (void)context;
+    if ((stimulus.handle < 0) || !next_data_line()) {
+        return 0;
+    }
+    int32_t fields[CO_APP_VALUES_MAX * 2];
+    int count = 0;
+    const char *p = stimulus.line;
+    while ((*p != '\0') && (count < (int)(sizeof fields / sizeof fields[0]))) {
+        char *end = NULL;
+        long value = strtol(p, &end, 10);
+        if ((end == p) || ((*end != ',') && (*end != '\0')) || (value < INT32_MIN) || (value > INT32_MAX)) {
+            stimulus.malformed++;
+            return 0;
+        }
+        fields[count++] = (int32_t)value;
+        p = (*end == ',') ? end + 1 : end;
+    }
+    for (int k = 0; k < stimulus.columns; k++) {
+        if (stimulus.column_of[k] >= count) {
+            stimulus.malformed++;
+            return 0;
+        }
+        values[k] = fields[stimulus.column_of[k]];
+    }
+    stimulus.records++;
+    return stimulus.columns;
+}
+
+/* --- the store in a host file --- */
+static uint8_t nv_image[NV_SIZE];
+static const char *nv_path;
+
+static int nv_read(void *context, uint32_t offset, void *buffer, size_t size)
+{
+    (void)context;
+    if ((nv_path == NULL) || (offset > NV_SIZE) || (size > NV_SIZE - offset)) {
+        return CO_ERR_NV;
+    }
+    memcpy(buffer, &nv_image[offset], size);
+    return CO_OK;
+}
+
+static int nv_write(void *context, uint32_t offset, const void *data, size_t size)
+{
+    (void)context;
+    if ((nv_path == NULL) || (offset > NV_SIZE) || (size > NV_SIZE - offset)) {
+        return CO_ERR_NV;
+    }
+    memcpy(&nv_image[offset], data, size);
+    return CO_OK;
+}
+
+static int nv_flush(void *context)
+{
+    (void)context;
+    int handle = semihost_open(nv_path, SEMIHOST_MODE_WRITE_BINARY);
+    if (handle < 0) {
+        return CO_ERR_NV;
+    }
+    int result = semihost_write(handle, nv_image, sizeof nv_image);
+    semihost_close(handle);
+    return (result == 0) ? CO_OK : CO_ERR_NV;
+}
+
+static void nv_load(void)
+{
+    memset(nv_image, 0xFF, sizeof nv_image);
+    int handle = semihost_open(nv_path, SEMIHOST_MODE_READ_BINARY);
+    if (handle >= 0) {
+        (void)semihost_read(handle, nv_image, sizeof nv_image);
+        semihost_close(handle);
+    }
+}
+
+static void idle(void) { __asm volatile("wfi"); }
+
+void SysTick_Handler(void);
+void SysTick_Handler(void) {} /* wakes the main loop every millisecond */
+
+int main(void)
+{
+    static char cmdline[512];
+    uint32_t node_id = ORAC_APP.default_node_id;
+    uint32_t timer_hz = QEMU_TIMER_HZ;
+    const char *stimulus_path = NULL;
+    if (semihost_cmdline(cmdline, sizeof cmdline) == 0) {
+        char *words[16];
+        int n = 0;
+        for (char *p = cmdline; (*p != '\0') && (n < 16);) {
+            while (*p == ' ') {
+                *p++ = '\0';
+            }
+            if (*p == '\0') {
+                break;
+            }
+            words[n++] = p;
+            while ((*p != ' ') && (*p != '\0')) {
+                p++;
+            }
+        }
+        for (int i = 0; i + 1 < n; i++) {
+            if (strcmp(words[i], "--node-id") == 0) {
+                node_id = (uint32_t)strtoul(words[++i], NULL, 0);
+            } else if (strcmp(words[i], "--stimulus") == 0) {
+                stimulus_path = words[++i];
+            } else if (strcmp(words[i], "--nv") == 0) {
+                nv_path = words[++i];
+            } else if (strcmp(words[i], "--timer-hz") == 0) {
+                timer_hz = (uint32_t)strtoul(words[++i], NULL, 0);
+            }
+        }
+    }
+    if ((node_id < 1u) || (node_id > 127u)) {
+        semihost_print("orac-qemu: --node-id must be 1..127\n");
+        semihost_exit(2);
+    }
+    if ((stimulus_path != NULL) && !stimulus_open(stimulus_path)) {
+        semihost_exit(1);
+    }
+    if (nv_path != NULL) {
+        nv_load();
+    }
+    board_timer_us_init(timer_hz);
+    slcan_init(&parser);
+    static const uint16_t boot_ids[] = {0x000u};
+    (void)can_filters(NULL, boot_ids, 1u);
+    usart_init();
+    REG_WR(SYST_RVR, BOARD_SYSCLK_HZ / 1000u - 1u);
+    REG_WR(SYST_CSR, 0x7u);
+
+    co_port port = {.context = NULL, .can_send = can_send, .nv_read = nv_read, .nv_write = nv_write,
+                    .nv_flush = nv_flush};
+    co_app_source source = {.context = NULL, .next = stimulus_next};
+    if (ORAC_APP.init(&port, &source, (uint8_t)node_id) != CO_OK) {
+        semihost_print("orac-qemu: cannot initialise the node\n");
+        semihost_exit(1);
+    }
+    fw_transport transport = {.context = NULL, .receive = can_receive, .set_filters = can_filters, .poll = can_poll};
+    fw_board board = {.now_us = board_now_us, .idle = idle, .kick = NULL, .leds = NULL};
+    fw_run(ORAC_APP.node(), &transport, &board);
+    return 0;
+}

@@ -1,0 +1,28 @@
+/*
+ * ARM semihosting (the "Semihosting for AArch32 and AArch64" specification,
+ * operations SYS_OPEN 0x01, SYS_CLOSE 0x02, SYS_WRITE0 0x04, SYS_WRITE 0x05,
+ * SYS_READ 0x06, SYS_GET_CMDLINE 0x15, SYS_EXIT 0x18) through BKPT 0xAB:
+ * the emulator port's window to the host (QEMU -semihosting-config).
+ */
+#ifndef ORAC_SEMIHOST_H
+#define ORAC_SEMIHOST_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define SEMIHOST_MODE_READ_BINARY 1  /* "rb" */
+#define SEMIHOST_MODE_WRITE_BINARY 5 /* "wb" */
+
+/* A handle (>= 0) or -1. */
+int semihost_open(const char *path, int mode);
+void semihost_close(int handle);
+/* Bytes read (0 at the end of the file), or -1. */
+int semihost_read(int handle, void *buffer, size_t size);
+/* 0 when all written, or -1. */
+int semihost_write(int handle, const void *data, size_t size);
+void semihost_print(const char *text);
+/* The command line QEMU was given (-semihosting-config arg=...), NUL-terminated; 0 or -1. */
+int semihost_cmdline(char *buffer, size_t size);
+void semihost_exit(int status) __attribute__((noreturn));
+
+#endif /* ORAC_SEMIHOST_H */
