@@ -12,10 +12,10 @@ M4F_BUILD := build/m4f
 
 DEBIAN_PACKAGES := build-essential cmake ninja-build pkg-config can-utils user-mode-linux kmod iproute2 \
                    gcc-arm-none-eabi libnewlib-arm-none-eabi valgrind python3-venv \
-                   clang libclang-rt-14-dev openssl
+                   clang libclang-rt-14-dev openssl qemu-system-arm
 
 .PHONY: all deps build host m4f generate check-generated lint test test-c test-py test-integration \
-        demo bench size clean
+        demo bench size firmware clean
 
 all: build
 
@@ -56,6 +56,12 @@ m4f: deps
 size: m4f
 	cmake --build $(M4F_BUILD) --target size
 
+# one image per node kind for the STM32F405 reference board and for QEMU's netduinoplus2
+# (ELF, BIN, map in build/m4f/bin), then flash, RAM and worst-case stack per image
+firmware: m4f
+	cmake --build $(M4F_BUILD) --target firmware
+	$(PY) -m orac.firmware $(M4F_BUILD)
+
 build: host m4f
 
 # --- checks -----------------------------------------------------------------------------
@@ -72,7 +78,7 @@ test-py: build
 test-integration: build
 	$(VENV)/bin/pytest -q -m integration
 
-test: deps check-generated lint build test-c size test-py test-integration
+test: deps check-generated lint build test-c size firmware test-py test-integration
 	@echo "make test: all passed"
 
 # --- the main job -----------------------------------------------------------------------

@@ -15,7 +15,7 @@ MEMORY
     RAM   (rwx)  : ORIGIN = 0x20000000, LENGTH = 128K
 }
 
-_stack_size = 8K;
+_stack_size = 16K;
 _estack = ORIGIN(RAM) + LENGTH(RAM);
 
 SECTIONS
