@@ -217,7 +217,7 @@ def analyse_stack(elf: Path, build: Path) -> StackReport:
             if depth > best:
                 best, best_path = depth, path
         active.discard(name)
-        result = (f.frame + best, [name] + best_path)
+        result = (f.frame + best, [name, *best_path])
         memo[name] = result
         return result
 
