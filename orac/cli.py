@@ -98,6 +98,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--node-id", type=int, default=None, help="CANopen node id (default: the kind's default)")
     p.add_argument("--stimulus", default=None, help="stimulus file from orac sim (default: idle, flagged absent)")
     p.add_argument("--iface", default="vcan0", help="CAN interface (default vcan0)")
+    p.add_argument("--nv", default=None,
+                   help="the node's store file for 0x1010/0x1011 (default build/host/nv/KIND-ID.nv, "
+                        "-ID.qemu.nv for --target qemu); 'none' for a node without storage")
+    p.add_argument("--target", choices=("host", "qemu"), default="host",
+                   help="host: the Linux build; qemu: the firmware image on QEMU's netduinoplus2 (STM32F405), "
+                        "its CAN over USART1 as SLCAN bridged to the interface (default host)")
     p.set_defaults(func=_cmd_node)
     return parser
 

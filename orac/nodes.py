@@ -1,12 +1,26 @@
-"""The host builds of the C nodes, and ``orac node KIND``."""
+"""The host builds of the C nodes, their firmware images in QEMU, and ``orac node KIND``.
+
+``--target qemu`` runs the node's firmware image (``build/m4f/bin/orac-KIND-qemu.elf``, the
+STM32F405 code with the emulator port, ``nodes/ports/stm32f405/main_qemu.c``) on QEMU's
+netduinoplus2. QEMU has no CAN controller there: the image speaks SLCAN on USART1, which QEMU
+serves on a loopback TCP port; python-can's ``slcan`` interface opens it
+(``socket://127.0.0.1:PORT``) and this process bridges it to the SocketCAN interface, one thread
+per direction (each the only reader of its side; a failure in either ends the bridge with a
+message and status 1).
+"""
 
 from __future__ import annotations
 
 import argparse
 import os
+import signal
+import socket
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
+from types import FrameType
 
 from orac import sandbox
 from protocol.generated import BY_KIND
@@ -49,12 +63,159 @@ def command(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | None
     return cmd
 
 
+QEMU_BIN_DIR = Path(os.environ.get("ORAC_FIRMWARE_BIN", ROOT / "build" / "m4f" / "bin"))
+QEMU = "qemu-system-arm"
+
+
+def qemu_image(kind: str) -> Path:
+    """The emulator image of ``kind``; a clear error when it is not built."""
+    if kind not in BY_KIND:
+        raise KeyError(f"unknown node kind {kind!r}; known: {', '.join(sorted(BY_KIND))}")
+    path = QEMU_BIN_DIR / f"orac-{kind}-qemu.elf"
+    if not path.exists():
+        raise NodeBinaryMissing(f"{path} is not built: run `make firmware`")
+    return path
+
+
+def qemu_command(kind: str, node_id: int, port: int, stimulus: Path | None = None,
+                 nv: Path | None = None) -> list[str]:
+    """QEMU running the image, USART1 a TCP server on 127.0.0.1:port (the guest waits for the bridge)."""
+    words = ["orac", "--node-id", str(node_id)]
+    if stimulus is not None:
+        words += ["--stimulus", str(Path(stimulus).resolve())]
+    if nv is not None:
+        words += ["--nv", str(Path(nv).resolve())]
+    for word in words:
+        if " " in word:
+            raise ValueError(f"the emulator's command line cannot carry a space: {word!r}")
+    semihosting = "enable=on,target=native," + ",".join("arg=" + w.replace(",", ",,") for w in words)
+    return [QEMU, "-M", "netduinoplus2", "-nographic", "-monitor", "none", "-semihosting-config", semihosting,
+            "-serial", f"tcp:127.0.0.1:{port},server=on,wait=on", "-kernel", str(qemu_image(kind))]
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def run_qemu(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | None = None,
+             nv: Path | None = None, ready: threading.Event | None = None,
+             stop: threading.Event | None = None) -> int:
+    """Run the emulated node bridged to ``iface`` until ``stop``, SIGINT/SIGTERM, or QEMU ends."""
+    import can
+
+    port = _free_port()
+    qemu = subprocess.Popen(qemu_command(kind, node_id, port, stimulus, nv), stdin=subprocess.DEVNULL)
+    stop = stop if stop is not None else threading.Event()
+    failures: list[str] = []
+    serial_bus: can.BusABC | None = None
+    can_bus: can.BusABC | None = None
+    try:
+        deadline = time.monotonic() + 20.0
+        while serial_bus is None:
+            try:
+                serial_bus = can.Bus(interface="slcan", channel=f"socket://127.0.0.1:{port}", bitrate=1_000_000,
+                                     sleep_after_open=0.0)
+            except can.CanError:
+                if qemu.poll() is not None or time.monotonic() > deadline:
+                    print(f"orac node: QEMU did not open its serial port (status {qemu.poll()})", file=sys.stderr)
+                    return 1
+                time.sleep(0.05)
+        can_bus = can.Bus(interface="socketcan", channel=iface)
+
+        def pump(source: can.BusABC, sink: can.BusABC, name: str) -> None:
+            try:
+                while not stop.is_set():
+                    msg = source.recv(0.05)
+                    if msg is not None and not msg.is_error_frame:
+                        sink.send(msg)
+            except Exception as exc:  # reported, and it ends the bridge
+                failures.append(f"{name}: {exc}")
+                stop.set()
+
+        threads = [threading.Thread(target=pump, args=(serial_bus, can_bus, "emulator -> bus"), daemon=True),
+                   threading.Thread(target=pump, args=(can_bus, serial_bus, "bus -> emulator"), daemon=True)]
+        for t in threads:
+            t.start()
+        if ready is not None:
+            ready.set()
+        while not stop.is_set() and qemu.poll() is None:
+            stop.wait(0.1)
+        stop.set()
+        for t in threads:
+            t.join(2.0)
+        if failures:
+            print("orac node: the bridge failed: " + "; ".join(failures), file=sys.stderr)
+            return 1
+        status = qemu.poll()
+        if status is not None and status != 0:
+            print(f"orac node: QEMU ended with status {status}", file=sys.stderr)
+            return 1
+        return 0
+    finally:
+        if qemu.poll() is None:
+            qemu.terminate()
+            try:
+                qemu.wait(5.0)
+            except subprocess.TimeoutExpired:
+                qemu.kill()
+                qemu.wait()
+        for bus in (serial_bus, can_bus):
+            if bus is not None:
+                try:
+                    bus.shutdown()
+                except Exception:  # the serial side is gone with QEMU
+                    pass
+
+
+def _main_qemu(args: argparse.Namespace, node_id: int, nv: Path | None) -> int:
+    try:
+        qemu_image(args.kind)
+    except (KeyError, NodeBinaryMissing) as exc:
+        print(f"orac node: {exc.args[0]}", file=sys.stderr)
+        return 2
+    if args.iface == "vcan0" and not (sandbox.in_sandbox() or sandbox.native_vcan()):
+        print("orac node: no vcan0 here; running the emulator and its bridge inside User-Mode Linux",
+              file=sys.stderr)
+        cmd = [sys.executable, "-m", "orac.cli", "node", args.kind, "--target", "qemu", "--node-id", str(node_id),
+               "--iface", args.iface]
+        if args.stimulus:
+            cmd += ["--stimulus", str(Path(args.stimulus).resolve())]
+        cmd += ["--nv", str(nv.resolve()) if nv is not None else "none"]
+        return sandbox.run(cmd)
+    stop = threading.Event()
+
+    def on_signal(signum: int, frame: FrameType | None) -> None:
+        stop.set()
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    return run_qemu(args.kind, node_id, args.iface, Path(args.stimulus) if args.stimulus else None, nv, stop=stop)
+
+
 def main(args: argparse.Namespace) -> int:
+    if getattr(args, "target", "host") == "qemu":
+        try:
+            node_id = args.node_id if args.node_id is not None else BY_KIND[args.kind].default_node_id
+        except KeyError:
+            print(f"orac node: unknown node kind {args.kind!r}; known: {', '.join(sorted(BY_KIND))}",
+                  file=sys.stderr)
+            return 2
+        nv: Path | None = nv_path(args.kind, node_id).with_suffix(".qemu.nv")
+        if getattr(args, "nv", None):
+            nv = None if args.nv == "none" else Path(args.nv)
+        if nv is not None:
+            nv.parent.mkdir(parents=True, exist_ok=True)
+        return _main_qemu(args, node_id, nv)
     try:
         node_id = args.node_id if args.node_id is not None else BY_KIND[args.kind].default_node_id
-        nv = nv_path(args.kind, node_id)
-        nv.parent.mkdir(parents=True, exist_ok=True)
-        cmd = command(args.kind, node_id, args.iface, Path(args.stimulus) if args.stimulus else None, nv)
+        host_nv: Path | None = nv_path(args.kind, node_id)
+        if getattr(args, "nv", None):
+            host_nv = None if args.nv == "none" else Path(args.nv)
+        if host_nv is not None:
+            host_nv.parent.mkdir(parents=True, exist_ok=True)
+        cmd = command(args.kind, node_id, args.iface, Path(args.stimulus) if args.stimulus else None, host_nv)
     except (KeyError, NodeBinaryMissing) as exc:
         print(f"orac node: {exc.args[0]}", file=sys.stderr)
         return 2

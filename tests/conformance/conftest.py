@@ -7,6 +7,8 @@ Every test here needs ``vcan0`` and is skipped without it; run the suite where i
 (tests/integration/test_conformance.py does exactly that). The node executables carry
 UBSan only (AddressSanitizer cannot run inside User-Mode Linux); a UBSan report on the
 node's stderr fails the test that caused it. ORAC_NODE_BIN selects another build.
+ORAC_NODE_TARGET=qemu runs the seat's firmware image in QEMU instead (``orac node seat
+--target qemu``, tests/integration/test_firmware_qemu.py).
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ IFACE = "vcan0"
 NODE_ID = 0x20
 KIND = "seat"
 EDS = ROOT / "protocol" / "eds" / f"{KIND}.eds"
+TARGET = os.environ.get("ORAC_NODE_TARGET", "host")
+BOOT_SECONDS = 20.0 if TARGET == "qemu" else 3.0  # QEMU starts in about a second natively, slower in UML
 
 
 def vcan_present() -> bool:
@@ -55,20 +59,25 @@ class Node:
         self.network = canopen.Network()
         self.network.connect(interface="socketcan", channel=IFACE)
         self.remote: Any = self.network.add_node(NODE_ID, str(EDS))
-        self.remote.sdo.RESPONSE_TIMEOUT = 1.0
+        # the emulated USART takes one byte per QEMU event-loop turn: slow inside User-Mode Linux
+        self.remote.sdo.RESPONSE_TIMEOUT = 3.0 if TARGET == "qemu" else 1.0
         self.stderr_path = tmp / "node-stderr.txt"
         self.boot: can.Message | None = None
         self.start()
 
     # --- process ---
     def start(self) -> None:
-        cmd = [str(BIN_DIR / f"orac-node-{KIND}"), "--iface", IFACE, "--node-id", str(NODE_ID)]
-        if self.nv is not None:
-            cmd += ["--nv", str(self.nv)]
+        if TARGET == "qemu":
+            cmd = [str(ROOT / ".venv" / "bin" / "python"), "-m", "orac.cli", "node", KIND, "--target", "qemu",
+                   "--iface", IFACE, "--node-id", str(NODE_ID), "--nv", str(self.nv) if self.nv else "none"]
+        else:
+            cmd = [str(BIN_DIR / f"orac-node-{KIND}"), "--iface", IFACE, "--node-id", str(NODE_ID)]
+            if self.nv is not None:
+                cmd += ["--nv", str(self.nv)]
         self.drain()
         with open(self.stderr_path, "a") as err:
             self.proc = subprocess.Popen(cmd, stderr=err, text=True)
-        self.boot = self.wait_for(0x700 + NODE_ID, 3.0)
+        self.boot = self.wait_for(0x700 + NODE_ID, BOOT_SECONDS)
         assert self.boot is not None and bytes(self.boot.data) == b"\x00", "no boot-up frame"
 
     def stop(self) -> int:
