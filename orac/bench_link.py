@@ -147,6 +147,54 @@ def slow_core(seconds: float, share: float) -> dict[str, Any]:
     return out
 
 
+def live_latency(crew: Crew, seconds: float) -> dict[str, Any]:
+    """SYNC -> shore latency of a crew at real time, on loopback: each SYNC's frames are handed to the
+    gateway's per-frame path when the last of them would have arrived (the synthetic traffic's own kernel
+    times, set to now), its message published to a shore process, which measures arrival minus the
+    SYNC's time. No CAN bus: the receive system call is the part this leaves out."""
+    import socket
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = int(sock.getsockname()[1])
+    endpoint = f"tcp/127.0.0.1:{port}"
+    samples = round(seconds * 100)
+    with tempfile.TemporaryDirectory(prefix="orac-latency-") as tmp, zenoh.open(session_config([endpoint])) as z:
+        gateway = Gateway(_config(crew, Path(tmp)))
+        link = BoatLink(z, "bench", gateway.stream_names())
+        gateway.link = link
+        shore_dir = Path(tmp) / "shore"
+        shore = subprocess.Popen([sys.executable, "-m", "orac.cli", "shore", "--boat", "bench", "--connect", endpoint,
+                                  "--out", str(shore_dir), "--timeout", "30", "--json"],
+                                 stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+        try:
+            if not link.wait_for_subscribers(30):
+                return {"error": "shore did not subscribe"}
+            recorder = Recorder(Path(tmp) / "session", "session", gateway.stream_specs())
+            pipeline = Pipeline(gateway.expected)
+            link.event("start", session="session", samples_expected=samples, nodes=gateway.stream_names(),
+                       schema=recorder.schema.as_dict())
+            t0 = time.time() + 1.0
+            batches = synthetic.batches(synthetic.frames(crew, 0, samples, t0=t0))
+            for batch in batches:
+                delay = batch.t[-1] - time.time()
+                if delay > 0:
+                    time.sleep(delay)
+                gateway.process_batch(batch, recorder, pipeline)
+                recorder.maybe_sync()
+            gateway._emit(pipeline.finish(), recorder, pipeline)
+            recorder.close()
+            link.event("end", syncs_seen=pipeline.sequence)
+            shore.communicate(timeout=120)
+        finally:
+            if shore.poll() is None:
+                shore.kill()
+                shore.wait()
+            link.close()
+        summary = json.loads((shore_dir / "shore-summary.json").read_text())
+    return dict(summary.get("latency_ms", {}))
+
+
 def latency(seconds: float) -> dict[str, Any]:
     with tempfile.TemporaryDirectory(prefix="orac-bench-demo-") as tmp:
         r = subprocess.run([str(ROOT / ".venv" / "bin" / "orac"), "demo", "--seconds", str(seconds), "--json",
@@ -208,12 +256,25 @@ def main(argv: list[str] | None = None) -> int:
         results["baseline_recording_gb_per_hour_eight"] = round(base["eight"]["recording_mb_per_hour"] / 1e3, 3)
     if "wall_real_time_factor" in slow:
         results["gateway_realtime_factor_eight_slow_core"] = round(slow["wall_real_time_factor"], 2)
+    if not args.no_latency:
+        for name, crew in (("single", SINGLE), ("eight", EIGHT)):
+            lat = live_latency(crew, 20.0)
+            results[f"latency_ms_{name}_loopback"] = lat
+            if "p99" in lat:
+                results[f"sync_to_shore_latency_ms_p99_{name}"] = lat["p99"]
+                print(f"SYNC -> shore, {name}, real time on loopback (gateway path, no bus): median "
+                      f"{lat['median']:.1f} ms, p99 {lat['p99']:.1f} ms, max {lat['max']:.1f} ms over "
+                      f"{lat['samples']} SYNCs (sample period 10 ms)")
+            else:
+                print(f"latency of the {name} not measured: {lat.get('error')}")
+        if "sync_to_shore_latency_ms_p99_eight" in results:
+            results["sync_to_shore_latency_ms_p99"] = results["sync_to_shore_latency_ms_p99_eight"]
     if not args.no_latency and os.environ.get("ORAC_BENCH_NO_VCAN") is None:
         results["latency_ms"] = latency(10.0)
         lat = results["latency_ms"]
         if "median" in lat:
-            results["sync_to_shore_latency_ms_p99_single"] = lat["p99"]
-            print(f"SYNC -> sample at shore (loopback, single scull): median {lat['median']:.1f} ms, "
+            results["sync_to_shore_latency_ms_p99_single_demo"] = lat["p99"]
+            print(f"SYNC -> sample at shore (the demo on vcan0, single scull): median {lat['median']:.1f} ms, "
                   f"p99 {lat['p99']:.1f} ms, max {lat['max']:.1f} ms over {lat['samples']} samples "
                   f"(sample period 10 ms: x{lat['median'] / 10:.2f} median)")
         else:
