@@ -195,6 +195,30 @@ def live_latency(crew: Crew, seconds: float) -> dict[str, Any]:
     return dict(summary.get("latency_ms", {}))
 
 
+NETEM = "delay 20ms 5ms loss 1%"  # a poor radio: 20 +- 5 ms each way, 1 % of packets lost (TCP resends them)
+
+
+def netem_latency(seconds: float, netem: str = NETEM) -> dict[str, Any]:
+    """live_latency of the single and the eight inside the sandbox with netem on its loopback (DESIGN §9:
+    the UML kernel has sch_netem), so boat and shore talk through an emulated poor radio."""
+    from orac import sandbox
+
+    modules = sandbox.uml_modules_dir()
+    if modules is None:
+        return {"error": "no User-Mode Linux modules (netem needs the sandbox's kernel)"}
+    script = ("import json\nfrom orac.bench_link import live_latency\nfrom orac.synthetic import SINGLE, EIGHT\n"
+              f"print(json.dumps({{'single': live_latency(SINGLE, {seconds}), "
+              f"'eight': live_latency(EIGHT, {seconds})}}))")
+    shell = (f"insmod {modules}/kernel/net/sched/sch_netem.ko 2>/dev/null; tc qdisc add dev lo root netem {netem} && "
+             f"{sys.executable} -c \"$0\"")
+    r = subprocess.run([str(ROOT / ".venv" / "bin" / "orac"), "sandbox", "--", "sh", "-c", shell, script],
+                       capture_output=True, text=True, timeout=900, cwd=ROOT)
+    lines = [line for line in r.stdout.splitlines() if line.startswith("{")]
+    if r.returncode != 0 or not lines:
+        return {"error": (r.stdout + r.stderr)[-800:]}
+    return {**json.loads(lines[-1]), "netem": netem}
+
+
 def latency(seconds: float) -> dict[str, Any]:
     with tempfile.TemporaryDirectory(prefix="orac-bench-demo-") as tmp:
         r = subprocess.run([str(ROOT / ".venv" / "bin" / "orac"), "demo", "--seconds", str(seconds), "--json",
@@ -269,6 +293,16 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"latency of the {name} not measured: {lat.get('error')}")
         if "sync_to_shore_latency_ms_p99_eight" in results:
             results["sync_to_shore_latency_ms_p99"] = results["sync_to_shore_latency_ms_p99_eight"]
+        radio = netem_latency(20.0)
+        results["latency_ms_netem"] = radio
+        for name in ("single", "eight"):
+            lat = radio.get(name, {})
+            if "p99" in lat:
+                results[f"sync_to_shore_latency_ms_p99_{name}_netem"] = lat["p99"]
+                print(f"SYNC -> shore, {name}, through netem ({radio['netem']}) in the sandbox: median "
+                      f"{lat['median']:.1f} ms, p99 {lat['p99']:.1f} ms, max {lat['max']:.1f} ms")
+        if "error" in radio:
+            print(f"latency through netem not measured: {radio['error']}")
     if not args.no_latency and os.environ.get("ORAC_BENCH_NO_VCAN") is None:
         results["latency_ms"] = latency(10.0)
         lat = results["latency_ms"]
