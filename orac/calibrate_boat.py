@@ -17,7 +17,7 @@ about 20 s of rowing to settle and wanders by ~0.005 m/s^2 meanwhile.
 
     orac calibrate boat --course-m 2000 --pulses 17453
     orac calibrate boat --rest rest.csv            (columns acc_x, acc_y, acc_z: raw codes)
-    orac calibrate boat --sim SIM_DIR              (both, from a simulated session's truth/stimulus)
+    orac calibrate boat --sim SIM_DIR              (both, from a simulated session's course and rest records)
 
 Prints the node parameters as TOML (``[nodes.parameters]`` keys of boat.toml).
 """
@@ -29,7 +29,6 @@ import csv
 import math
 import sys
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -53,34 +52,15 @@ def rest_tilt(acc_codes: np.ndarray, lsb: float = ACC_LSB) -> float:
     return float(math.atan2(float(np.mean(f[:, 0])), float(np.mean(f[:, 2]))))
 
 
-def rest_recording_from_manifest(instance: dict[str, Any], seconds: float = 10.0, rate_hz: float = 100.0,
-                                 seed: int = 0) -> np.ndarray:
-    """Codes the simulated boat accelerometer (its drawn axes, gains, offsets, mount) reads at rest, level.
-
-    The simulator writes no rest recording of the boat node; this is what one would contain."""
-    from sim import sensors as sn
-
-    acc = instance["accelerometer"]
-    triad = sn.Triad(np.array(acc["axes_in_enclosure"]), np.array(acc["gains"]), np.array(acc["offsets"]),
-                     np.array(acc["enclosure_in_mount"]), float(acc["noise"]), float(acc["lsb"]), 16)
-    n = round(seconds * rate_hz)
-    field = np.tile(np.array([0.0, 0.0, sn.G]), (n, 1))
-    return triad.read(field, np.random.default_rng(seed))
-
-
 def from_sim(sim_dir: Path, instance: int = 1) -> dict[str, float | int]:
-    from sim.output import read_manifest, read_stimulus, read_truth
+    """Both calibrations from a simulated session's records of them (``calibration/boat-<n>-course.csv``: pulses
+    over a surveyed course in still water; ``calibration/boat-<n>-rest.csv``: 10 s at rest on the water)."""
+    from orac.records import read_columns
 
-    manifest = read_manifest(sim_dir)
-    truth, _, _ = read_truth(sim_dir / "truth.parquet")
-    if abs(float(manifest.parameters.get("current_m_s", 0.0))) > 0.0:
-        raise ValueError("calibrate the impeller in still water (this session has a current)")
-    stim = read_stimulus(sim_dir / f"stimulus/boat-{instance}.csv")
-    pulses = np.asarray(stim["impeller_pulses"], dtype=np.int64)
-    course = float(np.asarray(truth["boat_distance_m"])[-1])
-    rest = rest_recording_from_manifest(manifest.parameters["instances"][f"boat-{instance}"])
-    return {"impeller_constant": impeller_constant(course, int(pulses[-1] - pulses[0])),
-            "mounting_tilt": rest_tilt(rest), "tilt_time_constant": 0.0}
+    course = read_columns(sim_dir / "calibration" / f"boat-{instance}-course.csv", ("course_m", "pulses"))
+    rest = read_columns(sim_dir / "calibration" / f"boat-{instance}-rest.csv", ("acc_x", "acc_y", "acc_z"))
+    return {"impeller_constant": impeller_constant(float(course["course_m"][0]), int(course["pulses"][0])),
+            "mounting_tilt": rest_tilt(np.column_stack([rest[f"acc_{a}"] for a in "xyz"])), "tilt_time_constant": 0.0}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -55,6 +55,8 @@ from typing import Any
 
 import numpy as np
 
+from protocol.errors import CalibrationError as CalibrationError
+
 G_M_S2 = 9.80665
 MAG_LSB_UT = 0.01  # oarangle.toml 0x2100:2
 ACC_LSB_M_S2 = 8 * G_M_S2 / 65536  # 0x2100:3
@@ -72,10 +74,6 @@ TRIADS = {  # stimulus/record prefix -> (node parameter prefix, field kind)
 OPTIONAL_TRIADS = {"oar_acc2": ("loom_second_accelerometer", "acc")}
 # The 4x4 system of eq. 4.102: rows = turns (none, 180 about Z_F, X_F, Y_F).
 TURN_SIGNS = np.array([[1, 1, 1, 1], [-1, -1, 1, 1], [1, -1, -1, 1], [-1, 1, -1, 1]], dtype=float)
-
-
-class CalibrationError(ValueError):
-    """The record cannot give a calibration; the message says why and what to do."""
 
 
 def orientation_matrix(placement: int, turn: int) -> np.ndarray:

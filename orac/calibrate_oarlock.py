@@ -35,16 +35,14 @@ from typing import Any
 
 import numpy as np
 
+from protocol.errors import CalibrationError as CalibrationError
+
 G_M_S2 = 9.80665
 BRIDGE_LSB_V = 2.5 / 2**23  # the oarlock node's ADC (oarlock.toml 0x2100:5)
 CODE_MAX = 2**23 - 1
 CODE_MIN = -(2**23)
 MIN_LEVELS = 4  # three coefficients and at least one degree of freedom for the residual
 STORE_SIGNATURE = b"save"  # CiA 301 0x1010: "save" in ASCII, little-endian 0x65766173
-
-
-class CalibrationError(ValueError):
-    """The record cannot give a calibration; the message says why and what to do."""
 
 
 @dataclass

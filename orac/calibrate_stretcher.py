@@ -37,8 +37,8 @@ from typing import Any
 
 import numpy as np
 
-from orac.calibrate_oarlock import CalibrationError as CalibrationError
 from orac.calibrate_oarlock import write_to_node
+from protocol.errors import CalibrationError as CalibrationError
 
 G_M_S2 = 9.80665
 PLATE_LSB_V = 10.0 / 2**23  # the stretcher node's ADC (stretcher.toml 0x2102:7)

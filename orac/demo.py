@@ -22,7 +22,7 @@ from gateway.config import parse
 from gateway.publisher import BoatLink, recorded_history, session_config
 from gateway.session import Gateway, GatewayError
 from orac import nodes, sandbox
-from orac.instruments import INSTRUMENTS
+from orac.instruments import INSTRUMENTS, node_configs
 from shore.subscriber import load_samples
 from sim import scenario
 from sim.output import read_manifest
@@ -137,11 +137,7 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "sample_rate_hz": manifest.sample_rate_hz,
         "recording_dir": str(out / "gateway"),
         "zenoh": {"listen": [endpoint]},
-        "nodes": [
-            {"kind": n.kind, "instance": n.instance, "node_id": n.node_id,
-             "parameters": INSTRUMENTS[n.kind].node_parameters(sim_dir, manifest, n.instance)}
-            for n in run_nodes
-        ],
+        "nodes": node_configs(sim_dir),  # from what a user has only (setup.json, calibration/)
     })
     procs: list[tuple[str, subprocess.Popen[bytes]]] = []
     result: dict[str, Any] = {}

@@ -5,6 +5,8 @@ Examples::
     orac sim                                   # elite men's single, steady 34 spm, 30 s, to runs/sim
     orac sim --scenario race-start --boat 8+ --seconds 60 --out runs/start8 --json
     orac sim --scenario steady --rate 20 --boat 2x
+    orac sim --field ideal                     # the estimators' own world: no field effects
+    orac sim --effect boat_iron=2 --effect shaft_bending=0
     orac sim --list
 """
 
@@ -16,6 +18,7 @@ import sys
 import time
 from pathlib import Path
 
+from sim import field as fx
 from sim.boats import BOAT_TYPES
 from sim.scenario import SCENARIOS, simulate, write_session
 
@@ -33,6 +36,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--heading", type=float, default=45.0, help="course heading, degrees from true north")
     p.add_argument("--encoder-scale", type=float, default=5e-5, help="seat encoder scale, m/count (default 5e-5)")
     p.add_argument("--no-calibration", action="store_true", help="do not write calibration data sets")
+    fx.add_arguments(p)
     p.add_argument("--out", type=Path, default=Path("runs/sim"), help="output directory (default runs/sim)")
     p.add_argument("--json", action="store_true", help="end with one JSON object summarising the session")
     p.add_argument("--list", action="store_true", help="list the scenarios and exit")
@@ -58,10 +62,11 @@ def main(argv: list[str] | None = None) -> int:
             print(f"orac sim: {100 * fraction:5.1f} % simulated", file=sys.stderr, flush=True)
 
     try:
+        field = fx.Field.build(args.field, args.effect)
         session = simulate(
             args.scenario, args.boat, seconds=args.seconds, rate_spm=args.rate, sample_rate_hz=args.sample_rate,
             seed=args.seed, encoder_scale_m=args.encoder_scale, pressure=args.pressure, current_m_s=args.current,
-            heading_deg=args.heading, calibration=not args.no_calibration, progress=progress,
+            heading_deg=args.heading, calibration=not args.no_calibration, progress=progress, field=field,
         )  # fmt: skip
     except ValueError as exc:
         print(f"orac sim: error: {exc}", file=sys.stderr)
@@ -76,7 +81,8 @@ def main(argv: list[str] | None = None) -> int:
             file=sys.stderr,
         )
     if args.json:
-        print(json.dumps({**s, "out": str(args.out), "nodes": len(session.manifest.nodes)}, sort_keys=True))
+        print(json.dumps({**s, "out": str(args.out), "nodes": len(session.manifest.nodes),
+                          "field": field.describe()}, sort_keys=True))
     return 0
 
 

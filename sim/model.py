@@ -160,9 +160,9 @@ class Trajectory:
     com_v: np.ndarray
     com_a: np.ndarray
     com_z: np.ndarray  # vertical rise of the body centre of mass, m
-    drag: np.ndarray
+    drag: np.ndarray  # water drag plus air drag (the air drag is 0 without wind and CdA)
     propulsive_force: np.ndarray
-    v_current: float
+    v_current: np.ndarray  # current along the course at every sample, m/s
     catches: list[list[float]] = field(default_factory=list)  # per rower, actual catch times
     finishes: list[list[float]] = field(default_factory=list)
 
@@ -265,8 +265,14 @@ class _RowerState:
 class RowingModel:
     """Equations of motion of a crew in a boat; see the module docstring."""
 
-    def __init__(self, crew: Crew, v_current_m_s: float = 0.0) -> None:
+    def __init__(self, crew: Crew, v_current_m_s: float = 0.0, current: Callable[[float], float] | None = None,
+                 wind_m_s: float = 0.0, air_cda_m2: float = 0.0) -> None:
+        """``current(t)``, when given, replaces the constant ``v_current_m_s`` (sim.field current_wind); the
+        air drag is ``0.5 rho_air CdA (v - wind) |v - wind|`` with the wind over ground along the course."""
         self.crew = crew
+        self._current = current
+        self.wind = wind_m_s
+        self.k_air = 0.5 * 1.225 * air_cda_m2
         rig = crew.boat.rigging
         self.l_in = rig.hand_lever_m
         self.l_out = rig.blade_lever_m
@@ -277,6 +283,7 @@ class RowingModel:
         self.m_total = self.m_hull + float(self.m_r.sum())
         self.k_drag = crew.boat.drag_k
         self.v_c = v_current_m_s
+        self.current = current if current is not None else (lambda t: v_current_m_s)
         self.peak = np.array([r.peak_handle_force_n for r in crew.rowers])
         self.seat_front = np.array([r.seat_front_stop_m for r in crew.rowers])
         self.seat_travel = np.array([r.seat_travel_m for r in crew.rowers])
@@ -304,9 +311,9 @@ class RowingModel:
         return out
 
     def _rates(
-        self, v: float, theta: list[float], st: list[_RowerState], recovery: list[tuple[float, float]]
+        self, t: float, v: float, theta: list[float], st: list[_RowerState], recovery: list[tuple[float, float]]
     ) -> tuple[float, list[float]]:
-        u = v - self.v_c
+        u = v - self.current(t)
         l_out = self.l_out
         propulsive = 0.0
         sum_mc = 0.0
@@ -336,7 +343,7 @@ class RowingModel:
             sum_me += m * travel * dg / span * cos_th / l_out
             propulsive += self.n_oars * f_blade * cos_th
             rates.append(th_dot)
-        drag = self.k_drag * abs(u) * u
+        drag = self.k_drag * abs(u) * u + self.k_air * abs(v - self.wind) * (v - self.wind)
         return (propulsive - drag - sum_mc) / (self.m_total + sum_me), rates
 
     # -- the same equations, vectorised over samples, for the outputs ---------------
@@ -346,7 +353,8 @@ class RowingModel:
     ) -> Trajectory:
         """Every output quantity from the sampled state (arrays are (rowers, samples))."""
         drive = prm["drive"] > 0.5
-        u = v - self.v_c  # (N,)
+        v_c = np.array([self.current(float(x)) for x in t]) if self._current is not None else np.full(t.shape, self.v_c)
+        u = v - v_c  # (N,)
         col = (slice(None), None)
         peak, l_out = self.peak[col], self.l_out
         # Drive.
@@ -376,7 +384,7 @@ class RowingModel:
         drop = 1 - prm["qn"]
         c = np.where(drive, c_d, -trav * drop * ddgr / T**2)
         e = np.where(drive, e_d, 0.0)
-        drag = self.k_drag * np.abs(u) * u
+        drag = self.k_drag * np.abs(u) * u + self.k_air * np.abs(v - self.wind) * (v - self.wind)
         propulsive = np.sum(self.n_oars * f_blade * np.cos(theta), axis=0)
         m = self.m_r[col]
         a = (propulsive - drag - np.sum(m * c, axis=0)) / (self.m_total + np.sum(m * e, axis=0))
@@ -400,7 +408,7 @@ class RowingModel:
             t=t, x_boat=x, v_boat=v, a_boat=a, theta=theta, theta_rate=th_dot, theta_accel=th_dd,
             handle_force=f_hand, blade_force=f_blade, blade_slip=slip, in_drive=drive,
             seat=seat, seat_v=seat_v, seat_a=seat_a, com=com, com_v=com_v, com_a=com_a, com_z=com_z,
-            drag=drag, propulsive_force=propulsive, v_current=self.v_c,
+            drag=drag, propulsive_force=propulsive, v_current=v_c,
         )  # fmt: skip
 
     # -- integration -------------------------------------------------------------
@@ -463,10 +471,12 @@ class RowingModel:
             rec0 = self._recovery_terms(t, st)
             rec1 = self._recovery_terms(t + h / 2, st)
             rec2 = self._recovery_terms(t + h, st)
-            a1, w1 = self._rates(v, theta, st, rec0)
-            a2, w2 = self._rates(v + h / 2 * a1, [q + h / 2 * r for q, r in zip(theta, w1, strict=True)], st, rec1)
-            a3, w3 = self._rates(v + h / 2 * a2, [q + h / 2 * r for q, r in zip(theta, w2, strict=True)], st, rec1)
-            a4, w4 = self._rates(v + h * a3, [q + h * r for q, r in zip(theta, w3, strict=True)], st, rec2)
+            a1, w1 = self._rates(t, v, theta, st, rec0)
+            a2, w2 = self._rates(t + h / 2, v + h / 2 * a1, [q + h / 2 * r for q, r in zip(theta, w1, strict=True)], st,
+                                 rec1)
+            a3, w3 = self._rates(t + h / 2, v + h / 2 * a2, [q + h / 2 * r for q, r in zip(theta, w2, strict=True)], st,
+                                 rec1)
+            a4, w4 = self._rates(t + h, v + h * a3, [q + h * r for q, r in zip(theta, w3, strict=True)], st, rec2)
             x += h * v + h * h / 6 * (a1 + a2 + a3)
             v += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
             theta = [
@@ -503,10 +513,10 @@ class RowingModel:
         s.qc = 1.0 - length
         s.press = float(plan.pressure[i, k])
 
-    def _free_rate(self, v: float, theta: float, i: int, press: float) -> float:
+    def _free_rate(self, t: float, v: float, theta: float, i: int, press: float) -> float:
         """Oar angular velocity with only the pedestal force on the blade (at entry and exit)."""
         w = math.sqrt(float(self.peak[i]) * press * _PROFILE_PEDESTAL * self._ratio / self.k_blade)
-        return ((v - self.v_c) * math.cos(theta) + w) / self.l_out
+        return ((v - self.current(t)) * math.cos(theta) + w) / self.l_out
 
     def _start_recovery(self, t: float, v: float, theta: float, s: _RowerState, plan: StrokePlan, i: int) -> None:
         s.drive = False
@@ -520,6 +530,6 @@ class RowingModel:
         s.rt0, s.rt1 = t, next_catch
         s.rth0 = theta
         s.rth1 = self._entry_angle(length)
-        s.rw0 = self._free_rate(v, s.exit, i, s.press)
-        s.rw1 = self._free_rate(v, s.rth1, i, float(plan.pressure[i, k_next]))
+        s.rw0 = self._free_rate(t, v, s.exit, i, s.press)
+        s.rw1 = self._free_rate(next_catch, v, s.rth1, i, float(plan.pressure[i, k_next]))
         s.qn = 1.0 - length

@@ -69,6 +69,22 @@ class Manifest:
         return Manifest(nodes=nodes, **raw)
 
 
+SETUP_FILE = "setup.json"
+
+
+def read_setup(directory: Path) -> dict[str, Any]:
+    """What a user knows of a session (``setup.json``: nominal rig, data-sheet values, node list, calibration
+    records), written by the simulator apart from the truth (``scenario.json``, ``truth.parquet``)."""
+    path = Path(directory) / SETUP_FILE
+    try:
+        raw: dict[str, Any] = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{path}: no setup (what the user knows) in this session directory") from None
+    if raw.get("format") != "orac-setup v1":
+        raise ValueError(f"{path}: not an orac-setup v1 file")
+    return raw
+
+
 def write_truth(path: Path, columns: Mapping[str, Column], manifest: Manifest) -> None:
     """Write the truth table; every column must have one value per sample."""
     fields = []

@@ -26,7 +26,9 @@ column's unit and meaning is in the Arrow field metadata. Oar numbering: see
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
+import json
 import math
 import zlib
 from collections.abc import Callable
@@ -36,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from sim import field as fx
 from sim import sensors as sn
 from sim.boats import BOAT_TYPES, BOATS, G_M_S2, WATER_DENSITY_KG_M3, Crew, make_crew, oar_layout
 from sim.model import Programme, RowingModel, Trajectory, plan_strokes, smoothstep
@@ -264,6 +267,7 @@ class Session:
     stimulus: dict[str, tuple[str, dict[str, tuple[np.ndarray, str]], str]]  # file -> (kind, columns, comment)
     calibration: dict[str, tuple[dict[str, np.ndarray], str]]  # file -> (columns, comment)
     summary: dict[str, Any]
+    setup: dict[str, Any] = dataclasses.field(default_factory=dict)  # what a user knows (setup.json)
 
 
 def simulate(
@@ -282,9 +286,12 @@ def simulate(
     calibration: bool = True,
     progress: Callable[[float], None] | None = None,
     second_accelerometer_m: tuple[float, float, float] | None = None,
+    field: fx.Field | None = None,
 ) -> Session:
     """Run a scenario in memory (see :func:`generate` to write it). ``second_accelerometer_m``: give each oar
-    attitude node a second loom accelerometer there (oar frame, from the pin; eq. 4.87)."""
+    attitude node a second loom accelerometer there (oar frame, from the pin; eq. 4.87). ``field``: the
+    second-order physics of :mod:`sim.field` (default: the ideal field, none of it)."""
+    fld = fx.IDEAL if field is None else field
     if scenario not in SCENARIOS:
         raise ValueError(f"unknown scenario {scenario!r}; choose one of {', '.join(sorted(SCENARIOS))}")
     spec = SCENARIOS[scenario]
@@ -314,17 +321,25 @@ def simulate(
     n = round(seconds * sample_rate_hz)
     if n < 2:
         raise ValueError("a session needs at least two samples")
-    programme = spec.build(rate, seconds, pressure)
+    programme = _field_programme(spec.build(rate, seconds, pressure), fld, seconds)
     crew = make_crew(boat, _rng(seed, "crew"))
     fs = sample_rate_hz
     warm = spec.warmup_s
     t_begin = -round(warm * fs) / fs
-    plan = plan_strokes(crew, programme, t_begin, seconds, _rng(seed, "plan"))
-    model = RowingModel(crew, current_m_s)
+    variability = fld.scale("stroke_variability")
+    plan = plan_strokes(crew, programme, t_begin, seconds, _rng(seed, "plan"),
+                        jitter_s=0.004 + fld.amount("stroke_variability"), force_jitter=0.03 + 0.04 * variability)
+    if variability:
+        jitter = _rng(seed, "field-stroke_variability").normal(1.0, 0.03 * variability, plan.length.shape)
+        plan.length = np.clip(plan.length * jitter, 0.5, 1.0)
+    model = _field_model(crew, current_m_s, fld, seed)
     v0 = 0.0 if programme.start_from_rest else None
-    traj = model.run(plan, 0.0, n, fs, warmup_s=warm, substeps=substeps, v0=v0, progress=progress)
-    t = np.arange(n) / fs
-    truth, stim, cal, instances = _instrument(crew, model, traj, t, programme, suite, seed, calibration)
+    # clock_drift: the SYNC producer's crystal; the estimators keep the nominal rate fs
+    drift = fld.amount("clock_drift") * 1e-6 * float(_rng(seed, "field-clock_drift").uniform(-1, 1))
+    fs_true = fs * (1.0 + drift)
+    traj = model.run(plan, 0.0, n, fs_true, warmup_s=warm, substeps=substeps, v0=v0, progress=progress)
+    t = np.arange(n) / fs_true
+    truth, stim, cal, instances = _instrument(crew, model, traj, t, programme, suite, seed, calibration, fld)
     summary = summarise(crew, model, traj, truth)
     summary.update({"scenario": scenario, "seconds": seconds, "seed": seed, "sample_rate_hz": fs})
     params: dict[str, Any] = {
@@ -339,11 +354,91 @@ def simulate(
         "sensors": suite.to_dict(), "instances": instances, "scalings": SCALINGS,
         "node_id_scheme": {"boat": "0x10", "seat": "0x20+s-1", "oarlock": "0x30+o-1", "oarangle": "0x40+o-1",
                            "stretcher": "0x50+s-1", "hr": "0x60+s-1"},
-        "calibration_files": sorted(cal), "summary": summary,
+        "calibration_files": sorted(cal), "summary": summary, "field": fld.describe(),
+        "sync_period_true_s": 1.0 / fs_true,
     }  # fmt: skip
     nodes = [NodeStimulus(kind, inst, node_id, path) for path, (kind, inst, node_id) in _node_entries(crew).items()]
     manifest = Manifest(scenario=scenario, seed=seed, sample_rate_hz=fs, n_samples=n, parameters=params, nodes=nodes)
-    return Session(manifest, truth, stim, cal, summary)
+    summary["field"] = fld.preset
+    if calibration:
+        cal["calibration/boat-1-course.csv"] = _course_record(boat, fs, seed, suite, fld)
+    setup = user_setup(crew, manifest, suite, fld, seed, sorted(cal))
+    return Session(manifest, truth, stim, cal, summary, setup)
+
+
+COURSE_M = 500.0  # a surveyed course between two buoys (+-0.25 m), rowed with a flying start
+RIG_TOLERANCE_M = {"oar_length_m": 0.002, "inboard_m": 0.002, "hand_from_end_m": 0.010,
+                   "blade_centre_from_tip_m": 0.020}  # a tape's, the grip's and the data sheet's (sim.field)
+LOOM_CLUSTER_TOLERANCE_M = 0.005
+
+
+def _field_programme(programme: Programme, fld: fx.Field, seconds: float) -> Programme:
+    """rate_changes (start, settle, sprint) and fatigue (pressure falling) on top of the scenario's programme."""
+    boost, tired = fld.amount("rate_changes"), fld.amount("fatigue")
+    if not boost and not tired:
+        return programme
+    rate0, press0 = programme.rate_spm, programme.pressure
+
+    def rate(t: float) -> float:
+        sprint = float(smoothstep(np.array([(t - 0.85 * seconds) / (0.05 * seconds)]))[0][0])
+        return rate0(t) + boost * (math.exp(-max(t, 0.0) / 10.0) + sprint)
+
+    def press(t: float) -> float:
+        return press0(t) * (1.0 - tired * max(t, 0.0) / 600.0)
+
+    return replace(programme, rate_spm=rate, pressure=press)
+
+
+def _field_model(crew: Crew, current_m_s: float, fld: fx.Field, seed: int) -> RowingModel:
+    """current_wind: a current varying along the course (with a 60 s period as the boat moves) and wind."""
+    if not fld.on("current_wind"):
+        return RowingModel(crew, current_m_s)
+    rng = _rng(seed, "field-current_wind")
+    sd = fld.amount("current_wind")
+    mean, phase = current_m_s + float(rng.normal(0.0, sd)), float(rng.uniform(0, 2 * np.pi))
+    wind = float(rng.normal(0.0, 2.0 * fld.scale("current_wind")))
+
+    def current(t: float) -> float:
+        return mean + 0.5 * sd * math.sin(2 * math.pi * t / 60.0 + phase)
+
+    return RowingModel(crew, mean, current=current, wind_m_s=wind, air_cda_m2=0.35)
+
+
+def _course_record(boat: str, fs: float, seed: int, suite: sn.SensorSuite,
+                   fld: fx.Field) -> tuple[dict[str, np.ndarray], str]:
+    """The impeller's calibration row: the same crew and impeller over a surveyed 500 m in still water at 30 spm
+    (no current; weed cleared first), as ``orac calibrate boat --course-m --pulses`` takes it."""
+    still = fx.Field(fld.preset, {**fld.scales, "current_wind": 0.0, "impeller_fouling": 0.0, "rate_changes": 0.0})
+    s = simulate("steady", boat, 150.0, 30.0, fs, seed, suite=suite, calibration=False, field=still)
+    d = np.asarray(s.truth["boat_distance_m"].values)
+    pulses = np.asarray(s.stimulus["stimulus/boat-1.csv"][1]["impeller_pulses"][0])
+    k0, k1 = int(np.searchsorted(d, 20.0)), int(np.searchsorted(d, 20.0 + COURSE_M))
+    if k1 >= len(d):
+        raise ValueError("the calibration row did not cover the course")
+    return ({"course_m": np.array([COURSE_M]), "pulses": np.array([int(pulses[k1] - pulses[k0])])},
+            "impeller calibration: pulses counted over a surveyed 500 m course in still water, 30 spm, flying start")
+
+
+def user_setup(crew: Crew, manifest: Manifest, suite: sn.SensorSuite, fld: fx.Field, seed: int,
+               calibration_files: list[str]) -> dict[str, Any]:
+    """What a user knows of this boat (``setup.json``): the rig as measured (rig_tolerance), data-sheet values,
+    the node list, the calibration records. Nothing here is read from the truth of the instruments."""
+    rig = asdict(crew.boat.rigging)
+    rng = _rng(seed, "field-rig_tolerance")
+    scale = fld.scale("rig_tolerance")
+    for key, tol in RIG_TOLERANCE_M.items():
+        rig[key] = round(float(rig[key] + scale * rng.normal(0.0, tol)), 4)
+    return {
+        "format": "orac-setup v1", "boat_type": crew.boat.boat_type, "sample_rate_hz": manifest.sample_rate_hz,
+        "n_samples": manifest.n_samples, "rig": rig, "rig_tolerance_m": dict(RIG_TOLERANCE_M),
+        "oars": manifest.parameters["oars"], "encoder_scale_m": suite.encoder_scale_m,
+        "impeller_metres_per_pulse_nominal": suite.impeller.metres_per_pulse,
+        "loom_cluster_m": list(suite.loom_cluster_m), "loom_cluster_tolerance_m": LOOM_CLUSTER_TOLERANCE_M,
+        "loom_second_accelerometer_m": (list(suite.loom_second_accelerometer_m)
+                                        if suite.loom_second_accelerometer_m is not None else None),
+        "oarlock_rig_hang_from_tip_m": 0.25, "calibration_files": calibration_files,
+        "nodes": [asdict(nd) for nd in manifest.nodes],
+    }  # fmt: skip
 
 
 def _node_entries(crew: Crew) -> dict[str, tuple[str, int, int]]:
@@ -381,6 +476,7 @@ def _instrument(
     suite: sn.SensorSuite,
     seed: int,
     calibration: bool,
+    fld: fx.Field = fx.IDEAL,
 ) -> tuple[
     dict[str, Column],
     dict[str, tuple[str, dict[str, tuple[np.ndarray, str]], str]],
@@ -399,6 +495,27 @@ def _instrument(
     def col(name: str, values: np.ndarray, unit: str, description: str) -> None:
         cols[name] = Column(np.asarray(values), unit, description)
 
+    def frng(name: str) -> np.random.Generator:  # one stream per effect and instance (sim.field)
+        return _rng(seed, f"field-{name}")
+
+    d_temp = fx.temperature_change(t)  # K from the bench's temperature
+    # sync_jitter: every node samples a common SYNC delay (waiting behind a frame) plus its own latch latency
+    common_delay = frng("sync_jitter").uniform(0.0, fld.amount("sync_jitter"), n)
+
+    def late(x: np.ndarray, node: str) -> np.ndarray:
+        if not fld.on("sync_jitter"):
+            return x
+        own = frng(f"sync_jitter-{node}").normal(0.0, 2e-6 * fld.scale("sync_jitter"), n)
+        return fx.late(x, common_delay + own, fs)
+
+    # oar_inertia and centre_of_pressure: the handle force that drives the model's blade force
+    if fld.on("oar_inertia") or fld.on("centre_of_pressure"):
+        span = math.radians(rig.finish_angle_deg - rig.catch_angle_deg)
+        progress = np.clip((traj.theta - math.radians(rig.catch_angle_deg)) / span, 0.0, 1.0)
+        shift = fld.amount("centre_of_pressure") * (1.0 - 2.0 * progress) * traj.in_drive
+        traj.handle_force = (traj.blade_force * (model.l_out + shift)
+                             + fld.amount("oar_inertia") * traj.theta_accel) / model.l_in  # fmt: skip
+
     v, a = traj.v_boat, traj.a_boat
     m_r = model.m_r
     # Boat pitch (quasi-static hydrostatic response to the crew's fore-aft mass shift) and heave.
@@ -415,8 +532,10 @@ def _instrument(
     col("boat_distance_m", traj.x_boat - traj.x_boat[0], "m", "distance over ground since the first sample")
     col("boat_velocity_m_s", v, "m/s", "hull velocity over ground, direction of travel positive")
     col("boat_accel_m_s2", a, "m/s^2", "hull acceleration in the direction of travel")
+    drift = np.concatenate([[0.0], np.cumsum(0.5 * (traj.v_current[1:] + traj.v_current[:-1]) * np.diff(t))])
     col("boat_water_speed_m_s", v - traj.v_current, "m/s", "hull speed through the water (what the impeller sees)")
-    col("boat_water_distance_m", traj.x_boat - traj.x_boat[0] - traj.v_current * t, "m", "distance through the water")
+    col("boat_water_distance_m", traj.x_boat - traj.x_boat[0] - drift, "m", "distance through the water")
+    col("current_m_s", traj.v_current, "m/s", "water current along the course (+ = following)")
     col("boat_pitch_rad", pitch, "rad", "hull pitch, bow up positive")
     col("boat_heave_m", heave, "m", "hull heave, up positive")
     col("boat_heave_accel_m_s2", heave_acc, "m/s^2", "hull heave acceleration")
@@ -449,10 +568,52 @@ def _instrument(
             -np.sin(pitch) * b_h[0] + np.cos(pitch) * b_h[2],
         ]
     )
+    # boat_motion: roll, yaw wander and pitch chop on top of the crew's pitch; the hull turns gravity and the
+    # Earth field in its frame and every point off its axes accelerates (omega in the boat frame, small angles)
+    motion = frng("boat_motion")
+    sd = math.radians(fld.amount("boat_motion"))
+    roll, roll_rate, roll_acc = fx.band_noise(t, sd, 0.3, 1.0, motion)
+    yaw, yaw_rate, yaw_acc = fx.band_noise(t, sd / 3, 0.1, 0.4, motion)
+    chop, chop_rate, chop_acc = fx.band_noise(t, sd / 5, 1.2, 1.8, motion)
+    col("boat_roll_rad", roll, "rad", "hull roll, starboard down positive (field effect boat_motion)")
+    col("boat_yaw_rad", yaw, "rad", "hull yaw from the course, to port positive (field effect boat_motion)")
+    omega_b = np.column_stack([roll_rate, -chop_rate, yaw_rate])
+    omega_b_dot = np.column_stack([roll_acc, -chop_acc, yaw_acc])
+
+    def turning(r: np.ndarray) -> np.ndarray:
+        """Acceleration (boat frame) of a point ``r`` (boat frame, from the centre) from the hull's rotation."""
+        out: np.ndarray = np.cross(omega_b_dot, r) + np.cross(omega_b, np.cross(omega_b, r))
+        return out
+
+    if fld.on("boat_motion"):
+        rb = _rot_z(yaw) @ _rot_y(-(pitch + chop)) @ _rot_x(roll)
+        f_boat = np.einsum("nji,nj->ni", rb, np.column_stack([a, np.zeros(n), heave_acc + g]))
+        b_boat = np.einsum("nji,j->ni", rb, b_h)
     boat_acc = sn.Triad.draw(suite.boat_acc, _rng(seed, "boat-1-draw"))
+    if fld.on("accel_tilt"):  # glued by eye on a curved skin
+        tilt_rng = frng("accel_tilt")
+        e = np.radians(fld.amount("accel_tilt")) * tilt_rng.normal(0.0, 1.0, 2)
+        boat_acc = replace(boat_acc, mount=_rot_y(np.array([e[0]]))[0] @ _rot_x(np.array([e[1]]))[0] @ boat_acc.mount)
     noise = _rng(seed, "boat-1-noise")
-    acc_codes = boat_acc.read(f_boat, noise)
-    pulses = sn.impeller_pulses(cols["boat_water_distance_m"].values, suite.impeller, noise)
+    f_boat_node = f_boat + turning(np.array([-1.5, 0.0, 0.05])) if fld.on("boat_motion") else f_boat
+    acc_codes = boat_acc.read(late(f_boat_node, "boat"), noise)
+    gain = None
+    if fld.on("impeller_slip") or fld.on("impeller_fouling"):
+        v0 = fld.amount("impeller_slip")
+        vw = np.abs(cols["boat_water_speed_m_s"].values)
+        gain = np.where(vw > v0, 1.0 - v0 / np.maximum(vw, 1e-9), 0.0) if v0 > 0 else np.ones(n)
+        weed_at = t[0] + float(frng("impeller_fouling").uniform(0.1, 0.9)) * (t[-1] - t[0])
+        gain = gain * np.where(t >= weed_at, 1.0 - fld.amount("impeller_fouling"), 1.0)
+    pulses = sn.impeller_pulses(late(cols["boat_water_distance_m"].values, "boat"), suite.impeller, noise, gain)
+    if calibration:  # 10 s at rest on the water before the session, the boat trimmed a little differently
+        trim = np.radians(0.2 * fld.scale("accel_tilt")) * frng("accel_tilt-rest").normal(0.0, 1.0, 2)
+        r_trim = _rot_y(np.array([-trim[0]]))[0] @ _rot_x(np.array([trim[1]]))[0]
+        still = boat_acc.read(np.tile(r_trim.T @ np.array([0.0, 0.0, g]), (round(10 * fs), 1)),
+                              _rng(seed, "boat-1-rest"))
+        cal["calibration/boat-1-rest.csv"] = ({"sample": np.arange(len(still)), "acc_x": still[:, 0],
+                                               "acc_y": still[:, 1], "acc_z": still[:, 2]},
+                                              f"boat node at rest on the water, crew still, 10 s: raw codes, "
+                                              f"LSB {sn.ACC_LSB!r} m/s^2")  # fmt: skip
     instances["boat-1"] = {"accelerometer": boat_acc.describe(), "impeller": asdict(suite.impeller)}
     stim["stimulus/boat-1.csv"] = (
         "boat",
@@ -469,7 +630,12 @@ def _instrument(
         col(f"seat{s}_position_m", traj.seat[i], "m", f"seat {s} position relative to the boat, from the encoder zero")
         col(f"seat{s}_velocity_m_s", traj.seat_v[i], "m/s", f"seat {s} velocity relative to the boat")
         col(f"seat{s}_accel_m_s2", traj.seat_a[i], "m/s^2", f"seat {s} acceleration relative to the boat")
-        counts = sn.encoder_counts(traj.seat[i], suite.encoder_scale_m)
+        counts = sn.encoder_counts(late(traj.seat[i], f"seat-{s}"), suite.encoder_scale_m)
+        if fld.on("encoder_missed_counts"):  # missed counts accumulate in the direction of travel
+            step = np.diff(counts, prepend=counts[0])
+            missed = frng(f"encoder_missed_counts-{s}").binomial(np.abs(step), min(fld.amount("encoder_missed_counts"),
+                                                                                    1.0))  # fmt: skip
+            counts = counts - np.cumsum(np.sign(step) * missed)
         col(f"seat{s}_encoder_counts", counts, "counts", "encoder reading (what the node sees)")
         stim[f"stimulus/seat-{s}.csv"] = ("seat", {"encoder_counts": (counts, "counts")},
                                           f"encoder scale {suite.encoder_scale_m} m/count")  # fmt: skip
@@ -500,7 +666,20 @@ def _instrument(
         col(f"stretcher{s}_cof_y_m", cof_y, "m", "centre of force across the plate, to the rower's left +")
         plate = sn.FootPlate.draw(suite.plate, _rng(seed, f"stretcher-{s}-draw"))
         pn = _rng(seed, f"stretcher-{s}-noise")
-        codes = plate.read(f_foot / g, cof_x * 100, cof_y * 100, shear / g, pn)
+        # stretcher_drift: installation preload and a tempco per channel, unknown to the grid calibration
+        drift_rng = frng(f"stretcher_drift-{s}")
+        preload = drift_rng.normal(0.0, fld.amount("stretcher_drift"), 6)
+        tempco = drift_rng.normal(0.0, 0.3e-3 * fld.scale("stretcher_drift"), 6)
+        plate_extra = preload[None, :] + d_temp[:, None] * tempco[None, :]
+        loads = late(np.column_stack([f_foot / g, cof_x * 100, cof_y * 100, shear / g]), f"stretcher-{s}")
+        codes = plate.read(loads[:, 0], loads[:, 1], loads[:, 2], loads[:, 3], pn, plate_extra)
+        if calibration:  # feet out of the shoes before the session: what the node's tare averages
+            zero = np.zeros(round(5 * fs))
+            unloaded = plate.read(zero, zero, zero, zero, _rng(seed, f"stretcher-{s}-rest"),
+                                  preload[None, :] + float(fx.temperature_change(0.0)) * tempco[None, :])
+            cal[f"calibration/stretcher-{s}-rest.csv"] = (
+                {"sample": np.arange(len(zero)), **{f"ch{j + 1}": unloaded[:, j] for j in range(6)}},
+                f"foot plate unloaded in the boat before the session, 5 s: channel codes, LSB {sn.PLATE_LSB_V!r} V")
         instances[f"stretcher-{s}"] = plate.describe()
         stim[f"stimulus/stretcher-{s}.csv"] = (
             "stretcher", {f"ch{j + 1}": (codes[:, j], "code") for j in range(6)},
@@ -516,6 +695,9 @@ def _instrument(
         bpm_target = r.resting_hr_bpm + frac * (r.max_hr_bpm - r.resting_hr_bpm)
         beats = sn.heart_beats(t[0] - 2.0, t[-1] + 1.0, bpm_target, t, stroke_hz, suite.heart, _rng(seed, f"hr-{s}"))
         count, age = sn.heart_stimulus(beats, t)
+        if fld.on("clock_drift"):  # the node times the beat's age with its own crystal
+            ppm = fld.amount("clock_drift") * float(frng(f"clock_drift-hr-{s}").uniform(-1, 1))
+            age = np.where(age >= 0, np.round(age * (1 + 1e-6 * ppm)), age).astype(np.int64)
         idx = np.clip(np.searchsorted(beats, t, side="right"), 1, beats.size - 1)
         col(f"hr{s}_bpm", 60.0 / (beats[idx] - beats[idx - 1]), "1/min", "instantaneous heart rate (R-R containing t)")
         col(f"hr{s}_beat_count", count, "beats", "beats since the first sample")
@@ -561,11 +743,27 @@ def _instrument(
         bridge = sn.Bridge.draw(suite.bridge, _rng(seed, f"oarlock-{o}-draw"))
         bn = _rng(seed, f"oarlock-{o}-noise")
         instances[f"oarlock-{o}"] = asdict(bridge)
+        # What the pin's bridge carries (sim.field): the gate's clearance, the catch's ring, hysteresis, creep,
+        # the vertical force's cross-talk; then offsets in volts (installation preload, temperature)
+        sensed = late(f_lock, f"oarlock-{o}")
+        sc = fld.scale("gate_backlash")
+        sensed = fx.contact(sensed, 15.0 * sc, 2.0 * sc)
+        catch_ring = fx.ring(t, [c for c in traj.catches[i] if c >= t[0]], 12.0, 0.05)
+        sensed = sensed + 5.0 * fld.scale("catch_vibration") * catch_ring
+        sensed = fx.play(sensed, fld.amount("bridge_hysteresis"))
+        if fld.on("bridge_creep"):
+            sensed = sensed + fld.amount("bridge_creep") * fx.lag(sensed, 300.0, fs)
+        vertical = 15.0 + f_lock * np.sin(att["tilt"])
+        sensed = sensed + fld.amount("bridge_cross_axis") * vertical
+        sensed = sensed * (1.0 + 1e-4 * fld.scale("oarlock_temperature") * d_temp)
+        preload_n = fld.amount("installation_offset") * float(frng(f"installation_offset-{o}").normal())
+        bridge_extra = bridge.c1_v_per_n * (preload_n + fld.amount("oarlock_temperature") * d_temp)
+        gate = fx.play(np.degrees(late(sweep, f"oarlock-{o}")), fld.amount("gate_backlash") / 2)
         stim[f"stimulus/oarlock-{o}.csv"] = (
             "oarlock",
             {
-                "bridge_code": (bridge.read(f_lock, t, bn), "code"),
-                "sweep_code": (bridge.read_sweep(np.degrees(sweep), bn), "code"),
+                "bridge_code": (bridge.read(sensed, t, bn, bridge_extra), "code"),
+                "sweep_code": (bridge.read_sweep(gate, bn), "code"),
             },
             f"bridge LSB {sn.BRIDGE_LSB_V!r} V, V = C0 + C1 f + C2 f^2; sweep (code-32768)*{sn.SWEEP_LSB_DEG!r} deg",
         )  # fmt: skip
@@ -573,16 +771,52 @@ def _instrument(
             cal[f"calibration/oarlock-{o}-rig.csv"] = (bridge.calibration_rig(bn, lever_ratio),
                                                        f"hung-mass calibration (thesis 2.5), bridge LSB "
                                                        f"{sn.BRIDGE_LSB_V!r} V")  # fmt: skip
+            # the oar unloaded in the gate before the session (blade flat on the water, hands off): a tare
+            t0 = np.zeros(round(5 * fs))
+            d0 = float(fx.temperature_change(0.0))
+            rest_v = bridge.c1_v_per_n * (preload_n + fld.amount("oarlock_temperature") * d0
+                                          + fld.amount("bridge_cross_axis") * 15.0)  # fmt: skip
+            cal[f"calibration/oarlock-{o}-rest.csv"] = (
+                {"sample": np.arange(len(t0)), "bridge_code": bridge.read(t0, t0, _rng(seed, f"oarlock-{o}-rest"),
+                                                                          rest_v)},
+                f"oar unloaded in the gate before the session, 5 s (tare window): bridge LSB {sn.BRIDGE_LSB_V!r} V")
 
         # Attitude clusters: rigger cluster at the pin (boat motion only), loom cluster on the oar.
         sm = np.diag([float(side), float(side), 1.0])
-        f_rig = f_boat @ sm
+        pin = np.array([0.0, side * rig.span_m / 2, rig.pin_height_m])  # boat frame
+        f_rig = (f_boat + turning(pin) if fld.on("boat_motion") else f_boat) @ sm
         b_rig = b_boat @ sm
         rot = oar_rotation(side, sweep, att["tilt"], att["feather"])
-        r_rig = np.einsum("nij,j->ni", rot, r_u)
+        # lever_arm_tolerance: where the loom cluster really sits (the user knows the nominal r_u to a tape's +-5 mm)
+        r_true = r_u + fld.amount("lever_arm_tolerance") * frng(f"lever_arm_tolerance-{o}").normal(0.0, 1.0, 3)
+        r_rig = np.einsum("nij,j->ni", rot, r_true)
         a_rot = np.cross(omega_dot, r_rig) + np.cross(omega, np.cross(omega, r_rig))  # eq. 4.67-4.68
+        if fld.on("boat_motion"):  # the hull's rotation at the loom, and its Coriolis term with the oar's
+            w_b, w_b_dot = omega_b @ sm, omega_b_dot @ sm
+            a_rot = a_rot + np.cross(w_b_dot, r_rig) + np.cross(w_b, np.cross(w_b, r_rig))
+            a_rot = a_rot + 2 * np.cross(w_b, np.cross(omega, r_rig))
+        # boat_iron: the rigger's and gate's iron, fixed in the boat (the loom cluster sees a third of it) and in
+        # the oar (its fittings); soft iron distorts the field at the rigger cluster
+        iron = frng(f"boat_iron-{o}")
+        hard_rig = fld.amount("boat_iron") * iron.normal(0.0, 1.0, 3)
+        soft_rig = np.eye(3) + 0.02 * fld.scale("boat_iron") * iron.normal(0.0, 1.0, (3, 3))
+        hard_oar = 0.3 * fld.amount("boat_iron") * iron.normal(0.0, 1.0, 3)
         f_oar = np.einsum("nji,nj->ni", rot, f_rig + a_rot)
-        b_oar = np.einsum("nji,nj->ni", rot, b_rig)
+        b_oar = np.einsum("nji,nj->ni", rot, b_rig + hard_rig / 3) + hard_oar
+        b_rig_seen = b_rig @ soft_rig.T + hard_rig
+        if fld.on("shaft_bending"):  # the loom cluster turns with the bent shaft: the blade trails the pin
+            bend = -side * fld.amount("shaft_bending") * f_blade
+            cb, sb = np.cos(bend), np.sin(bend)
+            f_oar = np.column_stack([cb * f_oar[:, 0] + sb * f_oar[:, 1], -sb * f_oar[:, 0] + cb * f_oar[:, 1],
+                                     f_oar[:, 2]])  # fmt: skip
+            b_oar = np.column_stack([cb * b_oar[:, 0] + sb * b_oar[:, 1], -sb * b_oar[:, 0] + cb * b_oar[:, 1],
+                                     b_oar[:, 2]])  # fmt: skip
+        if fld.on("catch_vibration"):  # the shaft's first bending mode, across the loom (the face normal)
+            f_oar = f_oar.copy()
+            f_oar[:, 0] += fld.amount("catch_vibration") * catch_ring
+        col(f"oar{o}_loom_cluster_x_m", np.full(n, r_true[0]), "m", "true loom cluster position, oar frame x")
+        col(f"oar{o}_loom_cluster_y_m", np.full(n, r_true[1]), "m", "true loom cluster position, oar frame y")
+        col(f"oar{o}_loom_cluster_z_m", np.full(n, r_true[2]), "m", "true loom cluster position, oar frame z")
         dn = _rng(seed, f"oarangle-{o}-draw")
         triads = {"oar_mag": sn.Triad.draw(suite.mag, dn), "oar_acc": sn.Triad.draw(suite.acc, dn),
                   "rig_mag": sn.Triad.draw(suite.mag, dn), "rig_acc": sn.Triad.draw(suite.acc, dn)}  # fmt: skip
@@ -592,8 +826,14 @@ def _instrument(
         for cluster in ("oar", "rig"):
             triads[f"{cluster}_acc"] = replace(triads[f"{cluster}_acc"], mount=triads[f"{cluster}_mag"].mount)
         an = _rng(seed, f"oarangle-{o}-noise")
-        inputs = {"oar_mag": b_oar, "oar_acc": f_oar, "rig_mag": b_rig, "rig_acc": f_rig}
-        readings = {name: triads[name].read(inputs[name], an) for name in triads}
+        inputs = {"oar_mag": b_oar, "oar_acc": f_oar, "rig_mag": b_rig_seen, "rig_acc": f_rig}
+        inputs = {name: late(x, f"oarangle-{o}") for name, x in inputs.items()}
+        # cluster_temperature: offset tempcos of each sensor, from the bench's temperature
+        trng = frng(f"cluster_temperature-{o}")
+        drifts = {name: trng.normal(0.0, fld.amount("cluster_temperature") if "acc" in name
+                                    else 0.03 * fld.scale("cluster_temperature"), 3) for name in triads}  # fmt: skip
+        readings = {name: triads[name].read(inputs[name], an, d_temp[:, None] * drifts[name][None, :])
+                    for name in triads}  # fmt: skip
         second: sn.Triad | None = None
         if suite.loom_second_accelerometer_m is not None:
             # eq. 4.86-4.87: a second accelerometer on a rigid extension of the loom cluster (its mount), with
@@ -624,7 +864,9 @@ def _instrument(
         )  # fmt: skip
         instances[f"oarangle-{o}"] = {name: tr.describe() for name, tr in triads.items()} | {
             "side": "port" if side > 0 else "starboard",
-            "loom_cluster_m": list(suite.loom_cluster_m),
+            "loom_cluster_m": r_true.tolist(),
+            "rig_hard_iron_ut": hard_rig.tolist(), "rig_soft_iron": soft_rig.tolist(),
+            "oar_hard_iron_ut": hard_oar.tolist(),
         }
         if second is not None:
             instances[f"oarangle-{o}"]["oar_acc2"] = second.describe()
@@ -657,8 +899,16 @@ def _instrument(
             poses_deg = sn.MOUNT_POSES
             poses = np.radians(np.array(poses_deg))
             rots = [oar_rotation(side, p[:1], p[1:2], p[2:3])[0] for p in poses]
-            rest = {"mag": b_h @ sm, "acc": np.array([0.0, 0.0, g]) @ sm}
-            mdata = sn.mount_alignment_data(triads, rots, rest, mn)
+            # mark_errors: each pose is held against a mark drawn by hand, and the boat at the dock is trimmed
+            marks = frng(f"mark_errors-{o}")
+            rots = [r @ sn._small_rotation(marks, fld.amount("mark_errors") / np.sqrt(3)) for r in rots]
+            trim = np.radians(0.5 * fld.scale("mark_errors")) * frng("mark_errors-trim").normal(0.0, 1.0, 2)
+            r_trim = _rot_y(np.array([-trim[0]]))[0] @ _rot_x(np.array([trim[1]]))[0]
+            mag_rest, acc_rest = (r_trim.T @ b_h) @ sm, (r_trim.T @ np.array([0.0, 0.0, g])) @ sm
+            rest = {"mag": mag_rest + hard_rig / 3, "acc": acc_rest, "rig_mag": soft_rig @ mag_rest + hard_rig}
+            d0 = float(fx.temperature_change(0.0))
+            offsets = {name: d0 * drifts[name] + (hard_oar if name == "oar_mag" else 0.0) for name in triads}
+            mdata = sn.mount_alignment_data(triads, rots, rest, mn, extra=offsets)
             mflat: dict[str, np.ndarray] = {"pose": mdata["pose"]}
             mflat["side"] = np.full(mdata["pose"].size, side, dtype=np.int64)
             for j, angle in enumerate(("sweep_deg", "tilt_deg", "feather_deg")):
@@ -738,7 +988,10 @@ def summarise(crew: Crew, model: RowingModel, traj: Trajectory, truth: dict[str,
 
 
 def write_session(out_dir: Path, session: Session) -> Manifest:
+    """Write the session: what a user has (``setup.json``, ``stimulus/``, ``calibration/``) and truth
+    (``scenario.json``, ``truth.parquet``: read only by the evaluation)."""
     out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "setup.json").write_text(json.dumps(session.setup, indent=2, sort_keys=True) + "\n")
     for path, (kind, columns, comment) in session.stimulus.items():
         write_stimulus(out_dir / path, kind, columns, comment=comment)
     for path, (table, note) in session.calibration.items():

@@ -121,8 +121,10 @@ class Bridge:
         """Noise-free bridge voltage, eq. 2.1 plus the offset drift."""
         return self.c0_v + self.drift_v_per_s * t_s + self.c1_v_per_n * force_n + self.c2_v_per_n2 * force_n**2
 
-    def read(self, force_n: np.ndarray, t_s: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        v = self.voltage(force_n, t_s) + rng.normal(0.0, self.noise_v, force_n.shape)
+    def read(self, force_n: np.ndarray, t_s: np.ndarray, rng: np.random.Generator,
+             extra_v: np.ndarray | float = 0.0) -> np.ndarray:
+        """Codes for the force the bridge carries; ``extra_v`` adds field offsets (sim.field)."""
+        v = self.voltage(force_n, t_s) + extra_v + rng.normal(0.0, self.noise_v, force_n.shape)
         return _clip_code(np.round(v / self.lsb_v), 24)
 
     def read_sweep(self, sweep_deg: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -201,8 +203,10 @@ class Triad:
         out: np.ndarray = (f_enc @ self.axes.T) * self.gains + self.offsets
         return out
 
-    def read(self, field_mount: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        out = self.ideal(field_mount) + rng.normal(0.0, self.noise, field_mount.shape)
+    def read(self, field_mount: np.ndarray, rng: np.random.Generator,
+             extra: np.ndarray | float = 0.0) -> np.ndarray:
+        """Codes for fields (N, 3) in the mount frame; ``extra`` adds output offsets (N, 3) (sim.field)."""
+        out = self.ideal(field_mount) + extra + rng.normal(0.0, self.noise, field_mount.shape)
         return _clip_code(np.round(out / self.lsb), self.bits)
 
     def describe(self) -> dict[str, Any]:
@@ -268,11 +272,13 @@ def mount_alignment_data(
     rng: np.random.Generator,
     samples: int = 200,
     pose_error_deg: float = 0.1,
+    extra: dict[str, np.ndarray] | None = None,
 ) -> dict[str, np.ndarray]:
     """Static readings of both clusters with the oar held in each pose (``rotations``: the oar frame in
-    the rigger frame for the nominal pose). ``rigger_fields`` gives the field and specific force in the
-    rigger frame ("mag", "acc"): the boat at rest. The rower holds each pose to ``pose_error_deg`` (sd,
-    a small rotation of the oar about the nominal pose). Triads named ``oar_*`` see the rotated fields."""
+    the rigger frame for the pose actually held against its mark). ``rigger_fields`` gives the field and
+    specific force in the rigger frame ("mag", "acc"; a triad's own name, e.g. "rig_mag", takes precedence):
+    the boat at rest. The rower holds each pose to ``pose_error_deg`` (sd, a small rotation of the oar about
+    the pose). Triads named ``oar_*`` see the rotated fields; ``extra`` adds output offsets per triad."""
     cols: dict[str, list[np.ndarray]] = {"pose": [], "sample": []}
     for name in triads:
         cols[name] = []
@@ -281,9 +287,9 @@ def mount_alignment_data(
         cols["pose"].append(np.full(samples, k + 1))
         cols["sample"].append(np.arange(samples))
         for name, triad in triads.items():
-            f = rigger_fields[name.split("_")[1]]
+            f = rigger_fields.get(name, rigger_fields[name.split("_")[1]])
             f = held.T @ f if name.startswith("oar") else f
-            cols[name].append(triad.read(np.tile(f, (samples, 1)), rng))
+            cols[name].append(triad.read(np.tile(f, (samples, 1)), rng, (extra or {}).get(name, 0.0)))
     return {name: np.concatenate(v) for name, v in cols.items()}
 
 
@@ -366,8 +372,10 @@ class FootPlate:
         y_cm: np.ndarray,
         shear_kgf: np.ndarray,
         rng: np.random.Generator,
+        extra_v: np.ndarray | float = 0.0,
     ) -> np.ndarray:
-        v = self.voltage(normal_kgf, x_cm, y_cm, shear_kgf) + rng.normal(0.0, self.noise_v, (normal_kgf.size, 6))
+        v = self.voltage(normal_kgf, x_cm, y_cm, shear_kgf) + extra_v
+        v = v + rng.normal(0.0, self.noise_v, (normal_kgf.size, 6))
         return _clip_code(np.round(v / self.lsb_v), 24)
 
     def calibration_grid(self, rng: np.random.Generator, readings: int = 10) -> dict[str, np.ndarray]:
@@ -414,9 +422,14 @@ def encoder_counts(position_m: np.ndarray, scale_m: float) -> np.ndarray:
     return np.floor(position_m / scale_m).astype(np.int64)
 
 
-def impeller_pulses(water_distance_m: np.ndarray, cfg: ImpellerConfig, rng: np.random.Generator) -> np.ndarray:
-    """Cumulative pulses from the distance travelled through the water, with missed pulses."""
-    ideal = np.floor(np.maximum(water_distance_m - water_distance_m[0], 0.0) * cfg.gain / cfg.metres_per_pulse)
+def impeller_pulses(water_distance_m: np.ndarray, cfg: ImpellerConfig, rng: np.random.Generator,
+                    gain_factor: np.ndarray | None = None) -> np.ndarray:
+    """Cumulative pulses from the distance travelled through the water, with missed pulses;
+    ``gain_factor`` (per sample) scales the impeller's response (slip and fouling, sim.field)."""
+    d = water_distance_m - water_distance_m[0]
+    if gain_factor is not None:
+        d = np.concatenate([[0.0], np.cumsum(np.diff(d) * gain_factor[1:])])
+    ideal = np.floor(np.maximum(d, 0.0) * cfg.gain / cfg.metres_per_pulse)
     new = np.diff(ideal, prepend=0.0).astype(np.int64)
     new = np.maximum(new, 0)
     missed = rng.binomial(new, cfg.missing_pulse_probability)

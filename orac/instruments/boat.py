@@ -1,9 +1,10 @@
 """The boat node and the gateway's ``motion`` stream in the demo, judged against truth.
 
 Node configuration as a crew would set it (``orac calibrate boat``): the
-impeller constant from a measured course rowed in still water (a separate
-simulated 120 s row; not the session being judged), the accelerometer's tilt
-from a 10 s recording at rest.
+impeller constant from a surveyed 500 m course rowed in still water before
+the session (``calibration/boat-1-course.csv``: the same crew and impeller,
+30 spm), the accelerometer's tilt from 10 s recorded at rest on the water
+(``calibration/boat-1-rest.csv``).
 
 Figures (``orac demo --json``), each beside the single-sensor estimate it improves on:
 ``boat_velocity_rms_error_m_s`` (fused) vs ``boat_velocity_rms_error_impeller_only_m_s``
@@ -14,13 +15,12 @@ and ``boat_velocity_rms_error_accel_only_m_s``; ``boat_distance_error_pct`` (fus
 
 from __future__ import annotations
 
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from orac.calibrate_boat import impeller_constant, rest_recording_from_manifest, rest_tilt
+from orac.calibrate_boat import impeller_constant, rest_tilt
 from shore.subscriber import load_samples
 from sim.output import Manifest, read_truth
 
@@ -30,30 +30,21 @@ KIND = "boat"
 # The RTS-smoothed figure (recorded sessions) is counted after 2 s.
 SETTLE_S = 5.0
 SMOOTHED_SETTLE_S = 2.0
-CALIBRATION_SEED = 4242
 
 
 def _rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
 
 
-@lru_cache(maxsize=4)
-def measured_course_constant(rate_hz: float, seconds: float = 120.0) -> float:
-    """c = course / pulses from a still-water row of a measured course (a simulated one)."""
-    from sim.scenario import simulate
+def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
+    from orac.records import read_columns
 
-    s = simulate("single-steady", "1x", seconds, 30.0, rate_hz, CALIBRATION_SEED, calibration=False)
-    pulses = np.asarray(s.stimulus["stimulus/boat-1.csv"][1]["impeller_pulses"][0])
-    course = float(np.asarray(s.truth["boat_distance_m"].values)[-1])
-    return impeller_constant(course, int(pulses[-1] - pulses[0]))
-
-
-def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float | int]:
-    rest = rest_recording_from_manifest(manifest.parameters["instances"][f"boat-{instance}"],
-                                        rate_hz=manifest.sample_rate_hz)
-    return {"impeller_constant": measured_course_constant(manifest.sample_rate_hz),
-            "mounting_tilt": rest_tilt(rest), "tilt_time_constant": 0.0,
-            "sample_period": round(1e6 / manifest.sample_rate_hz)}
+    course = read_columns(user_dir / "calibration" / f"boat-{instance}-course.csv", ("course_m", "pulses"))
+    rest = read_columns(user_dir / "calibration" / f"boat-{instance}-rest.csv", ("acc_x", "acc_y", "acc_z"))
+    codes = np.column_stack([rest[f"acc_{a}"] for a in "xyz"])
+    return {"impeller_constant": impeller_constant(float(course["course_m"][0]), int(course["pulses"][0])),
+            "mounting_tilt": rest_tilt(codes), "tilt_time_constant": 0.0,
+            "sample_period": round(1e6 / float(setup["sample_rate_hz"]))}
 
 
 def _series(rows: list[dict[str, Any]], key: str, lag: int = 0) -> tuple[np.ndarray, np.ndarray]:

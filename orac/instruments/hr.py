@@ -13,8 +13,8 @@ from sim.output import Manifest
 KIND = "hr"
 
 
-def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float | int]:
-    return {"sample_period": round(1e6 / manifest.sample_rate_hz)}
+def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
+    return {"sample_period": round(1e6 / float(setup["sample_rate_hz"]))}
 
 
 def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:

@@ -50,8 +50,8 @@ def _rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
 
 
-def _side(manifest: Manifest, instance: int) -> str:
-    for oar in manifest.parameters.get("oars", []):
+def _side(setup: dict[str, Any], instance: int) -> str:
+    for oar in setup.get("oars", []):
         if int(oar["oar"]) == instance:
             return str(oar["side"])
     return "port"
@@ -67,25 +67,26 @@ def calibration_parameters(sim_dir: Path, instance: int, mount_alignment: bool =
     return params
 
 
-def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float | int]:
+def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
+    sim_dir = user_dir
     params: dict[str, float | int] = {
-        "starboard": 1 if _side(manifest, instance) == "starboard" else 0,
+        "starboard": 1 if _side(setup, instance) == "starboard" else 0,
         "magnetometer_lsb": calibrate_oarangle.MAG_LSB_UT,
         "accelerometer_lsb": calibrate_oarangle.ACC_LSB_M_S2,
         "accelerometer_base_weight": BASE_WEIGHT,
         "accelerometer_weight_constant": WEIGHT_CONSTANT_PER_G,
     }
-    # the lever arm is measured on the oar (tape: the cluster from the pin, in its own frame)
-    instances = manifest.parameters.get("instances", {})
-    lever = instances.get(f"{KIND}-{instance}", {}).get("loom_cluster_m", [0.0, 0.25, 0.03])
+    # the lever arm is measured on the oar (tape: the cluster from the pin, in its own frame; setup.json holds the
+    # nominal position and the tape's tolerance)
+    lever = setup.get("loom_cluster_m", [0.0, 0.25, 0.03])
     params.update({
         "filter_jerk_density_sweep": FILTER_JERK_DENSITY[0], "filter_jerk_density_feather": FILTER_JERK_DENSITY[1],
         "filter_jerk_density_tilt": FILTER_JERK_DENSITY[2], "filter_magnetometer_noise": FILTER_MAG_NOISE_UT,
         "filter_accelerometer_noise": FILTER_ACC_NOISE_M_S2, "lever_arm_x": float(lever[0]),
         "lever_arm_y": float(lever[1]), "lever_arm_z": float(lever[2]),
-        "filter_sample_period": 1.0 / float(manifest.sample_rate_hz),
+        "filter_sample_period": 1.0 / float(setup["sample_rate_hz"]),
     })  # fmt: skip
-    second = instances.get(f"{KIND}-{instance}", {}).get("loom_second_accelerometer_m")
+    second = setup.get("loom_second_accelerometer_m")
     if second is not None:  # eq. 4.87: |l1| / |l1 - l2|, the second accelerometer between the pin and the cluster
         l1, l2 = np.array(lever, dtype=float), np.array(second, dtype=float)
         if not np.linalg.norm(l2) < np.linalg.norm(l1):
@@ -177,8 +178,10 @@ def offline_errors(
     mode = calibration
     if mode not in ("full", "bench", "none"):
         raise ValueError(f"calibration must be full, bench or none, not {mode!r}")
+    from sim.output import read_setup
+
     stim = read_stimulus(sim_dir / "stimulus" / f"{KIND}-{instance}.csv")
-    params = node_parameters(sim_dir, manifest, instance)
+    params = node_parameters(sim_dir, read_setup(sim_dir), instance)
     if mode == "bench":
         params.update(calibration_parameters(sim_dir, instance, mount_alignment=False))
     names = [("oar_mag", "loom_magnetometer", calibrate_oarangle.MAG_LSB_UT),

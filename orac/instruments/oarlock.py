@@ -52,16 +52,27 @@ def _rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
 
 
-def calibration_for(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float]:
-    """C0, C1, C2 and the calibrated range fitted from the simulated rig, as ``orac calibrate oarlock`` does."""
-    rig = manifest.parameters["rigging"]
-    ratio = lever_ratio_from_geometry(float(rig["oar_length_m"]), float(rig["inboard_m"]), HANG_FROM_TIP_M)
-    cal = fit(read_record(sim_dir / "calibration" / f"oarlock-{instance}-rig.csv"), ratio)
-    return cal.parameters()
+def calibration_for(user_dir: Path, setup: dict[str, Any], instance: int, tare: bool = True) -> dict[str, float]:
+    """C0, C1, C2 and the calibrated range fitted from the bench rig, as ``orac calibrate oarlock`` does, with the
+    oar's length and inboard as the user measured them; then, with ``tare``, C0 from the tare window recorded
+    in the boat before the session (``calibration/oarlock-<o>-rest.csv``): what the node's tare (0x2102) does,
+    the mean unfiltered bridge voltage with the oar unloaded. The tare removes the installation preload and
+    the bench-to-boat temperature offset, which the bench cannot know."""
+    rig = setup["rig"]
+    hang = float(setup.get("oarlock_rig_hang_from_tip_m", HANG_FROM_TIP_M))
+    ratio = lever_ratio_from_geometry(float(rig["oar_length_m"]), float(rig["inboard_m"]), hang)
+    params = fit(read_record(user_dir / "calibration" / f"oarlock-{instance}-rig.csv"), ratio).parameters()
+    rest = user_dir / "calibration" / f"oarlock-{instance}-rest.csv"
+    if tare and rest.exists():
+        from orac.calibrate_oarlock import BRIDGE_LSB_V
+        from orac.records import read_columns
+
+        params["c0"] = float(np.mean(read_columns(rest, ("bridge_code",))["bridge_code"]) * BRIDGE_LSB_V)
+    return params
 
 
-def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float | int]:
-    return dict(calibration_for(sim_dir, manifest, instance))
+def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
+    return dict(calibration_for(user_dir, setup, instance))
 
 
 def tare_all(nodes: list[Any], window_samples: int = 50, timeout_s: float = 5.0) -> dict[int, str]:
@@ -110,7 +121,9 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     if not errors:
         return {"oarlock_samples_valid": 0}
     worst = max(errors)
-    cal_max = calibration_for(sim_dir, manifest, instances[0])["calibrated_force_max"]
+    from sim.output import read_setup
+
+    cal_max = calibration_for(sim_dir, read_setup(sim_dir), instances[0])["calibrated_force_max"]
     out.update({
         "oarlock_samples_valid": valid_total,
         "oarlock_samples_flagged_invalid": flagged_total,

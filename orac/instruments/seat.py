@@ -26,11 +26,11 @@ def _rms(x: np.ndarray) -> float:
 SMOOTHER_LAG = 1
 
 
-def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float | int]:
-    scale = float(manifest.parameters.get("encoder_scale_m", 1e-4))
+def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
+    scale = float(setup["encoder_scale_m"])  # the encoder's data sheet
     # R = scale^2/12: the variance of a count's quantisation error (uniform over one count)
     return {"encoder_scale": scale, "measurement_noise_r": scale**2 / 12.0, "smoother_lag": SMOOTHER_LAG,
-            "sample_period": round(1e6 / manifest.sample_rate_hz)}
+            "sample_period": round(1e6 / float(setup["sample_rate_hz"]))}
 
 
 def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:

@@ -31,9 +31,19 @@ def _rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
 
 
-def node_parameters(sim_dir: Path, manifest: Manifest, instance: int) -> dict[str, float | int]:
-    cal = fit(read_record_any(sim_dir / "calibration" / f"stretcher-{instance}-grid.csv"))
+def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
+    """The grid calibration; the channel offsets from the tare window recorded unloaded in the boat
+    (``calibration/stretcher-<s>-rest.csv``), which holds the installation preload the grid cannot know."""
+    cal = fit(read_record_any(user_dir / "calibration" / f"stretcher-{instance}-grid.csv"))
     params: dict[str, float | int] = dict(cal.parameters())
+    rest = user_dir / "calibration" / f"stretcher-{instance}-rest.csv"
+    if rest.exists():
+        from orac.calibrate_stretcher import PLATE_LSB_V
+        from orac.records import read_columns
+
+        record = read_columns(rest, tuple(f"ch{j}" for j in range(1, 7)))
+        for j in range(1, 7):
+            params[f"offset_ch{j}"] = float(np.mean(record[f"ch{j}"]) * PLATE_LSB_V)
     params["cof_force_threshold"] = COF_FORCE_THRESHOLD_N
     return params
 

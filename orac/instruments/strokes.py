@@ -32,8 +32,11 @@ def _series(shore_dir: Path, node: str, key: str, n: int) -> np.ndarray:
     return out
 
 
-def _arm(manifest: Manifest) -> float:
-    rig = manifest.parameters.get("rigging", {})
+def _arm(sim_dir: Path) -> float:
+    """The moment arm from the rig as the user measured it (setup.json), not the simulator's own."""
+    from sim.output import read_setup
+
+    rig = read_setup(sim_dir)["rig"]
     keys = ("oar_length_m", "inboard_m", "hand_from_end_m", "blade_centre_from_tip_m")  # handle_moment_arm_m's
     return st.handle_moment_arm_m(**{k: float(rig[k]) for k in keys if k in rig})
 
@@ -42,7 +45,7 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     n, fs = manifest.n_samples, float(manifest.sample_rate_hz)
     truth, _u, _ = read_truth(sim_dir / "truth.parquet")
     t = np.arange(n) / fs
-    arm = _arm(manifest)
+    arm = _arm(sim_dir)
     errors: list[float] = []
     catch_factor: list[float] = []
     foot: list[float] = []

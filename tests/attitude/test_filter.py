@@ -18,7 +18,7 @@ import pytest
 from orac import bench_attitude as bench
 from orac.instruments import oarangle as inst
 from sim import scenario
-from sim.output import read_manifest, read_truth
+from sim.output import read_setup, read_truth
 from tests.reference import attitude as ref
 
 pytestmark = pytest.mark.skipif(not bench.TOOL.exists(), reason="build/host not built (cmake --build build/host)")
@@ -33,8 +33,7 @@ def rowing(tmp_path_factory: pytest.TempPathFactory) -> tuple[np.ndarray, np.nda
     out = tmp_path_factory.mktemp("sim")
     scenario.generate(out, seconds=8.0, rate_spm=34.0, seed=11, calibration=False)
     truth, _u, _ = read_truth(out / "truth.parquet")
-    manifest = read_manifest(out)
-    side = -1 if inst._side(manifest, 1) == "starboard" else 1
+    side = -1 if inst._side(read_setup(out), 1) == "starboard" else 1
     rot = scenario.oar_rotation(side, truth["oar1_sweep_rad"], truth["oar1_tilt_rad"], truth["oar1_feather_rad"])
     f_oar = np.column_stack([truth[f"oar1_loom_specific_force_{a}_m_s2"] for a in "xyz"])
     b_oar = np.column_stack([truth[f"oar1_loom_field_{a}_ut"] for a in "xyz"])

@@ -22,7 +22,7 @@ import pytest
 from orac import calibrate_oarangle as cal
 from orac.instruments import oarangle as inst
 from sim import scenario
-from sim.output import read_manifest, read_stimulus, read_truth
+from sim.output import read_manifest, read_setup, read_stimulus, read_truth
 
 SECOND_M = (0.0, 0.125, 0.015)  # half way from the pin to the loom cluster (0, 0.25, 0.03), in line
 
@@ -36,8 +36,7 @@ def sim_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_the_cancellation_removes_the_rotational_term_exactly(sim_dir: Path) -> None:
     truth, _u, _ = read_truth(sim_dir / "truth.parquet")
-    manifest = read_manifest(sim_dir)
-    side = -1 if inst._side(manifest, 1) == "starboard" else 1
+    side = -1 if inst._side(read_setup(sim_dir), 1) == "starboard" else 1
     rot = scenario.oar_rotation(side, truth["oar1_sweep_rad"], truth["oar1_tilt_rad"], truth["oar1_feather_rad"])
     om = np.column_stack([truth[f"oar1_omega_{a}_rad_s"] for a in "xyz"])
     od = np.column_stack([truth[f"oar1_omega_dot_{a}_rad_s2"] for a in "xyz"])
@@ -53,7 +52,7 @@ def test_the_cancellation_removes_the_rotational_term_exactly(sim_dir: Path) -> 
         return out
 
     f2, pin = at(np.array(SECOND_M)), at(np.zeros(3))
-    ratio = inst.node_parameters(sim_dir, manifest, 1)["second_accelerometer_lever_ratio"]
+    ratio = inst.node_parameters(sim_dir, read_setup(sim_dir), 1)["second_accelerometer_lever_ratio"]
     assert ratio == pytest.approx(2.0)
     from tests.reference import attitude as ref
 
@@ -68,7 +67,7 @@ def test_second_accelerometer_is_recorded_and_calibrated(sim_dir: Path) -> None:
     assert "oar_acc2" in report and report["oar_acc2"]["worst_pose_deg"] < 1.0
     m = np.array([[params[f"loom_second_accelerometer_m{i}{j}"] for j in (1, 2, 3)] for i in (1, 2, 3)])
     assert np.abs(m - np.eye(3)).max() < 0.1  # near identity: gains ~2 %, axes ~1 deg off
-    aligned = inst.node_parameters(sim_dir, read_manifest(sim_dir), 1)
+    aligned = inst.node_parameters(sim_dir, read_setup(sim_dir), 1)
     assert aligned["loom_second_accelerometer_m11"] != params["loom_second_accelerometer_m11"]  # mount folded in
 
 
@@ -83,4 +82,4 @@ def test_cancellation_end_to_end_offline_against_the_filter(sim_dir: Path) -> No
 def test_a_second_accelerometer_beyond_the_cluster_is_refused(tmp_path: Path) -> None:
     scenario.generate(tmp_path, seconds=1.0, seed=2, second_accelerometer_m=(0.0, 0.5, 0.06))
     with pytest.raises(ValueError, match="between the pin and the loom cluster"):
-        inst.node_parameters(tmp_path, read_manifest(tmp_path), 1)
+        inst.node_parameters(tmp_path, read_setup(tmp_path), 1)

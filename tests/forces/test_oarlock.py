@@ -15,7 +15,7 @@ import pytest
 from orac import calibrate_oarlock as cal_tool
 from orac.instruments import oarlock as instrument
 from sim import sensors as sn
-from sim.output import Manifest, read_stimulus, read_truth
+from sim.output import Manifest, read_setup, read_stimulus, read_truth
 from tests.reference import force_oarlock as ref
 
 TOOL = Path(__file__).resolve().parents[2] / "build" / "host" / "bin" / "orac-oarlock-process"
@@ -138,7 +138,7 @@ def test_against_simulated_truth(session_dir: Path, manifest: Manifest) -> None:
     # The node's chain on the simulated session with the calibration fitted from the simulated rig.
     # Budget: 1 % of the 2500 N full scale (the issue); expected ~4 N, mostly the anti-alias filter's
     # 5.6 ms group delay on a force rising at up to ~5000 N/s, plus 0.2 N noise and ~0.2 N of fit error.
-    params = instrument.calibration_for(session_dir, manifest, 1)
+    params = instrument.calibration_for(session_dir, read_setup(session_dir), 1)
     codes = read_stimulus(session_dir / "stimulus" / "oarlock-1.csv")["bridge_code"]
     out = run_tool(codes, c0=params["c0"], c1=params["c1"], c2=params["c2"],
                    calibrated_max=params["calibrated_force_max"])

@@ -12,7 +12,7 @@ import pytest
 from orac import calibrate_stretcher as cal_tool
 from orac.instruments import stretcher as instrument
 from sim import sensors as sn
-from sim.output import Manifest, read_stimulus, read_truth
+from sim.output import Manifest, read_setup, read_stimulus, read_truth
 from tests.reference import force_stretcher as ref
 
 TOOL = Path(__file__).resolve().parents[2] / "build" / "host" / "bin" / "orac-stretcher-process"
@@ -109,7 +109,7 @@ def test_against_simulated_truth(session_dir: Path, manifest: Manifest) -> None:
     # Budgets (the issue): centre of force 5 mm rms while |F| > 100 N, normal force 1 % of 2000 N.
     # Expected: a few N of force error (40 Hz anti-alias delay on a force rising at up to ~10 kN/s) and
     # ~1-2 mm of CoF error from the plate's non-linear, directional shear the linear model cannot hold.
-    params = instrument.node_parameters(session_dir, manifest, 1)
+    params = instrument.node_parameters(session_dir, read_setup(session_dir), 1)
     push = np.array([[params[f"push_{k}_ch{j}"] for k in ("cf", "cx", "cy", "cs")] for j in range(1, 7)])
     pull = np.array([[params[f"pull_{k}_ch{j}"] for k in ("cf", "cx", "cy", "cs")] for j in range(1, 7)])
     offsets = ",".join(repr(params[f"offset_ch{j}"]) for j in range(1, 7))

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from orac.instruments import boat as boat_instrument
-from sim.output import read_manifest, read_stimulus, read_truth
+from sim.output import read_manifest, read_setup, read_stimulus, read_truth
 from tests.reference import boat_node
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -102,8 +102,8 @@ def test_boat_against_truth(session: tuple[Path, dict[str, Any]]) -> None:
 
 def test_c_boat_node_matches_its_reference(session: tuple[Path, dict[str, Any]]) -> None:
     out, _ = session
-    manifest = read_manifest(out / "sim")
-    params = boat_instrument.node_parameters(out / "sim", manifest, 1)
+    read_manifest(out / "sim")
+    params = boat_instrument.node_parameters(out / "sim", read_setup(out / "sim"), 1)
     stim = read_stimulus(out / "sim" / "stimulus" / "boat-1.csv")
     acc = np.column_stack([stim[f"acc_{a}"] for a in "xyz"]).astype(np.int64)
     pulses = np.asarray(stim["impeller_pulses"], dtype=np.int64)

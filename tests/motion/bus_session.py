@@ -24,7 +24,7 @@ from gateway.session import Gateway
 from orac import nodes
 from orac.instruments import boat, hr, seat
 from sim import scenario
-from sim.output import read_manifest
+from sim.output import read_manifest, read_setup
 
 INSTRUMENTS = {m.KIND: m for m in (seat, boat, hr)}
 
@@ -55,7 +55,7 @@ def run(out: Path, seconds: float, rate: float, seed: int, current_m_s: float, e
         "boat": "motion-test", "sample_rate_hz": manifest.sample_rate_hz, "recording_dir": str(out / "gateway"),
         "zenoh": {"listen": ["tcp/127.0.0.1:0"]},
         "nodes": [{"kind": n.kind, "instance": n.instance, "node_id": n.node_id,
-                   "parameters": INSTRUMENTS[n.kind].node_parameters(sim_dir, manifest, n.instance)}
+                   "parameters": INSTRUMENTS[n.kind].node_parameters(sim_dir, read_setup(sim_dir), n.instance)}
                   for n in run_nodes],
     }
     config = parse(raw)

@@ -44,6 +44,20 @@ def calibrated_impeller_constant(seed: int = 99, seconds: float = 120.0) -> floa
     return float(t["boat_distance_m"][-1] / pulses[-1])
 
 
+def rest_recording_from_manifest(instance: dict[str, Any], seconds: float = 10.0, rate_hz: float = 100.0,
+                                 seed: int = 0) -> np.ndarray:
+    """Codes the simulated boat accelerometer (its drawn axes, gains, offsets, mount) reads at rest, level: built
+    from the truth, which only a test isolating the fusion may do (a session's own rest record is
+    ``calibration/boat-1-rest.csv``)."""
+    from sim import sensors as sn
+
+    acc = instance["accelerometer"]
+    triad = sn.Triad(np.array(acc["axes_in_enclosure"]), np.array(acc["gains"]), np.array(acc["offsets"]),
+                     np.array(acc["enclosure_in_mount"]), float(acc["noise"]), float(acc["lsb"]), 16)
+    n = round(seconds * rate_hz)
+    return triad.read(np.tile(np.array([0.0, 0.0, sn.G]), (n, 1)), np.random.default_rng(seed))
+
+
 def prepare(seconds: float = 60.0, rate: float = 34.0, seed: int = 3, current_m_s: float = 0.0,
             impeller_m_per_pulse: float | None = None, encoder_scale_m: float = 1e-4,
             mutate: Any = None, seat_accelerometer: bool = False) -> Prepared:
@@ -58,7 +72,7 @@ def prepare(seconds: float = 60.0, rate: float = 34.0, seed: int = 3, current_m_
     counts = np.asarray(s.stimulus["stimulus/seat-1.csv"][1]["encoder_counts"][0], dtype=np.int64)
     if mutate is not None:
         acc, pulses, counts = mutate(acc, pulses, counts)
-    from orac.calibrate_boat import rest_recording_from_manifest, rest_tilt
+    from orac.calibrate_boat import rest_tilt
 
     tilt = rest_tilt(rest_recording_from_manifest(s.manifest.parameters["instances"]["boat-1"]))
     boat = boat_node.run(acc, pulses, c, dt=dt, tilt_time_constant_s=0.0, mounting_tilt_rad=tilt)

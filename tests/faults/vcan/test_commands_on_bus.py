@@ -17,7 +17,7 @@ from gateway.session import TARE_OUTCOMES
 from orac import nodes
 from orac.instruments import oarlock
 from protocol.zenoh_link import peer_config
-from sim.output import read_manifest
+from sim.output import read_manifest, read_setup
 from tests.faults.vcan.harness import finish, needs_vcan, simulate, start_gateway, stop, wait_for, write_boat
 
 pytestmark = needs_vcan
@@ -31,8 +31,8 @@ def _port() -> int:
 
 def test_mark_tare_and_stop_from_shore(tmp_path: Path) -> None:
     sim_dir = simulate(tmp_path, 30)
-    manifest = read_manifest(sim_dir)
-    params = oarlock.node_parameters(sim_dir, manifest, 1)
+    read_manifest(sim_dir)
+    params = oarlock.node_parameters(sim_dir, read_setup(sim_dir), 1)
     node = subprocess.Popen(nodes.command("oarlock", 0x30, stimulus=sim_dir / "stimulus" / "oarlock-1.csv"),
                             stderr=subprocess.DEVNULL)
     port = _port()
