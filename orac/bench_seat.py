@@ -39,8 +39,8 @@ def cost() -> None:
 
 def accuracy() -> None:
     sys.path.insert(0, str(ROOT))
+    from orac.reference import kalman_differentiator as kd
     from sim.scenario import simulate
-    from tests.reference import kalman_differentiator as kd
 
     s = simulate("single-steady", "1x", 40.0, 34.0, 100.0, 1, 1e-4, calibration=False)
     pos, vel, acc = (np.asarray(s.truth[f"seat1_{k}"].values) for k in ("position_m", "velocity_m_s", "accel_m_s2"))

@@ -314,7 +314,9 @@ MOUNT_POSES: tuple[tuple[float, float, float], ...] = (
 STILL_MAG_SD_UT = 0.5  # 10x the magnetometer noise (0.05 uT)
 BOAT_REST_DEG = 1.0  # the rigger cluster's vectors may differ by this much between poses (boat at rest)
 MOUNT_PLAUSIBLE_DEG = 15.0  # before the fit: enclosure misalignment is ~1 deg, a wrong pose is >= 45 deg off
-MOUNT_RESIDUAL_DEG = 1.0  # after the fit: poses are held to ~0.1 deg; more means a pose is not as described
+# after the fit: in the typical field (sim.field) marks drawn by hand (0.5 deg each) and the boat's iron (1 uT of 57 uT,
+# ~1 deg of field direction) leave residuals up to ~1.5 deg; a pose that is not as described is >= 5 deg off
+MOUNT_RESIDUAL_DEG = 2.5
 MOUNT_MIN_SINGULAR = 0.05  # smallest/largest singular value of the Jacobian: below, the poses leave a rotation free
 CLUSTERS = {"oar": ("oar_mag", "oar_acc"), "rig": ("rig_mag", "rig_acc")}
 

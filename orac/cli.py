@@ -66,12 +66,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seconds", type=float, default=30.0, help="session length (default 30)")
     p.add_argument("--json", action="store_true", help="end with one JSON object summarising the run")
     p.add_argument("--out", default=None, help="directory for the session (default runs/demo-<time>)")
-    p.add_argument("--seed", type=int, default=1, help="simulator seed")
+    p.add_argument("--seed", type=int, default=2027,
+                   help="simulator seed (default 2027: held out from the tuning seeds, docs/field.md)")
     p.add_argument("--rate", type=float, default=34.0, help="stroke rate, strokes per minute")
     p.add_argument("--boat", default="demo", help="boat id on the Zenoh key space")
     p.add_argument("--second-accelerometer", action="store_true",
                    help="give each oar attitude node a second loom accelerometer half way to the pin and use the "
                         "two-accelerometer cancellation (eq. 4.87) instead of the filter's rotational term")
+    from sim.field import add_arguments
+
+    add_arguments(p)
     p.add_argument("--no-sandbox", action="store_true", help="run here even if vcan0 is missing (fails)")
     p.add_argument("--time-scale", type=float, default=None,
                    help="run the bus this many times slower than real time (default: 1 natively, more inside "
@@ -84,6 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
         ("shore", _cmd_shore, "run the shore station (Zenoh subscriber and recorder)"),
         ("calibrate", _cmd_calibrate, "calibrate an instrument from rig data and store it in the node"),
         ("bench", _cmd_bench, "run the benchmarks (all, or one by name)"),
+        ("evaluate", _cmd_evaluate, "held-out evaluation over seeds and rates against truth (offline estimators)"),
         ("squad", _cmd_squad, "make or show a squad's keys, certificates and access rules"),
         ("sessions", _cmd_sessions, "list, export (CSV, Parquet) and re-process recorded sessions"),
         ("replay", _cmd_replay, "play a recorded raw CAN log back onto a bus"),
@@ -143,6 +148,10 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return _module_main("orac.bench", rest)
 
 
+def _cmd_evaluate(args: argparse.Namespace) -> int:
+    return _module_main("orac.evaluate", list(args.rest))
+
+
 def _cmd_squad(args: argparse.Namespace) -> int:
     return _module_main("orac.squad", list(args.rest))
 
@@ -161,6 +170,7 @@ def _cmd_dashboard(args: argparse.Namespace) -> int:
 
 PASS_THROUGH: dict[str, Callable[[argparse.Namespace], int]] = {
     "sim": _cmd_sim, "gateway": _cmd_gateway, "shore": _cmd_shore, "calibrate": _cmd_calibrate, "bench": _cmd_bench,
+    "evaluate": _cmd_evaluate,
     "squad": _cmd_squad, "sessions": _cmd_sessions, "replay": _cmd_replay, "dashboard": _cmd_dashboard,
 }
 

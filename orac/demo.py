@@ -25,6 +25,7 @@ from orac import nodes, sandbox
 from orac.instruments import INSTRUMENTS, node_configs
 from shore.subscriber import load_samples
 from sim import scenario
+from sim.field import Field
 from sim.output import read_manifest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -74,6 +75,7 @@ def _reexec_in_sandbox(args: argparse.Namespace, out: Path) -> int:
         argv.append("--json")
     if args.second_accelerometer:
         argv.append("--second-accelerometer")
+    argv += ["--field", args.field] + [f"--effect={e}" for e in args.effect]
     if args.time_scale is not None:
         argv += ["--time-scale", str(args.time_scale)]
     _log("this kernel has no vcan0: running the session inside User-Mode Linux")
@@ -126,8 +128,9 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     sim_dir = out / "sim"
     _log(f"simulating {args.seconds:g} s at {args.rate:g} spm into {sim_dir}")
     second = SECOND_ACCELEROMETER_M if args.second_accelerometer else None
+    fld = Field.build(args.field, args.effect)
     scenario.generate(sim_dir, seconds=args.seconds, rate_spm=args.rate, seed=args.seed,
-                      second_accelerometer_m=second)  # fmt: skip
+                      second_accelerometer_m=second, field=fld)  # fmt: skip
     manifest = read_manifest(sim_dir)
     run_nodes = [n for n in manifest.nodes if n.kind in INSTRUMENTS]
     port = _free_port()
@@ -186,6 +189,7 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "session_wall_s": round(wall, 2),
         "recording": summary.recording,
         "shore": str(shore_dir),
+        "field": fld.describe(),
     }
     for kind in sorted({n.kind for n in run_nodes}):
         result.update(INSTRUMENTS[kind].evaluate(shore_dir, sim_dir, manifest))
@@ -249,6 +253,11 @@ def _human(result: dict[str, Any]) -> str:
 def main(args: argparse.Namespace) -> int:
     if args.seconds <= 0:
         print("orac demo: --seconds must be positive", file=sys.stderr)
+        return 2
+    try:
+        Field.build(args.field, args.effect)
+    except ValueError as exc:
+        print(f"orac demo: {exc}", file=sys.stderr)
         return 2
     out = Path(args.out) if args.out else ROOT / "runs" / time.strftime("demo-%Y%m%d-%H%M%S")
     out = out.resolve()

@@ -17,9 +17,9 @@ import pytest
 
 from orac import bench_attitude as bench
 from orac.instruments import oarangle as inst
+from orac.reference import attitude as ref
 from sim import scenario
 from sim.output import read_setup, read_truth
-from tests.reference import attitude as ref
 
 pytestmark = pytest.mark.skipif(not bench.TOOL.exists(), reason="build/host not built (cmake --build build/host)")
 

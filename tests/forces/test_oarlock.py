@@ -14,9 +14,9 @@ import pytest
 
 from orac import calibrate_oarlock as cal_tool
 from orac.instruments import oarlock as instrument
+from orac.reference import force_oarlock as ref
 from sim import sensors as sn
 from sim.output import Manifest, read_setup, read_stimulus, read_truth
-from tests.reference import force_oarlock as ref
 
 TOOL = Path(__file__).resolve().parents[2] / "build" / "host" / "bin" / "orac-oarlock-process"
 LSB = sn.BRIDGE_LSB_V

@@ -11,9 +11,9 @@ import pytest
 
 from orac import calibrate_stretcher as cal_tool
 from orac.instruments import stretcher as instrument
+from orac.reference import force_stretcher as ref
 from sim import sensors as sn
 from sim.output import Manifest, read_setup, read_stimulus, read_truth
-from tests.reference import force_stretcher as ref
 
 TOOL = Path(__file__).resolve().parents[2] / "build" / "host" / "bin" / "orac-stretcher-process"
 SATURATED, COF_UNDEFINED, PULL, NOT_CALIBRATED = 2, 4, 8, 32

@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 from orac.instruments import boat as boat_instrument
+from orac.reference import boat_node
 from sim.output import read_manifest, read_setup, read_stimulus, read_truth
-from tests.reference import boat_node
 
 ROOT = Path(__file__).resolve().parents[2]
 ORAC = str(ROOT / ".venv" / "bin" / "orac")

@@ -1,7 +1,7 @@
 """Simulated sessions turned into gateway records without a bus (for the fusion tests).
 
 The nodes' outputs come from the numpy references of their estimators
-(tests/reference), quantised to their PDO scaling as the wire does; the C
+(orac/reference), quantised to their PDO scaling as the wire does; the C
 nodes are checked against the same references end to end on vcan0.
 """
 
@@ -14,9 +14,9 @@ import numpy as np
 
 from gateway.assembler import NodeSample, Record
 from gateway.config import GatewayConfig, NodeConfig
+from orac.reference import boat_node
+from orac.reference import kalman_differentiator as kd
 from sim.scenario import Session, simulate
-from tests.reference import boat_node
-from tests.reference import kalman_differentiator as kd
 
 EPOCH_S = 1_780_000_000.0  # UTC of the session's first SYNC (any fixed instant)
 SEAT_OMEGA, SEAT_ZETA, SEAT_Q = 4.0, 1e-4, 1e6

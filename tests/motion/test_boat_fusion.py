@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from gateway import fusion
+from orac.reference import kalman_differentiator as kd
 from tests.motion import harness as h
-from tests.reference import kalman_differentiator as kd
 
 SETTLE = 200  # samples (2 s): the filter starts from v = 0
 

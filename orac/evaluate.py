@@ -1,0 +1,255 @@
+"""``orac evaluate``: held-out evaluation of the demo's estimation over many seeds and rates, against truth.
+
+Each run simulates a single scull (``sim``, the field given), configures every node from what a user has
+only (``setup.json`` and ``calibration/``, as the demo does), runs the nodes' numpy reference estimators
+(``orac/reference``; the C nodes are checked against them on shared vectors and end to end on vcan0) and the
+gateway's own boat-motion fusion on the stimulus, stores the outputs as shore does, and judges them with
+the demo's own evaluation (``orac/instruments``). The keys are the demo's; for each, ``<key>_mean`` and
+``<key>_worst`` (largest magnitude, its sign kept) over the runs.
+
+Seeds (docs/field.md): tuning used seeds below 1000 only; the demo's default seed is 2027 and the
+evaluation's default seeds are 3001-3008. Default rates 20-40 spm, one per seed.
+
+    orac evaluate --json
+    orac evaluate --seeds 3001,3002 --rates 22,38 --grid --field ideal
+    orac evaluate --effect boat_iron=0 --effect shaft_bending=2
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sim import field as fx
+
+DEFAULT_SEEDS = tuple(range(3001, 3009))
+DEFAULT_RATES = (20.0, 23.0, 26.0, 29.0, 32.0, 35.0, 38.0, 40.0)
+TUNING_SEEDS = "1-999"  # every seed the estimators' settings and the tests' bounds were chosen on
+HEADLINE = (
+    "pin_force_rms_error_pct_fs", "stretcher_force_rms_error_pct_fs", "stretcher_cof_rms_error_mm",
+    "seat_velocity_rms_error_m_s", "seat_accel_rms_error_m_s2", "sweep_rms_error_deg", "tilt_rms_error_deg",
+    "feather_rms_error_deg", "boat_velocity_rms_error_m_s", "boat_velocity_rms_error_impeller_only_m_s",
+    "boat_velocity_rms_error_accel_only_m_s", "boat_distance_error_pct", "stroke_work_error_pct_mean",
+    "catch_factor_error_ms_rms",
+)  # fmt: skip
+# The issue's "done when" bounds (worst case over held-out runs, typical field); None: reported only.
+BOUNDS: dict[str, float] = {
+    "pin_force_rms_error_pct_fs": 1.0, "stretcher_force_rms_error_pct_fs": 1.0, "stretcher_cof_rms_error_mm": 5.0,
+    "seat_velocity_rms_error_m_s": 0.02, "seat_accel_rms_error_m_s2": 0.3, "sweep_rms_error_deg": 0.75,
+    "tilt_rms_error_deg": 0.75, "feather_rms_error_deg": 2.0, "boat_velocity_rms_error_m_s": 0.03,
+    "boat_distance_error_pct": 0.5, "stroke_work_error_pct_mean": 2.0,
+}  # fmt: skip
+IDEAL_ATTITUDE_BOUNDS = {"sweep_rms_error_deg": 0.5, "tilt_rms_error_deg": 0.5, "feather_rms_error_deg": 1.5}
+
+
+def _rows(values: dict[str, np.ndarray], n: int) -> list[dict[str, Any]]:
+    keys = list(values)
+    return [{"seq": k + 1, "sync_counter": (k % 240) + 1, "t": k * 0.01, "valid": True,
+             "values": {key: float(values[key][k]) for key in keys}} for k in range(n)]  # fmt: skip
+
+
+def _write(shore: Path, node: str, rows: list[dict[str, Any]]) -> None:
+    with (shore / f"{node}.jsonl").open("w") as fh:
+        for r in rows:
+            fh.write(json.dumps(r) + "\n")
+
+
+def _default(kind: str, key: str) -> float:
+    from protocol.generated import BY_KIND
+
+    return float(next(p.default for p in BY_KIND[kind].parameters if p.key == key))
+
+
+def offline_shore(user_dir: Path, shore: Path) -> None:
+    """Every node's output from its numpy reference on the stimulus, configured from what the user has only,
+    and the gateway's motion stream from them, stored as shore stores them (``<node>.jsonl``)."""
+    from gateway.assembler import NodeSample, Record
+    from gateway.config import parse
+    from gateway.fusion import processor_for
+    from orac.instruments import node_configs, oarangle
+    from orac.reference import boat_node, force_oarlock, force_stretcher
+    from orac.reference import kalman_differentiator as kd
+    from sim.output import read_setup, read_stimulus
+
+    setup = read_setup(user_dir)
+    nodes = node_configs(user_dir, setup)
+    fs = float(setup["sample_rate_hz"])
+    dt = 1.0 / fs
+    n = int(setup["n_samples"])
+    shore.mkdir(parents=True, exist_ok=True)
+    outputs: dict[str, dict[str, np.ndarray]] = {}
+    for node in nodes:
+        kind, inst, prm = node["kind"], node["instance"], node["parameters"]
+        stim = read_stimulus(user_dir / "stimulus" / f"{kind}-{inst}.csv")
+        name = f"{kind}{inst}"
+        if kind == "seat":
+            scale = float(prm["encoder_scale"])
+            counts = np.asarray(stim["encoder_counts"], dtype=np.int64)
+            est = kd.run_lagged((counts + 0.5) * scale, _default("seat", "natural_frequency"),
+                                _default("seat", "damping_ratio"), _default("seat", "process_noise_q"),
+                                float(prm["measurement_noise_r"]), dt)  # fmt: skip
+            outputs[name] = {"status": np.zeros(n), "position": est[:, 0], "velocity": est[:, 1],
+                             "acceleration": est[:, 2], "encoder_counts": counts.astype(float)}  # fmt: skip
+        elif kind == "oarlock":
+            from orac.calibrate_oarlock import BRIDGE_LSB_V
+
+            volts = force_oarlock.antialias(np.asarray(stim["bridge_code"], dtype=float) * BRIDGE_LSB_V, fs,
+                                            _default("oarlock", "anti_alias_cutoff"))  # fmt: skip
+            f = force_oarlock.force(volts, float(prm["c0"]), float(prm["c1"]), float(prm["c2"]))
+            outputs[name] = {"status": np.where(np.isfinite(f), 0.0, 1.0), "pin_force": np.nan_to_num(f)}
+        elif kind == "stretcher":
+            from orac.calibrate_stretcher import PLATE_LSB_V
+
+            v = np.column_stack([stim[f"ch{j}"] for j in range(1, 7)]).astype(float) * PLATE_LSB_V
+            mats = {s: np.array([[float(prm[f"{s}_{c}_ch{j}"]) for c in ("cf", "cx", "cy", "cs")]
+                                 for j in range(1, 7)]) for s in ("push", "pull")}  # fmt: skip
+            offsets = np.array([float(prm[f"offset_ch{j}"]) for j in range(1, 7)])
+            e = force_stretcher.estimate(mats["push"], mats["pull"], v, offsets, float(prm["cof_force_threshold"]))
+            outputs[name] = {"status": np.where(e["cof_valid"], 0.0, 4.0), "normal_force": e["normal"],
+                             "centre_of_force_x": e["x"], "centre_of_force_y": e["y"], "shear_force": e["shear"]}
+        elif kind == "oarangle":
+            est = oarangle.offline_angles(user_dir, inst, prm)
+            outputs[name] = {"status": np.zeros(n), "sweep": est[:, 0], "tilt": est[:, 1], "feather": est[:, 2]}
+        elif kind == "boat":
+            acc = np.column_stack([stim[f"acc_{a}"] for a in "xyz"]).astype(np.int64)
+            bo = boat_node.run(acc, np.asarray(stim["impeller_pulses"], dtype=np.int64),
+                                float(prm["impeller_constant"]), dt=dt, tilt_time_constant_s=0.0,
+                                mounting_tilt_rad=float(prm["mounting_tilt"]))  # fmt: skip
+            status = np.where(bo.accel_fault, 2.0, 0.0) + np.where(bo.impeller_stopped, 4.0, 0.0)
+            outputs[name] = {"status": status, "surge_acceleration": bo.surge_acceleration_m_s2,
+                             "distance": bo.distance_m, "impeller_pulses": np.asarray(stim["impeller_pulses"],
+                                                                                       dtype=float)}  # fmt: skip
+        else:
+            continue
+        _write(shore, name, _rows(outputs[name], n))
+    config = parse({"boat": "evaluate", "sample_rate_hz": fs, "recording_dir": str(shore / "unused"),
+                    "nodes": nodes})  # fmt: skip
+    proc = processor_for(config)
+    if proc is None:
+        return
+    motion: list[dict[str, Any]] = []
+    streams = [s for s in ("boat1", "seat1") if s in outputs]
+    for k in range(n):
+        samples: dict[str, NodeSample] = {s: NodeSample(s, {key: float(v[k]) for key, v in outputs[s].items()}) for s in streams}
+        out = proc.process(Record(k + 1, (k % 240) + 1, k * dt, samples))
+        if out is not None:
+            motion.append({"seq": k + 1, "t": k * dt, "valid": True, "values": out})
+    _write(shore, "motion", motion)
+
+
+def evaluate_run(seed: int, rate: float, fld: fx.Field, seconds: float = 30.0,
+                 keep: Path | None = None) -> dict[str, Any]:
+    """One held-out run: simulate, configure from the user's side, estimate offline, judge as the demo does."""
+    from orac.instruments import INSTRUMENTS, strokes
+    from sim import scenario
+    from sim.output import read_manifest
+
+    with tempfile.TemporaryDirectory(prefix="orac-evaluate-") as tmp:
+        root = keep if keep is not None else Path(tmp)
+        sim_dir, shore = root / "sim", root / "shore"
+        scenario.write_session(sim_dir, scenario.simulate("steady", "1x", seconds, rate, 100.0, seed, field=fld))
+        offline_shore(sim_dir, shore)
+        manifest = read_manifest(sim_dir)
+        result: dict[str, Any] = {"seed": seed, "rate_spm": rate}
+        for kind in sorted({n.kind for n in manifest.nodes if n.kind in INSTRUMENTS and n.kind != "hr"}):
+            result.update(INSTRUMENTS[kind].evaluate(shore, sim_dir, manifest, **(
+                {"offline": False} if kind == "oarangle" else {})))
+        result.update(strokes.evaluate(shore, sim_dir, manifest))
+    singles = [result.get(k) for k in ("boat_velocity_rms_error_impeller_only_m_s",
+                                       "boat_velocity_rms_error_accel_only_m_s")]  # fmt: skip
+    best = min(float(x) for x in singles if x is not None)
+    result["boat_velocity_worse_than_best_single_input"] = bool(result["boat_velocity_rms_error_m_s"] > best)
+    return result
+
+
+def summarise(runs: list[dict[str, Any]], keys: Sequence[str] = HEADLINE) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key in keys:
+        vals = np.array([float(r[key]) for r in runs if r.get(key) is not None and np.isfinite(float(r[key]))])
+        if not vals.size:
+            continue
+        out[f"{key}_mean"] = round(float(vals.mean()), 5)
+        out[f"{key}_worst"] = round(float(vals[np.argmax(np.abs(vals))]), 5)
+    out["boat_velocity_runs_worse_than_best_single_input"] = sum(
+        1 for r in runs if r.get("boat_velocity_worse_than_best_single_input"))
+    return out
+
+
+def run(seeds: Sequence[int], rates: Sequence[float], fld: fx.Field, grid: bool = False, seconds: float = 30.0,
+        progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    pairs = [(s, r) for s in seeds for r in rates] if grid else [
+        (s, rates[i % len(rates)]) for i, s in enumerate(seeds)]
+    runs = []
+    for seed, rate in pairs:
+        started = time.monotonic()
+        runs.append(evaluate_run(seed, rate, fld, seconds))
+        if progress is not None:
+            progress(f"seed {seed} at {rate:g} spm: sweep {runs[-1].get('sweep_rms_error_deg', float('nan')):.2f} "
+                     f"deg, boat velocity {runs[-1].get('boat_velocity_rms_error_m_s', float('nan')):.3f} m/s "
+                     f"({time.monotonic() - started:.1f} s)")
+    summary = summarise(runs)
+    bounds = IDEAL_ATTITUDE_BOUNDS if fld.ideal else BOUNDS
+    failing = {k: summary[f"{k}_worst"] for k, b in bounds.items() if f"{k}_worst" in summary
+               and abs(summary[f"{k}_worst"]) > b}  # fmt: skip
+    return {"field": fld.describe(), "seeds": list(seeds), "rates_spm": list(rates), "grid": grid,
+            "seconds": seconds, "runs": runs, **summary, "bounds": bounds, "over_bound": failing,
+            "tuning_seeds": TUNING_SEEDS}  # fmt: skip
+
+
+def _list(text: str, kind: Callable[[str], Any]) -> list[Any]:
+    out = []
+    for part in text.split(","):
+        if "-" in part.strip()[1:] and kind is int:
+            lo, hi = part.split("-")
+            out += list(range(int(lo), int(hi) + 1))
+        elif part.strip():
+            out.append(kind(part))
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="orac evaluate", description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split("\n\n", 1)[1])
+    p.add_argument("--seeds", default=",".join(map(str, DEFAULT_SEEDS)), help="seeds, e.g. 3001-3008 or 5,6")
+    p.add_argument("--rates", default=",".join(f"{r:g}" for r in DEFAULT_RATES), help="stroke rates, spm")
+    p.add_argument("--grid", action="store_true", help="every seed at every rate (default: seed i at rate i)")
+    p.add_argument("--seconds", type=float, default=30.0, help="length of each run (default 30 s)")
+    fx.add_arguments(p)
+    p.add_argument("--json", action="store_true", help="end with one JSON object")
+    args = p.parse_args(argv)
+    try:
+        fld = fx.Field.build(args.field, args.effect)
+        seeds = _list(args.seeds, int)
+        rates = _list(args.rates, float)
+        if not seeds or not rates:
+            raise ValueError("give at least one seed and one rate")
+        clash = [s for s in seeds if s < 1000]
+        if clash:
+            print(f"orac evaluate: warning: seeds {clash} are tuning seeds (below 1000), not held out", file=sys.stderr)
+        result = run(seeds, rates, fld, args.grid, args.seconds, progress=lambda m: print(m, file=sys.stderr))
+    except ValueError as exc:
+        print(f"orac evaluate: {exc}", file=sys.stderr)
+        return 2
+    print(f"orac evaluate: {len(result['runs'])} runs, field {fld.preset}, seeds {args.seeds}, rates {args.rates}")
+    for key in HEADLINE:
+        if f"{key}_mean" in result:
+            bound = result["bounds"].get(key)
+            mark = "" if bound is None else (" OVER " if abs(result[f"{key}_worst"]) > bound else " ok ") + f"{bound:g}"
+            print(f"  {key:45s} mean {result[f'{key}_mean']:+10.4f}  worst {result[f'{key}_worst']:+10.4f}{mark}")
+    print(f"  fused boat velocity worse than its best single input in "
+          f"{result['boat_velocity_runs_worse_than_best_single_input']} of {len(result['runs'])} runs")
+    if args.json:
+        print(json.dumps(result, sort_keys=True))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
