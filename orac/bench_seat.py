@@ -58,7 +58,11 @@ def accuracy() -> None:
             print(f"  {scale * 1e3:5.3f} mm  {lag * 10:2d} ms  {ev:9.4f} m/s   {ea:8.3f} m/s^2  x{ea / base:.2f}")
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    argparse.ArgumentParser(prog="orac bench seat", description="seat differentiator: cost of each gain mode and "
+                            "accuracy on the simulated rower against encoder scale and smoother lag").parse_args(argv)
     print("seat differentiator: cost of each gain mode")
     cost()
     print("seat differentiator: accuracy on the simulated rower (34 spm), baseline 0.1 mm, lag 0")

@@ -138,7 +138,8 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
     motion: list[dict[str, Any]] = []
     streams = [s for s in ("boat1", "seat1") if s in outputs]
     for k in range(n):
-        samples: dict[str, NodeSample] = {s: NodeSample(s, {key: float(v[k]) for key, v in outputs[s].items()}) for s in streams}
+        samples: dict[str, NodeSample] = {s: NodeSample(s, {key: float(v[k]) for key, v in outputs[s].items()})
+                                          for s in streams}  # fmt: skip
         out = proc.process(Record(k + 1, (k % 240) + 1, k * dt, samples))
         if out is not None:
             motion.append({"seq": k + 1, "t": k * dt, "valid": True, "values": out})
@@ -217,7 +218,8 @@ def _list(text: str, kind: Callable[[str], Any]) -> list[Any]:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="orac evaluate", description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__.split("\n\n", 1)[1])
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog=__doc__.split("\n\n", 1)[1])
     p.add_argument("--seeds", default=",".join(map(str, DEFAULT_SEEDS)), help="seeds, e.g. 3001-3008 or 5,6")
     p.add_argument("--rates", default=",".join(f"{r:g}" for r in DEFAULT_RATES), help="stroke rates, spm")
     p.add_argument("--grid", action="store_true", help="every seed at every rate (default: seed i at rate i)")
