@@ -20,13 +20,25 @@ def test_every_command_and_the_heartbeat_state(node: Node) -> None:
         assert node.heartbeat_state(0.5) == state, hex(command)  # a heartbeat at once on each change
 
 
+def _wait_for_state(node: Node, state: str, timeout_s: float = 5.0) -> str:
+    """Heartbeats until one reports ``state`` (or the timeout): under CPU load ``wait_for_heartbeat`` can
+    return a heartbeat that was already in flight before the command, still reporting the old state."""
+    deadline = time.monotonic() + timeout_s
+    seen = str(node.remote.nmt.state)
+    while seen != state and time.monotonic() < deadline:
+        try:
+            node.remote.nmt.wait_for_heartbeat(max(0.05, deadline - time.monotonic()))
+        except Exception:  # canopen's NmtError: no heartbeat in that time; keep waiting until the deadline
+            continue
+        seen = str(node.remote.nmt.state)
+    return seen
+
+
 def test_python_canopen_nmt_state_machine(node: Node) -> None:
     node.remote.nmt.state = "OPERATIONAL"
-    node.remote.nmt.wait_for_heartbeat(2.0)
-    assert node.remote.nmt.state == "OPERATIONAL"
+    assert _wait_for_state(node, "OPERATIONAL") == "OPERATIONAL"
     node.remote.nmt.state = "STOPPED"
-    node.remote.nmt.wait_for_heartbeat(2.0)
-    assert node.remote.nmt.state == "STOPPED"
+    assert _wait_for_state(node, "STOPPED") == "STOPPED"
 
 
 def test_broadcast_and_other_nodes(node: Node) -> None:

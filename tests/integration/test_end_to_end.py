@@ -75,3 +75,24 @@ def test_recording_holds_every_frame_and_replays(demo: dict[str, Any]) -> None:
     assert len(tpdo1) == demo["samples_expected"]
     session = json.loads((Path(demo["recording"]) / "session.json").read_text())
     assert session["records_complete"] == demo["samples_expected"]
+
+
+def test_the_demo_names_its_field(demo: dict[str, Any]) -> None:
+    assert demo["field"]["preset"] == "ideal"
+    assert set(demo["field"]["effects"]) >= {"boat_iron", "shaft_bending", "sync_jitter"}
+
+
+def test_the_offline_evaluation_matches_the_c_nodes(demo: dict[str, Any]) -> None:
+    """``orac evaluate`` runs the nodes' numpy references offline; on the demo's own session (same seed, rate,
+    field) its figures must be those the C nodes gave through the bus. Tolerances: the references agree with
+    the C estimators to rounding on shared vectors; what remains is the PDO scaling (0.1 mm/s, 0.01 deg, 0.1 N)
+    and float32 on the nodes, far below these."""
+    from orac.evaluate import evaluate_run
+    from sim.field import Field
+
+    offline = evaluate_run(2027, 34.0, Field.build("ideal"), seconds=SECONDS)
+    for key, tol in (("seat_velocity_rms_error_m_s", 0.002), ("pin_force_rms_error_pct_fs", 0.05),
+                     ("sweep_rms_error_deg", 0.1), ("stretcher_force_rms_error_pct_fs", 0.05),
+                     ("boat_velocity_rms_error_m_s", 0.01)):
+        print(f"{key}: C nodes {demo[key]:.4f}, offline {offline[key]:.4f}")
+        assert abs(demo[key] - offline[key]) < tol, key
