@@ -357,6 +357,87 @@ def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.degrees(np.arccos(np.clip(a @ b / (np.linalg.norm(a) * np.linalg.norm(b)), -1, 1))))
 
 
+SWING_MAX_GAP_DEG = 60.0  # the headings of a swing must go round: no gap wider than this
+SWING_RESIDUAL_UT = 1.0  # the horizontal field must lie on a circle to this (RMS): more, the boat moved or iron moved
+
+
+def fit_swing(record: dict[str, np.ndarray], params: dict[str, float | int], mag_lsb: float = MAG_LSB_UT,
+              acc_lsb: float = ACC_LSB_M_S2, bench: dict[str, np.ndarray] | None = None,
+              ) -> tuple[dict[str, float | int], dict[str, Any]]:
+    """In-boat hard iron of each cluster's magnetometer from a compass swing (the boat turned through a full
+    circle at the dock, the oar square): with the bench calibration applied, the Earth field's horizontal part
+    traces a circle about the horizontal hard iron of the boat's and oar's fittings (a least-squares circle,
+    Kasa's algebraic fit). The offset moves by ``M^-1 c``. What it cannot observe: the vertical component of
+    the hard iron (a turn about the vertical leaves it fixed) and soft iron (it makes the circle an ellipse:
+    reported as the residual). Returns the updated parameters and a report per cluster."""
+    out = dict(params)
+    report: dict[str, Any] = {}
+    steps = np.unique(record["step"])
+    for cluster in ("oar", "rig"):
+        m_mat, m_off = _triad_matrix(params, TRIADS[f"{cluster}_mag"][0])
+        a_mat, a_off = _triad_matrix(params, TRIADS[f"{cluster}_acc"][0])
+        mag = (np.column_stack([record[f"{cluster}_mag_{a}"] for a in "xyz"]) * mag_lsb - m_off) @ m_mat.T
+        acc = (np.column_stack([record[f"{cluster}_acc_{a}"] for a in "xyz"]) * acc_lsb - a_off) @ a_mat.T
+        z = acc.mean(axis=0)
+        z = z / np.linalg.norm(z)
+        e1 = np.cross(z, [1.0, 0.0, 0.0] if abs(z[0]) < 0.9 else [0.0, 1.0, 0.0])
+        e1 = e1 / np.linalg.norm(e1)
+        e2 = np.cross(z, e1)
+        means = np.array([mag[record["step"] == k].mean(axis=0) for k in steps])
+        x, y = means @ e1, means @ e2
+        # the conic a x^2 + b xy + c y^2 + d x + e y = 1 through the step means (least squares)
+        a, b, c, d, e = np.linalg.lstsq(np.column_stack([x * x, x * y, y * y, x, y]), np.ones_like(x), rcond=None)[0]
+        q = np.array([[a, b / 2], [b / 2, c]])
+        if not np.all(np.linalg.eigvalsh(q) > 0):
+            raise CalibrationError(f"compass swing: the {cluster} cluster's horizontal field is not an ellipse: "
+                                   "was the boat turned through a full circle with nothing magnetic moving?")
+        c0 = -0.5 * np.linalg.solve(q, np.array([d, e]))
+        shape = q / (1.0 + float(c0 @ q @ c0))
+        w_eig, w_vec = np.linalg.eigh(shape)
+        det = float(np.prod(w_eig))
+        w2 = (w_vec @ np.diag(np.sqrt(w_eig)) @ w_vec.T) / det**0.25  # maps the ellipse to a circle, det 1
+        radius = det ** -0.25
+        pts = (np.column_stack([x, y]) - c0) @ w2.T
+        residual = float(np.sqrt(np.mean((np.linalg.norm(pts, axis=1) - radius) ** 2)))
+        bearings = np.sort(np.degrees(np.arctan2(pts[:, 1], pts[:, 0])))
+        gap = float(np.max(np.diff(np.concatenate([bearings, [bearings[0] + 360.0]]))))
+        if gap > SWING_MAX_GAP_DEG:
+            raise CalibrationError(f"compass swing: the {cluster} cluster's headings leave a gap of {gap:.0f} deg "
+                                   f"(> {SWING_MAX_GAP_DEG:g}): turn the boat through a full circle")
+        if residual > SWING_RESIDUAL_UT:
+            raise CalibrationError(f"compass swing: the {cluster} cluster's horizontal field is off an ellipse by "
+                                   f"{residual:.2f} uT RMS (> {SWING_RESIDUAL_UT:g}): was the boat still at each "
+                                   "step, the oar square, nothing magnetic moved?")
+        basis = np.column_stack([e1, e2, z])
+        soft = basis @ np.block([[w2, np.zeros((2, 1))], [np.zeros((1, 2)), np.ones((1, 1))]]) @ basis.T
+        centre = c0[0] * e1 + c0[1] * e2
+        vertical_shift = None
+        if bench is not None:
+            raw_b = np.column_stack([bench[f"{cluster}_mag_{a}"] for a in "xyz"]) * mag_lsb
+            magnitude = float(np.median(np.linalg.norm((raw_b - m_off) @ m_mat.T, axis=1)))
+            measured = float(np.mean(mag @ z))
+            if magnitude > radius:
+                vertical_shift = measured - np.sign(measured) * float(np.sqrt(magnitude**2 - radius**2))
+                centre = centre + vertical_shift * z
+        new_offset = m_off + np.linalg.solve(m_mat, centre)
+        new_matrix = soft @ m_mat
+        key = TRIADS[f"{cluster}_mag"][0]
+        for a_, v in zip("xyz", new_offset, strict=True):
+            out[f"{key}_offset_{a_}"] = float(v)
+        for i in range(3):
+            for j in range(3):
+                out[f"{key}_m{i + 1}{j + 1}"] = float(new_matrix[i, j])
+        report[cluster] = {"hard_iron_horizontal_ut": round(float(np.linalg.norm(centre)), 4),
+                           "soft_iron_horizontal_axis_ratio": round(float(np.sqrt(w_eig.max() / w_eig.min())), 5),
+                           "horizontal_field_ut": round(radius, 3), "ellipse_residual_ut": round(residual, 4),
+                           "widest_heading_gap_deg": round(gap, 1),
+                           "vertical_hard_iron_ut": None if vertical_shift is None else round(vertical_shift, 4),
+                           "not_observable": "the vertical rows of soft iron and the rotation of the soft iron"
+                                             + ("" if bench is not None else "; the vertical hard iron (no bench "
+                                                                              "record: the field's magnitude)")}
+    return out, report
+
+
 def read_mount_record(path: Path) -> dict[str, np.ndarray]:
     if not path.exists():
         raise CalibrationError(f"{path}: no such mounting-alignment record")

@@ -108,7 +108,9 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
         elif kind == "stretcher":
             from orac.calibrate_stretcher import PLATE_LSB_V
 
-            v = np.column_stack([stim[f"ch{j}"] for j in range(1, 7)]).astype(float) * PLATE_LSB_V
+            cutoff = _default("stretcher", "anti_alias_cutoff")  # each channel's anti-alias filter, as the node
+            v = np.column_stack([force_oarlock.antialias(np.asarray(stim[f"ch{j}"], dtype=float) * PLATE_LSB_V, fs,
+                                                         cutoff) for j in range(1, 7)])  # fmt: skip
             mats = {s: np.array([[float(prm[f"{s}_{c}_ch{j}"]) for c in ("cf", "cx", "cy", "cs")]
                                  for j in range(1, 7)]) for s in ("push", "pull")}  # fmt: skip
             offsets = np.array([float(prm[f"offset_ch{j}"]) for j in range(1, 7)])

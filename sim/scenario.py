@@ -370,6 +370,7 @@ COURSE_M = 500.0  # a surveyed course between two buoys (+-0.25 m), rowed with a
 RIG_TOLERANCE_M = {"oar_length_m": 0.002, "inboard_m": 0.002, "hand_from_end_m": 0.010,
                    "blade_centre_from_tip_m": 0.020}  # a tape's, the grip's and the data sheet's (sim.field)
 LOOM_CLUSTER_TOLERANCE_M = 0.005
+LOOM_IRON_FRACTION = (0.1 / 0.25) ** 3  # the gate's iron at the loom cluster: a dipole at 0.25 m vs the rigger's 0.1
 
 
 def _field_programme(programme: Programme, fld: fx.Field, seconds: float) -> Programme:
@@ -794,15 +795,16 @@ def _instrument(
         if fld.on("boat_motion"):  # the hull's rotation at the loom, and its Coriolis term with the oar's
             w_b, w_b_dot = omega_b @ sm, omega_b_dot @ sm
             a_rot = a_rot + np.cross(w_b_dot, r_rig) + np.cross(w_b, np.cross(w_b, r_rig))
-            a_rot = a_rot + 2 * np.cross(w_b, np.cross(omega, r_rig))
-        # boat_iron: the rigger's and gate's iron, fixed in the boat (the loom cluster sees a third of it) and in
+            a_rot = a_rot + 2 * np.cross(w_b, np.cross(omega, r_rig))  # fmt: skip
+        # boat_iron: the rigger's and gate's iron, fixed in the boat (the loom cluster sees LOOM_IRON_FRACTION of it)
+        # and in
         # the oar (its fittings); soft iron distorts the field at the rigger cluster
         iron = frng(f"boat_iron-{o}")
         hard_rig = fld.amount("boat_iron") * iron.normal(0.0, 1.0, 3)
         soft_rig = np.eye(3) + 0.02 * fld.scale("boat_iron") * iron.normal(0.0, 1.0, (3, 3))
         hard_oar = 0.3 * fld.amount("boat_iron") * iron.normal(0.0, 1.0, 3)
         f_oar = np.einsum("nji,nj->ni", rot, f_rig + a_rot)
-        b_oar = np.einsum("nji,nj->ni", rot, b_rig + hard_rig / 3) + hard_oar
+        b_oar = np.einsum("nji,nj->ni", rot, b_rig + hard_rig * LOOM_IRON_FRACTION) + hard_oar  # fmt: skip
         b_rig_seen = b_rig @ soft_rig.T + hard_rig
         if fld.on("shaft_bending"):  # the loom cluster turns with the bent shaft: the blade trails the pin
             bend = -side * fld.amount("shaft_bending") * f_blade
@@ -905,7 +907,8 @@ def _instrument(
             trim = np.radians(0.5 * fld.scale("mark_errors")) * frng("mark_errors-trim").normal(0.0, 1.0, 2)
             r_trim = _rot_y(np.array([-trim[0]]))[0] @ _rot_x(np.array([trim[1]]))[0]
             mag_rest, acc_rest = (r_trim.T @ b_h) @ sm, (r_trim.T @ np.array([0.0, 0.0, g])) @ sm
-            rest = {"mag": mag_rest + hard_rig / 3, "acc": acc_rest, "rig_mag": soft_rig @ mag_rest + hard_rig}
+            rest = {"mag": mag_rest + hard_rig * LOOM_IRON_FRACTION, "acc": acc_rest,
+                    "rig_mag": soft_rig @ mag_rest + hard_rig}
             d0 = float(fx.temperature_change(0.0))
             offsets = {name: d0 * drifts[name] + (hard_oar if name == "oar_mag" else 0.0) for name in triads}
             mdata = sn.mount_alignment_data(triads, rots, rest, mn, extra=offsets)
@@ -922,6 +925,30 @@ def _instrument(
                 f"feather deg, rowing convention; side +1 port, -1 starboard) for {mdata['sample'].max() + 1} "
                 f"samples; poses {'; '.join(f'{k + 1}: {a:g} {b:g} {c:g}' for k, (a, b, c) in enumerate(poses_deg))}",
             )  # fmt: skip
+            # A compass swing at the dock: the boat turned through a full circle in ~10 deg steps (headings not
+            # recorded), the oar held square; what the in-boat hard-iron calibration fits (its own stream)
+            sw = _rng(seed, f"oarangle-{o}-swing")
+            steps = 36
+            swing: dict[str, list[np.ndarray]] = {"step": [], "sample": [], **{name: [] for name in triads}}
+            for k in range(steps):
+                psi = np.radians(360.0 * k / steps + float(sw.uniform(-3, 3)))
+                turn = _rot_z(np.array([psi]))[0]
+                mag = (r_trim.T @ (turn.T @ b_h)) @ sm
+                fields = {"rig_mag": soft_rig @ mag + hard_rig, "oar_mag": mag + hard_rig * LOOM_IRON_FRACTION,
+                          "rig_acc": acc_rest, "oar_acc": acc_rest}  # fmt: skip
+                swing["step"].append(np.full(50, k))
+                swing["sample"].append(np.arange(50))
+                for name, triad in triads.items():
+                    swing[name].append(triad.read(np.tile(fields[name], (50, 1)), sw, offsets[name]))
+            sflat: dict[str, np.ndarray] = {"step": np.concatenate(swing["step"]),
+                                            "sample": np.concatenate(swing["sample"])}  # fmt: skip
+            for name in triads:
+                codes = np.concatenate(swing[name])
+                for j, ax in enumerate("xyz"):
+                    sflat[f"{name}_{ax}"] = codes[:, j]
+            cal[f"calibration/oarangle-{o}-swing.csv"] = (
+                sflat, "compass swing at the dock: the boat turned through 360 deg in 36 steps of ~10 deg (headings "
+                "not recorded), oar held square in the gate, 50 samples per step: raw codes of both clusters")
     return cols, stim, cal, instances
 
 

@@ -63,6 +63,11 @@ def calibration_parameters(sim_dir: Path, instance: int, mount_alignment: bool =
     """The bench calibration, with the in-boat mounting alignment folded in when the simulator wrote it."""
     record = calibrate_oarangle.read_record(sim_dir / "calibration" / f"oarangle-{instance}-12orient.csv")
     params, _report = calibrate_oarangle.calibrate(record, calibration_id=instance)
+    swing = sim_dir / "calibration" / f"oarangle-{instance}-swing.csv"
+    if mount_alignment and swing.exists():  # the boat's own hard iron, from a compass swing at the dock
+        from orac.records import read_columns
+
+        params, _swing_report = calibrate_oarangle.fit_swing(read_columns(swing), params, bench=record)
     mount = sim_dir / "calibration" / f"oarangle-{instance}-mount.csv"
     if mount_alignment and mount.exists():
         params, _mount_report = calibrate_oarangle.align_mounts(calibrate_oarangle.read_mount_record(mount), params)
