@@ -161,6 +161,7 @@ def crb_rms(loom: np.ndarray, sigmas: np.ndarray) -> float:
 # -- the recursive filter (att_filter_update) ---------------------------------------------------
 
 P0 = (0.03**2, 10.0, 1.0e4)  # ATT_FILTER_P0_ATTITUDE, _RATE, _ACCELERATION
+OUTBOARD_MIN, TILT_MAX, IMPLAUSIBLE_SAMPLES = 0.17, 0.64, 10  # ATT_FILTER_OUTBOARD_MIN, _TILT_MAX, _IMPLAUSIBLE_SAMPLES
 
 
 def quaternion_product(p: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -206,6 +207,7 @@ class Filter:
         self.r, self.t = np.asarray(lever_arm, dtype=float), period_s
         self.base, self.c = base_weight, constant_per_g
         self.valid = False
+        self.implausible = 0
         self.quat = np.array([1.0, 0.0, 0.0, 0.0])
         self.omega, self.alpha, self.p = np.zeros(3), np.zeros(3), np.zeros((9, 9))
 
@@ -272,8 +274,16 @@ class Filter:
             self.quat = rotation_to_quaternion(a0)
             self.omega, self.alpha = np.zeros(3), np.zeros(3)
             self.p = np.diag(np.repeat(P0, 3))
+            self.implausible = 0
             self.valid = True
         else:
             self._predict()
         self._correct(o[0], o[1], o[2], o[3])
-        return quaternion_to_rotation(self.quat), reset
+        a = quaternion_to_rotation(self.quat)
+        if a[1, 1] < OUTBOARD_MIN or abs(a[2, 1]) > TILT_MAX:  # no oar is there: start again (attitude.h)
+            self.implausible += 1
+            if self.implausible >= IMPLAUSIBLE_SAMPLES:
+                self.valid = False
+        else:
+            self.implausible = 0
+        return a, reset

@@ -91,3 +91,28 @@ def test_filter_removes_the_rotational_term(rowing: tuple[np.ndarray, np.ndarray
     # all axes it was 0.36-0.45 / 0.12-0.16 / 0.12-0.14): bounds at ~1.5x the worst, well inside the targets
     # 0.5/0.5/1.5 deg; the per-sample noise floor alone is 0.53 deg of sweep (the filter averages below it)
     assert filtered[0] < 0.35 and filtered[1] < 0.15 and filtered[2] < 0.2
+
+
+def test_a_filter_locked_where_no_oar_can_be_starts_again(rowing: tuple[np.ndarray, np.ndarray, bool]) -> None:
+    """attitude.h ATT_FILTER_OUTBOARD_MIN/_TILT_MAX: the first 30 samples show the loom cluster turned 150 deg
+    about the pin (pointing inboard: no oar in a gate can); the filter starts there, and after 10 implausible
+    samples starts again from the static estimate, until the observations are an oar's again. C and numpy
+    reset on the same samples and agree; the filter then converges as from a good start."""
+    obs, truth, starboard = rowing
+    n, bad = 400, 30
+    turned = obs[:n].copy()
+    c, s = np.cos(np.radians(150.0)), np.sin(np.radians(150.0))
+    rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    for k in range(bad):  # the loom's vectors as if the loom were turned by rz in the rigger frame
+        turned[k, 0:3] = rz.T @ turned[k, 0:3]
+        turned[k, 3:6] = rz.T @ turned[k, 3:6]
+    rows = _c_filter(turned, starboard)
+    f = ref.Filter(*SETTINGS, LEVER, 0.01, inst.BASE_WEIGHT, 20.0)
+    out = [f.update(o) for o in turned]
+    resets_ref = [k for k, (_a, r) in enumerate(out) if r]
+    resets_c = [k for k in range(n) if rows[k, 11] == 1]
+    print(f"\nresets: C {resets_c}, numpy {resets_ref}")
+    assert resets_c == resets_ref and len(resets_c) >= 2 and resets_c[0] == 0
+    assert np.abs(rows[:, :9].reshape(-1, 3, 3) - np.array([a for a, _r in out])).max() < 2e-4
+    late = _rms_errors(rows[:, 12:15] * 180 / np.pi, truth[:n], skip=resets_c[-1] + 200)
+    assert late[0] < 0.5, late

@@ -652,6 +652,7 @@ int att_filter_update(att_filter *filter, const att_filter_settings *settings, c
             filter->covariance[3 + i][3 + i] = ATT_FILTER_P0_RATE;
             filter->covariance[6 + i][6 + i] = ATT_FILTER_P0_ACCELERATION;
         }
+        filter->implausible = 0u;
         filter->valid = true;
     } else {
         filter_predict(filter, settings);
@@ -664,6 +665,14 @@ int att_filter_update(att_filter *filter, const att_filter_settings *settings, c
     /* Quality: the static residual and eq. 4.92 weight on the compensated loom accelerometer. */
     float a[3][3], rr[3], arot[3], arot_loom[3], compensated[3];
     quaternion_to_rotation(filter->quaternion, a);
+    if ((a[1][1] < ATT_FILTER_OUTBOARD_MIN) || (fabsf(a[2][1]) > ATT_FILTER_TILT_MAX)) {
+        filter->implausible++;
+        if (filter->implausible >= ATT_FILTER_IMPLAUSIBLE_SAMPLES) {
+            filter->valid = false; /* the next sample starts again from the static estimate */
+        }
+    } else {
+        filter->implausible = 0u;
+    }
     rotate3(a, settings->lever_arm, rr);
     rotational_term(filter->omega, filter->alpha, rr, arot);
     for (int i = 0; i < 3; i++) { /* Aᵀ arot */

@@ -43,6 +43,7 @@
 #define ORAC_ATTITUDE_H
 
 #include <stdbool.h>
+#include <stdint.h>
 
 #define ATT_STANDARD_GRAVITY_M_S2 9.80665f
 
@@ -170,11 +171,20 @@ typedef struct att_filter_settings {
     float sample_period_s;     /* T, nominal (from configuration, never measured) */
 } att_filter_settings;
 
+/* Plausibility of the filter's attitude: no oar in a gate points inboard of |sweep| ~80 deg or tilts beyond
+ * 40 deg. A filter started mid-stroke can lock on a solution that fits both vectors with invented angular
+ * rates (seen on held-out simulated sessions: 120 deg of sweep for 30 s); after this many consecutive
+ * implausible samples it starts again from the static estimate. */
+#define ATT_FILTER_OUTBOARD_MIN 0.17f      /* cos 80 deg: the shaft's outboard component A[1][1] */
+#define ATT_FILTER_TILT_MAX 0.64f          /* sin 40 deg: the shaft's vertical component |A[2][1]| */
+#define ATT_FILTER_IMPLAUSIBLE_SAMPLES 10u /* 0.1 s at 100 Hz */
+
 typedef struct att_filter {
     float quaternion[4]; /* A, [w x y z] */
     float omega[3];      /* rad/s, rigger frame */
     float alpha[3];      /* rad/s², rigger frame */
     float covariance[ATT_FILTER_STATES][ATT_FILTER_STATES];
+    uint16_t implausible; /* consecutive samples outside an oar's range (ATT_FILTER_OUTBOARD_MIN, _TILT_MAX) */
     bool valid;
 } att_filter;
 
