@@ -37,6 +37,7 @@ from typing import Any
 
 import zenoh
 
+from protocol.errors import OracError
 from protocol.security import COMMAND_NAMES, command_key, command_keys
 
 MAX_PAYLOAD = 1024
@@ -44,7 +45,7 @@ MAX_LABEL = 64
 NO_REPLY = "no reply: not authorised for this command, or the boat is not reachable"
 
 
-class CommandError(ValueError):
+class CommandError(OracError, ValueError):
     """A refused command; the message is the reason sent back."""
 
 

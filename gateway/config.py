@@ -41,10 +41,11 @@ from pathlib import Path
 from typing import Any
 
 from gateway.sync import DEFAULT_OVERFLOW
+from protocol.errors import OracError
 from protocol.generated import BY_KIND
 
 
-class ConfigError(ValueError):
+class ConfigError(OracError, ValueError):
     """The configuration cannot be used; the message names the key and the problem."""
 
 

@@ -29,10 +29,12 @@ import threading
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+from protocol.errors import OracError
+
 KNOT_M_S = 1852.0 / 3600.0
 
 
-class NmeaError(ValueError):
+class NmeaError(OracError, ValueError):
     """A sentence that cannot be used; the message says why."""
 
 

@@ -30,6 +30,7 @@ from gateway.pipeline import Event, Pipeline
 from gateway.publisher import BoatLink
 from gateway.recorder import Recorder
 from gateway.sync import DEFAULT_OVERFLOW, SYNC_COB_ID, SyncProducer
+from protocol.errors import OracError
 from protocol.generated import BY_KIND
 from protocol.wire import Schema, StreamSpec
 
@@ -39,7 +40,7 @@ TARE_OUTCOMES = {2: "done", 3: "refused: the oar is loaded", 4: "refused: bridge
                  5: "refused: tare settings"}
 
 
-class GatewayError(RuntimeError):
+class GatewayError(OracError, RuntimeError):
     """The session cannot run (a node missing, refusing its configuration ...)."""
 
 

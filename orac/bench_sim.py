@@ -8,6 +8,9 @@ import sim.bench
 
 
 def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    argparse.ArgumentParser(prog="orac bench sim", description=__doc__.strip().strip("`")).parse_args(argv)
     sim.bench.main()
     return 0
 

@@ -23,6 +23,7 @@ from pathlib import Path
 from types import FrameType
 
 from orac import sandbox
+from protocol.errors import OracError
 from protocol.generated import BY_KIND
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -39,7 +40,7 @@ def nv_path(kind: str, node_id: int) -> Path:
     return NV_DIR / f"{kind}-{node_id}.nv"
 
 
-class NodeBinaryMissing(FileNotFoundError):
+class NodeBinaryMissing(OracError, FileNotFoundError):
     pass
 
 

@@ -21,6 +21,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import BinaryIO
 
+from protocol.errors import OracError
+
 UML_KERNEL = "linux.uml"
 ROOT = Path(__file__).resolve().parents[1]
 # ptrace() wrapper preloaded into linux.uml so that UML 6.1 boots on hosts with a larger XSAVE area
@@ -41,7 +43,7 @@ ENV_PREFIXES = ("ORAC_", "RUST_LOG", "ZENOH_")
 SANDBOX_MARK = "ORAC_SANDBOX"  # set inside the guest: "uml"
 
 
-class SandboxError(RuntimeError):
+class SandboxError(OracError, RuntimeError):
     """Neither a native vcan0 nor User-Mode Linux is available."""
 
 

@@ -20,6 +20,7 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
+from protocol.errors import OracError
 from protocol.security import (
     SQUAD_FILE,
     USRPWD_FILE,
@@ -34,7 +35,7 @@ CA_DAYS = 3650
 CERT_DAYS = 825
 
 
-class OpensslError(RuntimeError):
+class OpensslError(OracError, RuntimeError):
     pass
 
 

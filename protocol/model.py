@@ -15,6 +15,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from protocol.errors import OracError
+
 NODES_DIR = Path(__file__).resolve().parent / "nodes"
 
 VENDOR_ID = 0x4F524143  # "ORAC"; not a CiA-assigned number (none is, for open projects)
@@ -70,7 +72,7 @@ def is_diagnostic(index: int) -> bool:
     return DIAGNOSTIC_FIRST <= index <= DIAGNOSTIC_LAST
 
 
-class ProtocolError(ValueError):
+class ProtocolError(OracError, ValueError):
     """A node definition is inconsistent; the message names file, object and problem."""
 
 

@@ -38,6 +38,8 @@ from typing import Any
 
 import zenoh
 
+from protocol.errors import OracError
+
 #: The only commands shore can send a boat (gateway/commands.py serves exactly these).
 COMMAND_NAMES: tuple[str, ...] = ("start_session", "stop_session", "tare", "mark")
 ROLES: tuple[str, ...] = ("router", "boat", "coach", "analyst")
@@ -48,7 +50,7 @@ USRPWD_FILE = "usrpwd.txt"
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,62}$")
 
 
-class SquadError(ValueError):
+class SquadError(OracError, ValueError):
     """A squad directory or rules file that is missing something or is inconsistent."""
 
 

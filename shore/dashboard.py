@@ -48,6 +48,7 @@ from urllib.parse import parse_qs, unquote, urlsplit
 import numpy as np
 import numpy.typing as npt
 
+from protocol.errors import OracError
 from protocol.generated import OARANGLE, OARLOCK
 from shore.strokes import DEFAULT_MOMENT_ARM_M, MIN_STROKE_S, Stroke, crew_synchrony, strokes
 
@@ -71,7 +72,7 @@ OARLOCK_ABSENT = _bit(OARLOCK.flags["oarlock_status"], "sensor_absent")
 OARLOCK_SWEEP_ABSENT = _bit(OARLOCK.flags["oarlock_status"], "sweep_absent")
 
 
-class StoreError(Exception):
+class StoreError(OracError):
     """The store cannot be used (missing directory)."""
 
 

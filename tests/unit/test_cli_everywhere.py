@@ -39,3 +39,25 @@ def test_short_real_runs_from_another_directory(tmp_path: Path) -> None:
     assert r.returncode == 0 and "sweep_rms_error_deg_worst" in r.stdout, r.stderr[-2000:]
     r = orac(["bench", "seat"], tmp_path)
     assert r.returncode == 0, r.stderr[-2000:]
+
+
+def test_one_root_exception() -> None:
+    """Every exception ORAC raises on purpose is an OracError; one CalibrationError for every instrument."""
+    from gateway.commands import CommandError
+    from gateway.config import ConfigError
+    from gateway.gps import NmeaError
+    from gateway.session import GatewayError
+    from orac import calibrate_oarangle, calibrate_oarlock, calibrate_stretcher
+    from orac.nodes import NodeBinaryMissing
+    from orac.sandbox import SandboxError
+    from orac.squad import OpensslError
+    from protocol.errors import CalibrationError, OracError
+    from protocol.model import ProtocolError
+    from protocol.security import SquadError
+    from shore.dashboard import StoreError
+
+    for cls in (CommandError, ConfigError, NmeaError, GatewayError, NodeBinaryMissing, SandboxError, OpensslError,
+                CalibrationError, ProtocolError, SquadError, StoreError):
+        assert issubclass(cls, OracError), cls
+    assert calibrate_oarangle.CalibrationError is calibrate_oarlock.CalibrationError is CalibrationError
+    assert calibrate_stretcher.CalibrationError is CalibrationError
