@@ -37,8 +37,8 @@ HEADLINE = (
     "pin_force_rms_error_pct_fs", "stretcher_force_rms_error_pct_fs", "stretcher_cof_rms_error_mm",
     "seat_velocity_rms_error_m_s", "seat_accel_rms_error_m_s2", "sweep_rms_error_deg", "tilt_rms_error_deg",
     "feather_rms_error_deg", "boat_velocity_rms_error_m_s", "boat_velocity_rms_error_impeller_only_m_s",
-    "boat_velocity_rms_error_accel_only_m_s", "boat_distance_error_pct", "stroke_work_error_pct_mean",
-    "catch_factor_error_ms_rms",
+    "boat_velocity_rms_error_accel_only_m_s", "boat_velocity_through_water_rms_error_m_s", "boat_distance_error_pct",
+    "stroke_work_error_pct_mean", "catch_factor_error_ms_rms",
 )  # fmt: skip
 # The "done when" bounds (worst case over held-out runs, typical field); None: reported only.
 BOUNDS: dict[str, float] = {

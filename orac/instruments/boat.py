@@ -10,7 +10,10 @@ Figures (``orac demo --json``), each beside the single-sensor estimate it improv
 ``boat_velocity_rms_error_m_s`` (fused) vs ``boat_velocity_rms_error_impeller_only_m_s``
 and ``boat_velocity_rms_error_accel_only_m_s``; ``boat_distance_error_pct`` (fused) vs
 ``boat_distance_error_impeller_only_pct`` (c x pulses) and ``..._accel_only_pct``;
-``com_velocity_rms_error_m_s`` (eq. 5.37 against the simulator's system centre of mass).
+``com_velocity_rms_error_m_s`` (eq. 5.37 against the simulator's system centre of mass);
+``boat_velocity_through_water_rms_error_m_s``: the fused velocity against the hull's speed through the
+water, which is what an impeller and an accelerometer can see (the current is invisible to both; the
+truth of the other figures is over ground).
 """
 
 from __future__ import annotations
@@ -126,6 +129,9 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     idx, v = _series(motion, "velocity", lag)
     ok = (idx >= settle) & (idx < len(v_true))
     out["boat_velocity_rms_error_m_s"] = _rms(v[ok] - v_true[idx[ok]])
+    if "boat_water_speed_m_s" in truth:  # what an impeller and an accelerometer can observe: no current
+        water = np.asarray(truth["boat_water_speed_m_s"])
+        out["boat_velocity_through_water_rms_error_m_s"] = _rms(v[ok] - water[idx[ok]])
     idx, d = _series(motion, "distance_water", lag)
     span = d_true[idx[-1]] - d_true[idx[0]]
     out["boat_distance_m"] = float(span)
