@@ -37,7 +37,7 @@ BINS_DEG = (0, 30, 60, 90, 120, 150, 170, 180)
 
 
 def _rotations(rng: np.random.Generator, lo_deg: float, hi_deg: float, n: int) -> np.ndarray:
-    from orac.reference.attitude import quaternion_to_rotation
+    from orac.instruments.oarangle.reference import quaternion_to_rotation
 
     axis = rng.normal(size=(n, 3))
     axis /= np.linalg.norm(axis, axis=1, keepdims=True)
@@ -86,7 +86,7 @@ def _rms_deg(x: np.ndarray) -> float:
 
 
 def accuracy(per_bin: int, seed: int) -> dict[str, Any]:
-    from orac.reference import attitude as ref
+    from orac.instruments.oarangle import reference as ref
 
     rng = np.random.default_rng(seed)
     sig = np.array([MAG_NOISE / FIELD_UT, ACC_NOISE / G])
@@ -119,7 +119,7 @@ def instructions(samples: int, seed: int) -> dict[str, Any]:
     if shutil.which("valgrind") is None:
         return {"callgrind": "valgrind not installed"}
     from orac.instruments import oarangle as inst
-    from orac.reference.attitude import cayley
+    from orac.instruments.oarangle.reference import cayley
 
     rng = np.random.default_rng(seed)
     obs = observations(rng, _rotations(rng, 0, 180, samples))

@@ -39,7 +39,7 @@ def cost() -> None:
 
 def accuracy() -> None:
     sys.path.insert(0, str(ROOT))
-    from orac.reference import kalman_differentiator as kd
+    from orac.instruments.seat import reference as kd
     from sim.scenario import simulate
 
     s = simulate("single-steady", "1x", 40.0, 34.0, 100.0, 1, 1e-4, calibration=False)

@@ -131,9 +131,15 @@ def _module_main(module: str, argv: list[str]) -> int:
 def _cmd_calibrate(args: argparse.Namespace) -> int:
     rest = list(args.rest)
     if not rest or rest[0].startswith("-"):
-        print("usage: orac calibrate KIND [OPTIONS]   (KIND: oarlock, stretcher, oarangle)", file=sys.stderr)
+        print("usage: orac calibrate KIND [OPTIONS]   (KIND: oarlock, stretcher, oarangle, boat)", file=sys.stderr)
         return 2
-    return _module_main(f"orac.calibrate_{rest[0]}", rest[1:])
+    from orac.instruments import CALIBRATIONS
+
+    if rest[0] not in CALIBRATIONS:
+        print(f"orac calibrate: no calibration for {rest[0]!r}; choose one of {', '.join(CALIBRATIONS)}",
+              file=sys.stderr)
+        return 2
+    return _module_main(CALIBRATIONS[rest[0]], rest[1:])
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:

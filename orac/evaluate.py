@@ -2,10 +2,10 @@
 
 Each run simulates a single scull (``sim``, the field given), configures every node from what a user has
 only (``setup.json`` and ``calibration/``, as the demo does), runs the nodes' numpy reference estimators
-(``orac/reference``; the C nodes are checked against them on shared vectors and end to end on vcan0) and the
-gateway's own boat-motion fusion on the stimulus, stores the outputs as shore does, and judges them with
-the demo's own evaluation (``orac/instruments``). The keys are the demo's; for each, ``<key>_mean`` and
-``<key>_worst`` (largest magnitude, its sign kept) over the runs.
+(``orac/instruments/<kind>/reference.py``; the C nodes are checked against them on shared vectors and end
+to end on vcan0) and the gateway's own boat-motion fusion on the stimulus, stores the outputs as shore does,
+and judges them with the demo's own evaluation (``orac/instruments``). The keys are the demo's; for each,
+``<key>_mean`` and ``<key>_worst`` (largest magnitude, its sign kept) over the runs.
 
 Seeds (docs/field.md): tuning used seeds below 1000 only; the demo's default seed is 2027 and the
 evaluation's default seeds are 3001-3008. Default rates 20-40 spm, one per seed.
@@ -75,8 +75,10 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
     from gateway.config import parse
     from gateway.fusion import processor_for
     from orac.instruments import node_configs, oarangle
-    from orac.reference import boat_node, force_oarlock, force_stretcher
-    from orac.reference import kalman_differentiator as kd
+    from orac.instruments.boat import reference as boat_node
+    from orac.instruments.oarlock import reference as force_oarlock
+    from orac.instruments.seat import reference as kd
+    from orac.instruments.stretcher import reference as force_stretcher
     from sim.output import read_setup, read_stimulus
 
     setup = read_setup(user_dir)
@@ -99,14 +101,14 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
             outputs[name] = {"status": np.zeros(n), "position": est[:, 0], "velocity": est[:, 1],
                              "acceleration": est[:, 2], "encoder_counts": counts.astype(float)}  # fmt: skip
         elif kind == "oarlock":
-            from orac.calibrate_oarlock import BRIDGE_LSB_V
+            from orac.instruments.oarlock.calibrate import BRIDGE_LSB_V
 
             volts = force_oarlock.antialias(np.asarray(stim["bridge_code"], dtype=float) * BRIDGE_LSB_V, fs,
                                             _default("oarlock", "anti_alias_cutoff"))  # fmt: skip
             f = force_oarlock.force(volts, float(prm["c0"]), float(prm["c1"]), float(prm["c2"]))
             outputs[name] = {"status": np.where(np.isfinite(f), 0.0, 1.0), "pin_force": np.nan_to_num(f)}
         elif kind == "stretcher":
-            from orac.calibrate_stretcher import PLATE_LSB_V
+            from orac.instruments.stretcher.calibrate import PLATE_LSB_V
 
             cutoff = _default("stretcher", "anti_alias_cutoff")  # each channel's anti-alias filter, as the node
             v = np.column_stack([force_oarlock.antialias(np.asarray(stim[f"ch{j}"], dtype=float) * PLATE_LSB_V, fs,

@@ -1,6 +1,18 @@
-"""The instruments the demo runs, each judged against the simulator's truth.
+"""The instruments: one package per node kind, found through one registry by the demo, ``orac calibrate``
+and ``orac evaluate`` (the gateway needs none of it; it runs on a boat).
 
-One module per node kind (``orac/instruments/<kind>.py``) provides:
+``orac/instruments/<kind>/`` holds everything of one instrument's Python beside its wire description
+(``protocol/nodes/<kind>.toml``) and its firmware (``nodes/apps/<kind>``):
+
+* ``__init__.py``: the interface below (configuration from the user's side, evaluation against truth);
+* ``calibrate.py``: its calibration fit and ``orac calibrate <kind>`` (oarlock, stretcher, oarangle, boat);
+* ``reference.py``: the numpy reference of the node's estimator (the C is checked against it on shared
+  vectors; ``orac evaluate`` runs it offline).
+
+Its sensor and field models stay in ``sim/`` (``sim/sensors.py``, ``sim/field.py``): the simulator is the
+world, not the estimator's mirror, and the estimator's package does not import it.
+
+Each package provides:
 
 ``KIND``
     the node kind (``protocol/nodes/<kind>.toml``, ``build/host/bin/orac-node-<kind>``).
@@ -38,6 +50,9 @@ class Instrument(Protocol):
 
 
 INSTRUMENTS: dict[str, ModuleType] = {m.KIND: m for m in (seat, oarlock, stretcher, oarangle, boat, hr)}
+# ``orac calibrate KIND``: the module whose main() fits and stores that instrument's calibration
+CALIBRATIONS: dict[str, str] = {k: f"orac.instruments.{k}.calibrate" for k in ("oarlock", "stretcher", "oarangle",
+                                                                            "boat")}
 
 
 def node_configs(user_dir: Path, setup: dict[str, Any] | None = None) -> list[dict[str, Any]]:

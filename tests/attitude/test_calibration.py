@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orac import calibrate_oarangle as cal
+from orac.instruments.oarangle import calibrate as cal
 from sim import scenario
 from sim.output import read_manifest
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from orac import bench_attitude as bench
-from orac.reference import attitude as ref
+from orac.instruments.oarangle import reference as ref
 
 pytestmark = pytest.mark.skipif(not bench.TOOL.exists(), reason="build/host not built (cmake --build build/host)")
 

@@ -17,7 +17,7 @@ import pytest
 
 from orac import bench_attitude as bench
 from orac.instruments import oarangle as inst
-from orac.reference import attitude as ref
+from orac.instruments.oarangle import reference as ref
 from sim import scenario
 from sim.output import read_setup, read_truth
 

@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orac import calibrate_oarangle as cal
-from orac import calibrate_oarangle_live as live
+from orac.instruments.oarangle import calibrate as cal
+from orac.instruments.oarangle import live
 from sim import scenario
 
 SAMPLES = 10

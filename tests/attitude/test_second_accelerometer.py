@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orac import calibrate_oarangle as cal
 from orac.instruments import oarangle as inst
+from orac.instruments.oarangle import calibrate as cal
 from sim import scenario
 from sim.output import read_manifest, read_setup, read_stimulus, read_truth
 
@@ -54,7 +54,7 @@ def test_the_cancellation_removes_the_rotational_term_exactly(sim_dir: Path) -> 
     f2, pin = at(np.array(SECOND_M)), at(np.zeros(3))
     ratio = inst.node_parameters(sim_dir, read_setup(sim_dir), 1)["second_accelerometer_lever_ratio"]
     assert ratio == pytest.approx(2.0)
-    from orac.reference import attitude as ref
+    from orac.instruments.oarangle import reference as ref
 
     np.testing.assert_allclose(ref.two_accelerometer(f1, f2, float(ratio)), pin, atol=1e-9)  # eq. 4.87 exact
     assert np.abs(f1 - pin).max() > 5.0  # while the loom cluster alone reads metres per second squared more

@@ -1,4 +1,4 @@
-"""The compass swing (orac/calibrate_oarangle.fit_swing): the boat's hard and soft iron, fitted in the boat.
+"""The compass swing (orac/instruments/oarangle/calibrate.fit_swing): the boat's hard and soft iron, fitted in the boat.
 
 The simulator's boat_iron effect puts hard iron (1 uT sd per axis) and soft iron (2 %) at the rigger cluster
 and a third of the hard iron, fixed in the boat, plus the oar's own at the loom cluster; neither the bench
@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from orac import calibrate_oarangle as cal
 from orac.instruments import oarangle
+from orac.instruments.oarangle import calibrate as cal
 from orac.records import read_columns
 from protocol.errors import CalibrationError
 from sim import field as fx

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orac import calibrate_oarlock as cal_tool
 from orac.instruments import oarlock as instrument
-from orac.reference import force_oarlock as ref
+from orac.instruments.oarlock import calibrate as cal_tool
+from orac.instruments.oarlock import reference as ref
 from sim import sensors as sn
 from sim.output import Manifest, read_setup, read_stimulus, read_truth
 

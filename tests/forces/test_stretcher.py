@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orac import calibrate_stretcher as cal_tool
 from orac.instruments import stretcher as instrument
-from orac.reference import force_stretcher as ref
+from orac.instruments.stretcher import calibrate as cal_tool
+from orac.instruments.stretcher import reference as ref
 from sim import sensors as sn
 from sim.output import Manifest, read_setup, read_stimulus, read_truth
 

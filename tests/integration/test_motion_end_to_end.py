@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from orac.instruments import boat as boat_instrument
-from orac.reference import boat_node
+from orac.instruments.boat import reference as boat_node
 from sim.output import read_manifest, read_setup, read_stimulus, read_truth
 
 ROOT = Path(__file__).resolve().parents[2]

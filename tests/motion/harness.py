@@ -1,7 +1,7 @@
 """Simulated sessions turned into gateway records without a bus (for the fusion tests).
 
 The nodes' outputs come from the numpy references of their estimators
-(orac/reference), quantised to their PDO scaling as the wire does; the C
+(orac/instruments/<kind>/reference.py), quantised to their PDO scaling as the wire does; the C
 nodes are checked against the same references end to end on vcan0.
 """
 
@@ -14,8 +14,8 @@ import numpy as np
 
 from gateway.assembler import NodeSample, Record
 from gateway.config import GatewayConfig, NodeConfig
-from orac.reference import boat_node
-from orac.reference import kalman_differentiator as kd
+from orac.instruments.boat import reference as boat_node
+from orac.instruments.seat import reference as kd
 from sim.scenario import Session, simulate
 
 EPOCH_S = 1_780_000_000.0  # UTC of the session's first SYNC (any fixed instant)
@@ -72,7 +72,7 @@ def prepare(seconds: float = 60.0, rate: float = 34.0, seed: int = 3, current_m_
     counts = np.asarray(s.stimulus["stimulus/seat-1.csv"][1]["encoder_counts"][0], dtype=np.int64)
     if mutate is not None:
         acc, pulses, counts = mutate(acc, pulses, counts)
-    from orac.calibrate_boat import rest_tilt
+    from orac.instruments.boat.calibrate import rest_tilt
 
     tilt = rest_tilt(rest_recording_from_manifest(s.manifest.parameters["instances"]["boat-1"]))
     boat = boat_node.run(acc, pulses, c, dt=dt, tilt_time_constant_s=0.0, mounting_tilt_rad=tilt)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from gateway import fusion
-from orac.reference import kalman_differentiator as kd
+from orac.instruments.seat import reference as kd
 from tests.motion import harness as h
 
 SETTLE = 200  # samples (2 s): the filter starts from v = 0

@@ -26,9 +26,12 @@ def test_a_short_held_out_run_reports_every_headline_figure() -> None:
 
 
 def test_the_budget_names_the_effect_that_matters() -> None:
-    """Shaft bending turns the loom cluster by ~1 deg at peak blade force: it must dominate the sweep budget
-    over the stretcher's drift, which cannot touch the oar's angle."""
-    b = bench_budget.budget(["shaft_bending", "stretcher_drift"], [3002], [26.0], 10.0)
+    """The boat's iron (what the compass swing cannot see of it: the soft iron's rotation) must dominate the
+    sweep budget over the stretcher's drift, which cannot touch the oar's angle; and the stretcher's drift
+    must show in the stretcher's force, not the oar's."""
+    b = bench_budget.budget(["boat_iron", "stretcher_drift"], [3002], [26.0], 10.0)
     sweep = b["figures"]["sweep_rms_error_deg"]
-    assert sweep["largest"] == "shaft_bending"
-    assert sweep["contributions"]["shaft_bending"] > 0.1 > sweep["contributions"]["stretcher_drift"]
+    assert sweep["largest"] == "boat_iron"
+    assert sweep["contributions"]["boat_iron"] > 0.3 > sweep["contributions"].get("stretcher_drift", 0.0)
+    force = b["figures"]["stretcher_force_rms_error_pct_fs"]["contributions"]
+    assert force.get("stretcher_drift", 0.0) >= force.get("boat_iron", 0.0)

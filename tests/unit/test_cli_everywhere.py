@@ -47,7 +47,9 @@ def test_one_root_exception() -> None:
     from gateway.config import ConfigError
     from gateway.gps import NmeaError
     from gateway.session import GatewayError
-    from orac import calibrate_oarangle, calibrate_oarlock, calibrate_stretcher
+    from orac.instruments.oarangle import calibrate as calibrate_oarangle
+    from orac.instruments.oarlock import calibrate as calibrate_oarlock
+    from orac.instruments.stretcher import calibrate as calibrate_stretcher
     from orac.nodes import NodeBinaryMissing
     from orac.sandbox import SandboxError
     from orac.squad import OpensslError

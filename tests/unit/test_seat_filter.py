@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orac.reference import kalman_differentiator as reference
+from orac.instruments.seat import reference as reference
 
 TOOL = Path(__file__).resolve().parents[2] / "build" / "host" / "bin" / "orac-seat-filter"
 DT = 0.01

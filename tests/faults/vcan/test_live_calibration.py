@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orac import calibrate_oarangle as cal
 from orac import nodes
-from orac.calibrate_oarangle_live import save_record
+from orac.instruments.oarangle import calibrate as cal
+from orac.instruments.oarangle.live import save_record
 from sim import scenario
 
 from .harness import needs_vcan, stop

@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from orac.calibrate_oarlock import write_to_node
+from orac.instruments.oarlock.calibrate import write_to_node
 from protocol.errors import CalibrationError as CalibrationError
 
 G_M_S2 = 9.80665

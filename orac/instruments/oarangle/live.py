@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from orac.calibrate_oarangle import (
+from orac.instruments.oarangle.calibrate import (
     ACC_LSB_M_S2,
     CODE_MAX,
     CODE_MIN,

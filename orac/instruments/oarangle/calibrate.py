@@ -640,7 +640,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         if args.live:
-            from orac.calibrate_oarangle_live import run_live
+            from orac.instruments.oarangle.live import run_live
 
             record = run_live(args, say)
             args.write = args.write or not args.no_write
@@ -657,7 +657,7 @@ def main(argv: list[str] | None = None) -> int:
             args.out.write_text(json.dumps(params, indent=1) + "\n")
             say(f"wrote the node parameters to {args.out}")
         if args.write:
-            from orac.calibrate_oarlock import write_to_node
+            from orac.instruments.oarlock.calibrate import write_to_node
 
             write_to_node(
                 "oarangle", args.node_id, {k: v for k, v in params.items()}, args.iface, not args.no_store, say

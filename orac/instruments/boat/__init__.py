@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from orac.calibrate_boat import impeller_constant, rest_tilt
+from orac.instruments.boat.calibrate import impeller_constant, rest_tilt
 from shore.subscriber import load_samples
 from sim.output import Manifest, read_truth
 

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from orac import calibrate_oarangle
+from orac.instruments.oarangle import calibrate as calibrate_oarangle
 from shore.subscriber import load_samples
 from sim.output import Manifest, read_stimulus, read_truth
 
@@ -173,7 +173,7 @@ def offline_angles(user_dir: Path, instance: int, params: dict[str, float | int]
     """Sweep, tilt, feather (n, 3) deg of the numpy reference of the node's filter on the raw stimulus of one oar,
     configured with ``params`` (the node's), with ``calibration`` "full" (as the node) or "none" (identity, zero
     offsets: what calibration buys)."""
-    from orac.reference import attitude as ref
+    from orac.instruments.oarangle import reference as ref
 
     stim = read_stimulus(user_dir / "stimulus" / f"{KIND}-{instance}.csv")
     names = [("oar_mag", "loom_magnetometer", calibrate_oarangle.MAG_LSB_UT),

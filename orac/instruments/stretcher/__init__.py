@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from orac.calibrate_stretcher import fit, read_record_any
+from orac.instruments.stretcher.calibrate import fit, read_record_any
 from shore.subscriber import load_samples
 from sim.output import Manifest, read_truth
 
@@ -38,7 +38,7 @@ def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dic
     params: dict[str, float | int] = dict(cal.parameters())
     rest = user_dir / "calibration" / f"stretcher-{instance}-rest.csv"
     if rest.exists():
-        from orac.calibrate_stretcher import PLATE_LSB_V
+        from orac.instruments.stretcher.calibrate import PLATE_LSB_V
         from orac.records import read_columns
 
         record = read_columns(rest, tuple(f"ch{j}" for j in range(1, 7)))

@@ -21,7 +21,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from orac.calibrate_oarlock import fit, lever_ratio_from_geometry, read_record
+from orac.instruments.oarlock.calibrate import fit, lever_ratio_from_geometry, read_record
 from shore.subscriber import load_samples
 from sim.output import Manifest, read_truth
 
@@ -64,7 +64,7 @@ def calibration_for(user_dir: Path, setup: dict[str, Any], instance: int, tare: 
     params = fit(read_record(user_dir / "calibration" / f"oarlock-{instance}-rig.csv"), ratio).parameters()
     rest = user_dir / "calibration" / f"oarlock-{instance}-rest.csv"
     if tare and rest.exists():
-        from orac.calibrate_oarlock import BRIDGE_LSB_V
+        from orac.instruments.oarlock.calibrate import BRIDGE_LSB_V
         from orac.records import read_columns
 
         params["c0"] = float(np.mean(read_columns(rest, ("bridge_code",))["bridge_code"]) * BRIDGE_LSB_V)
