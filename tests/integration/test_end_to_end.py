@@ -24,10 +24,12 @@ pytestmark = pytest.mark.integration
 # Bounds on the seat estimate against truth, after the first 2 s of filter settling.
 # Encoder quantisation is 0.1 mm (uniform error, RMS 0.029 mm); the filter should not
 # add more than a fraction of a millimetre of lag error at seat speeds up to ~1.5 m/s.
-POSITION_RMS_BOUND_M = 1.0e-3
+# Measured on this session (seed 2027, 34 spm, ideal field, deterministic): position 0.025 mm, velocity
+# 0.0012 m/s, acceleration 0.224 m/s²; the bounds sit at ~2x (issue 13, item 8), under the seat issue's goals.
+POSITION_RMS_BOUND_M = 5.0e-5
 # Velocity: finite differencing a 0.05 mm quantised signal at 100 Hz has ~2 mm/s RMS
 # noise; the differentiator must be well inside 0.02 m/s (the goal the seat issue sets).
-VELOCITY_RMS_BOUND_M_S = 0.02
+VELOCITY_RMS_BOUND_M_S = 0.0025
 # Acceleration: the simulated seat's acceleration is ~7.6 m/s² RMS with peaks of -26 m/s²
 # and jerks up to ~800 m/s³ at the catch, differentiated twice from the counts of the
 # simulator's default 0.05 mm/count encoder. With the node's lag-1 smoother (10 ms late) the
