@@ -125,7 +125,8 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
         elif kind == "boat":
             acc = np.column_stack([stim[f"acc_{a}"] for a in "xyz"]).astype(np.int64)
             bo = boat_node.run(acc, np.asarray(stim["impeller_pulses"], dtype=np.int64),
-                                float(prm["impeller_constant"]), dt=dt, tilt_time_constant_s=0.0,
+                                float(prm["impeller_constant"]), dt=dt,
+                                tilt_time_constant_s=float(prm["tilt_time_constant"]),
                                 mounting_tilt_rad=float(prm["mounting_tilt"]))  # fmt: skip
             status = np.where(bo.accel_fault, 2.0, 0.0) + np.where(bo.impeller_stopped, 4.0, 0.0)
             outputs[name] = {"status": status, "surge_acceleration": bo.surge_acceleration_m_s2,
