@@ -616,6 +616,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="in-boat mounting-alignment record (e.g. sim/calibration/oarangle-1-mount.csv): fold the clusters' "
         "mounting rotations into the calibration",
     )  # fmt: skip
+    p.add_argument("--swing", type=Path, default=None,
+                   help="a compass-swing record (the boat turned through a circle at the dock, oars square): fit "
+                        "the boat's hard and soft iron before the mount alignment")
     p.add_argument("--mag-lsb", type=float, default=MAG_LSB_UT, help="magnetometer uT per code (default 0.01)")
     p.add_argument("--acc-lsb", type=float, default=ACC_LSB_M_S2, help="accelerometer m/s^2 per code (8 g/2^16)")
     p.add_argument("--id", type=int, default=1, help="calibration id stored with it (non-zero; default 1)")
@@ -648,6 +651,17 @@ def main(argv: list[str] | None = None) -> int:
             say(f"reading {args.record}: 12 still poses (thesis 4.10.2) of both clusters")
             record = read_record(args.record)
         params, report = calibrate(record, args.mag_lsb, args.acc_lsb, args.id, say)
+        if args.swing is not None:
+            from orac.records import read_columns
+
+            say(f"reading {args.swing}: the compass swing (the boat turned through a circle, oars square)")
+            params, report["swing"] = fit_swing(read_columns(args.swing), params, args.mag_lsb, args.acc_lsb,
+                                                bench=record)  # fmt: skip
+            for cluster, r in report["swing"].items():
+                say(f"  {cluster} cluster: horizontal hard iron {r['hard_iron_horizontal_ut']:.2f} uT, vertical "
+                    f"{r['vertical_hard_iron_ut']} uT, soft-iron axis ratio "
+                    f"{r['soft_iron_horizontal_axis_ratio']:.4f}, residual {r['ellipse_residual_ut']:.3f} uT; "
+                    f"not observable: {r['not_observable']}")
         if args.mount is not None:
             say(f"reading {args.mount}: the oar held still in {len(MOUNT_POSES)} known poses, the boat at rest")
             params, report["mount"] = align_mounts(
