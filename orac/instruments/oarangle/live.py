@@ -61,7 +61,9 @@ class LiveNode:
         self.node_id, self.channel, self.send_sync = node_id, channel, send_sync
         self.network = canopen.Network()
         self.network.connect(interface="socketcan", channel=channel)
-        eds = Path(__file__).resolve().parent.parent / "protocol" / "eds" / "oarangle.eds"
+        import protocol
+
+        eds = Path(protocol.__file__).resolve().parent / "eds" / "oarangle.eds"
         self.node = self.network.add_node(node_id, str(eds))
         try:
             self._count()  # answers at all?

@@ -278,7 +278,9 @@ def write_to_node(kind: str, node_id: int, parameters: dict[str, float], channel
     network = canopen.Network()
     network.connect(interface="socketcan", channel=channel)
     try:
-        eds = Path(__file__).resolve().parent.parent / "protocol" / "eds" / f"{kind}.eds"
+        import protocol
+
+        eds = Path(protocol.__file__).resolve().parent / "eds" / f"{kind}.eds"
         node = network.add_node(node_id, str(eds))
         for key, value in parameters.items():
             p = tables.parameter(key)
