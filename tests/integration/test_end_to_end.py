@@ -24,10 +24,12 @@ pytestmark = pytest.mark.integration
 # Bounds on the seat estimate against truth, after the first 2 s of filter settling.
 # Encoder quantisation is 0.1 mm (uniform error, RMS 0.029 mm); the filter should not
 # add more than a fraction of a millimetre of lag error at seat speeds up to ~1.5 m/s.
-POSITION_RMS_BOUND_M = 1.0e-3
+# Measured on this session (seed 2027, 34 spm, ideal field, deterministic): position 0.025 mm, velocity
+# 0.0012 m/s, acceleration 0.224 m/s²; the bounds sit at ~2x (issue 13, item 8), under the seat issue's goals.
+POSITION_RMS_BOUND_M = 5.0e-5
 # Velocity: finite differencing a 0.05 mm quantised signal at 100 Hz has ~2 mm/s RMS
 # noise; the differentiator must be well inside 0.02 m/s (the goal the seat issue sets).
-VELOCITY_RMS_BOUND_M_S = 0.02
+VELOCITY_RMS_BOUND_M_S = 0.0025
 # Acceleration: the simulated seat's acceleration is ~7.6 m/s² RMS with peaks of -26 m/s²
 # and jerks up to ~800 m/s³ at the catch, differentiated twice from the counts of the
 # simulator's default 0.05 mm/count encoder. With the node's lag-1 smoother (10 ms late) the
@@ -75,3 +77,24 @@ def test_recording_holds_every_frame_and_replays(demo: dict[str, Any]) -> None:
     assert len(tpdo1) == demo["samples_expected"]
     session = json.loads((Path(demo["recording"]) / "session.json").read_text())
     assert session["records_complete"] == demo["samples_expected"]
+
+
+def test_the_demo_names_its_field(demo: dict[str, Any]) -> None:
+    assert demo["field"]["preset"] == "ideal"
+    assert set(demo["field"]["effects"]) >= {"boat_iron", "shaft_bending", "sync_jitter"}
+
+
+def test_the_offline_evaluation_matches_the_c_nodes(demo: dict[str, Any]) -> None:
+    """``orac evaluate`` runs the nodes' numpy references offline; on the demo's own session (same seed, rate,
+    field) its figures must be those the C nodes gave through the bus. Tolerances: the references agree with
+    the C estimators to rounding on shared vectors; what remains is the PDO scaling (0.1 mm/s, 0.01 deg, 0.1 N)
+    and float32 on the nodes, far below these."""
+    from orac.evaluate import evaluate_run
+    from sim.field import Field
+
+    offline = evaluate_run(2027, 34.0, Field.build("ideal"), seconds=SECONDS)
+    for key, tol in (("seat_velocity_rms_error_m_s", 0.002), ("pin_force_rms_error_pct_fs", 0.05),
+                     ("sweep_rms_error_deg", 0.1), ("stretcher_force_rms_error_pct_fs", 0.05),
+                     ("boat_velocity_rms_error_m_s", 0.01)):
+        print(f"{key}: C nodes {demo[key]:.4f}, offline {offline[key]:.4f}")
+        assert abs(demo[key] - offline[key]) < tol, key

@@ -55,6 +55,8 @@ from typing import Any
 
 import numpy as np
 
+from protocol.errors import CalibrationError as CalibrationError
+
 G_M_S2 = 9.80665
 MAG_LSB_UT = 0.01  # oarangle.toml 0x2100:2
 ACC_LSB_M_S2 = 8 * G_M_S2 / 65536  # 0x2100:3
@@ -72,10 +74,6 @@ TRIADS = {  # stimulus/record prefix -> (node parameter prefix, field kind)
 OPTIONAL_TRIADS = {"oar_acc2": ("loom_second_accelerometer", "acc")}
 # The 4x4 system of eq. 4.102: rows = turns (none, 180 about Z_F, X_F, Y_F).
 TURN_SIGNS = np.array([[1, 1, 1, 1], [-1, -1, 1, 1], [1, -1, -1, 1], [-1, 1, -1, 1]], dtype=float)
-
-
-class CalibrationError(ValueError):
-    """The record cannot give a calibration; the message says why and what to do."""
 
 
 def orientation_matrix(placement: int, turn: int) -> np.ndarray:
@@ -316,7 +314,9 @@ MOUNT_POSES: tuple[tuple[float, float, float], ...] = (
 STILL_MAG_SD_UT = 0.5  # 10x the magnetometer noise (0.05 uT)
 BOAT_REST_DEG = 1.0  # the rigger cluster's vectors may differ by this much between poses (boat at rest)
 MOUNT_PLAUSIBLE_DEG = 15.0  # before the fit: enclosure misalignment is ~1 deg, a wrong pose is >= 45 deg off
-MOUNT_RESIDUAL_DEG = 1.0  # after the fit: poses are held to ~0.1 deg; more means a pose is not as described
+# after the fit: in the typical field (sim.field) marks drawn by hand (0.5 deg each) and the boat's iron (1 uT of 57 uT,
+# ~1 deg of field direction) leave residuals up to ~1.5 deg; a pose that is not as described is >= 5 deg off
+MOUNT_RESIDUAL_DEG = 2.5
 MOUNT_MIN_SINGULAR = 0.05  # smallest/largest singular value of the Jacobian: below, the poses leave a rotation free
 CLUSTERS = {"oar": ("oar_mag", "oar_acc"), "rig": ("rig_mag", "rig_acc")}
 
@@ -355,6 +355,87 @@ def _rotation_vector_deg(r: np.ndarray) -> np.ndarray:
 
 def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.degrees(np.arccos(np.clip(a @ b / (np.linalg.norm(a) * np.linalg.norm(b)), -1, 1))))
+
+
+SWING_MAX_GAP_DEG = 60.0  # the headings of a swing must go round: no gap wider than this
+SWING_RESIDUAL_UT = 1.0  # the horizontal field must lie on a circle to this (RMS): more, the boat moved or iron moved
+
+
+def fit_swing(record: dict[str, np.ndarray], params: dict[str, float | int], mag_lsb: float = MAG_LSB_UT,
+              acc_lsb: float = ACC_LSB_M_S2, bench: dict[str, np.ndarray] | None = None,
+              ) -> tuple[dict[str, float | int], dict[str, Any]]:
+    """In-boat hard iron of each cluster's magnetometer from a compass swing (the boat turned through a full
+    circle at the dock, the oar square): with the bench calibration applied, the Earth field's horizontal part
+    traces a circle about the horizontal hard iron of the boat's and oar's fittings (a least-squares circle,
+    Kasa's algebraic fit). The offset moves by ``M^-1 c``. What it cannot observe: the vertical component of
+    the hard iron (a turn about the vertical leaves it fixed) and soft iron (it makes the circle an ellipse:
+    reported as the residual). Returns the updated parameters and a report per cluster."""
+    out = dict(params)
+    report: dict[str, Any] = {}
+    steps = np.unique(record["step"])
+    for cluster in ("oar", "rig"):
+        m_mat, m_off = _triad_matrix(params, TRIADS[f"{cluster}_mag"][0])
+        a_mat, a_off = _triad_matrix(params, TRIADS[f"{cluster}_acc"][0])
+        mag = (np.column_stack([record[f"{cluster}_mag_{a}"] for a in "xyz"]) * mag_lsb - m_off) @ m_mat.T
+        acc = (np.column_stack([record[f"{cluster}_acc_{a}"] for a in "xyz"]) * acc_lsb - a_off) @ a_mat.T
+        z = acc.mean(axis=0)
+        z = z / np.linalg.norm(z)
+        e1 = np.cross(z, [1.0, 0.0, 0.0] if abs(z[0]) < 0.9 else [0.0, 1.0, 0.0])
+        e1 = e1 / np.linalg.norm(e1)
+        e2 = np.cross(z, e1)
+        means = np.array([mag[record["step"] == k].mean(axis=0) for k in steps])
+        x, y = means @ e1, means @ e2
+        # the conic a x^2 + b xy + c y^2 + d x + e y = 1 through the step means (least squares)
+        a, b, c, d, e = np.linalg.lstsq(np.column_stack([x * x, x * y, y * y, x, y]), np.ones_like(x), rcond=None)[0]
+        q = np.array([[a, b / 2], [b / 2, c]])
+        if not np.all(np.linalg.eigvalsh(q) > 0):
+            raise CalibrationError(f"compass swing: the {cluster} cluster's horizontal field is not an ellipse: "
+                                   "was the boat turned through a full circle with nothing magnetic moving?")
+        c0 = -0.5 * np.linalg.solve(q, np.array([d, e]))
+        shape = q / (1.0 + float(c0 @ q @ c0))
+        w_eig, w_vec = np.linalg.eigh(shape)
+        det = float(np.prod(w_eig))
+        w2 = (w_vec @ np.diag(np.sqrt(w_eig)) @ w_vec.T) / det**0.25  # maps the ellipse to a circle, det 1
+        radius = det ** -0.25
+        pts = (np.column_stack([x, y]) - c0) @ w2.T
+        residual = float(np.sqrt(np.mean((np.linalg.norm(pts, axis=1) - radius) ** 2)))
+        bearings = np.sort(np.degrees(np.arctan2(pts[:, 1], pts[:, 0])))
+        gap = float(np.max(np.diff(np.concatenate([bearings, [bearings[0] + 360.0]]))))
+        if gap > SWING_MAX_GAP_DEG:
+            raise CalibrationError(f"compass swing: the {cluster} cluster's headings leave a gap of {gap:.0f} deg "
+                                   f"(> {SWING_MAX_GAP_DEG:g}): turn the boat through a full circle")
+        if residual > SWING_RESIDUAL_UT:
+            raise CalibrationError(f"compass swing: the {cluster} cluster's horizontal field is off an ellipse by "
+                                   f"{residual:.2f} uT RMS (> {SWING_RESIDUAL_UT:g}): was the boat still at each "
+                                   "step, the oar square, nothing magnetic moved?")
+        basis = np.column_stack([e1, e2, z])
+        soft = basis @ np.block([[w2, np.zeros((2, 1))], [np.zeros((1, 2)), np.ones((1, 1))]]) @ basis.T
+        centre = c0[0] * e1 + c0[1] * e2
+        vertical_shift = None
+        if bench is not None:
+            raw_b = np.column_stack([bench[f"{cluster}_mag_{a}"] for a in "xyz"]) * mag_lsb
+            magnitude = float(np.median(np.linalg.norm((raw_b - m_off) @ m_mat.T, axis=1)))
+            measured = float(np.mean(mag @ z))
+            if magnitude > radius:
+                vertical_shift = measured - np.sign(measured) * float(np.sqrt(magnitude**2 - radius**2))
+                centre = centre + vertical_shift * z
+        new_offset = m_off + np.linalg.solve(m_mat, centre)
+        new_matrix = soft @ m_mat
+        key = TRIADS[f"{cluster}_mag"][0]
+        for a_, v in zip("xyz", new_offset, strict=True):
+            out[f"{key}_offset_{a_}"] = float(v)
+        for i in range(3):
+            for j in range(3):
+                out[f"{key}_m{i + 1}{j + 1}"] = float(new_matrix[i, j])
+        report[cluster] = {"hard_iron_horizontal_ut": round(float(np.linalg.norm(centre)), 4),
+                           "soft_iron_horizontal_axis_ratio": round(float(np.sqrt(w_eig.max() / w_eig.min())), 5),
+                           "horizontal_field_ut": round(radius, 3), "ellipse_residual_ut": round(residual, 4),
+                           "widest_heading_gap_deg": round(gap, 1),
+                           "vertical_hard_iron_ut": None if vertical_shift is None else round(vertical_shift, 4),
+                           "not_observable": "the vertical rows of soft iron and the rotation of the soft iron"
+                                             + ("" if bench is not None else "; the vertical hard iron (no bench "
+                                                                              "record: the field's magnitude)")}
+    return out, report
 
 
 def read_mount_record(path: Path) -> dict[str, np.ndarray]:
@@ -535,6 +616,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="in-boat mounting-alignment record (e.g. sim/calibration/oarangle-1-mount.csv): fold the clusters' "
         "mounting rotations into the calibration",
     )  # fmt: skip
+    p.add_argument("--swing", type=Path, default=None,
+                   help="a compass-swing record (the boat turned through a circle at the dock, oars square): fit "
+                        "the boat's hard and soft iron before the mount alignment")
     p.add_argument("--mag-lsb", type=float, default=MAG_LSB_UT, help="magnetometer uT per code (default 0.01)")
     p.add_argument("--acc-lsb", type=float, default=ACC_LSB_M_S2, help="accelerometer m/s^2 per code (8 g/2^16)")
     p.add_argument("--id", type=int, default=1, help="calibration id stored with it (non-zero; default 1)")
@@ -559,7 +643,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         if args.live:
-            from orac.calibrate_oarangle_live import run_live
+            from orac.instruments.oarangle.live import run_live
 
             record = run_live(args, say)
             args.write = args.write or not args.no_write
@@ -567,6 +651,17 @@ def main(argv: list[str] | None = None) -> int:
             say(f"reading {args.record}: 12 still poses (thesis 4.10.2) of both clusters")
             record = read_record(args.record)
         params, report = calibrate(record, args.mag_lsb, args.acc_lsb, args.id, say)
+        if args.swing is not None:
+            from orac.records import read_columns
+
+            say(f"reading {args.swing}: the compass swing (the boat turned through a circle, oars square)")
+            params, report["swing"] = fit_swing(read_columns(args.swing), params, args.mag_lsb, args.acc_lsb,
+                                                bench=record)  # fmt: skip
+            for cluster, r in report["swing"].items():
+                say(f"  {cluster} cluster: horizontal hard iron {r['hard_iron_horizontal_ut']:.2f} uT, vertical "
+                    f"{r['vertical_hard_iron_ut']} uT, soft-iron axis ratio "
+                    f"{r['soft_iron_horizontal_axis_ratio']:.4f}, residual {r['ellipse_residual_ut']:.3f} uT; "
+                    f"not observable: {r['not_observable']}")
         if args.mount is not None:
             say(f"reading {args.mount}: the oar held still in {len(MOUNT_POSES)} known poses, the boat at rest")
             params, report["mount"] = align_mounts(
@@ -576,7 +671,7 @@ def main(argv: list[str] | None = None) -> int:
             args.out.write_text(json.dumps(params, indent=1) + "\n")
             say(f"wrote the node parameters to {args.out}")
         if args.write:
-            from orac.calibrate_oarlock import write_to_node
+            from orac.instruments.oarlock.calibrate import write_to_node
 
             write_to_node(
                 "oarangle", args.node_id, {k: v for k, v in params.items()}, args.iface, not args.no_store, say
