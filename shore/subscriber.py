@@ -17,12 +17,15 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 import zenoh
 
 from protocol import wire
 from protocol import zenoh_keys as keys
+from shore.store import LiveStore, load_samples
+
+__all__ = ["ShoreSubscriber", "ShoreSummary", "load_samples"]
 
 
 @dataclass
@@ -180,7 +183,7 @@ class ShoreSubscriber:
         self.shore_id = shore_id
         self.summary = ShoreSummary(boat)
         self._session = session
-        self._files: dict[str, IO[str]] = {}
+        self._samples = LiveStore(directory, boat)  # shore/store.py: typed, crash-safe
         self.progress: dict[str, NodeProgress] = {}
         self._prefix = keys.boat_prefix(boat) + "/"
         # what the boat publishes: samples, session events, status (not the acks, this shore's own among them)
@@ -198,13 +201,6 @@ class ShoreSubscriber:
         self._early: list[bytes] = []  # messages that came before the schema (bounded)
         self.undecodable = 0
 
-    def _file(self, node: str) -> IO[str]:
-        fh = self._files.get(node)
-        if fh is None:
-            fh = (self.directory / f"{node}.jsonl").open("a")
-            self._files[node] = fh
-        return fh
-
     def _store(self, node: str, payload: dict[str, Any], raw: str, live: bool) -> None:
         prog = self.progress.setdefault(node, NodeProgress())
         if not self.summary.session and payload.get("session"):
@@ -216,7 +212,7 @@ class ShoreSubscriber:
             prog.live += 1
         else:
             prog.fetched += 1
-        self._file(node).write(raw + "\n")
+        self._samples.append(node, payload)
 
     def _message(self, msg: bytes, live: bool) -> int:
         """File one SYNC message: every stream's payload stored; returns 1 if it was new."""
@@ -426,8 +422,7 @@ class ShoreSubscriber:
             self.summary.missing[node] = lacking
             self.summary.absent_at_boat[node] = absent
         self.summary.latency_ms = self.latency.summary()
-        for fh in self._files.values():
-            fh.close()
+        self._samples.close()
         self.acknowledge()
         self._sub.undeclare()
         self._ack.undeclare()
@@ -451,9 +446,3 @@ class ShoreSubscriber:
         }
         (self.directory / "shore-summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
-
-def load_samples(directory: Path, node: str) -> list[dict[str, Any]]:
-    """The samples shore stored for ``node``, in sequence order."""
-    with (directory / f"{node}.jsonl").open() as fh:
-        rows = [json.loads(line) for line in fh if line.strip()]
-    return sorted(rows, key=lambda r: int(r["seq"]))
