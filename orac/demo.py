@@ -23,6 +23,7 @@ from gateway.publisher import BoatLink, recorded_history, session_config
 from gateway.session import Gateway, GatewayError
 from orac import nodes, sandbox
 from orac.instruments import INSTRUMENTS
+from shore.store import has_samples
 from shore.subscriber import load_samples
 from sim import scenario
 from sim.output import read_manifest
@@ -204,8 +205,8 @@ def _complete_at_shore(shore_dir: Path, nodes: list[str], n: int) -> int:
     """SYNCs for which shore holds a valid sample of every node: what 'received' means to a user."""
     valid: set[int] | None = None
     for node in nodes:
-        seqs = {int(r["seq"]) for r in load_samples(shore_dir, node) if r.get("valid")} if (
-            shore_dir / f"{node}.jsonl").exists() else set()
+        seqs = {int(r["seq"]) for r in load_samples(shore_dir, node) if r.get("valid")} if has_samples(
+            shore_dir, node) else set()
         valid = seqs if valid is None else valid & seqs
     return len({s for s in (valid or set()) if 1 <= s <= n})
 

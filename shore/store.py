@@ -16,11 +16,11 @@ never dropped. Rows are committed every ``commit_interval_s`` (0.25 s) with ``sy
 power loss loses at most that much, which the subscriber fetches again from the boat's history. WAL lets any
 number of readers (the dashboard, :func:`load_samples`) read while the subscriber writes.
 
-**Sealed.** :func:`seal` writes one ended session to Parquet (zstd; physical values as float64, flags and
-counters as their integer type), computes its strokes, writes its catalog rows, and only then deletes the
-session's live rows. Parquet files are immutable once written: DuckDB (shore/query.py) reads them from an
-in-memory connection, so no process ever opens a DuckDB database file and DuckDB's one-writer rule cannot
-bite (the live writer is SQLite's, the readers are read-only).
+**Sealed.** :func:`seal` writes one ended session to Parquet (zstd; the same raw integer codes, each column's
+``scale`` in its field metadata, delta-encoded; floats byte-stream-split), computes its strokes, writes its
+catalog rows, and only then deletes the session's live rows. Parquet files are immutable once written:
+DuckDB (shore/query.py) reads them from an in-memory connection, so no process ever opens a DuckDB database
+file and DuckDB's one-writer rule cannot bite (the live writer is SQLite's, the readers are read-only).
 """
 
 from __future__ import annotations
@@ -143,15 +143,7 @@ class LiveStore:
         """Store one sample (the published payload dict); a second copy of (session, seq) is ignored."""
         values: dict[str, Any] = payload.get("values") or {}
         st = self._stream_for(node, values)
-        row: list[Any] = [None] * len(st.cols)
-        extra: dict[str, Any] = {}
-        for k, v in values.items():
-            i = st.index.get(k)
-            stored = st.cols[i].encode(v) if i is not None else None
-            if i is None or stored is None:
-                extra[k] = v
-            else:
-                row[i] = stored
+        row, extra = split_values(st.cols, st.index, values)
         missing = payload.get("missing") or []
         self._db.execute(st.insert, (
             self._session_id(str(payload.get("session") or "")), int(payload["seq"]),
@@ -251,7 +243,25 @@ def sealed_sessions(directory: Path) -> list[str]:
     return sorted(d.name for d in base.iterdir() if (d / CATALOG_FILE).exists())
 
 
+def split_values(cols: list[Column], index: dict[str, int], values: dict[str, Any]) -> tuple[list[Any], dict[str, Any]]:
+    """(stored column values, the rest): a value goes to its column only if the column holds it exactly."""
+    row: list[Any] = [None] * len(cols)
+    extra: dict[str, Any] = {}
+    for k, v in values.items():
+        i = index.get(k)
+        stored = cols[i].encode(v) if i is not None else None
+        if i is None or stored is None:
+            extra[k] = v
+        else:
+            row[i] = stored
+    return row, extra
+
+
 def _arrow_table(cols: list[Column], payloads: list[dict[str, Any]]) -> pa.Table:
+    """Parquet rows: the raw integer codes of protocol/layout.py (field metadata ``scale``: physical = raw x
+    scale), delta-encoded; floats byte-stream-split. What a column cannot hold exactly is in ``extra``."""
+    index = {c.name: i for i, c in enumerate(cols)}
+    split = [split_values(cols, index, p.get("values") or {}) for p in payloads]
     data: dict[str, pa.Array] = {
         "seq": pa.array([p["seq"] for p in payloads], pa.int64()),
         "sync_counter": pa.array([p.get("sync_counter") for p in payloads], pa.int64()),
@@ -259,29 +269,34 @@ def _arrow_table(cols: list[Column], payloads: list[dict[str, Any]]) -> pa.Table
         "valid": pa.array([bool(p.get("valid")) for p in payloads], pa.bool_()),
         "missing": pa.array([json.dumps(p["missing"]) if p.get("missing") else None for p in payloads],
                             pa.string()),
+        "extra": pa.array([json.dumps(e) if e else None for _r, e in split], pa.string()),
     }
-    extra: list[str | None] = []
-    for p in payloads:
-        left = {k: v for k, v in p["values"].items()
-                if k not in {c.name for c in cols} or not isinstance(v, (int, float)) or isinstance(v, bool)}
-        extra.append(json.dumps(left) if left else None)
-    data["extra"] = pa.array(extra, pa.string())
-    fields = []
-    for c in cols:
-        typ = getattr(pa, c.arrow_type)()
-        vals = [p["values"].get(c.name) for p in payloads]
-        vals = [None if v is None or isinstance(v, bool) or not isinstance(v, (int, float)) else v for v in vals]
-        data[stored_name(c.name)] = pa.array([None if v is None else (int(v) if pa.types.is_integer(typ) else float(v))
-                                 for v in vals], typ)
-        fields.append(pa.field(stored_name(c.name), typ,
-                               metadata={"unit": c.unit, "scale": repr(c.scale), "code": c.code, "value": c.name}))
-    schema = pa.schema([pa.field(k, data[k].type) for k in BASE if k in data] + fields)
+    fields = [pa.field(k, data[k].type) for k in BASE]
+    for i, c in enumerate(cols):
+        typ = getattr(pa, c.raw_arrow_type)()
+        name = stored_name(c.name)
+        data[name] = pa.array([r[i] for r, _e in split], typ)
+        fields.append(pa.field(name, typ, metadata={"unit": c.unit, "scale": repr(c.scale), "code": c.code,
+                                                    "value": c.name}))
+    schema = pa.schema(fields)
     return pa.Table.from_pydict({k: data[k] for k in schema.names}, schema=schema)
+
+
+def _encodings(table: pa.Table) -> dict[str, str]:
+    enc = {}
+    for f in table.schema:
+        if pa.types.is_integer(f.type):
+            enc[f.name] = "DELTA_BINARY_PACKED"
+        elif pa.types.is_floating(f.type):
+            enc[f.name] = "BYTE_STREAM_SPLIT"
+    return enc
 
 
 def _fsync_write(path: Path, table: pa.Table) -> None:
     tmp = path.with_suffix(".tmp")
-    pq.write_table(table, tmp, compression=COMPRESSION, compression_level=9, use_dictionary=True)
+    dictionary = [f.name for f in table.schema if not (pa.types.is_integer(f.type) or pa.types.is_floating(f.type))]
+    pq.write_table(table, tmp, compression=COMPRESSION, compression_level=9, use_dictionary=dictionary,
+                   column_encoding=_encodings(table))
     with tmp.open("rb") as fh:
         os.fsync(fh.fileno())
     tmp.replace(path)
@@ -366,11 +381,13 @@ def read_sealed(directory: Path, session: str, node: str) -> list[dict[str, Any]
         return []
     table = pq.read_table(path)
     names = [n for n in table.column_names if n not in BASE]
-    key = {n: (table.schema.field(n).metadata or {}).get(b"value", n.encode()).decode() for n in names}
+    meta = {n: table.schema.field(n).metadata or {} for n in names}
+    key = {n: meta[n].get(b"value", n.encode()).decode() for n in names}
+    scale = {n: float(meta[n].get(b"scale", b"1.0")) for n in names}
     cols = {n: table.column(n).to_pylist() for n in table.column_names}
     out = []
     for i in range(table.num_rows):
-        values: dict[str, Any] = {key[n]: float(cols[n][i]) for n in names if cols[n][i] is not None}
+        values: dict[str, Any] = {key[n]: float(cols[n][i]) * scale[n] for n in names if cols[n][i] is not None}
         if cols["extra"][i]:
             values.update(json.loads(cols["extra"][i]))
         out.append({"seq": cols["seq"][i], "sync_counter": cols["sync_counter"][i], "t": cols["t"][i],
@@ -399,8 +416,17 @@ def is_store(directory: Path) -> bool:
 
 
 def load_samples(directory: Path, node: str) -> list[dict[str, Any]]:
-    """Every sample the store holds for ``node`` (sealed sessions, then live rows), in sequence order."""
+    """Every sample the store holds for ``node`` (sealed sessions, then live rows), in sequence order.
+
+    A directory of JSON-lines files (``<node>.jsonl``: the store before this one, and what some tools still
+    write) is read as well."""
     rows: list[dict[str, Any]] = []
+    legacy = directory / f"{node}.jsonl"
+    if legacy.exists():
+        with legacy.open() as fh:
+            rows.extend(json.loads(line) for line in fh if line.strip())
+        if not is_store(directory):
+            return sorted(rows, key=lambda r: int(r["seq"]))
     for s in sealed_sessions(directory):
         rows.extend(read_sealed(directory, s, node))
     if (directory / LIVE_FILE).exists():
@@ -409,13 +435,14 @@ def load_samples(directory: Path, node: str) -> list[dict[str, Any]]:
             rows.extend(p for _rowid, p in r.rows(node))
         finally:
             r.close()
-    if not rows and node not in stream_names(directory):
+    if not rows and not has_samples(directory, node):
         raise FileNotFoundError(f"{directory} holds no samples of {node!r}")
     return sorted(rows, key=lambda r: int(r["seq"]))
 
 
 def has_samples(directory: Path, node: str) -> bool:
-    return node in stream_names(directory)
+    """Whether the store (or a JSON-lines directory) holds a stream called ``node``."""
+    return (directory / f"{node}.jsonl").exists() or node in stream_names(directory)
 
 
 def read_catalog(directory: Path, session: str) -> dict[str, Any]:

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from orac import calibrate_oarangle
+from shore.store import has_samples
 from shore.subscriber import load_samples
 from sim.output import Manifest, read_stimulus, read_truth
 
@@ -115,8 +116,7 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     valid_total = 0
     disturbed = 0
     for node in (n for n in manifest.nodes if n.kind == KIND):
-        path = shore_dir / f"{KIND}{node.instance}.jsonl"
-        if not path.exists():
+        if not has_samples(shore_dir, f"{KIND}{node.instance}"):
             continue
         rows = [r for r in load_samples(shore_dir, f"{KIND}{node.instance}") if r.get("valid")]
         rows = [r for r in rows if not _flag(r, NO_ESTIMATE)]

@@ -17,6 +17,7 @@ import numpy as np
 
 from orac.instruments.oarangle import SETTLE_S  # the attitude filter's start transient
 from shore import strokes as st
+from shore.store import has_samples
 from shore.subscriber import load_samples
 from sim.output import Manifest, read_truth
 
@@ -47,11 +48,11 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     catch_factor: list[float] = []
     foot: list[float] = []
     out: dict[str, Any] = {}
-    seat = _series(shore_dir, "seat1", "velocity", n) if (shore_dir / "seat1.jsonl").exists() else None
-    plate = _series(shore_dir, "stretcher1", "normal_force", n) if (shore_dir / "stretcher1.jsonl").exists() else None
+    seat = _series(shore_dir, "seat1", "velocity", n) if has_samples(shore_dir, "seat1") else None
+    plate = _series(shore_dir, "stretcher1", "normal_force", n) if has_samples(shore_dir, "stretcher1") else None
     oars = sorted(int(node.instance) for node in manifest.nodes if node.kind == "oarangle")
     for o in oars:
-        if not (shore_dir / f"oarangle{o}.jsonl").exists() or not (shore_dir / f"oarlock{o}.jsonl").exists():
+        if not has_samples(shore_dir, f"oarangle{o}") or not has_samples(shore_dir, f"oarlock{o}"):
             continue
         measured = st.strokes(t, _series(shore_dir, f"oarangle{o}", "sweep", n),
                               _series(shore_dir, f"oarlock{o}", "pin_force", n), moment_arm_m=arm,
