@@ -88,6 +88,9 @@ def build_parser() -> argparse.ArgumentParser:
         ("sessions", _cmd_sessions, "list, export (CSV, Parquet) and re-process recorded sessions"),
         ("replay", _cmd_replay, "play a recorded raw CAN log back onto a bus"),
         ("dashboard", _cmd_dashboard, "serve the coach's live web dashboard over a shore store"),
+        ("export", _cmd_export, "export a sealed shore session (rowingdata CSV, NK LiNK CSV, FIT, Parquet)"),
+        ("report", _cmd_report, "write a self-contained HTML report of a sealed shore session"),
+        ("store", _cmd_store, "the shore store: import, seal, sessions, query, publish to PostgreSQL"),
     ):
         p = sub.add_parser(name, help=text, add_help=False)
         p.add_argument("rest", nargs=argparse.REMAINDER)
@@ -159,9 +162,22 @@ def _cmd_dashboard(args: argparse.Namespace) -> int:
     return _module_main("shore.dashboard", list(args.rest))
 
 
+def _cmd_export(args: argparse.Namespace) -> int:
+    return _module_main("shore.export", list(args.rest))
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    return _module_main("shore.report", list(args.rest))
+
+
+def _cmd_store(args: argparse.Namespace) -> int:
+    return _module_main("shore.storecli", list(args.rest))
+
+
 PASS_THROUGH: dict[str, Callable[[argparse.Namespace], int]] = {
     "sim": _cmd_sim, "gateway": _cmd_gateway, "shore": _cmd_shore, "calibrate": _cmd_calibrate, "bench": _cmd_bench,
     "squad": _cmd_squad, "sessions": _cmd_sessions, "replay": _cmd_replay, "dashboard": _cmd_dashboard,
+    "export": _cmd_export, "report": _cmd_report, "store": _cmd_store,
 }
 
 
