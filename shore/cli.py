@@ -11,7 +11,19 @@ from pathlib import Path
 import zenoh
 
 from protocol.zenoh_link import peer_config
+from shore.store import StoreError, read_catalog, seal
 from shore.subscriber import ShoreSubscriber
+
+
+def parse_crew(items: list[str]) -> dict[int, str]:
+    """``["1=anna", "2=emma"]`` -> {1: "anna", 2: "emma"}."""
+    out: dict[int, str] = {}
+    for item in items:
+        seat, sep, rower = item.partition("=")
+        if not sep or not seat.strip().isdigit() or not rower.strip():
+            raise ValueError(f"--crew {item!r}: give SEAT=ROWER, e.g. 1=anna")
+        out[int(seat)] = rower.strip()
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -27,7 +39,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--squad", type=Path, default=None,
                         help="squad directory (orac squad init): connect with TLS and the identity --id")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
+    parser.add_argument("--crew", action="append", default=[], metavar="SEAT=ROWER",
+                        help="who sits where (seat numbered from the bow); repeatable; the start event's crew wins")
+    parser.add_argument("--db", default=None, metavar="postgresql://...",
+                        help="also publish the sealed session (catalog and strokes) to this PostgreSQL database")
+    parser.add_argument("--no-seal", action="store_true",
+                        help="keep the session in the live store (do not seal it into Parquet when complete)")
     args = parser.parse_args(argv)
+    try:
+        crew = parse_crew(args.crew)
+    except ValueError as exc:
+        print(f"orac shore: {exc}", file=sys.stderr)
+        return 2
     connect = args.connect or ["tcp/127.0.0.1:7447"]
     conf = peer_config(listen=args.listen, connect=connect)
     if args.squad is not None:
@@ -49,11 +72,27 @@ def main(argv: list[str] | None = None) -> int:
             args.ready_file.touch()
         summary = sub.run(args.timeout)
     missing = sum(len(v) for v in summary.missing.values())
+    sealed = None
+    if summary.complete and summary.session and not args.no_seal:
+        try:
+            sealed = seal(args.out, summary.session, crew=crew, boat=args.boat)
+            if args.db:
+                from shore.pgstore import PgStore
+
+                pg = PgStore(args.db)
+                try:
+                    pg.publish_session(sealed, read_catalog(args.out, summary.session))
+                finally:
+                    pg.close()
+        except StoreError as exc:
+            print(f"orac shore: {exc}", file=sys.stderr)
+            return 1
     if args.json:
         print(json.dumps({"received": summary.received, "live": summary.live, "fetched": summary.fetched,
                           "missing": missing, "absent_at_boat": sum(summary.absent_at_boat.values()),
                           "ended": summary.ended, "samples_expected": summary.samples_expected,
-                          "history_queries": summary.history_queries, "caught_up_s": summary.caught_up_s}))
+                          "history_queries": summary.history_queries, "caught_up_s": summary.caught_up_s,
+                          "sealed": str(sealed) if sealed else None}))
     else:
         print(f"shore: {sum(summary.received.values())} samples stored in {args.out}, {missing} missing, "
               f"session {'ended' if summary.ended else 'did not end'}")
