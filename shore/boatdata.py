@@ -162,6 +162,7 @@ class BoatStore:
         self.partial_updates = 0  # oar updates that kept the earlier strokes
         self.full_updates = 0  # oar updates that segmented the whole session again
         self.version = 0  # counts changes: the API's live updates say when to fetch again
+        self.last_rx: float | None = None  # time.monotonic() when samples last arrived
 
     @property
     def rate_hz(self) -> float:
@@ -193,6 +194,7 @@ class BoatStore:
         if low is not None:
             self._mark(low - 1)
             self.version += 1
+            self.last_rx = time.monotonic()
 
     def event(self, ev: dict[str, Any]) -> None:
         """Take a session event (start / end); call with the lock held."""
@@ -373,6 +375,25 @@ class BoatStore:
                 "newest_seq": self.length(), "sample_rate_hz": self.rate_hz, "samples_expected": c["samples_expected"],
                 "stored": c["stored"], "expected": c["expected"], "fraction": c["fraction"],
                 "malformed_lines": c["malformed_lines"], "ended": self.ended, "version": self.version}
+
+    def squad_json(self, now: float, live_s: float = 3.0) -> dict[str, Any]:
+        """One boat's tile in the squad view: its last complete stroke (stroke seat's oar), completeness, link."""
+        ref = self.reference()
+        last = next((s for s in reversed(self.oars[ref].strokes) if s.complete), None) if ref in self.oars else None
+        if self.sealed or self.ended:
+            link = "ended"
+        elif self.last_rx is not None and now - self.last_rx <= live_s:
+            link = "live"
+        else:
+            link = "silent"
+        c = self.completeness()
+        return {"boat": self.name, "session": self.session, "link": link, "sealed": self.sealed,
+                "seconds_since_data": None if self.last_rx is None else now - self.last_rx,
+                "rate_spm": last.rate_spm if last else None, "split_500m_s": last.split_500m_s if last else None,
+                "power_w": last.power_w if last else None, "boat_speed_m_s": last.boat_speed_m_s if last else None,
+                "strokes": len(self.oars[ref].strokes) if ref in self.oars else 0, "oars": len(self.oar_numbers()),
+                "fraction": c["fraction"], "stored": c["stored"], "expected": c["expected"],
+                "newest_seq": self.length(), "time_s": self.length() / self.rate_hz, "version": self.version}
 
     def strokes_json(self, last: int | None) -> dict[str, Any]:
         ref = self.reference()
