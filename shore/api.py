@@ -191,6 +191,9 @@ class _Handler(BaseHTTPRequestHandler):
             if path.startswith("/api/"):
                 self._json(200, route(self.dashboard, path, parse_qs(url.query)))
                 return
+            if path == "/favicon.ico":  # browsers ask for it whatever the page says: no icon, and no 404
+                self._send(204, b"", "image/x-icon")
+                return
             if path.startswith("/report/"):
                 self._report(path)
                 return

@@ -339,6 +339,7 @@ class BoatStore:
         with lock:
             self.computed_length = n
             self.stroke_seconds += time.perf_counter() - started
+            self.version += 1  # the strokes changed: the page fetches them
 
     def _strokes(self, t: FloatArray, sweep: FloatArray, force: FloatArray, vel: FloatArray | None,
                  start: int, extra: dict[str, FloatArray] | None = None) -> list[Stroke]:

@@ -139,6 +139,7 @@ def build(session_path: Path) -> str:
     crew = {c["seat"]: c["rower"] for c in cat["crew"]}
     parts = [f"<!doctype html><html lang='en'><head><meta charset='utf-8'><title>ORAC report {_e(boat)} "
              f"{_e(session)}</title><meta name='viewport' content='width=device-width, initial-scale=1'>"
+             "<link rel='icon' href='data:,'>"
              f"<style>{CSS}</style></head><body>",
              f"<h1>{_e(boat)} &middot; {_e(session)}</h1>",
              f"<div class='muted'>{started:%Y-%m-%d %H:%M} UTC &middot; {_num(info.get('duration_s'), 0)} s at "

@@ -68,7 +68,7 @@ function squadLayout() {
     <div class="tiles" id="tiles"></div></section>`;
 }
 async function squadRefresh() {
-  const s = await getJSON("/api/squad");
+  const [s] = await Promise.all([getJSON("/api/squad"), fillBoats()]);
   $("tiles").innerHTML = s.boats.map((b) => `
     <a class="tile" href="#/boat/${encodeURIComponent(b.boat)}" data-testid="tile" data-boat="${esc(b.boat)}">
       <h3><span>${esc(b.boat)}</span><span class="link ${b.link}" data-testid="link">${b.link}</span></h3>

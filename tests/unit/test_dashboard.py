@@ -1,4 +1,5 @@
-"""The shore dashboard (shore/dashboard.py): a live HTTP server over a store in the subscriber's format."""
+"""The shore dashboard (shore/dashboard.py, shore/api.py): a live HTTP server over the shore store (shore/store.py)
+as the subscriber writes it."""
 
 from __future__ import annotations
 
@@ -18,6 +19,8 @@ import pytest
 from orac import cli
 from shore import dashboard as dash
 from shore import strokes as st
+from shore.api import make_server
+from shore.store import LiveStore
 from sim import output, scenario
 
 LAG = 2  # the motion stream's record seq describes SYNC seq - LAG (gateway/fusion.py), as with a seat smoother
@@ -31,8 +34,8 @@ def truth(tmp_path_factory: pytest.TempPathFactory) -> dict[str, np.ndarray]:
     return cols
 
 
-def rows(truth: dict[str, np.ndarray], node: str, seqs: range) -> list[str]:
-    """Stored lines of ``node`` for ``seqs`` in the subscriber's format (the gateway's sample payload)."""
+def rows(truth: dict[str, np.ndarray], node: str, seqs: range) -> list[dict[str, Any]]:
+    """Payloads of ``node`` for ``seqs`` as the subscriber stores them (the gateway's sample payload)."""
     out = []
     for seq in seqs:
         i = seq - 1
@@ -56,7 +59,7 @@ def rows(truth: dict[str, np.ndarray], node: str, seqs: range) -> list[str]:
             raise ValueError(node)
         payload = {"seq": seq, "sync_counter": i % 240 + 1, "t": 1.7e9 + i / 100, "valid": True, "missing": [],
                    "values": values, "session": "session-1"}
-        out.append(json.dumps(payload, separators=(",", ":")))
+        out.append(payload)
     return out
 
 
@@ -64,16 +67,21 @@ NODES = ("oarangle1", "oarlock1", "oarangle2", "oarlock2", "motion")
 
 
 def write_store(directory: Path, truth: dict[str, np.ndarray], seqs: range, mode: str = "w",
-                nodes: tuple[str, ...] = NODES) -> None:
+                nodes: tuple[str, ...] = NODES, boat: str | None = None) -> None:
+    """Store samples as the subscriber does (shore/store.py LiveStore); the boat id defaults to the folder's
+    name."""
     directory.mkdir(parents=True, exist_ok=True)
     if mode == "w":
         start = {"event": "start", "session": "session-1", "nodes": list(nodes), "samples_expected": 1200,
                  "sample_rate_hz": 100.0}
         (directory / "session-events.jsonl").write_text(json.dumps(start) + "\n")
-    for node in nodes:
-        with (directory / f"{node}.jsonl").open(mode) as fh:
-            for line in rows(truth, node, seqs):
-                fh.write(line + "\n")
+    live = LiveStore(directory, boat or directory.name)
+    try:
+        for node in nodes:
+            for payload in rows(truth, node, seqs):
+                live.append(node, payload)
+    finally:
+        live.close()
 
 
 def get(url: str) -> tuple[int, Any]:
@@ -90,7 +98,7 @@ def serving(store: Path, **kw: Any) -> Iterator[tuple[str, dash.Dashboard]]:
     d = dash.Dashboard(store, poll_s=0.05, **kw)
     d.start()
     wait_for(lambda: d.passes >= 1 or d.error is not None)  # the first pass has read what the store holds
-    server = dash.make_server(d, "127.0.0.1", 0)
+    server = make_server(d, "127.0.0.1", 0)
     thread = threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True)
     thread.start()
     try:
@@ -115,12 +123,15 @@ def newest_is(url: str, seq: int) -> Callable[[], bool]:
 
 
 def test_endpoints(tmp_path: Path, truth: dict[str, np.ndarray]) -> None:
-    store = tmp_path / "nzl-m1x"
-    write_store(store, truth, range(1, 1201))
+    store = tmp_path / "shore"  # the folder is not the boat: its store says which boat it is
+    write_store(store, truth, range(1, 1201), boat="nzl-m1x")
     with serving(store) as (base, _d):
         wait_for(lambda: get(f"{base}/api/boats")[1]["reader_passes"] >= 2)
         status, page = get(f"{base}/")
-        assert status == 200 and b"<canvas" in page and b"/api/" in page
+        assert status == 200 and b"/app.js" in page and b"uPlot" in page
+        for asset in ("/app.js", "/style.css", "/vendor/uPlot.iife.min.js", "/vendor/uPlot.min.css"):
+            assert get(base + asset)[0] == 200, asset
+        assert get(f"{base}/../pyproject.toml")[0] == 404 and get(f"{base}/nothing.js")[0] == 404
         status, boats = get(f"{base}/api/boats")
         assert status == 200 and [b["boat"] for b in boats["boats"]] == ["nzl-m1x"]
         b = boats["boats"][0]
@@ -180,16 +191,13 @@ def test_live_store(tmp_path: Path, truth: dict[str, np.ndarray]) -> None:
     with serving(store) as (base, d):
         wait_for(lambda: get(f"{base}/api/boat/latest")[1]["newest_seq"] == 300)
         assert get(f"{base}/api/boat/strokes")[1]["oars"]["oar1"]["count"] == 0  # the first catch is at 1.08 s
-        # a writer caught mid-line: the partial line is neither read nor reported malformed
-        line = rows(truth, "oarlock1", range(301, 302))[0]
-        with (store / "oarlock1.jsonl").open("a") as fh:
-            fh.write(line[:20])
+        # rows of a transaction the writer has not committed are not seen (a crash would lose them, not tear them)
+        live = LiveStore(store, "boat", commit_interval_s=3600)
+        live.append("oarlock1", rows(truth, "oarlock1", range(301, 302))[0])
         passes = d.passes
-        wait_for(lambda: d.passes >= passes + 2)  # the reader has seen the partial line
-        _, latest = get(f"{base}/api/boat/latest")
-        assert latest["nodes"]["oarlock1"]["seq"] == 300 and latest["completeness"]["malformed_lines"] == 0
-        with (store / "oarlock1.jsonl").open("a") as fh:
-            fh.write(line[20:] + "\n")
+        wait_for(lambda: d.passes >= passes + 2)
+        assert get(f"{base}/api/boat/latest")[1]["nodes"]["oarlock1"]["seq"] == 300
+        live.close()
         wait_for(lambda: get(f"{base}/api/boat/latest")[1]["nodes"]["oarlock1"]["seq"] == 301)
         done = {node: 300 for node in NODES}
         done["oarlock1"] = 301
@@ -210,13 +218,13 @@ def test_live_store(tmp_path: Path, truth: dict[str, np.ndarray]) -> None:
 
 
 def test_backfilled_gap_completes_a_stroke(tmp_path: Path, truth: dict[str, np.ndarray]) -> None:
-    """History fetched after a radio gap lands at the end of the files, out of order: the stroke it completes
-    is recomputed."""
+    """History fetched after a radio gap arrives after the newer samples: the stroke it completes is
+    recomputed."""
     store = tmp_path / "boat"
-    write_store(store, truth, range(1, 1201))
-    lines = (store / "oarangle1.jsonl").read_text().splitlines()
     gap = range(350, 400)  # inside the second stroke's drive (catch at 2.95 s)
-    (store / "oarangle1.jsonl").write_text("\n".join(ln for k, ln in enumerate(lines, 1) if k not in gap) + "\n")
+    write_store(store, truth, range(1, 1201), nodes=tuple(n for n in NODES if n != "oarangle1"))
+    write_store(store, truth, range(1, 350), mode="a", nodes=("oarangle1",))
+    write_store(store, truth, range(400, 1201), mode="a", nodes=("oarangle1",))
     with serving(store) as (base, _d):
         wait_for(lambda: get(f"{base}/api/boat/strokes")[1]["samples_used"] == 1200)
         _, s = get(f"{base}/api/boat/strokes")
@@ -224,12 +232,11 @@ def test_backfilled_gap_completes_a_stroke(tmp_path: Path, truth: dict[str, np.n
         assert len(flagged) == 1 and "angle_gap" in flagged[0]["flags"] and flagged[0]["work_j"] is None
         _, latest = get(f"{base}/api/boat/latest")
         assert latest["completeness"]["nodes"]["oarangle1"]["missing"] == len(gap)
-        with (store / "oarangle1.jsonl").open("a") as fh:
-            fh.write("\n".join(rows(truth, "oarangle1", gap)) + "\n")
+        write_store(store, truth, gap, mode="a", nodes=("oarangle1",))
         wait_for(lambda: all(x["complete"] for x in get(f"{base}/api/boat/strokes")[1]["oars"]["oar1"]["strokes"]))
         _, latest = get(f"{base}/api/boat/latest")
         assert latest["completeness"]["nodes"]["oarangle1"]["missing"] == 0
-        assert latest["nodes"]["oarangle1"]["seq"] == 1200  # the newest is still the newest, not the last line
+        assert latest["nodes"]["oarangle1"]["seq"] == 1200  # the newest is still the newest, not the last row
 
 
 def test_many_boats(tmp_path: Path, truth: dict[str, np.ndarray]) -> None:
@@ -245,23 +252,23 @@ def test_many_boats(tmp_path: Path, truth: dict[str, np.ndarray]) -> None:
         assert get(f"{base}/api/boat-c/latest")[1]["newest_seq"] == 50
 
 
-def test_malformed_lines_are_reported_not_fatal(tmp_path: Path, truth: dict[str, np.ndarray]) -> None:
+def test_bad_rows_are_reported_not_fatal(tmp_path: Path, truth: dict[str, np.ndarray]) -> None:
     store = tmp_path / "boat"
     write_store(store, truth, range(1, 101))
-    with (store / "oarlock1.jsonl").open("a") as fh:
-        fh.write("this is not json\n")
-        fh.write('{"seq": "seven", "values": {}}\n')
-        fh.write('[1, 2]\n')
-        fh.write(rows(truth, "oarlock1", range(101, 102))[0] + "\n")
+    live = LiveStore(store, "boat")
+    bad = rows(truth, "oarlock1", range(101, 102))[0]
+    live.append("oarlock1", {**bad, "seq": 0})
+    live.append("oarlock1", {**bad, "seq": 10**9})
+    live.append("oarlock1", bad)
+    live.close()
     with serving(store) as (base, _d):
         wait_for(lambda: get(f"{base}/api/boat/latest")[1]["nodes"]["oarlock1"]["seq"] == 101)
         _, latest = get(f"{base}/api/boat/latest")
         node = latest["completeness"]["nodes"]["oarlock1"]
-        assert node["malformed"] == 3 and node["stored"] == 101
-        assert node["malformed_examples"][0].startswith("oarlock1.jsonl:101: not JSON")
-        assert "oarlock1.jsonl:102: seq 'seven'" in node["malformed_examples"][1]
-        assert latest["completeness"]["malformed_lines"] == 3
-        assert get(f"{base}/api/boats")[1]["boats"][0]["malformed_lines"] == 3
+        assert node["malformed"] == 2 and node["stored"] == 101
+        assert latest["completeness"]["errors"][0] == "oarlock1: seq 0 is not a sequence number 1..100000000"
+        assert latest["completeness"]["malformed_lines"] == 2
+        assert get(f"{base}/api/boats")[1]["boats"][0]["malformed_lines"] == 2
 
 
 def test_reader_failure_is_a_500(tmp_path: Path, truth: dict[str, np.ndarray], monkeypatch: pytest.MonkeyPatch,
@@ -312,11 +319,12 @@ def test_stroke_table_has_the_rowers_catch_factor_and_foot_force(
     write_store(store, truth, range(1, 1201))
     for node, key, col in (("seat1", "velocity", "seat1_velocity_m_s"),
                            ("stretcher1", "normal_force", "stretcher1_normal_force_n")):  # fmt: skip
-        with (store / f"{node}.jsonl").open("w") as fh:
-            for i in range(1200):
-                payload = {"seq": i + 1, "sync_counter": i % 240 + 1, "t": 1.7e9 + i / 100, "valid": True,
-                           "missing": [], "values": {"status": 0, key: float(truth[col][i])}, "session": "session-1"}
-                fh.write(json.dumps(payload) + "\n")
+        live = LiveStore(store, "boat")
+        for i in range(1200):
+            payload = {"seq": i + 1, "sync_counter": i % 240 + 1, "t": 1.7e9 + i / 100, "valid": True,
+                       "missing": [], "values": {"status": 0, key: float(truth[col][i])}, "session": "session-1"}
+            live.append(node, payload)
+        live.close()
     with serving(store) as (base, _d):
         wait_for(lambda: get(f"{base}/api/boat/strokes")[1]["samples_used"] == 1200)
         _, s = get(f"{base}/api/boat/strokes")

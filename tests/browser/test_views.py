@@ -1,0 +1,225 @@
+"""The dashboard in a real browser: Playwright for Python driving Debian's chromium (never ``playwright install``,
+which cannot download here). Each view loads with no console error and no failed request; a live session's
+numbers update as samples arrive (pushed by server-sent events, no reload); after a radio gap the fetched
+history completes the strokes; the squad view shows several boats at once. Screenshots go to the test's
+output directory (pytest's tmp_path, printed)."""
+
+from __future__ import annotations
+
+import shutil
+import threading
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+import pytest
+from playwright.sync_api import Browser, ConsoleMessage, Page, Request, Response, sync_playwright
+
+from shore import dashboard as dash
+from shore.api import make_server
+from shore.store import LiveReader, LiveStore
+from shore.synthetic import make_boat
+
+CHROMIUM = "/usr/bin/chromium"
+ARGS = ["--no-sandbox", "--disable-background-networking", "--disable-component-update", "--disable-sync",
+        "--no-first-run", "--disable-gpu"]  # fmt: skip
+T0 = 1.797e9
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Browser]:
+    if shutil.which(CHROMIUM) is None:
+        pytest.fail(f"{CHROMIUM} is missing: `make deps` installs Debian's chromium")
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        yield b
+        b.close()
+
+
+@contextmanager
+def serving(store: Path) -> Iterator[str]:
+    d = dash.Dashboard(store, poll_s=0.1)
+    d.start()
+    server = make_server(d, "127.0.0.1", 0)
+    thread = threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}"
+    finally:
+        d.stop()
+        server.shutdown()
+        server.server_close()
+        thread.join(timeout=5)
+
+
+class Watch:
+    """Everything that went wrong on a page: console errors, page errors, failed requests, HTTP errors."""
+
+    def __init__(self, page: Page) -> None:
+        self.problems: list[str] = []
+        page.on("console", self._console)
+        page.on("pageerror", lambda e: self.problems.append(f"page error: {e}"))
+        page.on("requestfailed", self._failed)
+        page.on("response", self._response)
+
+    def _console(self, m: ConsoleMessage) -> None:
+        if m.type in ("error", "warning"):
+            self.problems.append(f"console {m.type}: {m.text}")
+
+    def _failed(self, r: Request) -> None:
+        if r.url.endswith("/api/events") and "ERR_ABORTED" in str(r.failure):
+            return  # the event stream, cut when the page leaves: not a failure
+        self.problems.append(f"request failed: {r.url} {r.failure}")
+
+    def _response(self, r: Response) -> None:
+        if r.status >= 400:
+            self.problems.append(f"HTTP {r.status}: {r.url}")
+
+
+def until(check: Callable[[], bool], timeout_s: float = 20.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not check():
+        if time.monotonic() > deadline:
+            raise AssertionError("condition not met within the timeout")
+        time.sleep(0.1)
+
+
+def shoot(page: Page, out: Path, name: str) -> None:
+    page.screenshot(path=str(out / f"{name}.png"), full_page=True)
+
+
+@pytest.fixture(scope="module")
+def squad(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("squad")
+    make_boat(root / "a", "nzl-w1x", seconds=12, seed=3, crew={1: "emma"}, start_utc=T0)
+    make_boat(root / "a", "nzl-w1x", seconds=12, seed=4, crew={1: "emma"}, session="session-2", start_utc=T0 + 86400)
+    make_boat(root / "b", "nzl-w2x", boat_type="2x", seconds=12, seed=5, crew={1: "anna", 2: "emma"},
+              start_utc=T0 + 3600, rate_spm=32)
+    make_boat(root / "c", "nzl-m4x", boat_type="4x", seconds=12, seed=6,
+              crew={1: "tom", 2: "sam", 3: "ben", 4: "joe"}, start_utc=T0 + 7200, rate_spm=34)
+    return root
+
+
+def test_every_view_of_a_squad(browser: Browser, squad: Path, tmp_path: Path) -> None:
+    with serving(squad) as base:
+        page = browser.new_page(viewport={"width": 1024, "height": 768})  # a tablet in landscape
+        page.set_default_timeout(60_000)  # the machine is shared: generous, this is not a timing test
+        watch = Watch(page)
+        page.goto(base + "/#/squad")
+        page.wait_for_function("document.querySelectorAll('[data-testid=tile]').length === 3")
+        tiles = page.locator("[data-testid=tile]")
+        assert [tiles.nth(i).get_attribute("data-boat") for i in range(3)] == ["nzl-m4x", "nzl-w1x", "nzl-w2x"]
+        assert page.locator("[data-testid=rate]").first.inner_text() != "-"
+        assert page.locator("#boat option").all_inner_texts() == ["nzl-m4x", "nzl-w1x", "nzl-w2x"]  # ids, no folder
+        shoot(page, tmp_path, "squad")
+        for boat in ("nzl-m4x", "nzl-w1x", "nzl-w2x"):
+            page.goto(f"{base}/#/boat/{boat}")
+            page.wait_for_selector("#fa .uplot")
+            page.wait_for_selector("#strokes tr:nth-child(3)")
+            assert page.locator("#boat-title").inner_text().startswith(boat)
+            shoot(page, tmp_path, f"boat-{boat}")
+        page.goto(f"{base}/#/boat/nzl-w1x?session=session-1")
+        page.wait_for_function("document.getElementById('boat-title').textContent.endsWith('session-1')")
+        page.goto(base + "/#/rowers/emma")
+        page.wait_for_selector("#slip .uplot")
+        assert page.locator("#history tr").count() == 1 + 3  # emma: the single twice and the double once
+        shoot(page, tmp_path, "rower")
+        page.goto(base + "/#/sessions")
+        page.wait_for_selector("[data-testid=session-row]")
+        assert page.locator("[data-testid=session-row]").count() == 4
+        shoot(page, tmp_path, "sessions")
+        page.locator("[data-testid=session-row] a", has_text="report").first.click()
+        page.wait_for_selector("h2:has-text('Crew comparison')")
+        shoot(page, tmp_path, "report")
+        page.close()
+    print(f"\nscreenshots in {tmp_path}")
+    assert watch.problems == []
+
+
+def _replay(source: Path, target: Path, boat: str, upto: Callable[[], int], skip: range, stop: threading.Event,
+            errors: list[BaseException]) -> None:
+    """Copy a finished store's rows into a live one as the boat would send them: up to seq ``upto()``, rows in
+    ``skip`` held back (a radio gap) until ``upto()`` is past the end."""
+    try:
+        reader = LiveReader(source)
+        rows = {node: [p for _r, p in reader.rows(node)] for node in reader.streams()}
+        reader.close()
+        live = LiveStore(target, boat, commit_interval_s=0.05)
+        sent = {node: 0 for node in rows}
+        while not stop.is_set():
+            limit = upto()
+            for node, payloads in rows.items():
+                while sent[node] < len(payloads) and payloads[sent[node]]["seq"] <= limit:
+                    p = payloads[sent[node]]
+                    if p["seq"] not in skip or limit > 10**6:
+                        live.append(node, p)
+                    sent[node] += 1
+            if limit > 10**6:  # the history fetch: what the gap held back
+                for node, payloads in rows.items():
+                    for p in payloads:
+                        if p["seq"] in skip:
+                            live.append(node, p)
+                live.commit()
+                break
+            live.commit()
+            time.sleep(0.05)
+        live.close()
+    except BaseException as exc:  # the test asserts this list is empty: nothing dies silently
+        errors.append(exc)
+
+
+def test_live_session_updates_and_a_gap_fills(browser: Browser, tmp_path: Path) -> None:
+    source = tmp_path / "finished"
+    make_boat(source, "nzl-w2x", boat_type="2x", seconds=16, seed=7, crew={1: "anna", 2: "emma"}, do_seal=False,
+              start_utc=T0)
+    store = tmp_path / "store" / "shore"
+    store.mkdir(parents=True)
+    shutil.copy(source / "session-events.jsonl", store / "session-events.jsonl")
+    (store / "session-events.jsonl").write_text((source / "session-events.jsonl").read_text().splitlines()[0] + "\n")
+    state = {"upto": 400}
+    stop = threading.Event()
+    errors: list[BaseException] = []
+    gap = range(700, 800)  # the third stroke's drive lost on the radio
+    writer = threading.Thread(target=_replay, args=(source, store, "nzl-w2x", lambda: state["upto"], gap, stop,
+                                                    errors), daemon=True)  # fmt: skip
+    writer.start()
+    try:
+        with serving(store.parent) as base:
+            page = browser.new_page(viewport={"width": 820, "height": 1180})  # a tablet upright
+            page.set_default_timeout(60_000)  # the machine is shared: generous, this is not a timing test
+            watch = Watch(page)
+            page.goto(base + "/#/squad")
+            page.wait_for_selector("[data-boat='nzl-w2x'] [data-testid=link]:has-text('live')")
+            first = int(page.locator("[data-testid=strokes]").inner_text())
+            shoot(page, tmp_path, "live-squad-start")
+            for upto in range(600, 1601, 200):  # samples arrive; the page is told, it is never reloaded
+                state["upto"] = upto
+                page.wait_for_function(f"document.querySelector('[data-testid=tile] .session').textContent"
+                                       f".endsWith('oars \u00b7 {upto // 100} s')", timeout=60_000)  # fmt: skip
+            later = int(page.locator("[data-testid=strokes]").inner_text())
+            assert later > first + 3
+            shoot(page, tmp_path, "live-squad-later")
+            page.goto(base + "/#/boat/nzl-w2x")
+            try:
+                page.wait_for_selector("#strokes td.bad:has-text('angle_gap')")  # the gap leaves a stroke unknown
+            except Exception:
+                shoot(page, tmp_path, "live-boat-gap-failed")
+                print(f"\nfailed: see {tmp_path}")
+                raise
+            shoot(page, tmp_path, "live-boat-gap")
+            state["upto"] = 10**9  # the history fetch after the gap
+            page.wait_for_function("!document.querySelector('#strokes').textContent.includes('angle_gap')",
+                                   timeout=20_000)  # fmt: skip
+            # 15 nodes and the motion stream, every sample
+            page.wait_for_function(f"document.getElementById('complete').textContent.startsWith('{16 * 1600}/"
+                                   f"{16 * 1600} ')", timeout=30_000)  # fmt: skip
+            shoot(page, tmp_path, "live-boat-filled")
+            page.close()
+    finally:
+        stop.set()
+        writer.join(timeout=10)
+    assert errors == []
+    print(f"\nscreenshots in {tmp_path}")
+    assert watch.problems == []
+
