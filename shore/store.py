@@ -189,14 +189,23 @@ class LiveReader:
     def close(self) -> None:
         self._db.close()
 
+    def _all(self, sql: str) -> list[Any]:
+        """Rows of a catalog table; none while the writer has not created it yet (a store being born)."""
+        try:
+            return self._db.execute(sql).fetchall()
+        except sqlite3.OperationalError as exc:
+            if "no such table" in str(exc):
+                return []
+            raise
+
     def meta(self) -> dict[str, str]:
-        return dict(self._db.execute("SELECT key, value FROM meta").fetchall())
+        return dict(self._all("SELECT key, value FROM meta"))
 
     def streams(self) -> dict[str, tuple[str, list[Column]]]:
-        return {n: (t, _columns_from(c)) for n, _k, t, c in self._db.execute("SELECT * FROM streams")}
+        return {n: (t, _columns_from(c)) for n, _k, t, c in self._all("SELECT * FROM streams")}
 
     def sessions(self) -> dict[int, str]:
-        return dict(self._db.execute("SELECT id, session FROM sessions").fetchall())
+        return dict(self._all("SELECT id, session FROM sessions"))
 
     def rows(self, node: str, after_rowid: int = 0, session: str | None = None,
              limit: int = 1 << 62) -> Iterator[tuple[int, dict[str, Any]]]:
