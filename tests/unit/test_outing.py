@@ -3,7 +3,6 @@ finishes, and nothing shore keeps per stream grows with the session."""
 
 from __future__ import annotations
 
-import json
 import socket
 import threading
 import time
@@ -20,7 +19,7 @@ from gateway.publisher import BoatLink, recorded_history
 from gateway.recorder import Recorder, SessionReader
 from protocol.generated import SEAT
 from protocol.zenoh_link import peer_config
-from shore.subscriber import LatencyHistogram, NodeProgress, ShoreSubscriber
+from shore.subscriber import LatencyHistogram, NodeProgress, ShoreSubscriber, load_samples
 
 
 def _sync(counter: int, t: float) -> can.Message:
@@ -176,7 +175,7 @@ def test_shore_catches_up_once_per_range_ignores_its_acks_and_finishes(tmp_path:
         seen |= span
     assert summary.history_queries <= 4, "one query per round for every stream"
     assert finished_s < 5.0, "shore does not wait out its silence timeout after the end"
-    stored = [json.loads(line)["seq"] for line in (tmp_path / "shore" / "seat1.jsonl").read_text().splitlines()]
+    stored = [r["seq"] for r in load_samples(tmp_path / "shore", "seat1")]  # the shore store (shore/store.py)
     assert sorted(stored) == list(range(1, n + 1))
 
 

@@ -40,7 +40,7 @@ def test_report_is_self_contained(tmp_path: Path) -> None:
     assert r.returncode == 0, r.stderr
     p = Collect()
     p.feed(out.read_text())
-    assert p.links == [] and "script" not in p.tags  # nothing to fetch, nothing to run
+    assert all(link.startswith("data:") for link in p.links) and "script" not in p.tags  # nothing to fetch or run
     assert p.headings == ["Crew", "Completeness", "Force curves, averaged over each piece", "Stroke by stroke",
                           "Synchrony", "Crew comparison", "Calibrations in force"]  # fmt: skip
     assert p.tags["svg"] >= 5 and p.tags["polyline"] >= 4 * 4
