@@ -182,3 +182,16 @@ def test_postgresql_answers_the_same(squad: Path) -> None:
             assert pg.query("rowers")[2] == {"rower": "emma", "sessions": 3}
         finally:
             pg.close()
+        # the command line, from another directory: publish again, and ask PostgreSQL and DuckDB alike
+        orac = str(ROOT / ".venv" / "bin" / "orac")
+        r = subprocess.run([orac, "store", "publish", str(squad), "--db", dsn], capture_output=True, text=True,
+                           cwd="/tmp", timeout=120)  # fmt: skip
+        assert r.returncode == 0 and "nzl-m4x/session-1: " in r.stdout, r.stderr
+        answers = []
+        for extra in (["--db", dsn], []):
+            r = subprocess.run([orac, "store", "query", str(squad), "rower_history", "rower=emma", *extra],
+                               capture_output=True, text=True, cwd="/tmp", timeout=120)  # fmt: skip
+            assert r.returncode == 0, r.stderr
+            answers.append([json.loads(line) for line in r.stdout.splitlines()])
+        _same(answers[0], answers[1])
+        assert len(answers[0]) == 3
