@@ -107,15 +107,19 @@ def make_identity(ca_dir: Path, id_dir: Path, name: str, hosts: Sequence[str]) -
 
 
 def init_squad(directory: Path, *, boats: Sequence[str], coaches: Sequence[str], analysts: Sequence[str] = (),
-               router: str = "shore", hosts: Sequence[str] = (), name: str | None = None,
+               router: str | Sequence[str] = "shore", hosts: Sequence[str] = (), name: str | None = None,
                force: bool = False) -> Squad:
-    """Write a new squad into ``directory`` and return it loaded; refuses an existing one unless ``force``."""
+    """Write a new squad into ``directory`` and return it loaded; refuses an existing one unless ``force``.
+
+    ``router`` names the squad's router identity, or several (the hops of a launch, a club and a
+    federation: routers of one squad carry each other's ``orac/**``)."""
     if not boats:
         raise SquadError("a squad needs at least one --boat")
     if not coaches:
         raise SquadError("a squad needs at least one --coach")
     squad_name = name or directory.resolve().name
-    identities = default_identities(boats, coaches, analysts, routers=(router,))
+    routers = (router,) if isinstance(router, str) else tuple(router)
+    identities = default_identities(boats, coaches, analysts, routers=routers)
     if (directory / SQUAD_FILE).exists() or (directory / "ca").exists():
         if not force:
             raise SquadError(f"{directory}: a squad is already there (use --force to replace it)")
@@ -183,7 +187,8 @@ def build_parser() -> argparse.ArgumentParser:
                       help="coach (receives every boat, may command it); repeatable")
     init.add_argument("--analyst", action="append", default=[],
                       help="authenticated identity without rights (edit squad.toml to give some); repeatable")
-    init.add_argument("--router", default="shore", help="name of the shore router identity (default shore)")
+    init.add_argument("--router", action="append", default=[],
+                      help="name of a router identity (default shore); repeatable: launch, club, federation hops")
     init.add_argument("--host", action="append", default=[],
                       help="extra DNS name or IP put in every certificate (the address a listener is reached at)")
     init.add_argument("--name", default=None, help="squad name (default: the directory's name)")
@@ -197,10 +202,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(None if argv is None else list(argv))
     try:
         if args.action == "init":
-            for n in [*args.boat, *args.coach, *args.analyst, args.router]:
+            routers = args.router or ["shore"]
+            for n in [*args.boat, *args.coach, *args.analyst, *routers]:
                 check_name(n)
             init_squad(args.directory, boats=args.boat, coaches=args.coach, analysts=args.analyst,
-                       router=args.router, hosts=args.host, name=args.name, force=args.force)
+                       router=routers, hosts=args.host, name=args.name, force=args.force)
             print(show(args.directory))
             print(f"keep {args.directory / 'ca' / 'ca.key'} offline; give each identity ca/ca.pem, its ids/<name>/ "
                   f"and (listening sides) {USRPWD_FILE} and {SQUAD_FILE}")

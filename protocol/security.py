@@ -31,7 +31,7 @@ from __future__ import annotations
 import json
 import re
 import tomllib
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -312,11 +312,15 @@ def identity_rules(ident: Identity) -> list[dict[str, Any]]:
     return rules
 
 
-def server_acl(squad: Squad) -> dict[str, Any]:
+def server_acl(squad: Squad, upstream: Sequence[str] = ()) -> dict[str, Any]:
     """The ``access_control`` section for a listening side: one subject and policy per identity.
 
     A subject matches a remote only if *both* its certificate CN and its username are the identity's
     name (zenoh ANDs the two lists), so a stolen password without the key, or the reverse, matches nothing.
+    ``upstream`` names the routers this side itself connects to (a launch's router to the club's, the
+    club's to the federation's): on a link this side opened, the far side proves itself by its certificate
+    alone (user/password authenticates only the connecting side), so those routers also match by their
+    certificate's CN.
     """
     rules: list[dict[str, Any]] = []
     subjects: list[dict[str, Any]] = []
@@ -327,8 +331,12 @@ def server_acl(squad: Squad) -> dict[str, Any]:
             continue  # no rights: default deny
         sid = f"subject:{ident.name}"
         subjects.append({"id": sid, "cert_common_names": [ident.name], "usernames": [ident.name]})
+        sids = [sid]
+        if ident.role == "router" and ident.name in upstream:
+            subjects.append({"id": f"{sid}:upstream", "cert_common_names": [ident.name]})
+            sids.append(f"{sid}:upstream")
         rules += rs
-        policies.append({"id": f"policy:{ident.name}", "subjects": [sid], "rules": [r["id"] for r in rs]})
+        policies.append({"id": f"policy:{ident.name}", "subjects": sids, "rules": [r["id"] for r in rs]})
     return {"enabled": True, "default_permission": "deny", "rules": rules, "subjects": subjects,
             "policies": policies}
 
@@ -413,20 +421,26 @@ def _credentials(conf: zenoh.Config, squad: Squad, identity: str) -> None:
     _insert(conf, "scouting/gossip/enabled", False)
 
 
-def apply_server_security(conf: zenoh.Config, squad: Squad, identity: str) -> zenoh.Config:
+def apply_server_security(conf: zenoh.Config, squad: Squad, identity: str,
+                          upstream: Sequence[str] = ()) -> zenoh.Config:
     """Make ``conf`` (whose ``listen/endpoints`` are set) a listening side of ``squad`` as ``identity``.
 
     Listen and connect endpoints become ``tls/``; a remote must present a certificate of the squad's CA
     (mTLS), a user/password from ``usrpwd.txt``, and gets only the rights ``squad.toml`` gives it.
     ``identity`` is a router (the squad topology) or a boat (a coach connecting to the boat directly).
+    ``upstream``: the routers of the squad this router connects to (its ``connect/endpoints``), for hops
+    such as launch -> club -> federation (:func:`server_acl`).
     """
     ident = squad.identity(identity)
+    for name in upstream:
+        if squad.identity(name).role != "router":
+            raise SquadError(f"upstream {name!r} is not a router of the squad")
     if ident.role not in ("router", "boat"):
         raise SquadError(f"{identity!r} is a {ident.role}: only a router or a boat listens")
     _require(squad.usrpwd_file)
     _credentials(conf, squad, identity)
     _insert(conf, "transport/auth/usrpwd/dictionary_file", str(squad.usrpwd_file))
-    _insert(conf, "access_control", server_acl(squad))
+    _insert(conf, "access_control", server_acl(squad, upstream))
     _endpoints(conf, "listen/endpoints")
     _endpoints(conf, "connect/endpoints")
     return conf
