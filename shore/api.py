@@ -81,7 +81,7 @@ def boats(d: Dashboard, _m: dict[str, str], _q: Query) -> dict[str, Any]:
     for _name, feed in sorted(d.boats().items()):
         cur = feed.current()
         assert cur is not None
-        out.append({**cur.summary(), "sessions": list(feed.sessions)})
+        out.append({**cur.summary(), "sessions": feed.names()})
     return {"reader_passes": d.passes, "version": d.version, "problems": d.problems, "boats": out}
 
 

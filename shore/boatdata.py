@@ -466,8 +466,15 @@ class BoatStore:
 # -- one boat directory of the store, read incrementally -------------------------------------------------------
 
 
+MAX_SEALED_LOADED = 3  # sealed sessions of one boat kept in memory (the newest, and the last ones asked for)
+
+
 class BoatFeed:
-    """A boat directory of the shore store: its sealed sessions read once, its live rows as they arrive."""
+    """A boat directory of the shore store: its live rows as they arrive, its sealed sessions when needed.
+
+    Only the newest sealed session is read at once (so a boat without a live session shows its last one);
+    an older one is read when asked for (:meth:`get`), and at most :data:`MAX_SEALED_LOADED` are kept, so a
+    season of sessions never sits in memory."""
 
     def __init__(self, directory: Path, rate_hz: float = DEFAULT_RATE_HZ,
                  moment_arm_m: float = DEFAULT_MOMENT_ARM_M) -> None:
@@ -475,7 +482,10 @@ class BoatFeed:
         self.rate_hz = rate_hz
         self.moment_arm_m = moment_arm_m
         self.boat: str | None = None
-        self.sessions: dict[str, BoatStore] = {}  # in the order they appeared
+        self.sessions: dict[str, BoatStore] = {}  # loaded, in the order they appeared
+        self.pending: dict[str, dict[str, Any]] = {}  # sealed and not loaded: their catalog records
+        self._used: list[str] = []  # sealed sessions loaded, least recently asked for first
+        self._started: dict[str, float] = {}  # sealed sessions' start (UTC s), to keep them in time order
         self._cursor: dict[str, int] = {}
         self._events_offset = 0
         self._sealed_seen: set[str] = set()
@@ -492,6 +502,46 @@ class BoatFeed:
     def current(self) -> BoatStore | None:
         return next(reversed(self.sessions.values()), None)
 
+    def names(self) -> list[str]:
+        """Every session of the boat: sealed ones not loaded, then the loaded ones in order."""
+        return [s for s in self.pending if s not in self.sessions] + list(self.sessions)
+
+    def _load_sealed(self, session: str, cat: dict[str, Any]) -> BoatStore:
+        fresh = BoatStore(self.boat or "", session, self.rate_hz, self.moment_arm_m, self.directory)
+        fresh.sealed = True
+        for ev in cat.get("events", []):
+            fresh.event(ev)
+        for node in cat.get("counts", {}):
+            fresh.add(node, store.read_sealed(self.directory, session, node))
+        fresh.update_strokes(threading.Lock())
+        return fresh
+
+    def get(self, session: str) -> BoatStore | None:
+        """A session, read from its Parquet if it is sealed and not in memory (call with the lock held)."""
+        b = self.sessions.get(session)
+        if b is None and session in self.pending:
+            b = self._load_sealed(session, self.pending.pop(session))
+            # keep the order of appearance: a session read later goes before the live ones
+            live = {k: v for k, v in self.sessions.items() if not v.sealed}
+            sealed = {k: v for k, v in self.sessions.items() if v.sealed}
+            sealed[session] = b
+            order = sorted(sealed, key=lambda k: self._started.get(k, 0.0))
+            self.sessions = {**{k: sealed[k] for k in order}, **live}
+        if b is not None and b.sealed:
+            self._used = [s for s in self._used if s != session] + [session]
+            self._evict()
+        return b
+
+    def _evict(self) -> None:
+        newest = self.current()
+        while len(self._used) > MAX_SEALED_LOADED:
+            old = self._used.pop(0)
+            b = self.sessions.get(old)
+            if b is None or b is newest:
+                continue
+            del self.sessions[old]
+            self.pending[old] = store.read_catalog(self.directory, old)
+
     def read(self, lock: threading.Lock) -> bool:
         """Read what the store gained; True while more is pending."""
         more = False
@@ -499,27 +549,34 @@ class BoatFeed:
             self.boat = self._boat_id()
             if self.boat is None:
                 return False
-        for session in store.sealed_sessions(self.directory):
-            if session in self._sealed_seen:
-                continue
+        new = [s for s in store.sealed_sessions(self.directory) if s not in self._sealed_seen]
+        cats = {s: store.read_catalog(self.directory, s) for s in new}
+        for s in new:
+            self._started[s] = float(cats[s].get("session", {}).get("started_utc") or 0.0)
+        new.sort(key=lambda s: self._started[s])
+        for session in new:
             self._sealed_seen.add(session)
-            cat = store.read_catalog(self.directory, session)
+            cat = cats[session]
             counts: dict[str, int] = cat.get("counts", {})
             with lock:
                 known = self.sessions.get(session)
                 have = {n: s.stored for n, s in known.nodes.items()} if known is not None else {}
             if known is not None and all(have.get(n, 0) >= c for n, c in counts.items()):
-                with lock:
+                with lock:  # sealed under our eyes: what we hold is what was sealed
                     known.sealed = True
+                    self._used.append(session)
                 continue
-            fresh = BoatStore(self.boat, session, self.rate_hz, self.moment_arm_m, self.directory)
-            fresh.sealed = True
-            for ev in cat.get("events", []):
-                fresh.event(ev)
-            for node in counts:
-                fresh.add(node, store.read_sealed(self.directory, session, node))
             with lock:
-                self.sessions[session] = fresh
+                if known is not None:
+                    del self.sessions[known.session]  # partly read before its live rows went: read it whole
+                self.pending[session] = cat
+        if new and not self.sessions and self.pending:  # nothing live: show the newest sealed session
+            newest = next(reversed(self.pending))
+            loaded = self._load_sealed(newest, self.pending[newest])
+            with lock:
+                self.pending.pop(newest, None)
+                self.sessions[newest] = loaded
+                self._used.append(newest)
         self._read_events(lock)
         if self._reader is None and (self.directory / store.LIVE_FILE).exists():
             self._reader = store.LiveReader(self.directory)
@@ -586,6 +643,8 @@ class BoatFeed:
                 if not session:
                     cur = self.current()
                     session = cur.session if cur is not None else ""
+                if session in self._sealed_seen:
+                    continue  # a sealed session's events are in its catalog
                 if session:
                     self._store(session).event(ev)
 
@@ -605,10 +664,10 @@ def load_session(directory: Path, session: str | None = None, rate_hz: float = D
             pass
     finally:
         feed.close()
-    if not feed.sessions:
+    if not feed.names():
         raise store.StoreError(f"{directory} holds no session")
-    b = feed.sessions.get(session) if session else feed.current()
+    b = feed.get(session) if session else feed.current()
     if b is None:
-        raise store.StoreError(f"{directory} holds no session {session!r} (sessions: {', '.join(feed.sessions)})")
+        raise store.StoreError(f"{directory} holds no session {session!r} (sessions: {', '.join(feed.names())})")
     b.update_strokes(lock)
     return b

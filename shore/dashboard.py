@@ -142,9 +142,9 @@ class Dashboard:
         feed = self.boats().get(name)
         if feed is None:
             raise NotFound(f"no boat {name!r} in {self.store} (boats: {', '.join(sorted(self.boats())) or 'none yet'})")
-        b = feed.sessions.get(session) if session else feed.current()
+        b = feed.get(session) if session else feed.current()
         if b is None:
-            raise NotFound(f"boat {name!r} has no session {session!r} (sessions: {', '.join(feed.sessions)})")
+            raise NotFound(f"boat {name!r} has no session {session!r} (sessions: {', '.join(feed.names())})")
         return b
 
     def boat_dir(self, name: str) -> Path:

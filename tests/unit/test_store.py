@@ -195,3 +195,27 @@ def test_postgresql_answers_the_same(squad: Path) -> None:
             answers.append([json.loads(line) for line in r.stdout.splitlines()])
         _same(answers[0], answers[1])
         assert len(answers[0]) == 3
+
+
+def test_a_season_of_sessions_is_not_all_in_memory(tmp_path: Path) -> None:
+    """The dashboard's feed reads only the newest sealed session, an older one when asked, and keeps at most
+    MAX_SEALED_LOADED of them."""
+    import threading
+
+    from shore.boatdata import MAX_SEALED_LOADED, BoatFeed
+
+    boat = tmp_path / "a"
+    n = MAX_SEALED_LOADED + 2
+    for k in range(n):
+        make_boat(boat, "nzl-w1x", seconds=3, seed=20 + k, session=f"s{k}", start_utc=T0 + 86400 * k)
+    feed = BoatFeed(boat)
+    lock = threading.Lock()
+    feed.read(lock)
+    assert list(feed.sessions) == [f"s{n - 1}"] and feed.names() == [f"s{k}" for k in range(n)]
+    for k in range(n - 1):
+        got = feed.get(f"s{k}")
+        assert got is not None and got.session == f"s{k}" and got.length() == 300
+        assert len(feed.sessions) <= MAX_SEALED_LOADED + 1  # the newest stays
+    assert f"s{n - 1}" in feed.sessions and sorted(feed.names()) == [f"s{k}" for k in range(n)]
+    current = feed.current()
+    assert current is not None and current.session == f"s{n - 1}"
