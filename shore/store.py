@@ -105,6 +105,7 @@ class LiveStore:
         self._interval = commit_interval_s
         self._last_commit = time.monotonic()
         self._db.execute("BEGIN")
+        self._dirty = False
         self.rows = 0
 
     @staticmethod
@@ -150,15 +151,21 @@ class LiveStore:
             payload.get("sync_counter"), payload.get("t"), int(bool(payload.get("valid"))),
             json.dumps(missing) if missing else None, json.dumps(extra) if extra else None, *row))
         self.rows += 1
-        now = time.monotonic()
-        if now - self._last_commit >= self._interval:
+        self._dirty = True
+        self.maybe_commit()
+
+    def maybe_commit(self) -> None:
+        """Commit if rows wait and ``commit_interval_s`` has passed (call it when idle too: a link that
+        falls quiet must not leave its last rows unreadable until the next sample)."""
+        if self._dirty and time.monotonic() - self._last_commit >= self._interval:
             self.commit()
-            self._last_commit = now
 
     def commit(self) -> None:
         """Make everything so far durable (and visible to readers)."""
         self._db.execute("COMMIT")
         self._db.execute("BEGIN")
+        self._dirty = False
+        self._last_commit = time.monotonic()
 
     def close(self) -> None:
         self._db.execute("COMMIT")

@@ -375,6 +375,7 @@ class ShoreSubscriber:
                     if self.summary.first_gap_s is not None and self._missing_now() == 0 \
                             and self.summary.caught_up_s is None:
                         self.summary.caught_up_s = time.monotonic() - self.summary.first_gap_s
+                    self._samples.commit()  # what shore acknowledges is durable
                     self.acknowledge()
                     moved = self._progressed()
                 if until_complete and ended and not self._unsettled():
@@ -388,6 +389,7 @@ class ShoreSubscriber:
                     print(f"shore: {got} samples stored, {self._behind()} SYNCs behind the newest",
                           file=sys.stderr, flush=True)
                 if not drained:
+                    self._samples.maybe_commit()  # a quiet link: what came is committed (and readable) anyway
                     time.sleep(0.005)
         except KeyboardInterrupt:
             print("shore: stopped; writing what it holds and what it lacks", file=sys.stderr)

@@ -12,14 +12,22 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import pytest
+import zenoh
 from playwright.sync_api import Browser, ConsoleMessage, Page, Request, Response, sync_playwright
 
+from gateway.assembler import NodeSample, Record
+from gateway.publisher import BoatLink, recorded_history
+from gateway.recorder import Recorder
+from protocol.zenoh_link import peer_config
 from shore import dashboard as dash
 from shore.api import make_server
-from shore.store import LiveReader, LiveStore
+from shore.store import LiveReader
+from shore.subscriber import ShoreSubscriber
 from shore.synthetic import make_boat
+from tests.security.conftest import free_port
 
 CHROMIUM = "/usr/bin/chromium"
 ARGS = ["--no-sandbox", "--disable-background-networking", "--disable-component-update", "--disable-sync",
@@ -137,89 +145,111 @@ def test_every_view_of_a_squad(browser: Browser, squad: Path, tmp_path: Path) ->
     assert watch.problems == []
 
 
-def _replay(source: Path, target: Path, boat: str, upto: Callable[[], int], skip: range, stop: threading.Event,
-            errors: list[BaseException]) -> None:
-    """Copy a finished store's rows into a live one as the boat would send them: up to seq ``upto()``, rows in
-    ``skip`` held back (a radio gap) until ``upto()`` is past the end."""
-    try:
+class Gate:
+    """The boat's record as seen over the radio: while ``closed``, a history query fails (the boat answers
+    with an error, shore asks again later), as when the link is down for queries."""
+
+    def __init__(self, inner: Any) -> None:
+        self.inner = inner
+        self.closed = True
+
+    def __call__(self, session: str, node: str, first: int, last: int) -> Any:
+        if self.closed:
+            raise RuntimeError("no route to the boat's record yet (test gate)")
+        return self.inner(session, node, first, last)
+
+    def recorded_upto(self, session: str) -> int:
+        return int(self.inner.recorded_upto(session))
+
+
+class Boat:
+    """The boat's side of the link, for real: the gateway's recorder (the history shore fetches from) and its
+    Zenoh publisher (gateway/publisher.py), fed a finished synthetic session's samples as records."""
+
+    def __init__(self, z: zenoh.Session, source: Path, directory: Path) -> None:
         reader = LiveReader(source)
-        rows = {node: [p for _r, p in reader.rows(node)] for node in reader.streams()}
+        self.rows = {node: {p["seq"]: p for _r, p in reader.rows(node)} for node in reader.streams()}
         reader.close()
-        live = LiveStore(target, boat, commit_interval_s=0.05)
-        sent = {node: 0 for node in rows}
-        while not stop.is_set():
-            limit = upto()
-            for node, payloads in rows.items():
-                while sent[node] < len(payloads) and payloads[sent[node]]["seq"] <= limit:
-                    p = payloads[sent[node]]
-                    if p["seq"] not in skip or limit > 10**6:
-                        live.append(node, p)
-                    sent[node] += 1
-            if limit > 10**6:  # the history fetch: what the gap held back
-                for node, payloads in rows.items():
-                    for p in payloads:
-                        if p["seq"] in skip:
-                            live.append(node, p)
-                live.commit()
-                break
-            live.commit()
-            time.sleep(0.05)
-        live.close()
-    except BaseException as exc:  # the test asserts this list is empty: nothing dies silently
-        errors.append(exc)
+        self.nodes = sorted(self.rows)
+        self.history = Gate(recorded_history(directory))
+        self.link = BoatLink(z, "nzl-w2x", self.nodes, self.history)
+        self.rec = Recorder(directory / "session-1", "session-1", self.nodes)
+        self.sent = 0
+
+    def send(self, upto: int, gap: range) -> None:
+        """Record every SYNC up to ``upto``; publish those outside ``gap`` (the radio lost those)."""
+        for seq in range(self.sent + 1, upto + 1):
+            first = self.rows[self.nodes[0]][seq]
+            r = Record(seq, first["sync_counter"], first["t"])
+            for node in self.nodes:
+                r.samples[node] = NodeSample(node, dict(self.rows[node][seq]["values"]), {1, 2})
+            items = self.rec.record(r)
+            if seq not in gap:
+                self.link.samples(items)
+        self.sent = upto
+        self.rec.sync()  # durable: the history can answer for it
 
 
 def test_live_session_updates_and_a_gap_fills(browser: Browser, tmp_path: Path) -> None:
+    """The whole shore chain live: the boat records and publishes over Zenoh (loopback), ShoreSubscriber stores
+    into the shore store, the dashboard reads it and pushes to the page. A radio gap, then the session's end:
+    shore fetches the gap from the boat's record and the page shows the stroke completed."""
     source = tmp_path / "finished"
-    make_boat(source, "nzl-w2x", boat_type="2x", seconds=16, seed=7, crew={1: "anna", 2: "emma"}, do_seal=False,
-              start_utc=T0)
+    make_boat(source, "nzl-w2x", boat_type="2x", seconds=16, seed=7, do_seal=False, start_utc=T0)
     store = tmp_path / "store" / "shore"
-    store.mkdir(parents=True)
-    shutil.copy(source / "session-events.jsonl", store / "session-events.jsonl")
-    (store / "session-events.jsonl").write_text((source / "session-events.jsonl").read_text().splitlines()[0] + "\n")
-    state = {"upto": 400}
-    stop = threading.Event()
-    errors: list[BaseException] = []
     gap = range(700, 800)  # the third stroke's drive lost on the radio
-    writer = threading.Thread(target=_replay, args=(source, store, "nzl-w2x", lambda: state["upto"], gap, stop,
-                                                    errors), daemon=True)  # fmt: skip
-    writer.start()
-    try:
-        with serving(store.parent) as base:
-            page = browser.new_page(viewport={"width": 820, "height": 1180})  # a tablet upright
-            page.set_default_timeout(60_000)  # the machine is shared: generous, this is not a timing test
-            watch = Watch(page)
-            page.goto(base + "/#/squad")
-            page.wait_for_selector("[data-boat='nzl-w2x'] [data-testid=link]:has-text('live')")
-            first = int(page.locator("[data-testid=strokes]").inner_text())
-            shoot(page, tmp_path, "live-squad-start")
-            for upto in range(600, 1601, 200):  # samples arrive; the page is told, it is never reloaded
-                state["upto"] = upto
-                page.wait_for_function(f"document.querySelector('[data-testid=tile] .session').textContent"
-                                       f".endsWith('oars \u00b7 {upto // 100} s')", timeout=60_000)  # fmt: skip
-            later = int(page.locator("[data-testid=strokes]").inner_text())
-            assert later > first + 3
-            shoot(page, tmp_path, "live-squad-later")
-            page.goto(base + "/#/boat/nzl-w2x")
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    result: dict[str, Any] = {}
+    with zenoh.open(peer_config(listen=[endpoint])) as zb, zenoh.open(peer_config(connect=[endpoint])) as zs:
+        boat = Boat(zb, source, tmp_path / "boat")
+        shore = ShoreSubscriber(zs, "nzl-w2x", store, fetch_interval_s=0.3, in_flight_margin=5)
+
+        def run_shore() -> None:
             try:
+                result["summary"] = shore.run(timeout_s=120.0, progress=False)
+            except BaseException as exc:  # reported by the test, not lost with the thread
+                result["error"] = exc
+
+        thread = threading.Thread(target=run_shore)
+        thread.start()
+        try:
+            assert boat.link.wait_for_subscribers(20)
+            boat.link.event("start", session="session-1", nodes=boat.nodes, samples_expected=1600,
+                            sample_rate_hz=100.0)  # fmt: skip
+            boat.send(400, gap)
+            with serving(store.parent) as base:
+                page = browser.new_page(viewport={"width": 820, "height": 1180})  # a tablet upright
+                page.set_default_timeout(60_000)  # the machine is shared: generous, this is not a timing test
+                watch = Watch(page)
+                page.goto(base + "/#/squad")
+                page.wait_for_selector("[data-boat='nzl-w2x'] [data-testid=link]:has-text('live')")
+                first = int(page.locator("[data-testid=strokes]").inner_text())
+                shoot(page, tmp_path, "live-squad-start")
+                for upto in range(600, 1601, 200):  # samples arrive; the page is told, it is never reloaded
+                    boat.send(upto, gap)
+                    page.wait_for_function(f"document.querySelector('[data-testid=tile] .session').textContent"
+                                           f".endsWith('oars \\u00b7 {upto // 100} s')")  # fmt: skip
+                later = int(page.locator("[data-testid=strokes]").inner_text())
+                assert later > first + 3
+                shoot(page, tmp_path, "live-squad-later")
+                page.goto(base + "/#/boat/nzl-w2x")
                 page.wait_for_selector("#strokes td.bad:has-text('angle_gap')")  # the gap leaves a stroke unknown
-            except Exception:
-                shoot(page, tmp_path, "live-boat-gap-failed")
-                print(f"\nfailed: see {tmp_path}")
-                raise
-            shoot(page, tmp_path, "live-boat-gap")
-            state["upto"] = 10**9  # the history fetch after the gap
-            page.wait_for_function("!document.querySelector('#strokes').textContent.includes('angle_gap')",
-                                   timeout=20_000)  # fmt: skip
-            # 15 nodes and the motion stream, every sample
-            page.wait_for_function(f"document.getElementById('complete').textContent.startsWith('{16 * 1600}/"
-                                   f"{16 * 1600} ')", timeout=30_000)  # fmt: skip
-            shoot(page, tmp_path, "live-boat-filled")
-            page.close()
-    finally:
-        stop.set()
-        writer.join(timeout=10)
-    assert errors == []
+                shoot(page, tmp_path, "live-boat-gap")
+                boat.history.closed = False  # the record answers again: shore fetches what it lacks
+                boat.link.event("end", syncs_seen=1600)
+                page.wait_for_function("!document.querySelector('#strokes').textContent.includes('angle_gap')")
+                total = len(boat.nodes) * 1600  # 15 nodes and the motion stream, every sample
+                page.wait_for_function(f"document.getElementById('complete').textContent.startsWith('{total}/"
+                                       f"{total} ')")  # fmt: skip
+                shoot(page, tmp_path, "live-boat-filled")
+                page.close()
+        finally:
+            thread.join(timeout=60)
+            boat.rec.close()
+            boat.link.close()
+    assert "error" not in result, result.get("error")
+    summary = result["summary"]
+    assert summary.complete and summary.fetched["oarangle1"] >= len(gap)  # the gap, and any sample late in flight
     print(f"\nscreenshots in {tmp_path}")
     assert watch.problems == []
-
