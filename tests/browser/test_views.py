@@ -21,6 +21,8 @@ from playwright.sync_api import Browser, ConsoleMessage, Page, Request, Response
 from gateway.assembler import NodeSample, Record
 from gateway.publisher import BoatLink, recorded_history
 from gateway.recorder import Recorder
+from protocol.generated import BY_KIND
+from protocol.layout import kind_of
 from protocol.zenoh_link import peer_config
 from shore import dashboard as dash
 from shore.api import make_server
@@ -153,10 +155,15 @@ class Gate:
         self.inner = inner
         self.closed = True
 
-    def __call__(self, session: str, node: str, first: int, last: int) -> Any:
+    def __call__(self, session: str, first: int, last: int) -> list[bytes]:
         if self.closed:
             raise RuntimeError("no route to the boat's record yet (test gate)")
-        return self.inner(session, node, first, last)
+        out: list[bytes] = self.inner(session, first, last)
+        return out
+
+    def schema(self, session: str) -> str | None:
+        text: str | None = self.inner.schema(session)
+        return text
 
     def recorded_upto(self, session: str) -> int:
         return int(self.inner.recorded_upto(session))
@@ -182,10 +189,12 @@ class Boat:
             first = self.rows[self.nodes[0]][seq]
             r = Record(seq, first["sync_counter"], first["t"])
             for node in self.nodes:
-                r.samples[node] = NodeSample(node, dict(self.rows[node][seq]["values"]), {1, 2})
-            items = self.rec.record(r)
+                kind = kind_of(node)
+                pdos = {p.number for p in BY_KIND[kind].tpdos} if kind in BY_KIND else set()
+                r.samples[node] = NodeSample(node, dict(self.rows[node][seq]["values"]), pdos)
+            message = self.rec.record(r)
             if seq not in gap:
-                self.link.samples(items)
+                self.link.publish(message)
         self.sent = upto
         self.rec.sync()  # durable: the history can answer for it
 
@@ -216,7 +225,7 @@ def test_live_session_updates_and_a_gap_fills(browser: Browser, tmp_path: Path) 
         try:
             assert boat.link.wait_for_subscribers(20)
             boat.link.event("start", session="session-1", nodes=boat.nodes, samples_expected=1600,
-                            sample_rate_hz=100.0)  # fmt: skip
+                            sample_rate_hz=100.0, schema=boat.rec.schema.as_dict())  # fmt: skip
             boat.send(400, gap)
             with serving(store.parent) as base:
                 page = browser.new_page(viewport={"width": 820, "height": 1180})  # a tablet upright

@@ -57,13 +57,15 @@ def test_boat_to_shore_over_launch_club_and_federation(tmp_path: Path, sessions:
     thread.start()
     assert link.wait_for_subscribers(20), "the coach's subscription did not reach the boat over three hops"
     rec = Recorder(boat_dir / "s1", "s1", ["seat1"])
-    link.event("start", session="s1", nodes=["seat1"], samples_expected=300, sample_rate_hz=100.0)
+    link.event("start", session="s1", nodes=["seat1"], samples_expected=300, sample_rate_hz=100.0,
+               schema=rec.schema.as_dict())  # fmt: skip
     for seq in range(1, 301):
         r = Record(seq, (seq - 1) % 240 + 1, 1.7e9 + seq / 100)
-        r.samples["seat1"] = NodeSample("seat1", {"position": float(seq) * 0.0001}, {1, 2})
-        items = rec.record(r)
+        r.samples["seat1"] = NodeSample("seat1", {"sync_counter": float((seq - 1) % 240 + 1), "position": seq * 1e-4},
+                                        {1, 2})  # fmt: skip
+        message = rec.record(r)
         if not 100 <= seq < 150:  # a radio cut between the boat and the launch: 100..149 never went out
-            link.samples(items)
+            link.publish(message)
         if seq % 50 == 0:
             rec.sync()
             time.sleep(0.05)
