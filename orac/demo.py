@@ -98,6 +98,7 @@ def _stop(proc: subprocess.Popen[bytes], name: str, timeout_s: float = 5.0) -> i
 # After the session's end, shore fetches what it lacks from the boat's record and stops; given this long
 # it is stopped (SIGTERM: it still writes its summary) and the demo reports what it lacked.
 SHORE_FINISH_S = 60.0
+SHORE_SEAL_S_PER_S = 0.3  # and this long per second of session to seal it into Parquet (measured ~0.1 in UML)
 
 
 def _wait_for_shore(shore: subprocess.Popen[bytes], timeout_s: float) -> dict[str, Any]:
@@ -167,7 +168,7 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
             t0 = time.monotonic()
             summary = gateway.run(manifest.n_samples, recordings / "session-1")
             wall = time.monotonic() - t0
-            shore_result = _wait_for_shore(shore, SHORE_FINISH_S)
+            shore_result = _wait_for_shore(shore, SHORE_FINISH_S + SHORE_SEAL_S_PER_S * args.seconds)
         finally:
             for name, proc in reversed(procs):
                 _stop(proc, name)

@@ -153,7 +153,7 @@ def _follow(path: Path, sink: BinaryIO, done: threading.Event, errors: list[Base
         errors.append(exc)
 
 
-def run_in_uml(argv: Sequence[str], memory_mb: int = 3072) -> int:
+def run_in_uml(argv: Sequence[str], memory_mb: int = 8192) -> int:
     """Boot User-Mode Linux with vcan0, run ``argv`` there and return its exit status."""
     modules = uml_modules_dir()
     if modules is None:

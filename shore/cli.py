@@ -87,6 +87,9 @@ def main(argv: list[str] | None = None) -> int:
         except StoreError as exc:
             print(f"orac shore: {exc}", file=sys.stderr)
             return 1
+        except KeyboardInterrupt:  # stopped while sealing: the live store holds everything; say so, seal later
+            print(f"orac shore: stopped while sealing; the session stays in the live store (orac store seal "
+                  f"{args.out} {summary.session})", file=sys.stderr)
     if args.json:
         print(json.dumps({"received": summary.received, "live": summary.live, "fetched": summary.fetched,
                           "missing": missing, "absent_at_boat": sum(summary.absent_at_boat.values()),
