@@ -53,11 +53,6 @@ def _dumps(obj: Any) -> str:
 CLOSED = 1 << 62  # ``recorded_upto`` of a session whose recording has ended
 
 
-def wire_closed() -> int:
-    """``recorded_upto`` for a history source that cannot say: treat what it answers as all it holds."""
-    return CLOSED
-
-
 class RecordedHistory:
     """History served from recorded sessions under ``sessions_dir`` (``<session>/samples.sqlite``).
 
@@ -203,7 +198,7 @@ class BoatLink:
             body = json.loads(query.payload.to_bytes())
             ranges = [(int(a), int(b)) for a, b in body["ranges"]]
             upto_of = getattr(self._history, "recorded_upto", None)
-            upto = int(upto_of(session)) if callable(upto_of) else wire_closed()
+            upto = int(upto_of(session)) if callable(upto_of) else CLOSED  # it cannot say: all it holds
             key = f"{keys.boat_prefix(self.boat)}/history/sync"
             batch: list[bytes] = []
             for first, last in ranges:

@@ -352,6 +352,7 @@ class Recorder:
         self.raw = RawLog(directory, segment_s=segment_s)
         self._pending: list[bytes] = []
         self._pending_seqs: list[int] = []
+        self._lo, self._hi = 1 << 62, 0  # sequence span of the pending batch
         self._sync_interval_s = sync_interval_s
         self._last_sync = time.monotonic()
         self.records = 0
@@ -372,7 +373,10 @@ class Recorder:
         self.records += 1
         self._pending.append(msg)
         self._pending_seqs.append(rec.sequence)
-        if max(self._pending_seqs) - min(self._pending_seqs) >= BATCH_SPAN // 2:
+        # the batch's span, kept as it grows (not a scan of the batch per SYNC)
+        self._lo = min(self._lo, rec.sequence)
+        self._hi = max(self._hi, rec.sequence)
+        if self._hi - self._lo >= BATCH_SPAN // 2:
             self._flush_batch()
         return msg
 
@@ -380,7 +384,7 @@ class Recorder:
         if not self._pending:
             return
         fixed, tail = _pack_batch(self._pending, self.schema.fixed_size)
-        first, last = min(self._pending_seqs), max(self._pending_seqs)
+        first, last = self._lo, self._hi
         try:
             self._db.execute("INSERT INTO batches VALUES (?, ?, ?, ?, ?)",
                              (first, last, len(self._pending), fixed, tail))
@@ -390,6 +394,7 @@ class Recorder:
             self._written.add(s)
         self._pending.clear()
         self._pending_seqs.clear()
+        self._lo, self._hi = 1 << 62, 0
 
     def event(self, ev: Event) -> None:
         self._db.execute("INSERT INTO events VALUES (?, ?, ?, ?)", (ev.t, ev.kind, ev.node, ev.detail))
