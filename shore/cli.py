@@ -73,9 +73,13 @@ def main(argv: list[str] | None = None) -> int:
         summary = sub.run(args.timeout)
     missing = sum(len(v) for v in summary.missing.values())
     sealed = None
-    if summary.complete and summary.session and not args.no_seal:
+    if summary.settled and summary.session and not args.no_seal:
         try:
             sealed = seal(args.out, summary.session, crew=crew, boat=args.boat)
+            if not summary.complete:
+                absent = max(summary.absent_at_boat.values(), default=0)
+                print(f"orac shore: sealed session {summary.session} without the {absent} SYNCs its boat's record "
+                      f"lacks too (they are absent from the catalog's counts, not lost here)", file=sys.stderr)
             if args.db:
                 from shore.pgstore import PgStore
 

@@ -386,6 +386,7 @@ def _delete_live(directory: Path, session: str) -> None:
         for (table,) in db.execute("SELECT tbl FROM streams").fetchall():
             db.execute(f'DELETE FROM "{table}" WHERE session_id = ?', (row[0],))
         db.execute("COMMIT")
+        db.execute("VACUUM")  # give the sealed session's pages back: the live file holds only what is live
     finally:
         db.close()
 

@@ -155,6 +155,11 @@ class ShoreSummary:
     def complete(self) -> bool:
         return self.ended and all(not m for m in self.missing.values())
 
+    @property
+    def settled(self) -> bool:
+        """Ended, and shore holds everything the boat's record holds: what is missing the boat lacks too."""
+        return self.ended and all(len(m) <= self.absent_at_boat.get(node, 0) for node, m in self.missing.items())
+
 
 def _ranges(seqs: list[int]) -> str:
     if not seqs:

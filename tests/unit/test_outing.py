@@ -197,5 +197,6 @@ def test_shore_settles_what_the_boat_does_not_hold(tmp_path: Path) -> None:
         summary = shore.run(timeout_s=5.0, progress=False)
         link.close()
     assert summary.ended and not summary.complete
+    assert summary.settled, "what the boat lacks too is settled: shore may seal the session"
     assert summary.missing["seat1"] == list(range(51, 61)) and summary.absent_at_boat["seat1"] == 10
     assert len(history.asked) == 1

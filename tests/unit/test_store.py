@@ -101,7 +101,9 @@ def test_seal_round_trip_and_catalog(tmp_path: Path) -> None:
                      do_seal=False, start_utc=T0)
     before = {n: store.load_samples(boat, n) for n in store.stream_names(boat)}
     assert sum(len(v) for v in before.values()) == info["stored"]
+    live_bytes = (boat / store.LIVE_FILE).stat().st_size
     out = store.seal(boat)
+    assert (boat / store.LIVE_FILE).stat().st_size < live_bytes / 4, "the sealed session's pages are given back"
     after = {n: store.load_samples(boat, n) for n in store.stream_names(boat)}
     assert after == before  # sealed Parquet gives every payload back, bit for bit
     assert store.LiveReader(boat).session_of_rows() == []  # and the live rows are gone
