@@ -41,6 +41,13 @@ CAN_MODULES = (
 ENV_KEEP = ("PATH", "HOME", "LANG", "LC_ALL", "TERM", "VIRTUAL_ENV", "PYTHONPATH", "PYTHONUNBUFFERED", "TMPDIR")
 ENV_PREFIXES = ("ORAC_", "RUST_LOG", "ZENOH_")
 SANDBOX_MARK = "ORAC_SANDBOX"  # set inside the guest: "uml"
+# User-Mode Linux maps every guest page a guest process touches into that process's host twin as its own
+# mapping, so a guest process of more than about 250 MB resident passes Linux's default limit of 65,530
+# mappings per process and the guest kills it ("UML ran out of memory on the host side"; this is what
+# killed the 600 s demo's evaluation at 350 MB). The host limit is raised to one mapping per guest page.
+MAX_MAP_COUNT = Path("/proc/sys/vm/max_map_count")
+# Lines of the guest's kernel log worth showing when the command dies by a signal.
+KERNEL_LOG_MARKS = ("ran out of memory", "Out of memory", "oom-kill", "Killed process", "segfault", "BUG")
 
 
 class SandboxError(OracError, RuntimeError):
@@ -99,6 +106,29 @@ def xstate_shim() -> Path:
     return XSTATE_SHIM
 
 
+def ensure_map_count(memory_mb: int) -> str | None:
+    """Raise the host's vm.max_map_count to one mapping per guest page; a warning when it cannot."""
+    need = memory_mb * 256 + 65536
+    try:
+        have = int(MAX_MAP_COUNT.read_text())
+    except (OSError, ValueError):
+        return None  # not Linux's /proc: nothing to do
+    if have >= need:
+        return None
+    try:
+        MAX_MAP_COUNT.write_text(f"{need}\n")
+    except OSError:
+        return (f"vm.max_map_count is {have} and cannot be raised here (not root?): a process inside User-Mode "
+                f"Linux larger than about {have // 256} MB will be killed; run `sysctl -w "
+                f"vm.max_map_count={need}` as root")
+    return None
+
+
+def kernel_log_excerpt(text: str, limit: int = 12) -> list[str]:
+    """The lines of a guest kernel log that say why a process died."""
+    return [line.strip() for line in text.splitlines() if any(m in line for m in KERNEL_LOG_MARKS)][-limit:]
+
+
 def _init_script(work: Path, argv: Sequence[str], modules: Path) -> str:
     env_lines = []
     for key, value in os.environ.items():
@@ -122,7 +152,9 @@ export PATH={shlex.quote(os.environ.get("PATH", ""))}:/usr/sbin:/sbin
 export {SANDBOX_MARK}=uml
 cd {shlex.quote(os.getcwd())} || fail 'cannot enter {os.getcwd()}'
 {cmd} >> {work}/out 2>> {work}/err < /dev/null
-echo $? > {work}/rc.tmp
+rc=$?
+[ $rc -ge 128 ] && dmesg > {work}/dmesg 2>&1
+echo $rc > {work}/rc.tmp
 sync
 mv {work}/rc.tmp {work}/rc
 sync
@@ -161,6 +193,9 @@ def run_in_uml(argv: Sequence[str], memory_mb: int = 8192) -> int:
             "this kernel has no vcan and User-Mode Linux is not installed: "
             "install Debian's user-mode-linux and kmod (make deps does), or run on a kernel with vcan"
         )
+    warning = ensure_map_count(memory_mb)
+    if warning:
+        print(f"orac sandbox: {warning}", file=sys.stderr)
     work = Path(tempfile.mkdtemp(prefix="orac-sandbox-"))
     try:
         init = work / "init"
@@ -210,7 +245,13 @@ def run_in_uml(argv: Sequence[str], memory_mb: int = 8192) -> int:
         if not rc_file.exists():
             tail = log.read_text(errors="replace")[-2000:]
             raise SandboxError(f"User-Mode Linux ended (status {proc.returncode}) before the command did:\n{tail}")
-        return int(rc_file.read_text().strip() or "125")
+        rc = int(rc_file.read_text().strip() or "125")
+        dmesg = work / "dmesg"
+        if rc >= 128 and dmesg.exists():
+            lines = kernel_log_excerpt(dmesg.read_text(errors="replace"))
+            said = ("; the guest's kernel log says:\n  " + "\n  ".join(lines)) if lines else ""
+            print(f"orac sandbox: the command was killed by signal {rc - 128}{said}", file=sys.stderr)
+        return rc
     finally:
         shutil.rmtree(work, ignore_errors=True)
 

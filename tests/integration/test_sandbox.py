@@ -45,3 +45,29 @@ def test_guest_threads_keep_their_own_avx512_registers(tmp_path: Path) -> None:
         pytest.skip(r.stdout.strip())
     assert r.returncode == 0, r.stdout + r.stderr
     assert "0 times" in r.stdout
+
+
+SCATTERED = """
+import mmap
+n = 300 * 256  # 300 MB of 4 KiB pages: more than Linux's default 65,530 mappings if each is its own
+a, b = mmap.mmap(-1, n * 4096), mmap.mmap(-1, n * 4096)
+for i in range(n):  # interleaved, so a's pages are never neighbours in the guest's physical memory
+    a[i * 4096] = 1
+    b[i * 4096] = 1
+b.close()
+print("survived")
+"""
+
+
+def test_a_large_guest_process_is_not_killed_for_host_mappings() -> None:
+    """User-Mode Linux maps each guest page of a process into its host twin separately: with the host's
+    default vm.max_map_count a 300 MB process of scattered pages is killed (the 600 s demo's evaluation was)."""
+    import sys
+
+    from orac import sandbox
+
+    if sandbox.native_vcan():
+        pytest.skip("vcan is native here: no User-Mode Linux")
+    r = subprocess.run([ORAC, "sandbox", "--", sys.executable, "-c", SCATTERED],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and "survived" in r.stdout, r.stdout + r.stderr
