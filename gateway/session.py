@@ -115,6 +115,8 @@ class Gateway:
         self._by_id = {n.node_id: n for n in config.nodes}
         self._by_name = {n.name: n for n in config.nodes}
         self._remote: dict[str, canopen.RemoteNode] = {}
+        # what each node was configured with (read back equal): the session's start event carries it
+        self._calibrations: dict[str, list[dict[str, Any]]] = {}
         # commands from shore arrive on a Zenoh thread; the sample loop carries them out
         self._requests: queue.Queue[tuple[str, dict[str, str]]] = queue.Queue()
         self._taring: dict[str, bool] = {}  # node -> seen the tare running
@@ -165,6 +167,7 @@ class Gateway:
         params: dict[str, float | int] = dict(node_cfg.parameters)
         if any(p.key == "sample_period" for p in tables.parameters):
             params.setdefault("sample_period", round(1e6 / self.config.sample_rate_hz))
+        written: list[dict[str, Any]] = []
         try:
             node.sdo.download(0x1017, 0, self.config.heartbeat_ms.to_bytes(2, "little"))
             for key, value in params.items():
@@ -174,6 +177,8 @@ class Gateway:
                 back = node.sdo.upload(p.index, p.sub)
                 if back != data:
                     raise GatewayError(f"{node_cfg.name}: {key} reads back {back.hex()} after writing {data.hex()}")
+                written.append({"node": node_cfg.name, "parameter": key, "value": float(value), "unit": p.unit})
+            self._calibrations[node_cfg.name] = written
             if node_cfg.tpdo_every:
                 self._thin_tpdos(node, node_cfg)
         except canopen.SdoAbortedError as exc:
@@ -222,7 +227,8 @@ class Gateway:
             if self.link is not None:
                 self.link.event("start", session=session, samples_expected=samples,
                                 nodes=[e.name for e in self.expected], sample_rate_hz=cfg.sample_rate_hz,
-                                schema=Schema(self.stream_specs()).as_dict())
+                                schema=Schema(self.stream_specs()).as_dict(),
+                                calibrations=[c for n in self.expected for c in self._calibrations.get(n.name, [])])
             try:
                 self._sample_loop(source, bus, network, recorder, pipeline, samples, summary, stop_file)
             finally:

@@ -98,3 +98,16 @@ def test_the_offline_evaluation_matches_the_c_nodes(demo: dict[str, Any]) -> Non
                      ("boat_velocity_rms_error_m_s", 0.01)):
         print(f"{key}: C nodes {demo[key]:.4f}, offline {offline[key]:.4f}")
         assert abs(demo[key] - offline[key]) < tol, key
+
+
+def test_the_sealed_session_names_what_each_node_was_configured_with(demo: dict[str, Any]) -> None:
+    """The gateway's start event carries every parameter it wrote and read back, so the catalog has them."""
+    from shore.store import read_catalog
+
+    cat = read_catalog(Path(demo["shore"]), "session-1")
+    by_node: dict[str, dict[str, Any]] = {}
+    for c in cat["calibrations"]:
+        by_node.setdefault(c["node"], {})[c["parameter"]] = c
+    assert set(by_node) >= {"seat1", "oarlock1", "oarangle1", "stretcher1", "boat1"}, sorted(by_node)
+    assert by_node["seat1"]["sample_period"]["value"] == 10000.0  # 100 Hz, in µs
+    assert all(isinstance(c["unit"], str) for c in cat["calibrations"])
