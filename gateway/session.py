@@ -66,7 +66,8 @@ class SessionSummary:
 
 
 def _log(msg: str) -> None:
-    print(f"gateway: {msg}", file=sys.stderr, flush=True)
+    sys.stderr.write(f"gateway: {msg}\n")  # one write: lines of processes sharing stderr never interleave
+    sys.stderr.flush()
 
 
 # Behind the bus by more than this, the gateway says so: the socket queue is filling and will overflow.

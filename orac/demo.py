@@ -39,7 +39,8 @@ def _free_port() -> int:
 
 
 def _log(msg: str) -> None:
-    print(f"demo: {msg}", file=sys.stderr, flush=True)
+    sys.stderr.write(f"demo: {msg}\n")  # one write: lines of processes sharing stderr never interleave
+    sys.stderr.flush()
 
 
 # Frames per second the demo lets one User-Mode Linux CPU carry through the whole chain (nodes,

@@ -391,8 +391,8 @@ class ShoreSubscriber:
                 if progress and now - last_report >= 1.0:
                     last_report = now
                     got = sum(p.stored for p in self.progress.values())
-                    print(f"shore: {got} samples stored, {self._behind()} SYNCs behind the newest",
-                          file=sys.stderr, flush=True)
+                    sys.stderr.write(f"shore: {got} samples stored, {self._behind()} SYNCs behind the newest\n")
+                    sys.stderr.flush()  # one write: never interleaved with the gateway's lines on a shared stderr
                 if not drained:
                     self._samples.maybe_commit()  # a quiet link: what came is committed (and readable) anyway
                     time.sleep(0.005)
