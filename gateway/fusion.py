@@ -135,7 +135,11 @@ class MotionSettings:
     impeller_slip_density: float = 5.0e-2
     accel_noise_m2_s4: float = 1.0e-3  # R2: 0.02 m/s^2 sensor noise plus the hull's pitch (g sin)
     gps_speed_noise_m2_s2: float = 0.05**2  # R3: the receiver's Doppler speed noise
-    initial_bias_sd: float = 0.01  # m/s^2: after the rest calibration of the tilt (orac calibrate boat)
+    # m/s^2: what the rest calibration of the tilt (orac calibrate boat) cannot see: the boat trims
+    # differently at the dock than under way (crew position, squat; ~0.2 deg, g sin 0.2 deg = 0.034 m/s^2).
+    # The bias state learns it against the impeller within ~5 s (tests/motion/test_boat_fusion.py); with
+    # 0.01 it was held near the rest value and a 0.04 m/s^2 trim bias integrated to 0.2 m/s (issue 13).
+    initial_bias_sd: float = 0.03
     gps_port: str = ""  # serial device of an NMEA receiver; "" = no GPS
     seat_accelerometer: bool = False  # the bow seat reports absolute_acceleration: use the combined filter
     seat_frequency_rad_s: float = 4.0  # the seat block's shaping filter (as the seat node, seat.toml 0x2100)

@@ -99,9 +99,11 @@ def test_boat_against_truth(session: tuple[Path, dict[str, Any]]) -> None:
     assert r["com_velocity_rms_error_m_s"] <= 0.3
 
 
-@pytest.mark.xfail(strict=True, reason="issue 13 item 4, open: the fusion does not estimate the accelerometer's "
-                   "bias; with the boat's tilt from its own rest recording (not the truth) the accelerometer alone, "
-                   "integrated from the true speed at 5 s, measured 0.0196 m/s against the fusion's 0.0215")
+@pytest.mark.xfail(strict=True, reason="the accelerometer alone is integrated from the TRUE speed at 5 s (its best "
+                   "case, information the fusion does not have); in this level world its bias is ~0.001 m/s^2 and it "
+                   "measured 0.0196 m/s against the fusion's 0.0227 (offline reference, same session), whose speed at "
+                   "5 s rests on impeller pulses with 1 % missed and whose bias prior (0.03 m/s^2) is sized for a "
+                   "boat that trims differently at the dock than under way (issue 13 item 4, docs/field.md)")
 def test_fused_boat_velocity_beats_the_accelerometer_alone(session: tuple[Path, dict[str, Any]]) -> None:
     _, r = session
     assert r["boat_velocity_rms_error_m_s"] < r["boat_velocity_rms_error_accel_only_m_s"]

@@ -61,9 +61,11 @@ def test_impeller_that_stops(faulty: tuple[h.Prepared, list[dict[str, float] | N
     assert any("impeller_reanchored" in _flags(out, k) for k in range(b, b + 150))
     during, after = _error(p, out, a, b), _error(p, out, b + 200, b + 500)
     print(f"\nimpeller stopped 5 s: speed error {during:.3f} m/s during (accelerometer only), {after:.3f} after")
-    # flagged throughout; measured 0.10 and 0.07 m/s (the re-anchored filter settles again over ~5 s,
-    # as at the start): bounds with room, far below the 5 m/s a frozen impeller would imply
-    assert during < 0.15 and after < 0.1
+    # flagged throughout; measured 0.14 and 0.10 m/s (the re-anchored filter settles again over ~5 s,
+    # as at the start; 0.10 and 0.07 with the bias prior of 0.01 m/s^2, which in the typical field let a
+    # dock-to-rowing trim bias integrate to 0.2 m/s): bounds with room, far below the 5 m/s a frozen
+    # impeller would imply
+    assert during < 0.2 and after < 0.15
 
 
 def test_accelerometer_at_a_rail(faulty: tuple[h.Prepared, list[dict[str, float] | None]]) -> None:

@@ -42,12 +42,14 @@ def test_centre_of_mass_velocity_against_truth(rowed: tuple[h.Prepared, list[dic
     stroke_err = h.rms(np.array([m - t for m, t in means]))
     print(f"\ncentre-of-mass velocity RMS error {err:.3f} m/s (the boat's own speed as an estimate: {boat_err:.3f});"
           f" per-stroke mean error {stroke_err:.4f} m/s over {len(means)} strokes")
-    # Stated bounds: measured 0.21 m/s instantaneous against the boat speed's 0.45, and 0.024 m/s per
-    # stroke. The instantaneous bound is what a seat encoder can give: the body's centre of mass moves
+    # Stated bounds: measured 0.21 m/s instantaneous against the boat speed's 0.45, and 0.031 m/s per
+    # stroke (0.024 with the accelerometer-bias prior of 0.01 m/s^2, which suits this world's level boat
+    # but not the typical field's trim, gateway/fusion.py initial_bias_sd).
+    # The instantaneous bound is what a seat encoder can give: the body's centre of mass moves
     # with the trunk and arms, which the seat does not see (0.2 m/s RMS of the rower's relative velocity
     # is uncorrelated with the seat's in the simulator's body model).
     assert err < 0.3 and err < boat_err
-    assert stroke_err < 0.03
+    assert stroke_err < 0.05
 
 
 def test_momentum_effect_boat_speed_trough_at_peak_force(
