@@ -83,3 +83,79 @@ def test_record_round_trips_through_the_csv(bench: dict[str, np.ndarray], tmp_pa
     back = cal.read_record(path)
     for c in ("placement", "turn", *live.COLUMNS):
         np.testing.assert_array_equal(back[c], bench[c])
+
+
+# -- the in-boat mount alignment, recorded live (orac calibrate oarangle --mount --live) -----------------------
+
+MOUNT_SAMPLES = 20
+
+
+@pytest.fixture(scope="module")
+def boat(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """(the bench record, the in-boat mounting record) of oar 1, typical field (hand-drawn marks, trim)."""
+    from sim import field as fx
+
+    out = tmp_path_factory.mktemp("boat")
+    scenario.write_session(out, scenario.simulate("steady", "1x", 1.0, 30.0, 100.0, 5,
+                                                  field=fx.Field.build("typical", [])))  # fmt: skip
+    mount = cal.read_mount_record(out / "calibration" / "oarangle-1-mount.csv")
+    keep = mount["sample"] < MOUNT_SAMPLES
+    return cal.read_record(out / "calibration" / "oarangle-1-12orient.csv"), {k: v[keep] for k, v in mount.items()}
+
+
+def _mount_rows(record: dict[str, np.ndarray], pose: int) -> np.ndarray:
+    sel = record["pose"] == pose + 1
+    return np.column_stack([record[c][sel] for c in live.COLUMNS])
+
+
+def test_live_mount_record_is_the_file_record_and_gives_the_same_alignment(
+    boat: tuple[dict[str, np.ndarray], dict[str, np.ndarray]], tmp_path: Path
+) -> None:
+    bench, mount = boat
+    side = int(mount["side"][0])
+    rows = iter([r for k in range(len(cal.MOUNT_POSES)) for r in _mount_rows(mount, k)])
+    said: list[str] = []
+    record = live.guided_mount_record(lambda: next(rows), MOUNT_SAMPLES, side, None, said.append)
+    assert said[0].startswith("mounting pose 1 of 4: oar at the catch mark (-45 deg), handle level")
+    assert "blade feathered 90 deg" in said[-2]
+    path = tmp_path / "mount.csv"
+    live.save_mount_record(record, path)
+    back = cal.read_mount_record(path)
+    for c in ("side", "sweep_deg", "tilt_deg", "feather_deg", *live.COLUMNS):
+        np.testing.assert_array_equal(back[c], mount[c])
+    params, _ = cal.calibrate(bench)
+    live_params, report = cal.align_mounts(back, params)
+    assert live_params == cal.align_mounts(mount, params)[0]
+    # the residual and what the poses cannot see are reported with the result
+    assert report["residual_worst_deg"] < cal.MOUNT_RESIDUAL_DEG
+    assert "marks" in report["not_observable"] and "trim" in report["not_observable"]
+
+
+def test_live_mount_pose_that_moves_is_recorded_again(
+    boat: tuple[dict[str, np.ndarray], dict[str, np.ndarray]]
+) -> None:
+    _, mount = boat
+    side = int(mount["side"][0])
+    rocked = _mount_rows(mount, 1).copy()
+    rocked[:, live.COLUMNS.index("rig_acc_z")] += np.linspace(-400, 400, MOUNT_SAMPLES).round()  # the boat rocked
+
+    def samples() -> Iterator[np.ndarray]:
+        for k in range(len(cal.MOUNT_POSES)):
+            if k == 1:
+                yield from rocked
+            yield from _mount_rows(mount, k)
+
+    it = samples()
+    prompts: list[str] = []
+    said: list[str] = []
+    record = live.guided_mount_record(lambda: next(it), MOUNT_SAMPLES, side, prompts.append, said.append)
+    assert len(prompts) == 5 and prompts[1] == prompts[2]
+    assert any("mounting pose 2 of 4: the oar or the boat moved (rig_acc" in m for m in said)
+    for c in live.COLUMNS:
+        np.testing.assert_array_equal(record[c], mount[c])
+
+
+def test_mount_live_needs_live_and_a_side(capsys: pytest.CaptureFixture[str]) -> None:
+    assert cal.main(["--mount"]) == 2
+    assert "add --live and --side" in capsys.readouterr().err
+    assert cal.main(["--mount", "--live"]) == 2

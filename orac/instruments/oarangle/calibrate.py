@@ -317,6 +317,10 @@ MOUNT_PLAUSIBLE_DEG = 15.0  # before the fit: enclosure misalignment is ~1 deg, 
 # after the fit: in the typical field (sim.field) marks drawn by hand (0.5 deg each) and the boat's iron (1 uT of 57 uT,
 # ~1 deg of field direction) leave residuals up to ~1.5 deg; a pose that is not as described is >= 5 deg off
 MOUNT_RESIDUAL_DEG = 2.5
+# what the poses cannot show: the marks are the reference, so their own error becomes the zero of the angles
+MOUNT_NOT_OBSERVABLE = ("an error common to the marks (a 0 mark drawn 0.5 deg off the perpendicular is taken as "
+                        "square: the sweep inherits it), and the boat's trim at the dock against its trim under way "
+                        "(the handle held level against a spirit level references gravity, not the hull)")
 MOUNT_MIN_SINGULAR = 0.05  # smallest/largest singular value of the Jacobian: below, the poses leave a rotation free
 CLUSTERS = {"oar": ("oar_mag", "oar_acc"), "rig": ("rig_mag", "rig_acc")}
 
@@ -584,6 +588,7 @@ def align_mounts(
         "residuals_deg": per_pose,
         "loom_mount": c_oar.round(8).tolist(),
         "rigger_mount": c_rig.round(8).tolist(),
+        "not_observable": MOUNT_NOT_OBSERVABLE,
     }
     say(
         f"mounting: loom cluster turned {report['loom_mount_angle_deg']:.2f} deg on the oar "
@@ -596,6 +601,9 @@ def align_mounts(
 
 def _angle_deg_of(r: np.ndarray) -> float:
     return float(np.degrees(np.arccos(np.clip((np.trace(r) - 1) / 2, -1, 1))))
+
+
+MOUNT_LIVE = Path("<record the mounting poses live>")  # --mount without a file
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -612,10 +620,13 @@ def build_parser() -> argparse.ArgumentParser:
     live.add_argument("--save-record", type=Path, default=None, help="keep the raw record as CSV here")
     live.add_argument("--no-write", action="store_true", help="with --live: fit and report, but do not write")
     p.add_argument(
-        "--mount", type=Path, default=None,
+        "--mount", type=Path, nargs="?", default=None, const=MOUNT_LIVE,
         help="in-boat mounting-alignment record (e.g. sim/calibration/oarangle-1-mount.csv): fold the clusters' "
-        "mounting rotations into the calibration",
+        "mounting rotations into the calibration; without a file, with --live, record the mounting poses through "
+        "the node (the bench calibration from RECORD, or read back from the node), fold in, write and store",
     )  # fmt: skip
+    p.add_argument("--side", choices=("port", "starboard"), default=None,
+                   help="with --mount --live: the rigger the oar is in")
     p.add_argument("--swing", type=Path, default=None,
                    help="a compass-swing record (the boat turned through a circle at the dock, oars square): fit "
                         "the boat's hard and soft iron before the mount alignment")
@@ -637,20 +648,35 @@ def main(argv: list[str] | None = None) -> int:
     def say(message: str) -> None:
         print(f"calibrate oarangle: {message}", file=sys.stderr if args.json else sys.stdout, flush=True)
 
-    if (args.record is None) == (not args.live):
+    mount_live = args.mount == MOUNT_LIVE
+    if mount_live and (not args.live or args.side is None):
+        print("calibrate oarangle: error: --mount without a record file records the mounting poses through the "
+              "node: add --live and --side port|starboard", file=sys.stderr)
+        return 2
+    if not mount_live and (args.record is None) == (not args.live):
         print("calibrate oarangle: error: give a record file, or --live to record one through the node",
               file=sys.stderr)
         return 2
     try:
-        if args.live:
+        record: dict[str, np.ndarray] | None = None
+        if args.live and not mount_live:
             from orac.instruments.oarangle.live import run_live
 
             record = run_live(args, say)
             args.write = args.write or not args.no_write
-        else:
+        elif args.record is not None:
             say(f"reading {args.record}: 12 still poses (thesis 4.10.2) of both clusters")
             record = read_record(args.record)
-        params, report = calibrate(record, args.mag_lsb, args.acc_lsb, args.id, say)
+        if record is not None:
+            params, report = calibrate(record, args.mag_lsb, args.acc_lsb, args.id, say)
+        mount_record: dict[str, np.ndarray] | None = None
+        if mount_live:
+            from orac.instruments.oarangle.live import run_live_mount
+
+            mount_record, bench = run_live_mount(args, say, params if record is not None else None)
+            if record is None:
+                params, report = dict(bench), {"bench": "read back from the node (its stored bench calibration)"}
+            args.write = args.write or not args.no_write
         if args.swing is not None:
             from orac.records import read_columns
 
@@ -663,10 +689,11 @@ def main(argv: list[str] | None = None) -> int:
                     f"{r['soft_iron_horizontal_axis_ratio']:.4f}, residual {r['ellipse_residual_ut']:.3f} uT; "
                     f"not observable: {r['not_observable']}")
         if args.mount is not None:
-            say(f"reading {args.mount}: the oar held still in {len(MOUNT_POSES)} known poses, the boat at rest")
-            params, report["mount"] = align_mounts(
-                read_mount_record(args.mount), params, args.mag_lsb, args.acc_lsb, progress=say
-            )
+            if mount_record is None:
+                say(f"reading {args.mount}: the oar held still in {len(MOUNT_POSES)} known poses, the boat at rest")
+                mount_record = read_mount_record(args.mount)
+            params, report["mount"] = align_mounts(mount_record, params, args.mag_lsb, args.acc_lsb, progress=say)
+            say(f"mount alignment: not observable: {report['mount']['not_observable']}")
         if args.out is not None:
             args.out.write_text(json.dumps(params, indent=1) + "\n")
             say(f"wrote the node parameters to {args.out}")

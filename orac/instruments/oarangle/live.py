@@ -197,3 +197,137 @@ def run_live(args: Any, say: Callable[[str], None]) -> dict[str, np.ndarray]:
         save_record(record, args.save_record)
         say(f"kept the raw record in {args.save_record}")
     return record
+
+
+# -- in-boat mount alignment, recorded live --------------------------------------------------------
+
+MOUNT_COLUMNS = ("pose", "side", "sweep_deg", "tilt_deg", "feather_deg", "sample", *COLUMNS)
+
+
+def mount_instructions(side: int, sweep: float, tilt: float, feather: float) -> str:
+    """How to hold the oar for one mounting pose (hardware/README.md, in the boat before each outing)."""
+    where = {-45.0: "at the catch mark (-45 deg)", 0.0: "square at the 0 mark", 45.0: "at the finish mark (+45 deg)"}
+    text = f"oar {where.get(sweep, f'at the {sweep:g} deg mark')}, handle level (spirit level on the loom)"
+    text += ", blade square" if feather == 0 else f", blade feathered {feather:g} deg (flat)"
+    return text + f" ({'port' if side > 0 else 'starboard'} rigger, boat at rest, hands still)"
+
+
+def check_mount_pose(codes: np.ndarray, k: int, acc_lsb: float = ACC_LSB_M_S2) -> str | None:
+    """Why the readings of one mounting pose cannot be used, or None: an axis at full scale or the oar (or
+    boat) moving. Whether the pose is the one described is judged by the fit on all poses
+    (``align_mounts``: each pose's residual), which needs the other poses."""
+    from orac.instruments.oarangle.calibrate import MOUNT_POSES
+
+    label = f"mounting pose {k + 1} of {len(MOUNT_POSES)}"
+    rail = np.any((codes >= CODE_MAX) | (codes <= CODE_MIN), axis=0)
+    if rail.any():
+        bad = [c for c, r in zip(COLUMNS, rail, strict=True) if r]
+        return f"{label}: {', '.join(bad)} at full scale (saturated or disconnected sensor)"
+    for prefix in ("oar_acc", "rig_acc"):
+        j = COLUMNS.index(f"{prefix}_x")
+        spread = float((codes[:, j : j + 3] * acc_lsb).std(axis=0).max())
+        if spread > STILL_ACC_SD_M_S2:
+            return (f"{label}: the oar or the boat moved ({prefix} spread {spread:.3f} m/s^2 > {STILL_ACC_SD_M_S2}); "
+                    "hold it still")  # fmt: skip
+    return None
+
+
+def guided_mount_record(
+    read: Callable[[], np.ndarray],
+    samples: int,
+    side: int,
+    prompt: Callable[[str], None] | None,
+    say: Callable[[str], None],
+    acc_lsb: float = ACC_LSB_M_S2,
+) -> dict[str, np.ndarray]:
+    """The in-boat mounting record (``MOUNT_POSES``), one pose at a time, in the format of
+    ``calibration/oarangle-<o>-mount.csv`` (``read_mount_record``). CalibrationError as ``guided_record``."""
+    from orac.instruments.oarangle.calibrate import MOUNT_POSES
+
+    cols: dict[str, list[np.ndarray]] = {c: [] for c in MOUNT_COLUMNS}
+    for k, (sw, ti, fe) in enumerate(MOUNT_POSES):
+        text = f"mounting pose {k + 1} of {len(MOUNT_POSES)}: {mount_instructions(side, sw, ti, fe)}"
+        for attempt in range(1, ATTEMPTS + 1):
+            if prompt is not None:
+                prompt(f"{text}; hold it and press Enter")
+            else:
+                say(text)
+            codes = np.array([read() for _ in range(samples)])
+            problem = check_mount_pose(codes, k, acc_lsb)
+            if problem is None:
+                break
+            if prompt is None or attempt == ATTEMPTS:
+                raise CalibrationError(problem + ("" if prompt is None else f" ({ATTEMPTS} attempts)"))
+            say(f"{problem}: recording mounting pose {k + 1} again")
+        say(f"mounting pose {k + 1} of {len(MOUNT_POSES)} recorded ({samples} samples, still)")
+        for name, value in (("pose", k + 1), ("side", side), ("sweep_deg", sw), ("tilt_deg", ti), ("feather_deg", fe)):
+            cols[name].append(np.full(samples, value, dtype=float))
+        cols["sample"].append(np.arange(samples, dtype=float))
+        for j, c in enumerate(COLUMNS):
+            cols[c].append(codes[:, j])
+    return {c: np.concatenate(v) for c, v in cols.items()}
+
+
+def save_mount_record(record: dict[str, np.ndarray], path: Path) -> None:
+    """The mounting record as ``read_mount_record`` reads it (and as the simulator writes it)."""
+    data = np.column_stack([record[n] for n in MOUNT_COLUMNS])
+    header = "# oarangle in-boat mounting-alignment record, raw codes, recorded live by orac calibrate\n"
+    path.write_text(header + ",".join(MOUNT_COLUMNS) + "\n"
+                    + "\n".join(",".join(f"{v:.0f}" for v in row) for row in data) + "\n")  # fmt: skip
+
+
+def bench_keys() -> list[str]:
+    """The node parameters of the bench calibration the mount alignment starts from (matrices, offsets)."""
+    from orac.instruments.oarangle.calibrate import TRIADS
+    from protocol.generated import BY_KIND
+
+    prefixes = tuple(key for key, _kind in TRIADS.values())
+    return [p.key for p in BY_KIND["oarangle"].parameters
+            if p.key.startswith(prefixes) and ("_m" in p.key or "_offset_" in p.key)]  # fmt: skip
+
+
+def read_node_parameters(node: Any, keys: list[str]) -> dict[str, float | int]:
+    """Parameters read back from the node over SDO (its stored bench calibration)."""
+    from protocol.generated import BY_KIND
+
+    tables = BY_KIND["oarangle"]
+    out: dict[str, float | int] = {}
+    for key in keys:
+        p = tables.parameter(key)
+        out[key] = float(struct.unpack(p.struct_format, node.sdo.upload(p.index, p.sub))[0])
+    return out
+
+
+def run_live_mount(args: Any, say: Callable[[str], None],
+                   bench: dict[str, float | int] | None) -> tuple[dict[str, np.ndarray], dict[str, float | int]]:
+    """``--mount --live``: the mounting poses recorded through the node, and the bench calibration they fold
+    into (``bench``, or read back from the node when None: what it stored after its bench calibration)."""
+    if args.samples < 5:
+        raise CalibrationError(f"--samples must be at least 5 per pose, not {args.samples}")
+    side = {"port": 1, "starboard": -1}[args.side]
+    node = LiveNode(args.node_id, args.iface, send_sync=not args.external_sync)
+    try:
+        say(f"node {args.node_id:#x} on {args.iface} answers; {args.samples} samples per mounting pose")
+        if bench is None:
+            try:
+                bench = read_node_parameters(node.node, bench_keys())
+            except _sdo_errors(node) as exc:
+                raise CalibrationError(f"could not read the node's bench calibration: {exc}") from None
+            say(f"read the node's bench calibration ({len(bench)} parameters) to fold the mounting into")
+
+        def ask(text: str) -> None:
+            input(f"calibrate oarangle: {text} ")
+
+        record = guided_mount_record(node.read, args.samples, side, None if args.no_prompt else ask, say,
+                                     args.acc_lsb)  # fmt: skip
+    finally:
+        node.close()
+    if args.save_record is not None:
+        save_mount_record(record, args.save_record)
+        say(f"kept the raw mounting record in {args.save_record}")
+    return record, bench
+
+
+def _sdo_errors(node: LiveNode) -> tuple[type[BaseException], ...]:
+    canopen = node._canopen
+    return (canopen.SdoAbortedError, canopen.SdoCommunicationError)

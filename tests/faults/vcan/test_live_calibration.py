@@ -78,3 +78,55 @@ def test_live_calibration_refuses_a_wrong_pose(
     assert rc == 1
     assert "pose 6: gravity is" in err and "place it enclosure" in err
     assert "pose 5 of 12 recorded" in err and "pose 6 of 12 recorded" not in err
+
+
+def test_live_mount_alignment_reads_the_bench_from_the_node_and_writes_the_alignment(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """In the boat: the node holds its bench calibration; `--mount --live` reads it back over SDO, guides the
+    four mounting poses (the node replays the simulator's in-boat record, typical field: hand-drawn marks and
+    the boat's trim), fits, and writes the aligned matrices back. Same numbers as the recorded-file fit on the
+    node's float32 bench calibration."""
+    from orac.instruments.oarangle.live import bench_keys, save_mount_record
+    from orac.instruments.oarlock.calibrate import write_to_node
+    from sim import field as fx
+
+    out = tmp_path / "sim"
+    scenario.write_session(out, scenario.simulate("steady", "1x", 1.0, 30.0, 100.0, 6,
+                                                  field=fx.Field.build("typical", [])))  # fmt: skip
+    bench, _ = cal.calibrate(cal.read_record(out / "calibration" / "oarangle-1-12orient.csv"))
+    mount = cal.read_mount_record(out / "calibration" / "oarangle-1-mount.csv")
+    mount = {k: v[mount["sample"] < SAMPLES] for k, v in mount.items()}
+    stimulus = tmp_path / "mount-stimulus.csv"
+    save_mount_record(mount, stimulus)
+    side = "port" if int(mount["side"][0]) > 0 else "starboard"
+    node = subprocess.Popen(nodes.command("oarangle", NODE_ID, stimulus=stimulus), stderr=subprocess.DEVNULL)
+    try:
+        keys = bench_keys()
+        for _ in range(50):  # the node boots in well under a second
+            try:
+                write_to_node("oarangle", NODE_ID, {k: float(bench[k]) for k in keys}, "vcan0", store=False)
+                break
+            except cal.CalibrationError:
+                continue
+        argv = ["--mount", "--live", "--side", side, "--no-prompt", "--samples", str(SAMPLES), "--node-id",
+                hex(NODE_ID), "--iface", "vcan0", "--no-store", "--save-record", str(tmp_path / "kept.csv"),
+                "--json"]  # fmt: skip
+        rc = cal.main(argv)
+        captured = capsys.readouterr()
+    finally:
+        stop(node)
+    assert rc == 0, captured.err
+    assert "read the node's bench calibration" in captured.err and "mounting pose 4 of 4 recorded" in captured.err
+    assert "not observable" in captured.err
+    result = json.loads(captured.out.strip().splitlines()[-1])
+    kept = cal.read_mount_record(tmp_path / "kept.csv")
+    for c in cal.TRIADS:
+        for a in "xyz":  # what the node read is exactly what it was given
+            np.testing.assert_array_equal(kept[f"{c}_{a}"], mount[f"{c}_{a}"])
+    bench32 = {k: float(np.float32(bench[k])) for k in keys}  # the node stores REAL32
+    offline, report = cal.align_mounts(mount, bench32)
+    for key in keys:
+        assert result["parameters"][key] == pytest.approx(offline[key], rel=1e-9, abs=1e-12), key
+    assert result["report"]["mount"]["residual_worst_deg"] == report["residual_worst_deg"]
+    assert "wrote loom_magnetometer_m11" in captured.err
