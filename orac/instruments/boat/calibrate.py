@@ -52,6 +52,25 @@ def rest_tilt(acc_codes: np.ndarray, lsb: float = ACC_LSB) -> float:
     return float(math.atan2(float(np.mean(f[:, 0])), float(np.mean(f[:, 2]))))
 
 
+REST_NOT_OBSERVABLE = ("the difference between the boat's trim at rest and under way (crew position, squat: "
+                       "~0.2 deg is g sin 0.2 deg = 0.034 m/s^2 of surge bias), which the fusion's bias state learns "
+                       "against the impeller (gateway/fusion.py initial_bias_sd); an x-axis offset, indistinguishable "
+                       "from a tilt at rest and absorbed by it (the same effect on the surge output)")
+
+
+def rest_report(acc_codes: np.ndarray, lsb: float = ACC_LSB) -> dict[str, float | str]:
+    """The rest calibration with its residual: the tilt, its standard error from the sensor noise over the
+    record (the mean's sd, as a tilt), the spread of the specific force, and what a rest cannot observe."""
+    tilt = rest_tilt(acc_codes, lsb)
+    f = np.asarray(acc_codes, dtype=float) * lsb
+    g = float(np.linalg.norm(f.mean(axis=0)))
+    se = float(np.std(f[:, 0]) / math.sqrt(len(f)) / max(g, 1e-9))
+    return {"mounting_tilt": tilt, "mounting_tilt_deg": math.degrees(tilt),
+            "tilt_standard_error_deg": math.degrees(se), "surge_bias_standard_error_m_s2": se * g,
+            "specific_force_spread_m_s2": float(np.max(np.std(f, axis=0))), "samples": len(f),
+            "not_observable": REST_NOT_OBSERVABLE}
+
+
 def from_sim(sim_dir: Path, instance: int = 1) -> dict[str, float | int]:
     """Both calibrations from a simulated session's records of them (``calibration/boat-<n>-course.csv``: pulses
     over a surveyed course in still water; ``calibration/boat-<n>-rest.csv``: 10 s at rest on the water)."""
@@ -82,8 +101,13 @@ def main(argv: list[str] | None = None) -> int:
             with open(args.rest, newline="") as f:
                 rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
             codes = np.array([[int(r["acc_x"]), int(r["acc_y"]), int(r["acc_z"])] for r in rows])
-            out["mounting_tilt"] = rest_tilt(codes)
+            rep = rest_report(codes)
+            out["mounting_tilt"] = float(rep["mounting_tilt"])
             out["tilt_time_constant"] = 0.0
+            print(f"# rest: tilt {float(rep['mounting_tilt_deg']):.3f} deg from {rep['samples']} samples, residual "
+                  f"(standard error) {float(rep['tilt_standard_error_deg']):.4f} deg = "
+                  f"{float(rep['surge_bias_standard_error_m_s2']):.4f} m/s^2 of surge bias; spread "
+                  f"{float(rep['specific_force_spread_m_s2']):.3f} m/s^2; not observable: {rep['not_observable']}")
     except (ValueError, KeyError, OSError) as exc:
         print(f"orac calibrate boat: {exc}", file=sys.stderr)
         return 1
