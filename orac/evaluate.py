@@ -95,9 +95,11 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
         if kind == "seat":
             scale = float(prm["encoder_scale"])
             counts = np.asarray(stim["encoder_counts"], dtype=np.int64)
+            offsets = kd.latch_offsets(np.asarray(stim["sync_latch_us"], dtype=np.int64), dt) \
+                if "sync_latch_us" in stim else None  # the node's latched SYNC times (DESIGN section 3)
             est = kd.run_lagged((counts + 0.5) * scale, _default("seat", "natural_frequency"),
                                 _default("seat", "damping_ratio"), _default("seat", "process_noise_q"),
-                                float(prm["measurement_noise_r"]), dt)  # fmt: skip
+                                float(prm["measurement_noise_r"]), dt, offsets)  # fmt: skip
             outputs[name] = {"status": np.zeros(n), "position": est[:, 0], "velocity": est[:, 1],
                              "acceleration": est[:, 2], "encoder_counts": counts.astype(float)}  # fmt: skip
         elif kind == "oarlock":

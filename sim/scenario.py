@@ -503,11 +503,28 @@ def _instrument(
     # sync_jitter: every node samples a common SYNC delay (waiting behind a frame) plus its own latch latency
     common_delay = frng("sync_jitter").uniform(0.0, fld.amount("sync_jitter"), n)
 
+    def latch_delay(node: str) -> np.ndarray:
+        """How late each node's sample instant is after the producer's SYNC slot: the common wait behind a
+        frame plus its own interrupt latency (the node samples where it latches its microsecond counter)."""
+        if not fld.on("sync_jitter"):
+            return np.zeros(n)
+        own: np.ndarray = frng(f"sync_jitter-{node}").normal(0.0, 2e-6 * fld.scale("sync_jitter"), n)
+        out: np.ndarray = common_delay + own
+        return out
+
     def late(x: np.ndarray, node: str) -> np.ndarray:
         if not fld.on("sync_jitter"):
             return x
-        own = frng(f"sync_jitter-{node}").normal(0.0, 2e-6 * fld.scale("sync_jitter"), n)
-        return fx.late(x, common_delay + own, fs)
+        return fx.late(x, latch_delay(node), fs)
+
+    def latch_us(node: str) -> np.ndarray:
+        """The node's free-running microsecond counter latched at each SYNC (DESIGN section 3), in its own
+        crystal's time (clock_drift), from an arbitrary start, modulo 2^31 (the stimulus holds int32)."""
+        ppm = fld.amount("clock_drift") * float(frng(f"clock_drift-{node}").uniform(-1, 1))
+        start = float(_rng(seed, f"{node}-counter-start").integers(0, 1 << 30))
+        ticks = np.round(start + (t - t[0] + latch_delay(node)) * (1.0 + ppm * 1e-6) * 1e6).astype(np.int64)
+        out: np.ndarray = ticks % (1 << 31)
+        return out
 
     # oar_inertia and centre_of_pressure: the handle force that drives the model's blade force
     if fld.on("oar_inertia") or fld.on("centre_of_pressure"):
@@ -638,8 +655,11 @@ def _instrument(
                                                                                     1.0))  # fmt: skip
             counts = counts - np.cumsum(np.sign(step) * missed)
         col(f"seat{s}_encoder_counts", counts, "counts", "encoder reading (what the node sees)")
-        stim[f"stimulus/seat-{s}.csv"] = ("seat", {"encoder_counts": (counts, "counts")},
-                                          f"encoder scale {suite.encoder_scale_m} m/count")  # fmt: skip
+        stim[f"stimulus/seat-{s}.csv"] = ("seat", {"encoder_counts": (counts, "counts"),
+                                                   "sync_latch_us": (latch_us(f"seat-{s}"), "us")},
+                                          f"encoder scale {suite.encoder_scale_m} m/count; sync_latch_us: the "
+                                          f"node's microsecond counter latched at the SYNC, where the encoder is "
+                                          f"sampled (modulo 2^31)")  # fmt: skip
         col(f"rower{s}_com_position_m", traj.com[i], "m", f"rower {s} body centre of mass relative to the boat")
         col(
             f"rower{s}_com_velocity_m_s",

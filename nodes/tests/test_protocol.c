@@ -29,7 +29,7 @@ static void start_node(void)
 {
     memset(&port, 0, sizeof port);
     co_port interface = fake_port_interface(&port);
-    seat_inputs inputs = {NULL, read_encoder};
+    seat_inputs inputs = {NULL, read_encoder, NULL};
     encoder_counts = 0;
     encoder_result = SEAT_INPUT_OK;
     CHECK_EQ(seat_app_init(&app, &interface, &inputs, NODE_ID), CO_OK);

@@ -120,3 +120,66 @@ def test_c_steady_state_mode_converges_to_the_full_filter() -> None:
     # float arithmetic: ~1e-5 m/s and ~1e-3 m/s^2 (see nodes/tests/test_kalman_differentiator.c)
     assert np.max(np.abs(full[late, 1] - steady[late, 1])) < 1e-4
     assert np.max(np.abs(full[late, 5] - steady[late, 5])) < 1e-2
+
+
+# -- the SYNC latch: samples taken behind a frame, moved back to the grid (DESIGN section 3) -----------------
+
+def _jittered_seat(seconds: float = 20.0, seed: int = 3, ppm: float = 40.0) -> tuple[np.ndarray, ...]:
+    """A seat-like signal sampled late by a SYNC's wait behind a frame (uniform 0-135 us), at 0.1 mm/count,
+    and the node's latched microsecond counter (its crystal ``ppm`` fast, from an arbitrary start, mod 2^31)."""
+    rng = np.random.default_rng(seed)
+    n = round(seconds / DT)
+    delay = rng.uniform(0.0, 135e-6, n)
+    t = np.arange(n) * DT
+
+    def pos(tt: np.ndarray) -> np.ndarray:
+        return 0.5 + 0.3 * np.sin(3.56 * tt) + 0.05 * np.sin(7.12 * tt)
+
+    acc = -0.3 * 3.56**2 * np.sin(3.56 * t) - 0.05 * 7.12**2 * np.sin(7.12 * t)
+    z = (np.floor(pos(t + delay) / 1e-4) + 0.5) * 1e-4
+    latch = np.round(2**31 - 5e6 + (t + delay) * (1 + ppm * 1e-6) * 1e6).astype(np.int64) % 2**31  # wraps
+    return z, latch, acc, delay
+
+
+def test_latch_offsets_recover_the_sync_delay() -> None:
+    """numpy reference against simulated truth: the offsets are the delays less their mean (the grid's constant
+    delay), through the counter's wrap and a 40 ppm crystal; tracker noise ~3 us for 39 us of jitter (bound 2x)."""
+    _z, latch, _acc, delay = _jittered_seat()
+    off = reference.latch_offsets(latch, DT)
+    settled = slice(300, None)  # the tracker's gain 0.01: ~1 s to find the grid's level and slope
+    err = off[settled] - (delay[settled] - delay[settled].mean())
+    assert rms(err) < 6e-6
+    assert abs(err.mean()) < 3e-6
+    # a lost SYNC (an interval of 2T) restarts the tracker: offset 0 there, recovered again after ~1 s
+    gap = np.delete(latch, 1000)
+    off_gap = reference.latch_offsets(gap, DT)
+    assert off_gap[1000] == 0.0 and off_gap[1001] == 0.0
+    after = slice(1400, None)
+    assert rms(off_gap[after] - (np.delete(delay, 1000)[after] - np.delete(delay, 1000)[after].mean())) < 6e-6
+
+
+def test_c_latched_filter_matches_numpy_and_halves_the_acceleration_error() -> None:
+    if not TOOL.exists():
+        pytest.fail(f"{TOOL} is not built: run `make build`")
+    z, latch, acc, _delay = _jittered_seat()
+    r = 1e-4**2 / 12
+    text = "\n".join(f"{v:.17g},{int(lt)}" for v, lt in zip(z, latch, strict=True)) + "\n"
+    out = subprocess.run([str(TOOL), "--omega", "4", "--zeta", "1e-4", "--q", "1e6", "--r", str(r), "--dt", str(DT),
+                          "--lag", "1", "--latch", "1"], input=text, capture_output=True, text=True, check=True)
+    c = np.loadtxt(out.stdout.splitlines(), delimiter=",")[:, 3:]
+    ref = reference.run_lagged(z, 4.0, 1e-4, 1e6, r, DT, reference.latch_offsets(latch, DT))[:, :3]
+    scale = np.max(np.abs(ref), axis=0)
+    assert np.max(np.abs(c - ref) / scale) < 1e-6  # as the lag-1 comparison above (the reference's inverse)
+    nominal = reference.run_lagged(z, 4.0, 1e-4, 1e6, r, DT)[:, :3]
+    t = np.arange(len(z)) * DT
+    z0 = (np.floor((0.5 + 0.3 * np.sin(3.56 * t) + 0.05 * np.sin(7.12 * t)) / 1e-4) + 0.5) * 1e-4
+    unjittered = reference.run_lagged(z0, 4.0, 1e-4, 1e6, r, DT)[:, :3]
+    s = slice(301, None)  # row k is sample k-1
+    with_latch, without = rms(c[s, 2] - acc[300:-1]), rms(nominal[s, 2] - acc[300:-1])
+    floor = rms(unjittered[s, 2] - acc[300:-1])
+    print(f"\nacceleration RMS error against truth: {with_latch:.3f} m/s^2 with the latch, {without:.3f} without, "
+          f"{floor:.3f} sampled on the grid")
+    # measured 0.377 with the latch, 0.554 without, 0.374 without jitter (quantisation at 0.1 mm/count): the
+    # latch removes the jitter's share; bounds at 2x the measured remainder (0.6 %) and half the jitter's share
+    assert with_latch < 1.012 * floor
+    assert without > floor + 0.5 * (without - floor) > with_latch

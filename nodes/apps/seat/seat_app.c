@@ -19,6 +19,8 @@ static void configure_filter(seat_app *app)
     }
     app->jump_threshold_m = (double)ram->seat_filter_configuration.maximum_speed * settings.sample_period_s;
     app->slip_offset_m = 0.0;
+    app->period_s = settings.sample_period_s;
+    kd_latch_reset(&app->latch);
 }
 
 /* value / scale rounded to the nearest integer, clipped to int16 (setting *saturated). */
@@ -44,7 +46,6 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
 {
     seat_app *app = context;
     (void)node;
-    (void)rx_time_us; /* the sample instant; the host stimulus is indexed by SYNC, not time */
     struct od_seat_seat_sample *sample = &od_seat.ram.seat_sample;
     uint8_t status = 0;
     int32_t counts = 0;
@@ -54,6 +55,7 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     if ((input != SEAT_INPUT_OK) || !app->filter.configured) {
         status |= OD_SEAT_SEAT_STATUS_SENSOR_ABSENT;
         kd_reset(&app->filter);
+        kd_latch_reset(&app->latch);
         memset(&app->last_estimate, 0, sizeof app->last_estimate);
         sample->position = 0;
         sample->velocity = 0;
@@ -62,6 +64,15 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         app->err.sensor_absent++;
     } else {
         bool first = !app->filter.initialised;
+        /* where in the SYNC grid this sample was taken (the SYNC waits behind a frame, DESIGN.md §3) */
+        uint32_t latch_us = 0;
+        double offset_s = 0.0;
+        if ((app->inputs.read_latch != NULL) &&
+            (app->inputs.read_latch(app->inputs.context, rx_time_us, &latch_us) == SEAT_INPUT_OK)) {
+            offset_s = kd_latch_offset(&app->latch, latch_us, app->period_s);
+        } else {
+            kd_latch_reset(&app->latch);
+        }
         /* The count k means the position lies in [k, k+1) × scale: its midpoint is the
          * unbiased reading (quantisation error uniform, variance scale²/12 = R). */
         double z = ((double)counts + 0.5) * (double)od_seat.ram.seat_filter_configuration.encoder_scale;
@@ -78,7 +89,7 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         }
         z -= app->slip_offset_m;
         kd_estimate *estimate = &app->last_estimate;
-        kd_update(&app->filter, z, estimate);
+        kd_update_offset(&app->filter, z, offset_s, estimate);
         if (first) {
             status |= OD_SEAT_SEAT_STATUS_FILTER_RESET;
         }
@@ -113,6 +124,7 @@ static void on_reset_application(void *context, co_node *node)
     seat_app *app = context;
     (void)node;
     kd_reset(&app->filter);
+    kd_latch_reset(&app->latch);
 }
 
 int seat_app_init(seat_app *app, const co_port *port, const seat_inputs *inputs, uint8_t node_id)

@@ -52,6 +52,11 @@ typedef struct seat_inputs {
     void *context;
     /* Read the encoder count latched at this SYNC. NULL = no encoder. */
     int (*read_encoder)(void *context, int32_t *counts);
+    /* The node's microsecond counter latched at this SYNC, where the encoder was sampled (called after
+     * read_encoder; a board returns rx_time_us, the host its stimulus's sync_latch_us). NULL or not
+     * SEAT_INPUT_OK: the sample is taken as on the nominal grid. With it the filter moves each reading
+     * back by the SYNC's wait behind a frame (kd_latch_offset, kd_update_offset). */
+    int (*read_latch)(void *context, co_time_us rx_time_us, uint32_t *latch_us);
 } seat_inputs;
 
 typedef struct seat_app_errors {
@@ -64,6 +69,8 @@ typedef struct seat_app_errors {
 typedef struct seat_app {
     co_node node;
     kd_filter filter;
+    kd_latch_tracker latch;        /* the SYNC grid from the latched SYNC times */
+    double period_s;               /* the nominal sample period (0x2100:6) */
     seat_inputs inputs;
     double jump_threshold_m;
     double slip_offset_m;          /* sum of the encoder jumps since the start */

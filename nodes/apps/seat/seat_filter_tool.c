@@ -8,6 +8,9 @@
  * (host CPU time by clock(); for comparing the gain modes, orac bench seat).
  * --steady 1 selects the steady-state-gain mode, --lag 1 adds three columns:
  * the lag-1 smoothed d,v,a of the previous line (see kalman_differentiator.h).
+ * --latch 1: each line is "position,latch_us" (the node's µs counter latched at
+ * that SYNC): the reading is moved back to the SYNC grid (kd_latch_offset,
+ * kd_update_offset), as the seat node does.
  *
  * stdin: one position (metres) per line; blank lines and '#' lines skipped.
  * stdout: "d,v,a" per input line, %.17g. The first line initialises the
@@ -27,7 +30,8 @@
 
 static void usage(FILE *out)
 {
-    fprintf(out, "usage: " PROGRAM " --omega RAD_PER_S --zeta Z --q Q --r R_M2 --dt SECONDS [--steady 0|1] [--lag 0|1] < positions\n");
+    fprintf(out, "usage: " PROGRAM " --omega RAD_PER_S --zeta Z --q Q --r R_M2 --dt SECONDS [--steady 0|1] [--lag 0|1] "
+                 "[--latch 0|1] < positions\n");
 }
 
 static int parse_double(const char *text, double *value)
@@ -40,16 +44,16 @@ static int parse_double(const char *text, double *value)
 
 int main(int argc, char **argv)
 {
-    const char *names[8] = {"--omega", "--zeta", "--q", "--r", "--dt", "--steady", "--lag", "--benchmark"};
-    double values[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    bool given[8] = {false, false, false, false, false, true, true, true}; /* the last three are optional */
+    const char *names[9] = {"--omega", "--zeta", "--q", "--r", "--dt", "--steady", "--lag", "--benchmark", "--latch"};
+    double values[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    bool given[9] = {false, false, false, false, false, true, true, true, true}; /* the last four are optional */
     for (int i = 1; i < argc; i++) {
         if ((strcmp(argv[i], "--help") == 0) || (strcmp(argv[i], "-h") == 0)) {
             usage(stdout);
             return 0;
         }
         int which = -1;
-        for (int k = 0; k < 8; k++) {
+        for (int k = 0; k < 9; k++) {
             if (strcmp(argv[i], names[k]) == 0) {
                 which = k;
             }
@@ -95,6 +99,7 @@ int main(int argc, char **argv)
         printf("ns_per_update,%.1f\nchecksum,%.6g\n", 1e9 * seconds / (double)n, sink);
         return 0;
     }
+    static kd_latch_tracker latch_tracker; /* zero: no latch seen yet */
     char line[256];
     unsigned long number = 0;
     while (fgets(line, sizeof line, stdin) != NULL) {
@@ -109,15 +114,31 @@ int main(int argc, char **argv)
         char *end = NULL;
         errno = 0;
         double z = strtod(text, &end);
-        while ((end != NULL) && ((*end == ' ') || (*end == '\t') || (*end == '\r') || (*end == '\n'))) {
+        double latch = 0.0;
+        bool ok = (errno == 0) && (end != text) && (end != NULL);
+        if (ok && (values[8] > 0.0)) {
+            char *field = end;
+            ok = (*field == ',');
+            if (ok) {
+                field++;
+                latch = strtod(field, &end);
+                ok = (errno == 0) && (end != field) && (latch >= 0.0) && (latch < 4294967296.0);
+            }
+        }
+        while (ok && ((*end == ' ') || (*end == '\t') || (*end == '\r') || (*end == '\n'))) {
             end++;
         }
-        if ((errno != 0) || (end == text) || (end == NULL) || (*end != '\0')) {
-            fprintf(stderr, PROGRAM ": stdin:%lu: not a number: %s", number, line);
+        if (!ok || (*end != '\0')) {
+            fprintf(stderr, PROGRAM ": stdin:%lu: not %s: %s", number,
+                    (values[8] > 0.0) ? "position,latch_us" : "a number", line);
             return 1;
         }
         kd_estimate estimate;
-        kd_update(&filter, z, &estimate);
+        if (values[8] > 0.0) {
+            kd_update_offset(&filter, z, kd_latch_offset(&latch_tracker, (uint32_t)latch, values[4]), &estimate);
+        } else {
+            kd_update(&filter, z, &estimate);
+        }
         if (settings.smoother_lag == 1) {
             printf("%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", estimate.position_m, estimate.velocity_m_per_s,
                    estimate.acceleration_m_per_s2, estimate.lagged_position_m, estimate.lagged_velocity_m_per_s,

@@ -276,7 +276,7 @@ static void report(const kd_filter *filter, kd_estimate *estimate)
 }
 
 /* Steady-state mode: constant gains, float arithmetic. */
-static void update_steady(kd_filter *filter, double z, kd_estimate *estimate)
+static void update_steady(kd_filter *filter, double z, double offset_s, kd_estimate *estimate)
 {
     float x_prior[N];
     for (int i = 0; i < N; i++) {
@@ -286,6 +286,8 @@ static void update_steady(kd_filter *filter, double z, kd_estimate *estimate)
         }
         x_prior[i] = sum;
     }
+    /* the reading taken offset_s after the grid instant, moved back with the predicted motion */
+    z -= ((double)x_prior[1] * offset_s) + (0.5 * (double)x_prior[2] * offset_s * offset_s);
     float innovation = (float)(z - filter->origin_m) - x_prior[0];
     float previous[N];
     for (int i = 0; i < N; i++) {
@@ -303,6 +305,11 @@ static void update_steady(kd_filter *filter, double z, kd_estimate *estimate)
 }
 
 void kd_update(kd_filter *filter, double z, kd_estimate *estimate)
+{
+    kd_update_offset(filter, z, 0.0, estimate);
+}
+
+void kd_update_offset(kd_filter *filter, double z, double offset_s, kd_estimate *estimate)
 {
     memset(estimate, 0, sizeof *estimate);
     if (!filter->configured) {
@@ -326,7 +333,7 @@ void kd_update(kd_filter *filter, double z, kd_estimate *estimate)
         return;
     }
     if (filter->steady_state_gain != 0) {
-        update_steady(filter, z, estimate);
+        update_steady(filter, z, offset_s, estimate);
         return;
     }
     memcpy(filter->x_previous, filter->x, sizeof filter->x);
@@ -343,6 +350,8 @@ void kd_update(kd_filter *filter, double z, kd_estimate *estimate)
     double K[N];
     double S = 0.0;
     covariance_step(filter->Phi, filter->Qd, filter->R, filter->P, K, &S);
+    /* the reading taken offset_s after the grid instant, moved back with the predicted motion */
+    z -= (x[1] * offset_s) + (0.5 * x[2] * offset_s * offset_s);
     double innovation = z - x[0];
     for (int i = 0; i < N; i++) {
         filter->x[i] = x[i] + (K[i] * innovation);
@@ -357,4 +366,41 @@ void kd_update(kd_filter *filter, double z, kd_estimate *estimate)
     }
     estimate->innovation_m = innovation;
     estimate->innovation_variance_m2 = S;
+}
+
+void kd_latch_reset(kd_latch_tracker *tracker)
+{
+    memset(tracker, 0, sizeof *tracker);
+}
+
+double kd_latch_offset(kd_latch_tracker *tracker, uint32_t latch_us, double period_s)
+{
+    double period_us = period_s * 1e6;
+    if (!tracker->have_last) {
+        tracker->have_last = true;
+        tracker->last_us = latch_us;
+        return 0.0;
+    }
+    double interval = (double)((latch_us - tracker->last_us) & (KD_LATCH_MODULUS_US - 1u));
+    tracker->last_us = latch_us;
+    if (absolute(interval - period_us) > (KD_LATCH_GUARD * period_us)) {
+        tracker->d_us = 0.0; /* a lost SYNC or a stall: the grid is found again */
+        tracker->level_us = 0.0;
+        tracker->slope_us = 0.0;
+        tracker->started = false;
+        return 0.0;
+    }
+    tracker->d_us += interval - period_us;
+    if (!tracker->started) {
+        tracker->level_us = tracker->d_us;
+        tracker->slope_us = 0.0;
+        tracker->started = true;
+        return 0.0;
+    }
+    const double beta = (KD_LATCH_ALPHA * KD_LATCH_ALPHA) / (2.0 - KD_LATCH_ALPHA);
+    double predicted = tracker->level_us + tracker->slope_us;
+    double residual = tracker->d_us - predicted;
+    tracker->level_us = predicted + (KD_LATCH_ALPHA * residual);
+    tracker->slope_us += beta * residual;
+    return residual * 1e-6;
 }

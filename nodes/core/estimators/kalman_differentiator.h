@@ -53,6 +53,7 @@
 #define ORAC_KALMAN_DIFFERENTIATOR_H
 
 #include <stdbool.h>
+#include <stdint.h>
 
 #define KD_STATES 4
 
@@ -146,6 +147,48 @@ void kd_reset(kd_filter *filter);
  * Cost: ~450 multiply-adds. Memory: ~300 bytes of stack.
  */
 void kd_update(kd_filter *filter, double measured_position_m, kd_estimate *estimate);
+
+/*
+ * As kd_update, for a reading taken offset_s seconds after its grid instant
+ * (the SYNC's wait behind a frame, kd_latch_offset): the reading is moved back
+ * to the grid with the predicted motion, z − v⁻ e − a⁻ e²/2, before it is used
+ * (first order in e; at 135 µs and a 3 mm/s velocity error, 0.4 µm). Φ, Qd and
+ * the gain stay those of the nominal period (DESIGN.md §3). Cost: +4 multiply-adds.
+ */
+void kd_update_offset(kd_filter *filter, double measured_position_m, double offset_s, kd_estimate *estimate);
+
+/*
+ * The SYNC grid from the node's latched SYNC times (DESIGN.md §3: a SYNC
+ * waits behind a frame already on the wire, 0-135 µs, so the sample instant
+ * jitters; the node samples where it latches its µs counter). The latched
+ * intervals' deviations from the nominal period are summed, d_k = L_k − L_0 − kT
+ * (which also grows with the crystals' ppm); an alpha-beta tracker (gain
+ * KD_LATCH_ALPHA, critically damped) follows d's level and slope: the grid's
+ * constant delay and its drift. The offset of sample k is d_k minus the
+ * tracker's prediction (its noise: ~3 µs for 39 µs of jitter). An interval more
+ * than KD_LATCH_GUARD × T from nominal (a lost SYNC, a stall, a sandbox run
+ * slower than real time) restarts the tracker, and the offset is 0, as it is at
+ * the first sample. Latch times modulo KD_LATCH_MODULUS_US.
+ * Numpy reference: orac/instruments/seat/reference.py latch_offsets.
+ * Cost: ~10 operations. Memory: sizeof(kd_latch_tracker) (32 bytes).
+ */
+#define KD_LATCH_ALPHA 0.01
+#define KD_LATCH_GUARD 0.25
+#define KD_LATCH_MODULUS_US 0x80000000u
+
+typedef struct kd_latch_tracker {
+    double d_us;       /* sum of the intervals' deviations from the nominal period */
+    double level_us;   /* tracker: the grid's offset ... */
+    double slope_us;   /* ... and its drift per sample */
+    uint32_t last_us;  /* the previous latch */
+    bool have_last;
+    bool started;
+} kd_latch_tracker;
+
+void kd_latch_reset(kd_latch_tracker *tracker);
+
+/* The offset (s) of the sample latched at latch_us after its grid instant; period_s the nominal period. */
+double kd_latch_offset(kd_latch_tracker *tracker, uint32_t latch_us, double period_s);
 
 /*
  * e^{M} of an n×n row-major matrix (n <= 8), by scaling and squaring with a

@@ -24,18 +24,16 @@ def _rms(x: np.ndarray) -> float:
 # previous SYNC, 10 ms late at 100 Hz (under the 20 ms the seat issue allows); errors are taken
 # against the truth of the instant the estimate belongs to, and the lag is reported.
 SMOOTHER_LAG = 1
-SEAT_RMS_SPEED_M_S = 0.8
-SYNC_DELAY_SD_S = 135e-6 / 12**0.5
 
 
 def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
     scale = float(setup["encoder_scale_m"])  # the encoder's data sheet
-    # R: the variance of a count's quantisation error (uniform over one count, scale^2/12) plus the position
-    # error of sampling late by the SYNC's wait behind a frame (uniform 0-135 us, DESIGN section 3: sd 39 us)
-    # at the seat's RMS speed (0.8 m/s): the estimator assumes the nominal period. From the physics, not a
-    # search; on tuning seeds 11-12 (24 and 34 spm, 12 s) the worst acceleration error went 0.68 -> 0.56 m/s^2 in
-    # the typical field and 0.23 -> 0.26 in the ideal one (quantisation alone: there the old R was optimal).
-    r = scale**2 / 12.0 + (SEAT_RMS_SPEED_M_S * SYNC_DELAY_SD_S) ** 2
+    # R: the variance of a count's quantisation error (uniform over one count, scale^2/12). The SYNC's wait
+    # behind a frame (0-135 us, DESIGN section 3) no longer adds to it: the node moves each reading back to the
+    # SYNC grid from its latched SYNC time (kd_latch_offset; the tracker's ~3 us of noise is 2 um at 0.8 m/s).
+    # Before, R carried (0.8 m/s x 39 us)^2 for it. Tuning seeds 11-18 (20-40 spm, typical field): worst
+    # acceleration error 0.69 m/s^2 (nominal grid, that R) -> 0.32 (latch, that R) -> 0.25 (latch, this R).
+    r = scale**2 / 12.0
     return {"encoder_scale": scale, "measurement_noise_r": r, "smoother_lag": SMOOTHER_LAG,
             "sample_period": round(1e6 / float(setup["sample_rate_hz"]))}
 

@@ -57,10 +57,49 @@ def run(z: np.ndarray, omega: float, zeta: float, q: float, r: float, dt: float,
     return out
 
 
-def run_lagged(z: np.ndarray, omega: float, zeta: float, q: float, r: float, dt: float) -> np.ndarray:
+LATCH_MODULUS_US = 1 << 31  # the latch counter as the stimulus holds it (int32)
+LATCH_ALPHA = 0.01  # the grid tracker's gains (alpha-beta, critically damped: beta = alpha^2 / (2 - alpha))
+LATCH_GUARD = 0.25  # an interval further than this fraction of T from nominal (a lost SYNC, a stall) restarts it
+
+
+def latch_offsets(latch_us: np.ndarray, dt: float, alpha: float = LATCH_ALPHA,
+                  guard: float = LATCH_GUARD) -> np.ndarray:
+    """Seconds by which each sample was taken after the SYNC grid, from the node's latched SYNC times
+    (DESIGN section 3: a SYNC waits behind a frame, 0-135 us): the latched intervals' deviations from the
+    nominal period are summed (d_k = L_k - L_0 - k T, which also grows with the crystals' ppm), an alpha-beta
+    tracker follows d's level and slope (the grid: a constant delay and the clock drift), and the offset of
+    sample k is d_k minus the tracker's prediction. Zero at the first sample and after a restart."""
+    beta = alpha * alpha / (2.0 - alpha)
+    t_us = dt * 1e6
+    out = np.zeros(len(latch_us))
+    d = level = slope = 0.0
+    started = False
+    for k in range(1, len(latch_us)):
+        interval = float((int(latch_us[k]) - int(latch_us[k - 1])) % LATCH_MODULUS_US)
+        if abs(interval - t_us) > guard * t_us:
+            d = level = slope = 0.0
+            started = False
+            continue
+        d += interval - t_us
+        if not started:
+            level, slope, started = d, 0.0, True
+            continue
+        predicted = level + slope
+        residual = d - predicted
+        level = predicted + alpha * residual
+        slope += beta * residual
+        out[k] = residual * 1e-6
+    return out
+
+
+def run_lagged(z: np.ndarray, omega: float, zeta: float, q: float, r: float, dt: float,
+               offsets: np.ndarray | None = None) -> np.ndarray:
     """The seat node's lag-1 output: row k is the smoothed estimate of sample k-1 given z[0..k]
     (row 0 the initial state), by the RTS step x(k-1|k) = x(k-1|k-1) + P(k-1|k-1) Phi^T P(k|k-1)^-1
-    (x(k|k) - x(k|k-1)) with an explicit inverse (the node uses the equivalent inverse-free form)."""
+    (x(k|k) - x(k|k-1)) with an explicit inverse (the node uses the equivalent inverse-free form).
+
+    ``offsets`` (s, :func:`latch_offsets`): each sample was taken that long after its grid instant, so the
+    reading is moved back to the grid with the predicted motion, z - v- e - a- e^2/2, before it is used."""
     phi, qd = discretise(omega, zeta, q, dt)
     h = np.array([[1.0, 0.0, 0.0, 0.0]])
     x = np.array([z[0], 0.0, 0.0, 0.0])
@@ -74,7 +113,11 @@ def run_lagged(z: np.ndarray, omega: float, zeta: float, q: float, r: float, dt:
         p_prior = phi @ p @ phi.T + qd
         s = float(p_prior[0, 0]) + r
         kgain = (p_prior @ h.T) / s
-        x = x_prior + kgain[:, 0] * (z[k] - x_prior[0])
+        zk = z[k]
+        if offsets is not None:
+            e = float(offsets[k])
+            zk = zk - x_prior[1] * e - 0.5 * x_prior[2] * e * e
+        x = x_prior + kgain[:, 0] * (zk - x_prior[0])
         ikh = eye - kgain @ h
         p = ikh @ p_prior @ ikh.T + r * (kgain @ kgain.T)
         c = p_prev @ phi.T @ np.linalg.inv(p_prior)

@@ -13,6 +13,7 @@
 #define OD_SEAT_REVISION 0x00010000u
 
 #define OD_SEAT_STIMULUS_COLUMN_ENCODER_COUNTS "encoder_counts"
+#define OD_SEAT_STIMULUS_COLUMN_SYNC_LATCH_US "sync_latch_us"
 
 /* [flags.seat_status] bit masks */
 #define OD_SEAT_SEAT_STATUS_SENSOR_ABSENT (1u << 0)
