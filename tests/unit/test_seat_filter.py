@@ -143,19 +143,20 @@ def _jittered_seat(seconds: float = 20.0, seed: int = 3, ppm: float = 40.0) -> t
 
 def test_latch_offsets_recover_the_sync_delay() -> None:
     """numpy reference against simulated truth: the offsets are the delays less their mean (the grid's constant
-    delay), through the counter's wrap and a 40 ppm crystal; tracker noise ~3 us for 39 us of jitter (bound 2x)."""
+    delay), through the counter's wrap and a 40 ppm crystal. Measured 3.8 us RMS (39 us of jitter), mean -0.15 us;
+    after a lost SYNC 3.3 us: bounds ~1.5-2.5x (deterministic: seeded)."""
     _z, latch, _acc, delay = _jittered_seat()
     off = reference.latch_offsets(latch, DT)
     settled = slice(300, None)  # the tracker's gain 0.01: ~1 s to find the grid's level and slope
     err = off[settled] - (delay[settled] - delay[settled].mean())
     assert rms(err) < 6e-6
-    assert abs(err.mean()) < 3e-6
+    assert abs(err.mean()) < 0.4e-6
     # a lost SYNC (an interval of 2T) restarts the tracker: offset 0 there, recovered again after ~1 s
     gap = np.delete(latch, 1000)
     off_gap = reference.latch_offsets(gap, DT)
     assert off_gap[1000] == 0.0 and off_gap[1001] == 0.0
     after = slice(1400, None)
-    assert rms(off_gap[after] - (np.delete(delay, 1000)[after] - np.delete(delay, 1000)[after].mean())) < 6e-6
+    assert rms(off_gap[after] - (np.delete(delay, 1000)[after] - np.delete(delay, 1000)[after].mean())) < 5e-6
 
 
 def test_c_latched_filter_matches_numpy_and_halves_the_acceleration_error() -> None:
