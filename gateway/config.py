@@ -22,6 +22,13 @@ Example::
     encoder_scale = 1e-4
     natural_frequency = 4.0
 
+    # Or a whole crew from its boat type (protocol/crew.py: 1x 2x 2- 2+ 4x 4- 4+ 8+): every node of the
+    # fully instrumented crew with its crew-model id; ``[[nodes]]`` entries then override the crew's node of
+    # the same kind and instance (node_id, required, parameters, tpdo_every), and ``absent`` names the
+    # instruments this boat does not carry. A ``[[nodes]]`` entry the crew has not is an error.
+    boat_type = "8+"
+    absent = ["hr3", "oarangle7"]
+
     # A large crew: secondary TPDOs on every Nth SYNC only (N divides 240; TPDO 1, the status and primary
     # values, always every SYNC). A node's own ``tpdo_every`` table overrides its kind's. With these and
     # ``heartbeat_ms = 1000`` an eight at 100 Hz loads a 1 Mbit/s bus 60.4 % instead of 76.7 %
@@ -36,11 +43,12 @@ Every mistake is reported with the key that holds it.
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from gateway.sync import DEFAULT_OVERFLOW
+from protocol.crew import crew_for, default_node_id
 from protocol.errors import OracError
 from protocol.generated import BY_KIND
 
@@ -77,6 +85,17 @@ class GatewayConfig:
     boot_timeout_s: float = 10.0
     tare_at_start: bool = False  # tare every force node when SYNC starts (oars must be unloaded)
     nodes: tuple[NodeConfig, ...] = ()
+    boat_type: str | None = None  # the crew model's boat type, when the file names one
+
+    def layout(self) -> dict[str, Any] | None:
+        """The crew the session's ``start`` event carries (protocol/crew.py ``describe``): the boat type's
+        seats, oars and sides, and this boat's nodes; None when the file lists nodes without a boat type."""
+        if self.boat_type is None:
+            return None
+        crew = crew_for(self.boat_type)
+        by_name = {n.name: n for n in crew.nodes()}
+        nodes = [replace(by_name[n.name], node_id=n.node_id) for n in self.nodes if n.name in by_name]
+        return crew.describe(nodes)
 
     @property
     def sample_period_s(self) -> float:
@@ -144,16 +163,22 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
     nodes = []
     seen_ids: dict[int, str] = {}
     seen_names: set[str] = set()
-    for i, n in enumerate(_get(raw, "nodes", "", list, [])):
-        where = f"nodes[{i}]."
+    entries = [(f"nodes[{i}].", n) for i, n in enumerate(_get(raw, "nodes", "", list, []))]
+    for where, n in entries:
         if not isinstance(n, dict):
-            raise ConfigError(f"nodes[{i}]: expected a table")
+            raise ConfigError(f"{where[:-1]}: expected a table")
+    boat_type = _get(raw, "boat_type", "", str, None) if "boat_type" in raw else None
+    if boat_type is not None:
+        entries = _crew_entries(boat_type, _get(raw, "absent", "", list, []), entries)
+    elif "absent" in raw:
+        raise ConfigError("absent: names instruments of a crew; give boat_type too")
+    for where, n in entries:
         kind = _get(n, "kind", where, str)
         if kind not in BY_KIND:
             raise ConfigError(f"{where}kind: unknown node kind {kind!r}; known: {', '.join(sorted(BY_KIND))}")
         tables = BY_KIND[kind]
         instance = _get(n, "instance", where, int, 1)
-        node_id = _get(n, "node_id", where, int, tables.default_node_id + instance - 1)
+        node_id = _get(n, "node_id", where, int, default_node_id(kind, instance))
         if not 1 <= node_id <= 127:
             raise ConfigError(f"{where}node_id: {node_id} outside 1..127")
         if node_id in seen_ids:
@@ -188,7 +213,42 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
         boot_timeout_s=float(_get(raw, "boot_timeout_s", "", (int, float), 10.0)),
         tare_at_start=_get(raw, "tare_at_start", "", bool, False),
         nodes=tuple(nodes),
+        boat_type=boat_type,
     )
+
+
+def _crew_entries(boat_type: str, absent: list[Any], entries: list[tuple[str, dict[str, Any]]]
+                  ) -> list[tuple[str, dict[str, Any]]]:  # fmt: skip
+    """The crew's nodes as ``[[nodes]]`` entries, each merged with the file's entry of the same kind and
+    instance; the ``where`` of a merged entry is the file's, so a mistake in it names the file's key."""
+    try:
+        crew = crew_for(boat_type)
+    except ValueError as exc:
+        raise ConfigError(f"boat_type: {exc}") from None
+    for i, name in enumerate(absent):
+        if not isinstance(name, str):
+            raise ConfigError(f"absent[{i}]: expected a node name such as 'hr3', got {name!r}")
+    try:
+        full = crew.nodes()
+        present = crew.nodes(absent=absent)
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
+    given: dict[str, tuple[str, dict[str, Any]]] = {}
+    for where, n in entries:
+        kind = _get(n, "kind", where, str)
+        name = f"{kind}{_get(n, 'instance', where, int, 1)}"
+        if name not in {m.name for m in full}:
+            raise ConfigError(f"{where}instance: {name} is not a node of a {boat_type} crew (boat_type)")
+        if name in absent:
+            raise ConfigError(f"{where}instance: {name} is listed in absent")
+        if name in given:
+            raise ConfigError(f"{where}instance: {name} appears twice")
+        given[name] = (where, n)
+    out = []
+    for m in present:
+        where, n = given.get(m.name, (f"boat_type {boat_type} node {m.name}: ", {}))
+        out.append((where, {"kind": m.kind, "instance": m.instance, "node_id": m.node_id, **n}))
+    return out
 
 
 def _squad_path(zen: dict[str, Any], base: Path) -> Path | None:

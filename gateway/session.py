@@ -228,7 +228,7 @@ class Gateway:
             if self.link is not None:
                 self.link.event("start", session=session, samples_expected=samples,
                                 nodes=[e.name for e in self.expected], sample_rate_hz=cfg.sample_rate_hz,
-                                schema=Schema(self.stream_specs()).as_dict(),
+                                schema=Schema(self.stream_specs()).as_dict(), layout=cfg.layout(),
                                 calibrations=[c for n in self.expected for c in self._calibrations.get(n.name, [])])
             try:
                 self._sample_loop(source, bus, network, recorder, pipeline, samples, summary, stop_file)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from protocol.busload import THINNED_FOR_LARGE_CREWS, bus_load, crew_kinds
 
-CREWS = (("1x", 1, True), ("2x", 2, True), ("4-", 4, False), ("4x", 4, True), ("8+", 8, False))
+CREWS = ("1x", "2x", "4-", "4x", "8+")
 GOAL_PCT = 60.0
 
 
@@ -45,16 +45,16 @@ def main(argv: list[str] | None = None) -> int:
     out: dict[str, object] = {}
     print(f"bus load at {args.rate:g} Hz, heartbeats every {args.heartbeat_ms:g} ms, 1 Mbit/s "
           f"(DESIGN goal for an eight: within {GOAL_PCT:g} %)")  # fmt: skip
-    for name, rowers, sculling in CREWS:
-        kinds = crew_kinds(rowers, sculling)
+    for name in CREWS:
+        kinds = crew_kinds(name)
         load = bus_load(kinds, args.rate, args.heartbeat_ms)
         print(f"  {name:<3} {len(kinds):>3} nodes: {load.describe()}")
         out[name] = {"nodes": len(kinds), "frames_per_s": round(load.frames_per_s, 1),
                      "nominal_pct": round(load.nominal_pct, 2), "worst_pct": round(load.worst_pct, 2)}  # fmt: skip
     thin = ", ".join(f"{k} TPDO {n} every {e}" for k, m in THINNED_FOR_LARGE_CREWS.items() for n, e in m.items())
     print(f"  with [tpdo_every] for large crews ({thin}) and heartbeats every 1000 ms:")
-    for name, rowers, sculling in CREWS[2:]:
-        kinds = crew_kinds(rowers, sculling)
+    for name in CREWS[2:]:
+        kinds = crew_kinds(name)
         thinned = bus_load(kinds, args.rate, 1000.0, every=THINNED_FOR_LARGE_CREWS)
         base = bus_load(kinds, args.rate, args.heartbeat_ms)
         print(f"  {name:<3} {len(kinds):>3} nodes: {thinned.describe()} (x{thinned.nominal_pct / base.nominal_pct:.2f} "
@@ -68,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
         classes = recorded_frames(args.record)
         from protocol.generated import BY_KIND
 
-        calc = sum(len(BY_KIND[k].tpdos) for k in crew_kinds(1, True))
+        calc = sum(len(BY_KIND[k].tpdos) for k in crew_kinds("1x"))
         per_sync = classes.get("tpdo", 0) / max(classes.get("sync", 0), 1)
         print(f"  recorded single ({args.record}): {per_sync:.2f} TPDOs per SYNC vs {calc} calculated; all frames "
               f"{classes} (heartbeats and SDO run in wall time, SYNC may be slowed by --time-scale)")  # fmt: skip

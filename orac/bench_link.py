@@ -97,6 +97,7 @@ def baseline_cost(seconds: float) -> dict[str, Any]:
             return {"error": f"baseline commit {BASELINE} not available ({exc})"}
         subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
         (Path(tmp) / "orac" / "synthetic.py").write_text((ROOT / "orac" / "synthetic.py").read_text())
+        (Path(tmp) / "protocol" / "crew.py").write_text((ROOT / "protocol" / "crew.py").read_text())
         # the new synthetic module imports the receive path's FrameBatch, which the baseline lacks
         text = (Path(tmp) / "orac" / "synthetic.py").read_text()
         (Path(tmp) / "orac" / "synthetic.py").write_text(text.replace("from gateway.canio import FrameBatch\n",

@@ -112,7 +112,7 @@ def run(crew_name: str, samples: int, chunk: int = 3000, out: Path | None = None
     with tempfile.TemporaryDirectory(prefix="orac-soak-") as tmp:
         base = out or Path(tmp)
         config = parse({"boat": BOAT, "sample_rate_hz": 100.0, "recording_dir": str(base / "boat"),
-                        "nodes": [{"kind": k, "instance": i, "node_id": nid} for k, i, nid in crew]})
+                        "boat_type": synthetic.BOAT_TYPES[crew_name]})
         endpoint = f"tcp/127.0.0.1:{_free_port()}"
         with zenoh.open(session_config([endpoint])) as z:
             gateway = Gateway(config)
@@ -129,7 +129,7 @@ def run(crew_name: str, samples: int, chunk: int = 3000, out: Path | None = None
                                     meta={"boat": BOAT, "sample_rate_hz": 100.0})
                 pipeline = Pipeline(gateway.expected)
                 link.event("start", session=session, samples_expected=samples, nodes=gateway.stream_names(),
-                           sample_rate_hz=100.0, schema=recorder.schema.as_dict())
+                           sample_rate_hz=100.0, schema=recorder.schema.as_dict(), layout=config.layout())
                 t0 = time.monotonic()
                 for frames in synthetic.chunks(crew, samples, chunk):
                     batches = synthetic.batches(frames)

@@ -16,19 +16,22 @@ import can
 import numpy as np
 
 from gateway.canio import FrameBatch
+from protocol.crew import crew_for
 from protocol.generated import BY_KIND
 from protocol.tables import PdoLayout
 
-# (kind, instance, node id) per node
+# (kind, instance, node id) per node, from the crew model (protocol/crew.py)
 Crew = list[tuple[str, int, int]]
-SINGLE: Crew = [("boat", 1, 0x10), ("seat", 1, 0x20), ("oarlock", 1, 0x30), ("oarlock", 2, 0x31),
-                ("oarangle", 1, 0x40), ("oarangle", 2, 0x41), ("stretcher", 1, 0x50), ("hr", 1, 0x60)]
-EIGHT: Crew = ([("boat", 1, 0x10)] + [("seat", s, 0x20 + s - 1) for s in range(1, 9)]
-               + [("oarlock", o, 0x30 + o - 1) for o in range(1, 9)]
-               + [("oarangle", o, 0x40 + o - 1) for o in range(1, 9)]
-               + [("stretcher", s, 0x50 + s - 1) for s in range(1, 9)]
-               + [("hr", s, 0x60 + s - 1) for s in range(1, 9)])
+
+
+def crew_nodes(boat_type: str) -> Crew:
+    return [(n.kind, n.instance, n.node_id) for n in crew_for(boat_type).nodes()]
+
+
+SINGLE: Crew = crew_nodes("1x")
+EIGHT: Crew = crew_nodes("8+")
 CREWS = {"single": SINGLE, "eight": EIGHT}
+BOAT_TYPES = {"single": "1x", "eight": "8+"}
 
 _DTYPES = {"B": "u1", "b": "i1", "H": "u2", "h": "i2", "I": "u4", "i": "i4", "f": "f4", "Q": "u8", "q": "i8"}
 Frame = tuple[float, int, bytes]  # kernel time, COB-ID, data

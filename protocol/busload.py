@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
+from protocol.crew import crew_for
 from protocol.generated import BY_KIND
 
 TIME_PERIOD_S = 1.0  # the gateway's TIME producer (gateway/session.py)
@@ -80,8 +81,6 @@ def bus_load(kinds: Iterable[str | tuple[str, Mapping[int, int]]], sample_rate_h
 THINNED_FOR_LARGE_CREWS: dict[str, dict[int, int]] = {"oarlock": {2: 10}, "oarangle": {2: 10}}
 
 
-def crew_kinds(rowers: int, sculling: bool) -> list[str]:
-    """The node kinds of a full crew: per rower a seat, a stretcher and a heart-rate node; per oar an oarlock
-    and an oar attitude node (two oars per sculler); one boat node."""
-    oars = rowers * (2 if sculling else 1)
-    return ["boat"] + ["seat", "stretcher", "hr"] * rowers + ["oarlock", "oarangle"] * oars
+def crew_kinds(boat_type: str) -> list[str]:
+    """The node kinds of a fully instrumented crew of ``boat_type`` (the crew model, protocol/crew.py)."""
+    return crew_for(boat_type).kinds()

@@ -20,7 +20,9 @@ key                                      kind        payload
                                                      EMCY, SYNC gaps, bad PDOs, kernel drops), link backlog
 ``orac/<boat>/session``                  put         (JSON) session events: ``start`` (``session``, ``nodes``,
                                                      ``samples_expected`` if known, ``schema``: the wire
-                                                     schema), ``end`` (final counts)
+                                                     schema, ``layout``: the crew model's seats, oars,
+                                                     sides and nodes, protocol/crew.py ``describe``, or
+                                                     null without a boat type), ``end`` (final counts)
 ``orac/<boat>/history/*``                queryable   the boat's durable record: parameter ``session``, payload
                                                      ``{"ranges": [[first, last], ...]}``; binary replies
                                                      (wire.pack_history) of recorded SYNC messages, the last

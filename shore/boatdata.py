@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from protocol.crew import Crew, from_dict
 from protocol.generated import OARANGLE, OARLOCK
 from shore import store
 from shore.strokes import DEFAULT_MOMENT_ARM_M, MIN_STROKE_S, Stroke, crew_synchrony, strokes
@@ -155,6 +156,7 @@ class BoatStore:
         self.ended = False
         self.sealed = False
         self.started_utc: float | None = None
+        self.layout: Crew | None = None  # the crew model the start event names (protocol/crew.py)
         self.oars: dict[str, OarStrokes] = {}
         self.dirty_from: int | None = None  # lowest sample index changed since the strokes were computed
         self.computed_length = 0
@@ -210,6 +212,15 @@ class BoatStore:
         rate = float(rate) if isinstance(rate, (int, float)) and 0 < rate < 1e6 else None
         if kind == "start":
             self.ended = False
+            if isinstance(ev.get("layout"), dict):
+                try:
+                    layout = from_dict(ev["layout"])
+                except (ValueError, TypeError, KeyError) as exc:
+                    self.errors = [*self.errors[-4:], f"session event: layout: {exc}"]
+                else:
+                    if layout != self.layout:
+                        self.layout = layout
+                        self._mark(0)  # seat-derived stroke inputs change
             if isinstance(ev.get("received_utc"), (int, float)):
                 self.started_utc = float(ev["received_utc"])
             if expected:
@@ -268,20 +279,21 @@ class BoatStore:
         lag = int((motion.latest or {}).get("values", {}).get("lag_samples", 0) or 0)
         return motion.column(key, lo + lag, hi + lag)
 
-    def seat_of(self, oar: int) -> int:
-        """The seat an oar belongs to: sculling (twice as many oars as seats) oars 2s-1 and 2s, else oar s
-        (sim/boats.py oar_layout, the ORAC numbering)."""
-        seats = sum(1 for node in self.nodes if node.startswith("seat"))
-        oars = len(self.oar_numbers())
-        return (oar + 1) // 2 if seats and oars == 2 * seats else oar
+    def seat_of(self, oar: int) -> int | None:
+        """The seat an oar belongs to, from the crew the session's ``start`` event carries (``layout``,
+        protocol/crew.py); None when the session names no crew (nothing is guessed from node names)."""
+        if self.layout is None or not 1 <= oar <= len(self.layout.oars):
+            return None
+        return self.layout.seat_of_oar(oar)
 
     def extras(self, oar: int, lo: int, hi: int) -> dict[str, FloatArray]:
         """The optional stroke inputs this store has for ``oar``'s rower: seat velocity (catch factor), foot
         force, centre-of-mass velocity; NaN where a sample is missing."""
         out: dict[str, FloatArray] = {}
         seat = self.seat_of(oar)
-        for name, node, key in (("seat_velocity_m_s", f"seat{seat}", "velocity"),
-                                ("foot_force_n", f"stretcher{seat}", "normal_force")):  # fmt: skip
+        per_seat = (("seat_velocity_m_s", f"seat{seat}", "velocity"),
+                    ("foot_force_n", f"stretcher{seat}", "normal_force"))
+        for name, node, key in per_seat if seat is not None else ():
             store = self.nodes.get(node)
             if store is not None and key in store.columns:
                 out[name] = store.column(key, lo, hi)

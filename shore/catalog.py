@@ -98,14 +98,15 @@ def pieces(rows: list[Stroke]) -> list[int]:
     return out
 
 
-def stroke_rows(boat: str, session: str, oars: dict[int, list[Stroke]], seat_of: dict[int, int],
+def stroke_rows(boat: str, session: str, oars: dict[int, list[Stroke]], seat_of: dict[int, int | None],
                 crew: dict[int, str]) -> list[dict[str, Any]]:
     rows: list[dict[str, Any]] = []
     for oar, seq in sorted(oars.items()):
         for s, piece in zip(seq, pieces(seq), strict=True):
             d = asdict(s)
             seat = seat_of[oar]
-            row = {"boat": boat, "session": session, "oar": oar, "seat": seat, "rower": crew.get(seat),
+            rower = crew.get(seat) if seat is not None else None
+            row = {"boat": boat, "session": session, "oar": oar, "seat": seat, "rower": rower,
                    "stroke": s.index, "piece": piece, "complete": s.complete, "flags": ",".join(s.flags)}
             for name, _typ in STROKE_COLUMNS:
                 if name not in row:
@@ -130,7 +131,7 @@ def write_session(directory: Path, out: Path, boat: str, session: str, counts: d
         oars = {o.oar: o.strokes for o in b.oars.values()}
         seat_of = {o: b.seat_of(o) for o in oars}
         seats = sorted({n for n in (int(k[4:]) for k in b.nodes if k.startswith("seat") and k[4:].isdigit())}
-                       | set(seat_of.values()))
+                       | {s for s in seat_of.values() if s is not None})
     rows = stroke_rows(boat, session, oars, seat_of, crew)
     table = pa.Table.from_pylist(rows, schema=arrow_schema("strokes"))
     tmp = out / "strokes.parquet.tmp"
@@ -144,6 +145,7 @@ def write_session(directory: Path, out: Path, boat: str, session: str, counts: d
                     "duration_s": n / b.rate_hz if n else 0.0, "nodes": ",".join(sorted(counts))},
         "boat": {"boat": boat, "seats": len(seats)},
         "crew": [{"boat": boat, "session": session, "seat": s, "rower": crew.get(s)} for s in seats],
+        "layout": b.layout.describe() if b.layout is not None else None,
         "calibrations": [{"boat": boat, "session": session, "node": str(c.get("node", "")),
                           "parameter": str(c.get("parameter", "")), "value": float(c.get("value", math.nan)),
                           "unit": str(c.get("unit", ""))} for c in cals],

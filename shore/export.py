@@ -110,8 +110,8 @@ def _n(v: Any) -> float:
     return math.nan if v is None else float(v)
 
 
-def _heart_rate(b: BoatStore, seat: int, seqs: list[int]) -> list[float] | None:
-    hr = b.nodes.get(f"hr{seat}")
+def _heart_rate(b: BoatStore, seat: int | None, seqs: list[int]) -> list[float] | None:
+    hr = b.nodes.get(f"hr{seat}") if seat is not None else None
     if hr is None:
         return None
     return [float(hr.column("heart_rate", s - 1, s)[0]) for s in seqs]
@@ -130,7 +130,7 @@ def _fmt(v: Any, digits: int = 3) -> str:
 
 
 def rowingdata_rows(boat_dir: Path, session: str, rows: list[dict[str, Any]], b: BoatStore,
-                    seat: int) -> list[dict[str, Any]]:
+                    seat: int | None) -> list[dict[str, Any]]:
     t0 = _start_utc(boat_dir, session)
     hr = _heart_rate(b, seat, [round(r["t_catch_s"] * b.rate_hz) + 1 for r in rows])
     out = []
@@ -164,7 +164,7 @@ def write_rowingdata(path: Path, rows: list[dict[str, Any]]) -> None:
             w.writerow([i, *(_fmt(r.get(n), -1) for n in names)])
 
 
-def periodic_rows(boat_dir: Path, session: str, b: BoatStore, strokes: list[dict[str, Any]], seat: int,
+def periodic_rows(boat_dir: Path, session: str, b: BoatStore, strokes: list[dict[str, Any]], seat: int | None,
                   every: int) -> list[dict[str, Any]]:
     n = b.length()
     t0 = _start_utc(boat_dir, session)
@@ -206,7 +206,7 @@ def _nk(v: Any, digits: int) -> str:
     return _fmt(v, digits) or "---"
 
 
-def nk_rows(rows: list[dict[str, Any]], b: BoatStore, seat: int) -> list[list[str]]:
+def nk_rows(rows: list[dict[str, Any]], b: BoatStore, seat: int | None) -> list[list[str]]:
     hr = _heart_rate(b, seat, [round(r["t_catch_s"] * b.rate_hz) + 1 for r in rows])
     out = []
     cum = 0.0
@@ -265,7 +265,7 @@ def curve(b: BoatStore, oar: int, row: dict[str, Any]) -> list[int] | None:
 
 
 def write_fit(path: Path, boat_dir: Path, session: str, rows: list[dict[str, Any]], b: BoatStore, oar: int,
-              seat: int) -> int:
+              seat: int | None) -> int:
     from garmin_fit_sdk import Encoder, Profile
 
     mn = Profile["mesg_num"]

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from protocol.crew import crew_for
 from protocol.layout import Column, columns
 from shore.store import EVENTS_FILE, LiveStore, seal
 from sim import output, scenario
@@ -72,7 +73,8 @@ def make_boat(directory: Path, boat: str, *, boat_type: str = "1x", seconds: flo
     nodes = [(f"{nd.kind}{nd.instance}", nd.kind, nd.instance) for nd in manifest.nodes]
     t0 = start_utc if start_utc is not None else time.time() - seconds
     start = {"event": "start", "session": session, "samples_expected": manifest.n_samples,
-             "nodes": [nm for nm, _k, _n in nodes] + ["motion"], "sample_rate_hz": rate}
+             "nodes": [nm for nm, _k, _n in nodes] + ["motion"], "sample_rate_hz": rate,
+             "layout": crew_for(boat_type).describe()}
     if crew:
         start["crew"] = {str(k): v for k, v in crew.items()}
     directory.mkdir(parents=True, exist_ok=True)

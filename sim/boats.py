@@ -4,12 +4,10 @@ Conventions used throughout ``sim``:
 
 * Boat frame: ``x`` toward the bow (the direction of travel), ``y`` to port
   (the left-hand side looking toward the bow), ``z`` up.
-* Seats are numbered from the bow: seat 1 is the bow seat, seat N the stroke.
-* Oars: in sculling boats seat ``s`` holds oar ``2s-1`` (bow side, i.e. the
-  starboard scull, the rower's left hand) and oar ``2s`` (stroke side, the
-  port scull, the rower's right hand). In sweep boats seat ``s`` holds oar
-  ``s``; odd seats row on bow side (starboard), even seats on stroke side
-  (port), the usual rig with the stroke seat on stroke side.
+* Seats, oars and sides: the crew model, :mod:`protocol.crew` (seats from the
+  bow; sculler ``s`` holds oars ``2s-1`` bow side and ``2s`` stroke side; sweep
+  seat ``s`` oar ``s``, odd seats bow side). Side -1 = bow side (starboard), +1
+  = stroke side (port).
 * Sweep angle (``oarN_sweep_rad``): horizontal oar angle from the
   perpendicular to the hull, catch negative (DESIGN §7).
 
@@ -20,12 +18,13 @@ oar masses are documented here for completeness.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
 
 import numpy as np
 
-BoatType = Literal["1x", "2x", "2-", "4x", "4-", "8+"]
-BOAT_TYPES: tuple[BoatType, ...] = ("1x", "2x", "2-", "4x", "4-", "8+")
+from protocol import crew as pc
+from protocol.crew import BOAT_TYPES as BOAT_TYPES
+from protocol.crew import BoatType
+
 WATER_DENSITY_KG_M3 = 1000.0
 G_M_S2 = 9.80665
 
@@ -72,14 +71,36 @@ SWEEP = Rigging(3.76, 1.16, 0.27, 0.15, 1.72, 2.4, 0.120, 2.0, -55.0, 32.0)
 
 @dataclass(frozen=True)
 class BoatSpec:
+    """A boat type's physics for the simulator; its layout (seats, oars, sides, cox, hull mass) is the crew
+    model's (protocol/crew.py)."""
+
     boat_type: BoatType
-    rowers: int
-    sculling: bool
-    coxed: bool
-    hull_mass_kg: float  # FISA minimum boat weights (rigged, without crew)
     drag_k: float  # D = k v^2 (N s^2/m^2), hull + air
     initial_speed_m_s: float  # first guess for the warm-up
-    description: str
+
+    @property
+    def layout(self) -> pc.Crew:
+        return pc.crew_for(self.boat_type)
+
+    @property
+    def rowers(self) -> int:
+        return self.layout.rowers
+
+    @property
+    def sculling(self) -> bool:
+        return self.layout.sculling
+
+    @property
+    def coxed(self) -> bool:
+        return self.layout.coxed
+
+    @property
+    def hull_mass_kg(self) -> float:
+        return self.layout.hull.mass_kg
+
+    @property
+    def description(self) -> str:
+        return self.layout.description
 
     @property
     def oars_per_rower(self) -> int:
@@ -91,16 +112,11 @@ class BoatSpec:
 
 
 # Drag factors chosen so that race-pace scenarios land near world-best-time pace
-# (2000 m): 1x ~6:30, 2x ~6:05, 2- ~6:10, 4x ~5:35, 4- ~5:40, 8+ ~5:20.
-BOATS: dict[str, BoatSpec] = {
-    "1x": BoatSpec("1x", 1, True, False, 14.0, 3.15, 4.9, "single scull"),
-    "2x": BoatSpec("2x", 2, True, False, 27.0, 5.0, 5.4, "double scull"),
-    "2-": BoatSpec("2-", 2, False, False, 27.0, 4.5, 5.2, "pair"),
-    "4x": BoatSpec("4x", 4, True, False, 52.0, 7.2, 5.8, "quadruple scull"),
-    "4-": BoatSpec("4-", 4, False, False, 50.0, 7.6, 5.7, "coxless four"),
-    "8+": BoatSpec("8+", 8, False, True, 96.0, 13.0, 6.0, "eight (with cox)"),
-}
-COX_MASS_KG = 55.0
+# (2000 m): 1x ~6:30, 2x ~6:05, 2- ~6:10, 2+ ~6:30, 4x ~5:35, 4- ~5:40, 4+ ~5:55, 8+ ~5:20.
+_PHYSICS = {"1x": (3.15, 4.9), "2x": (5.0, 5.4), "2-": (4.5, 5.2), "2+": (5.3, 5.0), "4x": (7.2, 5.8),
+            "4-": (7.6, 5.7), "4+": (8.4, 5.5), "8+": (13.0, 6.0)}  # fmt: skip
+BOATS: dict[str, BoatSpec] = {t: BoatSpec(t, *_PHYSICS[t]) for t in BOAT_TYPES}
+COX_MASS_KG = pc.COX_MASS_KG
 
 
 @dataclass(frozen=True)
@@ -132,14 +148,7 @@ class Crew:
 
 def oar_layout(boat: BoatSpec) -> list[tuple[int, int, int]]:
     """(oar number, seat, side) for every oar; side +1 = port (stroke side), -1 = starboard (bow side)."""
-    out: list[tuple[int, int, int]] = []
-    for seat in range(1, boat.rowers + 1):
-        if boat.sculling:
-            out.append((2 * seat - 1, seat, -1))
-            out.append((2 * seat, seat, +1))
-        else:
-            out.append((seat, seat, -1 if seat % 2 == 1 else +1))
-    return out
+    return [(o.number, o.seat, o.side) for o in boat.layout.oars]
 
 
 def make_crew(

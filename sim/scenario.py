@@ -5,18 +5,9 @@ time) run through the physical model of :mod:`sim.model`, with the 3-D oar
 motion, boat pitch and heave added, and every instrument read through its
 sensor model (:mod:`sim.sensors`).
 
-Node ids (one node per instrument instance, DESIGN §2):
-
-==========  ===================  ===========================
-kind        instance             node id
-==========  ===================  ===========================
-boat        1                    0x10
-seat        seat s (bow = 1)     0x20 + s - 1
-oarlock     oar o                0x30 + o - 1
-oarangle    oar o                0x40 + o - 1
-stretcher   seat s               0x50 + s - 1
-hr          seat s               0x60 + s - 1
-==========  ===================  ===========================
+Nodes, their names and ids: one node per instrument instance (DESIGN §2), the crew
+model's (:mod:`protocol.crew`); the stimulus of node ``<kind><instance>`` is
+``stimulus/<kind>-<instance>.csv``.
 
 Truth columns are named ``boat_*``, ``seat{s}_*``, ``rower{s}_*``,
 ``stretcher{s}_*``, ``hr{s}_*``, ``oar{o}_*`` and ``oarlock{o}_*``; every
@@ -44,19 +35,13 @@ from sim.boats import BOAT_TYPES, BOATS, G_M_S2, WATER_DENSITY_KG_M3, Crew, make
 from sim.model import Programme, RowingModel, Trajectory, plan_strokes, smoothstep
 from sim.output import Column, Manifest, NodeStimulus, write_manifest, write_stimulus, write_truth
 
-SEAT_NODE_ID = 0x20
-BOAT_NODE_ID = 0x10
-OARLOCK_NODE_BASE = 0x30
-OARANGLE_NODE_BASE = 0x40
-STRETCHER_NODE_BASE = 0x50
-HR_NODE_BASE = 0x60
 # metres per count: a 0.05 mm magnetic strip/encoder, the resolution the seat's acceleration
 # estimate needs to reach 0.3 m/s² RMS (orac bench seat: 0.37 m/s² at 0.1 mm, 0.22 at 0.05 mm)
 DEFAULT_ENCODER_SCALE_M = 5e-5
 
 # Waterline length and beam (m) for the hydrostatic pitch stiffness.
-_WATERLINE = {"1x": (7.6, 0.29), "2x": (9.5, 0.36), "2-": (9.5, 0.36), "4x": (12.0, 0.47), "4-": (12.0, 0.47),
-              "8+": (16.8, 0.56)}  # fmt: skip
+_WATERLINE = {"1x": (7.6, 0.29), "2x": (9.5, 0.36), "2-": (9.5, 0.36), "2+": (9.8, 0.37), "4x": (12.0, 0.47),
+              "4-": (12.0, 0.47), "4+": (12.4, 0.48), "8+": (16.8, 0.56)}  # fmt: skip
 _HEAVE_FRACTION = 0.25  # of the inertial limit: buoyancy restores most of the vertical exchange
 
 
@@ -352,8 +337,7 @@ def simulate(
         "crew": [asdict(r) for r in crew.rowers], "oars": [{"oar": o, "seat": s, "side": "port" if side > 0 else
                  "starboard"} for o, s, side in oar_layout(crew.boat)],
         "sensors": suite.to_dict(), "instances": instances, "scalings": SCALINGS,
-        "node_id_scheme": {"boat": "0x10", "seat": "0x20+s-1", "oarlock": "0x30+o-1", "oarangle": "0x40+o-1",
-                           "stretcher": "0x50+s-1", "hr": "0x60+s-1"},
+        "crew_layout": crew.boat.layout.describe(),
         "calibration_files": sorted(cal), "summary": summary, "field": fld.describe(),
         "sync_period_true_s": 1.0 / fs_true,
     }  # fmt: skip
@@ -443,15 +427,7 @@ def user_setup(crew: Crew, manifest: Manifest, suite: sn.SensorSuite, fld: fx.Fi
 
 
 def _node_entries(crew: Crew) -> dict[str, tuple[str, int, int]]:
-    out = {"stimulus/boat-1.csv": ("boat", 1, BOAT_NODE_ID)}
-    for s in range(1, crew.n + 1):
-        out[f"stimulus/seat-{s}.csv"] = ("seat", s, SEAT_NODE_ID + s - 1)
-        out[f"stimulus/stretcher-{s}.csv"] = ("stretcher", s, STRETCHER_NODE_BASE + s - 1)
-        out[f"stimulus/hr-{s}.csv"] = ("hr", s, HR_NODE_BASE + s - 1)
-    for o, _, _ in oar_layout(crew.boat):
-        out[f"stimulus/oarlock-{o}.csv"] = ("oarlock", o, OARLOCK_NODE_BASE + o - 1)
-        out[f"stimulus/oarangle-{o}.csv"] = ("oarangle", o, OARANGLE_NODE_BASE + o - 1)
-    return out
+    return {f"stimulus/{n.kind}-{n.instance}.csv": (n.kind, n.instance, n.node_id) for n in crew.boat.layout.nodes()}
 
 
 SCALINGS: dict[str, dict[str, str]] = {

@@ -16,7 +16,7 @@ def test_frame_bits_classic_can_11_bit() -> None:
 
 
 def test_single_is_counted_frame_by_frame() -> None:
-    kinds = crew_kinds(1, sculling=True)
+    kinds = crew_kinds("1x")
     assert sorted(kinds) == sorted(["boat", "seat", "stretcher", "hr", "oarlock", "oarangle", "oarlock", "oarangle"])
     load = bus_load(kinds, 100.0, heartbeat_ms=100.0)
     # 14 TPDOs and 1 SYNC per sample at 100 Hz, 8 heartbeats at 10 Hz, 1 TIME frame a second
@@ -25,14 +25,14 @@ def test_single_is_counted_frame_by_frame() -> None:
 
 
 def test_an_eight_at_100_hz_is_reported_against_the_design_goal() -> None:
-    load = bus_load(crew_kinds(8, sculling=False), 100.0)
+    load = bus_load(crew_kinds("8+"), 100.0)
     print(f"\neight at 100 Hz: {load.describe()}")
     # Not yet within DESIGN's 60 %: every node but the boat and heart rate sends two TPDOs per SYNC.
     assert 70.0 < load.nominal_pct < 80.0
 
 
 def test_thinning_secondary_tpdos_brings_an_eight_to_the_design_goal() -> None:
-    kinds = crew_kinds(8, sculling=False)
+    kinds = crew_kinds("8+")
     thinned = bus_load(kinds, 100.0, heartbeat_ms=1000.0, every=THINNED_FOR_LARGE_CREWS)
     print(f"\neight at 100 Hz, oarlock and oar attitude TPDO 2 every 10th SYNC, heartbeats 1 s: {thinned.describe()}")
     # 60.4 %: at the goal, not under it; the heart-rate node's TPDO every SYNC (8.9 points for a slow signal)

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from orac import cli
+from protocol.crew import crew_for
 from shore import dashboard as dash
 from shore import strokes as st
 from shore.api import make_server
@@ -73,7 +74,7 @@ def write_store(directory: Path, truth: dict[str, np.ndarray], seqs: range, mode
     directory.mkdir(parents=True, exist_ok=True)
     if mode == "w":
         start = {"event": "start", "session": "session-1", "nodes": list(nodes), "samples_expected": 1200,
-                 "sample_rate_hz": 100.0}
+                 "sample_rate_hz": 100.0, "layout": crew_for("1x").describe()}
         (directory / "session-events.jsonl").write_text(json.dumps(start) + "\n")
     live = LiveStore(directory, boat or directory.name)
     try:

@@ -55,6 +55,7 @@ from typing import Any
 
 import numpy as np
 
+from protocol.crew import default_node_id
 from protocol.errors import CalibrationError as CalibrationError
 
 G_M_S2 = 9.80665
@@ -635,7 +636,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--id", type=int, default=1, help="calibration id stored with it (non-zero; default 1)")
     p.add_argument("--out", type=Path, default=None, help="write the node parameters as JSON to this file")
     p.add_argument("--write", action="store_true", help="write the calibration to the node over SDO and store it")
-    p.add_argument("--node-id", type=lambda s: int(s, 0), default=0x40, help="oarangle node id (default 0x40)")
+    p.add_argument("--node-id", type=lambda s: int(s, 0), default=default_node_id("oarangle"),
+                   help=f"oarangle node id (default {default_node_id('oarangle'):#x}, oar 1's; oar n's is that "
+                        "+ n - 1, protocol/crew.py)")
     p.add_argument("--iface", default="vcan0", help="CAN interface for --write (default vcan0)")
     p.add_argument("--no-store", action="store_true", help="with --write: do not store (0x1010)")
     p.add_argument("--json", action="store_true", help="end with one JSON line of the results")

@@ -35,6 +35,7 @@ from typing import Any
 
 import numpy as np
 
+from protocol.crew import default_node_id
 from protocol.errors import CalibrationError as CalibrationError
 
 G_M_S2 = 9.80665
@@ -312,7 +313,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--settle", type=float, default=0.0, help="seconds skipped at the start of each level")
     p.add_argument("--out", type=Path, default=None, help="report directory (default: beside the record)")
     p.add_argument("--write", action="store_true", help="write the calibration to the node over SDO and store it")
-    p.add_argument("--node-id", type=lambda s: int(s, 0), default=0x30, help="oarlock node id (default 0x30)")
+    p.add_argument("--node-id", type=lambda s: int(s, 0), default=default_node_id("oarlock"),
+                   help=f"oarlock node id (default {default_node_id('oarlock'):#x}, oar 1's; oar n's is that "
+                        "+ n - 1, protocol/crew.py)")
     p.add_argument("--iface", default="vcan0", help="CAN interface for --write (default vcan0)")
     p.add_argument("--no-store", action="store_true", help="with --write: do not store (0x1010)")
     p.add_argument("--json", action="store_true", help="end with one JSON line of the results")

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from orac.instruments.oarlock.calibrate import write_to_node
+from protocol.crew import default_node_id
 from protocol.errors import CalibrationError as CalibrationError
 
 G_M_S2 = 9.80665
@@ -220,7 +221,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--lsb", type=float, default=PLATE_LSB_V, help="ADC volts per code (default: 10 V/2^23)")
     p.add_argument("--out", type=Path, default=None, help="report directory (default: beside the record)")
     p.add_argument("--write", action="store_true", help="write the coefficients to the node over SDO and store them")
-    p.add_argument("--node-id", type=lambda s: int(s, 0), default=0x50, help="stretcher node id (default 0x50)")
+    p.add_argument("--node-id", type=lambda s: int(s, 0), default=default_node_id("stretcher"),
+                   help=f"stretcher node id (default {default_node_id('stretcher'):#x}, seat 1's; seat n's is that "
+                        "+ n - 1, protocol/crew.py)")
     p.add_argument("--iface", default="vcan0", help="CAN interface for --write (default vcan0)")
     p.add_argument("--no-store", action="store_true", help="with --write: do not store (0x1010)")
     p.add_argument("--json", action="store_true", help="end with one JSON line of the results")
