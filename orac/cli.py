@@ -11,6 +11,7 @@ import sys
 from collections.abc import Callable, Sequence
 
 from orac import sandbox
+from protocol.crew import BOAT_TYPES
 
 
 def _cmd_sandbox(args: argparse.Namespace) -> int:
@@ -62,7 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("command", nargs=argparse.REMAINDER, help="-- CMD [ARGS...]")
     p.set_defaults(func=_cmd_sandbox)
 
-    p = sub.add_parser("demo", help="a simulated single-scull session, end to end")
+    p = sub.add_parser("demo", help="a simulated session of any boat type (default a single scull), end to end")
     p.add_argument("--seconds", type=float, default=30.0, help="session length (default 30)")
     p.add_argument("--json", action="store_true", help="end with one JSON object summarising the run")
     p.add_argument("--out", default=None, help="directory for the session (default runs/demo-<time>)")
@@ -70,6 +71,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="simulator seed (default 2027: held out from the tuning seeds, docs/field.md)")
     p.add_argument("--rate", type=float, default=34.0, help="stroke rate, strokes per minute")
     p.add_argument("--boat", default="demo", help="boat id on the Zenoh key space")
+    p.add_argument("--boat-type", default="1x", choices=BOAT_TYPES,
+                   help="boat type (protocol/crew.py; default 1x): every node of that crew runs on the bus")
     p.add_argument("--second-accelerometer", action="store_true",
                    help="give each oar attitude node a second loom accelerometer half way to the pin and use the "
                         "two-accelerometer cancellation (eq. 4.87) instead of the filter's rotational term")

@@ -1,8 +1,14 @@
-"""``orac demo``: a simulated single-scull session, end to end.
+"""``orac demo``: a simulated session of one boat type (``--boat-type``, default a single scull), end to end.
 
-simulator → host-built C nodes on vcan0 → gateway (python-can + canopen,
-kernel-timed SYNC, recording, Zenoh) → shore subscriber → judged against
-truth. Runs inside ``orac sandbox`` when this kernel has no vcan.
+simulator → host-built C nodes on vcan0 (every node of the crew, protocol/crew.py) → gateway (python-can +
+canopen, kernel-timed SYNC, recording, Zenoh) → shore subscriber → judged against truth. Runs inside
+``orac sandbox`` when this kernel has no vcan.
+
+JSON keys: the single's names hold the worst over the crew (``seat_position_rms_error_m`` the worst seat's,
+``pin_force_rms_error_pct_fs`` the worst oar's, ...); ``seat{s}_...`` and ``oar{o}_...`` each seat's and oar's
+figures; ``crew_catch_timing_error_ms_rms`` and ``crew_force_onset_error_ms_rms`` the synchrony shore measures
+(each oar's catch and force onset against the stroke seat's) against the simulator's truth
+(orac/instruments/strokes.py).
 """
 
 from __future__ import annotations
@@ -23,6 +29,7 @@ from gateway.publisher import BoatLink, recorded_history, session_config
 from gateway.session import Gateway, GatewayError
 from orac import nodes, sandbox
 from orac.instruments import INSTRUMENTS, node_configs
+from protocol.crew import crew_for
 from shore.store import has_samples
 from shore.subscriber import load_samples
 from sim import scenario
@@ -72,7 +79,7 @@ SECOND_ACCELEROMETER_M = (0.0, 0.125, 0.015)  # half way from the pin to the loo
 
 def _reexec_in_sandbox(args: argparse.Namespace, out: Path) -> int:
     argv = [sys.executable, "-m", "orac.cli", "demo", "--seconds", str(args.seconds), "--out", str(out),
-            "--seed", str(args.seed), "--rate", str(args.rate), "--boat", args.boat]
+            "--seed", str(args.seed), "--rate", str(args.rate), "--boat", args.boat, "--boat-type", args.boat_type]
     if args.json:
         argv.append("--json")
     if args.second_accelerometer:
@@ -129,10 +136,10 @@ def _wait_for_shore(shore: subprocess.Popen[bytes], timeout_s: float) -> dict[st
 
 def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     sim_dir = out / "sim"
-    _log(f"simulating {args.seconds:g} s at {args.rate:g} spm into {sim_dir}")
+    _log(f"simulating {args.seconds:g} s of a {args.boat_type} at {args.rate:g} spm into {sim_dir}")
     second = SECOND_ACCELEROMETER_M if args.second_accelerometer else None
     fld = Field.build(args.field, args.effect)
-    scenario.generate(sim_dir, seconds=args.seconds, rate_spm=args.rate, seed=args.seed,
+    scenario.generate(sim_dir, seconds=args.seconds, rate_spm=args.rate, seed=args.seed, boat=args.boat_type,
                       second_accelerometer_m=second, field=fld)  # fmt: skip
     manifest = read_manifest(sim_dir)
     run_nodes = [n for n in manifest.nodes if n.kind in INSTRUMENTS]
@@ -143,6 +150,7 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "sample_rate_hz": manifest.sample_rate_hz,
         "recording_dir": str(out / "gateway"),
         "zenoh": {"listen": [endpoint]},
+        "boat_type": args.boat_type,  # the crew's nodes (protocol/crew.py), configured below
         "nodes": node_configs(sim_dir),  # from what a user has only (setup.json, calibration/)
     })
     procs: list[tuple[str, subprocess.Popen[bytes]]] = []
@@ -193,6 +201,8 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "recording": summary.recording,
         "shore": str(shore_dir),
         "field": fld.describe(),
+        "boat_type": args.boat_type,
+        "nodes": len(config.nodes),
     }
     for kind in sorted({n.kind for n in run_nodes}):
         result.update(INSTRUMENTS[kind].evaluate(shore_dir, sim_dir, manifest))
@@ -216,7 +226,8 @@ def _complete_at_shore(shore_dir: Path, nodes: list[str], n: int) -> int:
 def _human(result: dict[str, Any]) -> str:
     nan = float("nan")
     lines = [
-        "ORAC demo: simulated single scull, end to end",
+        f"ORAC demo: simulated {crew_for(result.get('boat_type', '1x')).description}, end to end "
+        f"({result.get('nodes', '?')} nodes, time scale {result.get('time_scale', 1)})",
         f"  samples: {result['samples_received']}/{result['samples_expected']} at shore, "
         f"{result['samples_lost']} lost, {result['sync_gaps']} SYNC gaps",
         f"  seat position RMS error {result.get('seat_position_rms_error_m', nan) * 1000:.3f} mm, "
@@ -248,6 +259,12 @@ def _human(result: dict[str, Any]) -> str:
         bench, bare = angles("bench_only_"), angles("uncalibrated_")
         lines.append(f"  oar angles RMS error sweep/tilt/feather {angles('')} deg (bench calibration, no "
                      f"mounting alignment {bench}; uncalibrated {bare})")  # fmt: skip
+    if "crew_catch_timing_error_ms_rms" in result:
+        lines.append(f"  synchrony against the stroke seat, measured minus true: catch "
+                     f"{result['crew_catch_timing_error_ms_rms']:.2f} ms RMS, force onset "
+                     f"{result.get('crew_force_onset_error_ms_rms', nan):.2f} ms RMS over "
+                     f"{result.get('crew_synchrony_strokes_judged', 0)} strokes (the crew's own catch offsets "
+                     f"{result.get('crew_catch_offset_true_ms_rms', nan):.1f} ms RMS)")  # fmt: skip
     lines += [f"  recording: {result['recording']}",
               f"  strokes and curves in the browser: orac dashboard --store {result['shore']}"]  # fmt: skip
     return "\n".join(lines)

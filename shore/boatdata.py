@@ -288,7 +288,8 @@ class BoatStore:
 
     def extras(self, oar: int, lo: int, hi: int) -> dict[str, FloatArray]:
         """The optional stroke inputs this store has for ``oar``'s rower: seat velocity (catch factor), foot
-        force, centre-of-mass velocity; NaN where a sample is missing."""
+        force, centre-of-mass velocity, the oarlock's potentiometer sweep (the catch's time for synchrony);
+        NaN where a sample is missing."""
         out: dict[str, FloatArray] = {}
         seat = self.seat_of(oar)
         per_seat = (("seat_velocity_m_s", f"seat{seat}", "velocity"),
@@ -300,6 +301,13 @@ class BoatStore:
         com = self.velocity(lo, hi, "com_velocity")
         if com is not None:
             out["com_velocity_m_s"] = com
+        lock = self.nodes.get(f"oarlock{oar}")
+        if lock is not None and "sweep_angle" in lock.columns and f"oarangle{oar}" in self.nodes:
+            # the gate potentiometer times the catch (its lag is every oar's; shore/strokes.py catch_fit)
+            status = np.nan_to_num(lock.column("status", lo, hi)).astype(np.int64)
+            pot = np.where(status & (OARLOCK_ABSENT | OARLOCK_SWEEP_ABSENT), np.nan, lock.column("sweep_angle", lo, hi))
+            if np.isfinite(pot).any():
+                out["timing_sweep_deg"] = pot
         return out
 
     def times(self, lo: int, hi: int) -> FloatArray:
@@ -358,7 +366,8 @@ class BoatStore:
         e = extra or {}
         found = strokes(t, sweep, force, vel, moment_arm_m=self.moment_arm_m,
                         seat_velocity_m_s=e.get("seat_velocity_m_s"), foot_force_n=e.get("foot_force_n"),
-                        com_velocity_m_s=e.get("com_velocity_m_s"))  # fmt: skip
+                        com_velocity_m_s=e.get("com_velocity_m_s"),
+                        timing_sweep_deg=e.get("timing_sweep_deg"))  # fmt: skip
         return [replace(s, i_catch=s.i_catch + start, i_finish=s.i_finish + start,
                         i_next_catch=s.i_next_catch + start) for s in found]
 

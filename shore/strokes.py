@@ -130,6 +130,7 @@ class Stroke:
     release_slip_deg: float = NAN
     effective_angle_deg: float = NAN
     t_force_onset_s: float = NAN  # when the force first reached the catch threshold
+    t_catch_fit_s: float = NAN  # the sweep's minimum between samples (catch_fit), for synchrony
     peak_force_n: float = NAN
     average_force_n: float = NAN
     angle_peak_force_deg: float = NAN
@@ -237,12 +238,19 @@ def strokes(
     seat_velocity_m_s: npt.ArrayLike | None = None,
     foot_force_n: npt.ArrayLike | None = None,
     com_velocity_m_s: npt.ArrayLike | None = None,
+    timing_sweep_deg: npt.ArrayLike | None = None,
 ) -> list[Stroke]:
-    """Every stroke (catch to next catch) of one oar; definitions in the module docstring."""
+    """Every stroke (catch to next catch) of one oar; definitions in the module docstring. ``timing_sweep_deg``
+    (optional): a second measurement of the sweep for the catch's time between samples (``t_catch_fit_s``),
+    e.g. the oarlock's gate potentiometer, whose lag is the same on every oar; default ``sweep_deg``."""
     t = _as_array("t_s", t_s)
     sweep = _as_array("sweep_deg", sweep_deg)
     force = _as_array("force_n", force_n)
     arrays = {"t_s": t, "sweep_deg": sweep, "force_n": force}
+    catch_sweep = sweep
+    if timing_sweep_deg is not None:
+        catch_sweep = _as_array("timing_sweep_deg", timing_sweep_deg)
+        arrays["timing_sweep_deg"] = catch_sweep
     vel: FloatArray | None = None
     if boat_velocity_m_s is not None:
         vel = _as_array("boat_velocity_m_s", boat_velocity_m_s)
@@ -321,13 +329,51 @@ def strokes(
                                speed_variation_pct=float(v.max() - v.min()) / mean * 100.0 if mean > 0 else NAN)
         if angles_known:
             metrics.update(_extra_metrics(t, extra, c0, f, c1, hole))
+        fit = catch_fit(t, catch_sweep, c0) if trusted(c0) else NAN
         out.append(Stroke(index=len(out), complete=not DATA_FLAGS.intersection(flags), flags=tuple(flags),
                           i_catch=c0, i_finish=f, i_next_catch=c1, t_catch_s=tc, t_finish_s=tf, t_next_catch_s=tn,
-                          **timing, **metrics))
+                          t_catch_fit_s=fit, **timing, **metrics))
     return out
 
 
 CATCH_FACTOR_WINDOW_S = 0.3
+
+
+CATCH_FIT_DEG = 2.0  # the catch time is fitted to the samples within this of the sweep's minimum ...
+CATCH_FIT_SAMPLES = 8  # ... no further than this many samples from it
+CATCH_SEARCH_SAMPLES = 5  # the timing sweep's minimum is looked for this near the segmentation's catch
+
+
+def catch_fit(t: FloatArray, y: FloatArray, i: int) -> float:
+    """The time of the sweep's minimum near sample ``i``, between samples (a sample is 10 ms at 100 Hz): the
+    vertex of the least-squares parabola through the samples within CATCH_FIT_DEG of the minimum, at most
+    CATCH_FIT_SAMPLES away, contiguous and valid. A window in angle rather than in samples keeps the fit on the
+    bottom of the turn at any rate and is robust to a flat bottom (a gate's play) and to noise; its bias from
+    the turn's asymmetry is much the same for every oar, so it cancels in synchrony (tests/sim). NaN when the
+    minimum has no qualifying sample on one side (an edge, a hole) or the fit is not convex."""
+    n = y.size
+    lo, hi = max(i - CATCH_SEARCH_SAMPLES, 0), min(i + CATCH_SEARCH_SAMPLES + 1, n)
+    window = y[lo:hi]
+    if not np.isfinite(window).any():
+        return NAN
+    k = lo + int(np.nanargmin(window))
+    if k == 0 or k == n - 1:
+        return NAN
+    bottom = float(y[k]) + CATCH_FIT_DEG
+    a = k
+    while a - 1 >= max(k - CATCH_FIT_SAMPLES, 0) and np.isfinite(y[a - 1]) and y[a - 1] <= bottom:
+        a -= 1
+    b = k
+    while b + 1 <= min(k + CATCH_FIT_SAMPLES, n - 1) and np.isfinite(y[b + 1]) and y[b + 1] <= bottom:
+        b += 1
+    if a == k or b == k or a == 0 or b == n - 1:  # the minimum must have samples on both sides
+        return NAN
+    x = t[a:b + 1] - t[k]
+    c2, c1, _c0 = np.polyfit(x, y[a:b + 1], 2)
+    if not c2 > 0:
+        return NAN
+    vertex = -c1 / (2.0 * c2)
+    return float(t[k] + min(max(vertex, float(x[0])), float(x[-1])))
 
 
 def _extra_metrics(t: FloatArray, extra: Mapping[str, FloatArray], c0: int, f: int, c1: int,
@@ -426,13 +472,18 @@ class Synchrony:
         return out
 
 
+def _catch_time(s: Stroke) -> float:
+    return s.t_catch_fit_s if math.isfinite(s.t_catch_fit_s) else s.t_catch_s
+
+
 def crew_synchrony(oars: Mapping[str, Sequence[Stroke]], reference: str,
                    max_offset_s: float = 0.3) -> list[Synchrony]:
     """Per reference stroke, each oar's drive-start offset from the reference oar (the stroke seat's).
 
-    The drive starts at the catch (the sweep minimum); the second figure uses the moment the force first reaches
-    the catch threshold. Each oar's stroke is the one whose catch is nearest the reference's, if within
-    ``max_offset_s``; otherwise (or when either stroke's angles are unknown) the offset is NaN.
+    The drive starts at the catch (the sweep minimum, between samples: ``t_catch_fit_s``); the second figure uses
+    the moment the force first reaches the catch threshold (interpolated likewise). Each oar's stroke is the one
+    whose catch is nearest the reference's, if within ``max_offset_s``; otherwise (or when either stroke's angles
+    are unknown) the offset is NaN.
     """
     if reference not in oars:
         raise ValueError(f"reference oar {reference!r} is not among {sorted(oars)}")
@@ -455,7 +506,7 @@ def crew_synchrony(oars: Mapping[str, Sequence[Stroke]], reference: str,
             other = seq[near]
             if abs(other.t_catch_s - ref.t_catch_s) > max_offset_s or not math.isfinite(other.catch_angle_deg):
                 continue
-            row.catch_offset_ms[name] = 1e3 * (other.t_catch_s - ref.t_catch_s)
+            row.catch_offset_ms[name] = 1e3 * (_catch_time(other) - _catch_time(ref))
             row.force_offset_ms[name] = 1e3 * (other.t_force_onset_s - ref.t_force_onset_s)
         out.append(row)
     return out

@@ -17,7 +17,7 @@ oar masses are documented here for completeness.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -130,6 +130,10 @@ class Rower:
     com_rise_m: float = 0.06  # vertical rise of the body centre of mass from catch to finish
     timing_offset_s: float = 0.0  # catch later than the stroke's by this much
     force_factor: float = 1.0
+    # force profile over the drive, p^m (1-p)^n (sim/model.py): peak at m/(m+n) = 43 % of the drive by angle
+    # (elite curves, Kleshnev 2016); a crew's rowers differ, front-loaded (small m) to back-loaded (large m)
+    profile_m: float = 2.0
+    profile_n: float = 2.6
     resting_hr_bpm: float = 50.0
     max_hr_bpm: float = 192.0
 
@@ -172,16 +176,17 @@ def make_crew(
         else:
             offset = float(rng.normal(0.0, timing_sd_s))
             factor = float(np.clip(rng.normal(1.0, force_sd), 0.8, 1.2))
-        rowers.append(
-            Rower(
-                mass_kg=base.mass_kg + float(rng.normal(0, 3.0)) * (boat.rowers > 1),
-                peak_handle_force_n=base.peak_handle_force_n,
-                timing_offset_s=offset,
-                force_factor=factor,
-                resting_hr_bpm=float(rng.uniform(42, 55)),
-                max_hr_bpm=float(rng.uniform(185, 200)),
-            )
+        rower = Rower(
+            mass_kg=base.mass_kg + float(rng.normal(0, 3.0)) * (boat.rowers > 1),
+            peak_handle_force_n=base.peak_handle_force_n,
+            timing_offset_s=offset,
+            force_factor=factor,
+            resting_hr_bpm=float(rng.uniform(42, 55)),
+            max_hr_bpm=float(rng.uniform(185, 200)),
         )
+        if boat.rowers > 1:  # each rower's own drive: peak force at 37-50 % of the drive (m 1.5-2.6)
+            rower = replace(rower, profile_m=float(np.clip(rng.normal(2.0, 0.3), 1.5, 2.6)))
+        rowers.append(rower)
     spacing = 1.45 if boat.rowers > 1 else 0.0
     positions = tuple(spacing * ((boat.rowers - 1) / 2 - (s - 1)) for s in range(1, boat.rowers + 1))
     return Crew(boat, tuple(rowers), COX_MASS_KG if boat.coxed else 0.0, positions)

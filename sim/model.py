@@ -82,14 +82,19 @@ def blend(u: np.ndarray, parts: tuple[tuple[float, float, float], ...]) -> tuple
     return g, dg, ddg
 
 
-def force_profile(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Handle force as a fraction of peak over drive progress, and its derivative."""
+def _profile_scale(m: float | np.ndarray, n: float | np.ndarray) -> float | np.ndarray:
+    peak = m / (m + n)
+    return (1 - _PROFILE_PEDESTAL) / (peak**m * (1 - peak) ** n)
+
+
+def force_profile(p: np.ndarray, m: float | np.ndarray = _PROFILE_M,
+                  n: float | np.ndarray = _PROFILE_N) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Handle force as a fraction of peak over drive progress, and its derivative; ``m``, ``n`` the rower's
+    exponents (peak at m / (m + n) of the drive: a front- or back-loaded drive, :class:`sim.boats.Rower`)."""
     x = np.clip(p, 0.0, 1.0)
-    beta = x**_PROFILE_M * (1 - x) ** _PROFILE_N
-    dbeta = _PROFILE_M * x ** (_PROFILE_M - 1) * (1 - x) ** _PROFILE_N - _PROFILE_N * x**_PROFILE_M * (1 - x) ** (
-        _PROFILE_N - 1
-    )
-    scale = (1 - _PROFILE_PEDESTAL) / _PROFILE_MAX
+    beta = x**m * (1 - x) ** n
+    dbeta = m * x ** (m - 1) * (1 - x) ** n - n * x**m * (1 - x) ** (n - 1)
+    scale = _profile_scale(m, n)
     return _PROFILE_PEDESTAL + scale * beta, scale * dbeta
 
 
@@ -150,6 +155,7 @@ class Trajectory:
     theta_rate: np.ndarray
     theta_accel: np.ndarray
     handle_force: np.ndarray  # per oar, N (normal to the oar)
+    handle_force_rate: np.ndarray  # its time derivative, N/s (0 on the recovery)
     blade_force: np.ndarray  # per oar
     blade_slip: np.ndarray  # normal blade velocity through the water (positive = sternward), m/s
     in_drive: np.ndarray  # bool
@@ -188,14 +194,13 @@ def _bl(u: float, parts: tuple[tuple[float, float, float], ...]) -> tuple[float,
     return g, dg, ddg
 
 
-def _profile(p: float) -> tuple[float, float]:
+def _profile(p: float, m: float = _PROFILE_M, n: float = _PROFILE_N, scale: float | None = None
+             ) -> tuple[float, float]:  # fmt: skip
     x = min(max(p, 0.0), 1.0)
-    beta = x**_PROFILE_M * (1 - x) ** _PROFILE_N
-    dbeta = _PROFILE_M * x ** (_PROFILE_M - 1) * (1 - x) ** _PROFILE_N - _PROFILE_N * x**_PROFILE_M * (1 - x) ** (
-        _PROFILE_N - 1
-    )
-    scale = (1 - _PROFILE_PEDESTAL) / _PROFILE_MAX
-    return _PROFILE_PEDESTAL + scale * beta, scale * dbeta
+    beta = x**m * (1 - x) ** n
+    dbeta = m * x ** (m - 1) * (1 - x) ** n - n * x**m * (1 - x) ** (n - 1)
+    k = float(_profile_scale(m, n)) if scale is None else scale
+    return _PROFILE_PEDESTAL + k * beta, k * dbeta
 
 
 def recovery_angle(
@@ -290,6 +295,10 @@ class RowingModel:
         self.com_front = np.array([r.com_front_m for r in crew.rowers])
         self.com_travel = np.array([r.com_travel_m for r in crew.rowers])
         self.com_rise = np.array([r.com_rise_m for r in crew.rowers])
+        self.prof_m = np.array([r.profile_m for r in crew.rowers])
+        self.prof_n = np.array([r.profile_n for r in crew.rowers])
+        self.prof_scale = [float(_profile_scale(float(m), float(n))) for m, n in zip(self.prof_m, self.prof_n,
+                                                                                      strict=True)]
         self.catch_rad = float(np.radians(rig.catch_angle_deg))
         self.finish_rad = float(np.radians(rig.finish_angle_deg))
         self._ratio = self.l_in / self.l_out
@@ -329,7 +338,7 @@ class RowingModel:
             th = theta[i]
             span = s.exit - s.entry
             p = (th - s.entry) / span
-            shape, dshape = _profile(p)
+            shape, dshape = _profile(p, float(self.prof_m[i]), float(self.prof_n[i]), self.prof_scale[i])
             f_blade = float(self.peak[i]) * s.press * shape * self._ratio
             w = math.sqrt(f_blade / self.k_blade)
             dw_dp = float(self.peak[i]) * s.press * dshape * self._ratio / self.k_blade / (2 * w)
@@ -360,7 +369,7 @@ class RowingModel:
         # Drive.
         span = prm["exit"] - prm["entry"]
         p = np.clip((theta - prm["entry"]) / span, 0.0, 1.0)
-        shape, dshape = force_profile(p)
+        shape, dshape = force_profile(p, self.prof_m[col], self.prof_n[col])
         f_hand_d = peak * prm["press"] * shape
         f_blade_d = f_hand_d * self._ratio
         w = np.sqrt(f_blade_d / self.k_blade)
@@ -373,6 +382,7 @@ class RowingModel:
         tau = np.clip((t - prm["rt0"]) / T, 0.0, 1.0)
         _, th_dot_r, th_dd_r = recovery_angle(tau, T, prm["rth0"], prm["rth1"], prm["rw0"], prm["rw1"])
         f_hand = np.where(drive, f_hand_d, 0.0)
+        f_hand_rate = np.where(drive, peak * prm["press"] * dshape * p_dot, 0.0)
         f_blade = np.where(drive, f_blade_d, 0.0)
         th_dot = np.where(drive, th_dot_d, th_dot_r)
         # Body centre of mass: a_com = C + E a_boat (drive), known (recovery).
@@ -406,7 +416,7 @@ class RowingModel:
         slip = np.where(drive, l_out * th_dot - u * np.cos(theta), 0.0)
         return Trajectory(
             t=t, x_boat=x, v_boat=v, a_boat=a, theta=theta, theta_rate=th_dot, theta_accel=th_dd,
-            handle_force=f_hand, blade_force=f_blade, blade_slip=slip, in_drive=drive,
+            handle_force=f_hand, handle_force_rate=f_hand_rate, blade_force=f_blade, blade_slip=slip, in_drive=drive,
             seat=seat, seat_v=seat_v, seat_a=seat_a, com=com, com_v=com_v, com_a=com_a, com_z=com_z,
             drag=drag, propulsive_force=propulsive, v_current=v_c,
         )  # fmt: skip

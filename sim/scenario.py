@@ -736,6 +736,8 @@ def _instrument(
             f"oar {o} handle power relative to the boat",
         )
         col(f"oarlock{o}_pin_force_n", f_lock, "N", f"oarlock {o} force normal to the oar (eq. 1.1)")
+        col(f"oarlock{o}_pin_force_rate_n_s", traj.handle_force_rate[i] * (1.0 + model.l_in / model.l_out), "N/s",
+            f"oarlock {o} pin force's time derivative (eq. 1.1 with the blade force f_hand l_in / l_out)")
 
         bridge = sn.Bridge.draw(suite.bridge, _rng(seed, f"oarlock-{o}-draw"))
         bn = _rng(seed, f"oarlock-{o}-noise")

@@ -333,3 +333,19 @@ def test_extra_inputs_are_checked_and_gaps_give_nan() -> None:
     foot[:] = np.nan
     s = st.strokes(t, sweep, force, foot_force_n=foot)
     assert s and all(math.isnan(x.peak_foot_force_n) for x in s)
+
+
+def test_catch_fit_between_samples() -> None:
+    """A turn sampled at 100 Hz: the fitted minimum within 0.1 ms of the true one at every phase of the samples,
+    with a flat bottom (a gate's play of 0.5 deg: the reading holds while the oar turns through it), and NaN
+    rather than a guess when the samples around the minimum are missing."""
+    t = np.arange(60) / 100.0
+    for phase in np.linspace(0.0, 0.01, 7):
+        t_min = 0.3 + phase
+        y = -50.0 + 900.0 * (t - t_min) ** 2
+        assert st.catch_fit(t, y, int(np.argmin(y))) == pytest.approx(t_min, abs=1e-4)
+        flat = np.where(np.abs(y + 50.0) < 0.25, -50.0 + 0.25 * 0, y)
+        assert st.catch_fit(t, np.maximum(flat, -50.0 + 0.25), int(np.argmin(y))) == pytest.approx(t_min, abs=1.5e-3)
+    y = -50.0 + 900.0 * (t - 0.3) ** 2
+    y[28:33] = np.nan
+    assert np.isnan(st.catch_fit(t, y, 27))

@@ -118,6 +118,7 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
         valid_total += int(idx_ok.sum())
         errors.append(_rms(err))
         out[f"oarlock{o}_pin_force_rms_error_n"] = _rms(err)
+        out[f"oar{o}_pin_force_rms_error_pct_fs"] = 100.0 * _rms(err) / FULL_SCALE_N
     if not errors:
         return {"oarlock_samples_valid": 0}
     worst = max(errors)

@@ -39,23 +39,32 @@ def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dic
 
 
 def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
-    """Errors of seat 1 (the single's rower) against truth, from what shore stored."""
+    """Errors of every seat node against truth, from what shore stored: ``seat{s}_...`` per seat, and the
+    single's key names (``seat_position_rms_error_m``, ...) for the worst seat of the crew."""
     truth, _units, _ = read_truth(sim_dir / "truth.parquet")
-    rows = [r for r in load_samples(shore_dir, "seat1") if r.get("valid")]
-    if not rows:
-        return {"seat_samples_valid": 0}
-    raw_idx = np.array([int(r["seq"]) for r in rows], dtype=np.int64) - 1
-    idx = raw_idx - SMOOTHER_LAG  # the instant each estimate belongs to
-    scale = float(manifest.parameters.get("encoder_scale_m", 1e-4))
-    values = {k: np.array([r["values"][k] for r in rows]) for k in ("encoder_counts", "position", "velocity",
-                                                                     "acceleration")}
-    settled = idx >= round(SETTLE_S * manifest.sample_rate_hz)
-    return {
-        "seat_samples_valid": len(rows),
-        "seat_lag_ms": 1e3 * SMOOTHER_LAG / manifest.sample_rate_hz,
-        "seat_encoder_max_error_counts": float(np.max(np.abs(values["encoder_counts"]
-                                                             - truth["seat1_position_m"][raw_idx] / scale))),
-        "seat_position_rms_error_m": _rms((values["position"] - truth["seat1_position_m"][idx])[settled]),
-        "seat_velocity_rms_error_m_s": _rms((values["velocity"] - truth["seat1_velocity_m_s"][idx])[settled]),
-        "seat_accel_rms_error_m_s2": _rms((values["acceleration"] - truth["seat1_accel_m_s2"][idx])[settled]),
-    }
+    seats = sorted(n.instance for n in manifest.nodes if n.kind == KIND)
+    out: dict[str, Any] = {"seat_samples_valid": 0, "seat_lag_ms": 1e3 * SMOOTHER_LAG / manifest.sample_rate_hz}
+    worst: dict[str, float] = {}
+    for seat in seats:
+        rows = [r for r in load_samples(shore_dir, f"seat{seat}") if r.get("valid")]
+        if not rows:
+            continue
+        raw_idx = np.array([int(r["seq"]) for r in rows], dtype=np.int64) - 1
+        idx = raw_idx - SMOOTHER_LAG  # the instant each estimate belongs to
+        scale = float(manifest.parameters.get("encoder_scale_m", 1e-4))
+        values = {k: np.array([r["values"][k] for r in rows]) for k in ("encoder_counts", "position", "velocity",
+                                                                         "acceleration")}
+        settled = idx >= round(SETTLE_S * manifest.sample_rate_hz)
+        pos, vel, acc = (np.asarray(truth[f"seat{seat}_{k}"]) for k in ("position_m", "velocity_m_s", "accel_m_s2"))
+        figures = {
+            "encoder_max_error_counts": float(np.max(np.abs(values["encoder_counts"] - pos[raw_idx] / scale))),
+            "position_rms_error_m": _rms((values["position"] - pos[idx])[settled]),
+            "velocity_rms_error_m_s": _rms((values["velocity"] - vel[idx])[settled]),
+            "accel_rms_error_m_s2": _rms((values["acceleration"] - acc[idx])[settled]),
+        }
+        out["seat_samples_valid"] += len(rows)
+        for key, value in figures.items():
+            out[f"seat{seat}_{key}"] = value
+            worst[key] = max(worst.get(key, value), value)
+    out.update({f"seat_{key}": value for key, value in worst.items()})
+    return out

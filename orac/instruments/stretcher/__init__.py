@@ -77,6 +77,8 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
         out[f"stretcher{s}_samples_valid"] = len(ok)
         out[f"stretcher{s}_cof_samples"] = int(loaded.sum())
         out[f"stretcher{s}_shear_rms_error_n"] = shear_err
+        out[f"seat{s}_stretcher_force_rms_error_pct_fs"] = 100.0 * ferr / FULL_SCALE_N
+        out[f"seat{s}_stretcher_cof_rms_error_mm"] = cof
         cof_errors.append(cof)
         force_errors.append(ferr)
     if not force_errors:

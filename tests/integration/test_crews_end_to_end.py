@@ -1,0 +1,90 @@
+"""Crews through the whole chain on vcan0: a sweep boat (2-) and a sculling boat (2x), every node of the crew a
+host-built C node, with the gateway and shore, judged against truth (``orac demo --boat-type``).
+
+Short sessions (15 s: ~7 strokes per oar after the filters settle) in the ideal field, so the single's bounds
+(tests/integration/test_end_to_end.py, test_forces_end_to_end.py, test_attitude_end_to_end.py: the chain's
+own errors) apply to every seat and oar. The crews' own timing differs (sim/boats.py make_crew), so the
+synchrony figures have something to measure.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+from typing import Any
+
+import pytest
+
+from protocol.crew import crew_for
+from tests.integration.conftest import ORAC, ROOT
+from tests.integration.test_attitude_end_to_end import SWEEP_BOUND_DEG, TILT_BOUND_DEG
+from tests.integration.test_end_to_end import ACCEL_RMS_BOUND_M_S2, POSITION_RMS_BOUND_M, VELOCITY_RMS_BOUND_M_S
+
+pytestmark = pytest.mark.integration
+
+SECONDS = 15.0
+BOATS = ("2-", "2x")
+# Synchrony against truth, measured minus true offset from the stroke seat's oar. The goals (issue 14) are
+# 2 ms (catch) and 3 ms (force onset) for an eight; on the truth itself the interpolation leaves 0.36 and 0.06
+# ms (tests/sim/test_crew_synchrony.py); what the nodes add (sensor noise, each node's own filter) is
+# measured in the demo and printed here.
+CATCH_TIMING_BOUND_MS = 2.0
+FORCE_ONSET_BOUND_MS = 3.0
+
+
+@pytest.fixture(scope="module", params=BOATS)
+def crew_demo(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    boat_type = str(request.param)
+    out = tmp_path_factory.mktemp(f"demo-{boat_type.replace('-', 'minus')}")
+    r = subprocess.run([ORAC, "demo", "--boat-type", boat_type, "--seconds", str(SECONDS), "--json", "--out",
+                        str(out), "--field", "ideal"], capture_output=True, text=True, timeout=1200, cwd=ROOT)
+    assert r.returncode == 0, f"demo {boat_type} failed:\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
+    result: dict[str, Any] = json.loads(r.stdout.strip().splitlines()[-1])
+    result["_boat_type"] = boat_type
+    return result
+
+
+def test_nothing_is_lost(crew_demo: dict[str, Any]) -> None:
+    crew = crew_for(crew_demo["_boat_type"])
+    assert crew_demo["nodes"] == len(crew.nodes())
+    assert crew_demo["samples_expected"] == round(SECONDS * 100)
+    assert crew_demo["samples_lost"] == 0 and crew_demo["sync_gaps"] == 0
+    print(f"\n{crew_demo['_boat_type']}: {crew_demo['nodes']} nodes, time scale {crew_demo['time_scale']}, "
+          f"{crew_demo['session_wall_s']} s wall")
+
+
+def test_every_seat_and_oar_meets_the_singles_bounds(crew_demo: dict[str, Any]) -> None:
+    crew = crew_for(crew_demo["_boat_type"])
+    for s in crew.seats:
+        print(f"seat {s.number}: position {crew_demo[f'seat{s.number}_position_rms_error_m'] * 1e3:.3f} mm, "
+              f"velocity {crew_demo[f'seat{s.number}_velocity_rms_error_m_s']:.4f} m/s, acceleration "
+              f"{crew_demo[f'seat{s.number}_accel_rms_error_m_s2']:.3f} m/s², stretcher "
+              f"{crew_demo[f'seat{s.number}_stretcher_force_rms_error_pct_fs']:.2f} % fs")
+        assert crew_demo[f"seat{s.number}_position_rms_error_m"] < POSITION_RMS_BOUND_M
+        assert crew_demo[f"seat{s.number}_velocity_rms_error_m_s"] < VELOCITY_RMS_BOUND_M_S
+        assert crew_demo[f"seat{s.number}_accel_rms_error_m_s2"] < ACCEL_RMS_BOUND_M_S2
+        assert crew_demo[f"seat{s.number}_stretcher_force_rms_error_pct_fs"] < 0.73
+        assert crew_demo[f"seat{s.number}_stretcher_cof_rms_error_mm"] < 0.72
+    for o in crew.oars:
+        print(f"oar {o.number} (seat {o.seat}, {o.side_name} side): pin force "
+              f"{crew_demo[f'oar{o.number}_pin_force_rms_error_pct_fs']:.3f} % fs, sweep "
+              f"{crew_demo[f'oar{o.number}_sweep_rms_error_deg']:.3f}°, work worst "
+              f"{crew_demo.get(f'oar{o.number}_stroke_work_error_pct_worst', float('nan')):+.2f} %")
+        assert crew_demo[f"oar{o.number}_pin_force_rms_error_pct_fs"] < 0.32
+        assert crew_demo[f"oar{o.number}_sweep_rms_error_deg"] < SWEEP_BOUND_DEG
+        assert crew_demo[f"oar{o.number}_tilt_rms_error_deg"] < TILT_BOUND_DEG
+        assert abs(crew_demo[f"oar{o.number}_stroke_work_error_pct_worst"]) < 1.7
+    # the single's key names hold the worst over the crew
+    assert crew_demo["seat_accel_rms_error_m_s2"] == max(crew_demo[f"seat{s.number}_accel_rms_error_m_s2"]
+                                                         for s in crew.seats)
+    assert crew_demo["catch_factor_error_ms_rms"] < 13.5
+
+
+def test_synchrony_against_truth(crew_demo: dict[str, Any]) -> None:
+    print(f"synchrony: catch {crew_demo['crew_catch_timing_error_ms_rms']:.2f} ms RMS (worst "
+          f"{crew_demo['crew_catch_timing_error_ms_worst']:.2f}), force onset "
+          f"{crew_demo['crew_force_onset_error_ms_rms']:.2f} ms RMS over {crew_demo['crew_synchrony_strokes_judged']} "
+          f"strokes; the crew's true offsets {crew_demo['crew_catch_offset_true_ms_rms']:.1f} ms RMS")
+    assert crew_demo["crew_synchrony_strokes_judged"] >= 5
+    assert crew_demo["crew_catch_timing_error_ms_rms"] < CATCH_TIMING_BOUND_MS
+    assert crew_demo["crew_force_onset_error_ms_rms"] < FORCE_ONSET_BOUND_MS
