@@ -30,7 +30,15 @@ import numpy.typing as npt
 from protocol.crew import Crew, from_dict
 from protocol.generated import OARANGLE, OARLOCK
 from shore import store
-from shore.strokes import DEFAULT_MOMENT_ARM_M, MIN_STROKE_S, Stroke, crew_synchrony, strokes
+from shore.strokes import (
+    CATCH_FIT_SAMPLES,
+    CATCH_SEARCH_SAMPLES,
+    DEFAULT_MOMENT_ARM_M,
+    MIN_STROKE_S,
+    Stroke,
+    crew_synchrony,
+    strokes,
+)
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -39,6 +47,9 @@ MOTION = "motion"  # gateway/fusion.py STREAM
 DEFAULT_RATE_HZ = 100.0
 MAX_SEQ = 100_000_000  # 11.5 days at 100 Hz: a larger seq is a corrupt row, not a reason to allocate gigabytes
 BATCH_ROWS = 20_000  # read at most this many live rows of one stream per pass, so a backlog never blocks long
+# strokes are recomputed from this many samples before the last kept stroke's next catch: the catch's fit
+# (shore/strokes.py catch_fit) looks up to this far back
+CATCH_MARGIN = CATCH_FIT_SAMPLES + CATCH_SEARCH_SAMPLES + 2
 OAR_NODE = re.compile(r"^(oarangle|oarlock)(\d+)$")
 
 def _bit(flags: dict[int, str], name: str) -> int:
@@ -333,7 +344,7 @@ class BoatStore:
                 old = list(prev.strokes) if prev is not None else []
                 sweep_src, force_src = self.sources(oar)
                 keep = [s for s in old if s.i_next_catch + guard < dirty]
-                start = max(0, keep[-1].i_next_catch - 2) if keep else 0
+                start = max(0, keep[-1].i_next_catch - CATCH_MARGIN) if keep else 0
                 sweep, force = self.signals(oar, start, n)
                 vel = self.velocity(start, n)
                 extra = self.extras(oar, start, n)
@@ -437,7 +448,46 @@ class BoatStore:
                 "updates": {"partial": self.partial_updates, "full": self.full_updates,
                             "seconds": round(self.stroke_seconds, 4)},
                 "boat_velocity": f"{MOTION}.velocity" if motion is not None and "velocity" in motion.columns else None,
-                "oars": oars, "synchrony": sync}
+                "oars": oars, "synchrony": sync, "layout": self.layout_json(), "crew": self.crew_json(ref, sync)}
+
+    def layout_json(self) -> dict[str, Any] | None:
+        """The crew the start event named: boat type, and each oar's seat and side (None without one)."""
+        if self.layout is None:
+            return None
+        return {"boat_type": self.layout.boat_type, "description": self.layout.description,
+                "sculling": self.layout.sculling, "stroke_seat": self.layout.stroke_seat,
+                "oars": {f"oar{o.number}": {"seat": o.seat, "side": o.side_name} for o in self.layout.oars}}
+
+    def crew_json(self, ref: str | None, sync: list[dict[str, Any]]) -> dict[str, Any]:
+        """The crew at a glance: each oar's last complete stroke (the per-seat table), its mean catch and force
+        offsets from the stroke seat's over the synchrony rows given, and the boat's figures from the reference
+        oar's last complete stroke."""
+        rows: list[dict[str, Any]] = []
+        for number in self.oar_numbers():
+            name = f"oar{number}"
+            o = self.oars.get(name)
+            done = [x for x in o.strokes if x.complete] if o is not None else []
+            last = done[-1].as_dict() if done else None
+            catch = [r["catch_offset_ms"].get(name) for r in sync]
+            force = [r["force_offset_ms"].get(name) for r in sync]
+            catch_v = [float(v) for v in catch if isinstance(v, (int, float)) and math.isfinite(v)]
+            force_v = [float(v) for v in force if isinstance(v, (int, float)) and math.isfinite(v)]
+            rows.append({"oar": name, "seat": self.seat_of(number),
+                         "side": self.layout.oar(number).side_name if self.seat_of(number) is not None and
+                         self.layout is not None else None,
+                         "last": last, "catch_offset_ms_mean": float(np.mean(catch_v)) if catch_v else None,
+                         "force_offset_ms_mean": float(np.mean(force_v)) if force_v else None,
+                         "strokes": len(sync)})  # fmt: skip
+        boat: dict[str, Any] = {}
+        if ref is not None and ref in self.oars:  # the boat's figures, NaN as None (clean)
+            done = [x for x in self.oars[ref].strokes if x.complete]
+            if done:
+                d = done[-1]
+                boat = {"stroke": d.index, "rate_spm": d.rate_spm, "split_500m_s": d.split_500m_s,
+                        "boat_speed_m_s": d.boat_speed_m_s, "distance_per_stroke_m": d.distance_per_stroke_m,
+                        "speed_variation_pct": d.speed_variation_pct}
+                boat = {k: clean(v) for k, v in boat.items()}
+        return {"oars": rows, "boat": boat}
 
     def latest_json(self) -> dict[str, Any]:
         nodes = {}

@@ -92,7 +92,10 @@ function boatLayout() {
       <a id="report" href="#" class="muted">report</a></section>
     <section><h2>Force - angle, last stroke (pin force N against sweep deg, drive)</h2><div id="fa" class="chart"></div></section>
     <section><h2>Boat speed through the stroke (m/s against s from the catch)</h2><div id="speed" class="chart"></div></section>
-    <section class="wide"><h2>Synchrony: catch against the stroke seat's, ms (+ later), last strokes</h2>
+    <section class="wide"><h2 id="crew-title">Crew: each seat's last stroke, and the boat</h2>
+      <dl class="figures" id="boat-figures"></dl>
+      <div class="scroll"><table id="crew"></table></div></section>
+    <section class="wide"><h2>Synchrony against the stroke seat, ms (+ later): catch / force onset, last strokes</h2>
       <div class="scroll"><table id="sync"></table></div></section>
     <section class="wide"><h2>Strokes</h2><div class="scroll"><table id="strokes"></table></div></section>`;
   $("session").onchange = () => { location.hash = `#/boat/${encodeURIComponent(view.parts[0])}?session=${encodeURIComponent($("session").value)}`; };
@@ -157,13 +160,33 @@ async function boatRefresh() {
   destroyCharts();
   $("fa").innerHTML = ""; $("speed").innerHTML = "";
   const fa = forceAngle(cv);
-  if (fa) chart($("fa"), `stroke ${cv.stroke}`, "sweep, deg", "pin force, N", fa.names, fa.data);
+  if (fa) chart($("fa"), `stroke ${cv.stroke}`, "sweep, deg", "pin force, N",
+    fa.names.map((o) => (st.layout && st.layout.oars[o] ? `${o} seat ${st.layout.oars[o].seat}` : o)), fa.data);
   else $("fa").innerHTML = `<p class="muted">no stroke yet</p>`;
   if (cv.boat_speed) chart($("speed"), "", "s from the catch", "m/s", ["speed"], [cv.boat_speed.t_s, cv.boat_speed.velocity_m_s]);
   else $("speed").innerHTML = `<p class="muted">no boat speed yet</p>`;
+  const lay = st.layout;  // the crew the session's start event named (protocol/crew.py), or null
+  const label = (o) => (lay && lay.oars[o] ? `${o} · seat ${lay.oars[o].seat} ${lay.oars[o].side}` : o);
+  $("crew-title").textContent = lay ? `Crew: ${lay.description} (${lay.boat_type}), each seat's last stroke, and the boat`
+    : "Crew: each oar's last stroke (the session names no crew: oars are not assigned to seats)";
+  const bf = (st.crew && st.crew.boat) || {};
+  $("boat-figures").innerHTML = [["rate", fmt(bf.rate_spm, 1), "spm"], ["split", split(bf.split_500m_s), "/500 m"],
+    ["speed", fmt(bf.boat_speed_m_s, 2), "m/s"], ["distance", fmt(bf.distance_per_stroke_m, 2), "m/stroke"],
+    ["speed variation", fmt(bf.speed_variation_pct, 1), "%"]].map((f) =>
+    `<dt>${f[0]}</dt><dd data-testid="boat-${f[0].replace(" ", "-")}">${f[1]} <span class="muted">${f[2]}</span></dd>`).join("");
+  const crewCols = [["rate_spm", "rate", 1], ["catch_angle_deg", "catch", 1], ["finish_angle_deg", "finish", 1],
+    ["catch_slip_deg", "slip", 1], ["release_slip_deg", "wash", 1], ["peak_force_n", "peak N", 0],
+    ["angle_peak_force_deg", "peak at", 1], ["work_j", "work J", 0], ["power_w", "W", 0], ["catch_factor_ms", "catch factor ms", 0]];
+  const crewRows = (st.crew && st.crew.oars) || [];
+  $("crew").innerHTML = `<tr><th class="l">seat</th><th class="l">oar</th>${crewCols.map((c) => `<th>${c[1]}</th>`).join("")}` +
+    `<th>catch vs stroke ms</th><th>force vs stroke ms</th></tr>` +
+    crewRows.map((r) => `<tr data-testid="crew-${r.oar}"><td class="l">${r.seat === null ? "-" : r.seat}${r.side ? " " + r.side : ""}</td>` +
+      `<td class="l">${r.oar}</td>${crewCols.map((c) => `<td>${r.last ? fmt(r.last[c[0]], c[2]) : ""}</td>`).join("")}` +
+      `<td>${fmt(r.catch_offset_ms_mean, 1)}</td><td>${fmt(r.force_offset_ms_mean, 1)}</td></tr>`).join("");
   const sync = st.synchrony.slice(-12);
-  $("sync").innerHTML = `<tr><th>stroke</th>${oars.map((o) => `<th>${o}</th>`).join("")}</tr>` +
-    sync.map((r) => `<tr><td>${r.stroke}</td>${oars.map((o) => `<td>${fmt(r.catch_offset_ms[o], 0)}</td>`).join("")}</tr>`).join("");
+  $("sync").innerHTML = `<tr><th>stroke</th>${oars.map((o) => `<th>${esc(label(o))}</th>`).join("")}</tr>` +
+    sync.map((r) => `<tr><td>${r.stroke}</td>${oars.map((o) =>
+      `<td>${fmt(r.catch_offset_ms[o], 1)} / ${fmt(r.force_offset_ms[o], 1)}</td>`).join("")}</tr>`).join("");
   const rows = (st.oars[oarSel.value] || {strokes: []}).strokes.slice().reverse();
   const cols = [["index", "#", 0], ["rate_spm", "rate", 1], ["catch_angle_deg", "catch", 1], ["finish_angle_deg", "finish", 1],
     ["catch_slip_deg", "slip", 1], ["release_slip_deg", "wash", 1], ["effective_angle_deg", "effective", 1],

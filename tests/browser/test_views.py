@@ -129,6 +129,16 @@ def test_every_view_of_a_squad(browser: Browser, squad: Path, tmp_path: Path) ->
             page.wait_for_selector("#strokes tr:nth-child(3)")
             assert page.locator("#boat-title").inner_text().startswith(boat)
             shoot(page, tmp_path, f"boat-{boat}")
+        # the crew (issue 14): the quad's every oar in the crew table with its seat and side from the start event's
+        # layout, the boat's figures, synchrony per oar against the stroke seat (catch / force onset)
+        page.goto(f"{base}/#/boat/nzl-m4x")
+        page.wait_for_selector("[data-testid=crew-oar8]")
+        assert page.locator("#crew tr").count() == 1 + 8
+        assert page.locator("[data-testid=crew-oar3] td").first.inner_text() == "2 bow"
+        assert page.locator("#crew-title").inner_text().startswith("Crew: quadruple scull (4x)")
+        assert page.locator("[data-testid=boat-rate]").inner_text() != "-"
+        assert "seat 4 stroke" in page.locator("#sync tr").first.inner_text()
+        assert " / " in page.locator("#sync tr:nth-child(2) td:nth-child(2)").inner_text()
         page.goto(f"{base}/#/boat/nzl-w1x?session=session-1")
         page.wait_for_function("document.getElementById('boat-title').textContent.endsWith('session-1')")
         page.goto(base + "/#/rowers/emma")

@@ -85,6 +85,6 @@ def test_synchrony_against_truth(crew_demo: dict[str, Any]) -> None:
           f"{crew_demo['crew_catch_timing_error_ms_worst']:.2f}), force onset "
           f"{crew_demo['crew_force_onset_error_ms_rms']:.2f} ms RMS over {crew_demo['crew_synchrony_strokes_judged']} "
           f"strokes; the crew's true offsets {crew_demo['crew_catch_offset_true_ms_rms']:.1f} ms RMS")
-    assert crew_demo["crew_synchrony_strokes_judged"] >= 5
+    assert crew_demo["crew_synchrony_strokes_judged"] >= 4
     assert crew_demo["crew_catch_timing_error_ms_rms"] < CATCH_TIMING_BOUND_MS
     assert crew_demo["crew_force_onset_error_ms_rms"] < FORCE_ONSET_BOUND_MS

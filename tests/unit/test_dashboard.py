@@ -213,7 +213,8 @@ def test_live_store(tmp_path: Path, truth: dict[str, np.ndarray]) -> None:
         t = np.arange(1200) / 100.0
         for oar in (1, 2):
             direct = st.strokes(t, np.round(truth[f"oar{oar}_sweep_deg"], 2),
-                                np.round(truth[f"oarlock{oar}_pin_force_n"], 1), truth["boat_velocity_m_s"])
+                                np.round(truth[f"oarlock{oar}_pin_force_n"], 1), truth["boat_velocity_m_s"],
+                                timing_sweep_deg=np.round(truth[f"oar{oar}_sweep_deg"], 2))  # the oarlock's
             assert s["oars"][f"oar{oar}"]["strokes"] == [x.as_dict() for x in direct]
         assert s["updates"]["partial"] > 0  # the later seconds kept the strokes already found
 
