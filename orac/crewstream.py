@@ -23,10 +23,9 @@ from gateway.assembler import NodeSample, Record
 from gateway.publisher import BoatLink, recorded_history, session_config
 from gateway.recorder import Recorder
 from orac.radio import RadioLink
+from protocol.crew import crew_for
 
-EIGHT_NODES = (["boat1"] + [f"seat{s}" for s in range(1, 9)] + [f"oarlock{o}" for o in range(1, 9)]
-               + [f"oarangle{o}" for o in range(1, 9)] + [f"stretcher{s}" for s in range(1, 9)]
-               + [f"hr{s}" for s in range(1, 9)])
+EIGHT_NODES = [n.name for n in crew_for("8+").nodes()]  # the crew model's (protocol/crew.py)
 
 
 def _free_port() -> int:

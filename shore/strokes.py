@@ -42,6 +42,8 @@ boat speed                  distance per stroke / stroke period
 distance per stroke         integral of the boat velocity (trapezoid) from catch to next catch
 split                       500 m / boat speed, seconds per 500 m
 speed variation             (max - min) / mean of the boat velocity over the stroke, percent
+catch time (synchrony)      the sweep's minimum between samples (``t_catch_fit_s``, :func:`catch_fit`), on
+                            ``timing_sweep_deg`` (the gate potentiometer) when given
 catch factor                seat's change of direction (its velocity's zero crossing nearest the catch, within
                             0.3 s, interpolated) minus the handle's (the catch), ms: negative = the seat first
                             (Kleshnev's targets: about -25 ms sweep, -15 ms sculling)

@@ -112,7 +112,9 @@ class BoatSpec:
 
 
 # Drag factors chosen so that race-pace scenarios land near world-best-time pace
-# (2000 m): 1x ~6:30, 2x ~6:05, 2- ~6:10, 2+ ~6:30, 4x ~5:35, 4- ~5:40, 4+ ~5:55, 8+ ~5:20.
+# (2000 m): 1x ~6:30, 2x ~6:05, 2- ~6:10, 4x ~5:35, 4- ~5:40, 8+ ~5:20. The coxed pair and four (2+ 5.3, 4+ 8.4)
+# were set beside their coxless boats: at 36 spm (seed 3) 2- 5.62 / 2+ 5.26 m/s, 4- 5.95 / 4+ 5.71 m/s, each
+# 0.5-3.5 % above its world-best-time speed (protocol/crew.py typical_speed_m_s), as the other types are.
 _PHYSICS = {"1x": (3.15, 4.9), "2x": (5.0, 5.4), "2-": (4.5, 5.2), "2+": (5.3, 5.0), "4x": (7.2, 5.8),
             "4-": (7.6, 5.7), "4+": (8.4, 5.5), "8+": (13.0, 6.0)}  # fmt: skip
 BOATS: dict[str, BoatSpec] = {t: BoatSpec(t, *_PHYSICS[t]) for t in BOAT_TYPES}
