@@ -95,6 +95,11 @@ class Pipeline:
     def sequence(self) -> int:
         return self._sync.sequence
 
+    @property
+    def open_records(self) -> int:
+        """SYNCs still waiting for a PDO of some node (emitted when complete or ``late_after`` SYNCs later)."""
+        return len(self._assembler.open_records)
+
     def _event(self, t: float, kind: str, node: str, detail: str) -> None:
         self.events.append(Event(t, kind, node, detail))
 

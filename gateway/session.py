@@ -412,7 +412,10 @@ class Gateway:
                 if pipeline.events:
                     self._drain_events(pipeline, recorder, summary)
                 recorder.maybe_sync()
-                if samples is not None and pipeline.sequence >= samples and now - last_sync > 0.3:
+                # the last SYNC sent: wait for its PDOs (a loaded computer answers late), at most as long as a
+                # stopped SYNC is waited for; 0.3 s at least for whatever else follows (EMCY, heartbeats)
+                if samples is not None and pipeline.sequence >= samples and now - last_sync > 0.3 and (
+                        pipeline.open_records == 0 or now - last_sync > 2.0 + 10 * wall_period_s):
                     break
                 if now - last_sync > 2.0 + 10 * wall_period_s:
                     raise GatewayError(f"SYNC stopped after {pipeline.sequence} of {samples}")

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from orac.instruments.oarangle import calibrate as calibrate_oarangle
+from protocol.crew import crew_for
 from shore.store import has_samples
 from shore.subscriber import load_samples
 from sim.output import Manifest, read_stimulus, read_truth
@@ -121,7 +122,7 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest, offline: bool =
     ``offline`` also the bench-only and uncalibrated figures (the reference filter run again, twice)."""
     truth, _units, _ = read_truth(sim_dir / "truth.parquet")
     out: dict[str, Any] = {}
-    pooled: list[np.ndarray] = []
+    pooled: list[tuple[int, np.ndarray]] = []
     valid_total = 0
     disturbed = 0
     for node in (n for n in manifest.nodes if n.kind == KIND):
@@ -136,17 +137,29 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest, offline: bool =
         idx = idx[keep]
         est = np.array([[float(r["values"][a]) for a in ANGLES] for r, k in zip(rows, keep, strict=True) if k])
         e = _errors(est, _truth_angles(truth, node.instance)[idx])
-        pooled.append(e)
+        pooled.append((node.instance, e))
         valid_total += len(idx)
         disturbed += sum(1 for r in rows if _flag(r, ("magnetic_disturbance",)))
         for j, a in enumerate(ANGLES):
             out[f"oar{node.instance}_{a}_rms_error_deg"] = round(_rms(e[:, j]), 4)
     out["oarangle_samples_valid"] = valid_total
     out["oarangle_samples_magnetic_disturbance"] = disturbed
-    if pooled:
-        e = np.vstack(pooled)
+    # per seat, its oars pooled (a sculler's two); the single's key names hold the worst seat's (for the single
+    # itself: both sculls pooled, as before crews)
+    crew = crew_for(str(manifest.parameters.get("boat_type", "1x")))
+    by_seat: dict[int, list[np.ndarray]] = {}
+    for o, e in pooled:
+        by_seat.setdefault(crew.seat_of_oar(o), []).append(e)
+    for seat, errors in sorted(by_seat.items()):
+        e = np.vstack(errors)
         for j, a in enumerate(ANGLES):
-            out[f"{a}_rms_error_deg"] = round(_rms(e[:, j]), 4)
+            value = round(_rms(e[:, j]), 4)
+            out[f"seat{seat}_{a}_rms_error_deg"] = value
+            out[f"{a}_rms_error_deg"] = max(out.get(f"{a}_rms_error_deg", value), value)
+    if pooled:
+        e = np.vstack([e for _o, e in pooled])
+        for j, a in enumerate(ANGLES):
+            out[f"{a}_rms_error_deg_all_oars"] = round(_rms(e[:, j]), 4)
     # What calibration buys: the same filter (its numpy reference) on the same raw stimulus, with the bench
     # calibration but no mounting alignment, and with no calibration at all (pooled over the oars).
     for label, calibration in (("bench_only", "bench"), ("uncalibrated", "none")) if offline else ():
