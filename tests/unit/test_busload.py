@@ -48,3 +48,39 @@ def test_bad_configuration_is_a_clear_error() -> None:
         bus_load(["rudder"], 100.0)
     with pytest.raises(ValueError, match="must be positive"):
         bus_load(["seat"], 0.0)
+
+
+def test_can_fd_frame_bits_by_phase() -> None:
+    from protocol.busload import Link, fd_frame_bits, fd_payload
+
+    # 8 data bytes: 30 bits at the nominal rate (SOF..BRS, CRC delimiter..intermission), 5 + 64 + 4 + 17 + 6
+    # fixed stuff bits at the data rate; a 13-byte payload is padded to the 16 bytes a DLC codes
+    assert fd_frame_bits(8) == (30, 96)
+    assert fd_payload(13) == 16 and fd_payload(64) == 64 and fd_frame_bits(64)[1] == 5 + 512 + 4 + 21 + 7
+    nominal, data = fd_frame_bits(8, worst_case=True)
+    assert nominal == 34 and data == 96 + (22 + 64 - 1) // 4 - 4
+    assert Link(1e6, 5e6).frame_s(8) == pytest.approx(30e-6 + 96 / 5e6)
+    with pytest.raises(ValueError, match="0 to 64"):
+        fd_payload(65)
+
+
+def test_every_boat_type_fits_its_buses_at_100_hz_without_decimation() -> None:
+    from protocol.busload import BUDGET_PCT, plan
+    from protocol.crew import BOAT_TYPES
+
+    for bt in BOAT_TYPES:
+        p = plan(bt, 100.0)
+        assert p.worst_pct <= BUDGET_PCT, (bt, p.worst_pct)
+        # small boats keep one classic bus; the quad and the eight are split into bow and stern halves
+        assert sorted(p.buses) == (["bow", "stern"] if bt in ("4x", "8+") else ["can0"]), bt
+    eight = plan("8+", 100.0)
+    assert "boat1" in eight.nodes["stern"] and "seat1" in eight.nodes["bow"] and "seat8" in eight.nodes["stern"]
+    assert sum(len(v) for v in eight.nodes.values()) == 41
+    # one classic bus would be far above the budget; packing the same values densest wins nothing (every node's
+    # bytes already fill the fewest frames they can)
+    one = plan("8+", 100.0, buses=1)
+    assert one.worst_pct > 90.0
+    from protocol.busload import packed_lower_bound
+    from protocol.crew import crew_for
+
+    assert packed_lower_bound(crew_for("8+").kinds(), 100.0).worst_pct == pytest.approx(one.worst_pct)
