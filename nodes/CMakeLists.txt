@@ -185,6 +185,11 @@ orac_node_app(boat LIBRARIES orac_estimators)
 orac_node_app(hr LIBRARIES orac_estimators)
 
 if(ORAC_HOST)
+  # one node of each kind in one process, each on its own socket (orac-node-multi --node KIND:ID ...)
+  add_executable(orac-node-multi ports/host/main_multi.c)
+  target_link_libraries(orac-node-multi PRIVATE orac_seat_app orac_oarlock_app orac_stretcher_app orac_oarangle_app
+                        orac_boat_app orac_hr_app orac_port_host)
+
   add_executable(orac-oarlock-process apps/oarlock/oarlock_tool.c)
   target_link_libraries(orac-oarlock-process PRIVATE orac_oarlock_app m)
   add_executable(orac-stretcher-process apps/stretcher/stretcher_tool.c)

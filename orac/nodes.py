@@ -19,6 +19,7 @@ import subprocess
 import sys
 import threading
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from types import FrameType
 
@@ -62,6 +63,32 @@ def command(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | None
     if nv is not None:
         cmd += ["--nv", str(nv)]
     return cmd
+
+
+NodeSpec = tuple[str, int, Path | None, Path | None]  # kind, node id, stimulus, NV file
+
+
+def grouped_commands(specs: Sequence[NodeSpec], iface: str = "vcan0") -> list[list[str]]:
+    """``orac-node-multi`` commands running the nodes ``specs`` (kind, node id, stimulus, NV file) in as few
+    processes as they fit: at most one node of each kind per process (the generated object dictionary is one
+    per kind), the n-th node of each kind in the n-th process, so a rower's nodes share one."""
+    multi = BIN_DIR / "orac-node-multi"
+    if not multi.exists():
+        raise NodeBinaryMissing(f"{multi} is not built: run `make build`")
+    groups: list[list[str]] = []
+    seen: dict[str, int] = {}
+    for kind, node_id, stimulus, nv in specs:
+        binary(kind)
+        index = seen.get(kind, 0)
+        seen[kind] = index + 1
+        while len(groups) <= index:
+            groups.append([str(multi), "--iface", iface])
+        groups[index] += ["--node", f"{kind}:{node_id}"]
+        if stimulus is not None:
+            groups[index] += ["--stimulus", str(stimulus)]
+        if nv is not None:
+            groups[index] += ["--nv", str(nv)]
+    return groups
 
 
 QEMU_BIN_DIR = Path(os.environ.get("ORAC_FIRMWARE_BIN", ROOT / "build" / "m4f" / "bin"))

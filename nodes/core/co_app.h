@@ -18,6 +18,13 @@
 
 #define CO_APP_VALUES_MAX 16
 
+/* Instances of each app one image can run. 1: the generated object dictionary is one per kind (its RAM
+ * `od_<kind>` is a global the app and the dictionary's entries address directly), so two nodes of a kind
+ * cannot share a process. The slots are what a per-instance dictionary would fill. */
+#ifndef CO_APP_INSTANCES
+#define CO_APP_INSTANCES 1
+#endif
+
 typedef struct co_app_source {
     void *context;
     /* This SYNC's record into values[0..]: returns how many values it holds (the app's required
@@ -31,9 +38,10 @@ typedef struct co_app {
     const char *const *columns; /* stimulus column names, in record order */
     uint8_t required;           /* columns every record must have */
     uint8_t count;              /* required + optional */
-    /* Initialise the app's (static) instance on `port` with `source` (both copied); sends boot-up. */
-    int (*init)(const co_port *port, const co_app_source *source, uint8_t node_id);
-    co_node *(*node)(void);
+    /* Initialise the app's (static) instance `slot` (0..CO_APP_INSTANCES-1) on `port` with `source` (both
+     * copied); sends boot-up. CO_ERR_ARGUMENT for a slot out of range. */
+    int (*init)(uint8_t slot, const co_port *port, const co_app_source *source, uint8_t node_id);
+    co_node *(*node)(uint8_t slot); /* instance `slot`'s node (slot < CO_APP_INSTANCES) */
 } co_app;
 
 extern const co_app co_app_seat;

@@ -2,14 +2,17 @@
 #include "boat_app.h"
 #include "co_app.h"
 
-static boat_app app;
-static co_app_source source;
+typedef struct slot {
+    boat_app app;
+    co_app_source source;
+} slot;
+static slot slots[CO_APP_INSTANCES];
 
 static int read_inputs(void *context, int32_t acc_codes[3], int32_t *pulses)
 {
-    (void)context;
+    slot *self = context;
     int32_t values[CO_APP_VALUES_MAX];
-    if (source.next(source.context, values) < 4) {
+    if (self->source.next(self->source.context, values) < 4) {
         return BOAT_INPUT_ABSENT;
     }
     acc_codes[0] = values[0];
@@ -19,14 +22,18 @@ static int read_inputs(void *context, int32_t acc_codes[3], int32_t *pulses)
     return BOAT_INPUT_OK;
 }
 
-static int init(const co_port *port, const co_app_source *input, uint8_t node_id)
+static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
 {
-    source = *input;
-    boat_inputs inputs = {.context = NULL, .read = read_inputs};
-    return boat_app_init(&app, port, &inputs, node_id);
+    if (index >= CO_APP_INSTANCES) {
+        return CO_ERR_ARGUMENT;
+    }
+    slot *self = &slots[index];
+    self->source = *input;
+    boat_inputs inputs = {.context = self, .read = read_inputs};
+    return boat_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(void) { return &app.node; }
+static co_node *node(uint8_t index) { return &slots[index].app.node; }
 
 static const char *const columns[] = {OD_BOAT_STIMULUS_COLUMN_ACC_X, OD_BOAT_STIMULUS_COLUMN_ACC_Y,
                                       OD_BOAT_STIMULUS_COLUMN_ACC_Z, OD_BOAT_STIMULUS_COLUMN_IMPELLER_PULSES};

@@ -7,47 +7,54 @@
 
 #define SECOND_AXES 3
 
-static oarangle_app app;
-static co_app_source source;
-static int32_t second[SECOND_AXES];
-static int second_fresh;
+typedef struct slot {
+    oarangle_app app;
+    co_app_source source;
+    int32_t second[SECOND_AXES];
+    int second_fresh;
+} slot;
+static slot slots[CO_APP_INSTANCES];
 
 static int read_axes(void *context, int32_t codes[OARANGLE_AXES])
 {
-    (void)context;
+    slot *self = context;
     int32_t values[CO_APP_VALUES_MAX];
-    int count = source.next(source.context, values);
-    second_fresh = 0;
+    int count = self->source.next(self->source.context, values);
+    self->second_fresh = 0;
     if (count < OARANGLE_AXES) {
         return OARANGLE_INPUT_ABSENT;
     }
     memcpy(codes, values, sizeof(int32_t) * OARANGLE_AXES);
     if (count >= OARANGLE_AXES + SECOND_AXES) {
-        memcpy(second, &values[OARANGLE_AXES], sizeof second);
-        second_fresh = 1;
+        memcpy(self->second, &values[OARANGLE_AXES], sizeof self->second);
+        self->second_fresh = 1;
     }
     return OARANGLE_INPUT_OK;
 }
 
 static int read_second_accelerometer(void *context, int32_t codes[3])
 {
-    (void)context;
-    if (!second_fresh) {
+    const slot *self = context;
+    if (!self->second_fresh) {
         return OARANGLE_INPUT_ABSENT;
     }
-    memcpy(codes, second, sizeof second);
+    memcpy(codes, self->second, sizeof self->second);
     return OARANGLE_INPUT_OK;
 }
 
-static int init(const co_port *port, const co_app_source *input, uint8_t node_id)
+static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
 {
-    source = *input;
-    oarangle_inputs inputs = {.context = NULL, .read_axes = read_axes,
+    if (index >= CO_APP_INSTANCES) {
+        return CO_ERR_ARGUMENT;
+    }
+    slot *self = &slots[index];
+    self->source = *input;
+    oarangle_inputs inputs = {.context = self, .read_axes = read_axes,
                               .read_second_accelerometer = read_second_accelerometer};
-    return oarangle_app_init(&app, port, &inputs, node_id);
+    return oarangle_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(void) { return &app.node; }
+static co_node *node(uint8_t index) { return &slots[index].app.node; }
 
 static const char *const columns[OARANGLE_AXES + SECOND_AXES] = {
     OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_X, OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_Y,

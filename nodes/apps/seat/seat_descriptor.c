@@ -2,28 +2,35 @@
 #include "co_app.h"
 #include "seat_app.h"
 
-static seat_app app;
-static co_app_source source;
+typedef struct slot {
+    seat_app app;
+    co_app_source source;
+} slot;
+static slot slots[CO_APP_INSTANCES];
 
 static int read_encoder(void *context, int32_t *counts)
 {
-    (void)context;
+    slot *self = context;
     int32_t values[CO_APP_VALUES_MAX];
-    if (source.next(source.context, values) < 1) {
+    if (self->source.next(self->source.context, values) < 1) {
         return SEAT_INPUT_ABSENT;
     }
     *counts = values[0];
     return SEAT_INPUT_OK;
 }
 
-static int init(const co_port *port, const co_app_source *input, uint8_t node_id)
+static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
 {
-    source = *input;
-    seat_inputs inputs = {.context = NULL, .read_encoder = read_encoder};
-    return seat_app_init(&app, port, &inputs, node_id);
+    if (index >= CO_APP_INSTANCES) {
+        return CO_ERR_ARGUMENT;
+    }
+    slot *self = &slots[index];
+    self->source = *input;
+    seat_inputs inputs = {.context = self, .read_encoder = read_encoder};
+    return seat_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(void) { return &app.node; }
+static co_node *node(uint8_t index) { return &slots[index].app.node; }
 
 static const char *const columns[] = {OD_SEAT_STIMULUS_COLUMN_ENCODER_COUNTS};
 

@@ -4,28 +4,35 @@
 #include "co_app.h"
 #include "stretcher_app.h"
 
-static stretcher_app app;
-static co_app_source source;
+typedef struct slot {
+    stretcher_app app;
+    co_app_source source;
+} slot;
+static slot slots[CO_APP_INSTANCES];
 
 static int read_channels(void *context, int32_t codes[SL_CHANNELS])
 {
-    (void)context;
+    slot *self = context;
     int32_t values[CO_APP_VALUES_MAX];
-    if (source.next(source.context, values) < SL_CHANNELS) {
+    if (self->source.next(self->source.context, values) < SL_CHANNELS) {
         return STRETCHER_INPUT_ABSENT;
     }
     memcpy(codes, values, sizeof(int32_t) * SL_CHANNELS);
     return STRETCHER_INPUT_OK;
 }
 
-static int init(const co_port *port, const co_app_source *input, uint8_t node_id)
+static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
 {
-    source = *input;
-    stretcher_inputs inputs = {.context = NULL, .read_channels = read_channels};
-    return stretcher_app_init(&app, port, &inputs, node_id);
+    if (index >= CO_APP_INSTANCES) {
+        return CO_ERR_ARGUMENT;
+    }
+    slot *self = &slots[index];
+    self->source = *input;
+    stretcher_inputs inputs = {.context = self, .read_channels = read_channels};
+    return stretcher_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(void) { return &app.node; }
+static co_node *node(uint8_t index) { return &slots[index].app.node; }
 
 static const char *const columns[SL_CHANNELS] = {
     OD_STRETCHER_STIMULUS_COLUMN_CH1, OD_STRETCHER_STIMULUS_COLUMN_CH2, OD_STRETCHER_STIMULUS_COLUMN_CH3,

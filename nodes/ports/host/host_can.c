@@ -116,6 +116,55 @@ int host_can_receive(host_can *can, co_frame *frame, co_time_us *rx_time_us)
     return 1;
 }
 
+int host_can_receive_many(host_can *can, co_frame frames[], co_time_us rx_times_us[], size_t capacity)
+{
+    struct can_frame raw[HOST_CAN_BATCH];
+    char control[HOST_CAN_BATCH][CMSG_SPACE(sizeof(struct timespec))];
+    struct iovec vectors[HOST_CAN_BATCH];
+    struct mmsghdr headers[HOST_CAN_BATCH];
+    size_t wanted = (capacity < HOST_CAN_BATCH) ? capacity : HOST_CAN_BATCH;
+    memset(headers, 0, sizeof headers);
+    for (size_t i = 0; i < wanted; i++) {
+        vectors[i] = (struct iovec){.iov_base = &raw[i], .iov_len = sizeof raw[i]};
+        headers[i].msg_hdr.msg_iov = &vectors[i];
+        headers[i].msg_hdr.msg_iovlen = 1;
+        headers[i].msg_hdr.msg_control = control[i];
+        headers[i].msg_hdr.msg_controllen = sizeof control[i];
+    }
+    int received = recvmmsg(can->socket_fd, headers, (unsigned)wanted, MSG_DONTWAIT, NULL);
+    if (received < 0) {
+        return ((errno == EAGAIN) || (errno == EWOULDBLOCK) || (errno == EINTR)) ? 0 : CO_ERR_FRAME;
+    }
+    int kept = 0;
+    for (int i = 0; i < received; i++) {
+        if ((headers[i].msg_len < sizeof raw[i]) ||
+            ((raw[i].can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) != 0u)) {
+            continue; /* not a classic 11-bit data frame: skipped */
+        }
+        struct timespec stamp = {0, 0};
+        bool stamped = false;
+        struct msghdr *header = &headers[i].msg_hdr;
+        for (struct cmsghdr *message = CMSG_FIRSTHDR(header); message != NULL;
+             message = CMSG_NXTHDR(header, message)) {
+            if ((message->cmsg_level == SOL_SOCKET) && (message->cmsg_type == SCM_TIMESTAMPNS)) {
+                memcpy(&stamp, CMSG_DATA(message), sizeof stamp);
+                stamped = true;
+            }
+        }
+        if (!stamped) {
+            (void)clock_gettime(CLOCK_REALTIME, &stamp);
+        }
+        rx_times_us[kept] = ((co_time_us)stamp.tv_sec * 1000000u) + ((co_time_us)stamp.tv_nsec / 1000u);
+        co_frame *frame = &frames[kept];
+        frame->id = (uint16_t)(raw[i].can_id & CAN_SFF_MASK);
+        frame->length = (raw[i].can_dlc <= 8u) ? raw[i].can_dlc : 8u;
+        memset(frame->data, 0, sizeof frame->data);
+        memcpy(frame->data, raw[i].data, frame->length);
+        kept++;
+    }
+    return kept;
+}
+
 int host_can_set_filter(host_can *can, const uint16_t *ids, size_t count)
 {
     struct can_filter filters[HOST_CAN_MAX_FILTERS];

@@ -36,6 +36,15 @@ int host_can_send(void *context, const co_frame *frame);
  */
 int host_can_receive(host_can *can, co_frame *frame, co_time_us *rx_time_us);
 
+#define HOST_CAN_BATCH 16
+
+/*
+ * Read what is queued, up to `capacity` (at most HOST_CAN_BATCH) frames, in one system call (recvmmsg,
+ * non-blocking): returns how many classic 11-bit data frames it stored in frames[] with their kernel
+ * timestamps (others are skipped), 0 when nothing was queued or only skipped frames, negative on error.
+ */
+int host_can_receive_many(host_can *can, co_frame frames[], co_time_us rx_times_us[], size_t capacity);
+
 /* Let only these 11-bit identifiers through (kernel filter). Returns 0 or negative. */
 int host_can_set_filter(host_can *can, const uint16_t *ids, size_t count);
 

@@ -25,4 +25,14 @@ co_time_us host_monotonic_us(void);
  */
 int host_loop_run(co_node *node, host_can *can, const char *name, bool verbose);
 
+#define HOST_LOOP_MAX_NODES 64
+
+/*
+ * host_loop_run for `count` nodes (1..HOST_LOOP_MAX_NODES) in one process, node i on its own socket
+ * cans[i] with its own kernel filter: one poll() over every socket, each node advanced by the same
+ * monotonic time. `names[i]` prefixes node i's messages. A socket error on any node ends the loop (1).
+ */
+int host_loop_run_many(co_node *const nodes[], host_can *const cans[], const char *const names[], size_t count,
+                       bool verbose);
+
 #endif /* ORAC_HOST_LOOP_H */

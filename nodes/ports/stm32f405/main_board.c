@@ -108,7 +108,7 @@ static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
     status->bus_off = state == BXCAN_BUS_OFF;
     status->recoveries = driver->counters.recoveries;
     /* the SYNC COB-ID the interrupt latches on */
-    co_node *node = ORAC_APP.node();
+    co_node *node = ORAC_APP.node(0);
     sync_id = (uint16_t)(node->sync.communication->sync_cob_id & 0x7FFu);
 }
 static void idle(void) { __asm volatile("wfi"); }
@@ -133,9 +133,9 @@ int main(void)
     co_port port = {.context = &board_port, .can_send = can_send, .nv_read = nv_read, .nv_write = nv_write,
                     .nv_flush = nv_flush};
     co_app_source source = {.context = NULL, .next = board_sample};
-    (void)ORAC_APP.init(&port, &source, ORAC_APP.default_node_id);
+    (void)ORAC_APP.init(0, &port, &source, ORAC_APP.default_node_id);
     fw_transport transport = {.context = &can, .receive = can_receive, .set_filters = can_filters, .poll = can_poll};
     fw_board board = {.now_us = board_now_us, .idle = idle, .kick = board_watchdog_kick, .leds = board_leds_set};
-    fw_run(ORAC_APP.node(), &transport, &board);
+    fw_run(ORAC_APP.node(0), &transport, &board);
     return 0;
 }

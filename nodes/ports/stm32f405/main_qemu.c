@@ -386,12 +386,12 @@ int main(void)
     co_port port = {.context = NULL, .can_send = can_send, .nv_read = nv_read, .nv_write = nv_write,
                     .nv_flush = nv_flush};
     co_app_source source = {.context = NULL, .next = stimulus_next};
-    if (ORAC_APP.init(&port, &source, (uint8_t)node_id) != CO_OK) {
+    if (ORAC_APP.init(0, &port, &source, (uint8_t)node_id) != CO_OK) {
         semihost_print("orac-qemu: cannot initialise the node\n");
         semihost_exit(1);
     }
     fw_transport transport = {.context = NULL, .receive = can_receive, .set_filters = can_filters, .poll = can_poll};
     fw_board board = {.now_us = board_now_us, .idle = idle, .kick = NULL, .leds = NULL};
-    fw_run(ORAC_APP.node(), &transport, &board);
+    fw_run(ORAC_APP.node(0), &transport, &board);
     return 0;
 }
