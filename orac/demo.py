@@ -50,11 +50,20 @@ def _log(msg: str) -> None:
     sys.stderr.flush()
 
 
-# Frames per second the demo lets one User-Mode Linux CPU carry through the whole chain (nodes,
-# gateway, recording, Zenoh, shore). Measured with one reader per frame (gateway/canio.py): a single
-# scull at 607 frames/s kept the guest's CPU busy about half the time (UML process: 183 s of host CPU
-# in 386 s), so this leaves it a margin of about 2x for a busy host and for catch-up work.
+# Frames per second the demo lets a sandbox carry through the whole chain (nodes, gateway, recording, Zenoh,
+# shore). One process per node (--node-processes per-node), measured with one reader per frame
+# (gateway/canio.py): a single scull at 607 frames/s kept UML's CPU busy about half the time, so 600 leaves
+# a margin of about 2x. One process per rower (the default, orac-node-multi), measured with
+# `orac demo --boat-type B --seconds 10 --time-scale S` in UML: the single (1,581 frames/s) at time scale 1
+# and the eight (7,811 frames/s) at 2 lost nothing (gateway lag 0.14 and 0.97 s), the eight at 1 lost 32 %
+# of its samples (the gateway's socket overflowed); 2,600 leaves the eight a margin of 1.5x (time scale
+# 3.1). KVM (several vCPUs) is not measured here (this host's KVM runs no Debian kernel) and gets UML's
+# figure; TCG-emulated vCPUs carried the eight's nodes alone at 1,300-2,500 frames/s (orac bench sandbox), the
+# chain there is not measured (a fifth of that assumed).
 UML_FRAMES_PER_S = 600.0
+CHAIN_FRAMES_PER_S = {("uml", "per-node"): UML_FRAMES_PER_S, ("uml", "per-rower"): 2600.0,
+                      ("kvm", "per-node"): UML_FRAMES_PER_S, ("kvm", "per-rower"): 2600.0,
+                      ("tcg", "per-node"): 300.0, ("tcg", "per-rower"): 500.0}  # fmt: skip
 
 
 def frames_per_sync(kinds: list[str]) -> int:
@@ -71,7 +80,9 @@ def _time_scale(args: argparse.Namespace, kinds: list[str], sample_rate_hz: floa
     if not sandbox.in_sandbox():
         return 1.0
     frames_per_s = sample_rate_hz * frames_per_sync(kinds) + len(kinds) * 1000.0 / heartbeat_ms
-    return max(1.0, round(frames_per_s / UML_FRAMES_PER_S + 0.05, 1))
+    carried = CHAIN_FRAMES_PER_S.get((sandbox.kind_here(), getattr(args, "node_processes", "per-rower")),
+                                     UML_FRAMES_PER_S)  # fmt: skip
+    return max(1.0, round(frames_per_s / carried + 0.05, 1))
 
 
 SECOND_ACCELEROMETER_M = (0.0, 0.125, 0.015)  # half way from the pin to the loom cluster, in line (eq. 4.87)
@@ -87,7 +98,8 @@ def _reexec_in_sandbox(args: argparse.Namespace, out: Path) -> int:
     argv += ["--field", args.field] + [f"--effect={e}" for e in args.effect]
     if args.time_scale is not None:
         argv += ["--time-scale", str(args.time_scale)]
-    _log("this kernel has no vcan0: running the session inside User-Mode Linux")
+    argv += ["--node-processes", getattr(args, "node_processes", "per-rower")]
+    _log("this kernel has no vcan0: running the session in a sandbox (orac sandbox says which)")
     return sandbox.run(argv)
 
 
@@ -167,10 +179,16 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
                                   "--timeout", "20", "--json"], stdout=subprocess.PIPE)
         procs.append(("shore", shore))
         try:
-            for n in run_nodes:
-                nv = out / f"nv-{n.kind}{n.instance}.bin"
-                cmd = nodes.command(n.kind, n.node_id, stimulus=sim_dir / n.stimulus, nv=nv)
-                procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
+            specs = [(n.kind, n.node_id, sim_dir / n.stimulus, out / f"nv-{n.kind}{n.instance}.bin") for n in run_nodes]
+            if getattr(args, "node_processes", "per-rower") == "per-rower":
+                # a rower's nodes in one process (at most one of a kind each): an eight is 8 processes, not 41
+                for i, cmd in enumerate(nodes.grouped_commands(specs)):
+                    procs.append((f"nodes{i + 1}", subprocess.Popen(cmd)))
+            else:
+                for (kind, node_id, stimulus, nv), n in zip(specs, run_nodes, strict=True):
+                    cmd = nodes.command(kind, node_id, stimulus=stimulus, nv=nv)
+                    procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
+            _log(f"{len(run_nodes)} nodes in {len(procs) - 1} processes ({sandbox.kind_here()})")
             if not publisher.wait_for_subscribers(15.0):
                 raise GatewayError("the shore subscriber did not appear within 15 s")
             _log("shore subscribed; starting the session")
@@ -191,6 +209,8 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "records_incomplete": summary.records_incomplete,
         "kernel_drops": summary.kernel_drops,
         "time_scale": gateway.time_scale,
+        "sandbox": sandbox.kind_here(),
+        "node_processes": len(procs) - 1,
         "shore_fetched_from_history": sum(shore_result.get("fetched", {}).values()),
         "shore_finished": bool(shore_result.get("finished_in_time")) and bool(shore_result.get("ended")),
         "shore_history_queries": shore_result.get("history_queries"),
