@@ -46,6 +46,27 @@ class SyncProducer:
             self._task = None
 
 
+class SyncGroup:
+    """One SYNC counter on several buses (a crew split over bow and stern buses, docs/bus.md): a kernel-timed
+    producer per bus, started back to back with the same period and the same list of counted frames, so the
+    k-th SYNC carries the same counter on every bus. The broadcast manager's timers of one kernel share its
+    clock: the buses do not drift apart, they keep the offset they started with (the gateway sees each
+    bus's SYNC instant in its echo's kernel time stamp)."""
+
+    def __init__(self, buses: list[can.BusABC], period_s: float, overflow: int = DEFAULT_OVERFLOW) -> None:
+        if not buses:
+            raise ValueError("a SYNC group needs at least one bus")
+        self.producers = [SyncProducer(bus, period_s, overflow) for bus in buses]
+
+    def start(self, count: int | None = None) -> None:
+        for producer in self.producers:
+            producer.start(count)
+
+    def stop(self) -> None:
+        for producer in self.producers:
+            producer.stop()
+
+
 @dataclass
 class SyncCounter:
     """Turns the 1..overflow SYNC counter into a sequence number 1, 2, 3 ...
