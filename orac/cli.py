@@ -83,9 +83,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--time-scale", type=float, default=None,
                    help="run the bus this many times slower than real time (default: 1 natively, more inside "
                         "User-Mode Linux, whose one virtual CPU carries every node, the gateway and shore)")
-    p.add_argument("--node-processes", choices=("per-rower", "per-node"), default="per-rower",
-                   help="the C nodes one process per rower (orac-node-multi, at most one node of a kind each: an "
-                        "eight in 8 processes; default) or one process per node")
+    p.add_argument("--node-processes", choices=("per-node", "per-rower"), default="per-node",
+                   help="the C nodes one process each (default) or one process per rower (orac-node-multi, at "
+                        "most one node of a kind each: an eight in 8 processes; docs/sandbox.md)")
     p.set_defaults(func=_cmd_demo)
 
     for name, func, text in (

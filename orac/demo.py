@@ -51,13 +51,15 @@ def _log(msg: str) -> None:
 
 
 # Frames per second the demo lets a sandbox carry through the whole chain (nodes, gateway, recording, Zenoh,
-# shore). One process per node (--node-processes per-node), measured with one reader per frame
+# shore). One process per node (the default), measured with one reader per frame
 # (gateway/canio.py): a single scull at 607 frames/s kept UML's CPU busy about half the time, so 600 leaves
-# a margin of about 2x. One process per rower (the default, orac-node-multi), measured with
+# a margin of about 2x. One process per rower (--node-processes per-rower, orac-node-multi), measured with
 # `orac demo --boat-type B --seconds 10 --time-scale S` in UML: the single (1,581 frames/s) at time scale 1
 # and the eight (7,811 frames/s) at 2 lost nothing (gateway lag 0.14 and 0.97 s), the eight at 1 lost 32 %
 # of its samples (the gateway's socket overflowed); 2,600 leaves the eight a margin of 1.5x (time scale
-# 3.1). KVM (several vCPUs) is not measured here (this host's KVM runs no Debian kernel) and gets UML's
+# 3.1); but under make test's load a 2- at time scale 1.0 lost 59 of 1500 samples when one shared process
+# stalled (all its nodes' heartbeats late together, 0.35-0.38 s), which is why per node stays the default.
+# KVM (several vCPUs) is not measured here (this host's KVM runs no Debian kernel) and gets UML's
 # figure; TCG-emulated vCPUs carried the eight's nodes alone at 1,300-2,500 frames/s (orac bench sandbox), the
 # chain there is not measured (a fifth of that assumed).
 UML_FRAMES_PER_S = 600.0
@@ -80,7 +82,7 @@ def _time_scale(args: argparse.Namespace, kinds: list[str], sample_rate_hz: floa
     if not sandbox.in_sandbox():
         return 1.0
     frames_per_s = sample_rate_hz * frames_per_sync(kinds) + len(kinds) * 1000.0 / heartbeat_ms
-    carried = CHAIN_FRAMES_PER_S.get((sandbox.kind_here(), getattr(args, "node_processes", "per-rower")),
+    carried = CHAIN_FRAMES_PER_S.get((sandbox.kind_here(), getattr(args, "node_processes", "per-node")),
                                      UML_FRAMES_PER_S)  # fmt: skip
     return max(1.0, round(frames_per_s / carried + 0.05, 1))
 
@@ -98,7 +100,7 @@ def _reexec_in_sandbox(args: argparse.Namespace, out: Path) -> int:
     argv += ["--field", args.field] + [f"--effect={e}" for e in args.effect]
     if args.time_scale is not None:
         argv += ["--time-scale", str(args.time_scale)]
-    argv += ["--node-processes", getattr(args, "node_processes", "per-rower")]
+    argv += ["--node-processes", getattr(args, "node_processes", "per-node")]
     _log("this kernel has no vcan0: running the session in a sandbox (orac sandbox says which)")
     return sandbox.run(argv)
 
@@ -180,7 +182,7 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         procs.append(("shore", shore))
         try:
             specs = [(n.kind, n.node_id, sim_dir / n.stimulus, out / f"nv-{n.kind}{n.instance}.bin") for n in run_nodes]
-            if getattr(args, "node_processes", "per-rower") == "per-rower":
+            if getattr(args, "node_processes", "per-node") == "per-rower":
                 # a rower's nodes in one process (at most one of a kind each): an eight is 8 processes, not 41
                 for i, cmd in enumerate(nodes.grouped_commands(specs)):
                     procs.append((f"nodes{i + 1}", subprocess.Popen(cmd)))
