@@ -37,7 +37,9 @@ def check(ok: bool, what: str) -> None:
 
 def stimulus(tmp: Path) -> tuple[Path, Path]:
     seat, oarlock = tmp / "seat.csv", tmp / "oarlock.csv"
-    seat.write_text("encoder_counts\n" + "".join(f"{7 * k * k - 40 * k}\n" for k in range(SYNCS + 5)))
+    # with the simulator's optional latch column, which the seat node uses in either layout
+    seat.write_text("encoder_counts,sync_latch_us\n" + "".join(f"{7 * k * k - 40 * k},{10_000 * k + (k * 37) % 120}\n"
+                                                                for k in range(SYNCS + 5)))
     oarlock.write_text("bridge_code,sweep_code\n" + "".join(f"{1000 + 37 * k},{-300 + 11 * k}\n"
                                                             for k in range(SYNCS + 5)))
     return seat, oarlock
