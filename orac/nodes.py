@@ -3,10 +3,9 @@
 ``--target qemu`` runs the node's firmware image (``build/m4f/bin/orac-KIND-qemu.elf``, the
 STM32F405 code with the emulator port, ``nodes/ports/stm32f405/main_qemu.c``) on QEMU's
 netduinoplus2. QEMU has no CAN controller there: the image speaks SLCAN on USART1, which QEMU
-serves on a loopback TCP port; python-can's ``slcan`` interface opens it
-(``socket://127.0.0.1:PORT``) and this process bridges it to the SocketCAN interface, one thread
-per direction (each the only reader of its side; a failure in either ends the bridge with a
-message and status 1).
+serves on a loopback TCP port; ``orac.slcan_bridge`` connects to it and bridges it to the SocketCAN
+interface, one thread per direction (each the only reader of its side; a failure in either ends
+the bridge with a message and status 1), with the image's acceptance filter on the SocketCAN side.
 """
 
 from __future__ import annotations
@@ -118,7 +117,7 @@ def qemu_command(kind: str, node_id: int, port: int, stimulus: Path | None = Non
             raise ValueError(f"the emulator's command line cannot carry a space: {word!r}")
     semihosting = "enable=on,target=native," + ",".join("arg=" + w.replace(",", ",,") for w in words)
     return [QEMU, "-M", "netduinoplus2", "-nographic", "-monitor", "none", "-semihosting-config", semihosting,
-            "-serial", f"tcp:127.0.0.1:{port},server=on,wait=on", "-kernel", str(qemu_image(kind))]
+            "-serial", f"tcp:127.0.0.1:{port},server=on,wait=on,nodelay=on", "-kernel", str(qemu_image(kind))]
 
 
 def _free_port() -> int:
@@ -133,48 +132,34 @@ def run_qemu(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | Non
     """Run the emulated node bridged to ``iface`` until ``stop``, SIGINT/SIGTERM, or QEMU ends."""
     import can
 
+    from orac.slcan_bridge import SlcanBridge
+
     port = _free_port()
     qemu = subprocess.Popen(qemu_command(kind, node_id, port, stimulus, nv), stdin=subprocess.DEVNULL)
     stop = stop if stop is not None else threading.Event()
-    failures: list[str] = []
-    serial_bus: can.BusABC | None = None
+    line: socket.socket | None = None
     can_bus: can.BusABC | None = None
     try:
         deadline = time.monotonic() + 20.0
-        while serial_bus is None:
+        while line is None:
             try:
-                serial_bus = can.Bus(interface="slcan", channel=f"socket://127.0.0.1:{port}", bitrate=1_000_000,
-                                     sleep_after_open=0.0)
-            except can.CanError:
+                line = socket.create_connection(("127.0.0.1", port), timeout=1.0)
+            except OSError:
                 if qemu.poll() is not None or time.monotonic() > deadline:
                     print(f"orac node: QEMU did not open its serial port (status {qemu.poll()})", file=sys.stderr)
                     return 1
                 time.sleep(0.05)
         can_bus = can.Bus(interface="socketcan", channel=iface)
-
-        def pump(source: can.BusABC, sink: can.BusABC, name: str) -> None:
-            try:
-                while not stop.is_set():
-                    msg = source.recv(0.05)
-                    if msg is not None and not msg.is_error_frame:
-                        sink.send(msg)
-            except Exception as exc:  # reported, and it ends the bridge
-                failures.append(f"{name}: {exc}")
-                stop.set()
-
-        threads = [threading.Thread(target=pump, args=(serial_bus, can_bus, "emulator -> bus"), daemon=True),
-                   threading.Thread(target=pump, args=(can_bus, serial_bus, "bus -> emulator"), daemon=True)]
-        for t in threads:
-            t.start()
+        bridge = SlcanBridge(line, can_bus, stop)
+        bridge.start()
         if ready is not None:
             ready.set()
         while not stop.is_set() and qemu.poll() is None:
             stop.wait(0.1)
         stop.set()
-        for t in threads:
-            t.join(2.0)
-        if failures:
-            print("orac node: the bridge failed: " + "; ".join(failures), file=sys.stderr)
+        bridge.join(2.0)
+        if bridge.failures:
+            print("orac node: the bridge failed: " + "; ".join(bridge.failures), file=sys.stderr)
             return 1
         status = qemu.poll()
         if status is not None and status != 0:
@@ -189,12 +174,10 @@ def run_qemu(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | Non
             except subprocess.TimeoutExpired:
                 qemu.kill()
                 qemu.wait()
-        for bus in (serial_bus, can_bus):
-            if bus is not None:
-                try:
-                    bus.shutdown()
-                except Exception:  # the serial side is gone with QEMU
-                    pass
+        if line is not None:
+            line.close()
+        if can_bus is not None:
+            can_bus.shutdown()
 
 
 def _main_qemu(args: argparse.Namespace, node_id: int, nv: Path | None) -> int:

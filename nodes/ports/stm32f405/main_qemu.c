@@ -137,6 +137,26 @@ static bool can_receive(void *context, co_frame *frame, co_time_us *rx_time_us)
     return true;
 }
 
+static bool usart_ready;
+
+/* The acceptance filter goes to the bridge too ("A" and three hex digits per id, slcan.h), which
+ * programmes it into its SocketCAN socket: the frames the node does not take stay off the
+ * emulated USART, as the board's bxCAN filter banks keep them out of its receive FIFO. */
+static void report_filters(const uint16_t *ids, size_t count)
+{
+    static const char digits[] = "0123456789ABCDEF";
+    char line[2u + 3u * FILTER_MAX];
+    size_t n = 0;
+    line[n++] = 'A';
+    for (size_t i = 0; i < count; i++) {
+        line[n++] = digits[(ids[i] >> 8) & 0x7u];
+        line[n++] = digits[(ids[i] >> 4) & 0xFu];
+        line[n++] = digits[ids[i] & 0xFu];
+    }
+    line[n++] = '\r';
+    usart_write(line, n);
+}
+
 static int can_filters(void *context, const uint16_t *ids, size_t count)
 {
     (void)context;
@@ -147,6 +167,9 @@ static int can_filters(void *context, const uint16_t *ids, size_t count)
     memcpy(filter_ids, ids, count * sizeof ids[0]);
     filter_count = (uint32_t)count;
     REG_CRITICAL_EXIT();
+    if (usart_ready) {
+        report_filters(ids, count);
+    }
     return CO_OK;
 }
 
@@ -380,6 +403,7 @@ int main(void)
     static const uint16_t boot_ids[] = {0x000u};
     (void)can_filters(NULL, boot_ids, 1u);
     usart_init();
+    usart_ready = true;
     REG_WR(SYST_RVR, BOARD_SYSCLK_HZ / 1000u - 1u);
     REG_WR(SYST_CSR, 0x7u);
 

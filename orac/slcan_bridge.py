@@ -1,0 +1,125 @@
+"""The bridge between an emulated node's SLCAN line (QEMU's USART1 on a TCP socket) and SocketCAN.
+
+Written here rather than taken from python-can's ``slcan`` interface, which was the first bridge:
+that interface reads the serial line one byte per call (pyserial's ``read(1)``: a ``select`` and a
+``recv`` per byte), about fifty system calls per frame, which inside User-Mode Linux (where every
+system call is a round trip through ptrace) carried about 24 frames/s, a tenth of what one emulated
+node sends at 100 Hz; its frames backed up into QEMU, whose USART model then stalled the guest,
+which lost SYNCs and SDO requests. This bridge reads what the socket holds at once and splits it
+into lines; QEMU's side of the socket is opened with ``nodelay=on`` (without it Nagle's algorithm
+against the peer's delayed acknowledgement held every reply ~40 ms: SDO round trip 44 ms, 0.4 ms
+with it, measured natively).
+
+The image also reports its acceptance filter on the line (``A`` and three hex digits per COB-ID,
+``nodes/ports/stm32f405/slcan.h``); the bridge programmes it into its SocketCAN socket, so only the
+frames the node takes cross the emulated USART (one byte per turn of QEMU's event loop), as the
+board's bxCAN filter banks keep the others out of its receive FIFO.
+
+One thread per direction, each the only reader of its side; a failure in either ends the bridge.
+"""
+
+from __future__ import annotations
+
+import socket
+import threading
+from dataclasses import dataclass, field
+
+import can
+
+HEX = "0123456789ABCDEF"
+
+
+def format_frame(msg: can.Message) -> bytes:
+    """``tIIIL<data>\\r`` for a classic standard data frame."""
+    data = bytes(msg.data)[:8]
+    return f"t{msg.arbitration_id & 0x7FF:03X}{len(data)}{data.hex().upper()}\r".encode()
+
+
+def parse_line(line: bytes) -> can.Message | list[int] | None:
+    """A frame (``t`` line), an acceptance filter (``A`` line, its COB-IDs), or None for a command reply."""
+    if line[:1] == b"t" and len(line) >= 5:
+        text = line.decode("ascii")
+        length = int(text[4], 16)
+        if length > 8 or len(text) != 5 + 2 * length:
+            raise ValueError(f"malformed SLCAN frame from the emulator: {text!r}")
+        return can.Message(arbitration_id=int(text[1:4], 16), data=bytes.fromhex(text[5:]), is_extended_id=False)
+    if line[:1] == b"A":
+        text = line[1:].decode("ascii")
+        if len(text) % 3:
+            raise ValueError(f"malformed acceptance filter from the emulator: {line!r}")
+        return [int(text[i:i + 3], 16) for i in range(0, len(text), 3)]
+    return None
+
+
+@dataclass
+class BridgeCounts:
+    to_bus: int = 0
+    to_emulator: int = 0
+    rejected: int = 0  # BEL replies: a line the image could not take
+    filters: list[int] = field(default_factory=list)
+
+
+class SlcanBridge:
+    """Bridge ``sock`` (connected to QEMU's serial port) and ``bus`` (SocketCAN) until ``stop``."""
+
+    def __init__(self, sock: socket.socket, bus: can.BusABC, stop: threading.Event) -> None:
+        self.sock, self.bus, self.stop = sock, bus, stop
+        self.failures: list[str] = []
+        self.counts = BridgeCounts()
+        self.bus.set_filters([{"can_id": 0x000, "can_mask": 0x7FF, "extended": False}])  # the image's boot filter
+        self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        self.threads = [threading.Thread(target=self._guard, args=(self._from_emulator, "emulator -> bus"),
+                                         daemon=True),
+                        threading.Thread(target=self._guard, args=(self._to_emulator, "bus -> emulator"),
+                                         daemon=True)]
+
+    def start(self) -> None:
+        for t in self.threads:
+            t.start()
+
+    def join(self, timeout: float) -> None:
+        for t in self.threads:
+            t.join(timeout)
+
+    def _guard(self, body: object, name: str) -> None:
+        try:
+            body()  # type: ignore[operator]
+        except Exception as exc:  # reported, and it ends the bridge
+            if not self.stop.is_set():
+                self.failures.append(f"{name}: {exc!r}")
+        finally:
+            self.stop.set()
+
+    def _from_emulator(self) -> None:
+        self.sock.settimeout(0.1)
+        pending = b""
+        while not self.stop.is_set():
+            try:
+                chunk = self.sock.recv(65536)
+            except TimeoutError:
+                continue
+            if not chunk:
+                return  # QEMU closed the line: it ended
+            pending += chunk
+            *lines, pending = pending.replace(b"\n", b"\r").split(b"\r")
+            for line in lines:
+                if b"\a" in line:
+                    self.counts.rejected += line.count(b"\a")
+                    line = line.replace(b"\a", b"")
+                if not line:
+                    continue
+                item = parse_line(line)
+                if isinstance(item, can.Message):
+                    self.bus.send(item)
+                    self.counts.to_bus += 1
+                elif isinstance(item, list):
+                    self.counts.filters = item
+                    self.bus.set_filters([{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in item])
+
+    def _to_emulator(self) -> None:
+        while not self.stop.is_set():
+            msg = self.bus.recv(0.1)
+            if msg is None or msg.is_error_frame or msg.is_remote_frame or msg.is_extended_id or msg.is_fd:
+                continue
+            self.sock.sendall(format_frame(msg))
+            self.counts.to_emulator += 1
