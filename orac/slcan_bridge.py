@@ -51,6 +51,25 @@ def parse_line(line: bytes) -> can.Message | list[int] | None:
     return None
 
 
+RECEIVE_BUFFER_B = 1 << 22
+
+
+def grow_receive_buffer(bus: can.BusABC, size: int = RECEIVE_BUFFER_B) -> None:
+    """A SocketCAN socket that holds a few seconds of a busy bus while its reader waits for a CPU.
+
+    The kernel's default (rmem_default, ~200 frames) overflows when a loaded machine (or User-Mode
+    Linux's one CPU) keeps the reading thread off for a second; SO_RCVBUFFORCE needs CAP_NET_ADMIN
+    (root in the sandbox), SO_RCVBUF is capped at rmem_max otherwise.
+    """
+    sock = getattr(bus, "socket", None)
+    if not isinstance(sock, socket.socket):
+        return
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, 33, size)  # SO_RCVBUFFORCE
+    except OSError:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, size)
+
+
 @dataclass
 class BridgeCounts:
     to_bus: int = 0
@@ -66,6 +85,7 @@ class SlcanBridge:
         self.sock, self.bus, self.stop = sock, bus, stop
         self.failures: list[str] = []
         self.counts = BridgeCounts()
+        grow_receive_buffer(bus)
         self.bus.set_filters([{"can_id": 0x000, "can_mask": 0x7FF, "extended": False}])  # the image's boot filter
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.threads = [threading.Thread(target=self._guard, args=(self._from_emulator, "emulator -> bus"),

@@ -1,15 +1,19 @@
-"""Run inside the sandbox: the host-built seat node and its emulated firmware on one vcan0, one stimulus.
+"""Run inside the sandbox: a node kind's host build and its emulated firmware on one vcan0, one stimulus.
 
-Both nodes (host id 5, emulated id 6) take the same stimulus file, are started together and see the
-same SYNCs; every TPDO of each is recorded by SYNC counter. Prints one JSON line: the SYNCs sent,
-TPDOs received from each, how many payloads differ, the largest difference in each field, and the
-emulator's frame rate over the run. ``python tests/integration/qemu_compare.py OUT_DIR [SYNCS] [PERIOD_S]``.
+For each kind named, the simulator writes a short session (seed 2027, the demo's), and the host-built
+node (id HOST_ID) and the emulated image (id QEMU_ID) take the same stimulus file, are started
+together and see the same SYNCs at the bus's period. Every TPDO of each is recorded by its SYNC
+counter (byte 0 of every ORAC TPDO, unwrapped past 240). Prints one JSON line per kind: the SYNCs
+sent, the TPDOs of each node, how many the emulated node lacks, how many payloads differ and the
+largest difference of each field in its bus units.
+
+``python tests/integration/qemu_compare.py OUT_DIR [SYNCS] [PERIOD_S] [KIND...]`` (default all kinds).
 """
 
 from __future__ import annotations
 
 import json
-import math
+import struct
 import subprocess
 import sys
 import threading
@@ -19,74 +23,74 @@ from pathlib import Path
 import can
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from protocol.generated import BY_KIND  # noqa: E402
+from orac.slcan_bridge import grow_receive_buffer  # noqa: E402
+from sim import scenario  # noqa: E402
+
 HOST_ID, QEMU_ID = 5, 6
+KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")
+COUNTER_PERIOD = 240
 
 
-def write_stimulus(path: Path, records: int) -> None:
-    # a rower's seat: 0.6 m stroke at 32 strokes/min, 0.05 mm counts, plus a slow drift
-    lines = ["# seat stimulus for the host/emulator comparison", "encoder_counts"]
-    for k in range(records):
-        t = k * 0.01
-        metres = 0.3 * (1.0 - math.cos(2 * math.pi * (32 / 60) * t)) + 0.001 * t
-        lines.append(str(round(metres / 5e-5)))
-    path.write_text("\n".join(lines) + "\n")
-
-
-def main() -> int:
-    out = Path(sys.argv[1])
-    syncs = int(sys.argv[2]) if len(sys.argv) > 2 else 200
-    period = float(sys.argv[3]) if len(sys.argv) > 3 else 0.05
-    out.mkdir(parents=True, exist_ok=True)
-    stimulus = out / "seat-stimulus.csv"
-    write_stimulus(stimulus, syncs + 50)
+def compare(kind: str, stimulus: Path, syncs: int, period: float) -> dict[str, object]:
     bus = can.Bus(interface="socketcan", channel="vcan0")
-    host = subprocess.Popen([str(ROOT / "build" / "host" / "bin" / "orac-node-seat"), "--iface", "vcan0",
+    watch = can.Bus(interface="socketcan", channel="vcan0")  # a second socket: sees this one's SYNCs too
+    grow_receive_buffer(watch)  # the listener may wait for the CPU: its socket holds what arrives meanwhile
+    host = subprocess.Popen([str(ROOT / "build" / "host" / "bin" / f"orac-node-{kind}"), "--iface", "vcan0",
                              "--node-id", str(HOST_ID), "--stimulus", str(stimulus)])
-    qemu = subprocess.Popen([sys.executable, "-m", "orac.cli", "node", "seat", "--target", "qemu", "--node-id",
+    qemu = subprocess.Popen([sys.executable, "-m", "orac.cli", "node", kind, "--target", "qemu", "--node-id",
                              str(QEMU_ID), "--stimulus", str(stimulus), "--nv", "none"], cwd=ROOT)
-    got: dict[int, dict[int, dict[int, bytes]]] = {HOST_ID: {}, QEMU_ID: {}}
+    # (node, TPDO cob base) -> unwrapped SYNC count -> payload
+    got: dict[tuple[int, int], dict[int, bytes]] = {}
+    last: dict[tuple[int, int], tuple[int, int]] = {}  # -> (last counter, wraps)
     booted: set[int] = set()
+    emcy: dict[int, list[str]] = {HOST_ID: [], QEMU_ID: []}
     stop = threading.Event()
-    qemu_frames = [0]
-    first_last = [0.0, 0.0]
 
     def listen() -> None:
-        counter_of_last_sync = 0
         while not stop.is_set():
-            m = bus.recv(0.05)
+            m = watch.recv(0.05)
             if m is None:
                 continue
-            cob = m.arbitration_id
-            node = cob & 0x7F
-            if cob & 0x780 == 0x700 and bytes(m.data) == b"\x00":
+            cob, node = m.arbitration_id & 0x780, m.arbitration_id & 0x7F
+            if node not in (HOST_ID, QEMU_ID):
+                continue
+            data = bytes(m.data)
+            if cob == 0x700 and data == b"\x00":
                 booted.add(node)
-            if node == QEMU_ID:
-                qemu_frames[0] += 1
-                first_last[1] = time.monotonic()
-                if not first_last[0]:
-                    first_last[0] = first_last[1]
-            if cob & 0x780 in (0x180, 0x280) and node in got:
-                data = bytes(m.data)
-                counter = data[0] if cob & 0x780 == 0x180 else counter_of_last_sync
-                got[node].setdefault(cob & 0x780, {})[counter] = data
+            elif cob == 0x080 and node:
+                emcy[node].append(data.hex())
+            elif cob in (0x180, 0x280, 0x380, 0x480) and data:
+                key = (node, cob)
+                counter, wraps = last.get(key, (0, 0))
+                if data[0] < counter:
+                    wraps += 1
+                last[key] = (data[0], wraps)
+                got.setdefault(key, {})[wraps * COUNTER_PERIOD + data[0]] = data
 
     listener = threading.Thread(target=listen, daemon=True)
     listener.start()
     try:
         deadline = time.monotonic() + 60
         while booted != {HOST_ID, QEMU_ID} and time.monotonic() < deadline:
-            time.sleep(0.1)
+            time.sleep(0.05)
         if booted != {HOST_ID, QEMU_ID}:
-            print(json.dumps({"error": f"boot-up seen from {sorted(booted)} only"}))
-            return 1
+            return {"kind": kind, "error": f"boot-up seen from {sorted(booted)} only"}
         bus.send(can.Message(arbitration_id=0x000, data=[0x01, 0], is_extended_id=False))
         time.sleep(0.5)
         start = time.monotonic()
         for k in range(syncs):
-            counter = k % 240 + 1
-            bus.send(can.Message(arbitration_id=0x080, data=[counter], is_extended_id=False))
+            bus.send(can.Message(arbitration_id=0x080, data=[k % COUNTER_PERIOD + 1], is_extended_id=False))
             time.sleep(max(0.0, start + (k + 1) * period - time.monotonic()))
-        time.sleep(2.0)
+        # wait for the emulated node's answers to the last SYNC, not a fixed time
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline:
+            if all(len(got.get((QEMU_ID, cob), {})) >= len(got.get((HOST_ID, cob), {})) for cob in
+                   {c for (n, c) in got if n == HOST_ID}) and time.monotonic() - start > syncs * period + 0.3:
+                break
+            time.sleep(0.05)
     finally:
         stop.set()
         listener.join(2)
@@ -95,21 +99,41 @@ def main() -> int:
         host.wait(5)
         qemu.wait(10)
         bus.shutdown()
-    tpdo1_host, tpdo1_qemu = got[HOST_ID].get(0x180, {}), got[QEMU_ID].get(0x180, {})
-    common = sorted(set(tpdo1_host) & set(tpdo1_qemu))
-    differ = [c for c in common if tpdo1_host[c] != tpdo1_qemu[c]]
-    field_diff = [0, 0, 0]
-    for c in common:
-        for f in range(3):
-            a = int.from_bytes(tpdo1_host[c][2 + 2 * f:4 + 2 * f], "little", signed=True)
-            b = int.from_bytes(tpdo1_qemu[c][2 + 2 * f:4 + 2 * f], "little", signed=True)
-            field_diff[f] = max(field_diff[f], abs(a - b))
-    span = first_last[1] - first_last[0]
-    print(json.dumps({"syncs": syncs, "period_s": period, "host_tpdo1": len(tpdo1_host),
-                      "qemu_tpdo1": len(tpdo1_qemu), "common": len(common), "differ": len(differ),
-                      "max_field_difference": field_diff, "qemu_frames": qemu_frames[0],
-                      "qemu_frames_per_s": qemu_frames[0] / span if span > 0 else 0.0,
-                      "first_differences": [[c, tpdo1_host[c].hex(), tpdo1_qemu[c].hex()] for c in differ[:5]]}))
+        watch.shutdown()
+    result: dict[str, object] = {"kind": kind, "syncs": syncs, "period_s": period}
+    tpdos = {t.cob_base: t for t in BY_KIND[kind].tpdos}
+    for cob, tpdo in sorted(tpdos.items()):
+        h, q = got.get((HOST_ID, cob), {}), got.get((QEMU_ID, cob), {})
+        common = sorted(set(h) & set(q))
+        differ = [c for c in common if h[c] != q[c]]
+        fields = [f.key for f in tpdo.fields]
+        worst = dict.fromkeys(fields, 0)
+        for c in common:
+            try:
+                a, b = struct.unpack(tpdo.struct_format, h[c]), struct.unpack(tpdo.struct_format, q[c])
+            except struct.error:
+                continue
+            for name, x, y in zip(fields, a, b, strict=True):
+                worst[name] = max(worst[name], abs(int(x) - int(y)))
+        result[f"tpdo{tpdo.number}"] = {
+            "host": len(h), "qemu": len(q), "common": len(common), "missing": len(set(h) - set(q)),
+            "differ": len(differ), "max_difference": worst,
+            "host_lacks": sorted(set(q) - set(h))[:10], "qemu_lacks": sorted(set(h) - set(q))[:10],
+            "first_differences": [[c, h[c].hex(), q[c].hex()] for c in differ[:3]]}
+    result["emcy"] = {"host": emcy[HOST_ID], "qemu": emcy[QEMU_ID]}
+    return result
+
+
+def main() -> int:
+    out = Path(sys.argv[1])
+    syncs = int(sys.argv[2]) if len(sys.argv) > 2 else 300
+    period = float(sys.argv[3]) if len(sys.argv) > 3 else 0.01
+    kinds = sys.argv[4:] or list(KINDS)
+    out.mkdir(parents=True, exist_ok=True)
+    manifest = scenario.generate(out / "sim", seconds=(syncs + 100) / 100.0, rate_spm=32, seed=2027)
+    stimuli = {n.kind: out / "sim" / n.stimulus for n in manifest.nodes if n.instance == 1}
+    for kind in kinds:
+        print(json.dumps(compare(kind, stimuli[kind], syncs, period)), flush=True)
     return 0
 
 

@@ -116,11 +116,31 @@ static void usart_init(void)
 }
 
 /* --- transport for fw_loop --- */
+/* Frames sent before the first filter report (the boot-up, from the app's init) wait for it, so the
+ * bridge's filter is programmed before any master can answer the boot-up: on the board the filter
+ * banks are written microseconds after the boot-up enters its mailbox, before it is on the bus. */
+#define EARLY_MAX 4u
+static co_frame early[EARLY_MAX];
+static uint32_t early_count;
+static bool filters_reported;
+
+static void send_now(const co_frame *frame)
+{
+    char text[SLCAN_FRAME_TEXT_MAX];
+    usart_write(text, slcan_format(frame, text));
+}
+
 static int can_send(void *context, const co_frame *frame)
 {
     (void)context;
-    char text[SLCAN_FRAME_TEXT_MAX];
-    usart_write(text, slcan_format(frame, text));
+    if (filters_reported) {
+        send_now(frame);
+        return CO_OK;
+    }
+    if (early_count >= EARLY_MAX) {
+        return CO_ERR_TX_FULL;
+    }
+    early[early_count++] = *frame;
     return CO_OK;
 }
 
@@ -169,6 +189,13 @@ static int can_filters(void *context, const uint16_t *ids, size_t count)
     REG_CRITICAL_EXIT();
     if (usart_ready) {
         report_filters(ids, count);
+        if (!filters_reported) {
+            filters_reported = true;
+            for (uint32_t i = 0; i < early_count; i++) {
+                send_now(&early[i]);
+            }
+            early_count = 0;
+        }
     }
     return CO_OK;
 }
