@@ -83,6 +83,7 @@ class GatewayConfig:
     squad: Path | None = None  # squad directory (orac squad init): TLS, passwords, access rules
     heartbeat_ms: int = 100
     boot_timeout_s: float = 10.0
+    sdo_timeout_s: float = 0.3  # each SDO response (python-canopen's default); longer for emulated firmware
     tare_at_start: bool = False  # tare every force node when SYNC starts (oars must be unloaded)
     nodes: tuple[NodeConfig, ...] = ()
     boat_type: str | None = None  # the crew model's boat type, when the file names one
@@ -211,6 +212,7 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
         squad=_squad_path(zen, base),
         heartbeat_ms=_get(raw, "heartbeat_ms", "", int, 100),
         boot_timeout_s=float(_get(raw, "boot_timeout_s", "", (int, float), 10.0)),
+        sdo_timeout_s=float(_get(raw, "sdo_timeout_s", "", (int, float), 0.3)),
         tare_at_start=_get(raw, "tare_at_start", "", bool, False),
         nodes=tuple(nodes),
         boat_type=boat_type,

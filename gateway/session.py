@@ -164,6 +164,7 @@ class Gateway:
         node = self._remote.get(node_cfg.name)
         if node is None:
             node = network.add_node(node_cfg.node_id, str(EDS_DIR / f"{node_cfg.kind}.eds"))
+            node.sdo.RESPONSE_TIMEOUT = self.config.sdo_timeout_s
             self._remote[node_cfg.name] = node
         params: dict[str, float | int] = dict(node_cfg.parameters)
         if any(p.key == "sample_period" for p in tables.parameters):

@@ -86,6 +86,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--node-processes", choices=("per-node", "per-rower"), default="per-node",
                    help="the C nodes one process each (default) or one process per rower (orac-node-multi, at "
                         "most one node of a kind each: an eight in 8 processes; docs/sandbox.md)")
+    p.add_argument("--target", choices=("host", "qemu"), default="host",
+                   help="host: the nodes' Linux builds; qemu: their firmware images on QEMU's netduinoplus2 "
+                        "(orac node KIND --target qemu), the kinds --emulate names (default host)")
+    p.add_argument("--emulate", default=None,
+                   help="with --target qemu: the node kinds to emulate, comma-separated (default every kind; "
+                        "the others run their host builds)")
     p.set_defaults(func=_cmd_demo)
 
     for name, func, text in (

@@ -30,6 +30,7 @@ from gateway.session import Gateway, GatewayError
 from orac import nodes, sandbox
 from orac.instruments import INSTRUMENTS, node_configs
 from protocol.crew import crew_for
+from protocol.errors import OracError
 from shore.store import has_samples
 from shore.subscriber import load_samples
 from sim import scenario
@@ -75,8 +76,34 @@ def frames_per_sync(kinds: list[str]) -> int:
     return 1 + sum(len(BY_KIND[k].tpdos) for k in kinds)
 
 
+# Emulated nodes one User-Mode Linux CPU carries at 100 Hz besides the rest of the chain: QEMU's
+# translated code is cheap, its event loop's system calls per byte of the emulated USART are not
+# (measured: see nodes/README.md, "Emulated firmware").
+UML_SCALE_PER_EMULATED_NODE = 4.0
+EMULATED_BOOT_S = 60.0
+EMULATED_SDO_S = 3.0
+
+
+class DemoArgumentError(OracError, ValueError):
+    pass
+
+
+def emulated_kinds(args: argparse.Namespace, kinds: set[str]) -> set[str]:
+    """The node kinds this demo runs as firmware images in QEMU (none for --target host)."""
+    if getattr(args, "target", "host") != "qemu":
+        return set()
+    if not getattr(args, "emulate", None):
+        return set(kinds)
+    chosen = {k.strip() for k in args.emulate.split(",") if k.strip()}
+    unknown = chosen - kinds
+    if unknown:
+        raise DemoArgumentError(f"--emulate names kinds this session has not: {', '.join(sorted(unknown))} "
+                         f"(it has {', '.join(sorted(kinds))})")
+    return chosen
+
+
 def _time_scale(args: argparse.Namespace, kinds: list[str], sample_rate_hz: float,
-                heartbeat_ms: float = 100.0) -> float:
+                heartbeat_ms: float = 100.0, emulated: int = 0) -> float:
     if args.time_scale is not None:
         return float(args.time_scale)
     if not sandbox.in_sandbox():
@@ -84,7 +111,8 @@ def _time_scale(args: argparse.Namespace, kinds: list[str], sample_rate_hz: floa
     frames_per_s = sample_rate_hz * frames_per_sync(kinds) + len(kinds) * 1000.0 / heartbeat_ms
     carried = CHAIN_FRAMES_PER_S.get((sandbox.kind_here(), getattr(args, "node_processes", "per-node")),
                                      UML_FRAMES_PER_S)  # fmt: skip
-    return max(1.0, round(frames_per_s / carried + 0.05, 1))
+    scale = max(frames_per_s / carried, UML_SCALE_PER_EMULATED_NODE * emulated)
+    return max(1.0, round(scale + 0.05, 1))
 
 
 SECOND_ACCELEROMETER_M = (0.0, 0.125, 0.015)  # half way from the pin to the loom cluster, in line (eq. 4.87)
@@ -101,6 +129,10 @@ def _reexec_in_sandbox(args: argparse.Namespace, out: Path) -> int:
     if args.time_scale is not None:
         argv += ["--time-scale", str(args.time_scale)]
     argv += ["--node-processes", getattr(args, "node_processes", "per-node")]
+    if args.target != "host":
+        argv += ["--target", args.target]
+        if args.emulate:
+            argv += ["--emulate", args.emulate]
     _log("this kernel has no vcan0: running the session in a sandbox (orac sandbox says which)")
     return sandbox.run(argv)
 
@@ -157,6 +189,9 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
                       second_accelerometer_m=second, field=fld)  # fmt: skip
     manifest = read_manifest(sim_dir)
     run_nodes = [n for n in manifest.nodes if n.kind in INSTRUMENTS]
+    emulated = emulated_kinds(args, {n.kind for n in run_nodes})
+    for kind in emulated:
+        nodes.qemu_image(kind)  # a clear error before anything starts
     port = _free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
     config = parse({
@@ -166,13 +201,16 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "zenoh": {"listen": [endpoint]},
         "boat_type": args.boat_type,  # the crew's nodes (protocol/crew.py), configured below
         "nodes": node_configs(sim_dir),  # from what a user has only (setup.json, calibration/)
+        # an emulated node starts QEMU first, and translates each code path on its first run
+        **({"boot_timeout_s": EMULATED_BOOT_S, "sdo_timeout_s": EMULATED_SDO_S} if emulated else {}),
     })
     procs: list[tuple[str, subprocess.Popen[bytes]]] = []
     result: dict[str, Any] = {}
     with zenoh.open(session_config(config.zenoh_listen)) as z:
         recordings = out / "gateway"
         gateway = Gateway(config, time_scale=_time_scale(args, [n.kind for n in run_nodes], manifest.sample_rate_hz,
-                                                             config.heartbeat_ms))
+                                                             config.heartbeat_ms,
+                                                             sum(n.kind in emulated for n in run_nodes)))
         publisher = BoatLink(z, config.boat, gateway.stream_names(), recorded_history(recordings))
         gateway.link = publisher
         shore_dir = out / "shore"
@@ -181,13 +219,20 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
                                   "--timeout", "20", "--json"], stdout=subprocess.PIPE)
         procs.append(("shore", shore))
         try:
-            specs = [(n.kind, n.node_id, sim_dir / n.stimulus, out / f"nv-{n.kind}{n.instance}.bin") for n in run_nodes]
+            for n in run_nodes:  # an emulated node: QEMU and its bridge, one process each
+                if n.kind in emulated:
+                    cmd = [sys.executable, "-m", "orac.cli", "node", n.kind, "--target", "qemu", "--node-id",
+                           str(n.node_id), "--stimulus", str(sim_dir / n.stimulus), "--nv",
+                           str(out / f"nv-{n.kind}{n.instance}.bin")]
+                    procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
+            host_nodes = [n for n in run_nodes if n.kind not in emulated]
+            specs = [(n.kind, n.node_id, sim_dir / n.stimulus, out / f"nv-{n.kind}{n.instance}.bin") for n in host_nodes]
             if getattr(args, "node_processes", "per-node") == "per-rower":
                 # a rower's nodes in one process (at most one of a kind each): an eight is 8 processes, not 41
                 for i, cmd in enumerate(nodes.grouped_commands(specs)):
                     procs.append((f"nodes{i + 1}", subprocess.Popen(cmd)))
             else:
-                for (kind, node_id, stimulus, nv), n in zip(specs, run_nodes, strict=True):
+                for (kind, node_id, stimulus, nv), n in zip(specs, host_nodes, strict=True):
                     cmd = nodes.command(kind, node_id, stimulus=stimulus, nv=nv)
                     procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
             _log(f"{len(run_nodes)} nodes in {len(procs) - 1} processes ({sandbox.kind_here()})")
@@ -225,6 +270,8 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "field": fld.describe(),
         "boat_type": args.boat_type,
         "nodes": len(config.nodes),
+        "target": args.target,
+        "emulated": sorted(f"{n.kind}{n.instance}" for n in run_nodes if n.kind in emulated),
     }
     for kind in sorted({n.kind for n in run_nodes}):
         result.update(INSTRUMENTS[kind].evaluate(shore_dir, sim_dir, manifest))
@@ -312,7 +359,7 @@ def main(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     try:
         result = run_session(args, out)
-    except (GatewayError, nodes.NodeBinaryMissing) as exc:
+    except (GatewayError, nodes.NodeBinaryMissing, DemoArgumentError) as exc:
         print(f"orac demo: {exc}", file=sys.stderr)
         return 1
     (out / "demo-result.json").write_text(json.dumps(result, indent=2, sort_keys=True) + "\n")

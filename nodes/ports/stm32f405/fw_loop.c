@@ -62,6 +62,6 @@ void fw_run(co_node *node, const fw_transport *can, const fw_board *board)
         if (board->kick != NULL) {
             board->kick();
         }
-        board->idle();
+        board->idle(next_us);
     }
 }

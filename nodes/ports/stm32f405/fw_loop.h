@@ -28,7 +28,8 @@ typedef struct fw_transport {
 
 typedef struct fw_board {
     co_time_us (*now_us)(void);
-    void (*idle)(void);                  /* sleep until an interrupt (wfi) */
+    void (*idle)(uint32_t next_us);      /* sleep until an interrupt, or next_us at most (the node's
+                                            next timer; 0: call again at once) */
     void (*kick)(void);                  /* watchdog; NULL: none */
     void (*leds)(bool green, bool red);  /* NULL: none */
     bool (*running)(void);               /* NULL: forever */

@@ -111,7 +111,11 @@ static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
     co_node *node = ORAC_APP.node(0);
     sync_id = (uint16_t)(node->sync.communication->sync_cob_id & 0x7FFu);
 }
-static void idle(void) { __asm volatile("wfi"); }
+static void idle(uint32_t next_us)
+{
+    (void)next_us; /* the 1 ms SysTick wakes the loop: its timers' resolution */
+    __asm volatile("wfi");
+}
 
 int main(void)
 {

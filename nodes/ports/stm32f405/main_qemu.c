@@ -116,48 +116,38 @@ static void usart_init(void)
 }
 
 /* --- transport for fw_loop --- */
-/* Frames sent before the first filter report (the boot-up, from the app's init) wait for it, so the
- * bridge's filter is programmed before any master can answer the boot-up: on the board the filter
- * banks are written microseconds after the boot-up enters its mailbox, before it is on the bus. */
-#define EARLY_MAX 4u
-static co_frame early[EARLY_MAX];
-static uint32_t early_count;
-static bool filters_reported;
+/* Frames the node sends during a pass of the main loop wait in a transmit queue (the board's
+ * mailboxes) and go out in can_poll, which fw_run calls after it has updated the acceptance filter:
+ * so a filter change (a new SYNC COB-ID, an RPDO enabled, reset communication) is on the line before
+ * the SDO response or boot-up that caused it, and the bridge's SocketCAN filter is in place before a
+ * master can react to that frame (on the board the filter banks are written microseconds after the
+ * frame enters its mailbox, before it is on the bus). A full queue goes out at once. */
+#define TX_QUEUE 64u
+static co_frame tx[TX_QUEUE];
+static uint32_t tx_count;
+static bool usart_ready;
 
-static void send_now(const co_frame *frame)
+static void send_queued(void)
 {
-    char text[SLCAN_FRAME_TEXT_MAX];
-    usart_write(text, slcan_format(frame, text));
+    for (uint32_t i = 0; i < tx_count; i++) {
+        char text[SLCAN_FRAME_TEXT_MAX];
+        usart_write(text, slcan_format(&tx[i], text));
+    }
+    tx_count = 0;
 }
 
 static int can_send(void *context, const co_frame *frame)
 {
     (void)context;
-    if (filters_reported) {
-        send_now(frame);
-        return CO_OK;
+    if ((tx_count >= TX_QUEUE) && usart_ready) {
+        send_queued();
     }
-    if (early_count >= EARLY_MAX) {
+    if (tx_count >= TX_QUEUE) {
         return CO_ERR_TX_FULL;
     }
-    early[early_count++] = *frame;
+    tx[tx_count++] = *frame;
     return CO_OK;
 }
-
-static bool can_receive(void *context, co_frame *frame, co_time_us *rx_time_us)
-{
-    (void)context;
-    if (rx_tail == rx_head) {
-        return false;
-    }
-    const rx_entry *entry = &rx[rx_tail & (RX_QUEUE - 1u)];
-    *frame = entry->frame;
-    *rx_time_us = entry->rx_time_us;
-    rx_tail = rx_tail + 1u;
-    return true;
-}
-
-static bool usart_ready;
 
 /* The acceptance filter goes to the bridge too ("A" and three hex digits per id, slcan.h), which
  * programmes it into its SocketCAN socket: the frames the node does not take stay off the
@@ -189,21 +179,28 @@ static int can_filters(void *context, const uint16_t *ids, size_t count)
     REG_CRITICAL_EXIT();
     if (usart_ready) {
         report_filters(ids, count);
-        if (!filters_reported) {
-            filters_reported = true;
-            for (uint32_t i = 0; i < early_count; i++) {
-                send_now(&early[i]);
-            }
-            early_count = 0;
-        }
     }
     return CO_OK;
+}
+
+static bool can_receive(void *context, co_frame *frame, co_time_us *rx_time_us)
+{
+    (void)context;
+    if (rx_tail == rx_head) {
+        return false;
+    }
+    const rx_entry *entry = &rx[rx_tail & (RX_QUEUE - 1u)];
+    *frame = entry->frame;
+    *rx_time_us = entry->rx_time_us;
+    rx_tail = rx_tail + 1u;
+    return true;
 }
 
 static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
 {
     (void)context;
     (void)elapsed_us;
+    send_queued(); /* after fw_run has updated the filter: see can_send */
     while (reply_tail != reply_head) { /* command answers go out from the main loop only */
         const char *reply = replies[reply_tail & (REPLY_QUEUE - 1u)];
         usart_write(reply, strlen(reply));
@@ -377,10 +374,34 @@ static void nv_load(void)
     }
 }
 
-static void idle(void) { __asm volatile("wfi"); }
+/* Sleep until an interrupt or the node's next timer: SysTick is programmed for next_us (0.1 to 50 ms)
+ * instead of ticking every millisecond, because each tick is a turn of QEMU's event loop, and inside
+ * User-Mode Linux those turns (system calls) are what an idle emulated node costs: measured natively,
+ * an idle image took 5.8 % of a CPU at a 1 ms tick (nodes/README.md). A frame that arrives between
+ * the loop's last look and the WFI stays pending (PRIMASK) and ends the WFI at once. */
+#define IDLE_MIN_US 100u
+#define IDLE_MAX_US 50000u
+#define SYST_CVR 0xE000E018u
+
+static void idle(uint32_t next_us)
+{
+    if (next_us == 0u) {
+        return;
+    }
+    uint32_t us = (next_us < IDLE_MIN_US) ? IDLE_MIN_US : ((next_us > IDLE_MAX_US) ? IDLE_MAX_US : next_us);
+    __asm volatile("cpsid i" ::: "memory");
+    if ((rx_head == rx_tail) && (reply_head == reply_tail)) {
+        REG_WR(SYST_CSR, 0u);
+        REG_WR(SYST_RVR, us * (BOARD_SYSCLK_HZ / 1000000u) - 1u);
+        REG_WR(SYST_CVR, 0u);
+        REG_WR(SYST_CSR, 0x7u);
+        __asm volatile("wfi" ::: "memory");
+    }
+    __asm volatile("cpsie i" ::: "memory");
+}
 
 void SysTick_Handler(void);
-void SysTick_Handler(void) {} /* wakes the main loop every millisecond */
+void SysTick_Handler(void) {} /* ends the idle's WFI: the node's next timer is due */
 
 int main(void)
 {
