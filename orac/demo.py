@@ -216,7 +216,8 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         shore_dir = out / "shore"
         shore = subprocess.Popen([sys.executable, "-m", "orac.cli", "shore", "--boat", config.boat,
                                   "--connect", endpoint, "--out", str(shore_dir),
-                                  "--timeout", "20", "--json"], stdout=subprocess.PIPE)
+                                  "--timeout", str(EMULATED_BOOT_S * 2 if emulated else 20), "--json"],
+                                 stdout=subprocess.PIPE)
         procs.append(("shore", shore))
         try:
             for n in run_nodes:  # an emulated node: QEMU and its bridge, one process each

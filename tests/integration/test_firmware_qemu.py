@@ -1,18 +1,10 @@
-"""The seat's firmware image in QEMU (netduinoplus2, STM32F405) against python-canopen and the host build.
+"""The firmware images in QEMU (netduinoplus2, STM32F405) against python-canopen and the host builds.
 
-- A subset of the CiA 301 conformance suite (NMT, heartbeat, SDO, frame vectors) runs against
-  ``orac node seat --target qemu`` (tests/conformance with ORAC_NODE_TARGET=qemu); the whole
-  suite is ``ORAC_NODE_TARGET=qemu orac sandbox -- pytest tests/conformance``: measured 78 of 89
-  passing; the 11 failing (timing of SYNC/PDO/EMCY inhibit and event timers, the 0x1013 clock,
-  a segmented upload, the EDS walk, the malformed-frame storm, storage across a power cycle)
-  are left out here until each is explained (nodes/README.md).
-- On one stimulus the emulated node's TPDO1 equals the host build's bit for bit on every SYNC:
-  the seat filter is double precision, IEEE-rounded on both (x86-64 SSE2, and libgcc's soft double
-  on the Cortex-M4F), with no contraction into fused multiply-adds (ISO C mode), and its results
-  are rounded to 0.1 mm before they go on the bus.
-SYNC runs at 50 ms here: the emulated USART takes one byte per turn of QEMU's event loop, which
-inside User-Mode Linux is slower than a 100 Hz bus needs (the nodes use the nominal period from
-configuration, so the values do not depend on it).
+- The CiA 301 conformance suite (tests/conformance, ORAC_NODE_TARGET=qemu) runs against
+  ``orac node seat --target qemu`` less the tests in NOT_YET, each with what was measured
+  (whole suite, load average ~7: 82 of 89 pass; was 78 with SDO responses lost under load).
+- For every node kind, on the simulator's stimulus, every TPDO of the emulated image equals the
+  host build's bit for bit on 300 SYNCs at 100 Hz, none missing (qemu_compare.py).
 """
 
 from __future__ import annotations
@@ -22,6 +14,7 @@ import os
 import shutil
 import subprocess
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -35,35 +28,70 @@ pytestmark = [
 ]
 
 
-@pytest.mark.xfail(strict=False, reason="the emulated seat loses SDO responses now and then (a 3 s timeout hit in "
-                   "test_abort_codes, block upload and reset-communication on a loaded machine): the SLCAN "
-                   "path is not robust yet (issue 15 note); the test runs and reports, it does not gate CI")
-def test_conformance_subset_against_the_emulated_seat() -> None:
+# Conformance tests the emulated seat does not pass yet, each with what was measured (nodes/README.md,
+# "Emulated firmware"); everything else in tests/conformance runs against the emulated image here.
+NOT_YET = {
+    "test_timestamp_is_latched_at_sync_reception":
+        "0x1013 is the image's own 1 MHz timer since its boot, not the kernel's clock the host build reads",
+    "test_python_canopen_sync_producer":
+        "18 of 43 SYNCs answered inside the 0.5 s window and the other 25 after it, none lost: the emulated "
+        "node's SYNC-to-TPDO latency grows past 10 ms in User-Mode Linux",
+    "test_synchronous_window_discards_late_rpdos":
+        "the RPDO sent 5 ms after SYNC 3 reaches the image outside its 20 ms window (bridge and USART latency)",
+    "test_event_timer": "16 event-timer TPDOs in the 1 s window where 17-21 are expected (latency, none lost)",
+    "test_storm_of_malformed_frames": "an abort the storm caused arrives after the test's own SDO request",
+    "test_block_upload_of_1_kib_with_crc": "python-canopen's block upload times out against the emulated node",
+    "test_block_upload_with_small_blocks": "python-canopen's block upload times out against the emulated node",
+}
+
+
+def test_conformance_suite_against_the_emulated_seat() -> None:
     env = dict(os.environ, ORAC_NODE_TARGET="qemu")
     r = subprocess.run(
-        [str(ORAC), "sandbox", "--", str(ROOT / ".venv" / "bin" / "pytest"),
-         *(str(ROOT / "tests" / "conformance" / f"test_{group}.py")
-           for group in ("nmt", "heartbeat", "sdo", "vectors")),
-         "-k", "not segmented_upload_of_strings", "-p", "no:cacheprovider", "-q", "--no-header", "-o", "addopts="],
-        capture_output=True, text=True, timeout=1500, cwd=ROOT, env=env)
+        [str(ORAC), "sandbox", "--", str(ROOT / ".venv" / "bin" / "pytest"), str(ROOT / "tests" / "conformance"),
+         "-k", " and ".join(f"not {name}" for name in NOT_YET), "-p", "no:cacheprovider", "-q", "--no-header",
+         "-o", "addopts=", "-rf"],
+        capture_output=True, text=True, timeout=2400, cwd=ROOT, env=env)
     tail = r.stdout[-4000:] + r.stderr[-2000:]
+    print(r.stdout.splitlines()[-1] if r.stdout else "")
     assert r.returncode == 0, tail
     assert " passed" in r.stdout, tail
 
 
-def test_emulated_tpdos_equal_the_host_build(tmp_path: Path) -> None:
+KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")
+SYNCS = 300
+
+
+@pytest.fixture(scope="module")
+def comparison(tmp_path_factory: pytest.TempPathFactory) -> dict[str, dict[str, Any]]:
+    """Every kind's host build and emulated image on the simulator's stimulus, 300 SYNCs at 100 Hz (one UML run)."""
+    out = tmp_path_factory.mktemp("qemu-compare")
     r = subprocess.run(
         [str(ORAC), "sandbox", "--", str(ROOT / ".venv" / "bin" / "python"),
-         str(ROOT / "tests" / "integration" / "qemu_compare.py"), str(tmp_path), "200", "0.05"],
-        capture_output=True, text=True, timeout=600, cwd=ROOT)
-    lines = [line for line in r.stdout.splitlines() if line.startswith("{")]
-    assert r.returncode == 0 and lines, r.stdout[-3000:] + r.stderr[-3000:]
-    result = json.loads(lines[-1])
+         str(ROOT / "tests" / "integration" / "qemu_compare.py"), str(out), str(SYNCS), "0.01", *KINDS],
+        capture_output=True, text=True, timeout=1200, cwd=ROOT)
+    results = [json.loads(line) for line in r.stdout.splitlines() if line.startswith("{")]
+    assert r.returncode == 0 and results, r.stdout[-3000:] + r.stderr[-3000:]
+    return {res["kind"]: res for res in results}
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_emulated_tpdos_equal_the_host_build(comparison: dict[str, dict[str, Any]], kind: str) -> None:
+    """Every TPDO of the emulated image equals the host build's, bit for bit, and none is missing.
+
+    Bit for bit in every kind, not within a float tolerance: the estimators are IEEE-rounded on both
+    builds (x86-64 SSE2; the Cortex-M4F's single-precision FPU and libgcc's soft double), ISO C mode
+    keeps fused multiply-adds out of both, and the results are rounded to bus units before they are sent.
+    Measured (load average ~7 on 2 cores, inside User-Mode Linux): 300 of 300 SYNCs answered and equal
+    on every TPDO of all six kinds.
+    """
+    result = comparison[kind]
     print(result)
-    assert result["host_tpdo1"] == 200, result
-    # what this test proves is equality on every SYNC both answered; the emulated node also loses TPDOs
-    # when the machine is loaded (49 of 200 at a load average near 7, all 200 alone: QEMU's USART model
-    # inside User-Mode Linux, issue 15 note), which is reported here, not hidden, and does not gate CI
-    print(f"emulated seat answered {result['qemu_tpdo1']} of 200 SYNCs")
-    assert result["common"] >= 20, result
-    assert result["differ"] == 0, result
+    assert "error" not in result, result
+    tpdos = {k: v for k, v in result.items() if k.startswith("tpdo")}
+    assert tpdos, result
+    for name, t in tpdos.items():
+        assert t["host"] >= SYNCS - 2, (name, t)  # the host build answers every SYNC (the listener may lose one)
+        assert t["missing"] == 0, (name, t)  # the emulated image loses nothing the host build sent
+        assert t["common"] >= t["host"], (name, t)
+        assert t["differ"] == 0, (name, t)
