@@ -76,9 +76,11 @@ def frames_per_sync(kinds: list[str]) -> int:
     return 1 + sum(len(BY_KIND[k].tpdos) for k in kinds)
 
 
-# Emulated nodes one User-Mode Linux CPU carries at 100 Hz besides the rest of the chain: QEMU's
-# translated code is cheap, its event loop's system calls per byte of the emulated USART are not
-# (measured: see nodes/README.md, "Emulated firmware").
+# Time scale per emulated node inside User-Mode Linux: QEMU's translated code is cheap, its event
+# loop's thread hand-offs per byte of the emulated USART are not (6-7 % of a native CPU per node at
+# 100 Hz, much more in UML). Measured (load average ~8 on the 2 host cores): with the seat and both
+# oarlocks emulated at scale 8 the seat kept up and the oarlocks fell 41 and 26 SYNCs behind over
+# 1000 SYNCs (late, none lost); 4 per emulated node leaves a margin of ~1.5x over that.
 UML_SCALE_PER_EMULATED_NODE = 4.0
 EMULATED_BOOT_S = 60.0
 EMULATED_SDO_S = 3.0
@@ -227,7 +229,8 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
                            str(out / f"nv-{n.kind}{n.instance}.bin")]
                     procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
             host_nodes = [n for n in run_nodes if n.kind not in emulated]
-            specs = [(n.kind, n.node_id, sim_dir / n.stimulus, out / f"nv-{n.kind}{n.instance}.bin") for n in host_nodes]
+            specs = [(n.kind, n.node_id, sim_dir / n.stimulus, out / f"nv-{n.kind}{n.instance}.bin")
+                     for n in host_nodes]
             if getattr(args, "node_processes", "per-node") == "per-rower":
                 # a rower's nodes in one process (at most one of a kind each): an eight is 8 processes, not 41
                 for i, cmd in enumerate(nodes.grouped_commands(specs)):

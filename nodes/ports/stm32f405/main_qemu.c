@@ -12,6 +12,7 @@
  *
  * Command line (QEMU -semihosting-config enable=on,target=native,arg=...):
  *   --node-id N  --stimulus FILE  --nv FILE  --timer-hz HZ (TIM2 input clock, QEMU's: 1 GHz)  --verbose
+ *   --cycles N (print the ticks from each SYNC to its last TPDO, every N SYNCs)
  */
 #include <stdlib.h>
 #include <string.h>
@@ -42,6 +43,20 @@ typedef struct rx_entry {
     co_frame frame;
     co_time_us rx_time_us;
 } rx_entry;
+
+static int format_u32(char *out, uint32_t value)
+{
+    char digits[10];
+    int n = 0;
+    do {
+        digits[n++] = (char)('0' + (value % 10u));
+        value /= 10u;
+    } while (value != 0u);
+    for (int i = 0; i < n; i++) {
+        out[i] = digits[n - 1 - i];
+    }
+    return n;
+}
 
 /* --- USART1: SLCAN in, latched and filtered, in the interrupt --- */
 static slcan_parser parser;
@@ -136,9 +151,57 @@ static void send_queued(void)
     tx_count = 0;
 }
 
+/* --cycles N: time from each SYNC's latched reception to the last TPDO it triggered, in timer ticks,
+ * printed over semihosting every N SYNCs. Run under QEMU's -icount shift=0 (one instruction per ns of
+ * virtual time, the 1 GHz timer prescaled to 1 MHz) a tick is 1000 instructions: the instructions the
+ * node spends per SYNC (orac bench firmware-cycles). */
+static uint32_t cycles_every;
+static struct {
+    co_time_us sync_rx, span;
+    bool pending;
+    uint64_t sum;
+    uint32_t count, max;
+} cycles;
+
+static void cycles_sync(co_time_us rx_time)
+{
+    if (cycles.pending) {
+        uint32_t span = (uint32_t)cycles.span;
+        cycles.sum += span;
+        cycles.max = (span > cycles.max) ? span : cycles.max;
+        if (++cycles.count >= cycles_every) {
+            char line[96];
+            char *p = line;
+            const char *head = "orac-qemu: ticks per SYNC mean ";
+            while (*head != '\0') {
+                *p++ = *head++;
+            }
+            p += format_u32(p, (uint32_t)(cycles.sum * 10u / cycles.count)); /* tenths */
+            const char *mid = " max ";
+            while (*mid != '\0') {
+                *p++ = *mid++;
+            }
+            p += format_u32(p, cycles.max);
+            *p++ = '\n';
+            *p = '\0';
+            semihost_print(line);
+            cycles.sum = 0;
+            cycles.count = 0;
+            cycles.max = 0;
+        }
+    }
+    cycles.sync_rx = rx_time;
+    cycles.span = 0;
+    cycles.pending = false;
+}
+
 static int can_send(void *context, const co_frame *frame)
 {
     (void)context;
+    if ((cycles_every != 0u) && (((frame->id & 0x780u) >= 0x180u) && ((frame->id & 0x780u) <= 0x480u))) {
+        cycles.span = board_now_us() - cycles.sync_rx;
+        cycles.pending = true;
+    }
     if ((tx_count >= TX_QUEUE) && usart_ready) {
         send_queued();
     }
@@ -193,6 +256,9 @@ static bool can_receive(void *context, co_frame *frame, co_time_us *rx_time_us)
     *frame = entry->frame;
     *rx_time_us = entry->rx_time_us;
     rx_tail = rx_tail + 1u;
+    if ((cycles_every != 0u) && (frame->id == (ORAC_APP.node()->sync.communication->sync_cob_id & 0x7FFu))) {
+        cycles_sync(entry->rx_time_us);
+    }
     return true;
 }
 
@@ -431,6 +497,8 @@ int main(void)
                 stimulus_path = words[++i];
             } else if (strcmp(words[i], "--nv") == 0) {
                 nv_path = words[++i];
+            } else if (strcmp(words[i], "--cycles") == 0) {
+                cycles_every = (uint32_t)strtoul(words[++i], NULL, 0);
             } else if (strcmp(words[i], "--timer-hz") == 0) {
                 timer_hz = (uint32_t)strtoul(words[++i], NULL, 0);
             }
