@@ -82,8 +82,14 @@ def measure(kind: str, stimulus: Path) -> tuple[float, float]:
     return mean, worst
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
     from sim import scenario
+
+    argparse.ArgumentParser(prog="orac bench firmware",
+                            description="instructions and estimated cycles per SYNC of every node's firmware "
+                                        "image (QEMU -icount), against the 10 ms period").parse_args(argv)
 
     try:
         for kind in KINDS:
@@ -109,4 +115,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

@@ -15,7 +15,8 @@ ORAC = str(Path(__file__).resolve().parents[2] / ".venv" / "bin" / "orac")
 HELP = [["demo"], ["sandbox", "--help"], ["sim"], ["node"], ["gateway"], ["shore"], ["calibrate", "oarlock"],
         ["calibrate", "stretcher"], ["calibrate", "oarangle"], ["calibrate", "boat"], ["bench"],
         ["bench", "attitude"], ["bench", "seat"], ["bench", "bus"], ["bench", "link"], ["bench", "sim"],
-        ["bench", "budget"], ["bench", "sandbox"], ["evaluate"], ["squad"], ["sessions"], ["replay"], ["dashboard"]]
+        ["bench", "budget"], ["bench", "sandbox"], ["bench", "firmware"], ["evaluate"], ["squad"], ["sessions"],
+        ["replay"], ["dashboard"]]
 
 
 def orac(args: list[str], cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess[str]:
