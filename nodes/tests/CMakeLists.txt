@@ -52,3 +52,13 @@ target_compile_options(test_bxcan PRIVATE ${ORAC_SANITIZE_TEST})
 target_link_options(test_bxcan PRIVATE ${ORAC_SANITIZE_TEST})
 set_target_properties(test_bxcan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME test_bxcan COMMAND test_bxcan)
+
+# The pulse input-capture driver (heart-rate beats, impeller pulses) against a timer register model.
+add_executable(test_pulse_capture test_pulse_capture.c tim_model.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/pulse_capture.c)
+target_compile_definitions(test_pulse_capture PRIVATE REG_MODEL)
+target_include_directories(test_pulse_capture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/ports/stm32f405
+                           ${PROJECT_SOURCE_DIR}/core)
+target_compile_options(test_pulse_capture PRIVATE ${ORAC_SANITIZE_TEST})
+target_link_options(test_pulse_capture PRIVATE ${ORAC_SANITIZE_TEST})
+set_target_properties(test_pulse_capture PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME test_pulse_capture COMMAND test_pulse_capture)

@@ -112,6 +112,13 @@ void board_leds_set(bool green, bool red)
     REG_WR(GPIO_BSRR(GPIOC_BASE), (green ? BIT(0) : BIT(16)) | (red ? BIT(1) : BIT(17)));
 }
 
+void board_pulse_pins_init(void)
+{
+    REG_SET(RCC_AHB1ENR, RCC_AHB1ENR_GPIOAEN);
+    gpio_af(GPIOA_BASE, 0u, GPIO_AF2_TIM5); /* TIM5_CH1: beat pulses */
+    gpio_af(GPIOA_BASE, 1u, GPIO_AF2_TIM5); /* TIM5_CH2: impeller pulses */
+}
+
 static uint16_t encoder_last;
 static int32_t encoder_count;
 

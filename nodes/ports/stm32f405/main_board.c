@@ -10,6 +10,9 @@
 #include "co_app.h"
 #include "flash_nv.h"
 #include "fw_loop.h"
+#ifdef ORAC_KIND_HR
+#include "pulse_capture.h"
+#endif
 #include "reg_access.h"
 #include "stm32f405_regs.h"
 
@@ -28,6 +31,12 @@ static flash_nv nv;
 static volatile uint16_t sync_id = 0x080u; /* the main loop follows 0x1005 */
 static volatile bool sample_latched;
 static volatile int32_t latched_counts;
+#ifdef ORAC_KIND_HR
+static pulse_capture beats; /* TIM5 CH1 on PA0: the chest-strap receiver's beat pulse */
+static volatile int32_t latched_age_us;
+void TIM5_IRQHandler(void);
+void TIM5_IRQHandler(void) { pulse_capture_isr(&beats); }
+#endif
 
 void CAN1_RX0_IRQHandler(void);
 void CAN1_TX_IRQHandler(void);
@@ -40,7 +49,15 @@ void CAN1_RX0_IRQHandler(void)
     bxcan_rx0_isr(&can);
     for (uint32_t i = head; i != can.rx_head; i++) {
         if (can.rx[i & (BXCAN_RX_QUEUE - 1u)].frame.id == sync_id) {
+#ifdef ORAC_KIND_HR
+            uint32_t edges = 0;
+            int32_t age = -1;
+            pulse_capture_read(&beats, 0, &edges, &age);
+            latched_counts = (int32_t)edges;
+            latched_age_us = age;
+#else
             latched_counts = board_encoder_read(); /* the sample belongs to this SYNC */
+#endif
             sample_latched = true;
         }
     }
@@ -58,6 +75,12 @@ static int board_sample(void *context, int32_t values[CO_APP_VALUES_MAX])
     if (sample_latched) {
         values[0] = latched_counts;
         return 1;
+    }
+#elif defined(ORAC_KIND_HR)
+    if (sample_latched) {
+        values[0] = latched_counts; /* beat_count */
+        values[1] = latched_age_us; /* last_beat_age_us, -1 before the first beat */
+        return 2;
     }
 #else
     (void)values; /* front-end driver not written yet (hardware/README.md) */
@@ -125,6 +148,11 @@ int main(void)
     board_watchdog_start(WATCHDOG_MS);
 #ifdef ORAC_KIND_SEAT
     board_encoder_init();
+#endif
+#ifdef ORAC_KIND_HR
+    board_pulse_pins_init();
+    (void)pulse_capture_init(&beats, TIM5_BASE, BOARD_APB1_TIMER_HZ, 0x1u);
+    REG_WR(NVIC_ISER(IRQ_TIM5 / 32u), BIT(IRQ_TIM5 % 32u));
 #endif
     flash_nv_init(&nv);
     REG_WR(SYST_RVR, BOARD_SYSCLK_HZ / 1000u - 1u);

@@ -19,6 +19,7 @@ WEAK_HANDLER(CAN1_TX_IRQHandler);
 WEAK_HANDLER(CAN1_RX0_IRQHandler);
 WEAK_HANDLER(CAN1_SCE_IRQHandler);
 WEAK_HANDLER(USART1_IRQHandler);
+WEAK_HANDLER(TIM5_IRQHandler);
 
 #define SCB_CPACR (*(volatile uint32_t *)0xE000ED88u)
 
@@ -63,4 +64,5 @@ __attribute__((section(".isr_vector"), used)) static const vector vectors[16 + 8
     [DEVICE(20)] = CAN1_RX0_IRQHandler,
     [DEVICE(22)] = CAN1_SCE_IRQHandler,
     [DEVICE(37)] = USART1_IRQHandler,
+    [DEVICE(50)] = TIM5_IRQHandler,
 };

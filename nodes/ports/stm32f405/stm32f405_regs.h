@@ -43,6 +43,7 @@
 #define RCC_APB1ENR (RCC_BASE + 0x40u)
 #define RCC_APB1ENR_TIM2EN BIT(0)
 #define RCC_APB1ENR_TIM3EN BIT(1)
+#define RCC_APB1ENR_TIM5EN BIT(3)
 #define RCC_APB1ENR_CAN1EN BIT(25)
 #define RCC_APB2ENR (RCC_BASE + 0x44u)
 #define RCC_APB2ENR_USART1EN BIT(4)
@@ -94,6 +95,7 @@
 /* --- General-purpose timers TIM2 (32-bit) and TIM3 (16-bit) (RM0090 18.4) --- */
 #define TIM2_BASE 0x40000000u
 #define TIM3_BASE 0x40000400u
+#define TIM5_BASE 0x40000C00u /* 32-bit, like TIM2 */
 #define TIM_CR1(base) ((base) + 0x00u)
 #define TIM_CR1_CEN BIT(0)
 #define TIM_SMCR(base) ((base) + 0x08u)
@@ -107,7 +109,23 @@
 #define TIM_CCMR1_IC1F_N8 (0x3u << 4) /* input filter fCK_INT, N = 8 */
 #define TIM_CCMR1_CC2S_TI2 (0x1u << 8)
 #define TIM_CCMR1_IC2F_N8 (0x3u << 12)
+#define TIM_CCMR1_CC1S_MASK (0x3u << 0)
+#define TIM_CCMR1_CC2S_MASK (0x3u << 8)
 #define TIM_CCER(base) ((base) + 0x20u)
+#define TIM_CCER_CC1E BIT(0)
+#define TIM_CCER_CC1P BIT(1)
+#define TIM_CCER_CC1NP BIT(3)
+#define TIM_CCER_CC2E BIT(4)
+#define TIM_CCER_CC2P BIT(5)
+#define TIM_CCER_CC2NP BIT(7)
+#define TIM_DIER_CC1IE BIT(1)
+#define TIM_DIER_CC2IE BIT(2)
+#define TIM_SR_CC1IF BIT(1)
+#define TIM_SR_CC2IF BIT(2)
+#define TIM_SR_CC1OF BIT(9)
+#define TIM_SR_CC2OF BIT(10)
+#define TIM_CCR1(base) ((base) + 0x34u)
+#define TIM_CCR2(base) ((base) + 0x38u)
 #define TIM_CNT(base) ((base) + 0x24u)
 #define TIM_PSC(base) ((base) + 0x28u)
 #define TIM_ARR(base) ((base) + 0x2Cu)
@@ -125,6 +143,7 @@
 #define GPIO_AFRL(base) ((base) + 0x20u)
 #define GPIO_AFRH(base) ((base) + 0x24u)
 #define GPIO_AF2_TIM3 0x2u
+#define GPIO_AF2_TIM5 0x2u
 #define GPIO_AF7_USART1 0x7u
 #define GPIO_AF9_CAN1 0x9u
 
@@ -231,5 +250,6 @@
 #define IRQ_CAN1_RX0 20u
 #define IRQ_CAN1_SCE 22u
 #define IRQ_USART1 37u
+#define IRQ_TIM5 50u
 
 #endif /* ORAC_STM32F405_REGS_H */
