@@ -48,7 +48,7 @@ static void test_init_and_edges(void)
     CHECK_EQ(edges, 0u);
     CHECK_EQ(age, -1);
 
-    /* impeller pulses on channel 2, a beat on channel 1 in between */
+    /* pulses on channel 2, one on channel 1 in between */
     for (int i = 0; i < 5; i++) {
         tim_model_advance(2000u * TICKS_PER_US);
         tim_model_edge(2);
@@ -98,7 +98,7 @@ static void test_overcapture(void)
 static void test_unused_channel(void)
 {
     tim_model_reset(TIM5_BASE);
-    CHECK_EQ(pulse_capture_init(&pc, TIM5_BASE, TIMER_HZ, 0x2u), 0); /* the boat node: impeller only */
+    CHECK_EQ(pulse_capture_init(&pc, TIM5_BASE, TIMER_HZ, 0x2u), 0); /* channel 2 only */
     tim_model_edge(1);                                                /* CC1E off: no capture */
     CHECK(!tim_model_irq());
     tim_model_edge(2);

@@ -115,8 +115,8 @@ void board_leds_set(bool green, bool red)
 void board_pulse_pins_init(void)
 {
     REG_SET(RCC_AHB1ENR, RCC_AHB1ENR_GPIOAEN);
-    gpio_af(GPIOA_BASE, 0u, GPIO_AF2_TIM5); /* TIM5_CH1: beat pulses */
-    gpio_af(GPIOA_BASE, 1u, GPIO_AF2_TIM5); /* TIM5_CH2: impeller pulses */
+    gpio_af(GPIOA_BASE, 0u, GPIO_AF2_TIM5); /* TIM5_CH1: beats (heart rate) or impeller pulses (boat) */
+    gpio_af(GPIOA_BASE, 1u, GPIO_AF2_TIM5); /* TIM5_CH2: a second pulse input */
 }
 
 static uint16_t encoder_last;

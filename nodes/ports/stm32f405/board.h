@@ -44,7 +44,7 @@ void board_leds_set(bool green, bool red);
 
 /* TIM3 in encoder mode 3 (x4) on PA6/PA7 with input filter; the 16-bit count extended to 32 bits. */
 void board_encoder_init(void);
-/* PA0/PA1 to TIM5 CH1/CH2 (pulse_capture.h: heart-rate beats, impeller pulses). */
+/* PA0/PA1 to TIM5 CH1/CH2 (pulse_capture.h: heart-rate beats or impeller pulses on CH1). */
 void board_pulse_pins_init(void);
 int32_t board_encoder_read(void);
 

@@ -1,8 +1,9 @@
 /*
  * Pulse input capture on a 32-bit general-purpose timer (TIM5 on the
- * reference board, RM0090 chapter 18): channel 1 takes the heart-rate
- * receiver's beat pulses (PA0), channel 2 the impeller's reed pulses (PA1),
- * rising edges, input filter N = 8. The interrupt reads each capture register
+ * reference board, RM0090 chapter 18): channel 1 (PA0) takes the node's
+ * pulses, the heart-rate receiver's beats or the impeller's Hall switch
+ * (hardware/README.md), channel 2 (PA1) a second pulse input; rising edges,
+ * input filter N = 8. The interrupt reads each capture register
  * (which clears its CCxIF), counts the edge and keeps the time stamp of the
  * newest; an edge captured while the previous one was unread sets CCxOF,
  * which is counted (the edge itself is counted too: the pulse happened, its
