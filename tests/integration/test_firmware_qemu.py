@@ -39,9 +39,12 @@ NOT_YET = {
     "test_synchronous_window_discards_late_rpdos":
         "the RPDO sent 5 ms after SYNC 3 reaches the image outside its 20 ms window (bridge and USART latency)",
     "test_event_timer": "16 event-timer TPDOs in the 1 s window where 17-21 are expected (latency, none lost)",
-    "test_storm_of_malformed_frames": "an abort the storm caused arrives after the test's own SDO request",
-    "test_block_upload_of_1_kib_with_crc": "python-canopen's block upload times out against the emulated node",
-    "test_block_upload_with_small_blocks": "python-canopen's block upload times out against the emulated node",
+    "test_storm_of_malformed_frames":
+        "after the storm the next upload is answered 0x05040001 (unknown command), also after waiting for the "
+        "node to go quiet; not explained yet (the image drops what its 64-frame receive queue cannot hold, so its "
+        "SDO server may end the storm in another state than the host build's)",
+    "test_block_upload_of_1_kib_with_crc": "passes alone; python-canopen timed out in the whole suite under load",
+    "test_block_upload_with_small_blocks": "python-canopen's block upload timed out in the whole suite under load",
 }
 
 
