@@ -157,27 +157,32 @@ def run_qemu(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | Non
         while not stop.is_set() and qemu.poll() is None:
             stop.wait(0.1)
         stop.set()
+        status = qemu.poll()  # None: still running, ended here on purpose
+        _end_qemu(qemu)  # first: its socket closes, so neither bridge thread stays blocked on it
         bridge.join(2.0)
         if bridge.failures:
             print("orac node: the bridge failed: " + "; ".join(bridge.failures), file=sys.stderr)
             return 1
-        status = qemu.poll()
         if status is not None and status != 0:
             print(f"orac node: QEMU ended with status {status}", file=sys.stderr)
             return 1
         return 0
     finally:
-        if qemu.poll() is None:
-            qemu.terminate()
-            try:
-                qemu.wait(5.0)
-            except subprocess.TimeoutExpired:
-                qemu.kill()
-                qemu.wait()
+        _end_qemu(qemu)
         if line is not None:
             line.close()
         if can_bus is not None:
             can_bus.shutdown()
+
+
+def _end_qemu(qemu: subprocess.Popen[bytes]) -> None:
+    if qemu.poll() is None:
+        qemu.terminate()
+        try:
+            qemu.wait(5.0)
+        except subprocess.TimeoutExpired:
+            qemu.kill()
+            qemu.wait()
 
 
 def _main_qemu(args: argparse.Namespace, node_id: int, nv: Path | None) -> int:

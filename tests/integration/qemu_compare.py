@@ -97,7 +97,12 @@ def compare(kind: str, stimulus: Path, syncs: int, period: float) -> dict[str, o
         host.terminate()
         qemu.terminate()
         host.wait(5)
-        qemu.wait(10)
+        try:
+            qemu.wait(30)  # the bridge ends QEMU, then its threads
+        except subprocess.TimeoutExpired:
+            qemu.kill()
+            qemu.wait()
+            print(f"{kind}: orac node did not end within 30 s of SIGTERM; killed", file=sys.stderr)
         bus.shutdown()
         watch.shutdown()
     result: dict[str, object] = {"kind": kind, "syncs": syncs, "period_s": period}
