@@ -256,7 +256,7 @@ static bool can_receive(void *context, co_frame *frame, co_time_us *rx_time_us)
     *frame = entry->frame;
     *rx_time_us = entry->rx_time_us;
     rx_tail = rx_tail + 1u;
-    if ((cycles_every != 0u) && (frame->id == (ORAC_APP.node()->sync.communication->sync_cob_id & 0x7FFu))) {
+    if ((cycles_every != 0u) && (frame->id == (ORAC_APP.node(0)->sync.communication->sync_cob_id & 0x7FFu))) {
         cycles_sync(entry->rx_time_us);
     }
     return true;
