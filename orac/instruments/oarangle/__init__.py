@@ -135,6 +135,9 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest, offline: bool =
         idx = np.array([int(r["seq"]) for r in rows], dtype=np.int64) - 1
         keep = (idx >= round(SETTLE_S * manifest.sample_rate_hz)) & (idx < manifest.n_samples)
         idx = idx[keep]
+        if not len(idx):  # a session no longer than the filter's start: nothing to judge, said, not a crash
+            out["oarangle_not_judged"] = f"no sample after the first {SETTLE_S:g} s (the attitude filter's start)"
+            continue
         est = np.array([[float(r["values"][a]) for a in ANGLES] for r, k in zip(rows, keep, strict=True) if k])
         e = _errors(est, _truth_angles(truth, node.instance)[idx])
         pooled.append((node.instance, e))
