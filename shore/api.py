@@ -21,7 +21,6 @@ file of shore/web/ (``/`` is index.html); anything unknown is a 404 with a JSON 
 from __future__ import annotations
 
 import json
-import math
 import mimetypes
 import re
 import traceback
@@ -31,9 +30,7 @@ from pathlib import Path
 from typing import Any
 from urllib.parse import parse_qs, unquote, urlsplit
 
-import numpy as np
-
-from shore.boatdata import NotFound
+from shore.boatdata import NotFound, clean
 from shore.dashboard import Dashboard, ReaderFailed
 
 WEB = Path(__file__).resolve().parent / "web"
@@ -42,20 +39,6 @@ Query = dict[str, list[str]]
 
 class BadRequest(Exception):
     """400: a query parameter that cannot be used."""
-
-
-def clean(v: Any) -> Any:
-    """JSON-ready: NaN and infinities become None, numpy scalars Python numbers, tuples lists."""
-    if isinstance(v, (float, np.floating)):
-        f = float(v)
-        return f if math.isfinite(f) else None
-    if isinstance(v, np.integer):
-        return int(v)
-    if isinstance(v, dict):
-        return {str(k): clean(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [clean(x) for x in v]
-    return v
 
 
 def _int_arg(query: Query, name: str, default: int) -> int:

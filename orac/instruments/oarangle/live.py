@@ -15,6 +15,7 @@ import struct
 import sys
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -134,6 +135,26 @@ def check_pose(codes: np.ndarray, placement: int, turn: int, acc_lsb: float = AC
     return None
 
 
+def _record_pose(read: Callable[[], np.ndarray], samples: int, text: str, ask: str, label: str,
+                 check: Callable[[np.ndarray], str | None], prompt: Callable[[str], None] | None,
+                 say: Callable[[str], None]) -> np.ndarray:
+    """One pose: tell (or prompt) the person, record ``samples`` readings and ``check`` them; with a person,
+    record again up to ATTEMPTS times, without one a failed pose is a CalibrationError at once."""
+    for attempt in range(1, ATTEMPTS + 1):
+        if prompt is not None:
+            prompt(f"{text}; {ask}")
+        else:
+            say(text)
+        codes = np.array([read() for _ in range(samples)])
+        problem = check(codes)
+        if problem is None:
+            return codes
+        if prompt is None or attempt == ATTEMPTS:
+            raise CalibrationError(problem + ("" if prompt is None else f" ({ATTEMPTS} attempts)"))
+        say(f"{problem}: recording {label} again")
+    raise AssertionError("unreachable: the last attempt returns or raises")
+
+
 def guided_record(
     read: Callable[[], np.ndarray],
     samples: int,
@@ -148,18 +169,8 @@ def guided_record(
     for k in range(12):
         e, r = divmod(k, 4)
         text = f"pose {k + 1} of 12: {pose_instructions(e, r)}"
-        for attempt in range(1, ATTEMPTS + 1):
-            if prompt is not None:
-                prompt(f"{text}; hold it still and press Enter")
-            else:
-                say(text)
-            codes = np.array([read() for _ in range(samples)])
-            problem = check_pose(codes, e, r, acc_lsb)
-            if problem is None:
-                break
-            if prompt is None or attempt == ATTEMPTS:
-                raise CalibrationError(problem + ("" if prompt is None else f" ({ATTEMPTS} attempts)"))
-            say(f"{problem}: recording pose {k + 1} again")
+        codes = _record_pose(read, samples, text, "hold it still and press Enter", f"pose {k + 1}",
+                             partial(check_pose, placement=e, turn=r, acc_lsb=acc_lsb), prompt, say)  # fmt: skip
         say(f"pose {k + 1} of 12 recorded ({samples} samples, still, gravity as expected)")
         cols["orientation"].append(np.full(samples, k, dtype=float))
         cols["placement"].append(np.full(samples, e, dtype=float))
@@ -247,18 +258,8 @@ def guided_mount_record(
     cols: dict[str, list[np.ndarray]] = {c: [] for c in MOUNT_COLUMNS}
     for k, (sw, ti, fe) in enumerate(MOUNT_POSES):
         text = f"mounting pose {k + 1} of {len(MOUNT_POSES)}: {mount_instructions(side, sw, ti, fe)}"
-        for attempt in range(1, ATTEMPTS + 1):
-            if prompt is not None:
-                prompt(f"{text}; hold it and press Enter")
-            else:
-                say(text)
-            codes = np.array([read() for _ in range(samples)])
-            problem = check_mount_pose(codes, k, acc_lsb)
-            if problem is None:
-                break
-            if prompt is None or attempt == ATTEMPTS:
-                raise CalibrationError(problem + ("" if prompt is None else f" ({ATTEMPTS} attempts)"))
-            say(f"{problem}: recording mounting pose {k + 1} again")
+        codes = _record_pose(read, samples, text, "hold it and press Enter", f"mounting pose {k + 1}",
+                             partial(check_mount_pose, k=k, acc_lsb=acc_lsb), prompt, say)  # fmt: skip
         say(f"mounting pose {k + 1} of {len(MOUNT_POSES)} recorded ({samples} samples, still)")
         for name, value in (("pose", k + 1), ("side", side), ("sweep_deg", sw), ("tilt_deg", ti), ("feather_deg", fe)):
             cols[name].append(np.full(samples, value, dtype=float))
