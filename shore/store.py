@@ -386,7 +386,10 @@ def _delete_live(directory: Path, session: str) -> None:
         for (table,) in db.execute("SELECT tbl FROM streams").fetchall():
             db.execute(f'DELETE FROM "{table}" WHERE session_id = ?', (row[0],))
         db.execute("COMMIT")
-        db.execute("VACUUM")  # give the sealed session's pages back: the live file holds only what is live
+        try:
+            db.execute("VACUUM")  # give the sealed session's pages back: the live file holds only what is live
+        except sqlite3.OperationalError:
+            pass  # another writer holds the live store (a shore still receiving): its free pages are reused
     finally:
         db.close()
 
