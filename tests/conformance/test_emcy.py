@@ -5,7 +5,7 @@ from __future__ import annotations
 import struct
 import time
 
-from tests.conformance.conftest import NODE_ID, Node
+from tests.conformance.conftest import NODE_ID, TRANSPORT_JITTER_S, Node
 
 EMCY = 0x80 + NODE_ID
 
@@ -63,7 +63,16 @@ def test_disabled_emcy_is_recorded_not_sent(node: Node) -> None:
 def test_inhibit_time_spaces_emcys(node: Node) -> None:
     node.put(0x1015, 0, 2000, 2)  # 200 ms
     node.nmt(0x01)
+    sent = time.time()  # the kernel's receive timestamps are on this clock too
     node.send(0x080, [1, 2])
     node.sync(1)
     got = node.frames(0.6, {EMCY})
-    assert len(got) == 2 and got[1].timestamp - got[0].timestamp >= 0.19
+    assert len(got) == 2
+    # The node starts its inhibit time when it sends the first EMCY, which is after the bad SYNC reached it;
+    # so whatever delays the frames on their way in and out, the second EMCY reaches the bus no sooner than
+    # 200 ms after that SYNC was sent (10 ms allowed for the node's 1 ms tick and the 100 us unit).
+    assert got[1].timestamp - sent >= 0.19
+    # The spacing seen on the bus is the node's own only when nothing stands between it and the bus: an
+    # emulated node's frames first cross a USART and the slcan bridge, whose delay varies (in User-Mode Linux
+    # the first EMCY once arrived 16 ms late: 184 ms apart at the bus).
+    assert got[1].timestamp - got[0].timestamp >= 0.19 - TRANSPORT_JITTER_S
