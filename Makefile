@@ -32,10 +32,10 @@ $(STAMPS)/debian:
 	fi
 	@mkdir -p $(STAMPS) && touch $@
 
-$(STAMPS)/venv: pyproject.toml | $(STAMPS)/debian
+$(STAMPS)/venv: pyproject.toml constraints.txt | $(STAMPS)/debian
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e ".[dev]"
+	$(PY) -m pip install -q -c constraints.txt -e ".[dev]"
 	@mkdir -p $(STAMPS) && touch $@
 
 # --- generated code, build --------------------------------------------------------------

@@ -84,7 +84,8 @@ def blend(u: np.ndarray, parts: tuple[tuple[float, float, float], ...]) -> tuple
 
 def _profile_scale(m: float | np.ndarray, n: float | np.ndarray) -> float | np.ndarray:
     peak = m / (m + n)
-    return (1 - _PROFILE_PEDESTAL) / (peak**m * (1 - peak) ** n)
+    scale: float | np.ndarray = (1 - _PROFILE_PEDESTAL) / (peak**m * (1 - peak) ** n)
+    return scale
 
 
 def force_profile(p: np.ndarray, m: float | np.ndarray = _PROFILE_M,

@@ -119,7 +119,9 @@ class Bridge:
 
     def voltage(self, force_n: np.ndarray, t_s: np.ndarray) -> np.ndarray:
         """Noise-free bridge voltage, eq. 2.1 plus the offset drift."""
-        return self.c0_v + self.drift_v_per_s * t_s + self.c1_v_per_n * force_n + self.c2_v_per_n2 * force_n**2
+        out: np.ndarray = (self.c0_v + self.drift_v_per_s * t_s + self.c1_v_per_n * force_n
+                           + self.c2_v_per_n2 * force_n**2)  # fmt: skip
+        return out
 
     def read(self, force_n: np.ndarray, t_s: np.ndarray, rng: np.random.Generator,
              extra_v: np.ndarray | float = 0.0) -> np.ndarray:
@@ -419,7 +421,8 @@ class ImpellerConfig:
 
 
 def encoder_counts(position_m: np.ndarray, scale_m: float) -> np.ndarray:
-    return np.floor(position_m / scale_m).astype(np.int64)
+    counts: np.ndarray = np.floor(position_m / scale_m).astype(np.int64)
+    return counts
 
 
 def impeller_pulses(water_distance_m: np.ndarray, cfg: ImpellerConfig, rng: np.random.Generator,

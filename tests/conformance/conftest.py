@@ -33,10 +33,11 @@ KIND = "seat"
 EDS = ROOT / "protocol" / "eds" / f"{KIND}.eds"
 TARGET = os.environ.get("ORAC_NODE_TARGET", "host")
 BOOT_SECONDS = 20.0 if TARGET == "qemu" else 3.0  # QEMU starts in about a second natively, slower in UML
-# How much the delay between the node and vcan0 varies: nothing for the host build, which writes to the socket
-# itself; for the emulated image, its USART and the slcan bridge (measured up to 16 ms in a loaded UML; 50 ms
-# allowed). Tests of the node's own timing judged at the bus allow this much.
-TRANSPORT_JITTER_S = 0.05 if TARGET == "qemu" else 0.0
+# Whether a frame's time at vcan0 is the node's own send time: yes for the host build, which writes to the socket
+# itself; no for the emulated image, whose frames first cross its USART and the slcan bridge, a delay that varies
+# (in a loaded User-Mode Linux an EMCY once reached the bus more than 100 ms after the image sent it). Tests of the
+# node's own timing judge the spacing of its frames at the bus only where it is the node's.
+FRAMES_TIMED_AT_NODE = TARGET != "qemu"
 
 
 def vcan_present() -> bool:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import struct
 import time
 
-from tests.conformance.conftest import NODE_ID, TRANSPORT_JITTER_S, Node
+from tests.conformance.conftest import FRAMES_TIMED_AT_NODE, NODE_ID, Node
 
 EMCY = 0x80 + NODE_ID
 
@@ -66,13 +66,17 @@ def test_inhibit_time_spaces_emcys(node: Node) -> None:
     sent = time.time()  # the kernel's receive timestamps are on this clock too
     node.send(0x080, [1, 2])
     node.sync(1)
-    got = node.frames(0.6, {EMCY})
-    assert len(got) == 2
+    # the reset EMCY is due 200 ms after the first; wait up to 2 s for it (an emulated node in a loaded UML
+    # once needed more than the 0.6 s this test used to allow), then 0.3 s more to see that no third follows
+    got = [m for m in (node.wait_for(EMCY, 2.0), node.wait_for(EMCY, 2.0)) if m is not None]
+    got += node.frames(0.3, {EMCY})
+    assert len(got) == 2, got
     # The node starts its inhibit time when it sends the first EMCY, which is after the bad SYNC reached it;
     # so whatever delays the frames on their way in and out, the second EMCY reaches the bus no sooner than
     # 200 ms after that SYNC was sent (10 ms allowed for the node's 1 ms tick and the 100 us unit).
     assert got[1].timestamp - sent >= 0.19
-    # The spacing seen on the bus is the node's own only when nothing stands between it and the bus: an
-    # emulated node's frames first cross a USART and the slcan bridge, whose delay varies (in User-Mode Linux
-    # the first EMCY once arrived 16 ms late: 184 ms apart at the bus).
-    assert got[1].timestamp - got[0].timestamp >= 0.19 - TRANSPORT_JITTER_S
+    # The spacing seen at the bus is the node's own only when nothing stands between it and the bus (the host
+    # build); an emulated image's frames cross its USART and the slcan bridge first, with a varying delay (in a
+    # loaded UML the two EMCYs once arrived 184 ms and once 97 ms apart), so there the bound above is the test.
+    if FRAMES_TIMED_AT_NODE:
+        assert got[1].timestamp - got[0].timestamp >= 0.19

@@ -133,7 +133,8 @@ def _jittered_seat(seconds: float = 20.0, seed: int = 3, ppm: float = 40.0) -> t
     t = np.arange(n) * DT
 
     def pos(tt: np.ndarray) -> np.ndarray:
-        return 0.5 + 0.3 * np.sin(3.56 * tt) + 0.05 * np.sin(7.12 * tt)
+        out: np.ndarray = 0.5 + 0.3 * np.sin(3.56 * tt) + 0.05 * np.sin(7.12 * tt)
+        return out
 
     acc = -0.3 * 3.56**2 * np.sin(3.56 * t) - 0.05 * 7.12**2 * np.sin(7.12 * t)
     z = (np.floor(pos(t + delay) / 1e-4) + 0.5) * 1e-4

@@ -20,7 +20,9 @@ def test_cost_and_memory_stay_flat_over_a_session() -> None:
     assert r.records_complete == 72_000
     assert r.shore.get("missing") == 0 and r.shore.get("ended"), r.shore
     cost = [c.cpu_s / c.syncs for c in r.chunks]
-    first, last = min(cost[1:4]), min(cost[-3:])
+    # the least of five chunks at each end: CPU time per SYNC is inflated by other work on the machine (a helper's
+    # build doubled one chunk's figure), growth with the session is not; it shows in every late chunk
+    first, last = min(cost[1:6]), min(cost[-5:])
     # memory: the median of the first and the last six chunks after two of start-up (caches filling);
     # the median, because a moment of backlog (Zenoh's queues, shore behind) is not growth
     rss = [c.rss_mb for c in r.chunks]

@@ -55,7 +55,9 @@ def triad(rigger: np.ndarray, loom: np.ndarray) -> np.ndarray:
 
 def wahba_svd(rigger: np.ndarray, loom: np.ndarray, weight: np.ndarray) -> np.ndarray:
     """The Wahba optimum by SVD (Markley 1988): maximise sum w R' A r."""
-    b = sum(w * np.outer(R, r) for R, r, w in zip(rigger, loom, weight, strict=True))
+    b = np.zeros((3, 3))
+    for R, r, w in zip(rigger, loom, weight, strict=True):
+        b += w * np.outer(R, r)
     u, _s, vt = np.linalg.svd(b)
     d = np.diag([1.0, 1.0, np.linalg.det(u) * np.linalg.det(vt)])
     out: np.ndarray = u @ d @ vt
@@ -64,7 +66,9 @@ def wahba_svd(rigger: np.ndarray, loom: np.ndarray, weight: np.ndarray) -> np.nd
 
 def davenport(rigger: np.ndarray, loom: np.ndarray, weight: np.ndarray) -> np.ndarray:
     """The Wahba optimum by Davenport's q-method (largest eigenvector of the 4x4 K matrix)."""
-    b = sum(w * np.outer(R, r) for R, r, w in zip(rigger, loom, weight, strict=True))
+    b = np.zeros((3, 3))
+    for R, r, w in zip(rigger, loom, weight, strict=True):
+        b += w * np.outer(R, r)
     sigma = np.trace(b)
     z = np.array([b[1, 2] - b[2, 1], b[2, 0] - b[0, 2], b[0, 1] - b[1, 0]])
     k = np.zeros((4, 4))

@@ -28,7 +28,8 @@ def force(volts: np.ndarray, c0: float, c1: float, c2: float) -> np.ndarray:
     """Eq. 2.3 with the positive root; NaN where no real root exists."""
     v = np.asarray(volts, dtype=float)
     if c2 == 0:
-        return (v - c0) / c1
+        linear: np.ndarray = (v - c0) / c1
+        return linear
     disc = c1**2 - 4 * (c0 - v) * c2
     with np.errstate(invalid="ignore"):
         out: np.ndarray = np.where(disc >= 0, (-c1 + np.sqrt(disc)) / (2 * c2), np.nan)
