@@ -13,6 +13,12 @@ evaluation's default seeds are 3001-3008. Default rates 20-40 spm, one per seed.
     orac evaluate --json
     orac evaluate --seeds 3001,3002 --rates 22,38 --grid --field ideal
     orac evaluate --effect boat_iron=0 --effect shaft_bending=2
+    orac evaluate --no-gps
+
+The boat's fused velocity is judged twice: as the demo's boat has it (impeller + accelerometer), and with the
+boat's GPS receiver (5 Hz Doppler speed, sim/gps.py) feeding the same filter (``*_with_gps``). Each is compared
+with the best of the single inputs it fuses, each computed as a user could from that sensor alone
+(``boat_velocity_best_single_input*``, ``boat_velocity_runs_worse_than_best_single_input*``).
 """
 
 from __future__ import annotations
@@ -37,7 +43,9 @@ HEADLINE = (
     "pin_force_rms_error_pct_fs", "stretcher_force_rms_error_pct_fs", "stretcher_cof_rms_error_mm",
     "seat_velocity_rms_error_m_s", "seat_accel_rms_error_m_s2", "sweep_rms_error_deg", "tilt_rms_error_deg",
     "feather_rms_error_deg", "boat_velocity_rms_error_m_s", "boat_velocity_rms_error_impeller_only_m_s",
-    "boat_velocity_rms_error_accel_only_m_s", "boat_velocity_through_water_rms_error_m_s", "boat_distance_error_pct",
+    "boat_velocity_rms_error_accel_only_m_s", "boat_velocity_rms_error_accel_only_true_start_m_s",
+    "boat_velocity_through_water_rms_error_m_s", "boat_distance_error_pct",
+    "boat_velocity_rms_error_with_gps_m_s", "boat_velocity_rms_error_gps_only_m_s", "boat_distance_error_with_gps_pct",
     "stroke_work_error_pct_mean", "catch_factor_error_ms_rms",
 )  # fmt: skip
 # The issue's "done when" bounds (worst case over held-out runs, typical field); None: reported only.
@@ -73,12 +81,15 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
     and the gateway's motion stream from them, stored as shore stores them (``<node>.jsonl``)."""
     from gateway.assembler import NodeSample, Record
     from gateway.config import parse
-    from gateway.fusion import processor_for
+    from gateway.fusion import GpsSource, processor_for
+    from gateway.gps import ListSource, parse_lines
     from orac.instruments import node_configs, oarangle
+    from orac.instruments.boat import GPS_STREAM
     from orac.instruments.boat import reference as boat_node
     from orac.instruments.oarlock import reference as force_oarlock
     from orac.instruments.seat import reference as kd
     from orac.instruments.stretcher import reference as force_stretcher
+    from sim import gps as simgps
     from sim.output import read_setup, read_stimulus
 
     setup = read_setup(user_dir)
@@ -139,24 +150,38 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
         _write(shore, name, _rows(outputs[name], n))
     config = parse({"boat": "evaluate", "sample_rate_hz": fs, "recording_dir": str(shore / "unused"),
                     "nodes": nodes})  # fmt: skip
-    proc = processor_for(config)
-    if proc is None:
+    if processor_for(config) is None:
         return
-    motion: list[dict[str, Any]] = []
     streams = [s for s in ("boat1", "seat1") if s in outputs]
-    for k in range(n):
-        samples: dict[str, NodeSample] = {s: NodeSample(s, {key: float(v[k]) for key, v in outputs[s].items()})
-                                          for s in streams}  # fmt: skip
-        out = proc.process(Record(k + 1, (k % 240) + 1, k * dt, samples))
-        if out is not None:
-            motion.append({"seq": k + 1, "t": k * dt, "valid": True, "values": out})
-    _write(shore, "motion", motion)
+    log = user_dir / simgps.LOG_PATH
+    # the boat as configured (impeller + accelerometer), and, when the session has a receiver's log, the same
+    # boat with its GPS receiver feeding the fusion (the stream ``motion_gps``)
+    runs: list[tuple[str, GpsSource | None]] = [("motion", None)]
+    if log.exists():
+        fixes, _parser = parse_lines(log.read_text(encoding="ascii").splitlines())
+        runs.append((GPS_STREAM, ListSource(fixes)))
+    for stream, source in runs:
+        proc = processor_for(config, gps=source)
+        assert proc is not None
+        motion: list[dict[str, Any]] = []
+        for k in range(n):
+            samples: dict[str, NodeSample] = {s: NodeSample(s, {key: float(v[k]) for key, v in outputs[s].items()})
+                                              for s in streams}  # fmt: skip
+            # the record's time is UTC (the gateway's TIME object), as the receiver's fixes are
+            out = proc.process(Record(k + 1, (k % 240) + 1, simgps.SESSION_EPOCH_S + k * dt, samples))
+            if out is not None:
+                motion.append({"seq": k + 1, "t": k * dt, "valid": True, "values": out})
+        _write(shore, stream, motion)
 
 
 def evaluate_run(seed: int, rate: float, fld: fx.Field, seconds: float = 30.0,
-                 keep: Path | None = None) -> dict[str, Any]:
-    """One held-out run: simulate, configure from the user's side, estimate offline, judge as the demo does."""
+                 keep: Path | None = None, gps: bool = True) -> dict[str, Any]:
+    """One held-out run: simulate, configure from the user's side, estimate offline, judge as the demo does.
+
+    With ``gps`` the session also has the boat's GPS log and the fusion runs a second time with the receiver
+    (``*_with_gps`` figures); the figures without it are the boat as the demo configures it."""
     from orac.instruments import INSTRUMENTS, strokes
+    from sim import gps as simgps
     from sim import scenario
     from sim.output import read_manifest
 
@@ -164,6 +189,8 @@ def evaluate_run(seed: int, rate: float, fld: fx.Field, seconds: float = 30.0,
         root = keep if keep is not None else Path(tmp)
         sim_dir, shore = root / "sim", root / "shore"
         scenario.write_session(sim_dir, scenario.simulate("steady", "1x", seconds, rate, 100.0, seed, field=fld))
+        if gps:  # the boat's GPS receiver (a speed coach carries one): its NMEA log on the user's side
+            simgps.write_session_log(sim_dir, seed)
         offline_shore(sim_dir, shore)
         manifest = read_manifest(sim_dir)
         result: dict[str, Any] = {"seed": seed, "rate_spm": rate}
@@ -171,11 +198,31 @@ def evaluate_run(seed: int, rate: float, fld: fx.Field, seconds: float = 30.0,
             result.update(INSTRUMENTS[kind].evaluate(shore, sim_dir, manifest, **(
                 {"offline": False} if kind == "oarangle" else {})))
         result.update(strokes.evaluate(shore, sim_dir, manifest))
-    singles = [result.get(k) for k in ("boat_velocity_rms_error_impeller_only_m_s",
-                                       "boat_velocity_rms_error_accel_only_m_s")]  # fmt: skip
-    best = min(float(x) for x in singles if x is not None)
-    result["boat_velocity_worse_than_best_single_input"] = bool(result["boat_velocity_rms_error_m_s"] > best)
+    result.update(best_single_input(result))
     return result
+
+
+# The single inputs each configuration is judged against: every one is what a user computes from that one
+# sensor (orac/instruments/boat: the accelerometer's one integration constant comes from the impeller's
+# distance over the settling time, which no figure judges).
+SINGLES = {
+    "": ("boat_velocity_rms_error_impeller_only_m_s", "boat_velocity_rms_error_accel_only_m_s"),
+    "_with_gps": ("boat_velocity_rms_error_impeller_only_m_s", "boat_velocity_rms_error_accel_only_m_s",
+                  "boat_velocity_rms_error_gps_only_m_s"),
+}  # fmt: skip
+
+
+def best_single_input(result: dict[str, Any]) -> dict[str, Any]:
+    """For the fusion without and with GPS: the best single input's figure, and whether the fusion is worse."""
+    out: dict[str, Any] = {}
+    for suffix, keys in SINGLES.items():
+        fused = result.get(f"boat_velocity_rms_error{suffix}_m_s")
+        singles = [float(result[k]) for k in keys if result.get(k) is not None and np.isfinite(float(result[k]))]
+        if fused is None or not singles:
+            continue
+        out[f"boat_velocity_best_single_input{suffix}_m_s"] = min(singles)
+        out[f"boat_velocity_worse_than_best_single_input{suffix}"] = bool(float(fused) > min(singles))
+    return out
 
 
 def summarise(runs: list[dict[str, Any]], keys: Sequence[str] = HEADLINE) -> dict[str, Any]:
@@ -186,19 +233,22 @@ def summarise(runs: list[dict[str, Any]], keys: Sequence[str] = HEADLINE) -> dic
             continue
         out[f"{key}_mean"] = round(float(vals.mean()), 5)
         out[f"{key}_worst"] = round(float(vals[np.argmax(np.abs(vals))]), 5)
-    out["boat_velocity_runs_worse_than_best_single_input"] = sum(
-        1 for r in runs if r.get("boat_velocity_worse_than_best_single_input"))
+    for suffix in SINGLES:
+        judged = [r for r in runs if f"boat_velocity_worse_than_best_single_input{suffix}" in r]
+        if judged:
+            out[f"boat_velocity_runs_worse_than_best_single_input{suffix}"] = sum(
+                1 for r in judged if r[f"boat_velocity_worse_than_best_single_input{suffix}"])
     return out
 
 
 def run(seeds: Sequence[int], rates: Sequence[float], fld: fx.Field, grid: bool = False, seconds: float = 30.0,
-        progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+        progress: Callable[[str], None] | None = None, gps: bool = True) -> dict[str, Any]:
     pairs = [(s, r) for s in seeds for r in rates] if grid else [
         (s, rates[i % len(rates)]) for i, s in enumerate(seeds)]
     runs = []
     for seed, rate in pairs:
         started = time.monotonic()
-        runs.append(evaluate_run(seed, rate, fld, seconds))
+        runs.append(evaluate_run(seed, rate, fld, seconds, gps=gps))
         if progress is not None:
             progress(f"seed {seed} at {rate:g} spm: sweep {runs[-1].get('sweep_rms_error_deg', float('nan')):.2f} "
                      f"deg, boat velocity {runs[-1].get('boat_velocity_rms_error_m_s', float('nan')):.3f} m/s "
@@ -208,7 +258,7 @@ def run(seeds: Sequence[int], rates: Sequence[float], fld: fx.Field, grid: bool 
     failing = {k: summary[f"{k}_worst"] for k, b in bounds.items() if f"{k}_worst" in summary
                and abs(summary[f"{k}_worst"]) > b}  # fmt: skip
     return {"field": fld.describe(), "seeds": list(seeds), "rates_spm": list(rates), "grid": grid,
-            "seconds": seconds, "runs": runs, **summary, "bounds": bounds, "over_bound": failing,
+            "seconds": seconds, "gps": gps, "runs": runs, **summary, "bounds": bounds, "over_bound": failing,
             "tuning_seeds": TUNING_SEEDS}  # fmt: skip
 
 
@@ -231,6 +281,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rates", default=",".join(f"{r:g}" for r in DEFAULT_RATES), help="stroke rates, spm")
     p.add_argument("--grid", action="store_true", help="every seed at every rate (default: seed i at rate i)")
     p.add_argument("--seconds", type=float, default=30.0, help="length of each run (default 30 s)")
+    p.add_argument("--no-gps", action="store_true",
+                   help="no GPS receiver on the boat (default: the session has its log, and the fusion is judged "
+                        "without it and, as *_with_gps, with it)")
     fx.add_arguments(p)
     p.add_argument("--json", action="store_true", help="end with one JSON object")
     args = p.parse_args(argv)
@@ -243,7 +296,8 @@ def main(argv: list[str] | None = None) -> int:
         clash = [s for s in seeds if s < 1000]
         if clash:
             print(f"orac evaluate: warning: seeds {clash} are tuning seeds (below 1000), not held out", file=sys.stderr)
-        result = run(seeds, rates, fld, args.grid, args.seconds, progress=lambda m: print(m, file=sys.stderr))
+        result = run(seeds, rates, fld, args.grid, args.seconds, progress=lambda m: print(m, file=sys.stderr),
+                     gps=not args.no_gps)
     except ValueError as exc:
         print(f"orac evaluate: {exc}", file=sys.stderr)
         return 2
@@ -253,8 +307,11 @@ def main(argv: list[str] | None = None) -> int:
             bound = result["bounds"].get(key)
             mark = "" if bound is None else (" OVER " if abs(result[f"{key}_worst"]) > bound else " ok ") + f"{bound:g}"
             print(f"  {key:45s} mean {result[f'{key}_mean']:+10.4f}  worst {result[f'{key}_worst']:+10.4f}{mark}")
-    print(f"  fused boat velocity worse than its best single input in "
-          f"{result['boat_velocity_runs_worse_than_best_single_input']} of {len(result['runs'])} runs")
+    for suffix, what in (("", "without GPS"), ("_with_gps", "with GPS")):
+        key = f"boat_velocity_runs_worse_than_best_single_input{suffix}"
+        if key in result:
+            print(f"  fused boat velocity ({what}) worse than its best single input in {result[key]} of "
+                  f"{len(result['runs'])} runs")
     if args.json:
         print(json.dumps(result, sort_keys=True))
     return 0

@@ -147,3 +147,27 @@ def serve_pty(epochs: Sequence[tuple[float, str]], pace_s: float | None = None,
     thread = threading.Thread(target=run, name="sim-gps", daemon=True)
     thread.start()
     return path, thread
+
+
+SESSION_EPOCH_S = 1_780_000_000.0  # UTC of a simulated session's first SYNC (the gateway's TIME object, DESIGN 3)
+LOG_PATH = "stimulus/gps-1.nmea"  # a session's receiver log, on the user's side of the session
+
+
+def write_session_log(sim_dir: str | os.PathLike[str], seed: int, config: GpsConfig = GpsConfig()) -> str:
+    """The boat's GPS receiver over a written session: NMEA sentences at ``config.rate_hz`` of the simulator's
+    truth over ground (distance, speed) with the receiver's errors, written to ``<sim_dir>/stimulus/gps-1.nmea``
+    (what a user's receiver logs; a speed coach carries one). The simulator reads its own truth here, as it
+    does for every sensor; the estimators read only the log. Returns the path written."""
+    from pathlib import Path
+
+    from sim.output import read_truth
+
+    root = Path(sim_dir)
+    truth, _units, _ = read_truth(root / "truth.parquet")
+    epochs = sentences(np.asarray(truth["t_s"]), np.asarray(truth["boat_distance_m"]),
+                       np.asarray(truth["boat_velocity_m_s"]), SESSION_EPOCH_S, config,
+                       seed=seed * 7919 + 17)  # fmt: skip
+    path = root / LOG_PATH
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write(path, epochs)
+    return str(path)
