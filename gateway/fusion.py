@@ -140,6 +140,15 @@ class MotionSettings:
     # The bias state learns it against the impeller within ~5 s (tests/motion/test_boat_fusion.py); with
     # 0.01 it was held near the rest value and a 0.04 m/s^2 trim bias integrated to 0.2 m/s (issue 13).
     initial_bias_sd: float = 0.03
+    # Without GPS the filter cannot tell, early in a session, whether the boat trims as it did at the
+    # rest recording (bias = the rest calibration's residual: at most 0.0011 m/s^2 over the session in a
+    # level world, tuning seeds 11-18) or differently (initial_bias_sd). One filter per hypothesis runs
+    # on the same measurements and the stream follows the one whose measurements are the more likely so
+    # far (multiple-model adaptive estimation; MAP model). With the wide prior alone the level boat's
+    # fused speed was worse than its accelerometer alone (issue 13). bias_hypotheses = false, or a GPS
+    # receiver (which observes the bias within seconds): one filter with initial_bias_sd.
+    rest_bias_sd: float = 0.002
+    bias_hypotheses: bool = True
     gps_port: str = ""  # serial device of an NMEA receiver; "" = no GPS
     seat_accelerometer: bool = False  # the bow seat reports absolute_acceleration: use the combined filter
     seat_frequency_rad_s: float = 4.0  # the seat block's shaping filter (as the seat node, seat.toml 0x2100)
@@ -232,8 +241,11 @@ class Measurement:
 class BoatFilter:
     """The boat-motion Kalman filter (filterpy) over impeller, accelerometer and optional GPS speed."""
 
-    def __init__(self, settings: MotionSettings, dt: float, with_current: bool, with_seat: bool = False) -> None:
+    def __init__(self, settings: MotionSettings, dt: float, with_current: bool, with_seat: bool = False,
+                 bias_sd: float | None = None) -> None:
         self.settings = settings
+        self.bias_sd = settings.initial_bias_sd if bias_sd is None else bias_sd
+        self.log_likelihood = 0.0  # of every measurement so far under this filter's model
         self.dt = dt
         self.with_current = with_current
         self.with_seat = with_seat
@@ -251,7 +263,7 @@ class BoatFilter:
         self.kf.x = np.zeros((N_STATES, 1))
         self.kf.x[W, 0] = distance_m
         seat = [1.0, 4.0, 100.0, 1e4, self.settings.seat_accel_bias_sd**2] if self.with_seat else [0.0] * 5
-        p0 = np.diag([self.settings.impeller_noise_m2, 25.0, 25.0, 1e3, self.settings.initial_bias_sd**2,
+        p0 = np.diag([self.settings.impeller_noise_m2, 25.0, 25.0, 1e3, self.bias_sd**2,
                       0.5**2 if self.with_current else 0.0, 0.0, 0.0, *seat])
         self.kf.P = p0
         self.started = True
@@ -272,6 +284,12 @@ class BoatFilter:
         z = np.array([[r[0]] for r in rows])
         h = np.vstack([r[1] for r in rows])
         self.kf.update(z, R=np.diag([r[2] for r in rows]), H=h)
+        # the innovation's log density (filterpy's y and S of this update), summed for model selection
+        y = np.asarray(self.kf.y)[:, 0]
+        sign, logdet = np.linalg.slogdet(np.asarray(self.kf.S))
+        if sign > 0:
+            mahalanobis = float(y @ np.asarray(self.kf.SI) @ y)
+            self.log_likelihood -= 0.5 * (mahalanobis + logdet + len(y) * math.log(2 * math.pi))
 
     def record(self) -> None:
         if self.keep_history:
@@ -314,9 +332,15 @@ class MotionProcessor:
     record_history: bool = False
 
     def __post_init__(self) -> None:
-        self.filter = BoatFilter(self.settings, self.dt, with_current=self.gps is not None,
-                                 with_seat=self.settings.seat_accelerometer and bool(self.seats))
-        self.filter.keep_history = self.record_history
+        with_seat = self.settings.seat_accelerometer and bool(self.seats)
+        priors = [self.settings.initial_bias_sd]
+        if self.settings.bias_hypotheses and self.gps is None:
+            priors = [self.settings.rest_bias_sd, self.settings.initial_bias_sd]
+        self.filters = [BoatFilter(self.settings, self.dt, with_current=self.gps is not None, with_seat=with_seat,
+                                   bias_sd=sd) for sd in priors]  # fmt: skip
+        for f in self.filters:
+            f.keep_history = self.record_history
+        self.selected = len(self.filters) - 1  # the wide prior until the measurements say otherwise
         self._pending: deque[Fix] = deque()
         self._held: deque[tuple[np.ndarray, int, float]] = deque()
         self._samples = 0
@@ -328,6 +352,11 @@ class MotionProcessor:
         self.counts: dict[str, int] = {name: 0 for name in FLAGS.values()}
         self.gps_fixes_used = 0
         self.gps_fixes_stale = 0
+
+    @property
+    def filter(self) -> BoatFilter:
+        """The filter the stream follows: of the bias hypotheses, the one whose measurements are the more likely."""
+        return self.filters[self.selected]
 
     @property
     def fields(self) -> tuple[str, ...]:
@@ -401,13 +430,15 @@ class MotionProcessor:
         if not f.started:
             if m.distance_m is None:
                 return BIT["dead_reckoning"]
-            f.start(m.distance_m)
-            if f.with_seat and m.seat_position_m is not None:
-                f.kf.x[DS, 0] = m.seat_position_m
+            for g in self.filters:
+                g.start(m.distance_m)
+                if g.with_seat and m.seat_position_m is not None:
+                    g.kf.x[DS, 0] = m.seat_position_m
             self._impeller_offset = 0.0
             self._last_distance = m.distance_m
             return 0
-        f.predict()
+        for g in self.filters:  # every hypothesis sees the same measurements; the gate is the followed one's
+            g.predict()
         rows: list[tuple[float, np.ndarray, float]] = []  # (z, H row, R): one stacked update per SYNC
         if m.distance_m is not None and m.impeller_stopped and abs(float(f.x[V] - f.x[U])) > STOPPED_SPEED_M_S:
             # no pulses for the node's maximum gap while the boat moves through the water: a fouled or
@@ -444,7 +475,10 @@ class MotionProcessor:
             rows.append((m.seat_accel_m_s2, H_SEAT_ACCEL, s.seat_accel_noise_m2_s4))
         used = bool(rows)
         if rows:
-            f.update_many(rows)
+            for g in self.filters:
+                g.update_many(rows)
+            if len(self.filters) > 1:
+                self.selected = int(np.argmax([g.log_likelihood for g in self.filters]))
         if not used:
             status |= BIT["dead_reckoning"]
         return status
@@ -454,7 +488,8 @@ class MotionProcessor:
         status |= self._gps_measurement(record, m)
         status |= self._step(m)
         self._samples += 1
-        self.filter.record()
+        for f in self.filters:
+            f.record()
         if status & BIT["dead_reckoning"]:
             self._dead_reckoning += 1
         else:
