@@ -321,7 +321,8 @@ def _human(result: dict[str, Any]) -> str:
                      f"{result.get('peak_foot_force_error_pct_worst', nan):+.2f} % worst")  # fmt: skip
     if "boat_velocity_rms_error_m_s" in result:
         lines.append(f"  boat velocity RMS error {result['boat_velocity_rms_error_m_s']:.3f} m/s "
-                     f"(impeller alone {result.get('boat_velocity_rms_error_impeller_only_m_s', nan):.3f}), distance "
+                     f"(impeller alone {result.get('boat_velocity_rms_error_impeller_only_m_s', nan):.3f}, "
+                     f"accelerometer alone {result.get('boat_velocity_rms_error_accel_only_m_s', nan):.3f}), distance "
                      f"{result.get('boat_distance_error_pct', nan):+.3f} %")  # fmt: skip
     if "oarangle_not_judged" in result:
         lines.append(f"  oar angles: not judged, {result['oarangle_not_judged']}")
