@@ -29,6 +29,12 @@ variance, v is the speed through the water and the stream says so
 (``current_observable`` = 0, status bit ``current_unobservable``). With GPS
 fixes the filter estimates the current and the speed over ground.
 
+Bias hypotheses (issue 13, docs/field.md): without GPS the accelerometer's bias is learned only against the
+impeller, whose missed pulses make its distance a random walk. Two filters run on the same measurements, one
+with a prior for a boat that trims as at its rest recording (``rest_bias_sd``), one for a boat that trims
+differently under way (``initial_bias_sd``); the stream follows the one whose measurements are the more
+likely so far (the summed log-density of its innovations: MAP model selection). With GPS, one filter.
+
 Combined seat + boat filter (6.5): when the seat carries an accelerometer (a
 seat sample field ``absolute_acceleration``, m/s^2, the seat's acceleration in
 the boat's direction at this SYNC), one filter holds the boat and the seat
