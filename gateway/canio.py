@@ -103,6 +103,11 @@ class FrameSource:
             out.append(msg)
         return FrameBatch.of(out)
 
+    def recv_batches(self, timeout_s: float, max_frames: int = 256) -> list[FrameBatch]:
+        """The frames waiting, one batch per bus that has any (one bus: at most one batch)."""
+        batch = self.recv_batch(timeout_s, max_frames)
+        return [] if batch is None else [batch]
+
     def close(self) -> None:
         pass
 
@@ -247,6 +252,58 @@ class SocketCanSource(FrameSource):
         self._sock.close()
 
 
+class MultiSource(FrameSource):
+    """Several buses read by one thread (the caller's): ``select`` over their raw sockets, then every ready
+    socket's waiting frames, each bus's batch carrying its channel. One reader per frame, no thread of its
+    own that could die unseen; a bus that floods cannot starve another (every ready bus is read each call).
+    ``kernel_drops`` is the sum over the buses, ``drops_by_channel`` each bus's."""
+
+    def __init__(self, sources: list[SocketCanSource]) -> None:
+        if not sources:
+            raise ValueError("no bus to read")
+        self.sources = sources
+        self.kernel_drops = 0
+        self._next = 0
+
+    @property
+    def drops_by_channel(self) -> dict[str, int | None]:
+        return {s.channel: s.kernel_drops for s in self.sources}
+
+    def _ready(self, timeout_s: float) -> list[SocketCanSource]:
+        ready, _, _ = select.select([s._sock for s in self.sources], [], [], timeout_s)
+        return [s for s in self.sources if s._sock in ready]
+
+    def _count(self) -> None:
+        self.kernel_drops = sum(s.kernel_drops or 0 for s in self.sources)
+
+    def recv(self, timeout_s: float) -> can.Message | None:
+        ready = self._ready(timeout_s)
+        if not ready:
+            return None
+        # take turns, so a busy bus does not hide the other one's frames while the loop reads one at a time
+        self._next = (self._next + 1) % len(ready)
+        msg = ready[self._next].recv(0.0)
+        self._count()
+        return msg
+
+    def recv_batch(self, timeout_s: float, max_frames: int = 256) -> FrameBatch | None:
+        batches = self.recv_batches(timeout_s, max_frames)
+        return batches[0] if batches else None  # the others' frames stay queued in their sockets
+
+    def recv_batches(self, timeout_s: float, max_frames: int = 256) -> list[FrameBatch]:
+        out = []
+        for source in self._ready(timeout_s):
+            batch = source.recv_batch(0.0, max_frames)
+            if batch is not None:
+                out.append(batch)
+        self._count()
+        return out
+
+    def close(self) -> None:
+        for s in self.sources:
+            s.close()
+
+
 class BusSource(FrameSource):
     """Any python-can bus: no kernel drop count."""
 
@@ -282,3 +339,28 @@ def open_source(interface: str, channel: str) -> tuple[FrameSource, can.BusABC]:
         reject_all(bus)
         return SocketCanSource(channel), bus
     return BusSource(bus), bus
+
+
+def open_sources(interface: str, channels: tuple[str, ...] | list[str]) -> tuple[FrameSource, list[can.BusABC]]:
+    """Every bus of the boat: one receive path over all of them (one reader per frame) and a send-only
+    python-can bus per channel (SYNC through each bus's broadcast manager), in the order of ``channels``."""
+    if len(channels) == 1:
+        source, bus = open_source(interface, channels[0])
+        return source, [bus]
+    if interface != "socketcan":
+        raise ValueError(f"two buses need SocketCAN (one reader over both raw sockets); {interface!r} is not")
+    buses: list[can.BusABC] = []
+    sources: list[SocketCanSource] = []
+    try:
+        for channel in channels:
+            bus = can.Bus(interface=interface, channel=channel)
+            buses.append(bus)
+            reject_all(bus)
+            sources.append(SocketCanSource(channel))
+    except BaseException:
+        for b in buses:
+            b.shutdown()
+        for s in sources:
+            s.close()
+        raise
+    return MultiSource(sources), buses

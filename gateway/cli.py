@@ -40,13 +40,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.check:
         from protocol.busload import bus_load
 
-        bus = bus_load([(n.kind, n.tpdo_every) for n in config.nodes], config.sample_rate_hz, config.heartbeat_ms)
-        print(f"{args.config}: OK, boat {config.boat}, {len(config.nodes)} node(s), {config.sample_rate_hz:g} Hz; "
-              f"CAN bus load {bus.describe()}")  # fmt: skip
-        if bus.nominal_pct > 60.0:
-            print(f"orac gateway: warning: bus load {bus.nominal_pct:.0f} % is above 60 % of the bus: little room "
-                  "for retransmissions; send secondary TPDOs less often ([tpdo_every], see README), lengthen "
-                  "heartbeat_ms, lower sample_rate_hz or split the crew over two buses", file=sys.stderr)
+        print(f"{args.config}: OK, boat {config.boat}, {len(config.nodes)} node(s), {config.sample_rate_hz:g} Hz, "
+              f"{len(config.can_channels)} CAN bus{'es' if len(config.can_channels) > 1 else ''}")  # fmt: skip
+        for channel in config.can_channels:
+            on = config.nodes_on(channel)
+            bus = bus_load([(n.kind, n.tpdo_every) for n in on], config.sample_rate_hz, config.heartbeat_ms)
+            print(f"  {channel}: {len(on)} node(s), CAN bus load {bus.describe()}")
+            if bus.nominal_pct > 60.0:
+                print(f"orac gateway: warning: bus load of {channel} {bus.nominal_pct:.0f} % is above 60 % of the "
+                      "bus: little room for retransmissions; send secondary TPDOs less often ([tpdo_every], see "
+                      "README), lengthen heartbeat_ms, lower sample_rate_hz or split the crew over two buses "
+                      "([can] channels, docs/bus.md)", file=sys.stderr)  # fmt: skip
         return 0
     samples = round(args.seconds * config.sample_rate_hz) if args.seconds else None
     name = args.session or time.strftime("session-%Y%m%d-%H%M%S")

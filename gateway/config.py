@@ -8,7 +8,7 @@ Example::
 
     [can]
     interface = "socketcan"   # any python-can interface
-    channel = "vcan0"
+    channel = "vcan0"         # one bus; or channels = ["can0", "can1"]: the bow bus, the stern bus
 
     [zenoh]
     listen = ["tcp/127.0.0.1:7447"]
@@ -29,6 +29,14 @@ Example::
     boat_type = "8+"
     absent = ["hr3", "oarangle7"]
 
+    # The crew model says which bus each node rides (protocol/busload.py ``bus_of``, docs/bus.md): a crew that
+    # would load one classic 1 Mbit/s bus above 60 % in the worst case (a 4x, an 8+) rides two, the bow half
+    # (seats 1..rowers/2) and the stern half (the other seats and the boat node), with one SYNC counter.
+    # ``[can] channels`` gives their interfaces in that order (default vcan0, vcan1; a smaller crew given two
+    # channels is split the same way); a ``[[nodes]]`` entry's ``bus = "stern"`` (or a channel name) moves a
+    # node. A two-bus crew given one channel, or a node whose bus has no channel, is an error that says what
+    # to change.
+
     # A large crew: secondary TPDOs on every Nth SYNC only (N divides 240; TPDO 1, the status and primary
     # values, always every SYNC). A node's own ``tpdo_every`` table overrides its kind's. With these and
     # ``heartbeat_ms = 1000`` an eight at 100 Hz loads a 1 Mbit/s bus 60.4 % instead of 76.7 %
@@ -48,7 +56,8 @@ from pathlib import Path
 from typing import Any
 
 from gateway.sync import DEFAULT_OVERFLOW
-from protocol.crew import crew_for, default_node_id
+from protocol.busload import BOW, BUDGET_PCT, STERN, bus_of, plan
+from protocol.crew import BOAT_KINDS, OAR_KINDS, crew_for, default_node_id
 from protocol.errors import OracError
 from protocol.generated import BY_KIND
 
@@ -65,6 +74,7 @@ class NodeConfig:
     required: bool = True
     parameters: dict[str, float | int] = field(default_factory=dict)
     tpdo_every: dict[int, int] = field(default_factory=dict)  # TPDO number -> sent on every Nth SYNC only
+    channel: str = "vcan0"  # the CAN interface of the bus this node rides
 
     @property
     def name(self) -> str:
@@ -77,7 +87,7 @@ class GatewayConfig:
     sample_rate_hz: float
     recording_dir: Path
     can_interface: str = "socketcan"
-    can_channel: str = "vcan0"
+    can_channels: tuple[str, ...] = ("vcan0",)  # one per bus: (bow, stern) for a crew on two buses
     zenoh_listen: tuple[str, ...] = ("tcp/127.0.0.1:7447",)
     zenoh_connect: tuple[str, ...] = ()
     squad: Path | None = None  # squad directory (orac squad init): TLS, passwords, access rules
@@ -101,6 +111,14 @@ class GatewayConfig:
     @property
     def sample_period_s(self) -> float:
         return 1.0 / self.sample_rate_hz
+
+    @property
+    def can_channel(self) -> str:
+        """The first bus's interface (the only one on a one-bus boat)."""
+        return self.can_channels[0]
+
+    def nodes_on(self, channel: str) -> list[NodeConfig]:
+        return [n for n in self.nodes if n.channel == channel]
 
 
 def _get(table: dict[str, Any], key: str, where: str, kind: type | tuple[type, ...], default: Any = ...) -> Any:
@@ -173,6 +191,7 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
         entries = _crew_entries(boat_type, _get(raw, "absent", "", list, []), entries)
     elif "absent" in raw:
         raise ConfigError("absent: names instruments of a crew; give boat_type too")
+    channels = _channels(can_t, boat_type, rate, _get(raw, "heartbeat_ms", "", int, 100))
     for where, n in entries:
         kind = _get(n, "kind", where, str)
         if kind not in BY_KIND:
@@ -200,13 +219,14 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
         every = _tpdo_every(every_by_kind.get(kind, {}), f"tpdo_every.{kind}", kind)
         every.update(_tpdo_every(_get(n, "tpdo_every", where, dict, {}), f"{where}tpdo_every", kind))
         every = {number: e for number, e in every.items() if e > 1}  # the node's own setting wins, 1 = every SYNC
-        nodes.append(NodeConfig(kind, instance, node_id, bool(n.get("required", True)), dict(params), every))
+        channel = _node_channel(n, where, channels, boat_type)
+        nodes.append(NodeConfig(kind, instance, node_id, bool(n.get("required", True)), dict(params), every, channel))
     return GatewayConfig(
         boat=boat,
         sample_rate_hz=rate,
         recording_dir=rec if rec.is_absolute() else base / rec,
         can_interface=_get(can_t, "interface", "can.", str, "socketcan"),
-        can_channel=_get(can_t, "channel", "can.", str, "vcan0"),
+        can_channels=tuple(channels),
         zenoh_listen=tuple(_get(zen, "listen", "zenoh.", list, ["tcp/127.0.0.1:7447"])),
         zenoh_connect=tuple(_get(zen, "connect", "zenoh.", list, [])),
         squad=_squad_path(zen, base),
@@ -217,6 +237,71 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
         nodes=tuple(nodes),
         boat_type=boat_type,
     )
+
+
+BUS_NAMES = (BOW, STERN)
+
+
+def _channels(can_t: dict[str, Any], boat_type: str | None, rate: float, heartbeat_ms: int) -> list[str]:
+    """The interfaces of the boat's buses: ``can.channels`` (or ``can.channel``), else derived from the crew
+    model (vcan0, and vcan1 for a crew on two buses); a two-bus crew given one channel is an error."""
+    if "channel" in can_t and "channels" in can_t:
+        raise ConfigError("can: give channel (one bus) or channels (one per bus), not both")
+    given: list[str] | None = None
+    if "channels" in can_t:
+        given = _get(can_t, "channels", "can.", list)
+        if not given or not all(isinstance(c, str) and c for c in given):
+            raise ConfigError(f"can.channels: expected one or two interface names, e.g. [\"can0\", \"can1\"], "
+                              f"got {given!r}")  # fmt: skip
+        if len(given) > 2:
+            raise ConfigError(f"can.channels: {len(given)} channels; a boat rides one or two buses (docs/bus.md)")
+        if len(set(given)) != len(given):
+            raise ConfigError(f"can.channels: {given[0]!r} appears twice; each bus needs its own interface")
+    elif "channel" in can_t:
+        given = [_get(can_t, "channel", "can.", str)]
+    needed = 1
+    if boat_type is not None:
+        crew_plan = plan(boat_type, rate, float(heartbeat_ms))
+        needed = len(crew_plan.buses)
+        if needed > 1 and given is not None and len(given) < needed:
+            crew = crew_for(boat_type)
+            half = crew.rowers // 2
+            one = plan(boat_type, rate, float(heartbeat_ms), buses=1)
+            key = "can.channels" if "channels" in can_t else "can.channel"
+            raise ConfigError(
+                f"{key}: a {boat_type} rides two CAN buses, the bow bus (seats 1-{half}) and the stern bus "
+                f"(seats {half + 1}-{crew.rowers} and the boat node): on one bus it would load "
+                f"{one.worst_pct:.1f} % of 1 Mbit/s in the worst case, above {BUDGET_PCT:g} % (docs/bus.md). "
+                f"Give both interfaces, bow first: [can] channels = [\"{given[0]}\", \"<stern interface>\"]")
+    if given is not None:
+        return given
+    return ["vcan0", "vcan1"][:needed]
+
+
+def _node_channel(n: dict[str, Any], where: str, channels: list[str], boat_type: str | None) -> str:
+    """The interface of the bus a node rides: its entry's ``bus`` (bow, stern or a channel name), else the
+    crew model's (bow half / stern half on two buses), else the only channel."""
+    bus: str | None = _get(n, "bus", where, str, None)
+    if bus is None and len(channels) == 1:
+        return channels[0]
+    if bus is None and boat_type is not None:
+        crew = crew_for(boat_type)
+        seat = crew.seat_of_oar(_get(n, "instance", where, int, 1)) if n["kind"] in OAR_KINDS else (
+            None if n["kind"] in BOAT_KINDS else _get(n, "instance", where, int, 1))
+        bus = bus_of(seat, crew.rowers, len(channels))
+    if bus is None:
+        raise ConfigError(f"{where}bus: the boat has {len(channels)} CAN channels ({', '.join(channels)}) and no "
+                          f"boat_type to place this node: say which bus it rides (bus = \"bow\" or \"stern\", or "
+                          f"a channel name)")  # fmt: skip
+    if bus in channels:
+        return str(bus)
+    if bus in BUS_NAMES:
+        if len(channels) < 2:
+            raise ConfigError(f"{where}bus: {bus!r}, but the boat has one CAN channel ({channels[0]}): give "
+                              f"[can] channels = [bow interface, stern interface], or drop bus")  # fmt: skip
+        return channels[BUS_NAMES.index(bus)]
+    raise ConfigError(f"{where}bus: {bus!r} is neither bow, stern nor one of the boat's channels "
+                      f"({', '.join(channels)})")  # fmt: skip
 
 
 def _crew_entries(boat_type: str, absent: list[Any], entries: list[tuple[str, dict[str, Any]]]

@@ -225,15 +225,25 @@ class RawLog:
         pending, self._pending, self._pending_frames = self._pending, [], 0
         if not pending:
             return
-        channel = self.channel or pending[0].channel
-        if len(pending) == 1:
-            b = pending[0]
-            text = _candump(b.sec, b.usec, b.can_id, b.dlc, b.payload, channel)
-        else:
-            text = _candump(np.concatenate([b.sec for b in pending]), np.concatenate([b.usec for b in pending]),
-                            np.concatenate([b.can_id for b in pending]), np.concatenate([b.dlc for b in pending]),
-                            np.concatenate([b.payload for b in pending]), channel)
-        self.write(text, pending[0].t[0], sum(len(b) for b in pending))
+        # each frame keeps the channel it was received on (a boat on two buses: one log, in the order the
+        # gateway processed the frames, which is what re-processing must see); runs of one channel together
+        runs: list[list[FrameBatch]] = []
+        for b in pending:
+            if runs and (self.channel or runs[-1][0].channel == b.channel):
+                runs[-1].append(b)
+            else:
+                runs.append([b])
+        parts = []
+        for run in runs:
+            channel = self.channel or run[0].channel
+            if len(run) == 1:
+                b = run[0]
+                parts.append(_candump(b.sec, b.usec, b.can_id, b.dlc, b.payload, channel))
+            else:
+                parts.append(_candump(np.concatenate([b.sec for b in run]), np.concatenate([b.usec for b in run]),
+                                      np.concatenate([b.can_id for b in run]), np.concatenate([b.dlc for b in run]),
+                                      np.concatenate([b.payload for b in run]), channel))
+        self.write(b"".join(parts), pending[0].t[0], sum(len(b) for b in pending))
 
     def sync(self) -> None:
         self._flush()

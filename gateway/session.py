@@ -1,9 +1,12 @@
 """One recording session: find the nodes, configure them, SYNC, assemble, record, publish.
 
 The CANopen services (NMT, SDO) go through python-canopen on its own
-socket; the sample path reads a second socket in this thread (with kernel
-drop counting, gateway/canio.py) and hands every frame to the recorder and
-to the pipeline. A node that boots mid-session is re-configured and
+socket, one Network per bus; the sample path reads a second socket per bus
+in this thread (one ``select`` over them, with kernel drop counting,
+gateway/canio.py) and hands every frame to the recorder and to the
+pipeline. A crew on two buses (docs/bus.md) gets SYNC on both from one
+counter (gateway/sync.py ``SyncGroup``); its records hold both buses'
+PDOs of each SYNC. A node that boots mid-session is re-configured and
 started again from this loop without operator action; its missing samples
 are marked in the records, never filled.
 """
@@ -22,14 +25,14 @@ import can
 import canopen
 
 from gateway.assembler import ExpectedNode, Record
-from gateway.canio import SDO_RESPONSE_FILTER, FrameBatch, FrameSource, open_source
+from gateway.canio import SDO_RESPONSE_FILTER, FrameBatch, FrameSource, MultiSource, open_sources
 from gateway.commands import CommandError, CommandServer
 from gateway.config import GatewayConfig, NodeConfig
 from gateway.derived import DerivedProcessor, apply, processors_for
 from gateway.pipeline import Event, Pipeline
 from gateway.publisher import BoatLink
 from gateway.recorder import Recorder
-from gateway.sync import DEFAULT_OVERFLOW, SYNC_COB_ID, SyncProducer
+from gateway.sync import DEFAULT_OVERFLOW, SYNC_COB_ID, SyncGroup
 from protocol.errors import OracError
 from protocol.generated import BY_KIND
 from protocol.wire import Schema, StreamSpec
@@ -63,6 +66,9 @@ class SessionSummary:
     recording: str = ""
     nodes: dict[str, dict[str, Any]] = field(default_factory=dict)
     events: int = 0
+    # per CAN channel: frames received, kernel drops, its nodes, SYNCs it missed, why it went silent
+    buses: dict[str, dict[str, Any]] = field(default_factory=dict)
+    wrong_bus: int = 0  # frames of a node heard on another bus than configured
 
 
 def _log(msg: str) -> None:
@@ -113,6 +119,8 @@ class Gateway:
         self.link = link
         self.allow_missing = allow_missing
         self.expected = [ExpectedNode(n.name, n.node_id, BY_KIND[n.kind], dict(n.tpdo_every)) for n in config.nodes]
+        # node name -> channel, for a boat on several buses (the pipeline keeps a SYNC counter per bus)
+        self.buses = {n.name: n.channel for n in config.nodes} if len(config.can_channels) > 1 else None
         self._by_id = {n.node_id: n for n in config.nodes}
         self._by_name = {n.name: n for n in config.nodes}
         self._remote: dict[str, canopen.RemoteNode] = {}
@@ -139,6 +147,8 @@ class Gateway:
         """Wait for boot-up or heartbeat of every node; refuse when a required one is absent."""
         deadline = time.monotonic() + self.config.boot_timeout_s
         waiting = {n.node_id for n in self.config.nodes}
+        wrong: dict[str, str] = {}  # node -> the channel it was heard on, not its own
+        several = len(self.config.can_channels) > 1
         while waiting and time.monotonic() < deadline:
             msg = source.recv(0.1)
             if msg is None:
@@ -146,7 +156,17 @@ class Gateway:
             recorder.frame(msg)
             pipeline.feed(msg)
             if 0x701 <= msg.arbitration_id <= 0x77F:
-                waiting.discard(msg.arbitration_id - 0x700)
+                node_id = msg.arbitration_id - 0x700
+                waiting.discard(node_id)
+                n = self._by_id.get(node_id)
+                if several and n is not None and msg.channel != n.channel:
+                    wrong[n.name] = str(msg.channel)
+        if wrong:
+            raise GatewayError("node(s) on the wrong bus: " + "; ".join(
+                f"{name} (id {self._by_name[name].node_id}) answers on {ch}, but the configuration puts it on "
+                f"{self._by_name[name].channel}" for name, ch in sorted(wrong.items()))
+                + " (docs/bus.md: the bow half's seats ride the first channel, the stern half's and the boat "
+                  "node the second): move each to its bus, or give it bus = \"<channel>\" in its [[nodes]] entry")
         absent = [self._by_id[i] for i in sorted(waiting)]
         missing_required = [n for n in absent if n.required]
         if missing_required and not self.allow_missing:
@@ -210,18 +230,23 @@ class Gateway:
         cfg = self.config
         session = directory.name
         summary = SessionSummary(session=session, samples_expected=samples or 0, recording=str(directory))
-        source, bus = open_source(cfg.can_interface, cfg.can_channel)
-        network = canopen.Network()
-        pipeline = Pipeline(self.expected, heartbeat_timeout_s=3.5 * cfg.heartbeat_ms / 1000)
+        source, buses = open_sources(cfg.can_interface, cfg.can_channels)
+        networks = {ch: canopen.Network() for ch in cfg.can_channels}
+        pipeline = Pipeline(self.expected, heartbeat_timeout_s=3.5 * cfg.heartbeat_ms / 1000, buses=self.buses)
         recorder = Recorder(directory, session, self.stream_specs(),
                             meta={"boat": cfg.boat, "sample_rate_hz": cfg.sample_rate_hz,
+                                  "channels": list(cfg.can_channels),
                                   "nodes_config": [asdict(n) for n in cfg.nodes]})
+        if len(cfg.can_channels) > 1:
+            _log("buses: " + "; ".join(f"{ch} {len(cfg.nodes_on(ch))} nodes" for ch in cfg.can_channels)
+                 + " (one SYNC counter)")
         try:
             # canopen reads SDO responses only: the sample loop is the one reader of everything else
-            network.connect(interface=cfg.can_interface, channel=cfg.can_channel, can_filters=SDO_RESPONSE_FILTER)
+            for ch, network in networks.items():
+                network.connect(interface=cfg.can_interface, channel=ch, can_filters=SDO_RESPONSE_FILTER)
             present = self._wait_present(source, recorder, pipeline)
             for n in present:
-                self._configure(network, n)
+                self._configure(networks[n.channel], n)
                 self._drain(source, recorder, pipeline)  # the SDO exchange is on the bus too: keep up
             self._wait_operational(source, recorder, pipeline, [n.name for n in present], timeout_s=3.0)
             pipeline.booted.clear()
@@ -232,7 +257,7 @@ class Gateway:
                                 schema=Schema(self.stream_specs()).as_dict(), layout=cfg.layout(),
                                 calibrations=[c for n in self.expected for c in self._calibrations.get(n.name, [])])
             try:
-                self._sample_loop(source, bus, network, recorder, pipeline, samples, summary, stop_file)
+                self._sample_loop(source, buses, networks, recorder, pipeline, samples, summary, stop_file)
             finally:
                 if commands is not None:
                     commands.close()
@@ -247,6 +272,8 @@ class Gateway:
             summary.kernel_drops = source.kernel_drops
             summary.lag_max_s = round(self.lag.max_s, 4)
             summary.nodes = {name: asdict(h) for name, h in pipeline.health.items()}
+            summary.buses = self._bus_report(pipeline, source)
+            summary.wrong_bus = c.wrong_bus
             self._drain_events(pipeline, recorder, summary)
             if self.link is not None:
                 summary.published = self.link.published
@@ -256,9 +283,11 @@ class Gateway:
                 close = getattr(processor, "close", None)
                 if callable(close):
                     close()
-            network.disconnect()
+            for network in networks.values():
+                network.disconnect()
             source.close()
-            bus.shutdown()
+            for bus in buses:
+                bus.shutdown()
         if self.link is not None:
             self.link.event("end", **{k: v for k, v in asdict(summary).items() if k != "nodes"})
         return summary
@@ -372,20 +401,29 @@ class Gateway:
                 _log(f"{ev.kind} {ev.node}: {ev.detail}")
         pipeline.events.clear()
 
+    def _bus_report(self, pipeline: Pipeline, source: FrameSource) -> dict[str, dict[str, Any]]:
+        report = pipeline.bus_report()
+        drops = source.drops_by_channel if isinstance(source, MultiSource) else {
+            self.config.can_channel: source.kernel_drops}
+        for ch in self.config.can_channels:
+            report.setdefault(ch, {"frames": 0, "nodes": len(self.config.nodes_on(ch))})["kernel_drops"] = drops.get(ch)
+        return {ch: report[ch] for ch in self.config.can_channels}
+
     def _status(self, pipeline: Pipeline, source: FrameSource, summary: SessionSummary,
                 lag: tuple[float, float]) -> dict[str, Any]:
         return {"session": summary.session, "sequence": pipeline.sequence,
                 "counters": asdict(pipeline.counters), "kernel_drops": source.kernel_drops,
+                "buses": self._bus_report(pipeline, source),
                 "lag_s": round(lag[0], 4), "lag_max_s": round(lag[1], 4),
                 "reconfigurations": summary.reconfigurations,
                 "nodes": {n: asdict(h) for n, h in pipeline.health.items()}}
 
-    def _sample_loop(self, source: FrameSource, bus: can.BusABC, network: canopen.Network, recorder: Recorder,
-                     pipeline: Pipeline, samples: int | None, summary: SessionSummary,
+    def _sample_loop(self, source: FrameSource, buses: list[can.BusABC], networks: dict[str, canopen.Network],
+                     recorder: Recorder, pipeline: Pipeline, samples: int | None, summary: SessionSummary,
                      stop_file: Path | None) -> None:
         cfg = self.config
         wall_period_s = cfg.sample_period_s * self.time_scale
-        sync = SyncProducer(bus, wall_period_s)
+        sync = SyncGroup(buses, wall_period_s)  # one SYNC counter on every bus
         sync.start(count=samples)
         if cfg.tare_at_start:
             for name in self.tare_capable():
@@ -395,14 +433,14 @@ class Gateway:
         last_report = last_sync = time.monotonic()
         try:
             while True:
-                batch = source.recv_batch(0.05)
+                batches = source.recv_batches(0.05)
                 now = time.monotonic()
-                if batch is not None:
+                for batch in batches:
                     self.process_batch(batch, recorder, pipeline)
                     if SYNC_COB_ID in batch.cob:
                         last_sync = now
                 if pipeline.booted:
-                    self._reconfigure(network, pipeline, summary)
+                    self._reconfigure(networks, pipeline, summary)
                 if not self._requests.empty():
                     self._handle_requests(pipeline)
                 stop_now = self._stop_requested or (stop_file is not None and stop_file.exists())
@@ -439,7 +477,7 @@ class Gateway:
             sync.stop()
         self._emit(pipeline.finish(), recorder)
 
-    def _reconfigure(self, network: canopen.Network, pipeline: Pipeline, summary: SessionSummary) -> None:
+    def _reconfigure(self, networks: dict[str, canopen.Network], pipeline: Pipeline, summary: SessionSummary) -> None:
         """Nodes that rebooted mid-session get their configuration again and are restarted."""
         names, pipeline.booted = list(dict.fromkeys(pipeline.booted)), []
         for name in names:
@@ -448,7 +486,7 @@ class Gateway:
                 continue
             _log(f"{name} rebooted mid-session: re-configuring")
             try:
-                self._configure(network, node_cfg)
+                self._configure(networks[node_cfg.channel], node_cfg)
                 summary.reconfigurations += 1
             except GatewayError as exc:
                 _log(f"re-configuring {name} failed: {exc}; it stays out of the stream until it boots again")

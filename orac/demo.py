@@ -1,8 +1,9 @@
 """``orac demo``: a simulated session of one boat type (``--boat-type``, default a single scull), end to end.
 
-simulator → host-built C nodes on vcan0 (every node of the crew, protocol/crew.py) → gateway (python-can +
-canopen, kernel-timed SYNC, recording, Zenoh) → shore subscriber → judged against truth. Runs inside
-``orac sandbox`` when this kernel has no vcan.
+simulator → host-built C nodes on vcan0 (every node of the crew, protocol/crew.py; a crew on two buses, the
+4x and the 8+, rides vcan0 (bow half) and vcan1 (stern half and the boat node), docs/bus.md) → gateway
+(python-can + canopen, kernel-timed SYNC, one counter on every bus, recording, Zenoh) → shore subscriber →
+judged against truth. Runs inside ``orac sandbox`` when this kernel has no vcan.
 
 JSON keys: the single's names hold the worst over the crew (``seat_position_rms_error_m`` the worst seat's,
 ``pin_force_rms_error_pct_fs`` the worst oar's, ...); ``seat{s}_...`` and ``oar{o}_...`` each seat's and oar's
@@ -29,6 +30,7 @@ from gateway.publisher import BoatLink, recorded_history, session_config
 from gateway.session import Gateway, GatewayError
 from orac import nodes, sandbox
 from orac.instruments import INSTRUMENTS, node_configs
+from protocol.busload import plan
 from protocol.crew import crew_for
 from protocol.errors import OracError
 from shore.store import has_samples
@@ -69,11 +71,11 @@ CHAIN_FRAMES_PER_S = {("uml", "per-node"): UML_FRAMES_PER_S, ("uml", "per-rower"
                       ("tcg", "per-node"): 300.0, ("tcg", "per-rower"): 500.0}  # fmt: skip
 
 
-def frames_per_sync(kinds: list[str]) -> int:
-    """Frames the bus carries per SYNC: the SYNC and every TPDO of every node (protocol tables)."""
+def frames_per_sync(kinds: list[str], buses: int = 1) -> int:
+    """Frames the buses carry per SYNC: the SYNC on each bus and every TPDO of every node (protocol tables)."""
     from protocol.generated import BY_KIND
 
-    return 1 + sum(len(BY_KIND[k].tpdos) for k in kinds)
+    return buses + sum(len(BY_KIND[k].tpdos) for k in kinds)
 
 
 # Time scale per emulated node inside User-Mode Linux: QEMU's translated code is cheap, its event
@@ -105,12 +107,12 @@ def emulated_kinds(args: argparse.Namespace, kinds: set[str]) -> set[str]:
 
 
 def _time_scale(args: argparse.Namespace, kinds: list[str], sample_rate_hz: float,
-                heartbeat_ms: float = 100.0, emulated: int = 0) -> float:
+                heartbeat_ms: float = 100.0, emulated: int = 0, buses: int = 1) -> float:
     if args.time_scale is not None:
         return float(args.time_scale)
     if not sandbox.in_sandbox():
         return 1.0
-    frames_per_s = sample_rate_hz * frames_per_sync(kinds) + len(kinds) * 1000.0 / heartbeat_ms
+    frames_per_s = sample_rate_hz * frames_per_sync(kinds, buses) + len(kinds) * 1000.0 / heartbeat_ms
     carried = CHAIN_FRAMES_PER_S.get((sandbox.kind_here(), getattr(args, "node_processes", "per-node")),
                                      UML_FRAMES_PER_S)  # fmt: skip
     scale = max(frames_per_s / carried, UML_SCALE_PER_EMULATED_NODE * emulated)
@@ -206,13 +208,15 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         # an emulated node starts QEMU first, and translates each code path on its first run
         **({"boot_timeout_s": EMULATED_BOOT_S, "sdo_timeout_s": EMULATED_SDO_S} if emulated else {}),
     })
+    channel_of = {n.name: n.channel for n in config.nodes}
     procs: list[tuple[str, subprocess.Popen[bytes]]] = []
     result: dict[str, Any] = {}
     with zenoh.open(session_config(config.zenoh_listen)) as z:
         recordings = out / "gateway"
         gateway = Gateway(config, time_scale=_time_scale(args, [n.kind for n in run_nodes], manifest.sample_rate_hz,
                                                              config.heartbeat_ms,
-                                                             sum(n.kind in emulated for n in run_nodes)))
+                                                             sum(n.kind in emulated for n in run_nodes),
+                                                             len(config.can_channels)))
         publisher = BoatLink(z, config.boat, gateway.stream_names(), recorded_history(recordings))
         gateway.link = publisher
         shore_dir = out / "shore"
@@ -226,20 +230,23 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
                 if n.kind in emulated:
                     cmd = [sys.executable, "-m", "orac.cli", "node", n.kind, "--target", "qemu", "--node-id",
                            str(n.node_id), "--stimulus", str(sim_dir / n.stimulus), "--nv",
-                           str(out / f"nv-{n.kind}{n.instance}.bin")]
+                           str(out / f"nv-{n.kind}{n.instance}.bin"), "--iface", channel_of[f"{n.kind}{n.instance}"]]
                     procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
-            host_nodes = [n for n in run_nodes if n.kind not in emulated]
-            specs = [(n.kind, n.node_id, sim_dir / n.stimulus, out / f"nv-{n.kind}{n.instance}.bin")
-                     for n in host_nodes]
-            if getattr(args, "node_processes", "per-node") == "per-rower":
-                # a rower's nodes in one process (at most one of a kind each): an eight is 8 processes, not 41
-                for i, cmd in enumerate(nodes.grouped_commands(specs)):
-                    procs.append((f"nodes{i + 1}", subprocess.Popen(cmd)))
-            else:
-                for (kind, node_id, stimulus, nv), n in zip(specs, host_nodes, strict=True):
-                    cmd = nodes.command(kind, node_id, stimulus=stimulus, nv=nv)
-                    procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
-            _log(f"{len(run_nodes)} nodes in {len(procs) - 1} processes ({sandbox.kind_here()})")
+            for channel in config.can_channels:  # each node on its own bus
+                host_nodes = [n for n in run_nodes if n.kind not in emulated
+                              and channel_of[f"{n.kind}{n.instance}"] == channel]  # fmt: skip
+                specs = [(n.kind, n.node_id, sim_dir / n.stimulus, out / f"nv-{n.kind}{n.instance}.bin")
+                         for n in host_nodes]
+                if getattr(args, "node_processes", "per-node") == "per-rower":
+                    # a rower's nodes in one process (at most one of a kind each): an eight is 8 processes, not 41
+                    for cmd in nodes.grouped_commands(specs, iface=channel):
+                        procs.append((f"nodes{len(procs)}", subprocess.Popen(cmd)))
+                else:
+                    for (kind, node_id, stimulus, nv), n in zip(specs, host_nodes, strict=True):
+                        cmd = nodes.command(kind, node_id, iface=channel, stimulus=stimulus, nv=nv)
+                        procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
+            _log(f"{len(run_nodes)} nodes in {len(procs) - 1} processes ({sandbox.kind_here()}) on "
+                 + ", ".join(f"{ch} ({len(config.nodes_on(ch))} nodes)" for ch in config.can_channels))
             if not publisher.wait_for_subscribers(15.0):
                 raise GatewayError("the shore subscriber did not appear within 15 s")
             _log("shore subscribed; starting the session")
@@ -275,6 +282,11 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "boat_type": args.boat_type,
         "nodes": len(config.nodes),
         "target": args.target,
+        # per bus: its nodes, the frames the gateway received from it and their rate over the session's wall
+        # time (SYNC to the last frame waited for), kernel drops, SYNCs it missed
+        "buses": {ch: {**b, "frames_per_s": round(b.get("frames", 0) / wall, 1) if wall > 0 else None}
+                  for ch, b in summary.buses.items()},
+        "wrong_bus_frames": summary.wrong_bus,
         "emulated": sorted(f"{n.kind}{n.instance}" for n in run_nodes if n.kind in emulated),
     }
     for kind in sorted({n.kind for n in run_nodes}):
@@ -302,7 +314,10 @@ def _human(result: dict[str, Any]) -> str:
         f"ORAC demo: simulated {crew_for(result.get('boat_type', '1x')).description}, end to end "
         f"({result.get('nodes', '?')} nodes, time scale {result.get('time_scale', 1)})",
         f"  samples: {result['samples_received']}/{result['samples_expected']} at shore, "
-        f"{result['samples_lost']} lost, {result['sync_gaps']} SYNC gaps",
+        f"{result['samples_lost']} lost, {result['sync_gaps']} SYNC gaps, gateway lag max "
+        f"{result.get('gateway_lag_max_s', nan):.2f} s",
+        "  buses: " + "; ".join(f"{ch} {b.get('nodes')} nodes, {b.get('frames_per_s')} frames/s, kernel drops "
+                                f"{b.get('kernel_drops')}" for ch, b in result.get("buses", {}).items()),
         f"  seat position RMS error {result.get('seat_position_rms_error_m', nan) * 1000:.3f} mm, "
         f"velocity {result.get('seat_velocity_rms_error_m_s', nan):.4f} m/s, "
         f"acceleration {result.get('seat_accel_rms_error_m_s2', nan):.3f} m/s²",
@@ -356,7 +371,8 @@ def main(args: argparse.Namespace) -> int:
         return 2
     out = Path(args.out) if args.out else ROOT / "runs" / time.strftime("demo-%Y%m%d-%H%M%S")
     out = out.resolve()
-    if not args.no_sandbox and not sandbox.in_sandbox() and not sandbox.native_vcan():
+    channels = ("vcan0", "vcan1") if len(plan(args.boat_type).buses) > 1 else ("vcan0",)
+    if not args.no_sandbox and not sandbox.in_sandbox() and not all(sandbox.native_vcan(ch) for ch in channels):
         try:
             return _reexec_in_sandbox(args, out)
         except sandbox.SandboxError as exc:

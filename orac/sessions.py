@@ -99,7 +99,10 @@ def reprocess(session: Path, out: Path) -> dict[str, Any]:
                                if k in n} for n in nodes_config]})  # fmt: skip
     expected = [ExpectedNode(n.name, n.node_id, BY_KIND[n.kind], dict(n.tpdo_every)) for n in config.nodes]
     derived = processors_for(config)
-    pipeline = Pipeline(expected, heartbeat_timeout_s=3.5 * config.heartbeat_ms / 1000)
+    # a boat on two buses: each node's channel as recorded (the raw log keeps each frame's channel)
+    channels = {f"{n['kind']}{n['instance']}": n["channel"] for n in nodes_config if "channel" in n}
+    buses = channels if len(set(channels.values())) > 1 and len(channels) == len(nodes_config) else None
+    pipeline = Pipeline(expected, heartbeat_timeout_s=3.5 * config.heartbeat_ms / 1000, buses=buses)
     streams = original.schema.streams if original.format >= 3 else original.nodes
     if out.exists():  # an earlier re-processing's output: this one replaces it
         for old in [*out.glob("samples.sqlite*"), *out.glob("raw-*.log*")]:
