@@ -159,6 +159,13 @@ SHORE_FINISH_S = 60.0
 SHORE_SEAL_S_PER_S = 0.3  # and this long per second of session to seal it into Parquet (measured ~0.1 in UML)
 
 
+def shore_timeout_s(nodes: int) -> float:
+    """How long shore waits for the boat's first word: the gateway first finds and configures every node over
+    SDO (measured in UML under load: an eight's 41 nodes took over 20 s, and shore, given 20 s, had stopped
+    before the session started); 20 s and 2 s per node."""
+    return 20.0 + 2.0 * nodes
+
+
 def _wait_for_shore(shore: subprocess.Popen[bytes], timeout_s: float) -> dict[str, Any]:
     """Shore's JSON summary line; a shore that does not finish in time is stopped and says what it lacks."""
     late = False
@@ -222,7 +229,8 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         shore_dir = out / "shore"
         shore = subprocess.Popen([sys.executable, "-m", "orac.cli", "shore", "--boat", config.boat,
                                   "--connect", endpoint, "--out", str(shore_dir),
-                                  "--timeout", str(EMULATED_BOOT_S * 2 if emulated else 20), "--json"],
+                                  "--timeout", str(EMULATED_BOOT_S * 2 if emulated else
+                                                   shore_timeout_s(len(config.nodes))), "--json"],
                                  stdout=subprocess.PIPE)
         procs.append(("shore", shore))
         try:
@@ -289,6 +297,12 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "wrong_bus_frames": summary.wrong_bus,
         "emulated": sorted(f"{n.kind}{n.instance}" for n in run_nodes if n.kind in emulated),
     }
+    without = [n.name for n in config.nodes if not has_samples(shore_dir, n.name)]
+    if without:  # nothing to judge (shore stopped early, say): the loss is the result, not a traceback
+        result["not_judged"] = f"shore holds no samples of {', '.join(without[:6])}" + (
+            f" and {len(without) - 6} more" if len(without) > 6 else "")
+        _log(f"not judged against truth: {result['not_judged']}")
+        return result
     for kind in sorted({n.kind for n in run_nodes}):
         result.update(INSTRUMENTS[kind].evaluate(shore_dir, sim_dir, manifest))
     if {"oarangle", "oarlock"} <= {n.kind for n in run_nodes}:

@@ -1,5 +1,6 @@
 """Crews through the whole chain on vcan0: a sweep boat (2-) and a sculling boat (2x), every node of the crew a
-host-built C node, with the gateway and shore, judged against truth (``orac demo --boat-type``).
+host-built C node, with the gateway and shore, judged against truth (``orac demo --boat-type``); and a quad
+(4x) on two buses, vcan0 and vcan1 (docs/bus.md), in a short session.
 
 Short sessions (15 s: ~7 strokes per oar after the filters settle) in the ideal field, so the single's bounds
 (tests/integration/test_end_to_end.py, test_forces_end_to_end.py, test_attitude_end_to_end.py: the chain's
@@ -88,3 +89,49 @@ def test_synchrony_against_truth(crew_demo: dict[str, Any]) -> None:
     assert crew_demo["crew_synchrony_strokes_judged"] >= 4
     assert crew_demo["crew_catch_timing_error_ms_rms"] < CATCH_TIMING_BOUND_MS
     assert crew_demo["crew_force_onset_error_ms_rms"] < FORCE_ONSET_BOUND_MS
+
+
+# A quad rides two buses (bow half on vcan0, stern half and the boat node on vcan1): a short session (4 s, so
+# 40 s of wall time at UML's time scale 9.7) checks that every node runs on its own bus, both buses' PDOs merge
+# into one record per SYNC and nothing is lost; the seats' and oarlocks' figures (no settling needed) meet the
+# single's bounds. The oar angles need more than the attitude filter's 5 s start: the 2x above judges those.
+QUAD_SECONDS = 4.0
+
+
+@pytest.fixture(scope="module")
+def quad_demo(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    out = tmp_path_factory.mktemp("demo-4x")
+    r = subprocess.run([ORAC, "demo", "--boat-type", "4x", "--seconds", str(QUAD_SECONDS), "--json", "--out",
+                        str(out), "--field", "ideal"], capture_output=True, text=True, timeout=900, cwd=ROOT)
+    assert r.returncode == 0, f"demo 4x failed:\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
+    result: dict[str, Any] = json.loads(r.stdout.strip().splitlines()[-1])
+    return result
+
+
+def test_a_quad_rides_two_buses_and_loses_nothing(quad_demo: dict[str, Any]) -> None:
+    from gateway.config import parse
+    from protocol.generated import BY_KIND
+
+    cfg = parse({"boat": "b", "boat_type": "4x"})
+    buses = quad_demo["buses"]
+    print(f"\n4x: {quad_demo['nodes']} nodes, time scale {quad_demo['time_scale']}, {quad_demo['session_wall_s']} s "
+          f"wall, lag max {quad_demo['gateway_lag_max_s']} s; "
+          + "; ".join(f"{ch} {b['nodes']} nodes {b['frames_per_s']} frames/s" for ch, b in buses.items()))
+    assert list(buses) == ["vcan0", "vcan1"] == list(cfg.can_channels)
+    syncs = round(QUAD_SECONDS * 100)
+    for ch, b in buses.items():
+        on = cfg.nodes_on(ch)
+        assert b["nodes"] == len(on) > 0
+        # the bus carried its own SYNC and every TPDO of its own nodes for every SYNC
+        assert b["frames"] >= syncs * (1 + sum(len(BY_KIND[n.kind].tpdos) for n in on))
+        assert b["kernel_drops"] == 0 and b["sync_gaps"] == 0 and b["silent"] == ""
+    assert quad_demo["wrong_bus_frames"] == 0
+    assert quad_demo["samples_expected"] == syncs
+    assert quad_demo["samples_lost"] == 0 and quad_demo["sync_gaps"] == 0
+    assert quad_demo["records_complete"] == syncs and quad_demo["records_incomplete"] == 0
+    for s in crew_for("4x").seats:  # both halves' figures: each bus's samples landed in the right records
+        assert quad_demo[f"seat{s.number}_position_rms_error_m"] < POSITION_RMS_BOUND_M
+        assert quad_demo[f"seat{s.number}_velocity_rms_error_m_s"] < VELOCITY_RMS_BOUND_M_S
+        assert quad_demo[f"seat{s.number}_stretcher_force_rms_error_pct_fs"] < 0.73
+    for o in crew_for("4x").oars:
+        assert quad_demo[f"oar{o.number}_pin_force_rms_error_pct_fs"] < 0.32

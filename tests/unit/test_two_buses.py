@@ -222,3 +222,34 @@ def test_the_raw_log_keeps_each_frames_channel(tmp_path: Any) -> None:
     p = Pipeline(NODES, buses=ON)
     again = [r for m in raw_frames(tmp_path / "s") for r in p.feed(m)] + p.finish()
     assert len(again) == 20 and all(r.complete for r in again)
+
+
+class _Heartbeats:
+    """A receive path that brings each node's boot-up on the channel given (the session's start-up)."""
+
+    def __init__(self, heard: list[tuple[int, str]]) -> None:
+        self._msgs = [_heartbeat(node_id, 1.7e9 + 0.001 * i, ch) for i, (node_id, ch) in enumerate(heard)]
+        self.kernel_drops = 0
+
+    def recv(self, timeout_s: float) -> can.Message | None:
+        return self._msgs.pop(0) if self._msgs else None
+
+
+def test_the_session_refuses_a_node_on_the_wrong_bus(tmp_path: Any) -> None:
+    from gateway.session import Gateway, GatewayError
+
+    cfg = parse({"boat": "b", "can": {"channels": [BOW, STERN]}, "boot_timeout_s": 0.5,
+                 "nodes": [{"kind": "seat", "instance": 1, "bus": BOW}, {"kind": "seat", "instance": 3, "bus": STERN}]})
+    gw = Gateway(cfg)
+    rec = Recorder(tmp_path / "s", "s", gw.stream_specs())
+    try:
+        with pytest.raises(GatewayError) as err:
+            gw._wait_present(_Heartbeats([(0x20, BOW), (0x22, BOW)]), rec,  # type: ignore[arg-type]
+                             Pipeline(gw.expected, buses=gw.buses))
+        assert "seat3 (id 34) answers on vcan0, but the configuration puts it on vcan1" in str(err.value)
+        assert 'give it bus = "<channel>"' in str(err.value)
+        present = gw._wait_present(_Heartbeats([(0x20, BOW), (0x22, STERN)]), rec,  # type: ignore[arg-type]
+                                   Pipeline(gw.expected, buses=gw.buses))
+        assert [n.name for n in present] == ["seat1", "seat3"]
+    finally:
+        rec.close()
