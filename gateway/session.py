@@ -256,6 +256,9 @@ class Gateway:
                                 nodes=[e.name for e in self.expected], sample_rate_hz=cfg.sample_rate_hz,
                                 schema=Schema(self.stream_specs()).as_dict(), layout=cfg.layout(),
                                 calibrations=[c for n in self.expected for c in self._calibrations.get(n.name, [])])
+            # what queued while the command server and the start event were set up (heartbeats only: seconds
+            # of them in a loaded sandbox): read before SYNC starts, so the lag shown is the session's
+            self._drain(source, recorder, pipeline)
             try:
                 self._sample_loop(source, buses, networks, recorder, pipeline, samples, summary, stop_file)
             finally:
