@@ -108,6 +108,9 @@ class Pipeline:
         self.booted: list[str] = []  # node names that sent a boot-up since last drained
         self._last_sync_t = 0.0
         self.frames_by_channel: dict[str, int] = {}
+        # per channel: (kernel time, frames so far) at its first and its latest SYNC: the bus's frame rate
+        # while SYNC runs (boot-up, configuration and the wait after the last SYNC left out)
+        self._sync_span: dict[str, tuple[float, int, float, int]] = {}
         # several buses: a SYNC counter per bus (each bus's PDOs follow its own SYNCs), one sequence for all
         channels = list(dict.fromkeys((self.buses or {}).values()))
         self._multi = len(channels) > 1
@@ -129,13 +132,32 @@ class Pipeline:
     def sequence(self) -> int:
         return self._sync.sequence
 
+    def _sync_seen_on(self, channel: str, t: float) -> None:
+        n = self.frames_by_channel.get(channel, 0)
+        span = self._sync_span.get(channel)
+        self._sync_span[channel] = (t, n, t, n) if span is None else (span[0], span[1], t, n)
+
+    def frames_per_s_during_sync(self, channel: str) -> float | None:
+        """Frames per second of kernel time on ``channel`` from its first SYNC to its latest."""
+        span = self._sync_span.get(channel)
+        if span is None or span[2] <= span[0]:
+            return None
+        return (span[3] - span[1]) / (span[2] - span[0])
+
     def bus_report(self) -> dict[str, dict[str, Any]]:
-        """Per channel: frames received, the SYNCs it missed, its nodes, and why it is silent (if it is)."""
+        """Per channel: frames received (all, and per second while SYNC ran), the SYNCs it missed, its nodes,
+        and why it is silent (if it is)."""
+        def rate(ch: str) -> float | None:
+            r = self.frames_per_s_during_sync(ch)
+            return None if r is None else round(r, 1)
+
         if not self._multi:
-            return {ch: {"frames": n, "nodes": len(self.nodes)} for ch, n in self.frames_by_channel.items()}
+            return {ch: {"frames": n, "nodes": len(self.nodes), "frames_per_s_during_sync": rate(ch)}
+                    for ch, n in self.frames_by_channel.items()}  # fmt: skip
         return {ch: {"frames": self.frames_by_channel.get(ch, 0), "nodes": len(self._nodes_on[ch]),
-                     "sync_gaps": self._bus_sync[ch].gaps, "syncs_missed": self._bus_sync[ch].missed,
-                     "silent": self.bus_silent[ch]} for ch in self.channels}  # fmt: skip
+                     "frames_per_s_during_sync": rate(ch), "sync_gaps": self._bus_sync[ch].gaps,
+                     "syncs_missed": self._bus_sync[ch].missed, "silent": self.bus_silent[ch]}
+                for ch in self.channels}  # fmt: skip
 
     def _heard(self, channel: str, t: float) -> None:
         self._last_frame_t[channel] = t
@@ -165,6 +187,7 @@ class Pipeline:
             self.counters.unexpected_frames += 1
             return []
         if cob == SYNC_COB_ID:
+            self._sync_seen_on(channel, msg.timestamp)
             return self._on_sync_bus(msg, channel) if self._multi else self._on_sync(msg)
         hit = self._by_cob.get(cob)
         if hit is not None:

@@ -290,10 +290,11 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         "boat_type": args.boat_type,
         "nodes": len(config.nodes),
         "target": args.target,
-        # per bus: its nodes, the frames the gateway received from it and their rate over the session's wall
-        # time (SYNC to the last frame waited for), kernel drops, SYNCs it missed
-        "buses": {ch: {**b, "frames_per_s": round(b.get("frames", 0) / wall, 1) if wall > 0 else None}
-                  for ch, b in summary.buses.items()},
+        # per bus: its nodes, the frames the gateway received from it (all), their rate from its first SYNC to
+        # its last (kernel time, so at the session's time scale: frames_per_s x time_scale is the bus's rate at
+        # 100 Hz in real time), kernel drops, SYNCs it missed
+        "buses": {ch: {**{k: v for k, v in b.items() if k != "frames_per_s_during_sync"},
+                       "frames_per_s": b.get("frames_per_s_during_sync")} for ch, b in summary.buses.items()},
         "wrong_bus_frames": summary.wrong_bus,
         "emulated": sorted(f"{n.kind}{n.instance}" for n in run_nodes if n.kind in emulated),
     }

@@ -144,6 +144,9 @@ def test_both_buses_merge_into_one_record_per_sync() -> None:
     assert (c.syncs, c.sync_gaps, c.syncs_missed, c.orphan_pdos, c.wrong_bus, c.bad_syncs) == (600, 0, 0, 0, 0, 0)
     report = p.bus_report()
     assert report[BOW]["frames"] == len(bow) and report[STERN]["frames"] == len(stern)
+    # each bus: a SYNC, two TPDOs every 10 ms and a heartbeat every 100 ms (batches counted whole: ~1 %)
+    assert report[BOW]["frames_per_s_during_sync"] == pytest.approx(310, rel=0.02)
+    assert report[STERN]["frames_per_s_during_sync"] == pytest.approx(310, rel=0.02)
     assert not p.events
 
 
