@@ -256,3 +256,25 @@ def test_the_session_refuses_a_node_on_the_wrong_bus(tmp_path: Any) -> None:
         assert [n.name for n in present] == ["seat1", "seat3"]
     finally:
         rec.close()
+
+
+def test_replay_by_channel_routes_each_frame_to_its_bus(tmp_path: Any) -> None:
+    from orac.replay import replay
+
+    rec = Recorder(tmp_path / "s", "s", ["seat1", "seat3"])
+    for b in _interleave(_chunks(_bus(BOW, 0x20, range(1, 11)), 4), _chunks(_bus(STERN, 0x22, range(1, 11)), 4)):
+        rec.frames_batch(b)
+    rec.close()
+    # python-can's virtual interface (in-process buses by channel name) stands in for vcan here
+    rx = {ch: can.Bus(interface="virtual", channel=ch) for ch in (BOW, STERN)}
+    try:
+        sent = replay(tmp_path / "s", "virtual", BOW, realtime=False, by_channel=True)
+        got: dict[str, list[int]] = {ch: [] for ch in rx}
+        for ch, bus in rx.items():
+            while (m := bus.recv(0.05)) is not None:
+                got[ch].append(m.arbitration_id)
+    finally:
+        for bus in rx.values():
+            bus.shutdown()
+    assert sent == sum(map(len, got.values()))
+    assert 0x1A0 in got[BOW] and 0x1A2 not in got[BOW] and 0x1A2 in got[STERN] and 0x1A0 not in got[STERN]
