@@ -94,6 +94,9 @@ class GatewayConfig:
     heartbeat_ms: int = 100
     boot_timeout_s: float = 10.0
     sdo_timeout_s: float = 0.3  # each SDO response (python-canopen's default); longer for emulated firmware
+    # TIME (0x100, CiA 301 7.2.6) on every bus this often while SYNC runs: absolute time for the nodes'
+    # TIME consumers; 0 = not produced
+    time_period_s: float = 1.0
     tare_at_start: bool = False  # tare every force node when SYNC starts (oars must be unloaded)
     nodes: tuple[NodeConfig, ...] = ()
     boat_type: str | None = None  # the crew model's boat type, when the file names one
@@ -133,6 +136,14 @@ def _get(table: dict[str, Any], key: str, where: str, kind: type | tuple[type, .
         names = kind.__name__ if isinstance(kind, type) else " or ".join(k.__name__ for k in kind)
         raise ConfigError(f"{where}{key}: expected {names}, got {value!r}")
     return value
+
+
+def _time_period(raw: dict[str, Any]) -> float:
+    period = float(_get(raw, "time_period_s", "", (int, float), 1.0))
+    if not (period == 0.0 or 0.1 <= period <= 3600.0):
+        raise ConfigError(f"time_period_s: {period:g} s; give 0 (no TIME frames) or 0.1 to 3600 s (CiA 301 TIME, "
+                          "usually 1 s)")
+    return period
 
 
 # Divisors of the SYNC counter's overflow (gateway/sync.py): a TPDO sent on every Nth SYNC from counter 1
@@ -233,6 +244,7 @@ def parse(raw: dict[str, Any], base: Path = Path(".")) -> GatewayConfig:
         heartbeat_ms=_get(raw, "heartbeat_ms", "", int, 100),
         boot_timeout_s=float(_get(raw, "boot_timeout_s", "", (int, float), 10.0)),
         sdo_timeout_s=float(_get(raw, "sdo_timeout_s", "", (int, float), 0.3)),
+        time_period_s=_time_period(raw),
         tare_at_start=_get(raw, "tare_at_start", "", bool, False),
         nodes=tuple(nodes),
         boat_type=boat_type,

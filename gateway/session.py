@@ -434,6 +434,7 @@ class Gateway:
         slower = f" (wall clock {1 / wall_period_s:g} Hz, time scale {self.time_scale:g})" * (self.time_scale != 1)
         _log(f"SYNC started: {samples if samples else 'until stopped'} at {cfg.sample_rate_hz:g} Hz{slower}")
         last_report = last_sync = time.monotonic()
+        time_due = last_sync  # the first TIME with the first SYNCs, then every time_period_s (canopen's producer)
         try:
             while True:
                 batches = source.recv_batches(0.05)
@@ -442,6 +443,10 @@ class Gateway:
                     self.process_batch(batch, recorder, pipeline)
                     if SYNC_COB_ID in batch.cob:
                         last_sync = now
+                if cfg.time_period_s > 0 and now >= time_due:
+                    time_due = now + cfg.time_period_s
+                    for network in networks.values():
+                        network.time.transmit()  # the raw sockets read it back: logged with the session's frames
                 if pipeline.booted:
                     self._reconfigure(networks, pipeline, summary)
                 if not self._requests.empty():

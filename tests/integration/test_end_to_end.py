@@ -8,6 +8,7 @@ stored and what the gateway recorded.
 from __future__ import annotations
 
 import json
+import struct
 from pathlib import Path
 from typing import Any
 
@@ -75,6 +76,14 @@ def test_recording_holds_every_frame_and_replays(demo: dict[str, Any]) -> None:
     tpdo1 = [f for f in frames if f.arbitration_id == 0x1A0]
     assert len(syncs) == demo["samples_expected"]
     assert len(tpdo1) == demo["samples_expected"]
+    # TIME (0x100) once a second of wall time while SYNC ran (gateway time_period_s = 1), canopen's encoding:
+    # ms after midnight and days since 1984, within a few seconds of the frame's own kernel time stamp
+    times = [f for f in frames if f.arbitration_id == 0x100]
+    wall_s = syncs[-1].timestamp - syncs[0].timestamp
+    assert int(wall_s) - 1 <= len(times) <= int(wall_s) + 2, (len(times), wall_s)
+    for f in times:
+        ms, days = struct.unpack("<LH", bytes(f.data))
+        assert abs(441763200 + days * 86400 + ms / 1000 - f.timestamp) < 5.0
     session = json.loads((Path(demo["recording"]) / "session.json").read_text())
     assert session["records_complete"] == demo["samples_expected"]
 

@@ -18,6 +18,7 @@ def test_valid_configuration_loads_with_defaults() -> None:
     cfg = parse(_base())
     assert cfg.boat == "nzl-m1x" and cfg.sample_rate_hz == 100 and cfg.can_channel == "vcan0"
     assert cfg.nodes[0].name == "seat1" and cfg.nodes[0].node_id == 0x20
+    assert cfg.time_period_s == 1.0 and parse({**_base(), "time_period_s": 0}).time_period_s == 0.0
 
 
 @pytest.mark.parametrize(
@@ -37,6 +38,8 @@ def test_valid_configuration_loads_with_defaults() -> None:
         (lambda c: c.update(tpdo_every={"seat": {"1": 10}}), "tpdo_every.seat.1: TPDO 1 carries the status"),
         (lambda c: c.update(tpdo_every={"seat": {"2": 7}}), "tpdo_every.seat.2: 7 must divide 240"),
         (lambda c: c["nodes"][0].update(tpdo_every={"x": 2}), "nodes[0].tpdo_every.x: a TPDO number"),
+        (lambda c: c.update(time_period_s=0.01), "time_period_s: 0.01 s; give 0 (no TIME frames) or 0.1 to 3600"),
+        (lambda c: c.update(time_period_s="1"), "time_period_s: expected int or float"),
     ],
 )
 def test_mistakes_are_named(mutate: Any, message: str) -> None:
