@@ -15,12 +15,22 @@ The image also reports its acceptance filter on the line (``A`` and three hex di
 frames the node takes cross the emulated USART (one byte per turn of QEMU's event loop), as the
 board's bxCAN filter banks keep the others out of its receive FIFO.
 
+The emulated USART takes one byte per turn of QEMU's event loop, far slower than a CAN bus (about
+a millisecond per byte inside a loaded User-Mode Linux), and what a master sends faster waited in the
+loopback socket's buffers without bound: a storm of 3000 frames sent in 4.6 s reached the image over
+25 s, and the master's next request was answered by the responses to the storm. The image reports
+the lines it has taken (``K`` and four hex digits, a count modulo 0x10000); the bridge keeps at most
+``WINDOW`` frames in flight and drops the others, counted and reported, as a CAN controller's receive
+FIFO overruns when its host cannot keep up. The window is twice the server's SDO block-download block
+(16 segments), so a block a master sends at once is never cut.
+
 One thread per direction, each the only reader of its side; a failure in either ends the bridge.
 """
 
 from __future__ import annotations
 
 import socket
+import sys
 import threading
 from dataclasses import dataclass, field
 
@@ -35,8 +45,20 @@ def format_frame(msg: can.Message) -> bytes:
     return f"t{msg.arbitration_id & 0x7FF:03X}{len(data)}{data.hex().upper()}\r".encode()
 
 
-def parse_line(line: bytes) -> can.Message | list[int] | None:
-    """A frame (``t`` line), an acceptance filter (``A`` line, its COB-IDs), or None for a command reply."""
+WINDOW = 32  # frames in flight to the image at most (sent, not yet reported taken)
+COUNT_MODULO = 0x10000
+
+
+@dataclass(frozen=True)
+class Taken:
+    """The image's count of lines taken from the line since it started (``K`` line), modulo 0x10000."""
+
+    lines: int
+
+
+def parse_line(line: bytes) -> can.Message | list[int] | Taken | None:
+    """A frame (``t`` line), an acceptance filter (``A`` line, its COB-IDs), the lines taken (``K`` line),
+    or None for a command reply."""
     if line[:1] == b"t" and len(line) >= 5:
         text = line.decode("ascii")
         length = int(text[4], 16)
@@ -48,6 +70,11 @@ def parse_line(line: bytes) -> can.Message | list[int] | None:
         if len(text) % 3:
             raise ValueError(f"malformed acceptance filter from the emulator: {line!r}")
         return [int(text[i:i + 3], 16) for i in range(0, len(text), 3)]
+    if line[:1] == b"K":
+        text = line[1:].decode("ascii")
+        if len(text) != 4:
+            raise ValueError(f"malformed line count from the emulator: {line!r}")
+        return Taken(int(text, 16))
     return None
 
 
@@ -75,6 +102,8 @@ class BridgeCounts:
     to_bus: int = 0
     to_emulator: int = 0
     rejected: int = 0  # BEL replies: a line the image could not take
+    dropped: int = 0  # frames not sent to the image: WINDOW frames were in flight
+    taken: int = 0  # the image's last count of lines taken (modulo 0x10000)
     filters: list[int] = field(default_factory=list)
 
 
@@ -100,6 +129,9 @@ class SlcanBridge:
     def join(self, timeout: float) -> None:
         for t in self.threads:
             t.join(timeout)
+        if self.counts.dropped:
+            print(f"orac node: {self.counts.dropped} of {self.counts.dropped + self.counts.to_emulator} frames for "
+                  "the emulated node dropped (its line was full)", file=sys.stderr)
 
     def _guard(self, body: object, name: str) -> None:
         try:
@@ -132,6 +164,8 @@ class SlcanBridge:
                 if isinstance(item, can.Message):
                     self.bus.send(item)
                     self.counts.to_bus += 1
+                elif isinstance(item, Taken):
+                    self.counts.taken = item.lines
                 elif isinstance(item, list):
                     self.counts.filters = item
                     self.bus.set_filters([{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in item])
@@ -141,5 +175,15 @@ class SlcanBridge:
             msg = self.bus.recv(0.1)
             if msg is None or msg.is_error_frame or msg.is_remote_frame or msg.is_extended_id or msg.is_fd:
                 continue
+            if self.in_flight() >= WINDOW:
+                if self.counts.dropped == 0:
+                    print(f"orac node: the emulated node's line is full ({WINDOW} frames in flight): frames are "
+                          "dropped and counted, as a CAN controller's receive FIFO overruns", file=sys.stderr)
+                self.counts.dropped += 1
+                continue
             self.sock.sendall(format_frame(msg))
             self.counts.to_emulator += 1
+
+    def in_flight(self) -> int:
+        """Frames sent to the image that it has not reported taken (the bridge sends only frame lines)."""
+        return (self.counts.to_emulator - self.counts.taken) % COUNT_MODULO

@@ -8,7 +8,10 @@ Every test here needs ``vcan0`` and is skipped without it; run the suite where i
 UBSan only (AddressSanitizer cannot run inside User-Mode Linux); a UBSan report on the
 node's stderr fails the test that caused it. ORAC_NODE_BIN selects another build.
 ORAC_NODE_TARGET=qemu runs the seat's firmware image in QEMU instead (``orac node seat
---target qemu``, tests/integration/test_firmware_qemu.py).
+--target qemu``, tests/integration/test_firmware_qemu.py). ORAC_NODE_KIND selects another node kind:
+the tests that use only the communication area and the diagnostic objects (0x5000-0x5002, in every
+kind) hold for every kind (test_firmware_qemu runs those against the emulated oarlock); the PDO, SDO
+range and store tests use the seat's own objects.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ ROOT = Path(__file__).resolve().parents[2]
 BIN_DIR = Path(os.environ.get("ORAC_NODE_BIN", ROOT / "build" / "host" / "bin"))
 IFACE = "vcan0"
 NODE_ID = 0x20
-KIND = "seat"
+KIND = os.environ.get("ORAC_NODE_KIND", "seat")  # the suite is written against the seat; other kinds run a part
 EDS = ROOT / "protocol" / "eds" / f"{KIND}.eds"
 TARGET = os.environ.get("ORAC_NODE_TARGET", "host")
 BOOT_SECONDS = 20.0 if TARGET == "qemu" else 3.0  # QEMU starts in about a second natively, slower in UML
@@ -141,6 +144,24 @@ class Node:
         # take this one before the next python-canopen request clears the queue (UML is slow)
         time.sleep(0.03)
         return None if msg is None else bytes(msg.data)
+
+    def settle(self, seconds: float = 30.0) -> None:
+        """Wait until a request sent now reaches the node and is answered (an upload of 0x1018.1, its answer
+        recognised by its multiplexer): the node has then taken everything sent before it.
+
+        One round trip on the host build. The emulated image's line (its USART, one byte per turn of QEMU's
+        event loop, 30-100 ms per frame measured in a loaded User-Mode Linux) still holds up to the bridge's
+        window of frames after a burst (orac/slcan_bridge.py) and drops what a full window cannot take, this
+        request too: it is repeated until answered. The answer may be an abort (a transfer the burst left
+        open is ended by a new initiate); a test that judges the state after a burst asks its own questions
+        after this.
+        """
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            response = self.sdo_raw([0x40, 0x18, 0x10, 0x01], 3.0)
+            if response is not None and response[1:4] == bytes([0x18, 0x10, 0x01]):
+                return
+        raise AssertionError(f"the node answered no request within {seconds} s")
 
     def nmt(self, command: int, target: int = NODE_ID) -> None:
         self.send(0x000, [command, target])

@@ -27,6 +27,7 @@ def test_storm_of_malformed_frames(node: Node) -> None:
         if k % 50 == 0:
             time.sleep(0.005)  # paced: UML's single CPU
     time.sleep(0.2)
+    node.settle()  # what the storm left on the line has reached the node (the emulated image's USART lags)
     node.nmt(0x01)
     node.sdo_raw([0x80, 0, 0, 0])  # end whatever transfer the storm left open
     assert node.alive()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import can
 import pytest
 
-from orac.slcan_bridge import format_frame, parse_line
+from orac.slcan_bridge import Taken, format_frame, parse_line
 
 
 def test_frames_round_trip() -> None:
@@ -33,3 +33,10 @@ def test_command_replies_are_not_frames() -> None:
 def test_malformed_lines_are_errors(line: bytes) -> None:
     with pytest.raises(ValueError):
         parse_line(line)
+
+
+def test_lines_taken_line() -> None:
+    assert parse_line(b"K0000") == Taken(0)
+    assert parse_line(b"KFFFF") == Taken(0xFFFF)
+    with pytest.raises(ValueError):
+        parse_line(b"K12")

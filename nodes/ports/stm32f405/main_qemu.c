@@ -67,6 +67,11 @@ static volatile uint32_t reply_head, reply_tail;
 static uint16_t filter_ids[FILTER_MAX];
 static volatile uint32_t filter_count;
 static volatile uint32_t rx_filtered, rx_overruns, rx_rejected, usart_overruns;
+/* Lines the USART has delivered (every completed line: frames, filtered or not, and commands), reported
+ * to the bridge as "K" and four hex digits (slcan.h) so that it keeps no more than a few frames in flight:
+ * see can_poll. */
+static volatile uint32_t lines_in;
+static uint32_t lines_reported;
 
 static bool accepted(uint16_t id)
 {
@@ -91,6 +96,9 @@ void USART1_IRQHandler(void)
         co_frame frame;
         char reply[8];
         slcan_event event = slcan_feed(&parser, c, &frame, reply);
+        if (event != SLCAN_NONE) {
+            lines_in = lines_in + 1u;
+        }
         if (event == SLCAN_FRAME) {
             co_time_us now = board_now_us(); /* the end of the frame: the SYNC instant */
             if (!accepted(frame.id)) {
@@ -271,6 +279,20 @@ static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
         const char *reply = replies[reply_tail & (REPLY_QUEUE - 1u)];
         usart_write(reply, strlen(reply));
         reply_tail = reply_tail + 1u;
+    }
+    /* The emulated USART takes one byte per turn of QEMU's event loop (about a millisecond per byte inside a
+     * loaded User-Mode Linux), far slower than a CAN bus: what a master sends faster than that waited in the
+     * loopback socket's buffers, without bound (a storm of 3000 frames in 4.6 s reached the image over 25 s,
+     * and a master's next request was answered by responses to the storm). The count of lines taken lets the
+     * bridge keep at most a window of frames in flight and drop, and count, the rest: the link then behaves
+     * as a CAN controller's receive FIFO does when its host cannot keep up. */
+    uint32_t lines = lines_in;
+    if (lines != lines_reported) {
+        static const char digits[] = "0123456789ABCDEF";
+        char report[6] = {'K', digits[(lines >> 12) & 0xFu], digits[(lines >> 8) & 0xFu], digits[(lines >> 4) & 0xFu],
+                          digits[lines & 0xFu], '\r'};
+        usart_write(report, sizeof report);
+        lines_reported = lines;
     }
     *status = (fw_can_status){0}; /* the SLCAN link has no error counters */
 }

@@ -4,6 +4,12 @@
  * python-can slcan interface sends (S<n>, O, C, L, V, N, F, Z) are answered.
  * The parser takes one character at a time (from the USART receive
  * interrupt) and keeps at most one line (SLCAN_LINE_MAX).
+ *
+ * Two lines of ORAC's own go from the emulator image to its bridge
+ * (main_qemu.c, orac/slcan_bridge.py): "A" and three hex digits per COB-ID,
+ * the node's acceptance filter; "K" and four hex digits, the count (modulo
+ * 0x10000) of lines the image has taken from the line since it started, by
+ * which the bridge bounds the frames in flight.
  */
 #ifndef ORAC_SLCAN_H
 #define ORAC_SLCAN_H
