@@ -19,10 +19,11 @@ The emulated USART takes one byte per turn of QEMU's event loop, far slower than
 a millisecond per byte inside a loaded User-Mode Linux), and what a master sends faster waited in the
 loopback socket's buffers without bound: a storm of 3000 frames sent in 4.6 s reached the image over
 25 s, and the master's next request was answered by the responses to the storm. The image reports
-the lines it has taken (``K`` and four hex digits, a count modulo 0x10000); the bridge keeps at most
-``WINDOW`` frames in flight and drops the others, counted and reported, as a CAN controller's receive
-FIFO overruns when its host cannot keep up. The window is twice the server's SDO block-download block
-(16 segments), so a block a master sends at once is never cut.
+the lines it has taken (``K`` and four hex digits, a count modulo 0x10000, every 8 lines); the bridge
+keeps at most ``WINDOW`` frames in flight and drops the others, counted and reported, as a CAN
+controller's receive FIFO overruns when its host cannot keep up. The window (less the 7 lines a report
+may lag) is above the server's SDO block-download block (16 segments), so a block a master sends at
+once is not cut.
 
 One thread per direction, each the only reader of its side; a failure in either ends the bridge.
 """

@@ -6,18 +6,18 @@ import struct
 import time
 
 from protocol import model
-from tests.conformance.conftest import NODE_ID, Node
+from tests.conformance.conftest import KIND, NODE_ID, Node
 
 SAVE = b"save"
 LOAD = b"load"
 
 
 def test_identity_and_device_name(node: Node) -> None:
-    seat = next(n for n in model.load_all() if n.name == "seat")
+    kind = next(n for n in model.load_all() if n.name == KIND)
     assert node.u(0x1018, 1) == model.VENDOR_ID
-    assert node.u(0x1018, 2) == seat.product_code
-    assert node.u(0x1018, 3) == seat.revision
-    assert node.upload(0x1008).decode() == seat.device_name
+    assert node.u(0x1018, 2) == kind.product_code
+    assert node.u(0x1018, 3) == kind.revision
+    assert node.upload(0x1008).decode() == kind.device_name
     assert node.u(0x1200, 1) == 0x600 + NODE_ID and node.u(0x1200, 2) == 0x580 + NODE_ID
 
 

@@ -82,7 +82,17 @@ def test_synchronous_window_discards_late_rpdos(node: Node) -> None:
 
 
 def test_timestamp_is_latched_at_sync_reception(node: Node) -> None:
-    """0x1013 mapped into TPDO3 carries the kernel reception time of its SYNC (µs, low 32 bits)."""
+    """0x1013 mapped into TPDO3 carries the high-resolution time stamp latched at its SYNC's reception,
+    running from the value a time producer wrote (CiA 301 0x1013).
+
+    The master writes 0x1013 (an arbitrary value, no clock's) and takes the kernel's time of that frame
+    from its echo; the stamp of a SYNC sent later is then that value plus the kernel time between the two
+    frames, within 50 µs: both frames are stamped at the same kernel edge as the master's echo, not at a
+    later tick. The emulated image cannot pass this (test_firmware_qemu NOT_YET): it receives a frame at
+    the end of its SLCAN line on the emulated USART, a few milliseconds per byte in a loaded User-Mode
+    Linux, so the 22-byte SDO line that sets the value arrives 60-130 ms later than the 8-byte SYNC line
+    would (measured: every stamp that much early). test_od's written-value test covers its time base.
+    """
     node.put(0x1802, 1, 0x80000000 | TPDO3, 4)
     node.put(0x1A02, 0, 0, 1)
     node.put(0x1A02, 1, 0x10130020, 4)
@@ -90,8 +100,20 @@ def test_timestamp_is_latched_at_sync_reception(node: Node) -> None:
     node.put(0x1802, 2, 1, 1)
     node.put(0x1802, 1, TPDO3, 4)
     node.nmt(0x01)
+    written = 0x9E3779B9
     echo = can.Bus(interface="socketcan", channel=IFACE, receive_own_messages=True)
     try:
+        download = [0x23, 0x13, 0x10, 0x00, *written.to_bytes(4, "little")]  # expedited, 4 bytes
+        echo.send(can.Message(arbitration_id=0x600 + NODE_ID, data=download, is_extended_id=False))
+        written_us = answer = None
+        end = time.monotonic() + 3.0
+        while (written_us is None or answer is None) and time.monotonic() < end:
+            msg = echo.recv(0.5)
+            if msg is not None and msg.arbitration_id == 0x600 + NODE_ID:
+                written_us = round(msg.timestamp * 1e6)
+            elif msg is not None and msg.arbitration_id == 0x580 + NODE_ID:
+                answer = bytes(msg.data)
+        assert written_us is not None and answer is not None and answer[:4] == bytes([0x60, 0x13, 0x10, 0x00]), answer
         errors = []
         for counter in range(1, 21):
             echo.send(can.Message(arbitration_id=0x80, data=[counter], is_extended_id=False))
@@ -102,11 +124,12 @@ def test_timestamp_is_latched_at_sync_reception(node: Node) -> None:
                 if msg is None:
                     continue
                 if msg.arbitration_id == 0x80:
-                    sync_us = round(msg.timestamp * 1e6) & 0xFFFFFFFF
+                    sync_us = round(msg.timestamp * 1e6)
                 elif msg.arbitration_id == TPDO3:
                     tpdo_us = struct.unpack("<I", bytes(msg.data))[0]
             assert sync_us is not None and tpdo_us is not None
-            errors.append(((tpdo_us - sync_us + 2**31) % 2**32) - 2**31)
+            expected = (written + sync_us - written_us) & 0xFFFFFFFF
+            errors.append(((tpdo_us - expected + 2**31) % 2**32) - 2**31)
             time.sleep(0.01)
     finally:
         echo.shutdown()

@@ -71,6 +71,7 @@ static volatile uint32_t rx_filtered, rx_overruns, rx_rejected, usart_overruns;
  * to the bridge as "K" and four hex digits (slcan.h) so that it keeps no more than a few frames in flight:
  * see can_poll. */
 static volatile uint32_t lines_in;
+#define LINES_REPORT 8u
 static uint32_t lines_reported;
 
 static bool accepted(uint16_t id)
@@ -285,9 +286,10 @@ static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
      * loopback socket's buffers, without bound (a storm of 3000 frames in 4.6 s reached the image over 25 s,
      * and a master's next request was answered by responses to the storm). The count of lines taken lets the
      * bridge keep at most a window of frames in flight and drop, and count, the rest: the link then behaves
-     * as a CAN controller's receive FIFO does when its host cannot keep up. */
+     * as a CAN controller's receive FIFO does when its host cannot keep up. Reported every LINES_REPORT lines
+     * (each byte the image writes is a system call of QEMU's): the bridge's count is at most that many high. */
     uint32_t lines = lines_in;
-    if (lines != lines_reported) {
+    if ((lines - lines_reported) >= LINES_REPORT) {
         static const char digits[] = "0123456789ABCDEF";
         char report[6] = {'K', digits[(lines >> 12) & 0xFu], digits[(lines >> 8) & 0xFu], digits[(lines >> 4) & 0xFu],
                           digits[lines & 0xFu], '\r'};

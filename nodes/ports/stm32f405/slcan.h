@@ -8,7 +8,7 @@
  * Two lines of ORAC's own go from the emulator image to its bridge
  * (main_qemu.c, orac/slcan_bridge.py): "A" and three hex digits per COB-ID,
  * the node's acceptance filter; "K" and four hex digits, the count (modulo
- * 0x10000) of lines the image has taken from the line since it started, by
+ * 0x10000) of lines the image has taken from the line since it started (sent every 8 lines), by
  * which the bridge bounds the frames in flight.
  */
 #ifndef ORAC_SLCAN_H
