@@ -62,3 +62,13 @@ target_compile_options(test_pulse_capture PRIVATE ${ORAC_SANITIZE_TEST})
 target_link_options(test_pulse_capture PRIVATE ${ORAC_SANITIZE_TEST})
 set_target_properties(test_pulse_capture PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME test_pulse_capture COMMAND test_pulse_capture)
+
+# The ADS1220 bridge-ADC driver (oarlock, stretcher) against a register model of SPI1 and the converter.
+add_executable(test_ads1220 test_ads1220.c ads1220_model.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/ads1220.c)
+target_compile_definitions(test_ads1220 PRIVATE REG_MODEL)
+target_include_directories(test_ads1220 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/ports/stm32f405
+                           ${PROJECT_SOURCE_DIR}/core)
+target_compile_options(test_ads1220 PRIVATE ${ORAC_SANITIZE_TEST})
+target_link_options(test_ads1220 PRIVATE ${ORAC_SANITIZE_TEST})
+set_target_properties(test_ads1220 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME test_ads1220 COMMAND test_ads1220)

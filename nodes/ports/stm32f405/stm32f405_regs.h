@@ -147,6 +147,29 @@
 #define GPIO_AF7_USART1 0x7u
 #define GPIO_AF9_CAN1 0x9u
 
+/* --- SPI1 (RM0090 28.5), base 0x4001 3000, on APB2 --- */
+#define SPI1_BASE 0x40013000u
+#define RCC_APB2ENR_SPI1EN BIT(12)
+#define SPI_CR1(base) ((base) + 0x00u)
+#define SPI_CR1_CPHA BIT(0)
+#define SPI_CR1_CPOL BIT(1)
+#define SPI_CR1_MSTR BIT(2)
+#define SPI_CR1_BR_SHIFT 3u /* f_PCLK / 2^(BR + 1) */
+#define SPI_CR1_BR_MASK (0x7u << SPI_CR1_BR_SHIFT)
+#define SPI_CR1_SPE BIT(6)
+#define SPI_CR1_LSBFIRST BIT(7)
+#define SPI_CR1_SSI BIT(8)
+#define SPI_CR1_SSM BIT(9)
+#define SPI_CR1_DFF BIT(11)
+#define SPI_CR2(base) ((base) + 0x04u)
+#define SPI_SR(base) ((base) + 0x08u)
+#define SPI_SR_RXNE BIT(0)
+#define SPI_SR_TXE BIT(1)
+#define SPI_SR_MODF BIT(5)
+#define SPI_SR_OVR BIT(6)
+#define SPI_SR_BSY BIT(7)
+#define SPI_DR(base) ((base) + 0x0Cu)
+
 /* --- USART1 (RM0090 30.6), base 0x4001 1000 --- */
 #define USART1_BASE 0x40011000u
 #define USART_SR(base) ((base) + 0x00u)
