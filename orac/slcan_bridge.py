@@ -15,8 +15,8 @@ The image also reports its acceptance filter on the line (``A`` and three hex di
 frames the node takes cross the emulated USART (one byte per turn of QEMU's event loop), as the
 board's bxCAN filter banks keep the others out of its receive FIFO.
 
-The emulated USART takes one byte per turn of QEMU's event loop, far slower than a CAN bus (about
-a millisecond per byte inside a loaded User-Mode Linux), and what a master sends faster waited in the
+The emulated USART takes one byte per turn of QEMU's event loop, far slower than a CAN bus (3-10 ms
+per byte measured inside User-Mode Linux at load average 5-10), and what a master sends faster waited in the
 loopback socket's buffers without bound: a storm of 3000 frames sent in 4.6 s reached the image over
 25 s, and the master's next request was answered by the responses to the storm. The image reports
 the lines it has taken (``K`` and four hex digits, a count modulo 0x10000, every 8 lines); the bridge

@@ -281,7 +281,7 @@ static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
         usart_write(reply, strlen(reply));
         reply_tail = reply_tail + 1u;
     }
-    /* The emulated USART takes one byte per turn of QEMU's event loop (about a millisecond per byte inside a
+    /* The emulated USART takes one byte per turn of QEMU's event loop (3-10 ms per byte measured inside a
      * loaded User-Mode Linux), far slower than a CAN bus: what a master sends faster than that waited in the
      * loopback socket's buffers, without bound (a storm of 3000 frames in 4.6 s reached the image over 25 s,
      * and a master's next request was answered by responses to the storm). The count of lines taken lets the
