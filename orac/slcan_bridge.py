@@ -19,9 +19,11 @@ The emulated USART takes one byte per turn of QEMU's event loop, far slower than
 per byte measured inside User-Mode Linux at load average 5-10), and what a master sends faster waited in the
 loopback socket's buffers without bound: a storm of 3000 frames sent in 4.6 s reached the image over
 25 s, and the master's next request was answered by the responses to the storm. The image reports
-the lines it has taken (``K`` and four hex digits, a count modulo 0x10000, every 8 lines); the bridge
-keeps at most ``WINDOW`` frames in flight and drops the others, counted and reported, as a CAN
-controller's receive FIFO overruns when its host cannot keep up. The window (less the 7 lines a report
+the lines it has taken (``K`` and four hex digits, a count modulo 0x10000, every 8 lines); with
+``ORAC_SLCAN_WINDOW=N`` the bridge keeps at most N frames in flight and drops the others, counted and
+reported, as a CAN controller's receive FIFO overruns when its host cannot keep up (the conformance
+suite's setting, 32). Without it nothing is dropped and the line lags: a session or a TPDO comparison
+at 100 Hz in a loaded UML would otherwise lose SYNCs (70 of 300 with the window). The window (less the 7 lines a report
 may lag) is above the server's SDO block-download block (16 segments), so a block a master sends at
 once is not cut.
 
@@ -30,6 +32,7 @@ One thread per direction, each the only reader of its side; a failure in either 
 
 from __future__ import annotations
 
+import os
 import socket
 import sys
 import threading
@@ -46,8 +49,22 @@ def format_frame(msg: can.Message) -> bytes:
     return f"t{msg.arbitration_id & 0x7FF:03X}{len(data)}{data.hex().upper()}\r".encode()
 
 
-WINDOW = 32  # frames in flight to the image at most (sent, not yet reported taken)
+# Frames in flight to the image at most (sent, not yet reported taken); 0: no bound, the line lags instead
+# of dropping (the default: a session or a comparison of TPDO values must lose nothing, and runs slower
+# than real time where the machine is slow). The conformance suite sets 32, which bounds the lag.
+WINDOW_ENV = "ORAC_SLCAN_WINDOW"
 COUNT_MODULO = 0x10000
+
+
+def window_from_env() -> int:
+    text = os.environ.get(WINDOW_ENV, "0")
+    try:
+        window = int(text)
+    except ValueError:
+        raise ValueError(f"{WINDOW_ENV} must be a number of frames, not {text!r}") from None
+    if window < 0:
+        raise ValueError(f"{WINDOW_ENV} must be 0 (no bound) or a number of frames, not {window}")
+    return window
 
 
 @dataclass(frozen=True)
@@ -111,8 +128,9 @@ class BridgeCounts:
 class SlcanBridge:
     """Bridge ``sock`` (connected to QEMU's serial port) and ``bus`` (SocketCAN) until ``stop``."""
 
-    def __init__(self, sock: socket.socket, bus: can.BusABC, stop: threading.Event) -> None:
+    def __init__(self, sock: socket.socket, bus: can.BusABC, stop: threading.Event, window: int | None = None) -> None:
         self.sock, self.bus, self.stop = sock, bus, stop
+        self.window = window_from_env() if window is None else window
         self.failures: list[str] = []
         self.counts = BridgeCounts()
         grow_receive_buffer(bus)
@@ -176,9 +194,9 @@ class SlcanBridge:
             msg = self.bus.recv(0.1)
             if msg is None or msg.is_error_frame or msg.is_remote_frame or msg.is_extended_id or msg.is_fd:
                 continue
-            if self.in_flight() >= WINDOW:
+            if self.window and self.in_flight() >= self.window:
                 if self.counts.dropped == 0:
-                    print(f"orac node: the emulated node's line is full ({WINDOW} frames in flight): frames are "
+                    print(f"orac node: the emulated node's line is full ({self.window} frames in flight): frames are "
                           "dropped and counted, as a CAN controller's receive FIFO overruns", file=sys.stderr)
                 self.counts.dropped += 1
                 continue

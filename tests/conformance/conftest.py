@@ -34,6 +34,8 @@ IFACE = "vcan0"
 NODE_ID = 0x20
 KIND = os.environ.get("ORAC_NODE_KIND", "seat")  # the suite is written against the seat; other kinds run a part
 EDS = ROOT / "protocol" / "eds" / f"{KIND}.eds"
+# a test that uses the seat's own application objects (0x2000-0x2FFF mappings, calibration ranges)
+seat_only = pytest.mark.skipif(KIND != "seat", reason="uses the seat's application objects")
 TARGET = os.environ.get("ORAC_NODE_TARGET", "host")
 BOOT_SECONDS = 20.0 if TARGET == "qemu" else 3.0  # QEMU starts in about a second natively, slower in UML
 # How much the delay between the node and vcan0 varies: nothing for the host build, which writes to the socket
@@ -82,8 +84,11 @@ class Node:
             if self.nv is not None:
                 cmd += ["--nv", str(self.nv)]
         self.drain()
+        # the emulated line drops what a full window cannot take, as a CAN controller's FIFO overruns, instead of
+        # lagging without bound (a storm reached the image over 25 s): orac/slcan_bridge.py
+        env = dict(os.environ, ORAC_SLCAN_WINDOW="32") if TARGET == "qemu" else None
         with open(self.stderr_path, "a") as err:
-            self.proc = subprocess.Popen(cmd, stderr=err, text=True)
+            self.proc = subprocess.Popen(cmd, stderr=err, text=True, env=env)
         self.boot = self.wait_for(0x700 + NODE_ID, BOOT_SECONDS)
         assert self.boot is not None and bytes(self.boot.data) == b"\x00", "no boot-up frame"
 

@@ -6,7 +6,7 @@ import struct
 import time
 
 from protocol import model
-from tests.conformance.conftest import KIND, NODE_ID, Node
+from tests.conformance.conftest import KIND, NODE_ID, Node, seat_only
 
 SAVE = b"save"
 LOAD = b"load"
@@ -39,6 +39,7 @@ def test_calibration_survives_a_power_cycle(node: Node) -> None:
     assert node.u(0x1017) == 500
 
 
+@seat_only
 def test_save_application_only(node: Node) -> None:
     node.download(0x2100, 2, struct.pack("<f", 3.0))
     node.put(0x1017, 0, 500, 2)

@@ -5,13 +5,14 @@ from __future__ import annotations
 import struct
 import time
 
-from tests.conformance.conftest import NODE_ID, Node
+from tests.conformance.conftest import NODE_ID, Node, seat_only
 
 TPDO1, TPDO3 = 0x180 + NODE_ID, 0x380 + NODE_ID
 RPDO1 = 0x200 + NODE_ID
 EMCY = 0x80 + NODE_ID
 
 
+@seat_only
 def test_default_tpdos_read_by_python_canopen(node: Node) -> None:
     node.remote.tpdo.read()
     t1 = node.remote.tpdo[1]

@@ -11,7 +11,7 @@ import canopen
 import pytest
 
 from protocol import model
-from tests.conformance.conftest import NODE_ID, Node, abort_of
+from tests.conformance.conftest import KIND, NODE_ID, Node, abort_of
 
 PATTERN = model.diagnostic_pattern()
 
@@ -26,7 +26,7 @@ def test_expedited_upload_and_download(node: Node) -> None:
 
 
 def test_segmented_upload_of_strings_and_8_byte_values(node: Node) -> None:
-    assert node.upload(0x1008) == b"ORAC seat"
+    assert node.upload(0x1008) == next(n for n in model.load_all() if n.name == KIND).device_name.encode()
     node.download(0x5000, 6, struct.pack("<q", -(2**40) - 5))  # 8 bytes: segmented download
     assert struct.unpack("<q", node.upload(0x5000, 6))[0] == -(2**40) - 5
 

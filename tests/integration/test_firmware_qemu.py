@@ -2,7 +2,9 @@
 
 - The CiA 301 conformance suite (tests/conformance, ORAC_NODE_TARGET=qemu) runs against
   ``orac node seat --target qemu`` less the tests in NOT_YET, each with what was measured
-  (whole suite, load average ~7: 82 of 89 pass; was 78 with SDO responses lost under load).
+  (whole suite, load average ~7: 83 of 89 pass; was 82 before the storm's backlog was bounded,
+  78 with SDO responses lost under load), and its kind-dependent part against the oarlock's image
+  (ORAC_NODE_KIND=oarlock).
 - For every node kind, on the simulator's stimulus, every TPDO of the emulated image equals the
   host build's bit for bit on 300 SYNCs at 100 Hz, none missing (qemu_compare.py).
 """
@@ -32,26 +34,24 @@ pytestmark = [
 # "Emulated firmware"); everything else in tests/conformance runs against the emulated image here.
 NOT_YET = {
     "test_timestamp_is_latched_at_sync_reception":
-        "0x1013 is the image's own 1 MHz timer since its boot, not the kernel's clock the host build reads",
+        "the image runs 0x1013 from the written value (test_od passes), but it receives a frame at the end of its "
+        "SLCAN line on the emulated USART, a few ms per byte in a loaded UML: the 22-byte SDO line that writes the "
+        "value arrives 60-130 ms later than the 8-byte SYNC line would (5 of 5 runs), the bound is 50 us",
     "test_python_canopen_sync_producer":
         "18 of 43 SYNCs answered inside the 0.5 s window and the other 25 after it, none lost: the emulated "
         "node's SYNC-to-TPDO latency grows past 10 ms in User-Mode Linux",
     "test_synchronous_window_discards_late_rpdos":
         "the RPDO sent 5 ms after SYNC 3 reaches the image outside its 20 ms window (bridge and USART latency)",
     "test_event_timer": "16 event-timer TPDOs in the 1 s window where 17-21 are expected (latency, none lost)",
-    "test_storm_of_malformed_frames":
-        "after the storm the next upload is answered 0x05040001 (unknown command), also after waiting for the "
-        "node to go quiet; not explained yet (the image drops what its 64-frame receive queue cannot hold, so its "
-        "SDO server may end the storm in another state than the host build's)",
     "test_block_upload_of_1_kib_with_crc": "passes alone; python-canopen timed out in the whole suite under load",
     "test_block_upload_with_small_blocks": "python-canopen's block upload timed out in the whole suite under load",
 }
 
 
-def test_conformance_suite_against_the_emulated_seat() -> None:
-    env = dict(os.environ, ORAC_NODE_TARGET="qemu")
+def _conformance(kind: str, selection: list[str]) -> None:
+    env = dict(os.environ, ORAC_NODE_TARGET="qemu", ORAC_NODE_KIND=kind)
     r = subprocess.run(
-        [str(ORAC), "sandbox", "--", str(ROOT / ".venv" / "bin" / "pytest"), str(ROOT / "tests" / "conformance"),
+        [str(ORAC), "sandbox", "--", str(ROOT / ".venv" / "bin" / "pytest"), *selection,
          "-k", " and ".join(f"not {name}" for name in NOT_YET), "-p", "no:cacheprovider", "-q", "--no-header",
          "-o", "addopts=", "-rf"],
         capture_output=True, text=True, timeout=2400, cwd=ROOT, env=env)
@@ -59,6 +59,30 @@ def test_conformance_suite_against_the_emulated_seat() -> None:
     print(r.stdout.splitlines()[-1] if r.stdout else "")
     assert r.returncode == 0, tail
     assert " passed" in r.stdout, tail
+
+
+def test_conformance_suite_against_the_emulated_seat() -> None:
+    _conformance("seat", [str(ROOT / "tests" / "conformance")])
+
+
+# The part of the suite that depends on the kind (its own EDS, identity, TPDOs, store) or on the emulated
+# line (NMT, the storm), against the oarlock's image: about 2.5 min in a loaded UML, where the whole suite
+# takes 12 min (measured: 81 passed, 2 skipped as seat-only, 6 failed, the five of NOT_YET that apply and
+# test_transmission_type_every_second_sync, SYNC-to-TPDO latency as in the seat's).
+OARLOCK_PART = [
+    "test_eds.py::test_every_object_in_the_eds_answers_as_described",
+    "test_od.py::test_identity_and_device_name",
+    "test_od.py::test_calibration_survives_a_power_cycle",
+    "test_nmt.py::test_every_command_and_the_heartbeat_state",
+    "test_nmt.py::test_pdos_only_in_operational_sdo_not_in_stopped",
+    "test_sdo.py::test_segmented_upload_of_strings_and_8_byte_values",
+    "test_sync.py::test_counter_in_every_tpdo",
+    "test_robustness.py::test_storm_of_malformed_frames",
+]
+
+
+def test_conformance_part_against_the_emulated_oarlock() -> None:
+    _conformance("oarlock", [str(ROOT / "tests" / "conformance" / t) for t in OARLOCK_PART])
 
 
 KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")

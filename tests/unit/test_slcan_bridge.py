@@ -5,7 +5,7 @@ from __future__ import annotations
 import can
 import pytest
 
-from orac.slcan_bridge import Taken, format_frame, parse_line
+from orac.slcan_bridge import Taken, format_frame, parse_line, window_from_env
 
 
 def test_frames_round_trip() -> None:
@@ -40,3 +40,14 @@ def test_lines_taken_line() -> None:
     assert parse_line(b"KFFFF") == Taken(0xFFFF)
     with pytest.raises(ValueError):
         parse_line(b"K12")
+
+
+def test_window_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("ORAC_SLCAN_WINDOW", raising=False)
+    assert window_from_env() == 0  # no bound: the line lags, nothing is dropped
+    monkeypatch.setenv("ORAC_SLCAN_WINDOW", "32")
+    assert window_from_env() == 32
+    for bad in ("-1", "lots"):
+        monkeypatch.setenv("ORAC_SLCAN_WINDOW", bad)
+        with pytest.raises(ValueError):
+            window_from_env()
