@@ -2,8 +2,9 @@
 
 - The CiA 301 conformance suite (tests/conformance, ORAC_NODE_TARGET=qemu) runs against
   ``orac node seat --target qemu`` less the tests in NOT_YET, each with what was measured
-  (whole suite, load average ~7: 83 of 89 pass; was 82 before the storm's backlog was bounded,
-  78 with SDO responses lost under load), and its kind-dependent part against the oarlock's image
+  (whole suite, everything outside NOT_YET passes; one run at load average ~3: 86 of 89, the event
+  timer and both block uploads passing too; was 82 before the storm's backlog was bounded, 78 with
+  SDO responses lost under load), and its kind-dependent part against the oarlock's image
   (ORAC_NODE_KIND=oarlock).
 - For every node kind, on the simulator's stimulus, every TPDO of the emulated image equals the
   host build's bit for bit on 300 SYNCs at 100 Hz, none missing (qemu_compare.py).
