@@ -15,12 +15,26 @@ The image also reports its acceptance filter on the line (``A`` and three hex di
 frames the node takes cross the emulated USART (one byte per turn of QEMU's event loop), as the
 board's bxCAN filter banks keep the others out of its receive FIFO.
 
+The emulated USART takes one byte per turn of QEMU's event loop, far slower than a CAN bus (3-10 ms
+per byte measured inside User-Mode Linux at load average 5-10), and what a master sends faster waited in the
+loopback socket's buffers without bound: a storm of 3000 frames sent in 4.6 s reached the image over
+25 s, and the master's next request was answered by the responses to the storm. The image reports
+the lines it has taken (``K`` and four hex digits, a count modulo 0x10000, every 8 lines); with
+``ORAC_SLCAN_WINDOW=N`` the bridge keeps at most N frames in flight and drops the others, counted and
+reported, as a CAN controller's receive FIFO overruns when its host cannot keep up (the conformance
+suite's setting, 32). Without it nothing is dropped and the line lags: a session or a TPDO comparison
+at 100 Hz in a loaded UML would otherwise lose SYNCs (70 of 300 with the window). The window (less the 7 lines a report
+may lag) is above the server's SDO block-download block (16 segments), so a block a master sends at
+once is not cut.
+
 One thread per direction, each the only reader of its side; a failure in either ends the bridge.
 """
 
 from __future__ import annotations
 
+import os
 import socket
+import sys
 import threading
 from dataclasses import dataclass, field
 
@@ -35,8 +49,34 @@ def format_frame(msg: can.Message) -> bytes:
     return f"t{msg.arbitration_id & 0x7FF:03X}{len(data)}{data.hex().upper()}\r".encode()
 
 
-def parse_line(line: bytes) -> can.Message | list[int] | None:
-    """A frame (``t`` line), an acceptance filter (``A`` line, its COB-IDs), or None for a command reply."""
+# Frames in flight to the image at most (sent, not yet reported taken); 0: no bound, the line lags instead
+# of dropping (the default: a session or a comparison of TPDO values must lose nothing, and runs slower
+# than real time where the machine is slow). The conformance suite sets 32, which bounds the lag.
+WINDOW_ENV = "ORAC_SLCAN_WINDOW"
+COUNT_MODULO = 0x10000
+
+
+def window_from_env() -> int:
+    text = os.environ.get(WINDOW_ENV, "0")
+    try:
+        window = int(text)
+    except ValueError:
+        raise ValueError(f"{WINDOW_ENV} must be a number of frames, not {text!r}") from None
+    if window < 0:
+        raise ValueError(f"{WINDOW_ENV} must be 0 (no bound) or a number of frames, not {window}")
+    return window
+
+
+@dataclass(frozen=True)
+class Taken:
+    """The image's count of lines taken from the line since it started (``K`` line), modulo 0x10000."""
+
+    lines: int
+
+
+def parse_line(line: bytes) -> can.Message | list[int] | Taken | None:
+    """A frame (``t`` line), an acceptance filter (``A`` line, its COB-IDs), the lines taken (``K`` line),
+    or None for a command reply."""
     if line[:1] == b"t" and len(line) >= 5:
         text = line.decode("ascii")
         length = int(text[4], 16)
@@ -48,6 +88,11 @@ def parse_line(line: bytes) -> can.Message | list[int] | None:
         if len(text) % 3:
             raise ValueError(f"malformed acceptance filter from the emulator: {line!r}")
         return [int(text[i:i + 3], 16) for i in range(0, len(text), 3)]
+    if line[:1] == b"K":
+        text = line[1:].decode("ascii")
+        if len(text) != 4:
+            raise ValueError(f"malformed line count from the emulator: {line!r}")
+        return Taken(int(text, 16))
     return None
 
 
@@ -75,14 +120,17 @@ class BridgeCounts:
     to_bus: int = 0
     to_emulator: int = 0
     rejected: int = 0  # BEL replies: a line the image could not take
+    dropped: int = 0  # frames not sent to the image: WINDOW frames were in flight
+    taken: int = 0  # the image's last count of lines taken (modulo 0x10000)
     filters: list[int] = field(default_factory=list)
 
 
 class SlcanBridge:
     """Bridge ``sock`` (connected to QEMU's serial port) and ``bus`` (SocketCAN) until ``stop``."""
 
-    def __init__(self, sock: socket.socket, bus: can.BusABC, stop: threading.Event) -> None:
+    def __init__(self, sock: socket.socket, bus: can.BusABC, stop: threading.Event, window: int | None = None) -> None:
         self.sock, self.bus, self.stop = sock, bus, stop
+        self.window = window_from_env() if window is None else window
         self.failures: list[str] = []
         self.counts = BridgeCounts()
         grow_receive_buffer(bus)
@@ -100,6 +148,9 @@ class SlcanBridge:
     def join(self, timeout: float) -> None:
         for t in self.threads:
             t.join(timeout)
+        if self.counts.dropped:
+            print(f"orac node: {self.counts.dropped} of {self.counts.dropped + self.counts.to_emulator} frames for "
+                  "the emulated node dropped (its line was full)", file=sys.stderr)
 
     def _guard(self, body: object, name: str) -> None:
         try:
@@ -132,6 +183,8 @@ class SlcanBridge:
                 if isinstance(item, can.Message):
                     self.bus.send(item)
                     self.counts.to_bus += 1
+                elif isinstance(item, Taken):
+                    self.counts.taken = item.lines
                 elif isinstance(item, list):
                     self.counts.filters = item
                     self.bus.set_filters([{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in item])
@@ -141,5 +194,15 @@ class SlcanBridge:
             msg = self.bus.recv(0.1)
             if msg is None or msg.is_error_frame or msg.is_remote_frame or msg.is_extended_id or msg.is_fd:
                 continue
+            if self.window and self.in_flight() >= self.window:
+                if self.counts.dropped == 0:
+                    print(f"orac node: the emulated node's line is full ({self.window} frames in flight): frames are "
+                          "dropped and counted, as a CAN controller's receive FIFO overruns", file=sys.stderr)
+                self.counts.dropped += 1
+                continue
             self.sock.sendall(format_frame(msg))
             self.counts.to_emulator += 1
+
+    def in_flight(self) -> int:
+        """Frames sent to the image that it has not reported taken (the bridge sends only frame lines)."""
+        return (self.counts.to_emulator - self.counts.taken) % COUNT_MODULO

@@ -6,18 +6,18 @@ import struct
 import time
 
 from protocol import model
-from tests.conformance.conftest import NODE_ID, Node
+from tests.conformance.conftest import KIND, NODE_ID, Node, seat_only
 
 SAVE = b"save"
 LOAD = b"load"
 
 
 def test_identity_and_device_name(node: Node) -> None:
-    seat = next(n for n in model.load_all() if n.name == "seat")
+    kind = next(n for n in model.load_all() if n.name == KIND)
     assert node.u(0x1018, 1) == model.VENDOR_ID
-    assert node.u(0x1018, 2) == seat.product_code
-    assert node.u(0x1018, 3) == seat.revision
-    assert node.upload(0x1008).decode() == seat.device_name
+    assert node.u(0x1018, 2) == kind.product_code
+    assert node.u(0x1018, 3) == kind.revision
+    assert node.upload(0x1008).decode() == kind.device_name
     assert node.u(0x1200, 1) == 0x600 + NODE_ID and node.u(0x1200, 2) == 0x580 + NODE_ID
 
 
@@ -39,6 +39,7 @@ def test_calibration_survives_a_power_cycle(node: Node) -> None:
     assert node.u(0x1017) == 500
 
 
+@seat_only
 def test_save_application_only(node: Node) -> None:
     node.download(0x2100, 2, struct.pack("<f", 3.0))
     node.put(0x1017, 0, 500, 2)

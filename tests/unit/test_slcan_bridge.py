@@ -5,7 +5,7 @@ from __future__ import annotations
 import can
 import pytest
 
-from orac.slcan_bridge import format_frame, parse_line
+from orac.slcan_bridge import Taken, format_frame, parse_line, window_from_env
 
 
 def test_frames_round_trip() -> None:
@@ -33,3 +33,21 @@ def test_command_replies_are_not_frames() -> None:
 def test_malformed_lines_are_errors(line: bytes) -> None:
     with pytest.raises(ValueError):
         parse_line(line)
+
+
+def test_lines_taken_line() -> None:
+    assert parse_line(b"K0000") == Taken(0)
+    assert parse_line(b"KFFFF") == Taken(0xFFFF)
+    with pytest.raises(ValueError):
+        parse_line(b"K12")
+
+
+def test_window_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("ORAC_SLCAN_WINDOW", raising=False)
+    assert window_from_env() == 0  # no bound: the line lags, nothing is dropped
+    monkeypatch.setenv("ORAC_SLCAN_WINDOW", "32")
+    assert window_from_env() == 32
+    for bad in ("-1", "lots"):
+        monkeypatch.setenv("ORAC_SLCAN_WINDOW", bad)
+        with pytest.raises(ValueError):
+            window_from_env()
