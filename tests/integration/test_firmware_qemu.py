@@ -125,9 +125,10 @@ def test_emulated_tpdos_equal_the_host_build(comparison: dict[str, dict[str, Any
         assert t["differ"] == 0, (name, t)
 
 
-# what depends on the run rather than on the data: the machine's pace, the paths, the target itself
-RUN_DEPENDENT = {"gateway_lag_max_s", "session_wall_s", "time_scale", "recording", "shore", "target", "emulated",
-                 "shore_history_queries", "shore_fetched_from_history"}
+# what depends on the run rather than on the data: the machine's pace, the paths, the target itself (per-bus frames
+# and frames/s count heartbeats, which follow the wall clock, and the time scale differs by target)
+RUN_DEPENDENT = {"gateway_lag_max_s", "buses", "session_wall_s", "time_scale", "recording", "shore", "target",
+                 "emulated", "shore_history_queries", "shore_fetched_from_history"}
 DEMO_ARGS = ["--seconds", "8", "--json", "--field", "ideal"]
 
 
