@@ -43,32 +43,18 @@ target_include_directories(orac-bench-frames PRIVATE ${PROJECT_SOURCE_DIR}/core 
 target_compile_options(orac-bench-frames PRIVATE -O2)
 orac_test(test_oarangle orac_oarangle_app_test m)
 
-# The bxCAN driver of the STM32F405 board against a register-level model of the peripheral.
-add_executable(test_bxcan test_bxcan.c bxcan_model.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/bxcan.c)
-target_compile_definitions(test_bxcan PRIVATE REG_MODEL)
-target_include_directories(test_bxcan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/ports/stm32f405
-                           ${PROJECT_SOURCE_DIR}/core)
-target_compile_options(test_bxcan PRIVATE ${ORAC_SANITIZE_TEST})
-target_link_options(test_bxcan PRIVATE ${ORAC_SANITIZE_TEST})
-set_target_properties(test_bxcan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-add_test(NAME test_bxcan COMMAND test_bxcan)
+# A driver of the STM32F405 board against a register-level model of its peripheral (REG_MODEL).
+function(orac_driver_test name model driver)
+  add_executable(${name} ${name}.c ${model} ${PROJECT_SOURCE_DIR}/ports/stm32f405/${driver})
+  target_compile_definitions(${name} PRIVATE REG_MODEL)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/ports/stm32f405
+                             ${PROJECT_SOURCE_DIR}/core)
+  target_compile_options(${name} PRIVATE ${ORAC_SANITIZE_TEST})
+  target_link_options(${name} PRIVATE ${ORAC_SANITIZE_TEST})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
 
-# The pulse input-capture driver (heart-rate beats, impeller pulses) against a timer register model.
-add_executable(test_pulse_capture test_pulse_capture.c tim_model.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/pulse_capture.c)
-target_compile_definitions(test_pulse_capture PRIVATE REG_MODEL)
-target_include_directories(test_pulse_capture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/ports/stm32f405
-                           ${PROJECT_SOURCE_DIR}/core)
-target_compile_options(test_pulse_capture PRIVATE ${ORAC_SANITIZE_TEST})
-target_link_options(test_pulse_capture PRIVATE ${ORAC_SANITIZE_TEST})
-set_target_properties(test_pulse_capture PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-add_test(NAME test_pulse_capture COMMAND test_pulse_capture)
-
-# The ADS1220 bridge-ADC driver (oarlock, stretcher) against a register model of SPI1 and the converter.
-add_executable(test_ads1220 test_ads1220.c ads1220_model.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/ads1220.c)
-target_compile_definitions(test_ads1220 PRIVATE REG_MODEL)
-target_include_directories(test_ads1220 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/ports/stm32f405
-                           ${PROJECT_SOURCE_DIR}/core)
-target_compile_options(test_ads1220 PRIVATE ${ORAC_SANITIZE_TEST})
-target_link_options(test_ads1220 PRIVATE ${ORAC_SANITIZE_TEST})
-set_target_properties(test_ads1220 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-add_test(NAME test_ads1220 COMMAND test_ads1220)
+orac_driver_test(test_bxcan bxcan_model.c bxcan.c)                 # the bxCAN controller
+orac_driver_test(test_pulse_capture tim_model.c pulse_capture.c)   # heart-rate beats, impeller pulses (timer capture)
+orac_driver_test(test_ads1220 ads1220_model.c ads1220.c)           # the oarlock's and stretcher's bridge ADC on SPI1
