@@ -74,10 +74,10 @@ test-c: host
 	ctest --test-dir $(HOST_BUILD) --output-on-failure
 
 test-py: build
-	$(VENV)/bin/pytest -q -m "not integration"
+	$(VENV)/bin/pytest -q -m "not integration" --durations=15
 
 test-integration: build
-	$(VENV)/bin/pytest -q -m integration
+	$(VENV)/bin/pytest -q -m integration --durations=25
 
 test: deps check-generated lint build test-c size firmware test-py test-integration
 	@echo "make test: all passed"

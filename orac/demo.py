@@ -153,6 +153,8 @@ def _stop(proc: subprocess.Popen[bytes], name: str, timeout_s: float = 5.0) -> i
     return proc.returncode
 
 
+# Shore's Zenoh subscriber must match within this long of its start (a second or two on a quiet machine).
+SHORE_APPEAR_S = 60.0
 # After the session's end, shore fetches what it lacks from the boat's record and stops; given this long
 # it is stopped (SIGTERM: it still writes its summary) and the demo reports what it lacked.
 SHORE_FINISH_S = 60.0
@@ -255,8 +257,10 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
                         procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
             _log(f"{len(run_nodes)} nodes in {len(procs) - 1} processes ({sandbox.kind_here()}) on "
                  + ", ".join(f"{ch} ({len(config.nodes_on(ch))} nodes)" for ch in config.can_channels))
-            if not publisher.wait_for_subscribers(15.0):
-                raise GatewayError("the shore subscriber did not appear within 15 s")
+            # shore is a process of its own, started before the nodes; on a loaded machine (emulated nodes
+            # booting beside it in one UML CPU) its Zenoh subscriber has taken more than 15 s to match
+            if not publisher.wait_for_subscribers(SHORE_APPEAR_S):
+                raise GatewayError(f"the shore subscriber did not appear within {SHORE_APPEAR_S:.0f} s")
             _log("shore subscribed; starting the session")
             t0 = time.monotonic()
             summary = gateway.run(manifest.n_samples, recordings / "session-1")

@@ -16,7 +16,9 @@ range and store tests use the seat's own objects.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import struct
 import subprocess
 import time
@@ -38,6 +40,8 @@ EDS = ROOT / "protocol" / "eds" / f"{KIND}.eds"
 seat_only = pytest.mark.skipif(KIND != "seat", reason="uses the seat's application objects")
 TARGET = os.environ.get("ORAC_NODE_TARGET", "host")
 BOOT_SECONDS = 20.0 if TARGET == "qemu" else 3.0  # QEMU starts in about a second natively, slower in UML
+# orac node --target qemu ends QEMU (up to 5 s) and joins its bridge (2 s) on SIGTERM, slower in a loaded UML
+STOP_SECONDS = 20.0 if TARGET == "qemu" else 5.0
 # Whether a frame's time at vcan0 is the node's own send time: yes for the host build, which writes to the socket
 # itself; no for the emulated image, whose frames first cross its USART and the slcan bridge, a delay that varies
 # (in a loaded User-Mode Linux an EMCY once reached the bus more than 100 ms after the image sent it). Tests of the
@@ -89,15 +93,29 @@ class Node:
         # lagging without bound (a storm reached the image over 25 s): orac/slcan_bridge.py
         env = dict(os.environ, ORAC_SLCAN_WINDOW="32") if TARGET == "qemu" else None
         with open(self.stderr_path, "a") as err:
-            self.proc = subprocess.Popen(cmd, stderr=err, text=True, env=env)
+            # its own process group: stop() can end the emulator and its bridge with it (orac node --target qemu
+            # is a wrapper), so no node of a previous test is left beating on the bus
+            self.proc = subprocess.Popen(cmd, stderr=err, text=True, env=env, start_new_session=True)
         self.boot = self.wait_for(0x700 + NODE_ID, BOOT_SECONDS)
         assert self.boot is not None and bytes(self.boot.data) == b"\x00", "no boot-up frame"
 
     def stop(self) -> int:
+        """SIGTERM, then SIGKILL to the whole process group if it has not ended in STOP_SECONDS.
+
+        A wrapper that outlived the wait used to stay on the bus: every later test then took its heartbeat
+        (0x7F) for the new node's boot-up (16 errors in one loaded run of the emulated seat's suite)."""
         assert self.proc is not None
-        self.proc.terminate()
-        status = self.proc.wait(timeout=5)
-        self.proc = None
+        proc, self.proc = self.proc, None
+        proc.terminate()
+        try:
+            status = proc.wait(timeout=STOP_SECONDS)
+        except subprocess.TimeoutExpired:
+            status = None
+        with contextlib.suppress(ProcessLookupError):  # what the node left behind (the emulator) goes too
+            os.killpg(proc.pid, signal.SIGKILL)
+        if status is None:
+            proc.wait(timeout=10)
+            raise AssertionError(f"the node did not end within {STOP_SECONDS} s of SIGTERM; killed")
         return status
 
     def power_cycle(self) -> None:

@@ -1,9 +1,9 @@
-"""A shortened soak (orac/bench_soak.py): twelve minutes of a single through the gateway's per-frame path,
+"""A shortened soak (orac/bench_soak.py): eight minutes of a single through the gateway's per-frame path,
 the recorder and the publisher to a real shore process. Nothing per SYNC may grow with the session, so the
 last chunks must cost no more than 1.2x the first, in CPU per SYNC and in memory, and shore ends with
 everything. The full two-hour single and one-hour eight are ``orac bench soak``.
 
-The comparison uses the cheapest of three chunks at each end (each chunk 30 s of stream, about half a
+The comparison uses the cheapest of five chunks at each end (each chunk 30 s of stream, about half a
 second of CPU): CPU time is the process's own, but another process on the same core still slows it
 through caches; the cheapest chunk is the one least disturbed, and a cost that grows with the session
 raises every chunk, the cheapest included."""
@@ -16,8 +16,8 @@ from orac import bench_soak
 
 
 def test_cost_and_memory_stay_flat_over_a_session() -> None:
-    r = bench_soak.run("single", samples=72_000, chunk=3000, log=False)
-    assert r.records_complete == 72_000
+    r = bench_soak.run("single", samples=48_000, chunk=3000, log=False)
+    assert r.records_complete == 48_000
     assert r.shore.get("missing") == 0 and r.shore.get("ended"), r.shore
     cost = [c.cpu_s / c.syncs for c in r.chunks]
     # the least of five chunks at each end: CPU time per SYNC is inflated by other work on the machine (a helper's

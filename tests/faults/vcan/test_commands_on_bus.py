@@ -16,6 +16,7 @@ from gateway.recorder import SessionReader
 from gateway.session import TARE_OUTCOMES
 from orac import nodes
 from orac.instruments import oarlock
+from protocol.generated import BY_KIND
 from protocol.zenoh_link import peer_config
 from sim.output import read_manifest, read_setup
 from tests.faults.vcan.harness import finish, needs_vcan, simulate, start_gateway, stop, wait_for, write_boat
@@ -27,6 +28,17 @@ def _port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return int(s.getsockname()[1])
+
+
+def _await_tare_outcome(bus: can.BusABC, node_id: int, timeout_s: float) -> None:
+    tpdo2 = next(p for p in BY_KIND["oarlock"].tpdos if p.number == 2)
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        m = bus.recv(0.1)
+        if m is not None and m.arbitration_id == tpdo2.cob_id(node_id) and len(m.data) == tpdo2.length:
+            if int(tpdo2.decode(bytes(m.data))["tare_status"]) in TARE_OUTCOMES:
+                return
+    raise AssertionError(f"no tare outcome in oarlock {node_id:#x}'s TPDO2 within {timeout_s} s")
 
 
 def test_mark_tare_and_stop_from_shore(tmp_path: Path) -> None:
@@ -48,6 +60,9 @@ def test_mark_tare_and_stop_from_shore(tmp_path: Path) -> None:
             mark = send_command(z, "faults", "mark", label="start of piece 1")
             tare = send_command(z, "faults", "tare", node="oarlock1")
             wrong = send_command(z, "faults", "tare", node="seat9")
+            # the outcome is in the node's own TPDO2 (tare_status) about 0.5 s later: wait for it on the bus (a
+            # fixed 2 s was too short once under load), then give the gateway, which may lag the bus, time to read it
+            _await_tare_outcome(bus, 0x30, 30.0)
             time.sleep(2.0)
             stopped = send_command(z, "faults", "stop_session")
         summary, _ = finish(gw, timeout_s=30)
