@@ -30,7 +30,19 @@ typedef struct co_app_source {
     /* This SYNC's record into values[0..]: returns how many values it holds (the app's required
      * columns at least, optional ones all or none), or 0 when there is no sample. */
     int (*next)(void *context, int32_t values[CO_APP_VALUES_MAX]);
+    /* Optional (NULL: every column is one value per SYNC, from next). The codes of `column` converted since
+     * the previous SYNC, oldest first, into codes[0..capacity): how many (0: none, the column is absent this
+     * SYNC). Called after next in the same SYNC; next's value of that column is the newest of these. A port
+     * whose converter dropped codes (a full queue, more than capacity) counts them and raises
+     * CO_APP_CONDITION_INPUT_OVERRUN on the node itself. */
+    uint32_t (*codes)(void *context, uint8_t column, int32_t *codes, uint32_t capacity);
 } co_app_source;
+
+/* The EMCY condition a port raises (co_node_emcy_raise) for a SYNC whose input lost converter codes
+ * (info: the codes lost), and clears at the first SYNC without: the last application condition, which no
+ * app uses for its own. Code 0xFF00: device specific (CiA 301 Table 21); the apps use 0xFF01 upwards. */
+#define CO_APP_CONDITION_INPUT_OVERRUN 15u
+#define CO_APP_EMCY_CODE_INPUT_OVERRUN 0xFF00u
 
 typedef struct co_app {
     const char *kind;

@@ -45,7 +45,7 @@ orac_test(test_oarangle orac_oarangle_app_test m)
 
 # A driver of the STM32F405 board against a register-level model of its peripheral (REG_MODEL).
 function(orac_driver_test name model driver)
-  add_executable(${name} ${name}.c ${model} ${PROJECT_SOURCE_DIR}/ports/stm32f405/${driver})
+  add_executable(${name} ${name}.c ${model} ${PROJECT_SOURCE_DIR}/ports/stm32f405/${driver} ${ARGN})
   target_compile_definitions(${name} PRIVATE REG_MODEL)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/ports/stm32f405
                              ${PROJECT_SOURCE_DIR}/core)
@@ -58,3 +58,6 @@ endfunction()
 orac_driver_test(test_bxcan bxcan_model.c bxcan.c)                 # the bxCAN controller
 orac_driver_test(test_pulse_capture tim_model.c pulse_capture.c)   # heart-rate beats, impeller pulses (timer capture)
 orac_driver_test(test_ads1220 ads1220_model.c ads1220.c)           # the oarlock's and stretcher's bridge ADC on SPI1
+# the board images' bridge input path: ADS1220s -> SYNC latch -> the oarlock's and stretcher's descriptors
+orac_driver_test(test_bridge_input ads1220_model.c ads1220.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/bridge_input.c)
+target_link_libraries(test_bridge_input PRIVATE orac_oarlock_app_test orac_stretcher_app_test)

@@ -5,77 +5,88 @@
 
 #include "stm32f405_regs.h"
 
-#define CS_PIN 4u
 #define RESET_SETTLE_US 54u
 
 enum ads_phase { IDLE, WRITING, READING_REGS, READING_DATA };
 
-static struct {
-    uint32_t cr1, cr2, sr, dr_in, rcc_apb2enr;
-    bool stalled;
-    bool dr_read; /* a DR read since OVR was set: the next SR read clears OVR */
-    bool cs_low;
-    uint32_t illegal;
-    uint64_t now_us;
-    /* the converter */
-    bool present, converting, reset_seen;
+typedef struct converter {
+    bool present, converting, reset_seen, cs_low;
     uint64_t reset_at_us;
     uint8_t regs[4];
     enum ads_phase phase;
     uint32_t reg, left;
     uint32_t data; /* newest conversion, 24 bits */
     uint32_t data_byte;
-    uint32_t early, resets;
+    uint32_t early, resets, starts;
+} converter;
+
+/* chip 0: CS PA4 (the oarlock's, the stretcher's first); chip 1: CS PB0 (the stretcher's second) */
+static const uint32_t cs_gpio[ADS1220_MODEL_CHIPS] = {GPIOA_BASE, GPIOB_BASE};
+static const uint32_t cs_pin[ADS1220_MODEL_CHIPS] = {4u, 0u};
+
+static struct {
+    uint32_t cr1, cr2, sr, dr_in, rcc_apb2enr;
+    bool stalled;
+    bool dr_read; /* a DR read since OVR was set: the next SR read clears OVR */
+    uint32_t illegal;
+    uint64_t now_us;
+    converter chip[ADS1220_MODEL_CHIPS];
 } m;
 
-void ads1220_model_reset(bool present)
+void ads1220_model_reset_chips(bool present0, bool present1)
 {
     memset(&m, 0, sizeof m);
-    m.present = present;
+    m.chip[0].present = present0;
+    m.chip[1].present = present1;
 }
+void ads1220_model_reset(bool present) { ads1220_model_reset_chips(present, false); }
 
 void ads1220_model_set_time(uint64_t now_us) { m.now_us = now_us; }
 void ads1220_model_stall(bool stalled) { m.stalled = stalled; }
-const uint8_t *ads1220_model_registers(void) { return m.regs; }
-bool ads1220_model_converting(void) { return m.converting; }
+const uint8_t *ads1220_model_registers_of(unsigned chip) { return m.chip[chip].regs; }
+const uint8_t *ads1220_model_registers(void) { return m.chip[0].regs; }
+bool ads1220_model_converting(void) { return m.chip[0].converting; }
 uint32_t ads1220_model_illegal(void) { return m.illegal; }
-uint32_t ads1220_model_early_commands(void) { return m.early; }
-uint32_t ads1220_model_resets(void) { return m.resets; }
+uint32_t ads1220_model_early_commands(void) { return m.chip[0].early + m.chip[1].early; }
+uint32_t ads1220_model_resets(void) { return m.chip[0].resets; }
+uint32_t ads1220_model_starts(unsigned chip) { return m.chip[chip].starts; }
 uint32_t ads1220_model_cr1(void) { return m.cr1; }
 
-bool ads1220_model_convert(int32_t code)
+bool ads1220_model_convert_on(unsigned chip, int32_t code)
 {
-    if (!m.present || !m.converting) {
+    converter *c = &m.chip[chip];
+    if (!c->present || !c->converting) {
         return false;
     }
-    m.data = (uint32_t)code & 0xFFFFFFu;
+    c->data = (uint32_t)code & 0xFFFFFFu;
     return true;
 }
+bool ads1220_model_convert(int32_t code) { return ads1220_model_convert_on(0u, code); }
 
 /* One byte into the converter (DIN); the byte it shifts out (DOUT). */
-static uint8_t ads_byte(uint8_t in)
+static uint8_t ads_byte(converter *c, uint8_t in)
 {
-    if (!m.present) {
+    if (!c->present) {
         return 0xFFu;
     }
-    switch (m.phase) {
+    switch (c->phase) {
     case WRITING:
-        m.regs[m.reg++ & 3u] = in;
-        if (--m.left == 0u) {
-            m.phase = IDLE;
+        c->regs[c->reg++ & 3u] = in;
+        if (--c->left == 0u) {
+            c->phase = IDLE;
         }
         return 0xFFu;
     case READING_REGS: {
-        uint8_t out = m.regs[m.reg++ & 3u];
-        if (--m.left == 0u) {
-            m.phase = IDLE;
+        uint8_t out = c->regs[c->reg++ & 3u];
+        if (--c->left == 0u) {
+            c->phase = IDLE;
         }
         return out;
     }
     case READING_DATA: {
-        uint8_t out = (uint8_t)(m.data >> (8u * (2u - m.data_byte)));
-        if (++m.data_byte == 3u) {
-            m.phase = IDLE;
+        uint8_t out = (uint8_t)(c->data >> (8u * (2u - c->data_byte)));
+        if (++c->data_byte == 3u) {
+            c->phase = IDLE;
         }
         return out;
     }
@@ -83,30 +94,31 @@ static uint8_t ads_byte(uint8_t in)
     default:
         break;
     }
-    if (m.reset_seen && ((m.now_us - m.reset_at_us) < RESET_SETTLE_US)) {
-        m.early++;
+    if (c->reset_seen && ((m.now_us - c->reset_at_us) < RESET_SETTLE_US)) {
+        c->early++;
     }
     if (in == 0x06u) { /* RESET */
-        memset(m.regs, 0, sizeof m.regs);
-        m.converting = false;
-        m.reset_seen = true;
-        m.reset_at_us = m.now_us;
-        m.resets++;
+        memset(c->regs, 0, sizeof c->regs);
+        c->converting = false;
+        c->reset_seen = true;
+        c->reset_at_us = m.now_us;
+        c->resets++;
     } else if (in == 0x08u) { /* START/SYNC */
-        m.converting = true;
+        c->converting = true;
+        c->starts++;
     } else if (in == 0x02u) { /* POWERDOWN */
-        m.converting = false;
+        c->converting = false;
     } else if ((in & 0xFEu) == 0x10u) { /* RDATA */
-        m.phase = READING_DATA;
-        m.data_byte = 0;
+        c->phase = READING_DATA;
+        c->data_byte = 0;
     } else if ((in & 0xF0u) == 0x20u) { /* RREG */
-        m.phase = READING_REGS;
-        m.reg = (in >> 2) & 3u;
-        m.left = (in & 3u) + 1u;
+        c->phase = READING_REGS;
+        c->reg = (in >> 2) & 3u;
+        c->left = (in & 3u) + 1u;
     } else if ((in & 0xF0u) == 0x40u) { /* WREG */
-        m.phase = WRITING;
-        m.reg = (in >> 2) & 3u;
-        m.left = (in & 3u) + 1u;
+        c->phase = WRITING;
+        c->reg = (in >> 2) & 3u;
+        c->left = (in & 3u) + 1u;
     }
     return 0xFFu;
 }
@@ -167,15 +179,38 @@ void reg_model_write(uint32_t address, uint32_t value)
         }
         bool mode1 = (m.cr1 & (SPI_CR1_CPOL | SPI_CR1_CPHA | SPI_CR1_MSTR | SPI_CR1_LSBFIRST | SPI_CR1_DFF)) ==
                      (SPI_CR1_CPHA | SPI_CR1_MSTR);
-        m.dr_in = (m.cs_low && mode1) ? ads_byte((uint8_t)value) : 0xFFu;
-        m.sr |= SPI_SR_RXNE;
-    } else if (address == GPIO_BSRR(GPIOA_BASE)) {
-        if ((value & BIT(16u + CS_PIN)) != 0u) {
-            m.cs_low = true;
+        unsigned selected = 0;
+        converter *target = NULL;
+        for (unsigned i = 0; i < ADS1220_MODEL_CHIPS; i++) {
+            if (m.chip[i].cs_low) {
+                selected++;
+                target = &m.chip[i];
+            }
         }
-        if ((value & BIT(CS_PIN)) != 0u) { /* set wins over reset (RM0090 8.4.7) */
-            m.cs_low = false;
-            m.phase = IDLE; /* a command ends with the chip select */
+        if (selected > 1u) {
+            m.illegal++; /* two converters driving MISO */
+        }
+        m.dr_in = ((selected == 1u) && mode1) ? ads_byte(target, (uint8_t)value) : 0xFFu;
+        m.sr |= SPI_SR_RXNE;
+    } else if ((address == GPIO_BSRR(GPIOA_BASE)) || (address == GPIO_BSRR(GPIOB_BASE))) {
+        bool known = false;
+        for (unsigned i = 0; i < ADS1220_MODEL_CHIPS; i++) {
+            if (address != GPIO_BSRR(cs_gpio[i])) {
+                continue;
+            }
+            converter *c = &m.chip[i];
+            if ((value & BIT(16u + cs_pin[i])) != 0u) {
+                c->cs_low = true;
+                known = true;
+            }
+            if ((value & BIT(cs_pin[i])) != 0u) { /* set wins over reset (RM0090 8.4.7) */
+                c->cs_low = false;
+                c->phase = IDLE; /* a command ends with the chip select */
+                known = true;
+            }
+        }
+        if (!known) {
+            m.illegal++;
         }
     } else {
         m.illegal++;

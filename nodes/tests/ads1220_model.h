@@ -9,8 +9,10 @@
  * takes bytes only in SPI mode 1 from an enabled master; it decodes RESET
  * (registers to 0, conversions stopped; a command within 54 us of it is
  * counted early), WREG, RREG, START and RDATA (the newest conversion, MSB
- * first); an absent converter leaves MISO high (0xFF). The RCC registers
- * read back what was written.
+ * first); an absent converter leaves MISO high (0xFF). Two converters:
+ * chip 0 selected by PA4, chip 1 by PB0 (the stretcher's second); both
+ * selected during a transfer is counted illegal. The RCC registers read
+ * back what was written.
  */
 #ifndef ORAC_ADS1220_MODEL_H
 #define ORAC_ADS1220_MODEL_H
@@ -18,11 +20,17 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-void ads1220_model_reset(bool present);
+#define ADS1220_MODEL_CHIPS 2u
+
+void ads1220_model_reset(bool present); /* chip 0 present or not, chip 1 absent */
+void ads1220_model_reset_chips(bool present0, bool present1);
 /* The model's clock in microseconds (the test's now_us advances it). */
 void ads1220_model_set_time(uint64_t now_us);
 /* A conversion completes with this 24-bit code: DRDY falls (true returned when converting). */
 bool ads1220_model_convert(int32_t code);
+bool ads1220_model_convert_on(unsigned chip, int32_t code);
+const uint8_t *ads1220_model_registers_of(unsigned chip);
+uint32_t ads1220_model_starts(unsigned chip); /* START commands taken */
 /* Make SPI1 stop completing bytes (TXE never set): a dead peripheral. */
 void ads1220_model_stall(bool stalled);
 const uint8_t *ads1220_model_registers(void);

@@ -1,4 +1,5 @@
-/* The oarlock app for the emulator and board mains (core/co_app.h): bridge code, optional sweep code. */
+/* The oarlock app for the emulator and board mains (core/co_app.h): bridge code, optional sweep code; with a
+ * source that has `codes`, every bridge code converted since the previous SYNC. */
 #include "co_app.h"
 #include "oarlock_app.h"
 
@@ -18,6 +19,10 @@ static int read_bridge(void *context, int32_t *codes, uint32_t capacity, uint32_
     if (self->record_count < 1) {
         self->record_count = 0;
         return OARLOCK_INPUT_ABSENT;
+    }
+    if (self->source.codes != NULL) { /* every code since the previous SYNC (a board's converter queue) */
+        *count = self->source.codes(self->source.context, 0u, codes, capacity);
+        return (*count > 0u) ? OARLOCK_INPUT_OK : OARLOCK_INPUT_ABSENT;
     }
     codes[0] = self->record[0];
     *count = 1;

@@ -86,11 +86,16 @@ int ads1220_init(ads1220 *adc, uint32_t spi_base, uint32_t pclk_hz, uint32_t cs_
         REG_SET(RCC_APB2ENR, RCC_APB2ENR_SPI1EN);
     }
     select_chip(adc, false);
-    REG_WR(SPI_CR1(spi_base), 0u); /* BR, CPOL and CPHA may change only while SPE = 0 */
-    REG_WR(SPI_CR2(spi_base), 0u);
     uint32_t cr1 = SPI_CR1_MSTR | SPI_CR1_CPHA | (br << SPI_CR1_BR_SHIFT) | SPI_CR1_SSM | SPI_CR1_SSI;
-    REG_WR(SPI_CR1(spi_base), cr1); /* mode 1, MSB first, 8 bits, NSS by software held high */
-    REG_WR(SPI_CR1(spi_base), cr1 | SPI_CR1_SPE);
+    uint32_t current = REG_RD(SPI_CR1(spi_base));
+    if (current != (cr1 | SPI_CR1_SPE)) { /* a second converter on the same SPI finds it set up */
+        if ((current & SPI_CR1_SPE) != 0u) {
+            REG_WR(SPI_CR1(spi_base), current & ~SPI_CR1_SPE); /* BR, CPOL, CPHA may change only while SPE = 0 */
+        }
+        REG_WR(SPI_CR2(spi_base), 0u);
+        REG_WR(SPI_CR1(spi_base), cr1); /* mode 1, MSB first, 8 bits, NSS by software held high */
+        REG_WR(SPI_CR1(spi_base), cr1 | SPI_CR1_SPE);
+    }
 
     const uint8_t reset[1] = {ADS1220_CMD_RESET};
     const uint8_t write[5] = {(uint8_t)ADS1220_CMD_WREG(0, 4), config[0], config[1], config[2], config[3]};
@@ -113,11 +118,33 @@ int ads1220_init(ads1220 *adc, uint32_t spi_base, uint32_t pclk_hz, uint32_t cs_
     return exchange(adc, start, NULL, 1u) ? 0 : -1;
 }
 
+int ads1220_sequence(ads1220 *adc, const uint8_t *reg0, uint8_t count)
+{
+    if ((adc == NULL) || (reg0 == NULL) || (count < 2u) || (count > ADS1220_SEQUENCE_MAX)) {
+        return -1;
+    }
+    memcpy(adc->sequence, reg0, count);
+    adc->sequence_length = count;
+    adc->position = 0;
+    adc->config[0] = reg0[0];
+    const uint8_t write[2] = {(uint8_t)ADS1220_CMD_WREG(0, 1), reg0[0]};
+    const uint8_t start[1] = {ADS1220_CMD_START};
+    return (exchange(adc, write, NULL, 2u) && exchange(adc, start, NULL, 1u)) ? 0 : -1;
+}
+
 void ads1220_drdy_isr(ads1220 *adc)
 {
     const uint8_t rdata[4] = {ADS1220_CMD_RDATA, 0, 0, 0};
     uint8_t in[4] = {0};
-    if (!exchange(adc, rdata, in, 4u)) {
+    uint8_t input = adc->position;
+    bool read = exchange(adc, rdata, in, 4u);
+    if (adc->sequence_length > 1u) { /* the next input; a write restarts the conversion, START makes sure */
+        adc->position = (uint8_t)((input + 1u) % adc->sequence_length);
+        const uint8_t write[2] = {(uint8_t)ADS1220_CMD_WREG(0, 1), adc->sequence[adc->position]};
+        const uint8_t start[1] = {ADS1220_CMD_START};
+        (void)(exchange(adc, write, NULL, 2u) && exchange(adc, start, NULL, 1u));
+    }
+    if (!read) {
         return;
     }
     uint32_t raw = ((uint32_t)in[1] << 16) | ((uint32_t)in[2] << 8) | in[3];
@@ -128,10 +155,11 @@ void ads1220_drdy_isr(ads1220 *adc)
         return;
     }
     adc->queue[adc->head & (ADS1220_QUEUE - 1u)] = code;
+    adc->queue_input[adc->head & (ADS1220_QUEUE - 1u)] = input;
     adc->head = adc->head + 1u;
 }
 
-uint32_t ads1220_take(ads1220 *adc, int32_t *codes, uint32_t capacity)
+uint32_t ads1220_take_tagged(ads1220 *adc, int32_t *codes, uint8_t *inputs, uint32_t capacity)
 {
     REG_CRITICAL_ENTER();
     uint32_t waiting = adc->head - adc->tail;
@@ -141,9 +169,18 @@ uint32_t ads1220_take(ads1220 *adc, int32_t *codes, uint32_t capacity)
         waiting = capacity;
     }
     for (uint32_t i = 0; i < waiting; i++) {
-        codes[i] = adc->queue[(adc->tail + i) & (ADS1220_QUEUE - 1u)];
+        uint32_t slot = (adc->tail + i) & (ADS1220_QUEUE - 1u);
+        codes[i] = adc->queue[slot];
+        if (inputs != NULL) {
+            inputs[i] = adc->queue_input[slot];
+        }
     }
     adc->tail = adc->tail + waiting;
     REG_CRITICAL_EXIT();
     return waiting;
+}
+
+uint32_t ads1220_take(ads1220 *adc, int32_t *codes, uint32_t capacity)
+{
+    return ads1220_take_tagged(adc, codes, NULL, capacity);
 }

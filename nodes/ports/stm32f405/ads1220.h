@@ -28,6 +28,7 @@
 #include "co_types.h"
 
 #define ADS1220_QUEUE 64u /* power of two; 64 ms at 1000 samples/s */
+#define ADS1220_SEQUENCE_MAX 4u
 
 #define ADS1220_CMD_RESET 0x06u
 #define ADS1220_CMD_START 0x08u
@@ -40,6 +41,9 @@
  * 2: VREF[7:6] 50/60[5:4] PSW[3] IDAC[2:0]; 3: I1MUX[7:5] I2MUX[4:2] DRDYM[1]. */
 #define ADS1220_MUX_AIN0_AIN1 (0x0u << 4)
 #define ADS1220_MUX_AIN2_AVSS (0xAu << 4)
+#define ADS1220_MUX_AIN0_AIN3 (0x2u << 4) /* the three half-bridges of a stretcher ADC against the */
+#define ADS1220_MUX_AIN1_AIN3 (0x4u << 4) /* completion half-bridge on AIN3 */
+#define ADS1220_MUX_AIN2_AIN3 (0x5u << 4)
 #define ADS1220_GAIN_128 (0x7u << 1)
 #define ADS1220_DR_1000 (0x6u << 5) /* normal mode: 1000 samples/s */
 #define ADS1220_CM_CONTINUOUS (1u << 2)
@@ -51,7 +55,11 @@ typedef struct ads1220 {
     uint32_t cs_gpio; /* chip select: GPIO port base and pin */
     uint8_t cs_pin;
     uint8_t config[4];
+    uint8_t sequence[ADS1220_SEQUENCE_MAX]; /* register 0 values cycled (ads1220_sequence) */
+    uint8_t sequence_length;                /* 0 or 1: one input, register 0 from config */
+    volatile uint8_t position;              /* the input converting now */
     int32_t queue[ADS1220_QUEUE];
+    uint8_t queue_input[ADS1220_QUEUE];     /* each code's index in sequence (0 without one) */
     volatile uint32_t head, tail;
     volatile uint32_t conversions; /* codes read */
     volatile uint32_t overruns;    /* codes dropped: the queue was full, or more waited than were taken */
@@ -63,10 +71,19 @@ typedef struct ads1220 {
  * -2 when the read-back configuration differs (no ADC answering). */
 int ads1220_init(ads1220 *adc, uint32_t spi_base, uint32_t pclk_hz, uint32_t cs_gpio, uint8_t cs_pin,
                  const uint8_t config[4], co_time_us (*now_us)(void));
-/* The DRDY (falling edge) interrupt's body: read the conversion into the queue. */
+/* Cycle the input multiplexer over `count` (2..ADS1220_SEQUENCE_MAX) register-0 values (MUX | GAIN |
+ * PGA_BYPASS), before the DRDY interrupt is enabled: the first is written and conversion restarted (START);
+ * after each conversion the interrupt writes the next and restarts, so every code is a whole conversion of
+ * one input (the ADS1220's digital filter settles in a single cycle after a restart, SBAS501) and is tagged with
+ * its index. Returns 0; -1 for a bad argument or an SPI fault. */
+int ads1220_sequence(ads1220 *adc, const uint8_t *reg0, uint8_t count);
+/* The DRDY (falling edge) interrupt's body: read the conversion into the queue (and move the multiplexer
+ * on when a sequence is set). */
 void ads1220_drdy_isr(ads1220 *adc);
 /* Move the codes read since the previous take (oldest first, at most `capacity`, the newest ones) into
  * codes; returns how many. */
 uint32_t ads1220_take(ads1220 *adc, int32_t *codes, uint32_t capacity);
+/* The same with each code's input index into inputs[] (NULL: not wanted). */
+uint32_t ads1220_take_tagged(ads1220 *adc, int32_t *codes, uint8_t *inputs, uint32_t capacity);
 
 #endif /* ORAC_ADS1220_H */

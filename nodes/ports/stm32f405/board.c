@@ -119,6 +119,60 @@ void board_pulse_pins_init(void)
     gpio_af(GPIOA_BASE, 1u, GPIO_AF2_TIM5); /* TIM5_CH2: a second pulse input */
 }
 
+void board_bridge_pins_init(bool second)
+{
+    REG_SET(RCC_AHB1ENR, RCC_AHB1ENR_GPIOAEN | RCC_AHB1ENR_GPIOBEN | RCC_AHB1ENR_GPIOCEN);
+    REG_SET(RCC_APB2ENR, RCC_APB2ENR_SYSCFGEN);
+    REG_WR(GPIO_BSRR(GPIOA_BASE), BIT(4u)); /* chip select high before it is an output */
+    gpio_mode(GPIOA_BASE, 4u, GPIO_MODE_OUTPUT);
+    gpio_af(GPIOA_BASE, 5u, GPIO_AF5_SPI1); /* SCK */
+    gpio_af(GPIOB_BASE, 4u, GPIO_AF5_SPI1); /* MISO (NJTRST after reset) */
+    gpio_af(GPIOB_BASE, 5u, GPIO_AF5_SPI1); /* MOSI */
+    REG_SET(GPIO_OSPEEDR(GPIOA_BASE), 0x3u << (2u * 5u));
+    REG_SET(GPIO_OSPEEDR(GPIOB_BASE), (0x3u << (2u * 4u)) | (0x3u << (2u * 5u)));
+    REG_SET(GPIO_PUPDR(GPIOC_BASE), GPIO_PUPD_UP << (2u * 4u)); /* DRDY: input, pulled up */
+    uint32_t exticr = REG_RD(SYSCFG_EXTICR(1u)) & ~0xFu;
+    exticr |= SYSCFG_EXTI_PORT_C; /* EXTI4 from PC4 */
+    if (second) {
+        REG_WR(GPIO_BSRR(GPIOB_BASE), BIT(0u));
+        gpio_mode(GPIOB_BASE, 0u, GPIO_MODE_OUTPUT);
+        REG_SET(GPIO_PUPDR(GPIOC_BASE), GPIO_PUPD_UP << (2u * 5u));
+        exticr = (exticr & ~0xF0u) | (SYSCFG_EXTI_PORT_C << 4u); /* EXTI5 from PC5 */
+    }
+    REG_WR(SYSCFG_EXTICR(1u), exticr);
+    uint32_t lines = BIT(4u) | (second ? BIT(5u) : 0u);
+    REG_SET(EXTI_FTSR, lines); /* DRDY falls when a conversion is ready */
+    REG_CLEAR(EXTI_RTSR, lines);
+}
+
+void board_bridge_irq_enable(bool second)
+{
+    uint32_t lines = BIT(4u) | (second ? BIT(5u) : 0u);
+    REG_WR(EXTI_PR, lines); /* edges from the set-up */
+    REG_SET(EXTI_IMR, lines);
+    REG_WR(NVIC_ISER(IRQ_EXTI4 / 32u), BIT(IRQ_EXTI4 % 32u));
+    if (second) {
+        REG_WR(NVIC_ISER(IRQ_EXTI9_5 / 32u), BIT(IRQ_EXTI9_5 % 32u));
+    }
+}
+
+void board_i2c_pins_init(bool second)
+{
+    REG_SET(RCC_AHB1ENR, RCC_AHB1ENR_GPIOAEN | RCC_AHB1ENR_GPIOBEN | RCC_AHB1ENR_GPIOCEN);
+    REG_SET(GPIO_OTYPER(GPIOB_BASE), BIT(6u) | BIT(7u));
+    REG_SET(GPIO_PUPDR(GPIOB_BASE), (GPIO_PUPD_UP << (2u * 6u)) | (GPIO_PUPD_UP << (2u * 7u)));
+    gpio_af(GPIOB_BASE, 6u, GPIO_AF4_I2C); /* I2C1 SCL */
+    gpio_af(GPIOB_BASE, 7u, GPIO_AF4_I2C); /* I2C1 SDA */
+    if (second) {
+        REG_SET(GPIO_OTYPER(GPIOA_BASE), BIT(8u));
+        REG_SET(GPIO_OTYPER(GPIOC_BASE), BIT(9u));
+        REG_SET(GPIO_PUPDR(GPIOA_BASE), GPIO_PUPD_UP << (2u * 8u));
+        REG_SET(GPIO_PUPDR(GPIOC_BASE), GPIO_PUPD_UP << (2u * 9u));
+        gpio_af(GPIOA_BASE, 8u, GPIO_AF4_I2C); /* I2C3 SCL */
+        gpio_af(GPIOC_BASE, 9u, GPIO_AF4_I2C); /* I2C3 SDA */
+    }
+}
+
 static uint16_t encoder_last;
 static int32_t encoder_count;
 

@@ -20,6 +20,7 @@
 #define BOARD_SYSCLK_HZ 168000000u
 #define BOARD_APB1_HZ 42000000u
 #define BOARD_APB1_TIMER_HZ 84000000u /* APB1 prescaler != 1: timers run at twice PCLK1 */
+#define BOARD_APB2_HZ 84000000u
 
 /* Clock tree as above. Returns false when it ran from HSI (no crystal), true from HSE. */
 bool board_clock_init(void);
@@ -47,6 +48,16 @@ void board_encoder_init(void);
 /* PA0/PA1 to TIM5 CH1/CH2 (pulse_capture.h: heart-rate beats or impeller pulses on CH1). */
 void board_pulse_pins_init(void);
 int32_t board_encoder_read(void);
+
+/* The bridge ADCs (oarlock, stretcher): SPI1 SCK PA5, MISO PB4, MOSI PB5 (AF5, very high speed), chip
+ * selects PA4 and, with `second`, PB0 (outputs, high: deselected); DRDY PC4 (EXTI4) and, with `second`,
+ * PC5 (EXTI9_5) on falling edges with pull-ups. The EXTI lines are unmasked and their NVIC lines enabled
+ * by board_bridge_irq_enable, after the converters are set up. */
+void board_bridge_pins_init(bool second);
+void board_bridge_irq_enable(bool second);
+/* The attitude sensors' I2C pins, open drain with pull-ups, AF4: I2C1 SCL PB6, SDA PB7 (the board's
+ * cluster) and, with `second`, I2C3 SCL PA8, SDA PC9 (the cabled cluster). */
+void board_i2c_pins_init(bool second);
 
 /* CAN1 pins (PB8/PB9 AF9), clock enable and the NVIC lines of CAN1 TX, RX0 and SCE. */
 void board_can_pins_init(void);

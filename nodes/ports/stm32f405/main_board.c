@@ -1,9 +1,11 @@
 /*
  * Board main for every node kind (ORAC_APP names the descriptor, e.g.
  * co_app_seat): the reference board's drivers under the app, bxCAN as the
- * bus. The node's inputs are latched in the CAN receive interrupt at SYNC
- * (the seat's encoder count); kinds whose front-end drivers are not written
- * yet report no sample (sensor_absent), as a node with an unplugged sensor.
+ * bus. The node's inputs are latched in the CAN receive interrupt at SYNC:
+ * the seat's encoder count, the heart rate's beats, the oarlock's and
+ * stretcher's bridge codes queued since the previous SYNC (bridge_input.h).
+ * Kinds whose front-end drivers are not written yet report no sample
+ * (sensor_absent), as a node with an unplugged sensor.
  */
 #include "board.h"
 #include "bxcan.h"
@@ -15,6 +17,11 @@
 #endif
 #include "reg_access.h"
 #include "stm32f405_regs.h"
+#if defined(ORAC_KIND_OARLOCK) || defined(ORAC_KIND_STRETCHER)
+#define ORAC_BRIDGE_INPUT 1
+#include "ads1220.h"
+#include "bridge_input.h"
+#endif
 
 #ifndef ORAC_APP
 #error "ORAC_APP must name the app descriptor (co_app_<kind>)"
@@ -38,6 +45,59 @@ void TIM5_IRQHandler(void);
 void TIM5_IRQHandler(void) { pulse_capture_isr(&beats); }
 #endif
 
+#ifdef ORAC_BRIDGE_INPUT
+/* The bridge ADCs on SPI1 (hardware/README.md): the oarlock's one on CS PA4 / DRDY PC4, reading its bridge
+ * (AIN0-AIN1) at 1000 samples/s; the stretcher's two on CS PA4 / DRDY PC4 and CS PB0 / DRDY PC5, each
+ * cycling its three half-bridges against the completion half-bridge on AIN3. */
+#ifdef ORAC_KIND_STRETCHER
+#define BRIDGE_ADCS 2u
+#define BRIDGE_INPUTS 3u
+#else
+#define BRIDGE_ADCS 1u
+#define BRIDGE_INPUTS 1u
+#endif
+static ads1220 adcs[BRIDGE_ADCS];
+static bridge_input bridges;
+void EXTI4_IRQHandler(void);
+void EXTI4_IRQHandler(void)
+{
+    REG_WR(EXTI_PR, BIT(4u)); /* cleared first: a conversion completing during the read is not missed */
+    ads1220_drdy_isr(&adcs[0]);
+}
+#if BRIDGE_ADCS > 1
+void EXTI9_5_IRQHandler(void);
+void EXTI9_5_IRQHandler(void)
+{
+    REG_WR(EXTI_PR, BIT(5u));
+    ads1220_drdy_isr(&adcs[1]);
+}
+#endif
+
+static void bridge_init(void)
+{
+    static const uint8_t config[4] = {ADS1220_MUX_AIN0_AIN1 | ADS1220_GAIN_128,
+                                      ADS1220_DR_1000 | ADS1220_CM_CONTINUOUS, ADS1220_VREF_REFP0, 0x00u};
+    static const uint32_t cs_gpio[2] = {GPIOA_BASE, GPIOB_BASE};
+    static const uint8_t cs_pin[2] = {4u, 0u};
+    bool second = BRIDGE_ADCS > 1u;
+    board_bridge_pins_init(second);
+    ads1220 *chips[BRIDGE_ADCS];
+    bool present[BRIDGE_ADCS];
+    for (unsigned k = 0; k < BRIDGE_ADCS; k++) {
+        chips[k] = &adcs[k];
+        present[k] = ads1220_init(&adcs[k], SPI1_BASE, BOARD_APB2_HZ, cs_gpio[k], cs_pin[k], config, board_now_us) == 0;
+#if BRIDGE_INPUTS > 1
+        static const uint8_t sequence[BRIDGE_INPUTS] = {ADS1220_MUX_AIN0_AIN3 | ADS1220_GAIN_128,
+                                                        ADS1220_MUX_AIN1_AIN3 | ADS1220_GAIN_128,
+                                                        ADS1220_MUX_AIN2_AIN3 | ADS1220_GAIN_128};
+        present[k] = present[k] && (ads1220_sequence(&adcs[k], sequence, BRIDGE_INPUTS) == 0);
+#endif
+    }
+    (void)bridge_input_init(&bridges, chips, present, BRIDGE_ADCS, BRIDGE_INPUTS);
+    board_bridge_irq_enable(second); /* an absent converter's DRDY stays high (pulled up): no interrupt */
+}
+#endif
+
 void CAN1_RX0_IRQHandler(void);
 void CAN1_TX_IRQHandler(void);
 void CAN1_SCE_IRQHandler(void);
@@ -55,6 +115,8 @@ void CAN1_RX0_IRQHandler(void)
             pulse_capture_read(&beats, 0, &edges, &age);
             latched_counts = (int32_t)edges;
             latched_age_us = age;
+#elif defined(ORAC_BRIDGE_INPUT)
+            bridge_input_latch(&bridges); /* the codes converted since the previous SYNC */
 #else
             latched_counts = board_encoder_read(); /* the sample belongs to this SYNC */
 #endif
@@ -67,6 +129,7 @@ void CAN1_TX_IRQHandler(void) { bxcan_tx_isr(&can); }
 void CAN1_SCE_IRQHandler(void) { bxcan_sce_isr(&can); }
 void SysTick_Handler(void) {} /* wakes the main loop every millisecond */
 
+#ifndef ORAC_BRIDGE_INPUT
 /* The record of this SYNC in the app's column order; 0 = no sample. */
 static int board_sample(void *context, int32_t values[CO_APP_VALUES_MAX])
 {
@@ -83,10 +146,11 @@ static int board_sample(void *context, int32_t values[CO_APP_VALUES_MAX])
         return 2;
     }
 #else
-    (void)values; /* front-end driver not written yet (hardware/README.md) */
+    (void)values; /* front-end driver not written yet (hardware/README.md); the bridge kinds use bridge_input */
 #endif
     return 0;
 }
+#endif
 
 /* one co_port context for the CAN driver and the flash store */
 typedef struct board_port_context {
@@ -164,8 +228,15 @@ int main(void)
 
     co_port port = {.context = &board_port, .can_send = can_send, .nv_read = nv_read, .nv_write = nv_write,
                     .nv_flush = nv_flush};
+#ifdef ORAC_BRIDGE_INPUT
+    bridge_init();
+    co_app_source source = bridge_input_source(&bridges);
+    (void)ORAC_APP.init(0, &port, &source, ORAC_APP.default_node_id);
+    bridges.node = ORAC_APP.node(0); /* raises the input-overrun EMCY */
+#else
     co_app_source source = {.context = NULL, .next = board_sample};
     (void)ORAC_APP.init(0, &port, &source, ORAC_APP.default_node_id);
+#endif
     fw_transport transport = {.context = &can, .receive = can_receive, .set_filters = can_filters, .poll = can_poll};
     fw_board board = {.now_us = board_now_us, .idle = idle, .kick = board_watchdog_kick, .leds = board_leds_set};
     fw_run(ORAC_APP.node(0), &transport, &board);

@@ -137,6 +137,8 @@
 #define GPIO_MODER(base) ((base) + 0x00u)
 #define GPIO_MODE_OUTPUT 0x1u
 #define GPIO_MODE_AF 0x2u
+#define GPIO_OTYPER(base) ((base) + 0x04u) /* 1: open drain */
+#define GPIO_OSPEEDR(base) ((base) + 0x08u)
 #define GPIO_PUPDR(base) ((base) + 0x0Cu)
 #define GPIO_PUPD_UP 0x1u
 #define GPIO_BSRR(base) ((base) + 0x18u)
@@ -146,6 +148,53 @@
 #define GPIO_AF2_TIM5 0x2u
 #define GPIO_AF7_USART1 0x7u
 #define GPIO_AF9_CAN1 0x9u
+#define GPIO_AF4_I2C 0x4u
+#define GPIO_AF5_SPI1 0x5u
+
+/* --- EXTI (RM0090 12.3) and SYSCFG (RM0090 9.2): the ADS1220 DRDY lines --- */
+#define RCC_APB2ENR_SYSCFGEN BIT(14)
+#define SYSCFG_BASE 0x40013800u
+#define SYSCFG_EXTICR(n) (SYSCFG_BASE + 0x08u + 4u * (n)) /* EXTICR1..4: lines 4n..4n+3, 4 bits each */
+#define SYSCFG_EXTI_PORT_C 0x2u
+#define EXTI_BASE 0x40013C00u
+#define EXTI_IMR (EXTI_BASE + 0x00u)
+#define EXTI_RTSR (EXTI_BASE + 0x08u)
+#define EXTI_FTSR (EXTI_BASE + 0x0Cu)
+#define EXTI_PR (EXTI_BASE + 0x14u) /* write 1 to clear */
+
+/* --- I2C1 / I2C3 (RM0090 27.6), on APB1: the attitude sensors --- */
+#define I2C1_BASE 0x40005400u
+#define I2C3_BASE 0x40005C00u
+#define RCC_APB1ENR_I2C1EN BIT(21)
+#define RCC_APB1ENR_I2C3EN BIT(23)
+#define RCC_APB1RSTR (RCC_BASE + 0x20u)
+#define I2C_CR1(base) ((base) + 0x00u)
+#define I2C_CR1_PE BIT(0)
+#define I2C_CR1_START BIT(8)
+#define I2C_CR1_STOP BIT(9)
+#define I2C_CR1_ACK BIT(10)
+#define I2C_CR1_SWRST BIT(15)
+#define I2C_CR2(base) ((base) + 0x04u) /* FREQ[5:0]: the APB1 clock in MHz */
+#define I2C_DR(base) ((base) + 0x10u)
+#define I2C_SR1(base) ((base) + 0x14u)
+#define I2C_SR1_SB BIT(0)
+#define I2C_SR1_ADDR BIT(1)
+#define I2C_SR1_BTF BIT(2)
+#define I2C_SR1_RXNE BIT(6)
+#define I2C_SR1_TXE BIT(7)
+#define I2C_SR1_BERR BIT(8)
+#define I2C_SR1_ARLO BIT(9)
+#define I2C_SR1_AF BIT(10)
+#define I2C_SR1_OVR BIT(11)
+#define I2C_SR1_TIMEOUT BIT(14)
+#define I2C_SR1_ERRORS (I2C_SR1_BERR | I2C_SR1_ARLO | I2C_SR1_AF | I2C_SR1_OVR | I2C_SR1_TIMEOUT)
+#define I2C_SR2(base) ((base) + 0x18u)
+#define I2C_SR2_MSL BIT(0)
+#define I2C_SR2_BUSY BIT(1)
+#define I2C_SR2_TRA BIT(2)
+#define I2C_CCR(base) ((base) + 0x1Cu)
+#define I2C_CCR_FS BIT(15)
+#define I2C_TRISE(base) ((base) + 0x20u)
 
 /* --- SPI1 (RM0090 28.5), base 0x4001 3000, on APB2 --- */
 #define SPI1_BASE 0x40013000u
@@ -269,9 +318,11 @@
 #define SCB_AIRCR_SYSRESETREQ (0x05FA0000u | BIT(2))
 
 /* STM32F405 interrupt numbers (RM0090 table 61) */
+#define IRQ_EXTI4 10u
 #define IRQ_CAN1_TX 19u
 #define IRQ_CAN1_RX0 20u
 #define IRQ_CAN1_SCE 22u
+#define IRQ_EXTI9_5 23u
 #define IRQ_USART1 37u
 #define IRQ_TIM5 50u
 
