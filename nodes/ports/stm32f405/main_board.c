@@ -2,18 +2,25 @@
  * Board main for every node kind (ORAC_APP names the descriptor, e.g.
  * co_app_seat): the reference board's drivers under the app, bxCAN as the
  * bus. The node's inputs are latched in the CAN receive interrupt at SYNC:
- * the seat's encoder count, the heart rate's beats, the oarlock's and
- * stretcher's bridge codes queued since the previous SYNC (bridge_input.h).
- * Kinds whose front-end drivers are not written yet report no sample
- * (sensor_absent), as a node with an unplugged sensor.
+ * the seat's encoder count, the heart rate's beats, the boat's impeller
+ * pulses, the oarlock's and stretcher's bridge codes queued since the
+ * previous SYNC (bridge_input.h). The attitude sensors (oarangle, boat's
+ * accelerometer) are read over I2C in the app's SYNC, right after it
+ * (attitude_input.h). A missing sensor reports no sample (sensor_absent).
  */
 #include "board.h"
 #include "bxcan.h"
 #include "co_app.h"
 #include "flash_nv.h"
 #include "fw_loop.h"
-#ifdef ORAC_KIND_HR
+#if defined(ORAC_KIND_HR) || defined(ORAC_KIND_BOAT)
+#define ORAC_PULSE_INPUT 1
 #include "pulse_capture.h"
+#endif
+#if defined(ORAC_KIND_OARANGLE) || defined(ORAC_KIND_BOAT)
+#define ORAC_ATTITUDE_INPUT 1
+#include "attitude_input.h"
+#include "i2c_master.h"
 #endif
 #include "reg_access.h"
 #include "stm32f405_regs.h"
@@ -38,11 +45,38 @@ static flash_nv nv;
 static volatile uint16_t sync_id = 0x080u; /* the main loop follows 0x1005 */
 static volatile bool sample_latched;
 static volatile int32_t latched_counts;
-#ifdef ORAC_KIND_HR
-static pulse_capture beats; /* TIM5 CH1 on PA0: the chest-strap receiver's beat pulse */
+#ifdef ORAC_PULSE_INPUT
+/* TIM5 CH1 on PA0: the chest-strap receiver's beat pulse (hr), the impeller's Hall switch (boat) */
+static pulse_capture beats;
 static volatile int32_t latched_age_us;
 void TIM5_IRQHandler(void);
 void TIM5_IRQHandler(void) { pulse_capture_isr(&beats); }
+#endif
+#ifdef ORAC_ATTITUDE_INPUT
+/* One LSM303AGR per cluster: the oarangle's loom cluster on I2C3 (PA8/PC9, cabled) and rigger cluster on
+ * I2C1 (PB6/PB7); the boat's one on I2C1. */
+#ifdef ORAC_KIND_OARANGLE
+#define ATTITUDE_BUSES 2u
+#else
+#define ATTITUDE_BUSES 1u
+#endif
+static i2c_bus i2c[ATTITUDE_BUSES];
+static attitude_input clusters;
+
+static void attitude_init(void)
+{
+    board_i2c_pins_init(ATTITUDE_BUSES > 1u);
+    i2c_bus *order[ATTITUDE_BUSES];
+#if ATTITUDE_BUSES > 1
+    (void)i2c_init(&i2c[0], I2C3_BASE, BOARD_APB1_HZ); /* loom: the record's first cluster */
+    (void)i2c_init(&i2c[1], I2C1_BASE, BOARD_APB1_HZ); /* rigger */
+    order[1] = &i2c[1];
+#else
+    (void)i2c_init(&i2c[0], I2C1_BASE, BOARD_APB1_HZ);
+#endif
+    order[0] = &i2c[0];
+    (void)attitude_input_init(&clusters, order, ATTITUDE_BUSES);
+}
 #endif
 
 #ifdef ORAC_BRIDGE_INPUT
@@ -109,7 +143,7 @@ void CAN1_RX0_IRQHandler(void)
     bxcan_rx0_isr(&can);
     for (uint32_t i = head; i != can.rx_head; i++) {
         if (can.rx[i & (BXCAN_RX_QUEUE - 1u)].frame.id == sync_id) {
-#ifdef ORAC_KIND_HR
+#ifdef ORAC_PULSE_INPUT
             uint32_t edges = 0;
             int32_t age = -1;
             pulse_capture_read(&beats, 0, &edges, &age);
@@ -117,6 +151,8 @@ void CAN1_RX0_IRQHandler(void)
             latched_age_us = age;
 #elif defined(ORAC_BRIDGE_INPUT)
             bridge_input_latch(&bridges); /* the codes converted since the previous SYNC */
+#elif defined(ORAC_KIND_OARANGLE)
+            /* the clusters are read in the app's SYNC (I2C is too slow for this interrupt) */
 #else
             latched_counts = board_encoder_read(); /* the sample belongs to this SYNC */
 #endif
@@ -129,7 +165,7 @@ void CAN1_TX_IRQHandler(void) { bxcan_tx_isr(&can); }
 void CAN1_SCE_IRQHandler(void) { bxcan_sce_isr(&can); }
 void SysTick_Handler(void) {} /* wakes the main loop every millisecond */
 
-#ifndef ORAC_BRIDGE_INPUT
+#if !defined(ORAC_BRIDGE_INPUT) && !defined(ORAC_KIND_OARANGLE)
 /* The record of this SYNC in the app's column order; 0 = no sample. */
 static int board_sample(void *context, int32_t values[CO_APP_VALUES_MAX])
 {
@@ -144,6 +180,15 @@ static int board_sample(void *context, int32_t values[CO_APP_VALUES_MAX])
         values[0] = latched_counts; /* beat_count */
         values[1] = latched_age_us; /* last_beat_age_us, -1 before the first beat */
         return 2;
+    }
+#elif defined(ORAC_KIND_BOAT)
+    int32_t axes[CO_APP_VALUES_MAX];
+    if (sample_latched && (attitude_input_read(&clusters, axes) == 6)) {
+        values[0] = axes[3]; /* acc_x: the cluster's accelerometer */
+        values[1] = axes[4];
+        values[2] = axes[5];
+        values[3] = latched_counts; /* impeller_pulses: rising edges since start, latched at the SYNC */
+        return 4;
     }
 #else
     (void)values; /* front-end driver not written yet (hardware/README.md); the bridge kinds use bridge_input */
@@ -213,7 +258,7 @@ int main(void)
 #ifdef ORAC_KIND_SEAT
     board_encoder_init();
 #endif
-#ifdef ORAC_KIND_HR
+#ifdef ORAC_PULSE_INPUT
     board_pulse_pins_init();
     (void)pulse_capture_init(&beats, TIM5_BASE, BOARD_APB1_TIMER_HZ, 0x1u);
     REG_WR(NVIC_ISER(IRQ_TIM5 / 32u), BIT(IRQ_TIM5 % 32u));
@@ -228,11 +273,17 @@ int main(void)
 
     co_port port = {.context = &board_port, .can_send = can_send, .nv_read = nv_read, .nv_write = nv_write,
                     .nv_flush = nv_flush};
+#ifdef ORAC_ATTITUDE_INPUT
+    attitude_init();
+#endif
 #ifdef ORAC_BRIDGE_INPUT
     bridge_init();
     co_app_source source = bridge_input_source(&bridges);
     (void)ORAC_APP.init(0, &port, &source, ORAC_APP.default_node_id);
     bridges.node = ORAC_APP.node(0); /* raises the input-overrun EMCY */
+#elif defined(ORAC_KIND_OARANGLE)
+    co_app_source source = attitude_input_source(&clusters);
+    (void)ORAC_APP.init(0, &port, &source, ORAC_APP.default_node_id);
 #else
     co_app_source source = {.context = NULL, .next = board_sample};
     (void)ORAC_APP.init(0, &port, &source, ORAC_APP.default_node_id);
