@@ -164,8 +164,12 @@ int i2c_read(i2c_bus *bus, uint8_t address, uint8_t reg, uint8_t *data, uint32_t
     uint32_t base = bus->base;
     if (length == 1u) { /* N = 1: NACK the only byte, STOP before reading it */
         REG_CLEAR(I2C_CR1(base), I2C_CR1_ACK);
-        clear_addr(bus);
-        REG_SET(I2C_CR1(base), I2C_CR1_STOP);
+        {
+            REG_CRITICAL_ENTER(); /* STOP must follow the ADDR clear before the byte ends (RM0090 27.3.3) */
+            clear_addr(bus);
+            REG_SET(I2C_CR1(base), I2C_CR1_STOP);
+            REG_CRITICAL_EXIT();
+        }
         result = wait_sr1(bus, I2C_SR1_RXNE);
         if (result != I2C_OK) {
             return fail(bus, result);
@@ -193,8 +197,12 @@ int i2c_read(i2c_bus *bus, uint8_t address, uint8_t reg, uint8_t *data, uint32_t
         if (result != I2C_OK) {
             return fail(bus, result);
         }
-        REG_SET(I2C_CR1(base), I2C_CR1_STOP);
-        data[i + 1u] = (uint8_t)REG_RD(I2C_DR(base));
+        {
+            REG_CRITICAL_ENTER(); /* STOP and the read of N-1 together, while the clock is stretched */
+            REG_SET(I2C_CR1(base), I2C_CR1_STOP);
+            data[i + 1u] = (uint8_t)REG_RD(I2C_DR(base));
+            REG_CRITICAL_EXIT();
+        }
         result = wait_sr1(bus, I2C_SR1_RXNE);
         if (result != I2C_OK) {
             return fail(bus, result);
