@@ -8,7 +8,8 @@
  * wrong identity, a bus error with BUSY stuck and a peripheral that never
  * starts each end in bounded time with the error flags cleared (the stuck
  * bus reset by SWRST), the cluster absent and the sample sensor_absent, and
- * the cluster back after its re-probe.
+ * the cluster back after its re-probe; the boat's record (accelerometer
+ * and impeller pulses) through its descriptor.
  */
 #include <string.h>
 
@@ -18,6 +19,7 @@
 #include "i2c_master.h"
 #include "i2c_model.h"
 #include "lsm303agr.h"
+#include "boat_app.h"
 #include "oarangle_app.h"
 #include "stm32f405_regs.h"
 #include "test.h"
@@ -191,10 +193,44 @@ static void test_oarangle_source(void)
     CHECK_EQ(i2c_model_illegal(), 0u);
 }
 
+/* The boat's record: its one cluster's accelerometer (I2C1) and the impeller pulses latched at SYNC. */
+static void test_boat_source(void)
+{
+    setup_buses();
+    static attitude_input input;
+    i2c_bus *order[1] = {&buses[0]};
+    CHECK_EQ(attitude_input_init(&input, order, 1u), 1);
+    static volatile int32_t pulses = 0;
+    input.pulses = &pulses;
+    const int16_t mag[3] = {1, 2, 3};
+    const int16_t acc[3] = {-120, 40, 8190};
+    i2c_model_set_axes(0, mag, acc);
+
+    static fake_port port;
+    co_port p = fake_port_interface(&port);
+    co_app_source source = attitude_input_source(&input);
+    CHECK_EQ(co_app_boat.init(0, &p, &source, 0x60u), CO_OK);
+    co_node *node = co_app_boat.node(0);
+    const uint8_t nmt[2] = {0x01u, 0x60u};
+    receive(node, 0x000u, 2u, nmt);
+    pulses = 17;
+    receive(node, 0x080u, 0u, NULL);
+    CHECK_EQ(od_boat.ram.boat_sample.accelerometer_x, -120);
+    CHECK_EQ(od_boat.ram.boat_sample.accelerometer_z, 8190);
+    CHECK_EQ(od_boat.ram.boat_sample.impeller_pulses, 17);
+    CHECK_EQ(od_boat.ram.boat_sample.status & 0x01u, 0u);
+    i2c_model_bus_error(0); /* a bus error: the sample is sensor_absent, the bus reset */
+    receive(node, 0x080u, 0u, NULL);
+    CHECK((od_boat.ram.boat_sample.status & 0x01u) != 0u);
+    CHECK_EQ(buses[0].counters.resets, 1u);
+    CHECK_EQ(i2c_model_illegal(), 0u);
+}
+
 int main(void)
 {
     test_init_and_read();
     test_faults();
     test_oarangle_source();
+    test_boat_source();
     return test_result("test_lsm303agr");
 }

@@ -52,7 +52,19 @@ int attitude_input_read(attitude_input *in, int32_t values[CO_APP_VALUES_MAX])
 
 static int source_next(void *context, int32_t values[CO_APP_VALUES_MAX])
 {
-    return attitude_input_read(context, values);
+    attitude_input *in = context;
+    if (in->pulses == NULL) {
+        return attitude_input_read(in, values);
+    }
+    int32_t axes[CO_APP_VALUES_MAX];
+    if (attitude_input_read(in, axes) != 6) {
+        return 0;
+    }
+    values[0] = axes[3]; /* the accelerometer's x y z */
+    values[1] = axes[4];
+    values[2] = axes[5];
+    values[3] = *in->pulses; /* impeller pulses since start, latched at the SYNC */
+    return 4;
 }
 
 co_app_source attitude_input_source(attitude_input *in)

@@ -165,7 +165,7 @@ void CAN1_TX_IRQHandler(void) { bxcan_tx_isr(&can); }
 void CAN1_SCE_IRQHandler(void) { bxcan_sce_isr(&can); }
 void SysTick_Handler(void) {} /* wakes the main loop every millisecond */
 
-#if !defined(ORAC_BRIDGE_INPUT) && !defined(ORAC_KIND_OARANGLE)
+#if !defined(ORAC_BRIDGE_INPUT) && !defined(ORAC_ATTITUDE_INPUT)
 /* The record of this SYNC in the app's column order; 0 = no sample. */
 static int board_sample(void *context, int32_t values[CO_APP_VALUES_MAX])
 {
@@ -180,15 +180,6 @@ static int board_sample(void *context, int32_t values[CO_APP_VALUES_MAX])
         values[0] = latched_counts; /* beat_count */
         values[1] = latched_age_us; /* last_beat_age_us, -1 before the first beat */
         return 2;
-    }
-#elif defined(ORAC_KIND_BOAT)
-    int32_t axes[CO_APP_VALUES_MAX];
-    if (sample_latched && (attitude_input_read(&clusters, axes) == 6)) {
-        values[0] = axes[3]; /* acc_x: the cluster's accelerometer */
-        values[1] = axes[4];
-        values[2] = axes[5];
-        values[3] = latched_counts; /* impeller_pulses: rising edges since start, latched at the SYNC */
-        return 4;
     }
 #else
     (void)values; /* front-end driver not written yet (hardware/README.md); the bridge kinds use bridge_input */
@@ -281,7 +272,10 @@ int main(void)
     co_app_source source = bridge_input_source(&bridges);
     (void)ORAC_APP.init(0, &port, &source, ORAC_APP.default_node_id);
     bridges.node = ORAC_APP.node(0); /* raises the input-overrun EMCY */
-#elif defined(ORAC_KIND_OARANGLE)
+#elif defined(ORAC_ATTITUDE_INPUT)
+#ifdef ORAC_KIND_BOAT
+    clusters.pulses = &latched_counts; /* impeller edges, latched in the CAN receive interrupt at SYNC */
+#endif
     co_app_source source = attitude_input_source(&clusters);
     (void)ORAC_APP.init(0, &port, &source, ORAC_APP.default_node_id);
 #else
