@@ -59,7 +59,8 @@ orac_driver_test(test_bxcan bxcan_model.c bxcan.c)                 # the bxCAN c
 orac_driver_test(test_pulse_capture tim_model.c pulse_capture.c)   # heart-rate beats, impeller pulses (timer capture)
 orac_driver_test(test_ads1220 ads1220_model.c ads1220.c)           # the oarlock's and stretcher's bridge ADC on SPI1
 # the board images' bridge input path: ADS1220s -> SYNC latch -> the oarlock's and stretcher's descriptors
-orac_driver_test(test_bridge_input ads1220_model.c ads1220.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/bridge_input.c)
+orac_driver_test(test_bridge_input ads1220_model.c ads1220.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/bridge_input.c
+                 ${PROJECT_SOURCE_DIR}/ports/stm32f405/sweep_adc.c)
 target_link_libraries(test_bridge_input PRIVATE orac_oarlock_app_test orac_stretcher_app_test)
 # the attitude sensors: I2C master + LSM303AGR; the oarangle's two clusters and the boat's record through their descriptors
 orac_driver_test(test_lsm303agr i2c_model.c i2c_master.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/lsm303agr.c

@@ -25,7 +25,12 @@ static const uint32_t cs_gpio[ADS1220_MODEL_CHIPS] = {GPIOA_BASE, GPIOB_BASE};
 static const uint32_t cs_pin[ADS1220_MODEL_CHIPS] = {4u, 0u};
 
 static struct {
-    uint32_t cr1, cr2, sr, dr_in, rcc_apb2enr;
+    uint32_t cr1, cr2, sr, dr_in, rcc_apb2enr, rcc_ahb1enr, gpioa_moder;
+    /* ADC1 (the oarlock's sweep potentiometer) */
+    uint32_t adc_sr, adc_dr, adc_cr2, adc_smpr2, adc_sqr3, adc_ccr;
+    bool adc_present;
+    uint16_t adc_value;
+    uint32_t adc_conversions;
     bool stalled;
     bool dr_read; /* a DR read since OVR was set: the next SR read clears OVR */
     uint32_t illegal;
@@ -42,6 +47,12 @@ void ads1220_model_reset_chips(bool present0, bool present1)
 void ads1220_model_reset(bool present) { ads1220_model_reset_chips(present, false); }
 
 void ads1220_model_set_time(uint64_t now_us) { m.now_us = now_us; }
+void ads1220_model_set_sweep(bool present, uint16_t value12)
+{
+    m.adc_present = present;
+    m.adc_value = value12;
+}
+uint32_t ads1220_model_sweep_conversions(void) { return m.adc_conversions; }
 void ads1220_model_stall(bool stalled) { m.stalled = stalled; }
 const uint8_t *ads1220_model_registers_of(unsigned chip) { return m.chip[chip].regs; }
 const uint8_t *ads1220_model_registers(void) { return m.chip[0].regs; }
@@ -126,8 +137,65 @@ static uint8_t ads_byte(converter *c, uint8_t in)
 uint32_t reg_model_read(uint32_t address);
 void reg_model_write(uint32_t address, uint32_t value);
 
+static bool adc_read(uint32_t address, uint32_t *value)
+{
+    if (address == RCC_AHB1ENR) {
+        *value = m.rcc_ahb1enr;
+    } else if (address == GPIO_MODER(GPIOA_BASE)) {
+        *value = m.gpioa_moder;
+    } else if (address == ADC_SR) {
+        *value = m.adc_sr;
+    } else if (address == ADC_DR) {
+        *value = m.adc_dr;
+        m.adc_sr &= ~ADC_SR_EOC; /* a DR read clears EOC */
+    } else if (address == ADC_CR2) {
+        *value = m.adc_cr2;
+    } else {
+        return false;
+    }
+    return true;
+}
+
+static bool adc_write(uint32_t address, uint32_t value)
+{
+    if (address == RCC_AHB1ENR) {
+        m.rcc_ahb1enr = value;
+    } else if (address == GPIO_MODER(GPIOA_BASE)) {
+        m.gpioa_moder = value;
+    } else if (address == ADC_CCR) {
+        m.adc_ccr = value;
+    } else if ((address == ADC_CR1) || (address == ADC_SQR1)) {
+        if (value != 0u) {
+            m.illegal++; /* 12 bits, one conversion */
+        }
+    } else if (address == ADC_SMPR2) {
+        m.adc_smpr2 = value;
+    } else if (address == ADC_SQR3) {
+        m.adc_sqr3 = value;
+    } else if (address == ADC_SR) {
+        m.adc_sr &= value; /* rc_w0 */
+    } else if (address == ADC_CR2) {
+        m.adc_cr2 = value & ~ADC_CR2_SWSTART;
+        bool on = (value & ADC_CR2_ADON) != 0u;
+        bool channel1 = ((m.gpioa_moder >> 2) & 3u) == GPIO_MODE_ANALOG && (m.adc_sqr3 == 1u);
+        if (((value & ADC_CR2_SWSTART) != 0u) && on && channel1 && m.adc_present) {
+            uint32_t v = m.adc_value & 0xFFFu;
+            m.adc_dr = ((value & ADC_CR2_ALIGN_LEFT) != 0u) ? (v << 4) : v;
+            m.adc_sr |= ADC_SR_EOC;
+            m.adc_conversions++;
+        }
+    } else {
+        return false;
+    }
+    return true;
+}
+
 uint32_t reg_model_read(uint32_t address)
 {
+    uint32_t adc_value = 0;
+    if (adc_read(address, &adc_value)) {
+        return adc_value;
+    }
     if (address == RCC_APB2ENR) {
         return m.rcc_apb2enr;
     }
@@ -159,6 +227,9 @@ uint32_t reg_model_read(uint32_t address)
 
 void reg_model_write(uint32_t address, uint32_t value)
 {
+    if (adc_write(address, value)) {
+        return;
+    }
     if (address == RCC_APB2ENR) {
         m.rcc_apb2enr = value;
     } else if (address == SPI_CR1(SPI1_BASE)) {

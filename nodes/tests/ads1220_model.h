@@ -11,8 +11,11 @@
  * counted early), WREG, RREG, START and RDATA (the newest conversion, MSB
  * first); an absent converter leaves MISO high (0xFF). Two converters:
  * chip 0 selected by PA4, chip 1 by PB0 (the stretcher's second); both
- * selected during a transfer is counted illegal. The RCC registers read
- * back what was written.
+ * selected during a transfer is counted illegal. ADC1 (the oarlock's sweep
+ * potentiometer): SWSTART with ADON, PA1 analog and channel 1 selected gives
+ * EOC and the 12-bit value in DR (left-aligned with ALIGN); a DR read clears
+ * EOC; SR rc_w0. The RCC and GPIOA MODER registers read back what was
+ * written.
  */
 #ifndef ORAC_ADS1220_MODEL_H
 #define ORAC_ADS1220_MODEL_H
@@ -26,6 +29,9 @@ void ads1220_model_reset(bool present); /* chip 0 present or not, chip 1 absent 
 void ads1220_model_reset_chips(bool present0, bool present1);
 /* The model's clock in microseconds (the test's now_us advances it). */
 void ads1220_model_set_time(uint64_t now_us);
+/* The sweep potentiometer: present (the ADC converts) and its 12-bit value. */
+void ads1220_model_set_sweep(bool present, uint16_t value12);
+uint32_t ads1220_model_sweep_conversions(void);
 /* A conversion completes with this 24-bit code: DRDY falls (true returned when converting). */
 bool ads1220_model_convert(int32_t code);
 bool ads1220_model_convert_on(unsigned chip, int32_t code);

@@ -6,7 +6,8 @@
  * a SYNC takes every code since the previous one (the oarlock's channel gets
  * all of them, the newest is its bridge code), the stretcher's two
  * converters cycle their multiplexers over ch1-3 and ch4-6; no code since
- * the previous SYNC is sensor_absent; codes lost (queue full, more than the
+ * the previous SYNC is sensor_absent; the oarlock's sweep potentiometer on
+ * ADC1 converted at the SYNC (sweep_absent when it gives nothing); codes lost (queue full, more than the
  * app takes, a SYNC latched over an untaken one) are counted and raise EMCY
  * 0xFF00 with the count, cleared by the next SYNC without loss.
  */
@@ -39,6 +40,7 @@ static const uint8_t STRETCHER_MUX[3] = {ADS1220_MUX_AIN0_AIN3 | ADS1220_GAIN_12
 
 static ads1220 adc[2];
 static bridge_input input;
+static sweep_adc sweep;
 static fake_port port;
 
 static void receive(co_node *node, uint16_t id, uint8_t length, const uint8_t *data)
@@ -99,6 +101,9 @@ static void test_oarlock(void)
     co_node *node = co_app_oarlock.node(0);
     const oarlock_app *app = (const oarlock_app *)(const void *)node; /* node is the app's first member */
     input.node = node;
+    sweep_adc_init(&sweep);
+    input.sweep = &sweep;
+    ads1220_model_set_sweep(true, 0x900u); /* 16-bit code 36864: (36864 - 32768) x 300/65536 = 18.75 deg */
     od_oarlock.ram.oarlock_configuration.adc_samples_per_sync = 10u; /* 1000 samples/s at a 100 Hz SYNC */
     start(node, 0x30u);
 
@@ -116,6 +121,17 @@ static void test_oarlock(void)
     uint16_t code = 0;
     uint32_t info = 0;
     CHECK_EQ(emcy_count(0x30u, &code, &info), 0);
+    /* the sweep potentiometer, converted at the SYNC */
+    CHECK_EQ(od_oarlock.ram.oarlock_sample.status & OARLOCK_SWEEP_ABSENT, 0u);
+    CHECK_EQ(od_oarlock.ram.oarlock_sample.sweep_angle, 1875);
+    CHECK_EQ(ads1220_model_sweep_conversions(), 1u);
+    ads1220_model_set_sweep(false, 0u); /* the pot's ADC gives nothing: sweep_absent, counted, no hang */
+    convert(0u, 5);
+    sync_frame(node);
+    CHECK((od_oarlock.ram.oarlock_sample.status & OARLOCK_SWEEP_ABSENT) != 0u);
+    CHECK_EQ(od_oarlock.ram.oarlock_sample.status & OARLOCK_SENSOR_ABSENT, 0u);
+    CHECK_EQ(sweep.missed, 1u);
+    ads1220_model_set_sweep(true, 0x800u);
 
     /* a conversion after the SYNC's latch belongs to the next SYNC */
     convert(0u, 777);
@@ -131,6 +147,7 @@ static void test_oarlock(void)
     sync_frame(node);
     CHECK((od_oarlock.ram.oarlock_sample.status & OARLOCK_SENSOR_ABSENT) != 0u);
     CHECK_EQ(input.absent_samples, 1u);
+    CHECK_EQ(input.samples, 5u);
 
     /* 70 conversions without a SYNC: 6 dropped by the full queue, 32 more than the app takes: 38 lost,
      * counted and raised as EMCY 0xFF00 with the count; the sample is still the newest code */

@@ -20,7 +20,7 @@ foreach(kind IN LISTS ORAC_FIRMWARE_KINDS)
   foreach(flavour board qemu)
     if(flavour STREQUAL board)
       set(image orac-${kind}-f405)
-      set(sources startup_f405.c board.c bxcan.c flash_nv.c pulse_capture.c ads1220.c bridge_input.c i2c_master.c
+      set(sources startup_f405.c board.c bxcan.c flash_nv.c pulse_capture.c ads1220.c bridge_input.c sweep_adc.c i2c_master.c
           lsm303agr.c attitude_input.c main_board.c)
     else()
       set(image orac-${kind}-qemu)

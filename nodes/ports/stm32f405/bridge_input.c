@@ -58,6 +58,9 @@ void bridge_input_latch(bridge_input *in)
     }
     in->lost += lost;
     in->latched = true;
+    if (in->sweep != NULL) {
+        sweep_adc_start(in->sweep); /* the potentiometer at this SYNC */
+    }
 }
 
 static int source_next(void *context, int32_t values[CO_APP_VALUES_MAX])
@@ -96,6 +99,9 @@ static int source_next(void *context, int32_t values[CO_APP_VALUES_MAX])
         return 0;
     }
     memcpy(values, newest, channels * sizeof newest[0]);
+    if ((in->sweep != NULL) && (channels == 1u) && sweep_adc_read(in->sweep, &values[1])) {
+        return 2; /* bridge_code, sweep_code */
+    }
     return (int)channels;
 }
 

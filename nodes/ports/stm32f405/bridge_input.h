@@ -5,7 +5,8 @@
  *
  * Oarlock: one converter on one input (the bridge, AIN0-AIN1): column 0's
  * codes (the source's `codes`) are every conversion since the previous
- * SYNC, oldest first; next's value is the newest.
+ * SYNC, oldest first; next's value is the newest; with `sweep` set, the
+ * sweep potentiometer's code (sweep_adc.h, started at the SYNC) follows it.
  * Stretcher: two converters, each cycling its multiplexer over three
  * half-bridges against the completion half-bridge on AIN3 (ch1-3 on the
  * first, ch4-6 on the second; ads1220_sequence): next gives the newest code
@@ -27,6 +28,7 @@
 
 #include "ads1220.h"
 #include "co_app.h"
+#include "sweep_adc.h"
 
 #define BRIDGE_CHIPS 2u
 #define BRIDGE_CODES_MAX 32u /* the oarlock's OARLOCK_ADC_SAMPLES_MAX */
@@ -38,6 +40,7 @@ typedef struct bridge_input {
     uint8_t chips;
     uint8_t inputs_per_chip; /* 1 (oarlock) or 3 (stretcher) */
     co_node *node;           /* raises the overrun EMCY (NULL: counted only); set after the app's init */
+    sweep_adc *sweep;        /* the oarlock's sweep potentiometer (NULL: none); set after init */
     /* latched at SYNC (the CAN receive interrupt) */
     int32_t codes[BRIDGE_CODES_MAX]; /* one input: every code since the previous SYNC */
     uint32_t count;

@@ -128,6 +128,11 @@ static void bridge_init(void)
 #endif
     }
     (void)bridge_input_init(&bridges, chips, present, BRIDGE_ADCS, BRIDGE_INPUTS);
+#ifdef ORAC_KIND_OARLOCK
+    static sweep_adc sweep; /* the sweep potentiometer's wiper on PA1 (ADC1 channel 1) */
+    sweep_adc_init(&sweep);
+    bridges.sweep = &sweep;
+#endif
     board_bridge_irq_enable(second); /* an absent converter's DRDY stays high (pulled up): no interrupt */
 }
 #endif

@@ -137,6 +137,7 @@
 #define GPIO_MODER(base) ((base) + 0x00u)
 #define GPIO_MODE_OUTPUT 0x1u
 #define GPIO_MODE_AF 0x2u
+#define GPIO_MODE_ANALOG 0x3u
 #define GPIO_OTYPER(base) ((base) + 0x04u) /* 1: open drain */
 #define GPIO_OSPEEDR(base) ((base) + 0x08u)
 #define GPIO_PUPDR(base) ((base) + 0x0Cu)
@@ -161,6 +162,23 @@
 #define EXTI_RTSR (EXTI_BASE + 0x08u)
 #define EXTI_FTSR (EXTI_BASE + 0x0Cu)
 #define EXTI_PR (EXTI_BASE + 0x14u) /* write 1 to clear */
+
+/* --- ADC1 (RM0090 13.13), on APB2: the oarlock's sweep potentiometer --- */
+#define RCC_APB2ENR_ADC1EN BIT(8)
+#define ADC1_BASE 0x40012000u
+#define ADC_SR (ADC1_BASE + 0x00u)
+#define ADC_SR_EOC BIT(1)
+#define ADC_SR_OVR BIT(5)
+#define ADC_CR1 (ADC1_BASE + 0x04u)
+#define ADC_CR2 (ADC1_BASE + 0x08u)
+#define ADC_CR2_ADON BIT(0)
+#define ADC_CR2_ALIGN_LEFT BIT(11)
+#define ADC_CR2_SWSTART BIT(30)
+#define ADC_SMPR2 (ADC1_BASE + 0x10u) /* SMPx[2:0] at 3x for channels 0-9; 7 = 480 cycles */
+#define ADC_SQR1 (ADC1_BASE + 0x2Cu)  /* L[3:0] at 20: conversions - 1 */
+#define ADC_SQR3 (ADC1_BASE + 0x34u)  /* SQ1[4:0]: the first channel */
+#define ADC_DR (ADC1_BASE + 0x4Cu)
+#define ADC_CCR 0x40012304u /* common: ADCPRE[1:0] at 16, 1 = PCLK2 / 4 */
 
 /* --- I2C1 / I2C3 (RM0090 27.6), on APB1: the attitude sensors --- */
 #define I2C1_BASE 0x40005400u
