@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 import tempfile
 import time
@@ -55,6 +56,10 @@ BOUNDS: dict[str, float] = {
     "tilt_rms_error_deg": 0.75, "feather_rms_error_deg": 2.0, "boat_velocity_rms_error_m_s": 0.03,
     "boat_distance_error_pct": 0.5, "stroke_work_error_pct_mean": 2.0,
 }  # fmt: skip
+# A crew's figures beside the single's (orac demo's keys): per seat and per oar, and the crew's synchrony.
+CREW_HEADLINE = ("crew_catch_timing_error_ms_rms", "crew_force_onset_error_ms_rms", "crew_catch_offset_true_ms_rms")
+CREW_BOUNDS = {"crew_catch_timing_error_ms_rms": 2.0, "crew_force_onset_error_ms_rms": 3.0}  # issue 14, an eight
+PER_SEAT = re.compile(r"^(seat|oar)\d+_.*(error|offset).*$")
 IDEAL_ATTITUDE_BOUNDS = {"sweep_rms_error_deg": 0.5, "tilt_rms_error_deg": 0.5, "feather_rms_error_deg": 1.5}
 
 
@@ -120,6 +125,12 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
                                             _default("oarlock", "anti_alias_cutoff"))  # fmt: skip
             f = force_oarlock.force(volts, float(prm["c0"]), float(prm["c1"]), float(prm["c2"]))
             outputs[name] = {"status": np.where(np.isfinite(f), 0.0, 1.0), "pin_force": np.nan_to_num(f)}
+            if "sweep_code" in stim:  # the gate's sweep potentiometer, as the node scales it (oarlock_channel.c);
+                # shore times each catch from it (orac/instruments/strokes.py), so the crew's synchrony does
+                sweep = ((np.asarray(stim["sweep_code"], dtype=float) - float(prm.get("sweep_zero_code", _default(
+                    "oarlock", "sweep_zero_code")))) * float(prm.get("sweep_lsb", _default("oarlock", "sweep_lsb")))
+                    + float(prm.get("sweep_offset", _default("oarlock", "sweep_offset"))))  # fmt: skip
+                outputs[name]["sweep_angle"] = np.round(sweep / 0.01) * 0.01  # the PDO's INTEGER16 of 0.01 deg
         elif kind == "stretcher":
             from orac.instruments.stretcher.calibrate import PLATE_LSB_V
 
@@ -152,7 +163,9 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
                     "nodes": nodes})  # fmt: skip
     if processor_for(config) is None:
         return
-    streams = [s for s in ("boat1", "seat1") if s in outputs]
+    # the boat node and every seat (a crew's centre of mass: gateway/fusion.py), as the gateway assembles them
+    streams = [s for s in ("boat1", *sorted((k for k in outputs if k.startswith("seat")), key=lambda k: int(k[4:])))
+               if s in outputs]
     log = user_dir / simgps.LOG_PATH
     # the boat as configured (impeller + accelerometer), and, when the session has a receiver's log, the same
     # boat with its GPS receiver feeding the fusion (the stream ``motion_gps``)
@@ -175,8 +188,11 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
 
 
 def evaluate_run(seed: int, rate: float, fld: fx.Field, seconds: float = 30.0,
-                 keep: Path | None = None, gps: bool = True) -> dict[str, Any]:
+                 keep: Path | None = None, gps: bool = True, boat_type: str = "1x") -> dict[str, Any]:
     """One held-out run: simulate, configure from the user's side, estimate offline, judge as the demo does.
+
+    ``boat_type`` (protocol/crew.py): the crew simulated; every node of it estimated offline, judged with the
+    demo's crew keys.
 
     With ``gps`` the session also has the boat's GPS log and the fusion runs a second time with the receiver
     (``*_with_gps`` figures); the figures without it are the boat as the demo configures it."""
@@ -188,12 +204,13 @@ def evaluate_run(seed: int, rate: float, fld: fx.Field, seconds: float = 30.0,
     with tempfile.TemporaryDirectory(prefix="orac-evaluate-") as tmp:
         root = keep if keep is not None else Path(tmp)
         sim_dir, shore = root / "sim", root / "shore"
-        scenario.write_session(sim_dir, scenario.simulate("steady", "1x", seconds, rate, 100.0, seed, field=fld))
+        scenario.write_session(sim_dir, scenario.simulate("steady", boat_type, seconds, rate, 100.0, seed,
+                                                              field=fld))
         if gps:  # the boat's GPS receiver (a speed coach carries one): its NMEA log on the user's side
             simgps.write_session_log(sim_dir, seed)
         offline_shore(sim_dir, shore)
         manifest = read_manifest(sim_dir)
-        result: dict[str, Any] = {"seed": seed, "rate_spm": rate}
+        result: dict[str, Any] = {"seed": seed, "rate_spm": rate, "boat_type": boat_type}
         for kind in sorted({n.kind for n in manifest.nodes if n.kind in INSTRUMENTS and n.kind != "hr"}):
             result.update(INSTRUMENTS[kind].evaluate(shore, sim_dir, manifest, **(
                 {"offline": False} if kind == "oarangle" else {})))
@@ -241,25 +258,47 @@ def summarise(runs: list[dict[str, Any]], keys: Sequence[str] = HEADLINE) -> dic
     return out
 
 
+def crew_keys(runs: list[dict[str, Any]]) -> list[str]:
+    """A crew's keys to summarise beside HEADLINE: the synchrony, then every seat's and oar's error figures
+    (``seat3_sweep_rms_error_deg``, ``oar5_pin_force_rms_error_pct_fs``, ``oar2_catch_offset_true_ms_mean``, ...),
+    ordered by seat or oar number."""
+    found = {k for r in runs for k, v in r.items() if PER_SEAT.match(k) and isinstance(v, (int, float))
+             and not isinstance(v, bool)}  # fmt: skip
+
+    def order(key: str) -> tuple[str, int, str]:
+        m = re.match(r"^(seat|oar)(\d+)_(.*)$", key)
+        assert m is not None
+        return m.group(1), int(m.group(2)), m.group(3)
+
+    return [*CREW_HEADLINE, *sorted(found, key=order)]
+
+
 def run(seeds: Sequence[int], rates: Sequence[float], fld: fx.Field, grid: bool = False, seconds: float = 30.0,
-        progress: Callable[[str], None] | None = None, gps: bool = True) -> dict[str, Any]:
+        progress: Callable[[str], None] | None = None, gps: bool = True, boat_type: str = "1x") -> dict[str, Any]:
     pairs = [(s, r) for s in seeds for r in rates] if grid else [
         (s, rates[i % len(rates)]) for i, s in enumerate(seeds)]
     runs = []
     for seed, rate in pairs:
         started = time.monotonic()
-        runs.append(evaluate_run(seed, rate, fld, seconds, gps=gps))
+        runs.append(evaluate_run(seed, rate, fld, seconds, gps=gps, boat_type=boat_type))
         if progress is not None:
-            progress(f"seed {seed} at {rate:g} spm: sweep {runs[-1].get('sweep_rms_error_deg', float('nan')):.2f} "
-                     f"deg, boat velocity {runs[-1].get('boat_velocity_rms_error_m_s', float('nan')):.3f} m/s "
+            r = runs[-1]
+            sync = (f", catch timing {r.get('crew_catch_timing_error_ms_rms', float('nan')):.2f} ms RMS"
+                    if boat_type != "1x" else "")  # fmt: skip
+            progress(f"seed {seed} at {rate:g} spm: sweep {r.get('sweep_rms_error_deg', float('nan')):.2f} "
+                     f"deg, boat velocity {r.get('boat_velocity_rms_error_m_s', float('nan')):.3f} m/s{sync} "
                      f"({time.monotonic() - started:.1f} s)")
     summary = summarise(runs)
+    if boat_type != "1x":
+        summary.update(summarise(runs, crew_keys(runs)))
     bounds = IDEAL_ATTITUDE_BOUNDS if fld.ideal else BOUNDS
+    if boat_type != "1x":
+        bounds = {**bounds, **CREW_BOUNDS}
     failing = {k: summary[f"{k}_worst"] for k, b in bounds.items() if f"{k}_worst" in summary
                and abs(summary[f"{k}_worst"]) > b}  # fmt: skip
     return {"field": fld.describe(), "seeds": list(seeds), "rates_spm": list(rates), "grid": grid,
             "seconds": seconds, "gps": gps, "runs": runs, **summary, "bounds": bounds, "over_bound": failing,
-            "tuning_seeds": TUNING_SEEDS}  # fmt: skip
+            "tuning_seeds": TUNING_SEEDS, "boat_type": boat_type}  # fmt: skip
 
 
 def _list(text: str, kind: Callable[[str], Any]) -> list[Any]:
@@ -284,11 +323,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-gps", action="store_true",
                    help="no GPS receiver on the boat (default: the session has its log, and the fusion is judged "
                         "without it and, as *_with_gps, with it)")
+    p.add_argument("--boat-type", default="1x",
+                   help="the crew simulated (protocol/crew.py: 1x 2x 2- 2+ 4x 4- 4+ 8+; default 1x)")
     fx.add_arguments(p)
     p.add_argument("--json", action="store_true", help="end with one JSON object")
     args = p.parse_args(argv)
     try:
         fld = fx.Field.build(args.field, args.effect)
+        from protocol.crew import crew_for
+
+        crew_for(args.boat_type)  # a clear error for a boat type there is not
         seeds = _list(args.seeds, int)
         rates = _list(args.rates, float)
         if not seeds or not rates:
@@ -297,12 +341,13 @@ def main(argv: list[str] | None = None) -> int:
         if clash:
             print(f"orac evaluate: warning: seeds {clash} are tuning seeds (below 1000), not held out", file=sys.stderr)
         result = run(seeds, rates, fld, args.grid, args.seconds, progress=lambda m: print(m, file=sys.stderr),
-                     gps=not args.no_gps)
+                     gps=not args.no_gps, boat_type=args.boat_type)
     except ValueError as exc:
         print(f"orac evaluate: {exc}", file=sys.stderr)
         return 2
-    print(f"orac evaluate: {len(result['runs'])} runs, field {fld.preset}, seeds {args.seeds}, rates {args.rates}")
-    for key in HEADLINE:
+    print(f"orac evaluate: {len(result['runs'])} runs of a {args.boat_type}, field {fld.preset}, seeds {args.seeds}, "
+          f"rates {args.rates}")
+    for key in (*HEADLINE, *(crew_keys(result["runs"]) if args.boat_type != "1x" else ())):
         if f"{key}_mean" in result:
             bound = result["bounds"].get(key)
             mark = "" if bound is None else (" OVER " if abs(result[f"{key}_worst"]) > bound else " ok ") + f"{bound:g}"

@@ -25,6 +25,21 @@ def test_a_short_held_out_run_reports_every_headline_figure() -> None:
     assert 0 < result["seat_velocity_rms_error_m_s_worst"] < 0.1
 
 
+def test_a_crew_run_reports_the_demos_crew_keys() -> None:
+    """A pair (2-) held out: the single's names hold the worst over the crew, each seat's and oar's figures and
+    the crew's synchrony are summarised too (the demo's keys, orac/demo.py)."""
+    result = evaluate.run([3003], [30.0], fx.Field.build("typical"), seconds=10.0, gps=False, boat_type="2-")
+    assert result["boat_type"] == "2-" and result["runs"][0]["boat_type"] == "2-"
+    for key in ("crew_catch_timing_error_ms_rms", "crew_force_onset_error_ms_rms", "oar1_sweep_rms_error_deg",
+                "oar2_pin_force_rms_error_pct_fs", "seat2_velocity_rms_error_m_s", "oar1_catch_timing_error_ms_rms"):
+        assert f"{key}_mean" in result and f"{key}_worst" in result, key
+    assert result["sweep_rms_error_deg_worst"] == max(result["oar1_sweep_rms_error_deg_worst"],
+                                                      result["oar2_sweep_rms_error_deg_worst"])
+    # sanity, not bounds: the gate's potentiometer times the catch, so the synchrony is within a sample
+    assert 0 < result["crew_catch_timing_error_ms_rms_worst"] < 10
+    assert "crew_catch_timing_error_ms_rms" in result["bounds"]
+
+
 def test_the_budget_names_the_effect_that_matters() -> None:
     """The boat's iron (what the compass swing cannot see of it: the soft iron's rotation) must dominate the
     sweep budget over the stretcher's drift, which cannot touch the oar's angle; and the stretcher's drift
