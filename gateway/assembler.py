@@ -72,6 +72,9 @@ class Record:
     sync_seen: bool = True
     expected: int = 0  # PDOs this SYNC should bring (every node's, as its tpdo_every says)
     received: int = 0  # of those, how many arrived (a duplicate counts once)
+    # several buses (docs/bus.md): channel -> kernel time stamp of this SYNC's echo on that bus (``sync_time_s``
+    # is the first bus's to bring it); a bus whose echo was missed is absent. None on one bus.
+    bus_sync_s: dict[str, float] | None = None
 
     @property
     def complete(self) -> bool:

@@ -34,6 +34,33 @@ AHEAD_MAX = 20
 # the other's while the gateway catches up (measured: a 4x in User-Mode Linux, 0.3-0.4 s).
 BUS_SILENCE_S = 2.0
 
+
+
+@dataclass
+class SyncOffset:
+    """One bus's SYNC echo against the first channel's (the reference bus), over the session: the kernel time
+    stamp of the same SYNC on this bus minus on the reference, in microseconds. Kept as running figures (flat
+    cost per SYNC, nothing that grows with the session)."""
+
+    syncs: int = 0  # SYNCs both buses brought
+    last_us: float = 0.0
+    worst_us: float = 0.0  # largest magnitude, its sign kept
+    total_us: float = 0.0
+
+    def observe(self, offset_us: float) -> None:
+        self.syncs += 1
+        self.last_us = offset_us
+        self.total_us += offset_us
+        if abs(offset_us) > abs(self.worst_us):
+            self.worst_us = offset_us
+
+    def report(self) -> dict[str, Any]:
+        mean = self.total_us / self.syncs if self.syncs else None
+        return {"sync_offset_syncs": self.syncs, "sync_offset_us_last": round(self.last_us, 1) if self.syncs else None,
+                "sync_offset_us_mean": None if mean is None else round(mean, 1),
+                "sync_offset_us_worst": round(self.worst_us, 1) if self.syncs else None}  # fmt: skip
+
+
 NMT_STATES = {0x00: "BOOTUP", 0x04: "STOPPED", 0x05: "OPERATIONAL", 0x7F: "PRE-OPERATIONAL"}
 
 
@@ -115,6 +142,7 @@ class Pipeline:
         channels = list(dict.fromkeys((self.buses or {}).values()))
         self._multi = len(channels) > 1
         self.channels = channels
+        self.sync_offsets: dict[str, SyncOffset] = {}  # several buses: see below
         if self._multi:
             assert self.buses is not None
             missing = [n.name for n in self.nodes if n.name not in self.buses]
@@ -127,6 +155,8 @@ class Pipeline:
             self._last_frame_t = dict.fromkeys(channels, 0.0)
             self.bus_silent: dict[str, str] = dict.fromkeys(channels, "")  # why a bus is silent ("" = heard)
             self._wrong_bus_named: set[str] = set()
+            # every other bus's SYNC echo against the first channel's (records carry each bus's time stamp)
+            self.sync_offsets = {ch: SyncOffset() for ch in channels[1:]}
 
     @property
     def sequence(self) -> int:
@@ -154,10 +184,28 @@ class Pipeline:
         if not self._multi:
             return {ch: {"frames": n, "nodes": len(self.nodes), "frames_per_s_during_sync": rate(ch)}
                     for ch, n in self.frames_by_channel.items()}  # fmt: skip
+        # each bus's SYNC echo against the first channel's (the reference: its own figures are None)
+        offsets = {ch: (self.sync_offsets[ch].report() if ch in self.sync_offsets else
+                        {**SyncOffset().report(), "sync_offset_reference": True}) for ch in self.channels}  # fmt: skip
         return {ch: {"frames": self.frames_by_channel.get(ch, 0), "nodes": len(self._nodes_on[ch]),
                      "frames_per_s_during_sync": rate(ch), "sync_gaps": self._bus_sync[ch].gaps,
-                     "syncs_missed": self._bus_sync[ch].missed, "silent": self.bus_silent[ch]}
+                     "syncs_missed": self._bus_sync[ch].missed, "silent": self.bus_silent[ch], **offsets[ch]}
                 for ch in self.channels}  # fmt: skip
+
+    def _bus_sync_time(self, rec: Record, channel: str, t: float) -> None:
+        """Note this bus's SYNC echo time in its record; once the reference bus's and another's are both there,
+        that bus's offset from the reference (each pair once: when the later of the two arrives)."""
+        times = rec.bus_sync_s
+        if times is None:
+            times = rec.bus_sync_s = {}
+        times[channel] = t
+        ref_ch = self.channels[0]
+        ref = times.get(ref_ch)
+        if ref is None:
+            return
+        for ch in (channel,) if channel != ref_ch else [c for c in times if c != ref_ch]:
+            if ch != ref_ch:
+                self.sync_offsets[ch].observe((times[ch] - ref) * 1e6)
 
     def _heard(self, channel: str, t: float) -> None:
         self._last_frame_t[channel] = t
@@ -372,9 +420,11 @@ class Pipeline:
         self.counters.syncs_missed = sum(b.missed for b in self._bus_sync.values())
         if seq <= newest.sequence:  # another bus opened it: this bus's SYNC of a placeholder makes it seen
             rec = self._assembler.open_records.get(seq)
-            if rec is not None and not rec.sync_seen:
-                rec.sync_seen, rec.sync_time_s = True, msg.timestamp
-                self.counters.placeholder_records -= 1
+            if rec is not None:
+                if not rec.sync_seen:
+                    rec.sync_seen, rec.sync_time_s = True, msg.timestamp
+                    self.counters.placeholder_records -= 1
+                self._bus_sync_time(rec, channel, msg.timestamp)
             return []
         done: list[Record] = []
         ahead = seq - newest.sequence - 1  # SYNCs no bus has brought yet
@@ -386,7 +436,11 @@ class Pipeline:
         newest.sequence, newest.last_counter, self._last_sync_t = seq, counter, msg.timestamp
         self.counters.syncs = seq
         self._check_buses(msg.timestamp)
-        return self._count(done + self._assembler.open(seq, counter, msg.timestamp))
+        done += self._assembler.open(seq, counter, msg.timestamp)
+        rec = self._assembler.open_records.get(seq)
+        if rec is not None:
+            self._bus_sync_time(rec, channel, msg.timestamp)
+        return self._count(done)
 
     def _open_ahead(self, seq: int, counter: int, t: float) -> list[Record]:
         newest = self._sync

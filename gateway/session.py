@@ -120,7 +120,9 @@ class Gateway:
         self.allow_missing = allow_missing
         self.expected = [ExpectedNode(n.name, n.node_id, BY_KIND[n.kind], dict(n.tpdo_every)) for n in config.nodes]
         # node name -> channel, for a boat on several buses (the pipeline keeps a SYNC counter per bus)
-        self.buses = {n.name: n.channel for n in config.nodes} if len(config.can_channels) > 1 else None
+        # (in the configuration's channel order: the first channel is the reference of the buses' SYNC offsets)
+        self.buses = {n.name: n.channel for ch in config.can_channels for n in config.nodes_on(ch)} \
+            if len(config.can_channels) > 1 else None
         self._by_id = {n.node_id: n for n in config.nodes}
         self._by_name = {n.name: n for n in config.nodes}
         self._remote: dict[str, canopen.RemoteNode] = {}
@@ -473,9 +475,13 @@ class Gateway:
                     if self.link is not None:
                         self.link.status(status)
                     c = pipeline.counters
+                    # several buses: each bus's SYNC echo against the first channel's (the buses keep the
+                    # offset their producers started with, gateway/sync.py SyncGroup)
+                    offsets = "".join(f", SYNC on {ch} {o.last_us:+.0f} us (worst {o.worst_us:+.0f})"
+                                      for ch, o in pipeline.sync_offsets.items() if o.syncs)
                     _log(f"{c.syncs}/{samples or '-'} SYNCs, {c.records_complete} complete records, "
                          f"{c.records_incomplete} incomplete, kernel drops {source.kernel_drops}, "
-                         f"lag {lag[0]:.3f} s (max {lag[1]:.3f})")
+                         f"lag {lag[0]:.3f} s (max {lag[1]:.3f}){offsets}")
                     if lag[1] > LAG_WARNING_S:
                         _log(f"WARNING: {lag[1]:.1f} s behind the bus: this computer does not keep up; the "
                              f"socket queue fills and will drop frames")

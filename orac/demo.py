@@ -332,7 +332,10 @@ def _human(result: dict[str, Any]) -> str:
         f"{result['samples_lost']} lost, {result['sync_gaps']} SYNC gaps, gateway lag max "
         f"{result.get('gateway_lag_max_s', nan):.2f} s",
         "  buses: " + "; ".join(f"{ch} {b.get('nodes')} nodes, {b.get('frames_per_s')} frames/s, kernel drops "
-                                f"{b.get('kernel_drops')}" for ch, b in result.get("buses", {}).items()),
+                                f"{b.get('kernel_drops')}" + (
+                                    f", SYNC {b['sync_offset_us_mean']:+.0f} us from the first bus's (worst "
+                                    f"{b['sync_offset_us_worst']:+.0f})" if b.get("sync_offset_us_mean") is not None
+                                    else "") for ch, b in result.get("buses", {}).items()),
         f"  seat position RMS error {result.get('seat_position_rms_error_m', nan) * 1000:.3f} mm, "
         f"velocity {result.get('seat_velocity_rms_error_m_s', nan):.4f} m/s, "
         f"acceleration {result.get('seat_accel_rms_error_m_s2', nan):.3f} m/s²",

@@ -24,7 +24,7 @@ import pyarrow.parquet as pq
 
 from gateway.assembler import ExpectedNode
 from gateway.config import parse
-from gateway.derived import apply, processors_for
+from gateway.derived import BUS_SYNC_STREAM, BusSync, apply, processors_for
 from gateway.pipeline import Pipeline
 from gateway.recorder import Recorder, SessionReader, raw_frames
 from protocol.generated import BY_KIND
@@ -102,6 +102,12 @@ def reprocess(session: Path, out: Path) -> dict[str, Any]:
     # a boat on two buses: each node's channel as recorded (the raw log keeps each frame's channel)
     channels = {f"{n['kind']}{n['instance']}": n["channel"] for n in nodes_config if "channel" in n}
     buses = channels if len(set(channels.values())) > 1 and len(channels) == len(nodes_config) else None
+    if buses is not None:  # in the recorded channel order (the first is the SYNC offsets' reference)
+        order = [ch for ch in json.loads(meta.get("channels", "[]")) if ch in buses.values()]
+        order += [ch for ch in dict.fromkeys(buses.values()) if ch not in order]
+        buses = {name: ch for c in order for name, ch in buses.items() if ch == c}
+        if BUS_SYNC_STREAM in original.nodes:  # each record's SYNC time on every bus, as the live gateway derived it
+            derived.append(BusSync(tuple(order)))
     pipeline = Pipeline(expected, heartbeat_timeout_s=3.5 * config.heartbeat_ms / 1000, buses=buses)
     streams = original.schema.streams if original.format >= 3 else original.nodes
     if out.exists():  # an earlier re-processing's output: this one replaces it

@@ -278,3 +278,94 @@ def test_replay_by_channel_routes_each_frame_to_its_bus(tmp_path: Any) -> None:
             bus.shutdown()
     assert sent == sum(map(len, got.values()))
     assert 0x1A0 in got[BOW] and 0x1A2 not in got[BOW] and 0x1A2 in got[STERN] and 0x1A0 not in got[STERN]
+
+
+def test_each_record_carries_both_buses_sync_times_and_the_status_their_offset(tmp_path: Any) -> None:
+    """The stern bus's SYNC echo 137 us after the bow's (the producers started back to back), and missed twice:
+    every record holds each bus's SYNC time, the derived ``bus_sync`` stream carries the offsets into the
+    record and what is published, and the bus report (the gateway's status) shows the offset."""
+    from gateway.derived import BUS_SYNC_STREAM, BusSync, apply
+    from protocol.wire import Schema, StreamSpec
+
+    p = Pipeline(NODES, buses=ON)
+    bow = _bus(BOW, 0x20, range(1, 301))
+    stern = _bus(STERN, 0x22, range(1, 301), t0=1.7e9 + 137e-6, skip_sync={50, 51})
+    records = []
+    for batch in _interleave(_chunks(bow, 7), _chunks(stern, 31), 0.1):  # the stern bus read 10-20 SYNCs late
+        records += p.feed_batch(batch)
+    records += p.finish()
+    records.sort(key=lambda r: r.sequence)
+    assert len(records) == 300
+    for r in records:
+        assert r.bus_sync_s is not None and r.sync_time_s == r.bus_sync_s[BOW]  # the bow bus read first
+        if r.sequence in (50, 51):
+            assert set(r.bus_sync_s) == {BOW}  # the stern bus's echo missed: absent, not made up
+        else:
+            assert (r.bus_sync_s[STERN] - r.bus_sync_s[BOW]) * 1e6 == pytest.approx(137.0, abs=0.5)
+    report = p.bus_report()
+    assert report[BOW]["sync_offset_reference"] is True and report[BOW]["sync_offset_syncs"] == 0
+    stern_report = report[STERN]
+    assert stern_report["sync_offset_syncs"] == 298
+    assert stern_report["sync_offset_us_mean"] == pytest.approx(137.0, abs=0.5)
+    assert stern_report["sync_offset_us_worst"] == pytest.approx(137.0, abs=0.5)
+    # into the record: the derived stream, encoded and decoded as the recorder and shore do
+    proc = BusSync((BOW, STERN))
+    specs = [StreamSpec("seat1", "seat"), StreamSpec("seat3", "seat"),
+             StreamSpec(BUS_SYNC_STREAM, None, fields=proc.fields)]  # fmt: skip
+    schema = Schema(specs)
+    for r in (records[10], records[49]):
+        apply([proc], r)
+        _seq, streams = schema.decode(schema.encode(r.sequence, r.sync_counter, r.sync_time_s, False, r.samples))
+        values = streams[BUS_SYNC_STREAM]["values"]
+        assert values[f"{BOW}_sync_offset_us"] == 0.0
+        if r.sequence == 50:
+            assert f"{STERN}_sync_offset_us" not in values and "sync_skew_us" not in values
+        else:
+            assert values[f"{STERN}_sync_offset_us"] == pytest.approx(137.0, abs=0.5)
+            assert values["sync_skew_us"] == pytest.approx(137.0, abs=0.5)
+
+
+def test_one_bus_has_no_bus_sync_stream() -> None:
+    from gateway.derived import BUS_SYNC_STREAM, processors_for
+
+    one = parse({"boat": "b", "boat_type": "2x"})
+    two = parse({"boat": "b", "boat_type": "4x"})
+    assert BUS_SYNC_STREAM not in [p.name for p in processors_for(one)]
+    assert [p.name for p in processors_for(two)][-1] == BUS_SYNC_STREAM
+    p = Pipeline(NODES[:1])
+    records = [r for m in [_sync(1, 1.7e9, BOW), *_tpdos(0x20, 1, 1.7e9, BOW)] for r in p.feed(m)]
+    assert records and records[0].bus_sync_s is None and p.sync_offsets == {}
+
+
+def test_the_first_configured_channel_is_the_reference_and_reprocessing_derives_the_same(tmp_path: Any) -> None:
+    """The gateway's buses follow the configuration's channel order (the boat node, listed first, rides the
+    stern bus); ``orac sessions reprocess`` derives the same ``bus_sync`` stream from the raw log."""
+    from dataclasses import asdict
+
+    from gateway.derived import BUS_SYNC_STREAM, apply
+    from gateway.session import Gateway
+    from orac.sessions import reprocess
+
+    quad = Gateway(parse({"boat": "b", "boat_type": "4x"}))
+    assert quad.buses is not None and list(dict.fromkeys(quad.buses.values())) == [BOW, STERN]
+    cfg = parse({"boat": "b", "can": {"channels": [BOW, STERN]},
+                 "nodes": [{"kind": "seat", "instance": 3, "bus": STERN}, {"kind": "seat", "instance": 1, "bus": BOW}]})
+    gw = Gateway(cfg)
+    assert gw.buses is not None and list(dict.fromkeys(gw.buses.values())) == [BOW, STERN]
+    rec = Recorder(tmp_path / "s", "s", gw.stream_specs(), meta={"boat": "b", "sample_rate_hz": 100.0,
+                   "channels": [BOW, STERN], "nodes_config": [asdict(n) for n in cfg.nodes]})  # fmt: skip
+    p = Pipeline(gw.expected, buses=gw.buses)
+    stern = _bus(STERN, 0x22, range(1, 61), t0=1.7e9 - 250e-6)  # the stern bus's SYNC 250 us early
+    for batch in _interleave(_chunks(_bus(BOW, 0x20, range(1, 61)), 5), _chunks(stern, 9)):
+        rec.frames_batch(batch)
+        for r in p.feed_batch(batch):
+            apply(gw.derived, r)
+            rec.record(r)
+    for r in p.finish():
+        apply(gw.derived, r)
+        rec.record(r)
+    rec.close()
+    assert p.bus_report()[STERN]["sync_offset_us_mean"] == pytest.approx(-250.0, abs=0.5)
+    result = reprocess(tmp_path / "s", tmp_path / "again")
+    assert result["identical"], result["differences"]
+    assert BUS_SYNC_STREAM in result["differences"]
