@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import subprocess
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -98,14 +99,17 @@ def test_synchrony_against_truth(crew_demo: dict[str, Any]) -> None:
 QUAD_SECONDS = 4.0
 
 
-@pytest.fixture(scope="module")
-def quad_demo(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
-    out = tmp_path_factory.mktemp("demo-4x")
+def _quad(out: Path, *extra: str) -> dict[str, Any]:
     r = subprocess.run([ORAC, "demo", "--boat-type", "4x", "--seconds", str(QUAD_SECONDS), "--json", "--out",
-                        str(out), "--field", "ideal"], capture_output=True, text=True, timeout=900, cwd=ROOT)
-    assert r.returncode == 0, f"demo 4x failed:\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
+                        str(out), "--field", "ideal", *extra], capture_output=True, text=True, timeout=900, cwd=ROOT)
+    assert r.returncode == 0, f"demo 4x {' '.join(extra)} failed:\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
     result: dict[str, Any] = json.loads(r.stdout.strip().splitlines()[-1])
     return result
+
+
+@pytest.fixture(scope="module")
+def quad_demo(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    return _quad(tmp_path_factory.mktemp("demo-4x"))
 
 
 def test_a_quad_rides_two_buses_and_loses_nothing(quad_demo: dict[str, Any]) -> None:
@@ -126,6 +130,22 @@ def test_a_quad_rides_two_buses_and_loses_nothing(quad_demo: dict[str, Any]) -> 
         assert b["frames"] >= syncs * (1 + sum(len(BY_KIND[n.kind].tpdos) for n in on))
         assert b["kernel_drops"] == 0 and b["sync_gaps"] == 0 and b["silent"] == ""
     assert quad_demo["wrong_bus_frames"] == 0
+    # each record carries both buses' SYNC times (the bus_sync stream); the stern bus's offset from the bow's is
+    # in the status: reported for every SYNC, steady (one kernel's timers, gateway/sync.py SyncGroup)
+    bow, stern = buses["vcan0"], buses["vcan1"]
+    print(f"SYNC on vcan1 from vcan0's: mean {stern['sync_offset_us_mean']} us, worst "
+          f"{stern['sync_offset_us_worst']} us, over {stern['sync_offset_syncs']} SYNCs")
+    assert bow["sync_offset_reference"] is True and stern["sync_offset_syncs"] == syncs
+    assert abs(stern["sync_offset_us_worst"]) < 1e6 * quad_demo["time_scale"] / 100  # within one SYNC period
+    from shore.subscriber import load_samples
+
+    rows = [r for r in load_samples(Path(quad_demo["shore"]), "bus_sync") if r.get("valid")]  # what shore holds
+    assert len(rows) == syncs
+    offsets = [(r["values"]["vcan0_sync_offset_us"], r["values"]["vcan1_sync_offset_us"]) for r in rows]
+    for (v0, v1), r in zip(offsets, rows, strict=True):  # the record's time is the bus's that brought it first
+        assert 0.0 in (v0, v1) and r["values"]["sync_skew_us"] == pytest.approx(abs(v1 - v0), abs=0.1)
+    mean = sum(v1 - v0 for v0, v1 in offsets) / len(offsets)
+    assert abs(mean - stern["sync_offset_us_mean"]) < 1.0  # the record's offsets are the status's
     assert quad_demo["samples_expected"] == syncs
     assert quad_demo["samples_lost"] == 0 and quad_demo["sync_gaps"] == 0
     assert quad_demo["records_complete"] == syncs and quad_demo["records_incomplete"] == 0
@@ -135,3 +155,39 @@ def test_a_quad_rides_two_buses_and_loses_nothing(quad_demo: dict[str, Any]) -> 
         assert quad_demo[f"seat{s.number}_stretcher_force_rms_error_pct_fs"] < 0.73
     for o in crew_for("4x").oars:
         assert quad_demo[f"oar{o.number}_pin_force_rms_error_pct_fs"] < 0.32
+
+
+# The nodes one process per rower (orac-node-multi, --node-processes per-rower) on both buses: a short 4x, every
+# SYNC's PDOs of both buses in one record, nothing lost (each process on its own bus, gateway/sync.py SyncGroup).
+# At twice the time scale the demo picks for it in User-Mode Linux (2.3, from 2,600 frames/s): at 2.3, under a
+# load average of 6-7 from other work, the gateway started SYNC 10 s behind the bus, stayed there, and 3 of
+# 400 records were incomplete (one shared process's nodes 0.4-0.7 s late together), so that figure has no
+# margin under make test's load; the test is of the two buses, not of the sandbox's capacity.
+PER_ROWER_TIME_SCALE = 4.6
+
+
+@pytest.fixture(scope="module")
+def quad_per_rower(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    return _quad(tmp_path_factory.mktemp("demo-4x-per-rower"), "--node-processes", "per-rower",
+                 *(("--time-scale", str(PER_ROWER_TIME_SCALE)) if not _native_vcan() else ()))
+
+
+def _native_vcan() -> bool:
+    from orac import sandbox
+
+    return sandbox.native_vcan("vcan0") and sandbox.native_vcan("vcan1")
+
+
+def test_a_quad_per_rower_rides_two_buses_and_loses_nothing(quad_per_rower: dict[str, Any]) -> None:
+    q = quad_per_rower
+    syncs = round(QUAD_SECONDS * 100)
+    print(f"\n4x per rower: {q['nodes']} nodes in {q['node_processes']} processes, time scale {q['time_scale']}, "
+          f"{q['session_wall_s']} s wall, lag max {q['gateway_lag_max_s']} s")
+    assert q["nodes"] == len(crew_for("4x").nodes()) and q["node_processes"] < q["nodes"]
+    assert list(q["buses"]) == ["vcan0", "vcan1"]
+    for b in q["buses"].values():
+        assert b["kernel_drops"] == 0 and b["sync_gaps"] == 0 and b["silent"] == ""
+    assert q["wrong_bus_frames"] == 0
+    assert q["samples_lost"] == 0 and q["records_complete"] == syncs and q["records_incomplete"] == 0
+    for o in crew_for("4x").oars:  # the shared processes' nodes read their own stimulus
+        assert q[f"oar{o.number}_pin_force_rms_error_pct_fs"] < 0.32
