@@ -10,6 +10,7 @@ being scheduled.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import can
 
@@ -33,12 +34,23 @@ class SyncProducer:
         self.overflow = overflow
         self._task: can.broadcastmanager.CyclicSendTaskABC | None = None
 
-    def start(self, count: int | None = None) -> None:
-        """Start producing; with ``count``, stop by itself after that many SYNCs."""
+    def prepare(self, count: int | None = None) -> None:
+        """Set the task up without starting it (its broadcast-manager socket opened): :meth:`start` is then one
+        write to the kernel, so several buses' producers start close together (:class:`SyncGroup`)."""
         frames = sync_frames(self.overflow)
         # python-can sends int(duration / period) frames: half a period of margin makes it exact
         duration = None if count is None else (count + 0.5) * self.period_s
-        self._task = self._bus.send_periodic(frames, self.period_s, duration=duration, store_task=True)
+        self._task = self._bus.send_periodic(frames, self.period_s, duration=duration, store_task=True,
+                                             autostart=False)
+
+    def start(self, count: int | None = None) -> None:
+        """Start producing (prepared first unless :meth:`prepare` was called); with ``count``, stop by itself after
+        that many SYNCs."""
+        if self._task is None:
+            self.prepare(count)
+        assert self._task is not None
+        task: Any = self._task
+        task.start()
 
     def stop(self) -> None:
         if self._task is not None:
@@ -59,6 +71,10 @@ class SyncGroup:
         self.producers = [SyncProducer(bus, period_s, overflow) for bus in buses]
 
     def start(self, count: int | None = None) -> None:
+        # every task set up first (python-can opens each bus's broadcast-manager socket, measured 60-77 ms per
+        # task in a loaded User-Mode Linux), then started back to back: the buses' first SYNCs go out together
+        for producer in self.producers:
+            producer.prepare(count)
         for producer in self.producers:
             producer.start(count)
 
