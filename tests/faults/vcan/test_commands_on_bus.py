@@ -42,7 +42,7 @@ def _await_tare_outcome(bus: can.BusABC, node_id: int, timeout_s: float) -> None
 
 
 def test_mark_tare_and_stop_from_shore(tmp_path: Path) -> None:
-    sim_dir = simulate(tmp_path, 30)
+    sim_dir = simulate(tmp_path, 15)  # the session is stopped from shore after about 5 s
     read_manifest(sim_dir)
     params = oarlock.node_parameters(sim_dir, read_setup(sim_dir), 1)
     node = subprocess.Popen(nodes.command("oarlock", 0x30, stimulus=sim_dir / "stimulus" / "oarlock-1.csv"),
