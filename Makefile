@@ -73,8 +73,11 @@ lint: $(STAMPS)/venv
 test-c: host
 	ctest --test-dir $(HOST_BUILD) --output-on-failure
 
+# the unit tests in two workers (pytest-xdist), a module's tests together in one (its fixtures are built once):
+# 6.6 -> about 4 min on 2 cores; the integration tests stay serial, as their timing needs the machine's CPUs
+PYTEST_WORKERS ?= 2
 test-py: build
-	$(VENV)/bin/pytest -q -m "not integration" --durations=15
+	$(VENV)/bin/pytest -q -m "not integration" -n $(PYTEST_WORKERS) --dist loadfile --durations=15
 
 test-integration: build
 	$(VENV)/bin/pytest -q -m integration --durations=25
