@@ -27,11 +27,17 @@ SETTINGS = (inst.FILTER_JERK_DENSITY, inst.FILTER_MAG_NOISE_UT, inst.FILTER_ACC_
 LEVER = np.array([0.0, 0.25, 0.03])  # sim.sensors.SensorSuite.loom_cluster_m
 
 
-@pytest.fixture(scope="module")
-def rowing(tmp_path_factory: pytest.TempPathFactory) -> tuple[np.ndarray, np.ndarray, bool]:
-    """(observations (n, 12), true angles (n, 3) deg, starboard) of oar 1 over 8 s of 34 spm rowing."""
-    out = tmp_path_factory.mktemp("sim")
-    scenario.generate(out, seconds=8.0, rate_spm=34.0, seed=11, calibration=False)
+# A loom cluster 6 mm off the nominal position across the shaft and 6 mm nearer it (a tape's +-5 mm is one sd)
+LEVER_OFFSET = np.array([0.006, 0.0, -0.006])
+LEVER_SIGMA = (0.005, 0.0, 0.005)  # as node_parameters: the tape's tolerance on x and z, y held
+
+
+def _session(out: object, lever_true: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
+    """(observations (n, 12), true angles (n, 3) deg, starboard) of oar 1 of the session in ``out``, the loom
+    accelerometer at ``lever_true`` from the pin (the simulator's own cluster sits at LEVER)."""
+    from pathlib import Path
+
+    out = Path(str(out))
     truth, _u, _ = read_truth(out / "truth.parquet")
     side = -1 if inst._side(read_setup(out), 1) == "starboard" else 1
     rot = scenario.oar_rotation(side, truth["oar1_sweep_rad"], truth["oar1_tilt_rad"], truth["oar1_feather_rad"])
@@ -39,8 +45,15 @@ def rowing(tmp_path_factory: pytest.TempPathFactory) -> tuple[np.ndarray, np.nda
     b_oar = np.column_stack([truth[f"oar1_loom_field_{a}_ut"] for a in "xyz"])
     om = np.column_stack([truth[f"oar1_omega_{a}_rad_s"] for a in "xyz"])
     od = np.column_stack([truth[f"oar1_omega_dot_{a}_rad_s2"] for a in "xyz"])
-    rr = np.einsum("nij,j->ni", rot, LEVER)
-    f_rig = np.einsum("nij,nj->ni", rot, f_oar) - (np.cross(od, rr) + np.cross(om, np.cross(om, rr)))
+
+    def term(lever: np.ndarray) -> np.ndarray:
+        rr = np.einsum("nij,j->ni", rot, lever)
+        out: np.ndarray = np.cross(od, rr) + np.cross(om, np.cross(om, rr))
+        return out
+
+    f_rig = np.einsum("nij,nj->ni", rot, f_oar) - term(LEVER)
+    if np.any(lever_true != LEVER):  # the specific force where the cluster really is
+        f_oar = np.einsum("nji,nj->ni", rot, f_rig + term(lever_true))
     b_rig = np.einsum("nij,nj->ni", rot, b_oar)
     rng = np.random.default_rng(3)
     obs = np.hstack([b_oar + rng.normal(0, 0.05, b_oar.shape), f_oar + rng.normal(0, 0.02, f_oar.shape),
@@ -49,10 +62,32 @@ def rowing(tmp_path_factory: pytest.TempPathFactory) -> tuple[np.ndarray, np.nda
     return obs, angles, side < 0
 
 
-def _c_filter(obs: np.ndarray, starboard: bool) -> np.ndarray:
-    spec = ",".join(str(x) for x in (*inst.FILTER_JERK_DENSITY, *SETTINGS[1:], *LEVER, 0.01))
+@pytest.fixture(scope="module")
+def session_dir(tmp_path_factory: pytest.TempPathFactory) -> object:
+    out = tmp_path_factory.mktemp("sim")
+    scenario.generate(out, seconds=8.0, rate_spm=34.0, seed=11, calibration=False)
+    return out
+
+
+@pytest.fixture(scope="module")
+def rowing(session_dir: object) -> tuple[np.ndarray, np.ndarray, bool]:
+    """(observations (n, 12), true angles (n, 3) deg, starboard) of oar 1 over 8 s of 34 spm rowing."""
+    return _session(session_dir, LEVER)
+
+
+@pytest.fixture(scope="module")
+def offset_rowing(session_dir: object) -> tuple[np.ndarray, np.ndarray, bool]:
+    """The same, with the loom cluster at LEVER + LEVER_OFFSET while the filter is told LEVER."""
+    return _session(session_dir, LEVER + LEVER_OFFSET)
+
+
+def _c_filter(obs: np.ndarray, starboard: bool, sigma: tuple[float, float, float] | None = None) -> np.ndarray:
+    """The C filter's rows; with ``sigma`` it estimates the lever arm and each row carries it (columns 15-17)."""
+    extra = () if sigma is None else sigma
+    spec = ",".join(str(x) for x in (*inst.FILTER_JERK_DENSITY, *SETTINGS[1:], *LEVER, 0.01, *extra))
     text = "\n".join(" ".join(f"{x:.9g}" for x in row) for row in obs) + "\n"
     args = [str(bench.TOOL), "--base-weight", str(inst.BASE_WEIGHT), "--constant", "20", "--filter", spec]
+    args += [] if sigma is None else ["--print-lever"]
     out = subprocess.run(args + (["--starboard"] if starboard else []), input=text, capture_output=True, text=True,
                          check=True)  # fmt: skip
     rows: np.ndarray = np.loadtxt(out.stdout.splitlines(), ndmin=2)
@@ -116,3 +151,34 @@ def test_a_filter_locked_where_no_oar_can_be_starts_again(rowing: tuple[np.ndarr
     assert np.abs(rows[:, :9].reshape(-1, 3, 3) - np.array([a for a, _r in out])).max() < 2e-4
     late = _rms_errors(rows[:, 12:15] * 180 / np.pi, truth[:n], skip=resets_c[-1] + 200)
     assert late[0] < 0.5, late
+
+
+def test_c_filter_estimating_the_lever_arm_matches_numpy(offset_rowing: tuple[np.ndarray, np.ndarray, bool]) -> None:
+    obs, _truth, starboard = offset_rowing
+    n = 300
+    rows = _c_filter(obs[:n], starboard, LEVER_SIGMA)
+    f = ref.Filter(*SETTINGS, LEVER, 0.01, inst.BASE_WEIGHT, 20.0, LEVER_SIGMA)
+    out = [(f.update(o)[0], f.lever_arm) for o in obs[:n]]
+    # measured 8e-7 (rotation) and 2e-9 m (lever arm) over 8 s: the bounds as the 9-state filter's
+    assert np.abs(rows[:, :9].reshape(-1, 3, 3) - np.array([a for a, _r in out])).max() < 2e-4
+    assert np.abs(rows[:, 15:18] - np.array([r for _a, r in out])).max() < 1e-5
+    assert rows[0, 11] == 1 and not rows[1:, 11].any()
+
+
+def test_filter_recovers_a_lever_arm_offset(offset_rowing: tuple[np.ndarray, np.ndarray, bool]) -> None:
+    """The loom cluster sits 6 mm off where the user measured it (x, z): with the arm held, the rotational term's
+    error reads as sweep (1.44 deg RMS measured); with x and z estimated from the tape's 5 mm the filter finds the
+    offset within a stroke or two and the sweep error is the exact arm's again."""
+    obs, truth, starboard = offset_rowing
+    held = _rms_errors(_c_filter(obs, starboard)[:, 12:15] * 180 / np.pi, truth)
+    rows = _c_filter(obs, starboard, LEVER_SIGMA)
+    estimated = _rms_errors(rows[:, 12:15] * 180 / np.pi, truth)
+    found = rows[-1, 15:18] - LEVER
+    print(f"\nheld arm: RMS sweep/tilt/feather {held.round(3)} deg; estimated: {estimated.round(3)} deg, "
+          f"offset found {np.round(found * 1e3, 2)} mm of {LEVER_OFFSET * 1e3} mm")
+    assert held[0] > 1.0  # measured 1.44 deg: the offset matters
+    # measured 0.16 / 0.064 / 0.095 deg (the exact arm: 0.13-0.24 / 0.05-0.08 / 0.10-0.12, see above)
+    assert estimated[0] < 0.3 and estimated[1] < 0.15 and estimated[2] < 0.2
+    # measured 5.49 and -5.58 mm after 8 s (the filter's own sigma then 1.1 and 0.9 mm): within 1 mm of the
+    # offset, twice the error seen; the along-shaft component is held exactly
+    assert np.abs(found - LEVER_OFFSET).max() < 1e-3 and found[1] == 0.0

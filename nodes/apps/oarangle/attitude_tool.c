@@ -146,7 +146,7 @@ __attribute__((noinline)) static int qmethod(const att_settings *settings, const
 int main(int argc, char **argv)
 {
     att_settings settings = {.accelerometer_base_weight = 1.0f, .accelerometer_weight_constant = 0.0f};
-    int fresh = 0, starboard = 0, baseline = 0, filtered = 0;
+    int fresh = 0, starboard = 0, baseline = 0, filtered = 0, print_lever = 0;
     att_filter_settings fs = {0};
     for (int i = 1; i < argc; i++) {
         if ((strcmp(argv[i], "--base-weight") == 0) && (i + 1 < argc)) {
@@ -159,18 +159,22 @@ int main(int argc, char **argv)
             starboard = 1;
         } else if ((strcmp(argv[i], "--filter") == 0) && (i + 1 < argc)) {
             filtered = 1;
-            if (sscanf(argv[++i], "%g,%g,%g,%g,%g,%g,%g,%g,%g", &fs.jerk_density[ATT_AXIS_SWEEP],
-                       &fs.jerk_density[ATT_AXIS_FEATHER], &fs.jerk_density[ATT_AXIS_TILT], &fs.magnetometer_noise,
-                       &fs.accelerometer_noise, &fs.lever_arm[0], &fs.lever_arm[1], &fs.lever_arm[2],
-                       &fs.sample_period_s) != 9) {
-                fprintf(stderr, "orac-attitude-tool: --filter QS,QF,QT,SM,SA,RX,RY,RZ,T\n");
+            int got = sscanf(argv[++i], "%g,%g,%g,%g,%g,%g,%g,%g,%g,%g,%g,%g", &fs.jerk_density[ATT_AXIS_SWEEP],
+                             &fs.jerk_density[ATT_AXIS_FEATHER], &fs.jerk_density[ATT_AXIS_TILT],
+                             &fs.magnetometer_noise, &fs.accelerometer_noise, &fs.lever_arm[0], &fs.lever_arm[1],
+                             &fs.lever_arm[2], &fs.sample_period_s, &fs.lever_arm_sigma[0], &fs.lever_arm_sigma[1],
+                             &fs.lever_arm_sigma[2]);
+            if ((got != 9) && (got != 12)) {
+                fprintf(stderr, "orac-attitude-tool: --filter QS,QF,QT,SM,SA,RX,RY,RZ,T[,SX,SY,SZ]\n");
                 return 2;
             }
+        } else if (strcmp(argv[i], "--print-lever") == 0) {
+            print_lever = 1;
         } else if (strcmp(argv[i], "--qmethod") == 0) {
             baseline = 1;
         } else {
             fprintf(stderr, "usage: orac-attitude-tool [--base-weight W] [--constant C] [--fresh] [--starboard] "
-                            "[--filter QS,QF,QT,SM,SA,RX,RY,RZ,T] [--qmethod] < vectors\n");
+                            "[--filter QS,QF,QT,SM,SA,RX,RY,RZ,T[,SX,SY,SZ]] [--print-lever] [--qmethod] < vectors\n");
             return 2;
         }
     }
@@ -225,8 +229,14 @@ int main(int argc, char **argv)
                 printf("%.9g ", (double)e.rotation[i][j]);
             }
         }
-        printf("%.9g %.9g %d %.9g %.9g %.9g %d\n", (double)e.accelerometer_weight, (double)e.residual_rad,
-               e.reset ? 1 : 0, (double)sweep, (double)tilt, (double)feather, status);
+        printf("%.9g %.9g %d %.9g %.9g %.9g ", (double)e.accelerometer_weight, (double)e.residual_rad,
+               e.reset ? 1 : 0, (double)sweep, (double)tilt, (double)feather);
+        if (print_lever) { /* the filter's lever arm (configured + estimated correction), m */
+            for (int i = 0; i < 3; i++) {
+                printf("%.9g ", (double)(fs.lever_arm[i] + filter.lever_arm_correction[i]));
+            }
+        }
+        printf("%d\n", status);
     }
     return 0;
 }

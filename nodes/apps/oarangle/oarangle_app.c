@@ -36,6 +36,9 @@ static void configure(oarangle_app *app)
     app->filter_settings.lever_arm[0] = fc->lever_arm_x;
     app->filter_settings.lever_arm[1] = fc->lever_arm_y;
     app->filter_settings.lever_arm[2] = fc->lever_arm_z;
+    app->filter_settings.lever_arm_sigma[0] = fc->lever_arm_tolerance_x;
+    app->filter_settings.lever_arm_sigma[1] = fc->lever_arm_tolerance_y;
+    app->filter_settings.lever_arm_sigma[2] = fc->lever_arm_tolerance_z;
     app->filter_settings.sample_period_s = fc->filter_sample_period;
     app->filtered = fc->filter_jerk_density_sweep > 0.0f;
     att_reset(&app->estimator);
@@ -176,6 +179,7 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
             att_two_accelerometer(triad[1], acc2, cfg->second_accelerometer_lever_ratio, triad[1]);
             /* cancelled: the loom reading is now the boat's specific force, as if at the pin */
             memset(filter_settings.lever_arm, 0, sizeof filter_settings.lever_arm);
+            memset(filter_settings.lever_arm_sigma, 0, sizeof filter_settings.lever_arm_sigma);
         }
     }
     float loom_field = norm3f(triad[0]);

@@ -413,7 +413,9 @@ static bool filter_settings_ok(const att_filter_settings *s)
     return finite3(s->jerk_density) && (s->jerk_density[0] > 0.0f) && (s->jerk_density[1] > 0.0f) &&
            (s->jerk_density[2] > 0.0f) && isfinite(s->magnetometer_noise) &&
            (s->magnetometer_noise > 0.0f) && isfinite(s->accelerometer_noise) && (s->accelerometer_noise > 0.0f) &&
-           isfinite(s->sample_period_s) && (s->sample_period_s > 0.0f) && finite3(s->lever_arm);
+           isfinite(s->sample_period_s) && (s->sample_period_s > 0.0f) && finite3(s->lever_arm) &&
+           finite3(s->lever_arm_sigma) && (s->lever_arm_sigma[0] >= 0.0f) && (s->lever_arm_sigma[1] >= 0.0f) &&
+           (s->lever_arm_sigma[2] >= 0.0f);
 }
 
 /* Rotational term at the cluster, rigger frame: α × rr + ω × (ω × rr). */
@@ -459,7 +461,7 @@ static void filter_predict(att_filter *f, const att_filter_settings *s)
 {
     const float t = s->sample_period_s;
     float (*p)[ATT_FILTER_STATES] = f->covariance;
-    /* Φ = [[Φ11, Φ12, T²/2 I], [0, I, T I], [0, 0, I]]: Φ11 = I + [θ]× + [θ]×²/2 with θ = ω T + α T²/2, the
+    /* Φ = [[Φ11, Φ12, T²/2 I, 0], [0, I, T I, 0], [0, 0, I, 0], [0, 0, 0, I]]: Φ11 = I + [θ]× + [θ]×²/2 with θ = ω T + α T²/2, the
      * rotation of this step (an error in the rigger frame turns with it), Φ12 = I T + [ω]× T²/2. */
     float theta[3];
     for (int i = 0; i < 3; i++) {
@@ -481,6 +483,7 @@ static void filter_predict(att_filter *f, const att_filter_settings *s)
         phi[3 + i][3 + i] = 1.0f;
         phi[3 + i][6 + i] = t;
         phi[6 + i][6 + i] = 1.0f;
+        phi[9 + i][9 + i] = 1.0f; /* the lever arm: constant */
     }
     float a[3][3], axes[3][3];
     quaternion_to_rotation(f->quaternion, a);
@@ -490,7 +493,7 @@ static void filter_predict(att_filter *f, const att_filter_settings *s)
         f->omega[i] += f->alpha[i] * t;
     }
     quaternion_rotate_vector(theta, f->quaternion);
-    /* P ← Φ P Φᵀ + Q, Q = [T⁵/20 T⁴/8 T³/6; T⁴/8 T³/3 T²/2; T³/6 T²/2 T] ⊗ axes */
+    /* P ← Φ P Φᵀ + Q, Q = [T⁵/20 T⁴/8 T³/6; T⁴/8 T³/3 T²/2; T³/6 T²/2 T] ⊗ axes (none on the lever arm) */
     float tmp[ATT_FILTER_STATES][ATT_FILTER_STATES];
     for (int i = 0; i < ATT_FILTER_STATES; i++) {
         for (int j = 0; j < ATT_FILTER_STATES; j++) {
@@ -506,7 +509,7 @@ static void filter_predict(att_filter *f, const att_filter_settings *s)
                             {t * t * t / 6.0f, t * t / 2.0f, t}};
     for (int i = 0; i < ATT_FILTER_STATES; i++) {
         for (int j = i; j < ATT_FILTER_STATES; j++) {
-            float sum = qb[i / 3][j / 3] * axes[i % 3][j % 3];
+            float sum = ((i < 9) && (j < 9)) ? qb[i / 3][j / 3] * axes[i % 3][j % 3] : 0.0f;
             for (int k = 0; k < ATT_FILTER_STATES; k++) {
                 sum += tmp[i][k] * phi[j][k];
             }
@@ -532,7 +535,9 @@ static void filter_correct(att_filter *f, const att_filter_settings *s, const at
     float (*p)[ATT_FILTER_STATES] = f->covariance;
     float a[3][3], rr[3], arot[3], amu[3], afu[3];
     quaternion_to_rotation(f->quaternion, a);
-    rotate3(a, s->lever_arm, rr);
+    const float lever[3] = {s->lever_arm[0] + f->lever_arm_correction[0], s->lever_arm[1] + f->lever_arm_correction[1],
+                            s->lever_arm[2] + f->lever_arm_correction[2]};
+    rotate3(a, lever, rr);
     rotational_term(f->omega, f->alpha, rr, arot);
     rotate3(a, obs->magnetometer_loom, amu);
     rotate3(a, obs->accelerometer_loom, afu);
@@ -563,6 +568,8 @@ static void filter_correct(att_filter *f, const att_filter_settings *s, const at
             /* ∂h_f/∂δω = −(ω rrᵀ + (ω·rr) I − 2 rr ωᵀ) */
             h[3 + i][3 + j] = -(wv[i] * rr[j] + ((i == j) ? wr : 0.0f) - 2.0f * rr[i] * wv[j]);
             h[3 + i][6 + j] = sk_r[i][j]; /* ∂h_f/∂δα = [rr]× */
+            /* ∂h_f/∂δr = −([α]× + [ω]×²) A */
+            h[3 + i][9 + j] = -(mm[i][0] * a[0][j] + mm[i][1] * a[1][j] + mm[i][2] * a[2][j]);
         }
     }
     float afu_skew[6][ATT_FILTER_STATES];
@@ -608,6 +615,7 @@ static void filter_correct(att_filter *f, const att_filter_settings *s, const at
     for (int i = 0; i < 3; i++) {
         f->omega[i] += dx[3 + i];
         f->alpha[i] += dx[6 + i];
+        f->lever_arm_correction[i] += dx[9 + i];
     }
 }
 
@@ -618,7 +626,8 @@ static bool filter_finite(const att_filter *f)
             return false;
         }
     }
-    return isfinite(f->quaternion[0]) && finite3(&f->quaternion[1]) && finite3(f->omega) && finite3(f->alpha);
+    return isfinite(f->quaternion[0]) && finite3(&f->quaternion[1]) && finite3(f->omega) && finite3(f->alpha) &&
+           finite3(f->lever_arm_correction);
 }
 
 int att_filter_update(att_filter *filter, const att_filter_settings *settings, const att_settings *static_settings,
@@ -646,11 +655,13 @@ int att_filter_update(att_filter *filter, const att_filter_settings *settings, c
         memcpy(filter->quaternion, first.quaternion, sizeof filter->quaternion);
         memset(filter->omega, 0, sizeof filter->omega);
         memset(filter->alpha, 0, sizeof filter->alpha);
+        memset(filter->lever_arm_correction, 0, sizeof filter->lever_arm_correction);
         memset(filter->covariance, 0, sizeof filter->covariance);
         for (int i = 0; i < 3; i++) {
             filter->covariance[i][i] = ATT_FILTER_P0_ATTITUDE;
             filter->covariance[3 + i][3 + i] = ATT_FILTER_P0_RATE;
             filter->covariance[6 + i][6 + i] = ATT_FILTER_P0_ACCELERATION;
+            filter->covariance[9 + i][9 + i] = settings->lever_arm_sigma[i] * settings->lever_arm_sigma[i];
         }
         filter->implausible = 0u;
         filter->valid = true;
@@ -673,7 +684,11 @@ int att_filter_update(att_filter *filter, const att_filter_settings *settings, c
     } else {
         filter->implausible = 0u;
     }
-    rotate3(a, settings->lever_arm, rr);
+    float lever[3];
+    for (int i = 0; i < 3; i++) {
+        lever[i] = settings->lever_arm[i] + filter->lever_arm_correction[i];
+    }
+    rotate3(a, lever, rr);
     rotational_term(filter->omega, filter->alpha, rr, arot);
     for (int i = 0; i < 3; i++) { /* Aᵀ arot */
         arot_loom[i] = a[0][i] * arot[0] + a[1][i] * arot[1] + a[2][i] * arot[2];

@@ -154,11 +154,22 @@ int att_update(att_estimator *estimator, const att_settings *settings, const att
  * acceleration is free enough to soak up accelerometer innovations (α × r at the 0.25 m lever arm),
  * and with the field 21.5° from the vertical a rotation about the field, mostly sweep, is then seen
  * by nothing else: sweep wanders by tenths of a degree. A density per axis keeps sweep stiff.
+ * The lever arm as a state (x = [A, ω, α, r], r in the loom cluster frame, constant): a user knows the loom
+ * cluster's position from the pin only to a tape's ±5 mm per axis, and an error δr reads as the rotational
+ * term (α × (A δr) + …) across the shaft, which the field's steep inclination turns into sweep (measured on
+ * simulated typical-field sessions: 5 mm ≈ 0.5-1 deg of sweep RMS). ∂h_f/∂δr = −([α]× + [ω]×²) A. The
+ * components off the shaft (x, z) are excited by feathering (≈ 70 rad/s² RMS) and are observable within a
+ * few strokes; the one along the shaft (y) only by sweeping (≈ 11 rad/s², six times weaker) and, free, it
+ * soaks up other errors (seen: +30 mm in a 30 s session), so a user holds it (σ 0) where the tape is enough.
+ * lever_arm_sigma is the prior σ per axis (the tape's tolerance); 0 holds that component at lever_arm and
+ * the filter is exactly the 9-state one. The state is the correction δr to the configured lever_arm (r =
+ * lever_arm + δr), 0 at a (re)start: a node that cancels the term with a second accelerometer (eq. 4.87)
+ * passes lever_arm = 0 and σ = 0 on the samples it cancels, the nominal arm on the others, as before.
  * Started (and restarted after a fault) from att_update()'s static estimate with ω = α = 0.
- * Cost: one 9×9 covariance propagation (≈ 1.5 k multiply-adds) and six scalar updates (≈ 1 k).
- * Memory: sizeof(att_filter) ≈ 100 floats.
+ * Cost: one 12×12 covariance propagation (≈ 3.5 k multiply-adds) and six scalar updates (≈ 2 k).
+ * Memory: sizeof(att_filter) ≈ 170 floats.
  */
-#define ATT_FILTER_STATES 9
+#define ATT_FILTER_STATES 12
 #define ATT_AXIS_SWEEP 0   /* the pin axis, rigger z */
 #define ATT_AXIS_FEATHER 1 /* the shaft, horizontal part */
 #define ATT_AXIS_TILT 2    /* horizontal, normal to the shaft */
@@ -167,7 +178,8 @@ typedef struct att_filter_settings {
     float jerk_density[3];     /* (rad/s³)²/Hz about ATT_AXIS_SWEEP, _FEATHER, _TILT; each > 0 */
     float magnetometer_noise;  /* σ per axis, uT (same unit as the magnetometer observations) */
     float accelerometer_noise; /* σ per axis, m/s² */
-    float lever_arm[3];        /* the loom cluster from the pin, loom cluster frame, m */
+    float lever_arm[3];        /* the loom cluster from the pin, loom cluster frame, m (the filter's start) */
+    float lever_arm_sigma[3];  /* prior σ of each lever_arm component, m, ≥ 0; 0 = held (not estimated) */
     float sample_period_s;     /* T, nominal (from configuration, never measured) */
 } att_filter_settings;
 
@@ -183,6 +195,7 @@ typedef struct att_filter {
     float quaternion[4]; /* A, [w x y z] */
     float omega[3];      /* rad/s, rigger frame */
     float alpha[3];      /* rad/s², rigger frame */
+    float lever_arm_correction[3]; /* estimated lever arm − settings' lever_arm, loom cluster frame, m */
     float covariance[ATT_FILTER_STATES][ATT_FILTER_STATES];
     uint16_t implausible; /* consecutive samples outside an oar's range (ATT_FILTER_OUTBOARD_MIN, _TILT_MAX) */
     bool valid;

@@ -45,6 +45,12 @@ FILTER_MAG_NOISE_UT, FILTER_ACC_NOISE_M_S2 = 0.5, 0.5
 # Over the held-out seeds of `orac evaluate` (3001-3008) the start lasted up to ~4 s (seed 3001, oar 1: 60 deg
 # RMS over 2-4 s, 0.2 deg after): judged after 5 s, as the boat's fusion is.
 SETTLE_S = 5.0
+# Which lever-arm components the filter estimates (1) from the tape's tolerance in setup.json, and which it holds
+# (0). Measured on typical-field sessions of tuning seeds 11-14 (20-29 spm), worst oar's sweep RMS: nominal arm
+# 1.78 mean / 2.51 worst deg, the true arm (diagnosis only) 1.29 / 1.59, x and z estimated 1.34 / 1.62, all three
+# estimated 1.64 / 3.04 (the along-shaft y is excited only by sweeping, six times weaker than feathering, and ran
+# to +21..+31 mm on seed 13 where the tape says +-5): y is held.
+LEVER_ESTIMATED_AXES = (1.0, 0.0, 1.0)
 ANGLES = ("sweep", "tilt", "feather")
 # Flags after which a sample carries no estimate (its values are 0).
 NO_ESTIMATE = ("sensor_absent", "axis_saturated", "axis_dead")
@@ -88,11 +94,16 @@ def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dic
     # the lever arm is measured on the oar (tape: the cluster from the pin, in its own frame; setup.json holds the
     # nominal position and the tape's tolerance)
     lever = setup.get("loom_cluster_m", [0.0, 0.25, 0.03])
+    # The filter estimates the two components off the shaft (x, z) online from the tape's tolerance; the one along
+    # the shaft is held (LEVER_ESTIMATED_AXES, attitude.h)
+    tape = float(setup.get("loom_cluster_tolerance_m", 0.0))
+    sigma = [tape * k for k in LEVER_ESTIMATED_AXES]
     params.update({
         "filter_jerk_density_sweep": FILTER_JERK_DENSITY[0], "filter_jerk_density_feather": FILTER_JERK_DENSITY[1],
         "filter_jerk_density_tilt": FILTER_JERK_DENSITY[2], "filter_magnetometer_noise": FILTER_MAG_NOISE_UT,
         "filter_accelerometer_noise": FILTER_ACC_NOISE_M_S2, "lever_arm_x": float(lever[0]),
-        "lever_arm_y": float(lever[1]), "lever_arm_z": float(lever[2]),
+        "lever_arm_y": float(lever[1]), "lever_arm_z": float(lever[2]), "lever_arm_tolerance_x": sigma[0],
+        "lever_arm_tolerance_y": sigma[1], "lever_arm_tolerance_z": sigma[2],
         "filter_sample_period": 1.0 / float(setup["sample_rate_hz"]),
     })  # fmt: skip
     second = setup.get("loom_second_accelerometer_m")
@@ -208,6 +219,7 @@ def offline_angles(user_dir: Path, instance: int, params: dict[str, float | int]
     obs = np.hstack(triads)
     starboard = bool(params["starboard"])
     lever = np.array([float(params[f"lever_arm_{a}"]) for a in "xyz"])
+    sigma = np.array([float(params.get(f"lever_arm_tolerance_{a}", 0.0)) for a in "xyz"])
     ratio = float(params.get("second_accelerometer_lever_ratio", 0.0))
     if ratio > 0 and "oar_acc2_x" in stim:  # as the node: cancel, then predict no rotational term
         lsb = calibrate_oarangle.ACC_LSB_M_S2
@@ -218,10 +230,11 @@ def offline_angles(user_dir: Path, instance: int, params: dict[str, float | int]
             raw2 = (raw2 - np.array([float(params[f"{key}_offset_{a}"]) for a in "xyz"])) @ m2.T
         obs[:, 3:6] = ref.two_accelerometer(obs[:, 3:6], raw2, ratio)
         lever = np.zeros(3)
+        sigma = np.zeros(3)
     q = tuple(float(params[f"filter_jerk_density_{a}"]) for a in ("sweep", "feather", "tilt"))
     sm, sa = float(params["filter_magnetometer_noise"]), float(params["filter_accelerometer_noise"])
     weights = float(params["accelerometer_base_weight"]), float(params["accelerometer_weight_constant"])
-    flt = ref.Filter((q[0], q[1], q[2]), sm, sa, lever, float(params["filter_sample_period"]), *weights)
+    flt = ref.Filter((q[0], q[1], q[2]), sm, sa, lever, float(params["filter_sample_period"]), *weights, sigma)
     est = np.zeros((n, 3))
     for k in range(n):
         a, _reset = flt.update(obs[k])

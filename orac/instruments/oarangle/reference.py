@@ -165,6 +165,7 @@ def crb_rms(loom: np.ndarray, sigmas: np.ndarray) -> float:
 # -- the recursive filter (att_filter_update) ---------------------------------------------------
 
 P0 = (0.03**2, 10.0, 1.0e4)  # ATT_FILTER_P0_ATTITUDE, _RATE, _ACCELERATION
+STATES = 12  # ATT_FILTER_STATES: attitude error, rate, acceleration, lever-arm correction
 OUTBOARD_MIN, TILT_MAX, IMPLAUSIBLE_SAMPLES = 0.17, 0.64, 10  # ATT_FILTER_OUTBOARD_MIN, _TILT_MAX, _IMPLAUSIBLE_SAMPLES
 
 
@@ -200,11 +201,15 @@ class Filter:
     constant angular acceleration driven by white jerk with its own density about the pin (sweep), the shaft's
     horizontal direction (feather) and the horizontal normal to it (tilt); the rotational term at the loom
     accelerometer predicted from the lever arm and subtracted; the six measurement components processed
-    sequentially (as the C). ``jerk_density``: one value for all three axes, or (sweep, feather, tilt)."""
+    sequentially (as the C). ``jerk_density``: one value for all three axes, or (sweep, feather, tilt).
+    ``lever_sigma``: the prior sigma (m) of each lever-arm component, estimated online as the correction
+    ``dr`` (state 9-11, loom cluster frame, constant) to ``lever_arm``; 0 holds a component (all 0: the 9-state
+    filter exactly)."""
 
     def __init__(self, jerk_density: float | tuple[float, float, float], mag_noise: float, acc_noise: float,
                  lever_arm: np.ndarray, period_s: float, base_weight: float = 1.0,
-                 constant_per_g: float = 0.0) -> None:  # fmt: skip
+                 constant_per_g: float = 0.0, lever_sigma: np.ndarray | tuple[float, float, float] = (0.0, 0.0, 0.0),
+                 ) -> None:  # fmt: skip
         q = (jerk_density,) * 3 if isinstance(jerk_density, (int, float)) else tuple(jerk_density)
         self.q: tuple[float, ...] = tuple(float(x) for x in q)
         self.rm, self.ra = mag_noise**2, acc_noise**2
@@ -213,7 +218,17 @@ class Filter:
         self.valid = False
         self.implausible = 0
         self.quat = np.array([1.0, 0.0, 0.0, 0.0])
-        self.omega, self.alpha, self.p = np.zeros(3), np.zeros(3), np.zeros((9, 9))
+        self.omega, self.alpha, self.p = np.zeros(3), np.zeros(3), np.zeros((STATES, STATES))
+        self.lever_sigma = np.asarray(lever_sigma, dtype=float)
+        if self.lever_sigma.shape != (3,) or not np.all(self.lever_sigma >= 0):
+            raise ValueError(f"lever_sigma must be three sigmas >= 0, not {lever_sigma!r}")
+        self.dr = np.zeros(3)
+
+    @property
+    def lever_arm(self) -> np.ndarray:
+        """The lever arm the filter uses now: configured + estimated correction (m, loom cluster frame)."""
+        out: np.ndarray = self.r + self.dr
+        return out
 
     def process_axes(self) -> np.ndarray:
         """q_sweep z z' + q_feather s s' + q_tilt t t' (rigger frame), s the shaft's horizontal direction."""
@@ -232,7 +247,7 @@ class Filter:
         t, w = self.t, skew(self.omega)
         theta = self.omega * t + 0.5 * self.alpha * t * t
         th = skew(theta)
-        phi = np.eye(9)
+        phi = np.eye(STATES)  # the lever arm (9-11): constant
         phi[0:3, 0:3] += th + th @ th / 2
         phi[0:3, 3:6] = np.eye(3) * t + w * t * t / 2
         phi[0:3, 6:9] = np.eye(3) * t * t / 2
@@ -244,20 +259,24 @@ class Filter:
         self.quat = quaternion_product(np.concatenate([[np.cos(angle / 2)], s * theta]), self.quat)
         self.quat /= np.linalg.norm(self.quat) * (1 if self.quat[0] >= 0 else -1)
         qb = np.array([[t**5 / 20, t**4 / 8, t**3 / 6], [t**4 / 8, t**3 / 3, t**2 / 2], [t**3 / 6, t**2 / 2, t]])
-        self.p = phi @ self.p @ phi.T + np.kron(qb, axes)
+        q = np.zeros((STATES, STATES))
+        q[0:9, 0:9] = np.kron(qb, axes)
+        self.p = phi @ self.p @ phi.T + q
 
     def _correct(self, mu: np.ndarray, fu: np.ndarray, mr: np.ndarray, fr: np.ndarray) -> None:
         a = quaternion_to_rotation(self.quat)
-        rr = a @ self.r
+        rr = a @ self.lever_arm
         amu, afu = a @ mu, a @ fu
         nu = np.concatenate([mr - amu, fr - (afu - rotational_term(self.omega, self.alpha, rr))])
-        h = np.zeros((6, 9))
+        h = np.zeros((6, STATES))
+        mm = skew(self.alpha) + skew(self.omega) @ skew(self.omega)
         h[0:3, 0:3] = -skew(amu)
-        h[3:6, 0:3] = -skew(afu) + (skew(self.alpha) + skew(self.omega) @ skew(self.omega)) @ skew(rr)
+        h[3:6, 0:3] = -skew(afu) + mm @ skew(rr)
         w = self.omega
         h[3:6, 3:6] = -(np.outer(w, rr) + (w @ rr) * np.eye(3) - 2 * np.outer(rr, w))
         h[3:6, 6:9] = skew(rr)
-        dx = np.zeros(9)
+        h[3:6, 9:12] = -mm @ a  # the lever arm's correction, loom frame
+        dx = np.zeros(STATES)
         for m in range(6):
             ph = self.p @ h[m]
             s = h[m] @ ph + (self.rm if m < 3 else self.ra)
@@ -268,6 +287,7 @@ class Filter:
         self.quat = q / (np.linalg.norm(q) * (1 if q[0] >= 0 else -1))
         self.omega = self.omega + dx[3:6]
         self.alpha = self.alpha + dx[6:9]
+        self.dr = self.dr + dx[9:12]
 
     def update(self, observation: np.ndarray) -> tuple[np.ndarray, bool]:
         """One sample (12 numbers as estimate()); returns (A, reset)."""
@@ -277,7 +297,8 @@ class Filter:
             a0, _w, _r = estimate(o.ravel(), None, self.base, self.c)
             self.quat = rotation_to_quaternion(a0)
             self.omega, self.alpha = np.zeros(3), np.zeros(3)
-            self.p = np.diag(np.repeat(P0, 3))
+            self.p = np.diag(np.concatenate([np.repeat(P0, 3), self.lever_sigma**2]))
+            self.dr = np.zeros(3)
             self.implausible = 0
             self.valid = True
         else:

@@ -246,6 +246,9 @@ const struct od_oarangle_ram od_oarangle_defaults = {
     .attitude_filter.filter_sample_period = 0.009999999776482582f, /* 0x2105:7 */
     .attitude_filter.filter_jerk_density_feather = 300000.0f, /* 0x2105:8 */
     .attitude_filter.filter_jerk_density_tilt = 100000.0f, /* 0x2105:9 */
+    .attitude_filter.lever_arm_tolerance_x = 0.0f, /* 0x2105:10 */
+    .attitude_filter.lever_arm_tolerance_y = 0.0f, /* 0x2105:11 */
+    .attitude_filter.lever_arm_tolerance_z = 0.0f, /* 0x2105:12 */
     .loom_second_accelerometer_calibration.loom_second_accelerometer_m11 = 1.0f, /* 0x2106:1 */
     .loom_second_accelerometer_calibration.loom_second_accelerometer_m12 = 0.0f, /* 0x2106:2 */
     .loom_second_accelerometer_calibration.loom_second_accelerometer_m13 = 0.0f, /* 0x2106:3 */
@@ -291,7 +294,7 @@ const struct od_oarangle_constants od_oarangle_constants = {
     .loom_accelerometer_calibration_highest_sub_index_supported = 0xCu, /* 0x2102:0 */
     .rigger_magnetometer_calibration_highest_sub_index_supported = 0xCu, /* 0x2103:0 */
     .rigger_accelerometer_calibration_highest_sub_index_supported = 0xCu, /* 0x2104:0 */
-    .attitude_filter_highest_sub_index_supported = 9u, /* 0x2105:0 */
+    .attitude_filter_highest_sub_index_supported = 0xCu, /* 0x2105:0 */
     .loom_second_accelerometer_calibration_highest_sub_index_supported = 0xCu, /* 0x2106:0 */
     .diagnostic_loopback_highest_sub_index_supported = 6u, /* 0x5000:0 */
     .diagnostic_pattern = {
@@ -497,6 +500,12 @@ static const float min_2105_8 = 0.0010000000474974513f;
 static const float max_2105_8 = 999999995904.0f;
 static const float min_2105_9 = 0.0010000000474974513f;
 static const float max_2105_9 = 999999995904.0f;
+static const float min_2105_10 = 0.0f;
+static const float max_2105_10 = 0.10000000149011612f;
+static const float min_2105_11 = 0.0f;
+static const float max_2105_11 = 0.10000000149011612f;
+static const float min_2105_12 = 0.0f;
+static const float max_2105_12 = 0.10000000149011612f;
 static const float min_2106_1 = -10.0f;
 static const float max_2106_1 = 10.0f;
 static const float min_2106_2 = -10.0f;
@@ -590,19 +599,22 @@ static const co_od_limits limits[] = {
     {&min_2105_7, &max_2105_7}, /* 64: 0x2105:7 */
     {&min_2105_8, &max_2105_8}, /* 65: 0x2105:8 */
     {&min_2105_9, &max_2105_9}, /* 66: 0x2105:9 */
-    {&min_2106_1, &max_2106_1}, /* 67: 0x2106:1 */
-    {&min_2106_2, &max_2106_2}, /* 68: 0x2106:2 */
-    {&min_2106_3, &max_2106_3}, /* 69: 0x2106:3 */
-    {&min_2106_4, &max_2106_4}, /* 70: 0x2106:4 */
-    {&min_2106_5, &max_2106_5}, /* 71: 0x2106:5 */
-    {&min_2106_6, &max_2106_6}, /* 72: 0x2106:6 */
-    {&min_2106_7, &max_2106_7}, /* 73: 0x2106:7 */
-    {&min_2106_8, &max_2106_8}, /* 74: 0x2106:8 */
-    {&min_2106_9, &max_2106_9}, /* 75: 0x2106:9 */
-    {&min_2106_10, &max_2106_10}, /* 76: 0x2106:10 */
-    {&min_2106_11, &max_2106_11}, /* 77: 0x2106:11 */
-    {&min_2106_12, &max_2106_12}, /* 78: 0x2106:12 */
-    {&min_5000_4, &max_5000_4}, /* 79: 0x5000:4 */
+    {&min_2105_10, &max_2105_10}, /* 67: 0x2105:10 */
+    {&min_2105_11, &max_2105_11}, /* 68: 0x2105:11 */
+    {&min_2105_12, &max_2105_12}, /* 69: 0x2105:12 */
+    {&min_2106_1, &max_2106_1}, /* 70: 0x2106:1 */
+    {&min_2106_2, &max_2106_2}, /* 71: 0x2106:2 */
+    {&min_2106_3, &max_2106_3}, /* 72: 0x2106:3 */
+    {&min_2106_4, &max_2106_4}, /* 73: 0x2106:4 */
+    {&min_2106_5, &max_2106_5}, /* 74: 0x2106:5 */
+    {&min_2106_6, &max_2106_6}, /* 75: 0x2106:6 */
+    {&min_2106_7, &max_2106_7}, /* 76: 0x2106:7 */
+    {&min_2106_8, &max_2106_8}, /* 77: 0x2106:8 */
+    {&min_2106_9, &max_2106_9}, /* 78: 0x2106:9 */
+    {&min_2106_10, &max_2106_10}, /* 79: 0x2106:10 */
+    {&min_2106_11, &max_2106_11}, /* 80: 0x2106:11 */
+    {&min_2106_12, &max_2106_12}, /* 81: 0x2106:12 */
+    {&min_5000_4, &max_5000_4}, /* 82: 0x5000:4 */
 };
 
 static const co_od_entry entries[] = {
@@ -870,24 +882,27 @@ static const co_od_entry entries[] = {
     {0x2105u, 7u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 64u, &od_oarangle.ram.attitude_filter.filter_sample_period},
     {0x2105u, 8u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 65u, &od_oarangle.ram.attitude_filter.filter_jerk_density_feather},
     {0x2105u, 9u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 66u, &od_oarangle.ram.attitude_filter.filter_jerk_density_tilt},
+    {0x2105u, 10u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 67u, &od_oarangle.ram.attitude_filter.lever_arm_tolerance_x},
+    {0x2105u, 11u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 68u, &od_oarangle.ram.attitude_filter.lever_arm_tolerance_y},
+    {0x2105u, 12u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 69u, &od_oarangle.ram.attitude_filter.lever_arm_tolerance_z},
     {0x2106u, 0u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_CONSTANT, 0u, (void *)(uintptr_t)&od_oarangle_constants.loom_second_accelerometer_calibration_highest_sub_index_supported},
-    {0x2106u, 1u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 67u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m11},
-    {0x2106u, 2u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 68u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m12},
-    {0x2106u, 3u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 69u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m13},
-    {0x2106u, 4u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 70u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m21},
-    {0x2106u, 5u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 71u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m22},
-    {0x2106u, 6u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 72u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m23},
-    {0x2106u, 7u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 73u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m31},
-    {0x2106u, 8u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 74u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m32},
-    {0x2106u, 9u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 75u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m33},
-    {0x2106u, 10u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 76u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_offset_x},
-    {0x2106u, 11u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 77u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_offset_y},
-    {0x2106u, 12u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 78u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_offset_z},
+    {0x2106u, 1u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 70u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m11},
+    {0x2106u, 2u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 71u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m12},
+    {0x2106u, 3u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 72u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m13},
+    {0x2106u, 4u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 73u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m21},
+    {0x2106u, 5u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 74u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m22},
+    {0x2106u, 6u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 75u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m23},
+    {0x2106u, 7u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 76u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m31},
+    {0x2106u, 8u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 77u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m32},
+    {0x2106u, 9u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 78u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_m33},
+    {0x2106u, 10u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 79u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_offset_x},
+    {0x2106u, 11u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 80u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_offset_y},
+    {0x2106u, 12u, 0x08u /* REAL32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_STORED, 81u, &od_oarangle.ram.loom_second_accelerometer_calibration.loom_second_accelerometer_offset_z},
     {0x5000u, 0u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_CONSTANT, 0u, (void *)(uintptr_t)&od_oarangle_constants.diagnostic_loopback_highest_sub_index_supported},
     {0x5000u, 1u, 0x05u /* UNSIGNED8 */, 1u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.diagnostic_loopback.unsigned8},
     {0x5000u, 2u, 0x06u /* UNSIGNED16 */, 2u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.diagnostic_loopback.unsigned16},
     {0x5000u, 3u, 0x07u /* UNSIGNED32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.diagnostic_loopback.unsigned32},
-    {0x5000u, 4u, 0x04u /* INTEGER32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 79u, &od_oarangle.ram.diagnostic_loopback.integer32},
+    {0x5000u, 4u, 0x04u /* INTEGER32 */, 4u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 82u, &od_oarangle.ram.diagnostic_loopback.integer32},
     {0x5000u, 5u, 0x07u /* UNSIGNED32 */, 4u, CO_OD_WRITABLE, 0u, &od_oarangle.ram.diagnostic_loopback.write_only},
     {0x5000u, 6u, 0x15u /* INTEGER64 */, 8u, CO_OD_READABLE | CO_OD_WRITABLE | CO_OD_PDO_MAPPABLE, 0u, &od_oarangle.ram.diagnostic_loopback.integer64},
     {0x5001u, 0u, 0x0Fu /* DOMAIN */, 1024u, CO_OD_READABLE | CO_OD_CONSTANT, 0u, (void *)(uintptr_t)od_oarangle_constants.diagnostic_pattern},
@@ -897,7 +912,7 @@ static const co_od_entry entries[] = {
 
 const co_od od_oarangle_dictionary = {
     entries,
-    286u,
+    289u,
     limits,
     &od_oarangle.ram,
     &od_oarangle_defaults,

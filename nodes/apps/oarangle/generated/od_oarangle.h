@@ -154,6 +154,9 @@ struct od_oarangle_ram {
         float filter_sample_period; /* 0x2105:7, Filter sample period, REAL32, rw, s, range [0.0001, 1.0] */
         float filter_jerk_density_feather; /* 0x2105:8, Filter jerk density feather, REAL32, rw, rad^2/s^5, range [0.001, 1000000000000.0] */
         float filter_jerk_density_tilt; /* 0x2105:9, Filter jerk density tilt, REAL32, rw, rad^2/s^5, range [0.001, 1000000000000.0] */
+        float lever_arm_tolerance_x; /* 0x2105:10, Lever arm tolerance x, REAL32, rw, m, range [0.0, 0.1] */
+        float lever_arm_tolerance_y; /* 0x2105:11, Lever arm tolerance y, REAL32, rw, m, range [0.0, 0.1] */
+        float lever_arm_tolerance_z; /* 0x2105:12, Lever arm tolerance z, REAL32, rw, m, range [0.0, 0.1] */
     } attitude_filter;
     struct od_oarangle_loom_second_accelerometer_calibration { /* 0x2106 Loom second accelerometer calibration */
         float loom_second_accelerometer_m11; /* 0x2106:1, Loom second accelerometer M11, REAL32, rw, 1, range [-10.0, 10.0] */
