@@ -661,12 +661,27 @@ int att_filter_update(att_filter *filter, const att_filter_settings *settings, c
             filter->covariance[i][i] = ATT_FILTER_P0_ATTITUDE;
             filter->covariance[3 + i][3 + i] = ATT_FILTER_P0_RATE;
             filter->covariance[6 + i][6 + i] = ATT_FILTER_P0_ACCELERATION;
-            filter->covariance[9 + i][9 + i] = settings->lever_arm_sigma[i] * settings->lever_arm_sigma[i];
         }
         filter->implausible = 0u;
+        filter->samples = 0u;
         filter->valid = true;
     } else {
         filter_predict(filter, settings);
+    }
+    /* the lever arm is held (covariance 0) through the start transient, then estimated from its prior */
+    if (filter->samples == (uint32_t)lroundf(ATT_FILTER_LEVER_HOLD_S / settings->sample_period_s)) {
+        for (int i = 0; i < ATT_FILTER_STATES; i++) {
+            for (int j = 9; j < ATT_FILTER_STATES; j++) {
+                filter->covariance[i][j] = 0.0f;
+                filter->covariance[j][i] = 0.0f;
+            }
+        }
+        for (int i = 0; i < 3; i++) {
+            filter->covariance[9 + i][9 + i] = settings->lever_arm_sigma[i] * settings->lever_arm_sigma[i];
+        }
+    }
+    if (filter->samples < UINT32_MAX) {
+        filter->samples++;
     }
     filter_correct(filter, settings, observation);
     if (!filter_finite(filter)) {

@@ -165,6 +165,11 @@ int att_update(att_estimator *estimator, const att_settings *settings, const att
  * the filter is exactly the 9-state one. The state is the correction δr to the configured lever_arm (r =
  * lever_arm + δr), 0 at a (re)start: a node that cancels the term with a second accelerometer (eq. 4.87)
  * passes lever_arm = 0 and σ = 0 on the samples it cancels, the nominal arm on the others, as before.
+ * The arm is held for ATT_FILTER_LEVER_HOLD_S after each (re)start: while the rate and acceleration are
+ * still unknown (the start transient, ~2 s) the lever states would absorb the start's errors (measured on
+ * tuning seeds 11-18, worst oar's sweep RMS: ideal field worst 0.48 -> 0.41 deg, typical 20-40 spm worst
+ * 1.96 -> 1.62 deg, against estimating from the first sample); then its covariance is σ² with no
+ * correlation.
  * Started (and restarted after a fault) from att_update()'s static estimate with ω = α = 0.
  * Cost: one 12×12 covariance propagation (≈ 3.5 k multiply-adds) and six scalar updates (≈ 2 k).
  * Memory: sizeof(att_filter) ≈ 170 floats.
@@ -190,6 +195,7 @@ typedef struct att_filter_settings {
 #define ATT_FILTER_OUTBOARD_MIN 0.17f      /* cos 80 deg: the shaft's outboard component A[1][1] */
 #define ATT_FILTER_TILT_MAX 0.64f          /* sin 40 deg: the shaft's vertical component |A[2][1]| */
 #define ATT_FILTER_IMPLAUSIBLE_SAMPLES 10u /* 0.1 s at 100 Hz */
+#define ATT_FILTER_LEVER_HOLD_S 2.0f       /* the lever arm is estimated from this long after a (re)start */
 
 typedef struct att_filter {
     float quaternion[4]; /* A, [w x y z] */
@@ -198,6 +204,7 @@ typedef struct att_filter {
     float lever_arm_correction[3]; /* estimated lever arm − settings' lever_arm, loom cluster frame, m */
     float covariance[ATT_FILTER_STATES][ATT_FILTER_STATES];
     uint16_t implausible; /* consecutive samples outside an oar's range (ATT_FILTER_OUTBOARD_MIN, _TILT_MAX) */
+    uint32_t samples;     /* updates since the (re)start, saturating (the lever arm's hold) */
     bool valid;
 } att_filter;
 

@@ -166,6 +166,7 @@ def crb_rms(loom: np.ndarray, sigmas: np.ndarray) -> float:
 
 P0 = (0.03**2, 10.0, 1.0e4)  # ATT_FILTER_P0_ATTITUDE, _RATE, _ACCELERATION
 STATES = 12  # ATT_FILTER_STATES: attitude error, rate, acceleration, lever-arm correction
+LEVER_HOLD_S = 2.0  # ATT_FILTER_LEVER_HOLD_S: the lever arm is held through the start transient
 OUTBOARD_MIN, TILT_MAX, IMPLAUSIBLE_SAMPLES = 0.17, 0.64, 10  # ATT_FILTER_OUTBOARD_MIN, _TILT_MAX, _IMPLAUSIBLE_SAMPLES
 
 
@@ -223,6 +224,7 @@ class Filter:
         if self.lever_sigma.shape != (3,) or not np.all(self.lever_sigma >= 0):
             raise ValueError(f"lever_sigma must be three sigmas >= 0, not {lever_sigma!r}")
         self.dr = np.zeros(3)
+        self.samples = 0
 
     @property
     def lever_arm(self) -> np.ndarray:
@@ -297,12 +299,18 @@ class Filter:
             a0, _w, _r = estimate(o.ravel(), None, self.base, self.c)
             self.quat = rotation_to_quaternion(a0)
             self.omega, self.alpha = np.zeros(3), np.zeros(3)
-            self.p = np.diag(np.concatenate([np.repeat(P0, 3), self.lever_sigma**2]))
+            self.p = np.diag(np.concatenate([np.repeat(P0, 3), np.zeros(3)]))  # the arm held at the start
             self.dr = np.zeros(3)
+            self.samples = 0
             self.implausible = 0
             self.valid = True
         else:
             self._predict()
+        if self.samples == round(LEVER_HOLD_S / self.t):
+            self.p[9:, :] = 0.0
+            self.p[:, 9:] = 0.0
+            self.p[9:, 9:] = np.diag(self.lever_sigma**2)
+        self.samples += 1
         self._correct(o[0], o[1], o[2], o[3])
         a = quaternion_to_rotation(self.quat)
         if a[1, 1] < OUTBOARD_MIN or abs(a[2, 1]) > TILT_MAX:  # no oar is there: start again (attitude.h)
