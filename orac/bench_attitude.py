@@ -129,7 +129,7 @@ def instructions(samples: int, seed: int) -> dict[str, Any]:
     smooth = observations(rng, np.array([cayley(np.array([0.0, 0.0, np.tan(x / 2)])) for x in sweep]))
     smooth_text = "\n".join(" ".join(f"{v:.9g}" for v in row) for row in smooth) + "\n"
     spec = ",".join(str(x) for x in (*inst.FILTER_JERK_DENSITY, inst.FILTER_MAG_NOISE_UT,
-                                     inst.FILTER_ACC_NOISE_M_S2, 0.0, 0.25, 0.03, 0.01))  # fmt: skip
+                                     inst.FILTER_ACC_NOISE_M_S2, 0.0, 0.25, 0.03, 0.01, 0.005, 0.0, 0.005))  # fmt: skip
     out: dict[str, Any] = {}
     for label, extra, function in (
         ("orac", ["--fresh"], "att_update"),
