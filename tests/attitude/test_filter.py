@@ -165,7 +165,8 @@ def test_c_filter_estimating_the_lever_arm_matches_numpy(offset_rowing: tuple[np
     assert rows[0, 11] == 1 and not rows[1:, 11].any()
     # held through the start transient (ATT_FILTER_LEVER_HOLD_S, 200 samples at 100 Hz), estimated after it
     hold = round(ref.LEVER_HOLD_S / 0.01)
-    assert np.all(rows[:hold, 15:18].astype(np.float32) == np.float32(LEVER)) and np.abs(rows[-1, 15:18] - LEVER).max() > 1e-3
+    assert np.all(rows[:hold, 15:18].astype(np.float32) == np.float32(LEVER))
+    assert np.abs(rows[-1, 15:18] - LEVER).max() > 1e-3
 
 
 def test_filter_recovers_a_lever_arm_offset(offset_rowing: tuple[np.ndarray, np.ndarray, bool]) -> None:
