@@ -301,15 +301,31 @@ def run(seeds: Sequence[int], rates: Sequence[float], fld: fx.Field, grid: bool 
             "tuning_seeds": TUNING_SEEDS, "boat_type": boat_type}  # fmt: skip
 
 
-def _list(text: str, kind: Callable[[str], Any]) -> list[Any]:
+def _list(text: str, kind: Callable[[str], Any], what: str = "value") -> list[Any]:
     out = []
     for part in text.split(","):
-        if "-" in part.strip()[1:] and kind is int:
-            lo, hi = part.split("-")
-            out += list(range(int(lo), int(hi) + 1))
-        elif part.strip():
-            out.append(kind(part))
+        try:
+            if "-" in part.strip()[1:] and kind is int:
+                lo, hi = part.split("-")
+                out += list(range(int(lo), int(hi) + 1))
+            elif part.strip():
+                out.append(kind(part))
+        except ValueError:
+            raise ValueError(f"{what} {part.strip()!r} is not a number or a range LO-HI") from None
     return out
+
+
+def _rates(text: str, count: int) -> list[float]:
+    """``LO-HI``: ``count`` rates evenly from LO to HI (one per seed, at least two); else a list, e.g. ``22,38``."""
+    part = text.strip()
+    if "," not in part and "-" in part[1:]:
+        lo_text, hi_text = part.split("-", 1)
+        lo, hi = _list(lo_text, float, "rate")[0], _list(hi_text, float, "rate")[0]
+        if not 0 < lo <= hi:
+            raise ValueError(f"rate range {part!r}: give LO-HI with 0 < LO <= HI")
+        n = max(2, count) if hi > lo else 1
+        return [round(lo + (hi - lo) * i / (n - 1), 2) if n > 1 else lo for i in range(n)]
+    return _list(text, float, "rate")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -317,7 +333,8 @@ def main(argv: list[str] | None = None) -> int:
                                 formatter_class=argparse.RawDescriptionHelpFormatter,
                                 epilog=__doc__.split("\n\n", 1)[1])
     p.add_argument("--seeds", default=",".join(map(str, DEFAULT_SEEDS)), help="seeds, e.g. 3001-3008 or 5,6")
-    p.add_argument("--rates", default=",".join(f"{r:g}" for r in DEFAULT_RATES), help="stroke rates, spm")
+    p.add_argument("--rates", default=",".join(f"{r:g}" for r in DEFAULT_RATES),
+                   help="stroke rates, spm: a list (22,38) or a range LO-HI spread one per seed (20-40)")
     p.add_argument("--grid", action="store_true", help="every seed at every rate (default: seed i at rate i)")
     p.add_argument("--seconds", type=float, default=30.0, help="length of each run (default 30 s)")
     p.add_argument("--no-gps", action="store_true",
@@ -333,8 +350,8 @@ def main(argv: list[str] | None = None) -> int:
         from protocol.crew import crew_for
 
         crew_for(args.boat_type)  # a clear error for a boat type there is not
-        seeds = _list(args.seeds, int)
-        rates = _list(args.rates, float)
+        seeds = _list(args.seeds, int, "seed")
+        rates = _rates(args.rates, len(seeds))
         if not seeds or not rates:
             raise ValueError("give at least one seed and one rate")
         clash = [s for s in seeds if s < 1000]

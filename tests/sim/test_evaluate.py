@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from orac import bench_budget, evaluate
 from sim import field as fx
@@ -50,3 +51,14 @@ def test_the_budget_names_the_effect_that_matters() -> None:
     assert sweep["contributions"]["boat_iron"] > 0.3 > sweep["contributions"].get("stretcher_drift", 0.0)
     force = b["figures"]["stretcher_force_rms_error_pct_fs"]["contributions"]
     assert force.get("stretcher_drift", 0.0) >= force.get("boat_iron", 0.0)
+
+
+def test_rates_take_a_range_spread_over_the_seeds_and_bad_input_is_named() -> None:
+    assert evaluate._rates("20-40", 8) == [20.0, 22.86, 25.71, 28.57, 31.43, 34.29, 37.14, 40.0]
+    assert evaluate._rates("22,38", 8) == [22.0, 38.0]
+    assert evaluate._rates("30-30", 4) == [30.0]
+    for bad, said in (("abc", "rate 'abc' is not a number"), ("40-20", "0 < LO <= HI")):
+        with pytest.raises(ValueError, match=said):
+            evaluate._rates(bad, 3)
+    with pytest.raises(ValueError, match="seed '3001-x'"):
+        evaluate._list("3001-x", int, "seed")
