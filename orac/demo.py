@@ -82,8 +82,11 @@ def frames_per_sync(kinds: list[str], buses: int = 1) -> int:
 # loop's thread hand-offs per byte of the emulated USART are not (6-7 % of a native CPU per node at
 # 100 Hz, much more in UML). Measured (load average ~8 on the 2 host cores): with the seat and both
 # oarlocks emulated at scale 8 the seat kept up and the oarlocks fell 41 and 26 SYNCs behind over
-# 1000 SYNCs (late, none lost); 4 per emulated node leaves a margin of ~1.5x over that.
-UML_SCALE_PER_EMULATED_NODE = 4.0
+# 1000 SYNCs (late, none lost); 4 per emulated node left a margin of ~1.5x over that. Since the oar attitude
+# nodes estimate the lever arm (12 states), the host nodes beside the emulated ones take more of UML's one CPU:
+# at 4 (time scale 12.1 for three emulated nodes) the emulated nodes fell up to 15 s behind in 3 of 4 runs on
+# a quiet machine (those records closed incomplete), and kept up with the lever states off; so 5.
+UML_SCALE_PER_EMULATED_NODE = 5.0
 EMULATED_BOOT_S = 60.0
 EMULATED_SDO_S = 3.0
 
