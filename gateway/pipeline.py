@@ -35,7 +35,6 @@ AHEAD_MAX = 20
 BUS_SILENCE_S = 2.0
 
 
-
 @dataclass
 class SyncOffset:
     """One bus's SYNC echo against the first channel's (the reference bus), over the session: the kernel time
@@ -203,9 +202,9 @@ class Pipeline:
         ref = times.get(ref_ch)
         if ref is None:
             return
-        for ch in (channel,) if channel != ref_ch else [c for c in times if c != ref_ch]:
-            if ch != ref_ch:
-                self.sync_offsets[ch].observe((times[ch] - ref) * 1e6)
+        # the reference bus came last: every other bus already there; else this bus alone
+        for ch in [c for c in times if c != ref_ch] if channel == ref_ch else [channel]:
+            self.sync_offsets[ch].observe((times[ch] - ref) * 1e6)
 
     def _heard(self, channel: str, t: float) -> None:
         self._last_frame_t[channel] = t

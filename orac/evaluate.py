@@ -323,8 +323,10 @@ def _rates(text: str, count: int) -> list[float]:
         lo, hi = _list(lo_text, float, "rate")[0], _list(hi_text, float, "rate")[0]
         if not 0 < lo <= hi:
             raise ValueError(f"rate range {part!r}: give LO-HI with 0 < LO <= HI")
-        n = max(2, count) if hi > lo else 1
-        return [round(lo + (hi - lo) * i / (n - 1), 2) if n > 1 else lo for i in range(n)]
+        if hi == lo:
+            return [lo]
+        n = max(2, count)
+        return [round(lo + (hi - lo) * i / (n - 1), 2) for i in range(n)]
     return _list(text, float, "rate")
 
 
