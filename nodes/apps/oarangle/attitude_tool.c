@@ -18,6 +18,7 @@
  * --qmethod runs the baseline instead: Davenport's q-method (the Wahba optimum, 4×4 symmetric
  * eigenproblem by cyclic Jacobi) with the same weights; the benchmark compares their
  * instructions per update under callgrind.
+ * Vector, quaternion and matrix operations are the estimator's own (estimators/orac_math.h).
  */
 #include <math.h>
 #include <stdio.h>
@@ -25,6 +26,7 @@
 #include <string.h>
 
 #include "estimators/attitude.h"
+#include "estimators/orac_math.h"
 
 /* Largest-eigenvalue eigenvector of a symmetric 4×4 matrix (cyclic Jacobi, to float precision). */
 static void jacobi_largest(float k[4][4], float vector[4])
@@ -81,38 +83,21 @@ static void jacobi_largest(float k[4][4], float vector[4])
 /* noinline: callgrind counts it as one function (orac bench attitude) */
 __attribute__((noinline)) static int qmethod(const att_settings *settings, const att_observation *o, float rotation[3][3], float *weight_out)
 {
-    const float *raw[2][2] = {{o->magnetometer_rigger, o->magnetometer_loom},
-                              {o->accelerometer_rigger, o->accelerometer_loom}};
-    float nr1 = sqrtf(o->accelerometer_loom[0] * o->accelerometer_loom[0] +
-                      o->accelerometer_loom[1] * o->accelerometer_loom[1] +
-                      o->accelerometer_loom[2] * o->accelerometer_loom[2]);
-    float nr2 = sqrtf(o->accelerometer_rigger[0] * o->accelerometer_rigger[0] +
-                      o->accelerometer_rigger[1] * o->accelerometer_rigger[1] +
-                      o->accelerometer_rigger[2] * o->accelerometer_rigger[2]);
-    float w[2] = {1.0f, att_accelerometer_weight(nr1, nr2, settings->accelerometer_weight_constant,
+    const om_vec3 raw[2][2] = {{om_vec3_load(o->magnetometer_rigger), om_vec3_load(o->magnetometer_loom)},
+                               {om_vec3_load(o->accelerometer_rigger), om_vec3_load(o->accelerometer_loom)}};
+    float w[2] = {1.0f, att_accelerometer_weight(om_vec3_norm(raw[1][1]), om_vec3_norm(raw[1][0]),
+                                                 settings->accelerometer_weight_constant,
                                                  settings->accelerometer_base_weight)};
-    float b[3][3] = {{0}};
+    om_mat3 bm = {{{0}}};
     for (int i = 0; i < 2; i++) {
-        float R[3], r[3], nR = 0.0f, nr = 0.0f;
-        for (int j = 0; j < 3; j++) {
-            nR += raw[i][0][j] * raw[i][0][j];
-            nr += raw[i][1][j] * raw[i][1][j];
-        }
-        nR = sqrtf(nR);
-        nr = sqrtf(nr);
+        float nR = om_vec3_norm(raw[i][0]), nr = om_vec3_norm(raw[i][1]);
         if (!(nR > 0.0f) || !(nr > 0.0f)) {
             return ATT_ERR_DEGENERATE;
         }
-        for (int j = 0; j < 3; j++) {
-            R[j] = raw[i][0][j] / nR;
-            r[j] = raw[i][1][j] / nr;
-        }
-        for (int p = 0; p < 3; p++) {
-            for (int q = 0; q < 3; q++) {
-                b[p][q] += w[i] * R[p] * r[q];
-            }
-        }
+        om_vec3 R = om_vec3_divide(raw[i][0], nR), r = om_vec3_divide(raw[i][1], nr);
+        bm = om_mat3_add(bm, om_mat3_outer(om_vec3_scale(R, w[i]), r)); /* B = Σ w R rᵀ */
     }
+    float(*b)[3] = bm.array;
     float sigma = b[0][0] + b[1][1] + b[2][2];
     float z[3] = {b[1][2] - b[2][1], b[2][0] - b[0][2], b[0][1] - b[1][0]};
     float k[4][4];
@@ -129,16 +114,7 @@ __attribute__((noinline)) static int qmethod(const att_settings *settings, const
     /* K's eigenvector is the quaternion of Aᵀ in the [w, v] convention of Shuster's q-method
      * (attitude matrix maps reference to body); here A maps loom to rigger, B = Σ w R rᵀ, so the
      * optimal A's quaternion is [q0, −q1, −q2, −q3]. */
-    float qw = q[0], qx = -q[1], qy = -q[2], qz = -q[3];
-    rotation[0][0] = qw * qw + qx * qx - qy * qy - qz * qz;
-    rotation[0][1] = 2.0f * (qx * qy - qw * qz);
-    rotation[0][2] = 2.0f * (qx * qz + qw * qy);
-    rotation[1][0] = 2.0f * (qx * qy + qw * qz);
-    rotation[1][1] = qw * qw - qx * qx + qy * qy - qz * qz;
-    rotation[1][2] = 2.0f * (qy * qz - qw * qx);
-    rotation[2][0] = 2.0f * (qx * qz - qw * qy);
-    rotation[2][1] = 2.0f * (qy * qz + qw * qx);
-    rotation[2][2] = qw * qw - qx * qx - qy * qy + qz * qz;
+    om_mat3_store(om_quat_to_mat3(om_quat_make(q[0], -q[1], -q[2], -q[3])), rotation);
     *weight_out = w[1];
     return ATT_OK;
 }

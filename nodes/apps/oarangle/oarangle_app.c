@@ -1,5 +1,7 @@
 #include "oarangle_app.h"
 
+#include "estimators/orac_math.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -101,9 +103,10 @@ static uint8_t check_axes(oarangle_app *app, const int32_t codes[OARANGLE_AXES])
     return status;
 }
 
-static float norm3f(const float v[3])
+/* A triad's codes in physical units (uT, m/s²): code × LSB per axis. */
+static om_vec3 reading_of(const int32_t codes[3], float lsb)
 {
-    return sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    return om_vec3_scale(om_vec3_make((float)codes[0], (float)codes[1], (float)codes[2]), lsb);
 }
 
 /* 0x2001: the raw codes of this sample (16-bit sensors: clipped to int16 only if a driver gave more) and a
@@ -164,26 +167,25 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     float triad[4][3];
     for (int t = 0; t < 4; t++) {
         float lsb = ((t % 2) == 0) ? cfg->magnetometer_lsb : cfg->accelerometer_lsb;
-        float reading[3] = {(float)codes[3 * t] * lsb, (float)codes[3 * t + 1] * lsb, (float)codes[3 * t + 2] * lsb};
-        att_calibrate(&app->calibration[t], reading, triad[t]);
+        om_vec3 reading = reading_of(&codes[3 * t], lsb);
+        att_calibrate(&app->calibration[t], reading.array, triad[t]);
     }
     att_filter_settings filter_settings = app->filter_settings;
     if ((cfg->second_accelerometer_lever_ratio > 0.0f) && (app->inputs.read_second_accelerometer != NULL)) {
         int32_t second[3];
         if (app->inputs.read_second_accelerometer(app->inputs.context, second) == OARANGLE_INPUT_OK) {
             /* calibrated by its own bench fit (0x2106), into the loom cluster's frame */
-            float reading[3] = {(float)second[0] * cfg->accelerometer_lsb, (float)second[1] * cfg->accelerometer_lsb,
-                                (float)second[2] * cfg->accelerometer_lsb};
+            om_vec3 reading = reading_of(second, cfg->accelerometer_lsb);
             float acc2[3];
-            att_calibrate(&app->calibration[4], reading, acc2);
+            att_calibrate(&app->calibration[4], reading.array, acc2);
             att_two_accelerometer(triad[1], acc2, cfg->second_accelerometer_lever_ratio, triad[1]);
             /* cancelled: the loom reading is now the boat's specific force, as if at the pin */
             memset(filter_settings.lever_arm, 0, sizeof filter_settings.lever_arm);
             memset(filter_settings.lever_arm_sigma, 0, sizeof filter_settings.lever_arm_sigma);
         }
     }
-    float loom_field = norm3f(triad[0]);
-    float rigger_field = norm3f(triad[2]);
+    float loom_field = om_vec3_norm(om_vec3_load(triad[0]));
+    float rigger_field = om_vec3_norm(om_vec3_load(triad[2]));
     float tolerance = cfg->field_tolerance * cfg->earth_field;
     if ((fabsf(loom_field - cfg->earth_field) > tolerance) || (fabsf(rigger_field - cfg->earth_field) > tolerance)) {
         status |= OD_OARANGLE_OARANGLE_STATUS_MAGNETIC_DISTURBANCE;

@@ -1,5 +1,7 @@
 #include "attitude.h"
 
+#include "orac_math.h"
+
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
@@ -13,65 +15,29 @@
  * from its small-rotation regime. */
 #define ATT_MAX_STEP_GIBBS 0.58f
 
-static float dot3(const float a[3], const float b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const float a[3], const float b[3], float out[3])
-{
-    float x = a[1] * b[2] - a[2] * b[1];
-    float y = a[2] * b[0] - a[0] * b[2];
-    float z = a[0] * b[1] - a[1] * b[0];
-    out[0] = x;
-    out[1] = y;
-    out[2] = z;
-}
-
-static float norm3(const float a[3])
-{
-    return sqrtf(dot3(a, a));
-}
-
 static bool finite3(const float a[3])
 {
-    return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]);
+    return om_vec3_is_finite(om_vec3_load(a));
 }
 
-/* a / ‖a‖ into out; false if a has no direction. */
-static bool normalise3(const float a[3], float out[3])
+/* a / ‖a‖ into *out; false if a has no direction. */
+OM_INLINE bool direction(om_vec3 a, om_vec3 *out)
 {
-    if (!finite3(a)) {
+    if (!om_vec3_is_finite(a)) {
         return false;
     }
-    float n = norm3(a);
+    float n = om_vec3_norm(a);
     if (!(n > ATT_MIN_NORM)) {
         return false;
     }
-    out[0] = a[0] / n;
-    out[1] = a[1] / n;
-    out[2] = a[2] / n;
+    *out = om_vec3_divide(a, n);
     return true;
-}
-
-static void rotate3(float m[3][3], const float v[3], float out[3])
-{
-    float x = m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2];
-    float y = m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2];
-    float z = m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2];
-    out[0] = x;
-    out[1] = y;
-    out[2] = z;
 }
 
 void att_calibrate(const att_triad_calibration *calibration, const float reading[3], float calibrated[3])
 {
-    float d[3] = {reading[0] - calibration->offset[0], reading[1] - calibration->offset[1],
-                  reading[2] - calibration->offset[2]};
-    const float(*m)[3] = calibration->matrix;
-    for (int i = 0; i < 3; i++) {
-        calibrated[i] = m[i][0] * d[0] + m[i][1] * d[1] + m[i][2] * d[2];
-    }
+    om_vec3 d = om_vec3_subtract(om_vec3_load(reading), om_vec3_load(calibration->offset));
+    om_vec3_store(om_mat3_multiply_vec3(om_mat3_load(calibration->matrix), d), calibrated);
 }
 
 float att_accelerometer_weight(float norm_loom, float norm_rigger, float constant_per_g, float base_weight)
@@ -92,36 +58,34 @@ float att_accelerometer_weight(float norm_loom, float norm_rigger, float constan
 
 void att_two_accelerometer(const float acc1[3], const float acc2[3], float lever_ratio, float out[3])
 {
-    for (int i = 0; i < 3; i++) {
-        out[i] = acc1[i] - (acc1[i] - acc2[i]) * lever_ratio;
-    }
+    om_vec3 a1 = om_vec3_load(acc1);
+    om_vec3_store(om_vec3_subtract(a1, om_vec3_scale(om_vec3_subtract(a1, om_vec3_load(acc2)), lever_ratio)), out);
 }
 
-int att_olae(float rigger[][3], float loom[][3], const float weight[], int n, float gibbs[3])
+/* The normal equations of eq. 4.50: H = Σ w (sᵀs I − s sᵀ) (its six distinct elements 00 11 22 01 02 12),
+ * g = Σ w 2 (r × R), s = R + r. */
+typedef struct olae_sums {
+    float h00, h11, h22, h01, h02, h12;
+    om_vec3 g;
+} olae_sums;
+
+static void olae_add(olae_sums *sums, om_vec3 rigger, om_vec3 loom, float w)
 {
-    if ((rigger == NULL) || (loom == NULL) || (weight == NULL) || (gibbs == NULL) || (n < 2)) {
-        return ATT_ERR_ARGUMENT;
-    }
-    /* H = Σ w (sᵀs I − s sᵀ), g = Σ w 2 (r × R), s = R + r (the normal equations of eq. 4.50). */
-    float h00 = 0.0f, h01 = 0.0f, h02 = 0.0f, h11 = 0.0f, h12 = 0.0f, h22 = 0.0f;
-    float g[3] = {0.0f, 0.0f, 0.0f};
-    for (int i = 0; i < n; i++) {
-        float s[3] = {rigger[i][0] + loom[i][0], rigger[i][1] + loom[i][1], rigger[i][2] + loom[i][2]};
-        float w = weight[i];
-        float ss = dot3(s, s);
-        h00 += w * (ss - s[0] * s[0]);
-        h11 += w * (ss - s[1] * s[1]);
-        h22 += w * (ss - s[2] * s[2]);
-        h01 -= w * s[0] * s[1];
-        h02 -= w * s[0] * s[2];
-        h12 -= w * s[1] * s[2];
-        float c[3];
-        cross3(loom[i], rigger[i], c);
-        g[0] += 2.0f * w * c[0];
-        g[1] += 2.0f * w * c[1];
-        g[2] += 2.0f * w * c[2];
-    }
-    /* Symmetric 3×3 solve by the adjugate. */
+    om_vec3 s = om_vec3_add(rigger, loom);
+    float ss = om_vec3_dot(s, s);
+    sums->h00 += w * (ss - s.array[0] * s.array[0]);
+    sums->h11 += w * (ss - s.array[1] * s.array[1]);
+    sums->h22 += w * (ss - s.array[2] * s.array[2]);
+    sums->h01 -= w * s.array[0] * s.array[1];
+    sums->h02 -= w * s.array[0] * s.array[2];
+    sums->h12 -= w * s.array[1] * s.array[2];
+    sums->g = om_vec3_add(sums->g, om_vec3_scale(om_vec3_cross(loom, rigger), 2.0f * w));
+}
+
+/* H b = g, symmetric 3×3 solve by the adjugate. */
+static int olae_solve(const olae_sums *sums, om_vec3 *gibbs)
+{
+    float h00 = sums->h00, h11 = sums->h11, h22 = sums->h22, h01 = sums->h01, h02 = sums->h02, h12 = sums->h12;
     float a00 = h11 * h22 - h12 * h12;
     float a01 = h02 * h12 - h01 * h22;
     float a02 = h01 * h12 - h02 * h11;
@@ -133,16 +97,35 @@ int att_olae(float rigger[][3], float loom[][3], const float weight[], int n, fl
     if (!isfinite(det) || !(fabsf(det) > ATT_MIN_DETERMINANT * trace * trace * trace)) {
         return ATT_ERR_COLLINEAR;
     }
-    gibbs[0] = (a00 * g[0] + a01 * g[1] + a02 * g[2]) / det;
-    gibbs[1] = (a01 * g[0] + a11 * g[1] + a12 * g[2]) / det;
-    gibbs[2] = (a02 * g[0] + a12 * g[1] + a22 * g[2]) / det;
+    om_mat3 adjugate = {.array = {{a00, a01, a02}, {a01, a11, a12}, {a02, a12, a22}}};
+    *gibbs = om_vec3_divide(om_mat3_multiply_vec3(adjugate, sums->g), det);
     return ATT_OK;
+}
+
+static const olae_sums OLAE_EMPTY = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, {{0.0f, 0.0f, 0.0f}}};
+
+int att_olae(float rigger[][3], float loom[][3], const float weight[], int n, float gibbs[3])
+{
+    if ((rigger == NULL) || (loom == NULL) || (weight == NULL) || (gibbs == NULL) || (n < 2)) {
+        return ATT_ERR_ARGUMENT;
+    }
+    olae_sums sums = OLAE_EMPTY;
+    for (int i = 0; i < n; i++) {
+        olae_add(&sums, om_vec3_load(rigger[i]), om_vec3_load(loom[i]), weight[i]);
+    }
+    om_vec3 b;
+    int result = olae_solve(&sums, &b);
+    if (result == ATT_OK) {
+        om_vec3_store(b, gibbs);
+    }
+    return result;
 }
 
 void att_cayley(const float gibbs[3], float rotation[3][3])
 {
     const float *b = gibbs;
-    float bb = dot3(b, b);
+    om_vec3 v = om_vec3_load(gibbs);
+    float bb = om_vec3_dot(v, v);
     float d = 1.0f + bb;
     float diag = 1.0f - bb;
     rotation[0][0] = (diag + 2.0f * b[0] * b[0]) / d;
@@ -157,128 +140,68 @@ void att_cayley(const float gibbs[3], float rotation[3][3])
 }
 
 /* Orthonormal frame [x y z] (columns) from a primary and a secondary direction. */
-static int triad_frame(const float primary[3], const float secondary[3], float frame[3][3])
+OM_INLINE int triad_frame(om_vec3 primary, om_vec3 secondary, om_mat3 *frame)
 {
-    float x[3], y[3], z[3], c[3];
-    if (!normalise3(primary, x) || !normalise3(secondary, c)) {
+    om_vec3 x, c;
+    if (!direction(primary, &x) || !direction(secondary, &c)) {
         return ATT_ERR_DEGENERATE;
     }
-    cross3(x, c, y);
-    if (!(norm3(y) > 1e-4f)) { /* < ~0.006° apart */
+    om_vec3 y = om_vec3_cross(x, c);
+    if (!(om_vec3_norm(y) > 1e-4f)) { /* < ~0.006° apart */
         return ATT_ERR_COLLINEAR;
     }
-    (void)normalise3(y, y);
-    cross3(x, y, z);
-    for (int i = 0; i < 3; i++) {
-        frame[i][0] = x[i];
-        frame[i][1] = y[i];
-        frame[i][2] = z[i];
+    (void)direction(y, &y);
+    *frame = om_mat3_from_columns(x, y, om_vec3_cross(x, y));
+    return ATT_OK;
+}
+
+OM_INLINE int triad(om_vec3 rigger1, om_vec3 rigger2, om_vec3 loom1, om_vec3 loom2, om_mat3 *rotation)
+{
+    om_mat3 fr, fl;
+    int result = triad_frame(rigger1, rigger2, &fr);
+    if (result == ATT_OK) {
+        result = triad_frame(loom1, loom2, &fl);
     }
+    if (result != ATT_OK) {
+        return result;
+    }
+    *rotation = om_mat3_multiply_transpose(fr, fl); /* A = F_R F_Lᵀ */
     return ATT_OK;
 }
 
 int att_triad(const float rigger1[3], const float rigger2[3], const float loom1[3], const float loom2[3],
               float rotation[3][3])
 {
-    float fr[3][3], fl[3][3];
-    int result = triad_frame(rigger1, rigger2, fr);
+    om_mat3 a;
+    int result = triad(om_vec3_load(rigger1), om_vec3_load(rigger2), om_vec3_load(loom1), om_vec3_load(loom2), &a);
     if (result == ATT_OK) {
-        result = triad_frame(loom1, loom2, fl);
+        om_mat3_store(a, rotation);
     }
-    if (result != ATT_OK) {
-        return result;
-    }
-    for (int i = 0; i < 3; i++) { /* A = F_R F_Lᵀ */
-        for (int j = 0; j < 3; j++) {
-            rotation[i][j] = fr[i][0] * fl[j][0] + fr[i][1] * fl[j][1] + fr[i][2] * fl[j][2];
-        }
-    }
-    return ATT_OK;
+    return result;
 }
 
-/* A(q) for a unit quaternion [w x y z]: A = (w² − vᵀv) I + 2 v vᵀ + 2 w [v]×. */
-static void quaternion_to_rotation(const float q[4], float m[3][3])
+/* q = (1, b)/√(1 + bᵀb) ⊗ q: A ← C(b) A (Hamilton product, A(p ⊗ q) = A(p) A(q)); canonical() also
+ * divides by √(1 + bᵀb). */
+static om_quat compose_gibbs(om_vec3 b, om_quat q)
 {
-    float w = q[0], x = q[1], y = q[2], z = q[3];
-    m[0][0] = w * w + x * x - y * y - z * z;
-    m[0][1] = 2.0f * (x * y - w * z);
-    m[0][2] = 2.0f * (x * z + w * y);
-    m[1][0] = 2.0f * (x * y + w * z);
-    m[1][1] = w * w - x * x + y * y - z * z;
-    m[1][2] = 2.0f * (y * z - w * x);
-    m[2][0] = 2.0f * (x * z - w * y);
-    m[2][1] = 2.0f * (y * z + w * x);
-    m[2][2] = w * w - x * x - y * y + z * z;
-}
-
-/* Shepperd's method: the largest of w², x², y², z² picks the well-conditioned formula. */
-static void rotation_to_quaternion(float m[3][3], float q[4])
-{
-    float trace = m[0][0] + m[1][1] + m[2][2];
-    if ((trace >= m[0][0]) && (trace >= m[1][1]) && (trace >= m[2][2])) {
-        float s = 2.0f * sqrtf(fmaxf(1.0f + trace, 0.0f));
-        q[0] = 0.25f * s;
-        q[1] = (m[2][1] - m[1][2]) / s;
-        q[2] = (m[0][2] - m[2][0]) / s;
-        q[3] = (m[1][0] - m[0][1]) / s;
-    } else if ((m[0][0] >= m[1][1]) && (m[0][0] >= m[2][2])) {
-        float s = 2.0f * sqrtf(fmaxf(1.0f + m[0][0] - m[1][1] - m[2][2], 0.0f));
-        q[0] = (m[2][1] - m[1][2]) / s;
-        q[1] = 0.25f * s;
-        q[2] = (m[0][1] + m[1][0]) / s;
-        q[3] = (m[0][2] + m[2][0]) / s;
-    } else if (m[1][1] >= m[2][2]) {
-        float s = 2.0f * sqrtf(fmaxf(1.0f - m[0][0] + m[1][1] - m[2][2], 0.0f));
-        q[0] = (m[0][2] - m[2][0]) / s;
-        q[1] = (m[0][1] + m[1][0]) / s;
-        q[2] = 0.25f * s;
-        q[3] = (m[1][2] + m[2][1]) / s;
-    } else {
-        float s = 2.0f * sqrtf(fmaxf(1.0f - m[0][0] - m[1][1] + m[2][2], 0.0f));
-        q[0] = (m[1][0] - m[0][1]) / s;
-        q[1] = (m[0][2] + m[2][0]) / s;
-        q[2] = (m[1][2] + m[2][1]) / s;
-        q[3] = 0.25f * s;
-    }
-}
-
-/* Unit length, w ≥ 0 (q and −q are the same rotation). */
-static void quaternion_normalise(float q[4])
-{
-    float n = sqrtf(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    float s = (q[0] < 0.0f) ? -1.0f / n : 1.0f / n;
-    for (int i = 0; i < 4; i++) {
-        q[i] *= s;
-    }
-}
-
-/* q = (1, b)/√(1 + bᵀb) ⊗ q: A ← C(b) A (Hamilton product, A(p ⊗ q) = A(p) A(q)). */
-static void quaternion_compose_gibbs(const float b[3], float q[4])
-{
-    float w = q[0], x = q[1], y = q[2], z = q[3];
-    float r[4] = {
-        w - b[0] * x - b[1] * y - b[2] * z,
-        x + b[0] * w + b[1] * z - b[2] * y,
-        y - b[0] * z + b[1] * w + b[2] * x,
-        z + b[0] * y - b[1] * x + b[2] * w,
-    };
-    memcpy(q, r, sizeof r);
-    quaternion_normalise(q); /* also divides by √(1 + bᵀb) */
+    return om_quat_canonical(om_quat_multiply(om_quat_from_scalar_vector(1.0f, b), q));
 }
 
 void att_angles(float rotation[3][3], bool starboard, float *sweep_rad, float *tilt_rad, float *feather_rad)
 {
-    float y[3] = {rotation[0][1], rotation[1][1], rotation[2][1]}; /* the loom axis in the rigger frame */
-    float z[3] = {rotation[0][2], rotation[1][2], rotation[2][2]};
-    float horizontal = sqrtf(y[0] * y[0] + y[1] * y[1]);
-    float alpha = atan2f(-y[0], y[1]);        /* eq. 4.117-4.119: positive when Y_oar is forward of Y_boat */
-    float gamma = atan2f(y[2], horizontal);   /* eq. 4.120-4.121 */
+    om_mat3 a = om_mat3_load(rotation);
+    om_vec3 y = om_mat3_column(a, 1); /* the loom axis in the rigger frame */
+    om_vec3 z = om_mat3_column(a, 2);
+    float horizontal = sqrtf(y.array[0] * y.array[0] + y.array[1] * y.array[1]);
+    float alpha = atan2f(-y.array[0], y.array[1]);     /* eq. 4.117-4.119: positive when Y_oar is forward of Y_boat */
+    float gamma = atan2f(y.array[2], horizontal);      /* eq. 4.120-4.121 */
     float beta = 0.0f;
     if (horizontal > 1e-6f) {
-        float yo[3] = {y[0] / horizontal, y[1] / horizontal, 0.0f}; /* y° */
-        float zo[3] = {-y[2] * yo[0], -y[2] * yo[1], dot3(y, yo)}; /* z° (4.122), z_boat = [0 0 1] */
-        float xo[3] = {yo[1], -yo[0], 0.0f};                        /* x° = y° × z_boat (4.124) */
-        beta = atan2f(dot3(z, xo), dot3(z, zo));                    /* eq. 4.123 with its sign rule */
+        om_vec3 yo = om_vec3_make(y.array[0] / horizontal, y.array[1] / horizontal, 0.0f); /* y° */
+        om_vec3 zo = om_vec3_make(-y.array[2] * yo.array[0], -y.array[2] * yo.array[1],
+                                  om_vec3_dot(y, yo));           /* z° (4.122), z_boat = [0 0 1] */
+        om_vec3 xo = om_vec3_make(yo.array[1], -yo.array[0], 0.0f); /* x° = y° × z_boat (4.124) */
+        beta = atan2f(om_vec3_dot(z, xo), om_vec3_dot(z, zo));  /* eq. 4.123 with its sign rule */
     }
     float side = starboard ? -1.0f : 1.0f;
     *sweep_rad = side * alpha;
@@ -294,17 +217,33 @@ void att_reset(att_estimator *estimator)
 }
 
 /* Weighted RMS of |R_i − A r_i|. */
-static float residual(float rigger[2][3], float loom[2][3], const float weight[2], float a[3][3])
+static float residual(const om_vec3 rigger[2], const om_vec3 loom[2], const float weight[2], om_mat3 a)
 {
     float sum = 0.0f, total = 0.0f;
     for (int i = 0; i < 2; i++) {
-        float p[3];
-        rotate3(a, loom[i], p);
-        float d[3] = {rigger[i][0] - p[0], rigger[i][1] - p[1], rigger[i][2] - p[2]};
-        sum += weight[i] * dot3(d, d);
+        om_vec3 d = om_vec3_subtract(rigger[i], om_mat3_multiply_vec3(a, loom[i]));
+        sum += weight[i] * om_vec3_dot(d, d);
         total += weight[i];
     }
     return (total > 0.0f) ? sqrtf(sum / total) : 0.0f;
+}
+
+/* The four observed directions (magnetometer, accelerometer in each frame); false if one has none. */
+static bool directions(om_vec3 magnetometer_rigger, om_vec3 accelerometer_rigger, om_vec3 magnetometer_loom,
+                       om_vec3 accelerometer_loom, om_vec3 rigger[2], om_vec3 loom[2])
+{
+    return direction(magnetometer_rigger, &rigger[0]) && direction(accelerometer_rigger, &rigger[1]) &&
+           direction(magnetometer_loom, &loom[0]) && direction(accelerometer_loom, &loom[1]);
+}
+
+static void put_estimate(om_quat q, om_mat3 a, float accelerometer_weight, float residual_rad, bool reset,
+                         att_estimate *estimate)
+{
+    om_quat_store(q, estimate->quaternion);
+    om_mat3_store(a, estimate->rotation);
+    estimate->accelerometer_weight = accelerometer_weight;
+    estimate->residual_rad = residual_rad;
+    estimate->reset = reset;
 }
 
 int att_update(att_estimator *estimator, const att_settings *settings, const att_observation *observation,
@@ -313,65 +252,62 @@ int att_update(att_estimator *estimator, const att_settings *settings, const att
     if ((estimator == NULL) || (settings == NULL) || (observation == NULL) || (estimate == NULL)) {
         return ATT_ERR_ARGUMENT;
     }
-    float rigger[2][3], loom[2][3];
-    if (!normalise3(observation->magnetometer_rigger, rigger[0]) ||
-        !normalise3(observation->accelerometer_rigger, rigger[1]) ||
-        !normalise3(observation->magnetometer_loom, loom[0]) ||
-        !normalise3(observation->accelerometer_loom, loom[1])) {
+    om_vec3 accelerometer_loom = om_vec3_load(observation->accelerometer_loom);
+    om_vec3 accelerometer_rigger = om_vec3_load(observation->accelerometer_rigger);
+    om_vec3 rigger[2], loom[2];
+    if (!directions(om_vec3_load(observation->magnetometer_rigger), accelerometer_rigger,
+                    om_vec3_load(observation->magnetometer_loom), accelerometer_loom, rigger, loom)) {
         att_reset(estimator);
         return ATT_ERR_DEGENERATE;
     }
-    float weight[2] = {
-        1.0f, att_accelerometer_weight(norm3(observation->accelerometer_loom),
-                                       norm3(observation->accelerometer_rigger),
-                                       settings->accelerometer_weight_constant, settings->accelerometer_base_weight)};
+    float weight[2] = {1.0f, att_accelerometer_weight(om_vec3_norm(accelerometer_loom), om_vec3_norm(accelerometer_rigger),
+                                                      settings->accelerometer_weight_constant,
+                                                      settings->accelerometer_base_weight)};
     if (!(weight[1] > 0.0f)) {
         weight[1] = 1e-6f; /* the accelerometer pair is still needed: two vectors fix a rotation */
     }
-    float q[4];
+    om_quat q;
     bool reset = !estimator->valid;
     for (int attempt = 0; attempt < 2; attempt++) {
         if (reset) {
-            float a[3][3];
-            int result = att_triad(rigger[0], rigger[1], loom[0], loom[1], a);
+            om_mat3 a;
+            int result = triad(rigger[0], rigger[1], loom[0], loom[1], &a);
             if (result != ATT_OK) {
                 att_reset(estimator);
                 return result;
             }
-            rotation_to_quaternion(a, q);
-            quaternion_normalise(q);
+            q = om_quat_canonical(om_mat3_to_quat(a));
         } else {
-            memcpy(q, estimator->quaternion, sizeof q);
+            q = om_quat_load(estimator->quaternion);
         }
         bool stale = false;
         for (int iteration = 0; iteration < 2; iteration++) {
-            float a[3][3], moved[2][3], b[3];
-            quaternion_to_rotation(q, a);
-            rotate3(a, loom[0], moved[0]); /* r' = A₀ r: solve for the small remaining rotation */
-            rotate3(a, loom[1], moved[1]);
-            int result = att_olae(rigger, moved, weight, 2, b);
+            om_mat3 a = om_quat_to_mat3(q);
+            olae_sums sums = OLAE_EMPTY; /* r' = A₀ r: solve for the small remaining rotation */
+            for (int i = 0; i < 2; i++) {
+                olae_add(&sums, rigger[i], om_mat3_multiply_vec3(a, loom[i]), weight[i]);
+            }
+            om_vec3 b;
+            int result = olae_solve(&sums, &b);
             if (result != ATT_OK) {
                 att_reset(estimator);
                 return result;
             }
-            if ((iteration == 0) && !reset && (dot3(b, b) > ATT_MAX_STEP_GIBBS * ATT_MAX_STEP_GIBBS)) {
+            if ((iteration == 0) && !reset && (om_vec3_dot(b, b) > ATT_MAX_STEP_GIBBS * ATT_MAX_STEP_GIBBS)) {
                 stale = true;
                 break;
             }
-            quaternion_compose_gibbs(b, q);
+            q = compose_gibbs(b, q);
         }
         if (!stale) {
             break;
         }
         reset = true;
     }
-    memcpy(estimator->quaternion, q, sizeof q);
+    om_quat_store(q, estimator->quaternion);
     estimator->valid = true;
-    memcpy(estimate->quaternion, q, sizeof q);
-    quaternion_to_rotation(q, estimate->rotation);
-    estimate->accelerometer_weight = weight[1];
-    estimate->residual_rad = residual(rigger, loom, weight, estimate->rotation);
-    estimate->reset = reset;
+    om_mat3 a = om_quat_to_mat3(q);
+    put_estimate(q, a, weight[1], residual(rigger, loom, weight, a), reset, estimate);
     return ATT_OK;
 }
 
@@ -390,22 +326,13 @@ void att_filter_reset(att_filter *filter)
     }
 }
 
-/* q ← exp(θ) ⊗ q: A ← Rot(θ) A for a rotation vector θ (rigger frame). */
-static void quaternion_rotate_vector(const float theta[3], float q[4])
+/* exp(θ) ⊗ q: A ← Rot(θ) A for a rotation vector θ (rigger frame). */
+static om_quat rotate_by_vector(om_vec3 theta, om_quat q)
 {
-    float angle = norm3(theta);
+    float angle = om_vec3_norm(theta);
     float c = cosf(0.5f * angle);
     float s = (angle > 1e-9f) ? sinf(0.5f * angle) / angle : 0.5f;
-    float p[4] = {c, s * theta[0], s * theta[1], s * theta[2]};
-    float w = q[0], x = q[1], y = q[2], z = q[3];
-    float r[4] = {
-        p[0] * w - p[1] * x - p[2] * y - p[3] * z,
-        p[0] * x + p[1] * w + p[2] * z - p[3] * y,
-        p[0] * y - p[1] * z + p[2] * w + p[3] * x,
-        p[0] * z + p[1] * y - p[2] * x + p[3] * w,
-    };
-    memcpy(q, r, sizeof r);
-    quaternion_normalise(q);
+    return om_quat_canonical(om_quat_multiply(om_quat_from_scalar_vector(c, om_vec3_scale(theta, s)), q));
 }
 
 static bool filter_settings_ok(const att_filter_settings *s)
@@ -419,42 +346,38 @@ static bool filter_settings_ok(const att_filter_settings *s)
 }
 
 /* Rotational term at the cluster, rigger frame: α × rr + ω × (ω × rr). */
-static void rotational_term(const float omega[3], const float alpha[3], const float rr[3], float out[3])
+static om_vec3 rotational_term(om_vec3 omega, om_vec3 alpha, om_vec3 rr)
 {
-    float a[3], wr[3], wwr[3];
-    cross3(alpha, rr, a);
-    cross3(omega, rr, wr);
-    cross3(omega, wr, wwr);
-    for (int i = 0; i < 3; i++) {
-        out[i] = a[i] + wwr[i];
-    }
+    return om_vec3_add(om_vec3_cross(alpha, rr), om_vec3_cross(omega, om_vec3_cross(omega, rr)));
 }
 
 /* The spatial part of the process noise, rigger frame: q_sweep about the pin (z), q_feather about the
  * shaft's horizontal direction s (A ŷ projected), q_tilt about z × s. Shaft vertical (never in rowing):
  * the largest density on every axis. */
-static void process_axes(float a[3][3], const float q[3], float out[3][3])
+static om_mat3 process_axes(om_mat3 a, const float q[3])
 {
-    float s[3] = {a[0][1], a[1][1], 0.0f};
-    float n = norm3(s);
+    om_vec3 s = om_vec3_make(a.array[0][1], a.array[1][1], 0.0f);
+    float n = om_vec3_norm(s);
+    om_mat3 out;
     if (!(n > 1e-3f)) {
         float big = fmaxf(q[0], fmaxf(q[1], q[2]));
         for (int i = 0; i < 3; i++) {
             for (int j = 0; j < 3; j++) {
-                out[i][j] = (i == j) ? big : 0.0f;
+                out.array[i][j] = (i == j) ? big : 0.0f;
             }
         }
-        return;
+        return out;
     }
-    s[0] /= n;
-    s[1] /= n;
-    const float t[3] = {-s[1], s[0], 0.0f}; /* z × s */
+    s.array[0] /= n;
+    s.array[1] /= n;
+    const om_vec3 t = om_vec3_make(-s.array[1], s.array[0], 0.0f); /* z × s */
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
-            out[i][j] = q[1] * s[i] * s[j] + q[2] * t[i] * t[j];
+            out.array[i][j] = q[1] * s.array[i] * s.array[j] + q[2] * t.array[i] * t.array[j];
         }
     }
-    out[2][2] += q[0];
+    out.array[2][2] += q[0];
+    return out;
 }
 
 static void filter_predict(att_filter *f, const att_filter_settings *s)
@@ -463,21 +386,20 @@ static void filter_predict(att_filter *f, const att_filter_settings *s)
     float (*p)[ATT_FILTER_STATES] = f->covariance;
     /* Φ = [[Φ11, Φ12, T²/2 I, 0], [0, I, T I, 0], [0, 0, I, 0], [0, 0, 0, I]]: Φ11 = I + [θ]× + [θ]×²/2 with θ = ω T + α T²/2, the
      * rotation of this step (an error in the rigger frame turns with it), Φ12 = I T + [ω]× T²/2. */
-    float theta[3];
+    om_vec3 omega = om_vec3_load(f->omega), alpha = om_vec3_load(f->alpha);
+    om_vec3 theta;
     for (int i = 0; i < 3; i++) {
-        theta[i] = f->omega[i] * t + 0.5f * f->alpha[i] * t * t;
+        theta.array[i] = omega.array[i] * t + 0.5f * alpha.array[i] * t * t;
     }
-    float th[3][3] = {{0.0f, -theta[2], theta[1]}, {theta[2], 0.0f, -theta[0]}, {-theta[1], theta[0], 0.0f}};
-    float w[3][3] = {{0.0f, -f->omega[2], f->omega[1]}, {f->omega[2], 0.0f, -f->omega[0]},
-                     {-f->omega[1], f->omega[0], 0.0f}};
+    om_mat3 th = om_mat3_skew(theta), w = om_mat3_skew(omega);
+    om_mat3 th2 = om_mat3_multiply(th, th);
     float phi[ATT_FILTER_STATES][ATT_FILTER_STATES];
     memset(phi, 0, sizeof phi);
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
-            float th2 = th[i][0] * th[0][j] + th[i][1] * th[1][j] + th[i][2] * th[2][j];
             float eye = (i == j) ? 1.0f : 0.0f;
-            phi[i][j] = eye + th[i][j] + th2 * 0.5f;
-            phi[i][3 + j] = eye * t + w[i][j] * t * t * 0.5f;
+            phi[i][j] = eye + th.array[i][j] + th2.array[i][j] * 0.5f;
+            phi[i][3 + j] = eye * t + w.array[i][j] * t * t * 0.5f;
         }
         phi[i][6 + i] = 0.5f * t * t;
         phi[3 + i][3 + i] = 1.0f;
@@ -485,14 +407,10 @@ static void filter_predict(att_filter *f, const att_filter_settings *s)
         phi[6 + i][6 + i] = 1.0f;
         phi[9 + i][9 + i] = 1.0f; /* the lever arm: constant */
     }
-    float a[3][3], axes[3][3];
-    quaternion_to_rotation(f->quaternion, a);
-    process_axes(a, s->jerk_density, axes);
+    om_mat3 axes = process_axes(om_quat_to_mat3(om_quat_load(f->quaternion)), s->jerk_density);
     /* the mean: A ← Rot(ω T + α T²/2) A, ω ← ω + α T */
-    for (int i = 0; i < 3; i++) {
-        f->omega[i] += f->alpha[i] * t;
-    }
-    quaternion_rotate_vector(theta, f->quaternion);
+    om_vec3_store(om_vec3_add(omega, om_vec3_scale(alpha, t)), f->omega);
+    om_quat_store(rotate_by_vector(theta, om_quat_load(f->quaternion)), f->quaternion);
     /* P ← Φ P Φᵀ + Q, Q = [T⁵/20 T⁴/8 T³/6; T⁴/8 T³/3 T²/2; T³/6 T²/2 T] ⊗ axes (none on the lever arm) */
     float tmp[ATT_FILTER_STATES][ATT_FILTER_STATES];
     for (int i = 0; i < ATT_FILTER_STATES; i++) {
@@ -509,7 +427,7 @@ static void filter_predict(att_filter *f, const att_filter_settings *s)
                             {t * t * t / 6.0f, t * t / 2.0f, t}};
     for (int i = 0; i < ATT_FILTER_STATES; i++) {
         for (int j = i; j < ATT_FILTER_STATES; j++) {
-            float sum = ((i < 9) && (j < 9)) ? qb[i / 3][j / 3] * axes[i % 3][j % 3] : 0.0f;
+            float sum = ((i < 9) && (j < 9)) ? qb[i / 3][j / 3] * axes.array[i % 3][j % 3] : 0.0f;
             for (int k = 0; k < ATT_FILTER_STATES; k++) {
                 sum += tmp[i][k] * phi[j][k];
             }
@@ -519,57 +437,59 @@ static void filter_predict(att_filter *f, const att_filter_settings *s)
     }
 }
 
-/* [v]× into rows 0..2 of h at column offset c, scaled by sign. */
-static void put_skew(float h[6][ATT_FILTER_STATES], int row, int c, const float v[3], float sign)
+/* sign [v]× into rows row..row+2 of h at column offset c. */
+static void put_skew(float h[6][ATT_FILTER_STATES], int row, int c, om_vec3 v, float sign)
 {
-    h[row + 0][c + 1] = -sign * v[2];
-    h[row + 0][c + 2] = sign * v[1];
-    h[row + 1][c + 0] = sign * v[2];
-    h[row + 1][c + 2] = -sign * v[0];
-    h[row + 2][c + 0] = -sign * v[1];
-    h[row + 2][c + 1] = sign * v[0];
+    om_mat3 k = om_mat3_skew(om_vec3_scale(v, sign));
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            if (i != j) {
+                h[row + i][c + j] = k.array[i][j];
+            }
+        }
+    }
+}
+
+/* The loom cluster's lever arm from the pin (configured + estimated correction), loom frame. */
+static om_vec3 lever_arm(const att_filter *f, const att_filter_settings *s)
+{
+    return om_vec3_add(om_vec3_load(s->lever_arm), om_vec3_load(f->lever_arm_correction));
 }
 
 static void filter_correct(att_filter *f, const att_filter_settings *s, const att_observation *obs)
 {
     float (*p)[ATT_FILTER_STATES] = f->covariance;
-    float a[3][3], rr[3], arot[3], amu[3], afu[3];
-    quaternion_to_rotation(f->quaternion, a);
-    const float lever[3] = {s->lever_arm[0] + f->lever_arm_correction[0], s->lever_arm[1] + f->lever_arm_correction[1],
-                            s->lever_arm[2] + f->lever_arm_correction[2]};
-    rotate3(a, lever, rr);
-    rotational_term(f->omega, f->alpha, rr, arot);
-    rotate3(a, obs->magnetometer_loom, amu);
-    rotate3(a, obs->accelerometer_loom, afu);
-    float nu[6];
-    for (int i = 0; i < 3; i++) {
-        nu[i] = obs->magnetometer_rigger[i] - amu[i];
-        nu[3 + i] = obs->accelerometer_rigger[i] - (afu[i] - arot[i]);
-    }
+    om_mat3 a = om_quat_to_mat3(om_quat_load(f->quaternion));
+    om_vec3 wv = om_vec3_load(f->omega), al = om_vec3_load(f->alpha);
+    om_vec3 rr = om_mat3_multiply_vec3(a, lever_arm(f, s));
+    om_vec3 arot = rotational_term(wv, al, rr);
+    om_vec3 amu = om_mat3_multiply_vec3(a, om_vec3_load(obs->magnetometer_loom));
+    om_vec3 afu = om_mat3_multiply_vec3(a, om_vec3_load(obs->accelerometer_loom));
+    om_vec3 nu_mag = om_vec3_subtract(om_vec3_load(obs->magnetometer_rigger), amu);
+    om_vec3 nu_acc = om_vec3_subtract(om_vec3_load(obs->accelerometer_rigger), om_vec3_subtract(afu, arot));
+    float nu[6] = {nu_mag.array[0], nu_mag.array[1], nu_mag.array[2],
+                   nu_acc.array[0], nu_acc.array[1], nu_acc.array[2]};
     float h[6][ATT_FILTER_STATES];
     memset(h, 0, sizeof h);
     put_skew(h, 0, 0, amu, -1.0f); /* ∂(A m_u)/∂δθ = −[A m_u]× */
     /* ∂h_f/∂δθ = −[A f_u]× + ([α]× + [ω]×[ω]×)[rr]× */
-    const float *wv = f->omega, *al = f->alpha;
-    float sk_r[3][3] = {{0.0f, -rr[2], rr[1]}, {rr[2], 0.0f, -rr[0]}, {-rr[1], rr[0], 0.0f}};
-    float sk_a[3][3] = {{0.0f, -al[2], al[1]}, {al[2], 0.0f, -al[0]}, {-al[1], al[0], 0.0f}};
-    float sk_w[3][3] = {{0.0f, -wv[2], wv[1]}, {wv[2], 0.0f, -wv[0]}, {-wv[1], wv[0], 0.0f}};
-    float wr = dot3(wv, rr);
-    float mm[3][3]; /* [α]× + [ω]×² */
+    om_mat3 sk_r = om_mat3_skew(rr), sk_a = om_mat3_skew(al), sk_w = om_mat3_skew(wv);
+    float wr = om_vec3_dot(wv, rr);
+    om_mat3 mm; /* [α]× + [ω]×² (summed left to right: sk_a first) */
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
-            mm[i][j] = sk_a[i][j] + sk_w[i][0] * sk_w[0][j] + sk_w[i][1] * sk_w[1][j] + sk_w[i][2] * sk_w[2][j];
+            mm.array[i][j] = sk_a.array[i][j] + sk_w.array[i][0] * sk_w.array[0][j] +
+                             sk_w.array[i][1] * sk_w.array[1][j] + sk_w.array[i][2] * sk_w.array[2][j];
         }
     }
+    om_mat3 mr = om_mat3_multiply(mm, sk_r), ma = om_mat3_multiply(mm, a);
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
-            float mr = mm[i][0] * sk_r[0][j] + mm[i][1] * sk_r[1][j] + mm[i][2] * sk_r[2][j];
-            h[3 + i][j] = mr;
+            h[3 + i][j] = mr.array[i][j];
             /* ∂h_f/∂δω = −(ω rrᵀ + (ω·rr) I − 2 rr ωᵀ) */
-            h[3 + i][3 + j] = -(wv[i] * rr[j] + ((i == j) ? wr : 0.0f) - 2.0f * rr[i] * wv[j]);
-            h[3 + i][6 + j] = sk_r[i][j]; /* ∂h_f/∂δα = [rr]× */
-            /* ∂h_f/∂δr = −([α]× + [ω]×²) A */
-            h[3 + i][9 + j] = -(mm[i][0] * a[0][j] + mm[i][1] * a[1][j] + mm[i][2] * a[2][j]);
+            h[3 + i][3 + j] = -(wv.array[i] * rr.array[j] + ((i == j) ? wr : 0.0f) - 2.0f * rr.array[i] * wv.array[j]);
+            h[3 + i][6 + j] = sk_r.array[i][j]; /* ∂h_f/∂δα = [rr]× */
+            h[3 + i][9 + j] = -ma.array[i][j];  /* ∂h_f/∂δr = −([α]× + [ω]×²) A */
         }
     }
     float afu_skew[6][ATT_FILTER_STATES];
@@ -610,8 +530,8 @@ static void filter_correct(att_filter *f, const att_filter_settings *s, const at
             }
         }
     }
-    float half[3] = {0.5f * dx[0], 0.5f * dx[1], 0.5f * dx[2]};
-    quaternion_compose_gibbs(half, f->quaternion);
+    om_vec3 half = om_vec3_make(0.5f * dx[0], 0.5f * dx[1], 0.5f * dx[2]);
+    om_quat_store(compose_gibbs(half, om_quat_load(f->quaternion)), f->quaternion);
     for (int i = 0; i < 3; i++) {
         f->omega[i] += dx[3 + i];
         f->alpha[i] += dx[6 + i];
@@ -689,9 +609,9 @@ int att_filter_update(att_filter *filter, const att_filter_settings *settings, c
         return ATT_ERR_DEGENERATE;
     }
     /* Quality: the static residual and eq. 4.92 weight on the compensated loom accelerometer. */
-    float a[3][3], rr[3], arot[3], arot_loom[3], compensated[3];
-    quaternion_to_rotation(filter->quaternion, a);
-    if ((a[1][1] < ATT_FILTER_OUTBOARD_MIN) || (fabsf(a[2][1]) > ATT_FILTER_TILT_MAX)) {
+    om_quat q = om_quat_load(filter->quaternion);
+    om_mat3 a = om_quat_to_mat3(q);
+    if ((a.array[1][1] < ATT_FILTER_OUTBOARD_MIN) || (fabsf(a.array[2][1]) > ATT_FILTER_TILT_MAX)) {
         filter->implausible++;
         if (filter->implausible >= ATT_FILTER_IMPLAUSIBLE_SAMPLES) {
             filter->valid = false; /* the next sample starts again from the static estimate */
@@ -699,30 +619,20 @@ int att_filter_update(att_filter *filter, const att_filter_settings *settings, c
     } else {
         filter->implausible = 0u;
     }
-    float lever[3];
-    for (int i = 0; i < 3; i++) {
-        lever[i] = settings->lever_arm[i] + filter->lever_arm_correction[i];
-    }
-    rotate3(a, lever, rr);
-    rotational_term(filter->omega, filter->alpha, rr, arot);
-    for (int i = 0; i < 3; i++) { /* Aᵀ arot */
-        arot_loom[i] = a[0][i] * arot[0] + a[1][i] * arot[1] + a[2][i] * arot[2];
-        compensated[i] = observation->accelerometer_loom[i] - arot_loom[i];
-    }
-    float rigger[2][3], loom[2][3];
-    if (!normalise3(observation->magnetometer_rigger, rigger[0]) ||
-        !normalise3(observation->accelerometer_rigger, rigger[1]) ||
-        !normalise3(observation->magnetometer_loom, loom[0]) || !normalise3(compensated, loom[1])) {
+    om_vec3 rr = om_mat3_multiply_vec3(a, lever_arm(filter, settings));
+    om_vec3 arot = rotational_term(om_vec3_load(filter->omega), om_vec3_load(filter->alpha), rr);
+    om_vec3 accelerometer_rigger = om_vec3_load(observation->accelerometer_rigger);
+    om_vec3 compensated = om_vec3_subtract(om_vec3_load(observation->accelerometer_loom),
+                                           om_mat3_transpose_multiply_vec3(a, arot)); /* − Aᵀ arot */
+    om_vec3 rigger[2], loom[2];
+    if (!directions(om_vec3_load(observation->magnetometer_rigger), accelerometer_rigger,
+                    om_vec3_load(observation->magnetometer_loom), compensated, rigger, loom)) {
         att_filter_reset(filter);
         return ATT_ERR_DEGENERATE;
     }
-    float weight[2] = {1.0f, att_accelerometer_weight(norm3(compensated), norm3(observation->accelerometer_rigger),
+    float weight[2] = {1.0f, att_accelerometer_weight(om_vec3_norm(compensated), om_vec3_norm(accelerometer_rigger),
                                                       static_settings->accelerometer_weight_constant,
                                                       static_settings->accelerometer_base_weight)};
-    memcpy(estimate->quaternion, filter->quaternion, sizeof filter->quaternion);
-    memcpy(estimate->rotation, a, sizeof a);
-    estimate->accelerometer_weight = weight[1];
-    estimate->residual_rad = residual(rigger, loom, weight, a);
-    estimate->reset = reset;
+    put_estimate(q, a, weight[1], residual(rigger, loom, weight, a), reset, estimate);
     return ATT_OK;
 }
