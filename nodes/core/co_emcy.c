@@ -116,3 +116,25 @@ bool co_emcy_process(co_emcy *emcy, bool may_send, uint32_t elapsed_us, uint32_t
     }
     return true;
 }
+
+int co_emcy_check_write(co_emcy *emcy, uint16_t index, uint32_t value)
+{
+    co_communication *comm = emcy->communication;
+    if (index == 0x1003u) {
+        if (value != 0u) {
+            return CO_ERR_OD_VALUE_INVALID;
+        }
+        memset(comm->error_field, 0, sizeof comm->error_field);
+        comm->error_count = 0;
+        return CO_WRITE_HANDLED;
+    }
+    if (index == 0x1014u) {
+        return ((value & 0x7FFFF800u) != 0u) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
+    }
+    return CO_OK;
+}
+
+int co_emcy_check_read(const co_emcy *emcy, uint16_t index, uint8_t sub)
+{
+    return ((index == 0x1003u) && (sub > emcy->communication->error_count)) ? CO_ERR_NO_DATA : CO_OK;
+}

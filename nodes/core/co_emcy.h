@@ -79,4 +79,14 @@ bool co_emcy_active(const co_emcy *emcy, uint8_t condition);
  */
 bool co_emcy_process(co_emcy *emcy, bool may_send, uint32_t elapsed_us, uint32_t *next_us, co_frame *frame);
 
+/*
+ * The write rules of the EMCY objects: 0x1003 takes only 0, which clears the history
+ * (CO_WRITE_HANDLED: nothing else is stored); 0x1014 an 11-bit identifier with bit 31 "not valid"
+ * and nothing else (CiA 301 7.5.2.17). CO_OK for any other index.
+ */
+int co_emcy_check_write(co_emcy *emcy, uint16_t index, uint32_t value);
+
+/* Before an upload of index:sub: 0x1003 beyond its count has no data (CO_ERR_NO_DATA). */
+int co_emcy_check_read(const co_emcy *emcy, uint16_t index, uint8_t sub);
+
 #endif /* ORAC_CO_EMCY_H */

@@ -84,3 +84,8 @@ bool co_hb_consumer_conflicts(const co_hb_consumer *consumer, uint8_t sub, uint3
     }
     return false;
 }
+
+int co_hb_consumer_check_write(const co_hb_consumer *consumer, uint8_t sub, uint32_t value)
+{
+    return co_hb_consumer_conflicts(consumer, sub, value) ? CO_ERR_INCOMPATIBLE : CO_OK;
+}

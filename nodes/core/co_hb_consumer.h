@@ -37,4 +37,7 @@ uint8_t co_hb_consumer_process(co_hb_consumer *consumer, uint32_t elapsed_us, ui
 /* Would writing `value` to sub `sub` make two entries watch the same node? */
 bool co_hb_consumer_conflicts(const co_hb_consumer *consumer, uint8_t sub, uint32_t value);
 
+/* The write rule of 0x1016 sub `sub`: CO_ERR_INCOMPATIBLE when the entry conflicts (as above). */
+int co_hb_consumer_check_write(const co_hb_consumer *consumer, uint8_t sub, uint32_t value);
+
 #endif /* ORAC_CO_HB_CONSUMER_H */

@@ -75,6 +75,66 @@ static uint32_t le32(const uint8_t *data, size_t length)
     return value;
 }
 
+/* ---- each object's rules for its own indices ----------------------------------------------------
+ * The SDO server asks the node before an upload (before_read), before storing a download (validate:
+ * the CiA 301 rules the dictionary's type, length and min/max cannot express) and after it (written).
+ * The rules live in each object's own file (co_emcy, co_sync, co_time, co_hb_consumer, co_storage,
+ * co_pdo); the table below only says which object owns which indices and binds it to this node. */
+
+typedef struct node_object {
+    uint16_t first;
+    uint16_t last;
+    int (*validate)(co_node *node, const co_od_entry *entry, uint32_t value);
+    void (*written)(co_node *node, const co_od_entry *entry);
+    int (*before_read)(co_node *node, const co_od_entry *entry);
+} node_object;
+
+static int emcy_validate(co_node *node, const co_od_entry *entry, uint32_t value)
+{
+    return co_emcy_check_write(&node->emcy, entry->index, value);
+}
+
+static int emcy_before_read(co_node *node, const co_od_entry *entry)
+{
+    return co_emcy_check_read(&node->emcy, entry->index, entry->sub);
+}
+
+static int sync_validate(co_node *node, const co_od_entry *entry, uint32_t value)
+{
+    return co_sync_check_write(&node->sync, entry->index, value);
+}
+
+static int storage_validate(co_node *node, const co_od_entry *entry, uint32_t value)
+{
+    return co_storage_command(node->od, &node->port, entry->index, entry->sub, value);
+}
+
+static int time_validate(co_node *node, const co_od_entry *entry, uint32_t value)
+{
+    (void)node;
+    return co_time_check_write(entry->index, value);
+}
+
+static void time_written(co_node *node, const co_od_entry *entry)
+{
+    if (entry->index == 0x1013u) {
+        co_time_written(&node->time, node->frame_time_us);
+    }
+}
+
+static int time_before_read(co_node *node, const co_od_entry *entry)
+{
+    if (entry->index == 0x1013u) {
+        co_time_latch(&node->time, node->frame_time_us);
+    }
+    return CO_OK;
+}
+
+static int hb_consumer_validate(co_node *node, const co_od_entry *entry, uint32_t value)
+{
+    return co_hb_consumer_check_write(&node->heartbeat_consumer, entry->sub, value);
+}
+
 /* Which PDO parameter an index is: *number 0..3, *receive, *mapping; false if none. */
 static bool pdo_parameter(uint16_t index, uint8_t *number, bool *receive, bool *mapping)
 {
@@ -90,78 +150,27 @@ static bool pdo_parameter(uint16_t index, uint8_t *number, bool *receive, bool *
     return false;
 }
 
-static int store_command(co_node *node, uint16_t index, uint8_t sub, uint32_t value)
+static int pdo_validate(co_node *node, const co_od_entry *entry, uint32_t value)
 {
-    static const uint8_t areas[4] = {0u, CO_STORAGE_COMMUNICATION | CO_STORAGE_APPLICATION,
-                                     CO_STORAGE_COMMUNICATION, CO_STORAGE_APPLICATION};
-    uint8_t area = (sub < 4u) ? areas[sub] : 0u;
-    if (index == 0x1010u) {
-        if (value != CO_STORAGE_SAVE_SIGNATURE) {
-            return CO_ERR_STORE_SIGNATURE;
-        }
-        return (co_storage_save(node->od, &node->port, area) == CO_OK) ? CO_WRITE_HANDLED : CO_ERR_NV;
-    }
-    if (value != CO_STORAGE_RESTORE_SIGNATURE) {
-        return CO_ERR_STORE_SIGNATURE;
-    }
-    return (co_storage_invalidate(node->od, &node->port, area) == CO_OK) ? CO_WRITE_HANDLED : CO_ERR_NV;
-}
-
-/* CiA 301 rules the dictionary's type, length and min/max cannot express. */
-static int validate_write(void *context, const co_od_entry *entry, const uint8_t *data, size_t length)
-{
-    co_node *node = context;
     co_communication *comm = node->od->comm;
-    uint32_t value = le32(data, length);
     uint8_t number = 0;
     bool receive = false;
     bool mapping = false;
-    switch (entry->index) {
-    case 0x1003u: /* only 0 may be written: clear the history */
-        if (value != 0u) {
-            return CO_ERR_OD_VALUE_INVALID;
-        }
-        memset(comm->error_field, 0, sizeof comm->error_field);
-        comm->error_count = 0;
-        return CO_WRITE_HANDLED;
-    case 0x1005u: /* a SYNC consumer only; 11-bit identifiers */
-        return ((value & (CO_SYNC_GENERATE_BIT | CO_PDO_COB_ID_RESERVED_BITS)) != 0u) ? CO_ERR_OD_VALUE_INVALID
-                                                                                       : CO_OK;
-    case 0x1010u:
-    case 0x1011u:
-        return store_command(node, entry->index, entry->sub, value);
-    case 0x1012u: /* TIME consumer only */
-        return ((value & (CO_TIME_PRODUCER_BIT | 0x3FFFF800u)) != 0u) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
-    case 0x1014u:
-        return ((value & 0x7FFFF800u) != 0u) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
-    case 0x1016u:
-        return co_hb_consumer_conflicts(&node->heartbeat_consumer, entry->sub, value) ? CO_ERR_INCOMPATIBLE : CO_OK;
-    case 0x1019u:
-        if (comm->communication_cycle_period_us != 0u) {
-            return CO_ERR_DEVICE_STATE;
-        }
-        return ((value == 1u) || (value > 240u)) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
-    default:
-        break;
+    if (!pdo_parameter(entry->index, &number, &receive, &mapping)) {
+        return CO_OK;
     }
-    if (pdo_parameter(entry->index, &number, &receive, &mapping)) {
-        const co_pdo_communication *communication =
-            receive ? &comm->rpdo_communication[number] : &comm->tpdo_communication[number];
-        const co_pdo_mapping *map = receive ? &comm->rpdo_mapping[number] : &comm->tpdo_mapping[number];
-        return co_pdo_validate(node->od, communication, map, receive, mapping, entry->sub, value);
-    }
-    return CO_OK;
+    const co_pdo_communication *communication =
+        receive ? &comm->rpdo_communication[number] : &comm->tpdo_communication[number];
+    const co_pdo_mapping *map = receive ? &comm->rpdo_mapping[number] : &comm->tpdo_mapping[number];
+    return co_pdo_validate(node->od, communication, map, receive, mapping, entry->sub, value);
 }
 
-static void written(void *context, const co_od_entry *entry)
+static void pdo_written(co_node *node, const co_od_entry *entry)
 {
-    co_node *node = context;
     uint8_t number = 0;
     bool receive = false;
     bool mapping = false;
-    if (entry->index == 0x1013u) {
-        co_time_written(&node->time, node->frame_time_us);
-    } else if (pdo_parameter(entry->index, &number, &receive, &mapping)) {
+    if (pdo_parameter(entry->index, &number, &receive, &mapping)) {
         if (receive) {
             configure_rpdo(node, number);
         } else {
@@ -170,15 +179,50 @@ static void written(void *context, const co_od_entry *entry)
     }
 }
 
+/* By index; the ranges do not overlap. */
+static const node_object NODE_OBJECTS[] = {
+    {0x1003u, 0x1003u, emcy_validate, NULL, emcy_before_read},        /* error history */
+    {0x1005u, 0x1005u, sync_validate, NULL, NULL},                     /* SYNC COB-ID */
+    {0x1010u, 0x1011u, storage_validate, NULL, NULL},                  /* store / restore */
+    {0x1012u, 0x1013u, time_validate, time_written, time_before_read}, /* TIME COB-ID, time stamp */
+    {0x1014u, 0x1014u, emcy_validate, NULL, NULL},                     /* EMCY COB-ID */
+    {0x1016u, 0x1016u, hb_consumer_validate, NULL, NULL},              /* heartbeat consumer */
+    {0x1019u, 0x1019u, sync_validate, NULL, NULL},                     /* SYNC counter overflow */
+    {0x1400u, 0x1403u, pdo_validate, pdo_written, NULL},               /* RPDO communication */
+    {0x1600u, 0x1603u, pdo_validate, pdo_written, NULL},               /* RPDO mapping */
+    {0x1800u, 0x1803u, pdo_validate, pdo_written, NULL},               /* TPDO communication */
+    {0x1A00u, 0x1A03u, pdo_validate, pdo_written, NULL},               /* TPDO mapping */
+};
+
+static const node_object *owner(uint16_t index)
+{
+    for (size_t i = 0; i < sizeof NODE_OBJECTS / sizeof NODE_OBJECTS[0]; i++) {
+        if ((index >= NODE_OBJECTS[i].first) && (index <= NODE_OBJECTS[i].last)) {
+            return &NODE_OBJECTS[i];
+        }
+    }
+    return NULL;
+}
+
+static int validate_write(void *context, const co_od_entry *entry, const uint8_t *data, size_t length)
+{
+    const node_object *object = owner(entry->index);
+    return ((object != NULL) && (object->validate != NULL)) ? object->validate(context, entry, le32(data, length))
+                                                            : CO_OK;
+}
+
+static void written(void *context, const co_od_entry *entry)
+{
+    const node_object *object = owner(entry->index);
+    if ((object != NULL) && (object->written != NULL)) {
+        object->written(context, entry);
+    }
+}
+
 static int before_read(void *context, const co_od_entry *entry)
 {
-    co_node *node = context;
-    if (entry->index == 0x1013u) {
-        co_time_latch(&node->time, node->frame_time_us);
-    } else if ((entry->index == 0x1003u) && (entry->sub > node->od->comm->error_count)) {
-        return CO_ERR_NO_DATA;
-    }
-    return CO_OK;
+    const node_object *object = owner(entry->index);
+    return ((object != NULL) && (object->before_read != NULL)) ? object->before_read(context, entry) : CO_OK;
 }
 
 static void reset_communication(co_node *node)

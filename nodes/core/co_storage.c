@@ -174,3 +174,20 @@ int co_storage_invalidate(const co_od *od, const co_port *port, uint8_t areas)
     }
     return flush(port);
 }
+
+int co_storage_command(const co_od *od, const co_port *port, uint16_t index, uint8_t sub, uint32_t value)
+{
+    static const uint8_t areas[4] = {0u, CO_STORAGE_COMMUNICATION | CO_STORAGE_APPLICATION,
+                                     CO_STORAGE_COMMUNICATION, CO_STORAGE_APPLICATION};
+    uint8_t area = (sub < 4u) ? areas[sub] : 0u;
+    if (index == 0x1010u) {
+        if (value != CO_STORAGE_SAVE_SIGNATURE) {
+            return CO_ERR_STORE_SIGNATURE;
+        }
+        return (co_storage_save(od, port, area) == CO_OK) ? CO_WRITE_HANDLED : CO_ERR_NV;
+    }
+    if (value != CO_STORAGE_RESTORE_SIGNATURE) {
+        return CO_ERR_STORE_SIGNATURE;
+    }
+    return (co_storage_invalidate(od, port, area) == CO_OK) ? CO_WRITE_HANDLED : CO_ERR_NV;
+}

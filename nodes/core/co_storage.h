@@ -41,4 +41,11 @@ int co_storage_load(const co_od *od, const co_port *port, uint8_t area);
 /* Invalidate the stored images of `areas`. CO_OK or CO_ERR_NV. */
 int co_storage_invalidate(const co_od *od, const co_port *port, uint8_t areas);
 
+/*
+ * The write rules of 0x1010 (store) and 0x1011 (restore): a command, never stored. Sub 1 all,
+ * 2 communication, 3 application parameters; the signature "save" (0x1010) or "load" (0x1011)
+ * runs it (CO_WRITE_HANDLED), another value is CO_ERR_STORE_SIGNATURE, a storage failure CO_ERR_NV.
+ */
+int co_storage_command(const co_od *od, const co_port *port, uint16_t index, uint8_t sub, uint32_t value);
+
 #endif /* ORAC_CO_STORAGE_H */

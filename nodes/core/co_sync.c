@@ -49,3 +49,17 @@ bool co_sync_process(co_sync *sync, uint32_t elapsed_us, uint32_t *next_us)
     }
     return false;
 }
+
+int co_sync_check_write(const co_sync *sync, uint16_t index, uint32_t value)
+{
+    if (index == 0x1005u) {
+        return ((value & (CO_SYNC_GENERATE_BIT | CO_SYNC_RESERVED_BITS)) != 0u) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
+    }
+    if (index == 0x1019u) {
+        if (sync->communication->communication_cycle_period_us != 0u) {
+            return CO_ERR_DEVICE_STATE;
+        }
+        return ((value == 1u) || (value > 240u)) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
+    }
+    return CO_OK;
+}

@@ -24,6 +24,7 @@
 
 #define CO_SYNC_COB_ID_MASK 0x7FFu
 #define CO_SYNC_GENERATE_BIT 0x40000000u
+#define CO_SYNC_RESERVED_BITS 0x3FFFF800u /* bit 29 (29-bit frame) and bits 11..28 */
 
 typedef struct co_sync {
     const co_communication *communication;
@@ -50,5 +51,12 @@ bool co_sync_window_open(const co_sync *sync);
 
 /* Advance the time since the last SYNC; true once when the 0x1006 timeout expires. */
 bool co_sync_process(co_sync *sync, uint32_t elapsed_us, uint32_t *next_us);
+
+/*
+ * The write rules of the SYNC objects (SDO download of `value` into index:sub, before it is stored):
+ * 0x1005 a consumer only (CiA 301 7.5.2.6: bit 30 "generate" refused) with an 11-bit identifier;
+ * 0x1019 0 or 2..240, and only while 0x1006 is 0 (CiA 301 7.5.2.22). CO_OK for any other index.
+ */
+int co_sync_check_write(const co_sync *sync, uint16_t index, uint32_t value);
 
 #endif /* ORAC_CO_SYNC_H */

@@ -37,3 +37,11 @@ void co_time_written(co_time *time, co_time_us at_us)
 {
     time->offset_us = time->communication->high_resolution_timestamp_us - (uint32_t)at_us;
 }
+
+int co_time_check_write(uint16_t index, uint32_t value)
+{
+    if (index == 0x1012u) {
+        return ((value & (CO_TIME_PRODUCER_BIT | 0x3FFFF800u)) != 0u) ? CO_ERR_OD_VALUE_INVALID : CO_OK;
+    }
+    return CO_OK;
+}

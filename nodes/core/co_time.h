@@ -41,4 +41,8 @@ void co_time_latch(co_time *time, co_time_us at_us);
 /* 0x1013 was written at `at_us`: make it run on from the written value. */
 void co_time_written(co_time *time, co_time_us at_us);
 
+/* The write rule of 0x1012 (CiA 301 7.5.2.14): a TIME consumer only (bit 30 "produce" refused), an
+ * 11-bit identifier. CO_OK for any other index. */
+int co_time_check_write(uint16_t index, uint32_t value);
+
 #endif /* ORAC_CO_TIME_H */
