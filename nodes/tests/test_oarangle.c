@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "fake_port.h"
+#include "estimators/orac_math.h"
 #include "oarangle_app.h"
 #include "test.h"
 
@@ -135,8 +136,39 @@ static void test_bad_input(void)
     CHECK(status & OD_OARANGLE_OARANGLE_STATUS_SENSOR_ABSENT);
 }
 
+/* The value-type maths the estimator is written in: identities it relies on. */
+static void test_math(void)
+{
+    om_vec3 x = om_vec3_make(1.0f, 0.0f, 0.0f), y = om_vec3_make(0.0f, 1.0f, 0.0f);
+    om_vec3 z = om_vec3_cross(x, y);
+    CHECK((z.axis.x == 0.0f) && (z.axis.y == 0.0f) && (z.axis.z == 1.0f));
+    CHECK(om_vec3_dot(om_vec3_make(1.0f, 2.0f, 3.0f), om_vec3_make(4.0f, 5.0f, 6.0f)) == 32.0f);
+    CHECK(om_vec3_norm(om_vec3_make(3.0f, 4.0f, 12.0f)) == 13.0f);
+    om_vec3 v = om_vec3_make(0.3f, -1.2f, 2.5f);
+    om_vec3 k = om_mat3_multiply_vec3(om_mat3_skew(v), y); /* [v]× y = v × y */
+    om_vec3 c = om_vec3_cross(v, y);
+    CHECK((k.axis.x == c.axis.x) && (k.axis.y == c.axis.y) && (k.axis.z == c.axis.z));
+    /* 90° about z: x -> y; matrix -> quaternion -> matrix round trip; q ⊗ q⁻¹ = 1 */
+    float h = sqrtf(0.5f);
+    om_quat q = om_quat_make(h, 0.0f, 0.0f, h);
+    om_mat3 a = om_quat_to_mat3(q);
+    om_vec3 ax = om_mat3_multiply_vec3(a, x);
+    CHECK((fabsf(ax.axis.x) < 1e-6f) && (fabsf(ax.axis.y - 1.0f) < 1e-6f) && (fabsf(ax.axis.z) < 1e-6f));
+    om_vec3 back = om_mat3_transpose_multiply_vec3(a, ax);
+    CHECK((fabsf(back.axis.x - 1.0f) < 1e-6f) && (fabsf(back.axis.y) < 1e-6f));
+    om_quat r = om_quat_canonical(om_mat3_to_quat(a));
+    for (int i = 0; i < 4; i++) {
+        CHECK(fabsf(r.array[i] - q.array[i]) < 1e-6f);
+    }
+    om_quat one = om_quat_multiply(q, om_quat_make(h, 0.0f, 0.0f, -h));
+    CHECK((fabsf(one.element.w - 1.0f) < 1e-6f) && (fabsf(one.element.z) < 1e-6f));
+    om_quat negative = om_quat_canonical(om_quat_make(-2.0f, 0.0f, 0.0f, 0.0f)); /* w ≥ 0, unit */
+    CHECK(negative.element.w == 1.0f);
+}
+
 int main(void)
 {
+    test_math();
     test_estimator_properties();
     test_good_samples();
     test_bad_input();

@@ -414,8 +414,52 @@ static void test_sync_tpdo(void)
     CHECK(app.jump_threshold_m > 0.049 && app.jump_threshold_m < 0.051);
 }
 
+/* Each object's own write rules, called directly (co_node routes SDO downloads to them by index). */
+static void test_object_rules(void)
+{
+    co_communication comm;
+    memset(&comm, 0, sizeof comm);
+    co_sync sync;
+    co_sync_init(&sync, &comm);
+    CHECK_EQ(co_sync_check_write(&sync, 0x1005u, 0x80u), CO_OK);
+    CHECK_EQ(co_sync_check_write(&sync, 0x1005u, 0x40000080u), CO_ERR_OD_VALUE_INVALID); /* generate: not here */
+    CHECK_EQ(co_sync_check_write(&sync, 0x1005u, 0x20000080u), CO_ERR_OD_VALUE_INVALID); /* 29-bit */
+    CHECK_EQ(co_sync_check_write(&sync, 0x1019u, 0u), CO_OK);
+    CHECK_EQ(co_sync_check_write(&sync, 0x1019u, 1u), CO_ERR_OD_VALUE_INVALID);
+    CHECK_EQ(co_sync_check_write(&sync, 0x1019u, 240u), CO_OK);
+    CHECK_EQ(co_sync_check_write(&sync, 0x1019u, 241u), CO_ERR_OD_VALUE_INVALID);
+    comm.communication_cycle_period_us = 10000u;
+    CHECK_EQ(co_sync_check_write(&sync, 0x1019u, 2u), CO_ERR_DEVICE_STATE); /* only while 0x1006 is 0 */
+    CHECK_EQ(co_sync_check_write(&sync, 0x2000u, 0xFFFFFFFFu), CO_OK);        /* not its index */
+
+    CHECK_EQ(co_time_check_write(0x1012u, 0x80000100u), CO_OK);
+    CHECK_EQ(co_time_check_write(0x1012u, 0x40000100u), CO_ERR_OD_VALUE_INVALID); /* producer */
+    CHECK_EQ(co_time_check_write(0x1012u, 0x00000800u), CO_ERR_OD_VALUE_INVALID); /* beyond 11 bits */
+
+    co_emcy emcy;
+    co_emcy_init(&emcy, &comm);
+    CHECK_EQ(co_emcy_check_write(&emcy, 0x1014u, 0x80000085u), CO_OK);
+    CHECK_EQ(co_emcy_check_write(&emcy, 0x1014u, 0x40000085u), CO_ERR_OD_VALUE_INVALID);
+    comm.error_field[0] = 0x8130u;
+    comm.error_count = 1u;
+    CHECK_EQ(co_emcy_check_read(&emcy, 0x1003u, 1u), CO_OK);
+    CHECK_EQ(co_emcy_check_read(&emcy, 0x1003u, 2u), CO_ERR_NO_DATA);
+    CHECK_EQ(co_emcy_check_write(&emcy, 0x1003u, 1u), CO_ERR_OD_VALUE_INVALID);
+    CHECK_EQ(comm.error_count, 1u);
+    CHECK_EQ(co_emcy_check_write(&emcy, 0x1003u, 0u), CO_WRITE_HANDLED); /* clears the history */
+    CHECK_EQ(comm.error_count, 0u);
+    CHECK_EQ(comm.error_field[0], 0u);
+
+    uint32_t consumers[CO_HEARTBEAT_CONSUMERS] = {(3u << 16) | 500u, 0u, 0u, 0u};
+    co_hb_consumer consumer;
+    co_hb_consumer_init(&consumer, consumers);
+    CHECK_EQ(co_hb_consumer_check_write(&consumer, 2u, (3u << 16) | 200u), CO_ERR_INCOMPATIBLE); /* node 3 twice */
+    CHECK_EQ(co_hb_consumer_check_write(&consumer, 2u, (4u << 16) | 200u), CO_OK);
+}
+
 int main(void)
 {
+    test_object_rules();
     test_od();
     test_bootup_and_nmt();
     test_sdo();
