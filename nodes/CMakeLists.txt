@@ -74,6 +74,7 @@ endif()
 # --- libraries, built once per sanitizer variant: "" for bin/ and firmware, "_test" for ctest ---
 set(ORAC_CORE_SOURCES
     core/co_od.c
+    core/generated/co_comm_od.c
     core/co_nmt.c
     core/co_heartbeat.c
     core/co_hb_consumer.c

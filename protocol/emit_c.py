@@ -13,6 +13,14 @@ and ``.c``:
   pointer into the RAM struct and optional min/max limits;
 * flag masks (``OD_SEAT_SEAT_STATUS_SENSOR_ABSENT``) and the default node id.
 
+The communication area 0x1000-0x1FFF is the same in every node; its table is
+emitted once for the core (``emit_core``: ``nodes/core/generated/co_comm_od.{h,c}``,
+``co_comm_entries``), each entry locating its variable as an offset into the
+node's ``co_communication`` (``CO_OD_IN_COMM``), and the emitter fails if a node's
+communication objects differ from it. A node's own table holds only its device
+name 0x1008 (``NODE_COMM_INDICES``) and its application and diagnostic
+objects; its defaults struct holds its communication defaults too.
+
 Values are emitted exactly as the model holds them: the TPDO COB-IDs are the
 bases 0x180, 0x280, ... without node id, which the core adds at reset
 communication (CiA 301 pre-defined connection set).
@@ -195,6 +203,15 @@ def _is_const(entry: Entry) -> bool:
     return entry.access == "const"
 
 
+# Communication-area indices whose entries differ between nodes, kept in each node's own table.
+NODE_COMM_INDICES = frozenset({0x1008})  # the manufacturer device name ("ORAC seat", ...): its length differs
+
+
+def _shared(entry: Entry) -> bool:
+    """In the core's communication table (co_comm_entries), not the node's."""
+    return entry.index < 0x2000 and entry.index not in NODE_COMM_INDICES
+
+
 def _ram_objects(node: Node) -> list[Object]:
     """Application and diagnostic objects with at least one non-constant entry."""
     return [o for o in node.objects if o.index >= 0x2000 and any(not _is_const(e) for e in o.entries)]
@@ -225,7 +242,7 @@ def _const_body(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> lis
     lines: list[str] = []
     for obj in node.objects:
         for entry in obj.entries:
-            if _is_const(entry):
+            if _is_const(entry) and not _shared(entry):
                 lines.append(f"    {_declaration(entry, _const_name(obj, entry, names))} /* {_comment(entry)} */")
     return lines
 
@@ -259,7 +276,7 @@ def _initialiser(node: Node, names: dict[int, tuple[str, dict[int, str]]], const
     lines: list[str] = []
     for obj in node.objects:
         for entry in obj.entries:
-            if _is_const(entry) != constants:
+            if _is_const(entry) != constants or (constants and _shared(entry)):
                 continue
             where = f"{node.name} 0x{obj.index:04X}:{entry.sub}"
             path = _const_name(obj, entry, names) if constants else _member_path(obj, entry, names, where)
@@ -384,7 +401,7 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
     limit_index: dict[tuple[int, int], int] = {}
     for obj in node.objects:
         for entry in obj.entries:
-            if entry.min is None and entry.max is None:
+            if (entry.min is None and entry.max is None) or _shared(entry):
                 continue
             if entry.type in STRING_TYPES:
                 raise ValueError(f"{node.name} 0x{entry.index:04X}:{entry.sub}: strings cannot have min/max")
@@ -408,6 +425,8 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
     count = 0
     for obj in node.objects:
         for entry in obj.entries:
+            if _shared(entry):
+                continue
             where = f"{node.name} 0x{entry.index:04X}:{entry.sub}"
             if _is_const(entry):
                 target = f"od_{name}_constants.{_const_name(obj, entry, names)}"
@@ -417,20 +436,7 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
             else:
                 target = f"od_{name}.ram.{_member_path(obj, entry, names, where)}"
                 pointer = target if entry.type in STRING_TYPES else f"&{target}"
-            attributes = ACCESS_BITS[entry.access]
-            if entry.pdo:
-                attributes += " | CO_OD_PDO_MAPPABLE"
-            if entry.node_id:
-                attributes += " | CO_OD_NODE_ID"
-            if entry.stored:
-                attributes += " | CO_OD_STORED"
-            if entry.size > 65535:
-                raise ValueError(f"{where}: {entry.size} bytes, more than 65535")
-            limits = limit_index.get((entry.index, entry.sub), 0)
-            lines.append(
-                f"    {{0x{entry.index:04X}u, {entry.sub}u, 0x{DATA_TYPES[entry.type][0]:02X}u /* {entry.type} */, "
-                f"{entry.size}u, {attributes}, {limits}u, {pointer}}},"
-            )
+            lines.append(_entry_line(entry, where, pointer, limit_index.get((entry.index, entry.sub), 0)))
             count += 1
     lines += [
         "};",
@@ -443,10 +449,118 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         f"    &od_{name}.ram,",
         f"    &od_{name}_defaults,",
         f"    &od_{name}.ram.comm,",
+        f"    &od_{name}_defaults.comm,",
+        "    co_comm_entries,",
+        "    CO_COMM_ENTRY_COUNT,",
         "};",
         "",
     ]
     return "\n".join(lines)
+
+
+def _entry_line(entry: Entry, where: str, pointer: str, limits: int, extra: str = "") -> str:
+    attributes = ACCESS_BITS[entry.access]
+    if entry.pdo:
+        attributes += " | CO_OD_PDO_MAPPABLE"
+    if entry.node_id:
+        attributes += " | CO_OD_NODE_ID"
+    if entry.stored:
+        attributes += " | CO_OD_STORED"
+    attributes += extra
+    if entry.size > 65535:
+        raise ValueError(f"{where}: {entry.size} bytes, more than 65535")
+    return (
+        f"    {{0x{entry.index:04X}u, {entry.sub}u, 0x{DATA_TYPES[entry.type][0]:02X}u /* {entry.type} */, "
+        f"{entry.size}u, {attributes}, {limits}u, {pointer}}},"
+    )
+
+
+def _shape(entry: Entry) -> tuple[object, ...]:
+    """What the shared table fixes of an entry: all but a non-constant entry's default (the node's own)."""
+    return (entry.index, entry.sub, entry.name, entry.type, entry.size, entry.access, entry.pdo, entry.node_id,
+            entry.stored, entry.min, entry.max, entry.default if _is_const(entry) else None)
+
+
+CORE_BASE = "nodes/core/generated/co_comm_od"
+
+
+def emit_core(nodes: list[Node]) -> dict[str, str]:
+    """The communication area's table, once for every node: nodes/core/generated/co_comm_od.{h,c}.
+
+    Raises ValueError when a node's communication objects (outside NODE_COMM_INDICES) differ from the
+    first node's, naming the node and the first differing entry."""
+    if not nodes:
+        raise ValueError("no nodes: the communication table is taken from the first")
+    first = nodes[0]
+    shared = [(obj, e) for obj in first.objects for e in obj.entries if _shared(e)]
+    for node in nodes[1:]:
+        other = [e for obj in node.objects for e in obj.entries if _shared(e)]
+        for (_, mine), theirs in zip(shared, other, strict=False):
+            if _shape(mine) != _shape(theirs):
+                raise ValueError(f"{node.name} 0x{theirs.index:04X}:{theirs.sub}: differs from {first.name}'s; "
+                                 "the communication area 0x1000-0x1FFF is one table for every node "
+                                 "(add the index to emit_c.NODE_COMM_INDICES to keep it per node)")
+        if len(other) != len(shared):
+            raise ValueError(f"{node.name}: {len(other)} communication entries, {first.name} has {len(shared)}")
+    names = _member_names(first)
+    banner = ("/* generated from the communication objects (protocol/model.py, the same in every "
+              "protocol/nodes/ file) by protocol/generate.py — do not edit */\n")
+    constants: list[str] = []
+    values: list[str] = []
+    rows: list[str] = []
+    for obj, entry in shared:
+        where = f"communication area 0x{entry.index:04X}:{entry.sub}"
+        if entry.min is not None or entry.max is not None:
+            raise ValueError(f"{where}: min/max are not supported in the shared table")
+        if _is_const(entry):
+            member = _const_name(obj, entry, names)
+            constants.append(f"    {_declaration(entry, member)} /* {_comment(entry)} */")
+            value = _value(entry, where)
+            value[-1] += f", /* 0x{entry.index:04X}:{entry.sub} */"
+            values.append(f"    .{member} = {value[0]}")
+            values.extend(value[1:])
+            address = f"comm_constants.{member}" if entry.type in STRING_TYPES else f"&comm_constants.{member}"
+            rows.append(_entry_line(entry, where, f"(void *)(uintptr_t){address}", 0))
+        else:
+            field = comm_member(entry.index, entry.sub)
+            if field is None:
+                raise ValueError(f"{where}: no co_communication member "
+                                 "(update nodes/core/co_comm.h and COMM_MEMBERS together)")
+            rows.append(_entry_line(entry, where, f"(void *)(uintptr_t)offsetof(co_communication, {field})", 0,
+                                    " | CO_OD_IN_COMM"))
+    header = "\n".join([
+        banner.rstrip("\n"),
+        "#ifndef ORAC_CO_COMM_OD_H",
+        "#define ORAC_CO_COMM_OD_H",
+        "",
+        "/* Entries of the communication area's table (co_od.h: co_comm_entries). */",
+        f"#define CO_COMM_ENTRY_COUNT {len(rows)}u",
+        "",
+        "#endif /* ORAC_CO_COMM_OD_H */",
+        "",
+    ])
+    source = "\n".join([
+        banner.rstrip("\n"),
+        '#include "co_od.h"',
+        "",
+        "#include <stddef.h>",
+        "",
+        "/* clang-format off */",
+        "/* The constant entries (flash): sub-index 0 of records, the version strings. */",
+        "static const struct {",
+        *constants,
+        "} comm_constants = {",
+        *values,
+        "};",
+        "",
+        "/* Non-constant entries: the offset of their variable in the node's co_communication (CO_OD_IN_COMM). */",
+        "const co_od_entry co_comm_entries[CO_COMM_ENTRY_COUNT] = {",
+        *rows,
+        "};",
+        "/* clang-format on */",
+        "",
+    ])
+    return {f"{CORE_BASE}.h": header, f"{CORE_BASE}.c": source}
 
 
 def _check_sorted(node: Node) -> None:

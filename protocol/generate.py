@@ -3,7 +3,8 @@
     python -m protocol.generate          # write the generated files
     python -m protocol.generate --check  # exit 1 naming each stale file
 
-Emits per node: the C object-dictionary tables (nodes/apps/<node>/generated/),
+Emits per node: the C object-dictionary tables (nodes/apps/<node>/generated/; the
+communication area's, the same for every node, once into nodes/core/generated/),
 the EDS file (protocol/eds/), and the Python decoding tables
 (protocol/generated/).
 """
@@ -36,6 +37,10 @@ def outputs() -> dict[str, str]:
         for emit in _emitters():
             files.update(emit(node))
     files.update(emit_python.emit_index(nodes))
+    if any(emit.__module__ == "protocol.emit_c" for emit in _emitters()):
+        from protocol import emit_c
+
+        files.update(emit_c.emit_core(nodes))
     return files
 
 

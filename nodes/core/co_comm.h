@@ -3,12 +3,17 @@
  *
  * Every ORAC node carries the same communication objects (protocol/model.py,
  * communication_objects()), so their RAM variables have one layout, defined
- * here and shared by every generated dictionary: protocol/emit_c.py points
- * each 0x1xxx entry at a member of this struct (COMM_MEMBERS there is the
- * table) and fails if the model and this struct disagree. The core reads its
- * parameters straight from here: no lookup, no pointer per parameter.
- * Constant entries (sub-index 0 of records, the strings 0x1008-0x100A) live in
- * flash in the generated od_<node>_constants, not here.
+ * here, and one dictionary table, generated once into the core
+ * (generated/co_comm_od.c, co_comm_entries): protocol/emit_c.py gives each
+ * 0x1xxx entry the offset of its member of this struct (comm_member() there is
+ * the map; CO_OD_IN_COMM) and fails if the model and this struct disagree, or
+ * if a node's communication objects differ from the others'. Each node (each
+ * co_od) has its own instance, so the one table serves several nodes in one
+ * process. The core reads its parameters straight from here: no lookup, no
+ * pointer per parameter. Constant entries (sub-index 0 of records, the version
+ * strings 0x1009-0x100A) live in flash in the core's table, the device name
+ * 0x1008 in the node's generated od_<node>_constants; the node's defaults of
+ * this struct are the `comm` member of its od_<node>_defaults.
  */
 #ifndef ORAC_CO_COMM_H
 #define ORAC_CO_COMM_H

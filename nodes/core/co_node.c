@@ -288,7 +288,7 @@ static void apply_rpdo(co_node *node, uint8_t i, const uint8_t *data)
     co_rpdo *rpdo = &node->rpdo[i];
     node->err.rpdo_refused += co_rpdo_apply(rpdo, node->od, data);
     for (uint8_t k = 0; k < rpdo->map.count; k++) {
-        if (node->od->entries[rpdo->map.entry[k]].index == 0x1013u) {
+        if (co_od_entry_at(node->od, rpdo->map.entry[k])->index == 0x1013u) {
             co_time_written(&node->time, node->frame_time_us);
         }
     }

@@ -2,17 +2,15 @@
 
 #include <string.h>
 
-int co_od_find(const co_od *od, uint16_t index, uint8_t sub, const co_od_entry **entry)
+/* Binary search of one sorted table. */
+static int find_in(const co_od_entry *entries, size_t count, uint16_t index, uint8_t sub, const co_od_entry **entry)
 {
-    if ((od == NULL) || (entry == NULL)) {
-        return CO_ERR_ARGUMENT;
-    }
     uint32_t key = ((uint32_t)index << 8) | sub;
     size_t low = 0;
-    size_t high = od->entry_count;
+    size_t high = count;
     while (low < high) {
         size_t middle = low + ((high - low) / 2u);
-        const co_od_entry *candidate = &od->entries[middle];
+        const co_od_entry *candidate = &entries[middle];
         uint32_t candidate_key = ((uint32_t)candidate->index << 8) | candidate->sub;
         if (candidate_key == key) {
             *entry = candidate;
@@ -26,11 +24,41 @@ int co_od_find(const co_od *od, uint16_t index, uint8_t sub, const co_od_entry *
     }
     /* `low` is the insertion point: a neighbour with the same index means
      * the object exists and only the subindex is missing. */
-    if (((low < od->entry_count) && (od->entries[low].index == index)) ||
-        ((low > 0u) && (od->entries[low - 1u].index == index))) {
+    if (((low < count) && (entries[low].index == index)) || ((low > 0u) && (entries[low - 1u].index == index))) {
         return CO_ERR_OD_NO_SUB;
     }
     return CO_ERR_OD_NO_OBJECT;
+}
+
+int co_od_find(const co_od *od, uint16_t index, uint8_t sub, const co_od_entry **entry)
+{
+    if ((od == NULL) || (entry == NULL)) {
+        return CO_ERR_ARGUMENT;
+    }
+    int result = find_in(od->entries, od->entry_count, index, sub, entry);
+    if ((result == CO_ERR_OD_NO_OBJECT) && (index < 0x2000u)) { /* an object is in one table, never both */
+        result = find_in(od->comm_entries, od->comm_entry_count, index, sub, entry);
+    }
+    return result;
+}
+
+void *co_od_data(const co_od *od, const co_od_entry *entry)
+{
+    if ((entry->attributes & CO_OD_IN_COMM) != 0u) {
+        return (uint8_t *)od->comm + (uintptr_t)entry->location;
+    }
+    return entry->location;
+}
+
+uint16_t co_od_count(const co_od *od)
+{
+    return (uint16_t)(od->comm_entry_count + od->entry_count);
+}
+
+const co_od_entry *co_od_entry_at(const co_od *od, uint16_t position)
+{
+    return (position < od->comm_entry_count) ? &od->comm_entries[position]
+                                             : &od->entries[position - od->comm_entry_count];
 }
 
 bool co_od_is_bytes(const co_od_entry *entry)
@@ -41,7 +69,12 @@ bool co_od_is_bytes(const co_od_entry *entry)
 
 uint16_t co_od_position(const co_od *od, const co_od_entry *entry)
 {
-    return (uint16_t)(entry - od->entries);
+    /* compared as integers: entry is in one of two arrays, and C orders pointers only within one */
+    uintptr_t at = (uintptr_t)entry, comm = (uintptr_t)od->comm_entries;
+    if ((at >= comm) && (at < comm + (uintptr_t)od->comm_entry_count * sizeof *entry)) {
+        return (uint16_t)((at - comm) / sizeof *entry);
+    }
+    return (uint16_t)(od->comm_entry_count + (at - (uintptr_t)od->entries) / sizeof *entry);
 }
 
 /* Native value of a numeric entry as raw bits (integers and reals alike). */
@@ -65,18 +98,19 @@ static void store_native(void *data, size_t size, uint64_t bits)
     }
 }
 
-int co_od_read(const co_od_entry *entry, uint8_t *buffer, size_t capacity, size_t *length)
+int co_od_read(const co_od *od, const co_od_entry *entry, uint8_t *buffer, size_t capacity, size_t *length)
 {
-    if ((entry == NULL) || (buffer == NULL) || (length == NULL)) {
+    if ((od == NULL) || (entry == NULL) || (buffer == NULL) || (length == NULL)) {
         return CO_ERR_ARGUMENT;
     }
     if (capacity < entry->size) {
         return CO_ERR_OD_LENGTH;
     }
+    const void *data = co_od_data(od, entry);
     if (co_od_is_bytes(entry)) {
-        memcpy(buffer, entry->data, entry->size);
+        memcpy(buffer, data, entry->size);
     } else {
-        uint64_t bits = load_native(entry->data, entry->size);
+        uint64_t bits = load_native(data, entry->size);
         for (size_t i = 0; i < entry->size; i++) {
             buffer[i] = (uint8_t)(bits >> (8u * i));
         }
@@ -145,7 +179,7 @@ int co_od_write(const co_od *od, const co_od_entry *entry, const uint8_t *data, 
         if (length != entry->size) {
             return (length > entry->size) ? CO_ERR_OD_LENGTH_HIGH : CO_ERR_OD_LENGTH_LOW;
         }
-        memcpy(entry->data, data, length);
+        memcpy(co_od_data(od, entry), data, length);
         return CO_OK;
     }
     if (length != entry->size) {
@@ -169,27 +203,35 @@ int co_od_write(const co_od *od, const co_od_entry *entry, const uint8_t *data, 
             return CO_ERR_OD_VALUE_HIGH;
         }
     }
-    store_native(entry->data, entry->size, bits);
+    store_native(co_od_data(od, entry), entry->size, bits);
     return CO_OK;
 }
 
 void co_od_restore_defaults(const co_od *od, uint16_t first_index, uint16_t last_index, uint8_t node_id)
 {
-    if ((od == NULL) || (od->defaults == NULL)) {
+    if ((od == NULL) || (od->defaults == NULL) || (od->comm_defaults == NULL)) {
         return;
     }
-    for (uint16_t i = 0; i < od->entry_count; i++) {
-        const co_od_entry *entry = &od->entries[i];
+    uint16_t count = co_od_count(od);
+    for (uint16_t i = 0; i < count; i++) {
+        const co_od_entry *entry = co_od_entry_at(od, i);
         if ((entry->index < first_index) || (entry->index > last_index) ||
             ((entry->attributes & CO_OD_CONSTANT) != 0u)) {
             continue;
         }
-        /* Every non-constant entry points into od->ram; its default sits at
-         * the same offset in od->defaults (both are the same generated struct). */
-        size_t offset = (size_t)((const uint8_t *)entry->data - (const uint8_t *)od->ram);
-        memcpy(entry->data, (const uint8_t *)od->defaults + offset, entry->size);
+        /* A communication entry's default sits at its offset in od->comm_defaults; every other
+         * non-constant entry points into od->ram, its default at the same offset in od->defaults
+         * (both are the same generated struct). */
+        void *data = co_od_data(od, entry);
+        const uint8_t *from;
+        if ((entry->attributes & CO_OD_IN_COMM) != 0u) {
+            from = (const uint8_t *)od->comm_defaults + (uintptr_t)entry->location;
+        } else {
+            from = (const uint8_t *)od->defaults + ((const uint8_t *)data - (const uint8_t *)od->ram);
+        }
+        memcpy(data, from, entry->size);
         if ((entry->attributes & CO_OD_NODE_ID) != 0u) {
-            store_native(entry->data, entry->size, load_native(entry->data, entry->size) + node_id);
+            store_native(data, entry->size, load_native(data, entry->size) + node_id);
         }
     }
 }

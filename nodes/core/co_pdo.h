@@ -23,7 +23,7 @@
 
 /* A mapping resolved to entry positions (2 bytes each instead of a pointer). */
 typedef struct co_pdo_map {
-    uint16_t entry[CO_PDO_MAX_MAPPED]; /* positions in od->entries */
+    uint16_t entry[CO_PDO_MAX_MAPPED]; /* positions (co_od_entry_at) */
     uint8_t count;
     uint8_t length;                    /* bytes */
 } co_pdo_map;

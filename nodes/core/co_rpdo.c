@@ -55,7 +55,7 @@ uint8_t co_rpdo_apply(const co_rpdo *rpdo, const co_od *od, const uint8_t *data)
     uint8_t refused = 0;
     uint8_t offset = 0;
     for (uint8_t i = 0; i < rpdo->map.count; i++) {
-        const co_od_entry *entry = &od->entries[rpdo->map.entry[i]];
+        const co_od_entry *entry = co_od_entry_at(od, rpdo->map.entry[i]);
         if (co_od_write(od, entry, &data[offset], entry->size) != CO_OK) {
             refused++;
         }

@@ -132,7 +132,7 @@ static void abort_transfer(co_sdo_server *sdo, uint32_t code)
 /* Where the transfer's bytes live: in the object (strings, domains) or staged. */
 static uint8_t *data_of(co_sdo_server *sdo)
 {
-    return co_od_is_bytes(sdo->entry) ? (uint8_t *)sdo->entry->data : sdo->buffer;
+    return co_od_is_bytes(sdo->entry) ? (uint8_t *)co_od_data(sdo->od, sdo->entry) : sdo->buffer;
 }
 
 static int length_error(const co_od_entry *entry, uint32_t length)
@@ -166,8 +166,8 @@ static int commit(co_sdo_server *sdo, const co_od_entry *entry, const uint8_t *d
                 return result;
             }
         }
-    } else if (data != entry->data) {
-        memcpy(entry->data, data, length);
+    } else if (data != co_od_data(sdo->od, entry)) {
+        memcpy(co_od_data(sdo->od, entry), data, length);
     }
     if (sdo->hooks.written != NULL) {
         sdo->hooks.written(sdo->hooks.context, entry);
@@ -197,7 +197,7 @@ static int find(co_sdo_server *sdo, const uint8_t *request, bool write, const co
     }
     if (!co_od_is_bytes(*entry)) {
         size_t length = 0;
-        return co_od_read(*entry, sdo->buffer, sizeof sdo->buffer, &length);
+        return co_od_read(sdo->od, *entry, sdo->buffer, sizeof sdo->buffer, &length);
     }
     return CO_OK;
 }
@@ -223,7 +223,8 @@ static void upload_initiate(co_sdo_server *sdo, const co_od_entry *entry, const 
     if (entry->size <= 4u) {
         header(response, (uint8_t)(0x40u | ((4u - entry->size) << 2) | FLAG_EXPEDITED | FLAG_SIZE_INDICATED), index,
                request[3]);
-        memcpy(&response[4], co_od_is_bytes(entry) ? (const uint8_t *)entry->data : sdo->buffer, entry->size);
+        const uint8_t *value = co_od_is_bytes(entry) ? (const uint8_t *)co_od_data(sdo->od, entry) : sdo->buffer;
+        memcpy(&response[4], value, entry->size);
         (void)send(sdo, response);
         return;
     }

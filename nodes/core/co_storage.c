@@ -20,8 +20,8 @@ static uint32_t area_size(const co_od *od, uint8_t area, uint16_t *layout_crc)
 {
     uint32_t size = 0;
     uint16_t crc = 0xFFFFu;
-    for (uint16_t i = 0; i < od->entry_count; i++) {
-        const co_od_entry *entry = &od->entries[i];
+    for (uint16_t i = 0; i < co_od_count(od); i++) {
+        const co_od_entry *entry = co_od_entry_at(od, i);
         if (in_area(entry, area)) {
             uint8_t key[5] = {(uint8_t)entry->index, (uint8_t)(entry->index >> 8), entry->sub, (uint8_t)entry->size,
                               (uint8_t)(entry->size >> 8)};
@@ -43,12 +43,12 @@ static uint32_t area_offset(const co_od *od, uint8_t area)
 static uint16_t data_crc(const co_od *od, uint8_t area)
 {
     uint16_t crc = 0xFFFFu;
-    for (uint16_t i = 0; i < od->entry_count; i++) {
-        const co_od_entry *entry = &od->entries[i];
+    for (uint16_t i = 0; i < co_od_count(od); i++) {
+        const co_od_entry *entry = co_od_entry_at(od, i);
         if (in_area(entry, area)) {
             uint8_t bytes[8];
             size_t length = 0;
-            (void)co_od_read(entry, bytes, sizeof bytes, &length);
+            (void)co_od_read(od, entry, bytes, sizeof bytes, &length);
             crc = co_sdo_crc16(crc, bytes, length);
         }
     }
@@ -73,14 +73,14 @@ static int save_area(const co_od *od, const co_port *port, uint8_t area)
     (void)area_size(od, area, &layout);
     uint32_t offset = area_offset(od, area);
     uint32_t position = offset + HEADER_SIZE;
-    for (uint16_t i = 0; i < od->entry_count; i++) {
-        const co_od_entry *entry = &od->entries[i];
+    for (uint16_t i = 0; i < co_od_count(od); i++) {
+        const co_od_entry *entry = co_od_entry_at(od, i);
         if (!in_area(entry, area)) {
             continue;
         }
         uint8_t bytes[8];
         size_t length = 0;
-        (void)co_od_read(entry, bytes, sizeof bytes, &length);
+        (void)co_od_read(od, entry, bytes, sizeof bytes, &length);
         if (port->nv_write(port->context, position, bytes, length) != CO_OK) {
             return CO_ERR_NV;
         }
@@ -116,8 +116,8 @@ static int read_image(const co_od *od, const co_port *port, uint8_t area, bool a
 {
     uint32_t position = area_offset(od, area) + HEADER_SIZE;
     *crc = 0xFFFFu;
-    for (uint16_t i = 0; i < od->entry_count; i++) {
-        const co_od_entry *entry = &od->entries[i];
+    for (uint16_t i = 0; i < co_od_count(od); i++) {
+        const co_od_entry *entry = co_od_entry_at(od, i);
         if (!in_area(entry, area)) {
             continue;
         }

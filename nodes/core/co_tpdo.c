@@ -33,7 +33,8 @@ void co_tpdo_build(const co_tpdo *tpdo, const co_od *od, co_frame *frame)
     uint8_t offset = 0;
     for (uint8_t i = 0; i < tpdo->map.count; i++) {
         size_t length = 0;
-        (void)co_od_read(&od->entries[tpdo->map.entry[i]], &frame->data[offset], (size_t)(8u - offset), &length);
+        const co_od_entry *entry = co_od_entry_at(od, tpdo->map.entry[i]);
+        (void)co_od_read(od, entry, &frame->data[offset], (size_t)(8u - offset), &length);
         offset = (uint8_t)(offset + length);
     }
 }

@@ -116,24 +116,33 @@ static void test_od(void)
     co_od_restore_defaults(od, 0x1000, 0x9FFF, NODE_ID); /* the RAM is zero until a node restores it */
     CHECK_EQ(co_od_find(od, 0x1018, 1, &entry), CO_OK);
     CHECK_EQ(entry->type, CO_OD_UNSIGNED32);
-    CHECK(entry->data == &od_seat.ram.comm.identity[0]);
+    CHECK(co_od_data(od, entry) == &od_seat.ram.comm.identity[0]);
     CHECK_EQ(co_od_find(od, 0x1018, 9, &entry), CO_ERR_OD_NO_SUB);
     CHECK_EQ(co_od_find(od, 0x1020, 0, &entry), CO_ERR_OD_NO_OBJECT);
     CHECK_EQ(co_od_find(od, 0x0FFF, 0, &entry), CO_ERR_OD_NO_OBJECT);
     CHECK_EQ(co_od_find(od, 0x2100, 6, &entry), CO_OK);
-    /* entries are sorted: every one is found by binary search */
-    for (uint16_t i = 0; i < od->entry_count; i++) {
+    /* both tables (the core's communication area, the node's own) are sorted: every entry is found by
+     * binary search, in one table only, and numbered in (index, sub) order */
+    CHECK_EQ(co_od_count(od), CO_COMM_ENTRY_COUNT + od->entry_count);
+    for (uint16_t i = 0; i < co_od_count(od); i++) {
+        const co_od_entry *at = co_od_entry_at(od, i);
         const co_od_entry *found = NULL;
-        CHECK_EQ(co_od_find(od, od->entries[i].index, od->entries[i].sub, &found), CO_OK);
-        CHECK(found == &od->entries[i]);
+        CHECK_EQ(co_od_find(od, at->index, at->sub, &found), CO_OK);
+        CHECK(found == at);
+        CHECK_EQ(co_od_position(od, at), i);
     }
+    CHECK_EQ(co_od_find(od, 0x1008, 0, &entry), CO_OK); /* the device name: the node's own table */
+    CHECK(co_od_data(od, entry) == od_seat_constants.manufacturer_device_name);
+    CHECK_EQ(co_od_find(od, 0x1008, 1, &entry), CO_ERR_OD_NO_SUB);
+    CHECK_EQ(co_od_find(od, 0x1009, 0, &entry), CO_OK); /* the version strings: the core's */
+    CHECK_EQ(entry->size, 4u);
     uint8_t bytes[8];
     size_t length = 0;
     CHECK_EQ(co_od_find(od, 0x1018, 1, &entry), CO_OK);
-    CHECK_EQ(co_od_read(entry, bytes, sizeof bytes, &length), CO_OK);
+    CHECK_EQ(co_od_read(od, entry, bytes, sizeof bytes, &length), CO_OK);
     CHECK_EQ(length, 4);
     CHECK_EQ(u32(bytes), 0x4F524143u); /* little-endian "ORAC" vendor id */
-    CHECK_EQ(co_od_read(entry, bytes, 3, &length), CO_ERR_OD_LENGTH);
+    CHECK_EQ(co_od_read(od, entry, bytes, 3, &length), CO_ERR_OD_LENGTH);
     /* range checks on a REAL32 with limits */
     CHECK_EQ(co_od_find(od, 0x2100, 2, &entry), CO_OK);
     uint32_t bits = float_bits(200.0f);
@@ -153,7 +162,7 @@ static void test_od(void)
     co_od_restore_defaults(od, 0x2000, 0x9FFF, NODE_ID);
     CHECK(od_seat.ram.seat_filter_configuration.natural_frequency == 4.0f);
     CHECK_EQ(co_od_find(od, 0x1017, 0, &entry), CO_OK);
-    CHECK(entry->data == &od_seat.ram.comm.producer_heartbeat_time_ms);
+    CHECK(co_od_data(od, entry) == &od_seat.ram.comm.producer_heartbeat_time_ms);
 }
 
 static void test_bootup_and_nmt(void)

@@ -61,3 +61,32 @@ def test_model_rejects_inconsistent_definitions(tmp_path: object) -> None:
     )
     with pytest.raises(model.ProtocolError, match="TPDO1 maps 12 bytes, more than 8"):
         model.load(p)
+
+
+def test_communication_area_is_one_table_in_the_core() -> None:
+    """0x1000-0x1FFF is emitted once (nodes/core/generated/co_comm_od.c); a node's file keeps only 0x1008."""
+    import dataclasses
+    import re
+
+    from protocol import emit_c
+
+    nodes = model.load_all()
+    core = emit_c.emit_core(nodes)[f"{emit_c.CORE_BASE}.c"]
+    core_keys = set(re.findall(r"\{0x(1[0-9A-F]{3})u, (\d+)u,", core))
+    assert ("1008", "0") not in core_keys and ("1017", "0") in core_keys and ("1A03", "8") in core_keys
+    for node in nodes:
+        source = emit_c.emit(node)[f"nodes/apps/{node.name}/generated/od_{node.name}.c"]
+        own = set(re.findall(r"\{0x(1[0-9A-F]{3})u, (\d+)u,", source))
+        assert own == {("1008", "0")}, node.name
+        shared = {(f"{e.index:04X}", str(e.sub)) for o in node.objects for e in o.entries
+                  if e.index < 0x2000 and e.index != 0x1008}
+        assert shared == core_keys, node.name
+
+    # a node whose communication objects differ is refused, named with the entry
+    other = nodes[1]
+    objects = tuple(
+        dataclasses.replace(o, entries=tuple(dataclasses.replace(e, access="ro") if (e.index, e.sub) == (0x1017, 0)
+                                             else e for e in o.entries))
+        for o in other.objects)
+    with pytest.raises(ValueError, match=rf"{other.name} 0x1017:0: differs"):
+        emit_c.emit_core([nodes[0], dataclasses.replace(other, objects=objects)])

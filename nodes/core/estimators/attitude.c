@@ -260,7 +260,8 @@ int att_update(att_estimator *estimator, const att_settings *settings, const att
         att_reset(estimator);
         return ATT_ERR_DEGENERATE;
     }
-    float weight[2] = {1.0f, att_accelerometer_weight(om_vec3_norm(accelerometer_loom), om_vec3_norm(accelerometer_rigger),
+    float weight[2] = {1.0f, att_accelerometer_weight(om_vec3_norm(accelerometer_loom),
+                                                      om_vec3_norm(accelerometer_rigger),
                                                       settings->accelerometer_weight_constant,
                                                       settings->accelerometer_base_weight)};
     if (!(weight[1] > 0.0f)) {

@@ -72,21 +72,6 @@ struct od_boat_ram {
 /* The constant entries (flash): sub-index 0 of records, strings, patterns. */
 struct od_boat_constants {
     char manufacturer_device_name[10]; /* 0x1008:0, Manufacturer device name, VISIBLE_STRING, const */
-    char manufacturer_hardware_version[5]; /* 0x1009:0, Manufacturer hardware version, VISIBLE_STRING, const */
-    char manufacturer_software_version[6]; /* 0x100A:0, Manufacturer software version, VISIBLE_STRING, const */
-    uint8_t store_parameters_highest_sub_index_supported; /* 0x1010:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t restore_default_parameters_highest_sub_index_supported; /* 0x1011:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t consumer_heartbeat_time_highest_sub_index_supported; /* 0x1016:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t identity_object_highest_sub_index_supported; /* 0x1018:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t sdo_server_parameter_highest_sub_index_supported; /* 0x1200:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t rpdo1_communication_parameter_highest_sub_index_supported; /* 0x1400:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t rpdo2_communication_parameter_highest_sub_index_supported; /* 0x1401:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t rpdo3_communication_parameter_highest_sub_index_supported; /* 0x1402:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t rpdo4_communication_parameter_highest_sub_index_supported; /* 0x1403:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t tpdo1_communication_parameter_highest_sub_index_supported; /* 0x1800:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t tpdo2_communication_parameter_highest_sub_index_supported; /* 0x1801:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t tpdo3_communication_parameter_highest_sub_index_supported; /* 0x1802:0, Highest sub-index supported, UNSIGNED8, const */
-    uint8_t tpdo4_communication_parameter_highest_sub_index_supported; /* 0x1803:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t boat_sample_highest_sub_index_supported; /* 0x2000:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t boat_configuration_highest_sub_index_supported; /* 0x2100:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_loopback_highest_sub_index_supported; /* 0x5000:0, Highest sub-index supported, UNSIGNED8, const */
