@@ -349,7 +349,7 @@ class BoatStore:
                 vel = self.velocity(start, n)
                 extra = self.extras(oar, start, n)
                 t = self.times(start, n)
-            new = self._strokes(t, sweep, force, vel, start, extra)
+            new = self._strokes(t, sweep, force, vel, start, extra, [s.catch_play_deg for s in keep])
             if keep:
                 boundary = keep[-1].i_next_catch
                 new = [s for s in new if s.i_catch >= boundary]
@@ -373,12 +373,16 @@ class BoatStore:
             self.version += 1  # the strokes changed: the page fetches them
 
     def _strokes(self, t: FloatArray, sweep: FloatArray, force: FloatArray, vel: FloatArray | None,
-                 start: int, extra: dict[str, FloatArray] | None = None) -> list[Stroke]:
+                 start: int, extra: dict[str, FloatArray] | None = None,
+                 plays: list[float] | None = None) -> list[Stroke]:  # fmt: skip
+        """The strokes of samples ``start`` on; ``plays``: the gate's play each kept earlier stroke's catch showed
+        (shore/strokes.py strokes: a catch's time is fitted through the median play of the catches up to it, so
+        recomputing only the latest strokes gives what the whole session's computation gives)."""
         e = extra or {}
         found = strokes(t, sweep, force, vel, moment_arm_m=self.moment_arm_m,
                         seat_velocity_m_s=e.get("seat_velocity_m_s"), foot_force_n=e.get("foot_force_n"),
                         com_velocity_m_s=e.get("com_velocity_m_s"),
-                        timing_sweep_deg=e.get("timing_sweep_deg"))  # fmt: skip
+                        timing_sweep_deg=e.get("timing_sweep_deg"), timing_play_history_deg=plays or ())  # fmt: skip
         return [replace(s, i_catch=s.i_catch + start, i_finish=s.i_finish + start,
                         i_next_catch=s.i_next_catch + start) for s in found]
 

@@ -43,7 +43,8 @@ distance per stroke         integral of the boat velocity (trapezoid) from catch
 split                       500 m / boat speed, seconds per 500 m
 speed variation             (max - min) / mean of the boat velocity over the stroke, percent
 catch time (synchrony)      the sweep's minimum between samples (``t_catch_fit_s``, :func:`catch_fit`), on
-                            ``timing_sweep_deg`` (the gate potentiometer) when given
+                            ``timing_sweep_deg`` (the gate potentiometer) when given, fitted through the gate's
+                            play (``catch_play_deg``: each catch's own fit of it; the median so far is used)
 catch factor                seat's change of direction (its velocity's zero crossing nearest the catch, within
                             0.3 s, interpolated) minus the handle's (the catch), ms: negative = the seat first
                             (Kleshnev's targets: about -25 ms sweep, -15 ms sculling)
@@ -71,6 +72,7 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+from scipy.optimize import leastsq
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -133,6 +135,7 @@ class Stroke:
     effective_angle_deg: float = NAN
     t_force_onset_s: float = NAN  # when the force first reached the catch threshold
     t_catch_fit_s: float = NAN  # the sweep's minimum between samples (catch_fit), for synchrony
+    catch_play_deg: float = NAN  # the gate's play (half width) this catch's own turn shows (catch_turn)
     peak_force_n: float = NAN
     average_force_n: float = NAN
     angle_peak_force_deg: float = NAN
@@ -241,10 +244,17 @@ def strokes(
     foot_force_n: npt.ArrayLike | None = None,
     com_velocity_m_s: npt.ArrayLike | None = None,
     timing_sweep_deg: npt.ArrayLike | None = None,
+    timing_play_history_deg: Sequence[float] = (),
 ) -> list[Stroke]:
     """Every stroke (catch to next catch) of one oar; definitions in the module docstring. ``timing_sweep_deg``
     (optional): a second measurement of the sweep for the catch's time between samples (``t_catch_fit_s``),
-    e.g. the oarlock's gate potentiometer, whose lag is the same on every oar; default ``sweep_deg``."""
+    e.g. the oarlock's gate potentiometer, whose lag is the same on every oar; default ``sweep_deg``.
+
+    The catch's time is fitted through the gate's play (:func:`catch_fit`), the play being the median
+    (:func:`session_play`) of every catch's own fit of it (``catch_play_deg``) up to this one: the earlier
+    strokes' values of the same oar and session come in ``timing_play_history_deg`` (the dashboard, which
+    recomputes only the latest strokes, passes those it keeps), so a catch's time depends on the strokes before
+    it only, alike live and over a whole session."""
     t = _as_array("t_s", t_s)
     sweep = _as_array("sweep_deg", sweep_deg)
     force = _as_array("force_n", force_n)
@@ -289,6 +299,7 @@ def strokes(
                 and not hole[i - 1] and not hole[i])
 
     ext = _extremes(t, sweep, hysteresis_deg, min_stroke_s)
+    plays = [float(v) for v in timing_play_history_deg]
     out: list[Stroke] = []
     for j in range(len(ext) - 2):
         (k0, c0), (k1, f), (k2, c1) = ext[j], ext[j + 1], ext[j + 2]
@@ -331,51 +342,147 @@ def strokes(
                                speed_variation_pct=float(v.max() - v.min()) / mean * 100.0 if mean > 0 else NAN)
         if angles_known:
             metrics.update(_extra_metrics(t, extra, c0, f, c1, hole))
-        fit = catch_fit(t, catch_sweep, c0) if trusted(c0) else NAN
+        fit, own_play = _catch_fits(t, catch_sweep, c0, plays) if trusted(c0) else (NAN, NAN)
         out.append(Stroke(index=len(out), complete=not DATA_FLAGS.intersection(flags), flags=tuple(flags),
                           i_catch=c0, i_finish=f, i_next_catch=c1, t_catch_s=tc, t_finish_s=tf, t_next_catch_s=tn,
-                          t_catch_fit_s=fit, **timing, **metrics))
+                          t_catch_fit_s=fit, catch_play_deg=own_play, **timing, **metrics))
     return out
 
 
 CATCH_FACTOR_WINDOW_S = 0.3
 
 
-CATCH_FIT_DEG = 2.0  # the catch time is fitted to the samples within this of the sweep's minimum ...
-CATCH_FIT_SAMPLES = 8  # ... no further than this many samples from it
+# The catch's time between samples (synchrony) is fitted to the turn of the timing sweep (the gate potentiometer):
+CATCH_FIT_BEFORE_DEG = 4.0  # samples before the turn's bottom within this of it (the recovery's end, smooth) ...
+CATCH_FIT_BEFORE_SAMPLES = 15  # ... at most this many samples back
+CATCH_FIT_AFTER_DEG = 2.0  # after it within this: short of the drive's start, where the blade's load changes the
+CATCH_FIT_AFTER_SAMPLES = 8  # oar's acceleration (2.5-3.2 deg past the turn in the simulator at 20-35 spm)
+CATCH_FIT_SAMPLES = max(CATCH_FIT_BEFORE_SAMPLES, CATCH_FIT_AFTER_SAMPLES)
 CATCH_SEARCH_SAMPLES = 5  # the timing sweep's minimum is looked for this near the segmentation's catch
+CATCH_PLAY_MAX_DEG = 2.0  # the fitted play's half width is kept within 0 and this
 
 
-def catch_fit(t: FloatArray, y: FloatArray, i: int) -> float:
-    """The time of the sweep's minimum near sample ``i``, between samples (a sample is 10 ms at 100 Hz): the
-    vertex of the least-squares parabola through the samples within CATCH_FIT_DEG of the minimum, at most
-    CATCH_FIT_SAMPLES away, contiguous and valid. A window in angle rather than in samples keeps the fit on the
-    bottom of the turn at any rate and is robust to a flat bottom (a gate's play) and to noise; its bias from
-    the turn's asymmetry is much the same for every oar, so it cancels in synchrony (tests/sim). NaN when the
-    minimum has no qualifying sample on one side (an edge, a hole) or the fit is not convex."""
+def _turn_model(p: FloatArray, x: FloatArray, play: float) -> FloatArray:
+    """A sweep reading through a gate's play (half width ``play``) of a turn whose true angle is the cubic
+    m + a (x - tc)^2 / 2 + j (x - tc)^3 / 6 (its minimum at tc): on the way in the reading is the angle plus the
+    play; from the turn it holds until the angle has taken up the whole clearance, then it is the angle minus the
+    play (sim/field.py play)."""
+    tc, m, a, j = float(p[0]), float(p[1]), float(p[2]), float(p[3])
+    tau = x - tc
+    angle = m + 0.5 * a * tau**2 + j * tau**3 / 6.0
+    out: FloatArray = np.where(tau <= 0.0, angle + play, np.maximum(m + play, angle - play))
+    return out
+
+
+def _turn_jacobian(p: FloatArray, x: FloatArray, play: float | None) -> FloatArray:
+    """d(_turn_model)/d(tc, m, a, j[, play]): the dwell's samples depend on m (and the play) only."""
+    tc, m, a, j = float(p[0]), float(p[1]), float(p[2]), float(p[3])
+    h = float(p[4]) if play is None else play
+    tau = x - tc
+    before = tau <= 0.0
+    rising = ~before & (m + 0.5 * a * tau**2 + j * tau**3 / 6.0 - h > m + h)
+    moving = before | rising
+    jac = np.zeros((x.size, p.size))
+    jac[:, 0] = np.where(moving, -(a * tau + 0.5 * j * tau**2), 0.0)
+    jac[:, 1] = 1.0
+    jac[:, 2] = np.where(moving, 0.5 * tau**2, 0.0)
+    jac[:, 3] = np.where(moving, tau**3 / 6.0, 0.0)
+    if play is None:
+        jac[:, 4] = np.where(rising, -1.0, 1.0)
+    return jac
+
+
+
+
+def _turn_fit(t: FloatArray, y: FloatArray, i: int, play_deg: float | None,
+              start: FloatArray | None = None) -> tuple[float, FloatArray] | None:  # fmt: skip
+    """Least squares of :func:`_turn_model` to the turn near sample ``i``: (the minimum sample's time, the
+    parameters tc (from that time), m, a, j[, play]), or None. ``start``: parameters to start from (a previous
+    fit's), instead of the parabola's vertex through the same samples."""
     n = y.size
     lo, hi = max(i - CATCH_SEARCH_SAMPLES, 0), min(i + CATCH_SEARCH_SAMPLES + 1, n)
     window = y[lo:hi]
     if not np.isfinite(window).any():
-        return NAN
+        return None
     k = lo + int(np.nanargmin(window))
-    if k == 0 or k == n - 1:
-        return NAN
-    bottom = float(y[k]) + CATCH_FIT_DEG
     a = k
-    while a - 1 >= max(k - CATCH_FIT_SAMPLES, 0) and np.isfinite(y[a - 1]) and y[a - 1] <= bottom:
+    while (a - 1 >= max(k - CATCH_FIT_BEFORE_SAMPLES, 0) and np.isfinite(y[a - 1])
+           and y[a - 1] <= y[k] + CATCH_FIT_BEFORE_DEG):  # fmt: skip
         a -= 1
     b = k
-    while b + 1 <= min(k + CATCH_FIT_SAMPLES, n - 1) and np.isfinite(y[b + 1]) and y[b + 1] <= bottom:
+    while (b + 1 <= min(k + CATCH_FIT_AFTER_SAMPLES, n - 1) and np.isfinite(y[b + 1])
+           and y[b + 1] <= y[k] + CATCH_FIT_AFTER_DEG):  # fmt: skip
         b += 1
-    if a == k or b == k or a == 0 or b == n - 1:  # the minimum must have samples on both sides
-        return NAN
+    free = play_deg is None
+    n_par = 5 if free else 4
+    if a == k or b == k or a == 0 or b == n - 1 or b - a + 1 < n_par + 2:  # both sides, and more than the parameters
+        return None
     x = t[a:b + 1] - t[k]
-    c2, c1, _c0 = np.polyfit(x, y[a:b + 1], 2)
-    if not c2 > 0:
-        return NAN
-    vertex = -c1 / (2.0 * c2)
-    return float(t[k] + min(max(vertex, float(x[0])), float(x[-1])))
+    yy = y[a:b + 1]
+    play = 0.0 if play_deg is None else float(play_deg)
+    if start is not None:
+        p0 = np.asarray(start, dtype=float)[:n_par]
+    else:
+        c2, c1, c0 = np.polyfit(x, yy, 2)
+        if not c2 > 0:
+            return None
+        h0 = 0.5 * float(np.std(np.diff(yy))) if free else play  # a small start will do
+        p0 = np.array([-c1 / (2.0 * c2), c0 - c1**2 / (4.0 * c2) - h0, 2.0 * c2, 0.0, h0][:n_par])
+
+    def residual(p: FloatArray) -> FloatArray:
+        return _turn_model(p, x, float(p[4]) if free else play) - yy
+
+    def jacobian(p: FloatArray) -> FloatArray:
+        return _turn_jacobian(p, x, play_deg)
+
+    scale = np.array([0.01, 0.1, 100.0, 1000.0, 0.1][:n_par])
+    p = np.asarray(leastsq(residual, p0, Dfun=jacobian, diag=1.0 / scale)[0], dtype=float)
+    fitted_play = float(p[4]) if free else play
+    if not (x[0] < p[0] < x[-1]) or not p[2] > 0 or not 0.0 <= fitted_play <= CATCH_PLAY_MAX_DEG:
+        return None
+    return float(t[k]), p
+
+
+def catch_turn(t: FloatArray, y: FloatArray, i: int, play_deg: float | None = None) -> tuple[float, float]:
+    """The catch's time between samples near sample ``i`` and the gate's play (half width, deg) of the fit:
+    (NaN, NaN) when the turn cannot be fitted. See :func:`catch_fit`; ``play_deg`` None fits the play too."""
+    fit = _turn_fit(t, y, i, play_deg)
+    if fit is None:
+        return NAN, NAN
+    t_k, p = fit
+    return t_k + float(p[0]), float(p[4]) if play_deg is None else float(play_deg)
+
+
+def catch_fit(t: FloatArray, y: FloatArray, i: int, play_deg: float | None = 0.0) -> float:
+    """The time of the sweep's minimum near sample ``i``, between samples (a sample is 10 ms at 100 Hz), read
+    through a gate's play of half width ``play_deg`` (None: fitted with the rest).
+
+    The model (:func:`_turn_model`): the true angle a cubic about its minimum at the catch (the acceleration grows
+    through the turn: the recovery's end is slow, the drive's start fast), read through the play, whose reading
+    holds at the bottom from the catch until the oar has crossed the clearance and so dwells longest at low rates.
+    Least squares (scipy's Levenberg-Marquardt) over the samples within CATCH_FIT_BEFORE_DEG before the minimum (at
+    most CATCH_FIT_BEFORE_SAMPLES) and CATCH_FIT_AFTER_DEG after it (at most CATCH_FIT_AFTER_SAMPLES), contiguous
+    and valid. NaN when the minimum has too few qualifying samples on one side (an edge, a hole) or the fit fails."""
+    return catch_turn(t, y, i, play_deg)[0]
+
+
+def _catch_fits(t: FloatArray, y: FloatArray, i: int, plays: list[float]) -> tuple[float, float]:
+    """One catch in strokes(): the play its own turn shows (appended to ``plays``), and its time fitted through
+    the median play of the catches so far (started from the free fit)."""
+    free = _turn_fit(t, y, i, None)
+    own = float(free[1][4]) if free is not None else NAN
+    plays.append(own)
+    play = session_play(plays)
+    if not math.isfinite(play):
+        return NAN, own
+    fixed = _turn_fit(t, y, i, play, start=free[1][:4] if free is not None else None)
+    return (fixed[0] + float(fixed[1][0]) if fixed is not None else NAN), own
+
+
+def session_play(estimates: Sequence[float]) -> float:
+    """The gate's play (half width, deg) from the catches so far: the median of each catch's own fit of it."""
+    good = [float(v) for v in estimates if math.isfinite(v)]
+    return float(np.median(good)) if good else NAN
 
 
 def _extra_metrics(t: FloatArray, extra: Mapping[str, FloatArray], c0: int, f: int, c1: int,

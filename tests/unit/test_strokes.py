@@ -10,6 +10,7 @@ import pytest
 
 from shore import strokes as st
 from sim import output, scenario
+from sim.field import play
 
 RATE_HZ = 100.0
 CATCH, FINISH = -60.0, 40.0  # deg
@@ -336,16 +337,99 @@ def test_extra_inputs_are_checked_and_gaps_give_nan() -> None:
 
 
 def test_catch_fit_between_samples() -> None:
-    """A turn sampled at 100 Hz: the fitted minimum within 0.1 ms of the true one at every phase of the samples,
-    with a flat bottom (a gate's play of 0.5 deg: the reading holds while the oar turns through it), and NaN
-    rather than a guess when the samples around the minimum are missing."""
+    """A parabolic turn sampled at 100 Hz: the fitted minimum within 0.1 ms of the true one at every phase of the
+    samples, and NaN rather than a guess when the samples around the minimum are missing."""
     t = np.arange(60) / 100.0
     for phase in np.linspace(0.0, 0.01, 7):
         t_min = 0.3 + phase
         y = -50.0 + 900.0 * (t - t_min) ** 2
         assert st.catch_fit(t, y, int(np.argmin(y))) == pytest.approx(t_min, abs=1e-4)
-        flat = np.where(np.abs(y + 50.0) < 0.25, -50.0 + 0.25 * 0, y)
-        assert st.catch_fit(t, np.maximum(flat, -50.0 + 0.25), int(np.argmin(y))) == pytest.approx(t_min, abs=1.5e-3)
     y = -50.0 + 900.0 * (t - 0.3) ** 2
     y[28:33] = np.nan
     assert np.isnan(st.catch_fit(t, y, 27))
+
+
+def _turn(t: np.ndarray, t_catch: float, accel: float, growth: float = 10.0) -> np.ndarray:
+    """A catch's turn that is not the fit's cubic: its minimum at ``t_catch``, its acceleration ``accel`` deg/s^2
+    there and growing exponentially through it (``growth`` 1/s: the recovery's end slow, the drive's start fast,
+    as in the simulator, where it is 100-1000 deg/s^2 across the turn at 20 spm)."""
+    tau = t - t_catch
+    out: np.ndarray = -55.0 + accel * (np.exp(growth * tau) - 1.0 - growth * tau) / growth**2
+    return out
+
+
+def test_catch_fit_through_the_gates_play() -> None:
+    """The gate potentiometer reads the oar through the gate's play (sim/field.py play, the backlash operator):
+    on the way in it reads the angle plus the half width, then holds from the catch until the oar has crossed the
+    clearance (45 ms at 20 spm for 0.5 deg), then the angle minus it. Noise-free readings at the PDO's 0.01 deg, a
+    slow (20 spm, 500 deg/s^2) and a fast (35 spm, 1300) turn, play 0, 0.25 and 0.5 deg (half width), ten phases of
+    the sample grid. Measured: the fit's own bias on this non-cubic turn, -1.8 to -2.9 ms (slow) and -0.35 to -0.9
+    ms (fast), is the turn's shape, shared by oars that turn alike; the play moves it by at most 0.72 ms (slow)
+    and 0.45 ms (fast), bound 1.5 and 1.0 (~2x); the free fit recovers the play within 0.07 deg (bound 0.15).
+    The plain cubic (play 0) is moved by the play by several ms, later as the dwell is longer."""
+    t = np.arange(100) / 100.0
+    for accel, moved_bound in ((500.0, 1.5e-3), (1300.0, 1.0e-3)):
+        errors = []
+        for phase in np.linspace(0.0, 0.01, 10, endpoint=False):
+            t_catch = 0.5 + phase
+            i = int(np.argmin(np.abs(t - t_catch)))
+            for half in (0.0, 0.25, 0.5):
+                y = np.round(play(_turn(t, t_catch, accel), half) / 0.01) * 0.01
+                errors.append(st.catch_fit(t, y, i, half) - t_catch)
+                t_free, play_free = st.catch_turn(t, y, i)
+                assert play_free == pytest.approx(half, abs=0.15)
+                assert math.isfinite(t_free)
+            plain = np.round(play(_turn(t, t_catch, accel), 0.5) / 0.01) * 0.01
+            assert st.catch_fit(t, plain, i, 0.0) - t_catch > errors[-1] + 2e-3  # the play ignored: late
+        assert max(errors) - min(errors) < moved_bound
+        assert -3.5e-3 < min(errors) and max(errors) < 0.0
+
+
+def test_synchrony_through_unequal_play() -> None:
+    """Two oars whose gates have different play (half width 0.15 and 0.35 deg: each gate its own clearance) and
+    whose rowers turn a little differently, read with the potentiometer's 0.05 deg noise (sim/sensors.py) at
+    0.01 deg: each catch fitted as strokes() does (the play the median of each catch's own fit so far, the time
+    fitted through it), their offset against the true one over 10 x 9 strokes after 3 to settle, seeded.
+    Measured: 1.48 ms RMS at 20 spm's turn (500/450 deg/s^2) and 1.00 ms at 35 spm's (1300/1200); bounds 2.5 and
+    1.5 (1.5-1.7x). Ignoring the play (a plain cubic) gives 6.9 and 3.3 ms: the longer dwell of the looser gate
+    reads as a later catch."""
+    t = np.arange(100) / 100.0
+    rng = np.random.default_rng(5)
+    for (a1, a2), bound in (((500.0, 450.0), 2.5), ((1300.0, 1200.0), 1.5)):
+        e_fit, e_plain = [], []
+        for _trial in range(10):
+            per_oar = []
+            for accel, half in ((a1, 0.15), (a2, 0.35)):
+                plays: list[float] = []
+                fit, plain = [], []
+                for _stroke in range(12):
+                    t_catch = 0.5 + rng.uniform(0.0, 0.01)
+                    angle = _turn(t, t_catch, accel * rng.normal(1.0, 0.05))
+                    y = np.round((play(angle, half) + rng.normal(0.0, 0.05, t.size)) / 0.01) * 0.01
+                    i = int(np.argmin(np.abs(t - t_catch)))
+                    fit.append(st._catch_fits(t, y, i, plays)[0] - t_catch)
+                    plain.append(st.catch_fit(t, y, i, 0.0) - t_catch)
+                per_oar.append((np.array(fit[3:]), np.array(plain[3:])))
+            e_fit += list(1e3 * (per_oar[0][0] - per_oar[1][0]))
+            e_plain += list(1e3 * (per_oar[0][1] - per_oar[1][1]))
+        rms = float(np.sqrt(np.mean(np.square(e_fit))))
+        assert rms < bound
+        assert float(np.sqrt(np.mean(np.square(e_plain)))) > 2.5 * rms
+
+
+def test_catch_times_depend_on_earlier_strokes_only() -> None:
+    """strokes() over a session's tail, given the play its earlier strokes' catches showed, times the tail's
+    catches exactly as the whole session's computation does (the dashboard recomputes only the latest strokes)."""
+    d = synthetic(800)
+    rng = np.random.default_rng(3)
+    pot = np.round((play(d["sweep"], 0.25) + rng.normal(0.0, 0.05, d["sweep"].size)) / 0.01) * 0.01
+    whole = st.strokes(d["t"], d["sweep"], d["force"], timing_sweep_deg=pot)
+    assert len(whole) == 3 and all(math.isfinite(s.t_catch_fit_s) and 0 < s.catch_play_deg < 0.5 for s in whole)
+    start = whole[1].i_catch - 30
+    tail = st.strokes(d["t"][start:], d["sweep"][start:], d["force"][start:], timing_sweep_deg=pot[start:],
+                      timing_play_history_deg=[whole[0].catch_play_deg])
+    assert [s.t_catch_fit_s for s in tail] == [s.t_catch_fit_s for s in whole[1:]]
+    alone = st.strokes(d["t"][start:], d["sweep"][start:], d["force"][start:], timing_sweep_deg=pot[start:])
+    assert alone[0].t_catch_fit_s != whole[1].t_catch_fit_s  # without the history the play is the tail's own
+
+
