@@ -436,7 +436,10 @@ def _turn_fit(t: FloatArray, y: FloatArray, i: int, play_deg: float | None,
         return _turn_jacobian(p, x, play_deg)
 
     scale = np.array([0.01, 0.1, 100.0, 1000.0, 0.1][:n_par])
-    p = np.asarray(leastsq(residual, p0, Dfun=jacobian, diag=1.0 / scale)[0], dtype=float)
+    solution, _cov, _info, _message, status = leastsq(residual, p0, Dfun=jacobian, diag=1.0 / scale, full_output=True)
+    if status not in (1, 2, 3, 4):  # MINPACK did not converge (its evaluation limit): no fit rather than a guess
+        return None
+    p = np.asarray(solution, dtype=float)
     fitted_play = float(p[4]) if free else play
     if not (x[0] < p[0] < x[-1]) or not p[2] > 0 or not 0.0 <= fitted_play <= CATCH_PLAY_MAX_DEG:
         return None
