@@ -40,10 +40,11 @@ def _as_measured(s: Session, oar: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def test_synchrony_between_samples_on_the_truth(pair: Session) -> None:
-    """Measured on seed 2031 (typical field, 25 s, 100 Hz): catch 0.55 ms RMS (worst 1.1), force onset 0.065 ms
-    RMS: the catch fit's (shore/strokes.py catch_fit: the bottom 2 deg of the turn) and the linear crossing's
-    own error on 10 ms samples, what remains of the fit's asymmetry bias between two rowers' different drives;
-    bounds at ~2x. Without interpolation (the catch sample) the catch error is several times larger."""
+    """Measured on seed 2031 (typical field, 25 s, 100 Hz): catch 0.42 ms RMS (worst 0.98), force onset 0.065 ms
+    RMS: the catch fit's (shore/strokes.py catch_fit: a cubic turn over 4 deg before and 2 deg after the bottom,
+    here with no play to read through) and the linear crossing's own error on 10 ms samples, what remains of the
+    fit's shape bias between two rowers' different turns; bounds at ~2x. Without interpolation (the catch sample)
+    the catch error is several times larger."""
     truth = {k: c.values for k, c in pair.truth.items()}
     n = len(truth["boat_velocity_m_s"])
     t = np.arange(n) / 100.0
@@ -55,7 +56,7 @@ def test_synchrony_between_samples_on_the_truth(pair: Session) -> None:
     print(r)
     assert r["crew_synchrony_strokes_judged"] >= 10
     assert r["crew_catch_offset_true_ms_rms"] > 3.0  # the pair is not in perfect time: there is something to see
-    assert r["crew_catch_timing_error_ms_rms"] < 1.1
+    assert r["crew_catch_timing_error_ms_rms"] < 0.85
     assert r["crew_force_onset_error_ms_rms"] < 0.15
     # the catch sample alone (no interpolation) is several times worse
     coarse = {o: [st.Stroke(**{**s.__dict__, "t_catch_fit_s": float("nan")}) for s in seq]
