@@ -55,10 +55,22 @@ def test_alignment_recovers_drawn_mounts(sim_dir: Path, o: int) -> None:
             k = cal.TRIADS[name][0]
             m, off = cal._triad_matrix(bench, k)
             m2, off2 = cal._triad_matrix(params, k)
-            np.testing.assert_allclose(m2, found @ m, atol=1e-7)  # the report rounds to 8 digits
+            # the rigger's two triads each get their own rotation (RIGGER_SPLIT, tests/attitude/test_deviation.py)
+            triad = "magnetometer" if "mag" in name else "accelerometer"
+            c = found if cluster == "oar" else np.array(report[f"rigger_{triad}_mount"])
+            np.testing.assert_allclose(m2, c @ m, atol=1e-7)  # the report rounds to 8 digits
             np.testing.assert_array_equal(off2, off)
+            if cluster == "rig" and "mag" in name:  # near the enclosure's: no iron in this field
+                assert _angle(c, found) < MOUNT_TOLERANCE_DEG
+            elif cluster == "rig":  # the accelerometer's differs from it only by the enclosure's yaw (unobservable)
+                tilt = cal._rotation_vector_deg(c @ found.T)[:2]
+                assert np.all(np.abs(tilt) < MOUNT_TOLERANCE_DEG / 2), tilt
     assert report["residual_worst_deg"] < 0.5
     assert report["side"] in (1, -1)
+
+
+def _angle(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.degrees(np.arccos(np.clip((np.trace(a @ b.T) - 1) / 2, -1, 1))))
 
 
 def test_oar_rotation_is_the_simulators() -> None:

@@ -51,7 +51,13 @@ def test_the_swing_cuts_the_iron_error_of_the_angles(iron, monkeypatch: pytest.M
     deviation coefficient A, the antisymmetric horizontal soft iron) and its vertical rows, which a turn about
     the vertical cannot see: seed 21 1.24 -> 1.13 deg. A swing against known headings would find A.
     The swing's own effect is judged with the lever arm held (the filter's lever-arm states, when estimated,
-    soak up part of an uncorrected iron error: without a swing 1.15 deg, with it 1.13)."""
+    soak up part of an uncorrected iron error: without a swing 1.15 deg, with it 1.13).
+    Since the mount alignment aligns each rigger triad on its own vector (calibrate.RIGGER_SPLIT,
+    tests/attitude/test_deviation.py) the accelerometer no longer takes the magnetometer's turn, and the
+    magnetometer is aligned on the field at the dock's heading, which takes out at that heading most of what the
+    swing removes for every heading: seed 21, arm held, without a swing 0.62 deg, with it 0.59 (arm estimated
+    0.61 and 0.58). The simulator rows on the heading it docks at, so the swing's value for other headings is not
+    measured here; the test keeps that the swing does not make it worse and still helps (by 4 %: > 2 %)."""
     manifest = read_manifest(iron)
     swing = iron / "calibration" / "oarangle-1-swing.csv"
 
@@ -70,7 +76,7 @@ def test_the_swing_cuts_the_iron_error_of_the_angles(iron, monkeypatch: pytest.M
     monkeypatch.setattr(oarangle, "LEVER_ESTIMATED_AXES", (0.0, 0.0, 0.0))
     with_swing, without = both()
     print(f"boat iron alone, lever arm held: without a swing {without}, with {with_swing}")
-    assert with_swing["sweep_rms_error_deg"] < 0.95 * without["sweep_rms_error_deg"]
+    assert with_swing["sweep_rms_error_deg"] < 0.98 * without["sweep_rms_error_deg"]
 
 
 def test_a_swing_that_does_not_go_round_is_refused(iron) -> None:  # type: ignore[no-untyped-def]

@@ -319,9 +319,27 @@ MOUNT_PLAUSIBLE_DEG = 15.0  # before the fit: enclosure misalignment is ~1 deg, 
 # ~1 deg of field direction) leave residuals up to ~1.5 deg; a pose that is not as described is >= 5 deg off
 MOUNT_RESIDUAL_DEG = 2.5
 # what the poses cannot show: the marks are the reference, so their own error becomes the zero of the angles
-MOUNT_NOT_OBSERVABLE = ("an error common to the marks (a 0 mark drawn 0.5 deg off the perpendicular is taken as "
-                        "square: the sweep inherits it), and the boat's trim at the dock against its trim under way "
-                        "(the handle held level against a spirit level references gravity, not the hull)")
+MOUNT_NOT_OBSERVABLE = (
+    "an error common to the marks (a 0 mark drawn 0.5 deg off the perpendicular is taken as square: the sweep "
+    "inherits it), and the boat's trim at the dock against its trim under way (the handle held level against a "
+    "spirit level references gravity, not the hull); how the rigger magnetometer's turn about the vertical splits "
+    "between the enclosure's yaw and the boat iron's constant deviation A (at rest gravity cannot show it; the "
+    "accelerometer takes both, and A reaches the sweep through the boat's surge acceleration); the deviation's "
+    "change with heading (its vertical rows: aligned at the dock's heading only)")
+# The rigger cluster's accelerometer and magnetometer share an enclosure, but what the magnetometer sees is the
+# Earth field through the rigger's iron, and the compass swing removes only the hard iron and the symmetric
+# horizontal soft iron: the rest (the soft iron's rotation about the vertical, compass coefficient A, and its
+# vertical rows) turns the field the rigger magnetometer reads by ~1 deg (2 % soft iron). One rotation fitted to both
+# triads carries that turn into the accelerometer: off the vertical it tilts gravity, about the vertical it
+# misdirects the boat's surge acceleration (+-5 m/s^2 through the stroke) across the rigger, and the filter, which
+# trusts the magnetometer's direction, turns either into sweep through the field's steep inclination
+# (docs/field.md, "The rigger's iron"). So after the common fit (which gives the loom cluster's rotation and the
+# enclosure's) each rigger triad is turned on by the smallest rotation taking its own vector to the one the loom
+# cluster and the marks predict: the accelerometer's gravity (its tilt is then its own), the magnetometer's
+# field. The turn about the vertical cannot be split at rest (gravity does not show it): the accelerometer keeps
+# the common fit's, enclosure yaw and deviation A together (leaving it at the bench's, the enclosure taken as
+# square, costs more: tuning seeds 11-18, ideal field, worst oar's sweep 0.31 -> 0.64 deg mean).
+RIGGER_SPLIT = True
 MOUNT_MIN_SINGULAR = 0.05  # smallest/largest singular value of the Jacobian: below, the poses leave a rotation free
 CLUSTERS = {"oar": ("oar_mag", "oar_acc"), "rig": ("rig_mag", "rig_acc")}
 
@@ -569,14 +587,24 @@ def align_mounts(
             f"{res_deg[worst_k]:.2f} deg after the fit (> {MOUNT_RESIDUAL_DEG}): the oar was not in that pose; "
             "check the marks and record it again"
         )
+    # The rigger cluster's two triads, each on its own vector: the magnetometer's apparent frame carries the
+    # boat iron the swing cannot see (RIGGER_SPLIT), the accelerometer's does not.
+    rig_triads = {"rig_acc": c_rig, "rig_mag": c_rig}
+    for kind, start in (("acc", c_rig), ("mag", c_rig)) if RIGGER_SPLIT else ():
+        predicted = np.mean([rots[k] @ c_oar @ vec[f"oar_{kind}"][k] for k in range(len(poses))], axis=0)
+        measured = start @ np.mean(vec[f"rig_{kind}"], axis=0)
+        rig_triads[f"rig_{kind}"] = _align_vectors(measured, predicted) @ start
     out = dict(params)
     seconds = tuple(n for n, (k, _kind) in OPTIONAL_TRIADS.items() if f"{k}_m11" in params)  # on the loom cluster
     for cluster, c in (("oar", c_oar), ("rig", c_rig)):
         for name in CLUSTERS[cluster] + (seconds if cluster == "oar" else ()):
             key = {**TRIADS, **OPTIONAL_TRIADS}[name][0]
             m, _o = _triad_matrix(params, key)
-            mc = c @ m
+            mc = rig_triads.get(name, c) @ m
             out.update({f"{key}_m{i + 1}{j + 1}": float(mc[i, j]) for i in range(3) for j in range(3)})
+    g_pred = np.mean([rots[k] @ c_oar @ vec["oar_acc"][k] for k in range(len(poses))], axis=0)
+    b_pred = np.mean([rots[k] @ c_oar @ vec["oar_mag"][k] for k in range(len(poses))], axis=0)
+    deviation = field_deviation_deg(rig_triads["rig_acc"] @ np.mean(vec["rig_mag"], axis=0), b_pred, g_pred)
     report: dict[str, Any] = {
         "side": side,
         "loom_mount_rotation_deg": _rotation_vector_deg(c_oar).round(4).tolist(),
@@ -589,8 +617,18 @@ def align_mounts(
         "residuals_deg": per_pose,
         "loom_mount": c_oar.round(8).tolist(),
         "rigger_mount": c_rig.round(8).tolist(),
+        "rigger_accelerometer_mount": rig_triads["rig_acc"].round(8).tolist(),
+        "rigger_magnetometer_mount": rig_triads["rig_mag"].round(8).tolist(),
+        # the field the rigger magnetometer reads in its accelerometer's frame against the field the loom cluster
+        # and the marks predict: its heading (about the vertical: the boat iron's constant deviation, compass
+        # coefficient A, with the enclosure's yaw on the rigger, which the poses cannot split) and its dip
+        "rigger_magnetometer_deviation_deg": {k: round(v, 4) for k, v in deviation.items()},
         "not_observable": MOUNT_NOT_OBSERVABLE,
     }
+    split = (f"rigger cluster: in its accelerometer's frame the magnetometer reads the field "
+             f"{deviation['heading']:+.2f} deg off in heading and {deviation['dip']:+.2f} deg in dip (the boat iron "
+             "the swing cannot see, with the enclosure's yaw); each triad aligned on its own vector")
+    say(split if RIGGER_SPLIT else "rigger cluster: one rotation for both triads (RIGGER_SPLIT off)")
     say(
         f"mounting: loom cluster turned {report['loom_mount_angle_deg']:.2f} deg on the oar "
         f"(rotation vector {report['loom_mount_rotation_deg']} deg), rigger cluster "
@@ -598,6 +636,30 @@ def align_mounts(
         f"residual {report['residual_rms_deg']:.3f} deg RMS, worst {report['residual_worst_deg']:.3f} deg"
     )
     return out, report
+
+
+def field_deviation_deg(measured: np.ndarray, expected: np.ndarray, vertical: np.ndarray) -> dict[str, float]:
+    """How a measured field direction differs from the expected one: ``heading``, the signed angle about
+    ``vertical`` between their horizontal parts (positive counter-clockwise seen from above), and ``dip``, the
+    difference of their angles below the horizontal (deg)."""
+    z = vertical / np.linalg.norm(vertical)
+    h_m, h_e = measured - (measured @ z) * z, expected - (expected @ z) * z
+    heading = float(np.degrees(np.arctan2(np.cross(h_e, h_m) @ z, h_e @ h_m)))
+
+    def dip(v: np.ndarray) -> float:
+        return float(np.degrees(np.arcsin(np.clip(-(v @ z) / np.linalg.norm(v), -1.0, 1.0))))
+
+    return {"heading": heading, "dip": dip(measured) - dip(expected)}
+
+
+def _align_vectors(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The smallest rotation taking the direction of ``a`` onto that of ``b`` (its axis a x b)."""
+    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+    axis = np.cross(a, b)
+    s = float(np.linalg.norm(axis))
+    if s < 1e-15:
+        return np.eye(3)
+    return _expm(axis / s * float(np.arctan2(s, float(a @ b))))
 
 
 def _angle_deg_of(r: np.ndarray) -> float:
