@@ -620,14 +620,15 @@ def align_mounts(
         "rigger_accelerometer_mount": rig_triads["rig_acc"].round(8).tolist(),
         "rigger_magnetometer_mount": rig_triads["rig_mag"].round(8).tolist(),
         # the field the rigger magnetometer reads in its accelerometer's frame against the field the loom cluster
-        # and the marks predict: its heading (about the vertical: the boat iron's constant deviation, compass
-        # coefficient A, with the enclosure's yaw on the rigger, which the poses cannot split) and its dip
-        "rigger_magnetometer_deviation_deg": {k: round(v, 4) for k, v in deviation.items()},
+        # and the marks predict: its dip (what the split takes out of the accelerometer; the boat iron's vertical
+        # rows). Its heading is 0 by construction: the turn about the vertical (the iron's constant deviation A
+        # with the enclosure's yaw) stays common, in rigger_mount_rotation_deg's z
+        "rigger_magnetometer_deviation_deg": {"dip": round(deviation["dip"], 4)},
         "not_observable": MOUNT_NOT_OBSERVABLE,
     }
-    split = (f"rigger cluster: in its accelerometer's frame the magnetometer reads the field "
-             f"{deviation['heading']:+.2f} deg off in heading and {deviation['dip']:+.2f} deg in dip (the boat iron "
-             "the swing cannot see, with the enclosure's yaw); each triad aligned on its own vector")
+    split = (f"rigger cluster: in its accelerometer's frame the magnetometer reads the field's dip "
+             f"{deviation['dip']:+.2f} deg off (the boat iron the swing cannot see); each triad aligned on its own "
+             "vector, the turn about the vertical common")
     say(split if RIGGER_SPLIT else "rigger cluster: one rotation for both triads (RIGGER_SPLIT off)")
     say(
         f"mounting: loom cluster turned {report['loom_mount_angle_deg']:.2f} deg on the oar "
