@@ -18,9 +18,10 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import FrameType
+from typing import Any
 
 from orac import sandbox
 from protocol.errors import OracError
@@ -129,16 +130,71 @@ def _free_port() -> int:
 def run_qemu(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | None = None,
              nv: Path | None = None, ready: threading.Event | None = None,
              stop: threading.Event | None = None) -> int:
-    """Run the emulated node bridged to ``iface`` until ``stop``, SIGINT/SIGTERM, or QEMU ends."""
+    """Run the emulated node bridged to ``iface`` until ``stop``, SIGINT/SIGTERM, or QEMU ends.
+
+    Inside a User-Mode Linux sandbox QEMU runs on the host, its line carried in over one of the
+    guest's serial lines (orac/emulator_lines.py: the USART's byte costs 20-40 times less there)."""
+    from orac import emulator_lines
+
+    lines = emulator_lines.available()
+    if lines:
+        return _run_host_qemu(kind, node_id, iface, stimulus, nv, ready, stop, lines)
+    return _run_local_qemu(kind, node_id, iface, stimulus, nv, ready, stop)
+
+
+def _bridge_until_end(line: Any, poll: Callable[[], int | None], iface: str, ready: threading.Event | None,
+                      stop: threading.Event, end: Callable[[], None]) -> int:
     import can
 
     from orac.slcan_bridge import SlcanBridge
 
+    can_bus: can.BusABC | None = None
+    try:
+        can_bus = can.Bus(interface="socketcan", channel=iface)
+        bridge = SlcanBridge(line, can_bus, stop)
+        bridge.start()
+        if ready is not None:
+            ready.set()
+        while not stop.is_set() and poll() is None:
+            stop.wait(0.1)
+        stop.set()
+        status = poll()  # None: still running, ended here on purpose
+        end()  # first: its line closes, so neither bridge thread stays blocked on it
+        bridge.join(2.0)
+        if bridge.failures:
+            print("orac node: the bridge failed: " + "; ".join(bridge.failures), file=sys.stderr)
+            return 1
+        if status is not None and status != 0:
+            print(f"orac node: QEMU ended with status {status}", file=sys.stderr)
+            return 1
+        return 0
+    finally:
+        if can_bus is not None:
+            can_bus.shutdown()
+
+
+def _run_host_qemu(kind: str, node_id: int, iface: str, stimulus: Path | None, nv: Path | None,
+                   ready: threading.Event | None, stop: threading.Event | None, lines: list[str]) -> int:
+    from orac import emulator_lines
+
+    stop = stop if stop is not None else threading.Event()
+    try:
+        line = emulator_lines.claim(kind, node_id, stimulus, nv, lines)
+    except (emulator_lines.LineError, OSError) as exc:
+        print(f"orac node: {exc}", file=sys.stderr)
+        return 1
+    try:
+        return _bridge_until_end(line, line.poll, iface, ready, stop, line.end)
+    finally:
+        line.close()
+
+
+def _run_local_qemu(kind: str, node_id: int, iface: str, stimulus: Path | None, nv: Path | None,
+                    ready: threading.Event | None, stop: threading.Event | None) -> int:
     port = _free_port()
     qemu = subprocess.Popen(qemu_command(kind, node_id, port, stimulus, nv), stdin=subprocess.DEVNULL)
     stop = stop if stop is not None else threading.Event()
     line: socket.socket | None = None
-    can_bus: can.BusABC | None = None
     try:
         deadline = time.monotonic() + 20.0
         while line is None:
@@ -149,30 +205,11 @@ def run_qemu(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | Non
                     print(f"orac node: QEMU did not open its serial port (status {qemu.poll()})", file=sys.stderr)
                     return 1
                 time.sleep(0.05)
-        can_bus = can.Bus(interface="socketcan", channel=iface)
-        bridge = SlcanBridge(line, can_bus, stop)
-        bridge.start()
-        if ready is not None:
-            ready.set()
-        while not stop.is_set() and qemu.poll() is None:
-            stop.wait(0.1)
-        stop.set()
-        status = qemu.poll()  # None: still running, ended here on purpose
-        _end_qemu(qemu)  # first: its socket closes, so neither bridge thread stays blocked on it
-        bridge.join(2.0)
-        if bridge.failures:
-            print("orac node: the bridge failed: " + "; ".join(bridge.failures), file=sys.stderr)
-            return 1
-        if status is not None and status != 0:
-            print(f"orac node: QEMU ended with status {status}", file=sys.stderr)
-            return 1
-        return 0
+        return _bridge_until_end(line, qemu.poll, iface, ready, stop, lambda: _end_qemu(qemu))
     finally:
         _end_qemu(qemu)
         if line is not None:
             line.close()
-        if can_bus is not None:
-            can_bus.shutdown()
 
 
 def _end_qemu(qemu: subprocess.Popen[bytes]) -> None:

@@ -33,10 +33,11 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import BinaryIO
 
+from orac import emulator_lines
 from protocol.errors import OracError
 
 UML_KERNEL = "linux.uml"
@@ -156,9 +157,10 @@ def kernel_log_excerpt(text: str, limit: int = 12) -> list[str]:
     return [line.strip() for line in text.splitlines() if any(m in line for m in KERNEL_LOG_MARKS)][-limit:]
 
 
-def _init_script(work: Path, argv: Sequence[str], modules: Path, kind: str = "uml") -> str:
+def _init_script(work: Path, argv: Sequence[str], modules: Path, kind: str = "uml",
+                 extra_env: Mapping[str, str] | None = None) -> str:
     env_lines = []
-    for key, value in os.environ.items():
+    for key, value in [*os.environ.items(), *(extra_env or {}).items()]:
         if key in ENV_KEEP or key.startswith(ENV_PREFIXES):
             env_lines.append(f"export {key}={shlex.quote(value)}")
     inserts = "\n".join(f"insmod {modules}/kernel/{m} || fail 'cannot load {m}'" for m in CAN_MODULES)
@@ -217,7 +219,8 @@ def _follow(path: Path, sink: BinaryIO, done: threading.Event, errors: list[Base
 
 
 def _boot(cmd: Sequence[str], work: Path, env: Mapping[str, str], what: str,
-          timeout_s: float | None = None) -> int:  # fmt: skip
+          timeout_s: float | None = None, pass_fds: Sequence[int] = (),
+          on_start: Callable[[], None] | None = None) -> int:  # fmt: skip
     """Run a guest (``cmd``) whose init writes the command's output to ``work``/out and err and its status
     to ``work``/rc; stream the output here while it runs and return the status."""
     (work / "out").touch()
@@ -233,7 +236,9 @@ def _boot(cmd: Sequence[str], work: Path, env: Mapping[str, str], what: str,
     log = work / "kernel.log"
     with log.open("wb") as kernel_log:
         proc = subprocess.Popen(list(cmd), stdout=kernel_log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                env=dict(env))  # fmt: skip
+                                env=dict(env), pass_fds=tuple(pass_fds))  # fmt: skip
+        if on_start is not None:
+            on_start()  # the guest holds its copies of what it was passed
         try:
             proc.wait(timeout=timeout_s)
         except subprocess.TimeoutExpired:
@@ -274,14 +279,22 @@ def run_in_uml(argv: Sequence[str], memory_mb: int = 8192) -> int:
     if warning:
         print(f"orac sandbox: {warning}", file=sys.stderr)
     work = Path(tempfile.mkdtemp(prefix="orac-sandbox-"))
+    # QEMU's emulated nodes run here on the host, their USART lines carried into the guest: orac/emulator_lines.py
+    lines = emulator_lines.LineServer() if emulator_lines.wanted() and shutil.which("qemu-system-arm") else None
     try:
         init = work / "init"
-        init.write_text(_init_script(work, argv, modules, "uml"))
+        extra = {emulator_lines.LINES_ENV: lines.guest_paths()} if lines else {}
+        init.write_text(_init_script(work, argv, modules, "uml", extra))
         init.chmod(0o755)
         cmd = [UML_KERNEL, f"mem={memory_mb}M", "root=/dev/root", "rootfstype=hostfs", "rootflags=/", "rw",
-               f"init={init}", "con=null", "con0=null", "quiet"]  # fmt: skip
+               f"init={init}", "con=null", "con0=null", "quiet", *(lines.kernel_args() if lines else [])]  # fmt: skip
         env = dict(os.environ, LD_PRELOAD=str(xstate_shim()))
-        return _boot(cmd, work, env, "User-Mode Linux")
+        if lines is None:
+            return _boot(cmd, work, env, "User-Mode Linux")
+        try:
+            return _boot(cmd, work, env, "User-Mode Linux", pass_fds=lines.pass_fds(), on_start=lines.start)
+        finally:
+            lines.close()
     finally:
         shutil.rmtree(work, ignore_errors=True)
 

@@ -37,6 +37,7 @@ import socket
 import sys
 import threading
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import can
 
@@ -125,17 +126,28 @@ class BridgeCounts:
     filters: list[int] = field(default_factory=list)
 
 
-class SlcanBridge:
-    """Bridge ``sock`` (connected to QEMU's serial port) and ``bus`` (SocketCAN) until ``stop``."""
+class Line(Protocol):
+    """QEMU's serial line: its TCP socket, or a serial line to a QEMU on the host (orac/emulator_lines.py)."""
 
-    def __init__(self, sock: socket.socket, bus: can.BusABC, stop: threading.Event, window: int | None = None) -> None:
+    def recv(self, size: int, /) -> bytes: ...
+
+    def sendall(self, data: bytes, /) -> None: ...
+
+    def settimeout(self, timeout: float | None, /) -> None: ...
+
+
+class SlcanBridge:
+    """Bridge ``sock`` (QEMU's serial line) and ``bus`` (SocketCAN) until ``stop``."""
+
+    def __init__(self, sock: Line, bus: can.BusABC, stop: threading.Event, window: int | None = None) -> None:
         self.sock, self.bus, self.stop = sock, bus, stop
         self.window = window_from_env() if window is None else window
         self.failures: list[str] = []
         self.counts = BridgeCounts()
         grow_receive_buffer(bus)
         self.bus.set_filters([{"can_id": 0x000, "can_mask": 0x7FF, "extended": False}])  # the image's boot filter
-        self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        if isinstance(sock, socket.socket):
+            sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.threads = [threading.Thread(target=self._guard, args=(self._from_emulator, "emulator -> bus"),
                                          daemon=True),
                         threading.Thread(target=self._guard, args=(self._to_emulator, "bus -> emulator"),

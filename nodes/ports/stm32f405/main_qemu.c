@@ -66,7 +66,7 @@ static char replies[REPLY_QUEUE][8];
 static volatile uint32_t reply_head, reply_tail;
 static uint16_t filter_ids[FILTER_MAX];
 static volatile uint32_t filter_count;
-static volatile uint32_t rx_filtered, rx_overruns, rx_rejected, usart_overruns;
+static volatile uint32_t rx_filtered, rx_overruns, rx_rejected;
 /* Lines the USART has delivered (every completed line: frames, filtered or not, and commands), reported
  * to the bridge as "K" and four hex digits (slcan.h) so that it keeps no more than a few frames in flight:
  * see can_poll. */
@@ -85,48 +85,48 @@ static bool accepted(uint16_t id)
     return false;
 }
 
+/* One byte per interrupt, read from DR alone: QEMU's USART model (hw/char/stm32f2xx_usart.c) raises the
+ * interrupt only while RXNE is set, and every read of SR, like every read of DR, wakes QEMU's main loop
+ * (qemu_chr_fe_accept_input), which then contends with the vCPU thread for QEMU's global lock: inside
+ * User-Mode Linux those hand-offs are what a byte costs (nodes/README.md). The board's bxCAN has no
+ * such line; there the receive FIFO interrupt reads its mailbox. */
 void USART1_IRQHandler(void);
 void USART1_IRQHandler(void)
 {
-    uint32_t sr;
-    while (((sr = REG_RD(USART_SR(USART1_BASE))) & USART_SR_RXNE) != 0u) {
-        if ((sr & USART_SR_ORE) != 0u) {
-            usart_overruns++;
-        }
-        char c = (char)REG_RD(USART_DR(USART1_BASE));
-        co_frame frame;
-        char reply[8];
-        slcan_event event = slcan_feed(&parser, c, &frame, reply);
-        if (event != SLCAN_NONE) {
-            lines_in = lines_in + 1u;
-        }
-        if (event == SLCAN_FRAME) {
-            co_time_us now = board_now_us(); /* the end of the frame: the SYNC instant */
-            if (!accepted(frame.id)) {
-                rx_filtered++;
-            } else if ((rx_head - rx_tail) >= RX_QUEUE) {
-                rx_overruns++;
-            } else {
-                rx[rx_head & (RX_QUEUE - 1u)] = (rx_entry){frame, now};
-                rx_head = rx_head + 1u;
-            }
-        } else if ((event == SLCAN_REPLY) || (event == SLCAN_REJECTED)) {
-            rx_rejected += (event == SLCAN_REJECTED) ? 1u : 0u;
-            if ((reply_head - reply_tail) < REPLY_QUEUE) {
-                memcpy(replies[reply_head & (REPLY_QUEUE - 1u)], reply, sizeof reply);
-                reply_head = reply_head + 1u;
-            }
+    char c = (char)REG_RD(USART_DR(USART1_BASE));
+    co_frame frame;
+    char reply[8];
+    slcan_event event = slcan_feed(&parser, c, &frame, reply);
+    if (event != SLCAN_NONE) {
+        lines_in = lines_in + 1u;
+    }
+    if (event == SLCAN_FRAME) {
+        co_time_us now = board_now_us(); /* the end of the frame: the SYNC instant */
+        if (!accepted(frame.id)) {
+            rx_filtered++;
+        } else if ((rx_head - rx_tail) >= RX_QUEUE) {
+            rx_overruns++;
         } else {
-            /* SLCAN_NONE: the line goes on */
+            rx[rx_head & (RX_QUEUE - 1u)] = (rx_entry){frame, now};
+            rx_head = rx_head + 1u;
         }
+    } else if ((event == SLCAN_REPLY) || (event == SLCAN_REJECTED)) {
+        rx_rejected += (event == SLCAN_REJECTED) ? 1u : 0u;
+        if ((reply_head - reply_tail) < REPLY_QUEUE) {
+            memcpy(replies[reply_head & (REPLY_QUEUE - 1u)], reply, sizeof reply);
+            reply_head = reply_head + 1u;
+        }
+    } else {
+        /* SLCAN_NONE: the line goes on */
     }
 }
 
+/* QEMU's USART writes each byte to its character device synchronously when DR is written, so TXE is
+ * always set (the model says so) and is not polled: each poll of SR would be one more wake-up of QEMU's
+ * main loop per byte (see USART1_IRQHandler). */
 static void usart_write(const char *text, size_t length)
 {
     for (size_t i = 0; i < length; i++) {
-        while ((REG_RD(USART_SR(USART1_BASE)) & USART_SR_TXE) == 0u) {
-        }
         REG_WR(USART_DR(USART1_BASE), (uint8_t)text[i]);
     }
 }
