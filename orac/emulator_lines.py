@@ -126,7 +126,8 @@ class LineServer:
         except (ValueError, KeyError, TypeError, OSError) as exc:
             sock.sendall(START + f"error: {exc}".replace("\n", " ").encode() + b"\n")
             return b""
-        qemu = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=sys.stderr.fileno())
+        qemu = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        threading.Thread(target=_forward_output, args=(qemu,), daemon=True).start()
         with self.lock:
             self.qemus[index] = qemu
         try:
@@ -175,6 +176,20 @@ class LineServer:
                 sock.sendall(END + str(qemu.returncode).encode() + b"\n")
                 return b""
         return b""
+
+
+# QEMU's own lines about the serial port's connection and its end on SIGTERM: every start says them
+ROUTINE = (b"QEMU waiting for connection on", b"terminating on signal")
+
+
+def _forward_output(qemu: subprocess.Popen[bytes]) -> None:
+    """QEMU's output (the image's semihosting messages, QEMU's errors) to the sandbox's standard error."""
+    assert qemu.stdout is not None
+    with contextlib.suppress(OSError, ValueError):  # the sandbox's stderr closed: nothing left to tell
+        for text in qemu.stdout:
+            if not any(mark in text for mark in ROUTINE):
+                sys.stderr.buffer.write(text)
+                sys.stderr.buffer.flush()
 
 
 def _split_control(data: bytes) -> tuple[bytes, bytes, bytes]:

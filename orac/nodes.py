@@ -133,67 +133,60 @@ def run_qemu(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | Non
     """Run the emulated node bridged to ``iface`` until ``stop``, SIGINT/SIGTERM, or QEMU ends.
 
     Inside a User-Mode Linux sandbox QEMU runs on the host, its line carried in over one of the
-    guest's serial lines (orac/emulator_lines.py: the USART's byte costs 20-40 times less there)."""
-    from orac import emulator_lines
-
-    lines = emulator_lines.available()
-    if lines:
-        return _run_host_qemu(kind, node_id, iface, stimulus, nv, ready, stop, lines)
-    return _run_local_qemu(kind, node_id, iface, stimulus, nv, ready, stop)
-
-
-def _bridge_until_end(line: Any, poll: Callable[[], int | None], iface: str, ready: threading.Event | None,
-                      stop: threading.Event, end: Callable[[], None]) -> int:
+    guest's serial lines (orac/emulator_lines.py: a byte of the USART costs 7-20 times less there).
+    The CAN side is opened first: the image runs from the moment its line is connected, and its
+    boot-up frame and timers must not wait for python-can's import (most of a second in UML)."""
     import can
 
-    from orac.slcan_bridge import SlcanBridge
-
-    can_bus: can.BusABC | None = None
-    try:
-        can_bus = can.Bus(interface="socketcan", channel=iface)
-        bridge = SlcanBridge(line, can_bus, stop)
-        bridge.start()
-        if ready is not None:
-            ready.set()
-        while not stop.is_set() and poll() is None:
-            stop.wait(0.1)
-        stop.set()
-        status = poll()  # None: still running, ended here on purpose
-        end()  # first: its line closes, so neither bridge thread stays blocked on it
-        bridge.join(2.0)
-        if bridge.failures:
-            print("orac node: the bridge failed: " + "; ".join(bridge.failures), file=sys.stderr)
-            return 1
-        if status is not None and status != 0:
-            print(f"orac node: QEMU ended with status {status}", file=sys.stderr)
-            return 1
-        return 0
-    finally:
-        if can_bus is not None:
-            can_bus.shutdown()
-
-
-def _run_host_qemu(kind: str, node_id: int, iface: str, stimulus: Path | None, nv: Path | None,
-                   ready: threading.Event | None, stop: threading.Event | None, lines: list[str]) -> int:
+    import orac.slcan_bridge  # noqa: F401  (before the image runs: see above)
     from orac import emulator_lines
 
     stop = stop if stop is not None else threading.Event()
+    lines = emulator_lines.available()
+    can_bus = can.Bus(interface="socketcan", channel=iface)
     try:
-        line = emulator_lines.claim(kind, node_id, stimulus, nv, lines)
-    except (emulator_lines.LineError, OSError) as exc:
-        print(f"orac node: {exc}", file=sys.stderr)
-        return 1
-    try:
-        return _bridge_until_end(line, line.poll, iface, ready, stop, line.end)
+        if not lines:
+            return _run_local_qemu(kind, node_id, can_bus, stimulus, nv, ready, stop)
+        try:
+            line = emulator_lines.claim(kind, node_id, stimulus, nv, lines)
+        except (emulator_lines.LineError, OSError) as exc:
+            print(f"orac node: {exc}", file=sys.stderr)
+            return 1
+        try:
+            return _bridge_until_end(line, line.poll, can_bus, ready, stop, line.end)
+        finally:
+            line.close()
     finally:
-        line.close()
+        can_bus.shutdown()
 
 
-def _run_local_qemu(kind: str, node_id: int, iface: str, stimulus: Path | None, nv: Path | None,
-                    ready: threading.Event | None, stop: threading.Event | None) -> int:
+def _bridge_until_end(line: Any, poll: Callable[[], int | None], can_bus: Any, ready: threading.Event | None,
+                      stop: threading.Event, end: Callable[[], None]) -> int:
+    from orac.slcan_bridge import SlcanBridge
+
+    bridge = SlcanBridge(line, can_bus, stop)
+    bridge.start()
+    if ready is not None:
+        ready.set()
+    while not stop.is_set() and poll() is None:
+        stop.wait(0.1)
+    stop.set()
+    status = poll()  # None: still running, ended here on purpose
+    end()  # first: its line closes, so neither bridge thread stays blocked on it
+    bridge.join(2.0)
+    if bridge.failures:
+        print("orac node: the bridge failed: " + "; ".join(bridge.failures), file=sys.stderr)
+        return 1
+    if status is not None and status != 0:
+        print(f"orac node: QEMU ended with status {status}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _run_local_qemu(kind: str, node_id: int, can_bus: Any, stimulus: Path | None, nv: Path | None,
+                    ready: threading.Event | None, stop: threading.Event) -> int:
     port = _free_port()
     qemu = subprocess.Popen(qemu_command(kind, node_id, port, stimulus, nv), stdin=subprocess.DEVNULL)
-    stop = stop if stop is not None else threading.Event()
     line: socket.socket | None = None
     try:
         deadline = time.monotonic() + 20.0
@@ -205,7 +198,7 @@ def _run_local_qemu(kind: str, node_id: int, iface: str, stimulus: Path | None, 
                     print(f"orac node: QEMU did not open its serial port (status {qemu.poll()})", file=sys.stderr)
                     return 1
                 time.sleep(0.05)
-        return _bridge_until_end(line, qemu.poll, iface, ready, stop, lambda: _end_qemu(qemu))
+        return _bridge_until_end(line, qemu.poll, can_bus, ready, stop, lambda: _end_qemu(qemu))
     finally:
         _end_qemu(qemu)
         if line is not None:
