@@ -1,11 +1,11 @@
 """The firmware images in QEMU (netduinoplus2, STM32F405) against python-canopen and the host builds.
 
 - The CiA 301 conformance suite (tests/conformance, ORAC_NODE_TARGET=qemu) runs against
-  ``orac node seat --target qemu`` less the tests in NOT_YET, each with what was measured
-  (whole suite, everything outside NOT_YET passes; one run at load average ~3: 86 of 89, the event
-  timer and both block uploads passing too; was 82 before the storm's backlog was bounded, 78 with
-  SDO responses lost under load), and its kind-dependent part against the oarlock's image
-  (ORAC_NODE_KIND=oarlock).
+  ``orac node seat --target qemu`` less the one test in NOT_YET, with what was measured (whole suite
+  with QEMU on the host and its line carried into UML, orac/emulator_lines.py: 86 of 89 in one run
+  at load average ~6, the two others phase-sensitive heartbeat windows since fixed in orac/nodes.py;
+  83 of 89 with QEMU inside UML), and its kind-dependent part against every other kind's image
+  (ORAC_NODE_KIND).
 - For every node kind, on the simulator's stimulus, every TPDO of the emulated image equals the
   host build's bit for bit on 300 SYNCs at 100 Hz, none missing (qemu_compare.py).
 """
@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 import shutil
 import subprocess
 from pathlib import Path
@@ -36,26 +37,25 @@ pytestmark = [
 NOT_YET = {
     "test_timestamp_is_latched_at_sync_reception":
         "the image runs 0x1013 from the written value (test_od passes), but it receives a frame at the end of its "
-        "SLCAN line on the emulated USART, a few ms per byte in a loaded UML: the 22-byte SDO line that writes the "
-        "value arrives 60-130 ms later than the 8-byte SYNC line would (5 of 5 runs), the bound is 50 us",
-    "test_python_canopen_sync_producer":
-        "18 of 43 SYNCs answered inside the 0.5 s window and the other 25 after it, none lost: the emulated "
-        "node's SYNC-to-TPDO latency grows past 10 ms in User-Mode Linux",
-    "test_synchronous_window_discards_late_rpdos":
-        "the RPDO sent 5 ms after SYNC 3 reaches the image outside its 20 ms window (bridge and USART latency)",
-    "test_event_timer": "16 event-timer TPDOs in the 1 s window where 17-21 are expected (latency, none lost)",
-    "test_block_upload_of_1_kib_with_crc": "passes alone; python-canopen timed out in the whole suite under load",
-    "test_block_upload_with_small_blocks": "python-canopen's block upload timed out in the whole suite under load",
+        "SLCAN line on the emulated USART: the 22-byte SDO line that writes the value arrives later than the 8-byte "
+        "SYNC line would, by the line's length times the byte time; with QEMU on the host (orac/emulator_lines.py) "
+        "the stamps differ by 5-13 ms (one run, load average ~6; 60-130 ms with QEMU inside UML), the bound is 50 us",
 }
+
+
+def _deselect() -> list[str]:
+    return ["-k", " and ".join(f"not {name}" for name in NOT_YET)]
+
+
+def _pytest(selection: list[str]) -> list[str]:
+    return [str(ROOT / ".venv" / "bin" / "pytest"), *selection, *_deselect(), "-p", "no:cacheprovider", "-q",
+            "--no-header", "-o", "addopts=", "-rf"]
 
 
 def _conformance(kind: str, selection: list[str]) -> None:
     env = dict(os.environ, ORAC_NODE_TARGET="qemu", ORAC_NODE_KIND=kind)
-    r = subprocess.run(
-        [str(ORAC), "sandbox", "--", str(ROOT / ".venv" / "bin" / "pytest"), *selection,
-         "-k", " and ".join(f"not {name}" for name in NOT_YET), "-p", "no:cacheprovider", "-q", "--no-header",
-         "-o", "addopts=", "-rf"],
-        capture_output=True, text=True, timeout=2400, cwd=ROOT, env=env)
+    r = subprocess.run([str(ORAC), "sandbox", "--", *_pytest(selection)],
+                       capture_output=True, text=True, timeout=2400, cwd=ROOT, env=env)
     tail = r.stdout[-4000:] + r.stderr[-2000:]
     print(r.stdout.splitlines()[-1] if r.stdout else "")
     assert r.returncode == 0, tail
@@ -67,10 +67,10 @@ def test_conformance_suite_against_the_emulated_seat() -> None:
 
 
 # The part of the suite that depends on the kind (its own EDS, identity, TPDOs, store) or on the emulated
-# line (NMT, the storm), against the oarlock's image: about 2.5 min in a loaded UML, where the whole suite
-# takes 12 min (measured: 81 passed, 2 skipped as seat-only, 6 failed, the five of NOT_YET that apply and
-# test_transmission_type_every_second_sync, SYNC-to-TPDO latency as in the seat's).
-OARLOCK_PART = [
+# line (NMT, the storm), against every other kind's image, in one UML boot (a pytest run per kind): about
+# 1 min per kind. The oarlock's whole suite, measured before the line was moved to the host: 81 passed,
+# 2 skipped as seat-only, 6 failed (latency, as the seat's then).
+KIND_PART = [
     "test_eds.py::test_every_object_in_the_eds_answers_as_described",
     "test_od.py::test_identity_and_device_name",
     "test_od.py::test_calibration_survives_a_power_cycle",
@@ -80,10 +80,24 @@ OARLOCK_PART = [
     "test_sync.py::test_counter_in_every_tpdo",
     "test_robustness.py::test_storm_of_malformed_frames",
 ]
+OTHER_KINDS = ("oarlock", "stretcher", "oarangle", "boat", "hr")
 
 
-def test_conformance_part_against_the_emulated_oarlock() -> None:
-    _conformance("oarlock", [str(ROOT / "tests" / "conformance" / t) for t in OARLOCK_PART])
+def test_conformance_part_against_every_other_kind() -> None:
+    selection = [str(ROOT / "tests" / "conformance" / t) for t in KIND_PART]
+    run = shlex.join(_pytest(selection))
+    script = "; ".join(f"echo '== {kind}'; ORAC_NODE_KIND={kind} {run}; echo \"== {kind} $?\"" for kind in OTHER_KINDS)
+    env = dict(os.environ, ORAC_NODE_TARGET="qemu")
+    r = subprocess.run([str(ORAC), "sandbox", "--", "sh", "-c", script],
+                       capture_output=True, text=True, timeout=2400, cwd=ROOT, env=env)
+    results = {}
+    for line in r.stdout.splitlines():
+        if line.startswith("== ") and len(line.split()) == 3:
+            results[line.split()[1]] = int(line.split()[2])
+    summaries = [line for line in r.stdout.splitlines() if " passed" in line or " failed" in line]
+    print("\n".join(f"{kind}: {summary}" for kind, summary in zip(OTHER_KINDS, summaries, strict=False)))
+    tail = r.stdout[-6000:] + r.stderr[-2000:]
+    assert r.returncode == 0 and results == dict.fromkeys(OTHER_KINDS, 0), tail
 
 
 KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")
