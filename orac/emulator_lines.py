@@ -95,11 +95,11 @@ class LineServer:
     def _guard(self, index: int, sock: socket.socket) -> None:
         try:
             self._serve(index, sock)
-        except OSError:
-            if not self.stop.is_set():  # the guest ended (its end of the pair closed): nothing to report
-                return
-        except Exception as exc:  # a defect here: said, not swallowed; the line's guest side then times out
-            print(f"orac sandbox: emulator line {self.first + index} failed: {exc!r}", file=sys.stderr, flush=True)
+        except (BrokenPipeError, ConnectionResetError):
+            return  # the guest ended (its end of the pair closed) while QEMU still spoke: nothing to report
+        except Exception as exc:  # said, not swallowed; the line's guest side then times out or sees it closed
+            if not self.stop.is_set():
+                print(f"orac sandbox: emulator line {self.first + index} failed: {exc!r}", file=sys.stderr, flush=True)
 
     def _serve(self, index: int, sock: socket.socket) -> None:
         pending = b""
@@ -126,7 +126,11 @@ class LineServer:
         except (ValueError, KeyError, TypeError, OSError) as exc:
             sock.sendall(START + f"error: {exc}".replace("\n", " ").encode() + b"\n")
             return b""
-        qemu = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        try:
+            qemu = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        except OSError as exc:
+            sock.sendall(START + f"error: cannot start QEMU: {exc}".encode() + b"\n")
+            return b""
         threading.Thread(target=_forward_output, args=(qemu,), daemon=True).start()
         with self.lock:
             self.qemus[index] = qemu
