@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import configparser
 import struct
 import time
 
+import canopen
+
 from protocol import model
-from tests.conformance.conftest import KIND, NODE_ID, Node, seat_only
+from tests.conformance.conftest import EDS, KIND, NODE_ID, Node, seat_only
 
 SAVE = b"save"
 LOAD = b"load"
@@ -26,13 +29,30 @@ def test_store_reads_one(node: Node) -> None:
     assert [node.u(0x1011, s) for s in (1, 2, 3)] == [1, 1, 1]
 
 
+def _first_parameter_values() -> tuple[str, float, float]:
+    """The struct format of the kind's first application parameter (0x2100:1), a value to save and another
+    not to, both inside its EDS limits (the seat's own calibration values for the seat)."""
+    if KIND == "seat":
+        return "<f", 5e-5, 2e-5
+    eds = configparser.ConfigParser()
+    eds.read(EDS)
+    entry = eds["2100sub1"]  # python-canopen leaves a REAL32's limits unread
+    low, high = float(entry["LowLimit"]), float(entry["HighLimit"])
+    data_type = int(entry["DataType"], 0)
+    if data_type == canopen.objectdictionary.REAL32:
+        return "<f", low + 0.3 * (high - low), low + 0.6 * (high - low)
+    assert data_type == canopen.objectdictionary.UNSIGNED8, data_type
+    return "<B", int(high), int(low)
+
+
 def test_calibration_survives_a_power_cycle(node: Node) -> None:
-    node.download(0x2100, 1, struct.pack("<f", 5e-5))
+    fmt, saved, unsaved = _first_parameter_values()
+    node.download(0x2100, 1, struct.pack(fmt, saved))
     node.put(0x1017, 0, 500, 2)
     node.download(0x1010, 1, SAVE)
-    node.download(0x2100, 1, struct.pack("<f", 2e-5))  # not saved
+    node.download(0x2100, 1, struct.pack(fmt, unsaved))  # not saved
     node.power_cycle()
-    assert struct.unpack("<f", node.upload(0x2100, 1))[0] == struct.unpack("<f", struct.pack("<f", 5e-5))[0]
+    assert struct.unpack(fmt, node.upload(0x2100, 1))[0] == struct.unpack(fmt, struct.pack(fmt, saved))[0]
     assert node.u(0x1017) == 500
     node.nmt(0x81)  # reset node loads the stored values too
     time.sleep(0.1)
