@@ -67,28 +67,34 @@ def test_conformance_suite_against_the_emulated_seat() -> None:
 
 
 # The part of the suite that depends on the kind (its own EDS, identity, TPDOs, store) or on the emulated
-# line (NMT, the storm), against every other kind's image, in one UML boot (a pytest run per kind): about
-# 1 min per kind. The oarlock's whole suite, measured before the line was moved to the host: 81 passed,
-# 2 skipped as seat-only, 6 failed (latency, as the seat's then).
-KIND_PART = [
+# line (NMT, the storm), against every other kind's image, in one UML boot (a pytest run per kind). The
+# line-dependent tests are the same code in every image (the port, the core) and run against the oarlock
+# only. Measured (load average ~6): the 8 tests take 52-75 s per kind, the 4 kind-specific ones ~30 s.
+# The oarlock's whole suite, measured before the line was moved to the host: 81 passed, 2 skipped as
+# seat-only, 6 failed (latency, as the seat's then).
+KIND_SPECIFIC = [
     "test_eds.py::test_every_object_in_the_eds_answers_as_described",
     "test_od.py::test_identity_and_device_name",
     "test_od.py::test_calibration_survives_a_power_cycle",
+    "test_sync.py::test_counter_in_every_tpdo",
+]
+LINE_DEPENDENT = [
     "test_nmt.py::test_every_command_and_the_heartbeat_state",
     "test_nmt.py::test_pdos_only_in_operational_sdo_not_in_stopped",
     "test_sdo.py::test_segmented_upload_of_strings_and_8_byte_values",
-    "test_sync.py::test_counter_in_every_tpdo",
     "test_robustness.py::test_storm_of_malformed_frames",
 ]
-OTHER_KINDS = ("oarlock", "stretcher", "oarangle", "boat", "hr")
+OTHER_KINDS = {"oarlock": KIND_SPECIFIC + LINE_DEPENDENT, "stretcher": KIND_SPECIFIC, "oarangle": KIND_SPECIFIC,
+               "boat": KIND_SPECIFIC, "hr": KIND_SPECIFIC}
 
 
 def test_conformance_part_against_every_other_kind() -> None:
-    selection = [str(ROOT / "tests" / "conformance" / t) for t in KIND_PART]
-    run = shlex.join(_pytest(selection))
-    script = "; ".join(f"echo '== {kind}'; ORAC_NODE_KIND={kind} {run}; echo \"== {kind} $?\"" for kind in OTHER_KINDS)
+    runs = []
+    for kind, tests in OTHER_KINDS.items():
+        run = shlex.join(_pytest([str(ROOT / "tests" / "conformance" / t) for t in tests]))
+        runs.append(f"echo '== {kind}'; ORAC_NODE_KIND={kind} {run}; echo \"== {kind} $?\"")
     env = dict(os.environ, ORAC_NODE_TARGET="qemu")
-    r = subprocess.run([str(ORAC), "sandbox", "--", "sh", "-c", script],
+    r = subprocess.run([str(ORAC), "sandbox", "--", "sh", "-c", "; ".join(runs)],
                        capture_output=True, text=True, timeout=2400, cwd=ROOT, env=env)
     results = {}
     for line in r.stdout.splitlines():
@@ -96,8 +102,9 @@ def test_conformance_part_against_every_other_kind() -> None:
             results[line.split()[1]] = int(line.split()[2])
     summaries = [line for line in r.stdout.splitlines() if " passed" in line or " failed" in line]
     print("\n".join(f"{kind}: {summary}" for kind, summary in zip(OTHER_KINDS, summaries, strict=False)))
-    tail = r.stdout[-6000:] + r.stderr[-2000:]
-    assert r.returncode == 0 and results == dict.fromkeys(OTHER_KINDS, 0), tail
+    failed = [line for line in r.stdout.splitlines() if line.startswith("FAILED")]
+    assert r.returncode == 0 and results == dict.fromkeys(OTHER_KINDS, 0), (results, failed, r.stdout[-4000:],
+                                                                            r.stderr[-2000:])
 
 
 KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")
