@@ -283,12 +283,18 @@ class HostLine:
     def poll(self) -> int | None:
         return self.status
 
-    def end(self, timeout_s: float = 5.0) -> None:
-        """Ask the host to stop QEMU (the bridge's reader takes its report)."""
+    def end(self) -> None:
+        """Ask the host to stop QEMU (the bridge's reader takes its report), without waiting on a full line."""
         with contextlib.suppress(OSError):
-            self.sendall(END)
+            os.set_blocking(self.fd, False)
+            os.write(self.fd, END)
 
     def close(self) -> None:
+        """Close without waiting for the line to drain: a serial line's close waits up to 30 s for its output
+        (closing_wait), which once outlasted the conformance suite's 20 s stop (the END byte, if still queued,
+        is then lost: the line's next request stops that QEMU, and the sandbox's end stops every QEMU)."""
+        with contextlib.suppress(OSError, termios.error):
+            termios.tcflush(self.fd, termios.TCIOFLUSH)
         with contextlib.suppress(OSError):
             os.close(self.fd)
 
