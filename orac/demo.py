@@ -28,7 +28,7 @@ import zenoh
 from gateway.config import parse
 from gateway.publisher import BoatLink, recorded_history, session_config
 from gateway.session import Gateway, GatewayError
-from orac import nodes, sandbox
+from orac import emulator_lines, nodes, sandbox
 from orac.instruments import INSTRUMENTS, node_configs
 from protocol.busload import plan
 from protocol.crew import crew_for
@@ -86,7 +86,11 @@ def frames_per_sync(kinds: list[str], buses: int = 1) -> int:
 # nodes estimate the lever arm (12 states), the host nodes beside the emulated ones take more of UML's one CPU:
 # at 4 (time scale 12.1 for three emulated nodes) the emulated nodes fell up to 15 s behind in 3 of 4 runs on
 # a quiet machine (those records closed incomplete), and kept up with the lever states off; so 5.
-UML_SCALE_PER_EMULATED_NODE = 5.0
+# That was with QEMU inside UML (ORAC_QEMU_IN_GUEST=1). With QEMU on the host (orac/emulator_lines.py), the
+# seat and both oarlocks emulated at 2 per node (time scale 6.0, 8 s, load average ~5): 800 of 800 samples,
+# 0 incomplete, gateway lag at most 0.13 and 0.17 s in 2 of 2 runs; so 2.
+UML_SCALE_PER_EMULATED_NODE_IN_GUEST = 5.0
+UML_SCALE_PER_EMULATED_NODE = 2.0
 EMULATED_BOOT_S = 60.0
 EMULATED_SDO_S = 3.0
 
@@ -118,7 +122,8 @@ def _time_scale(args: argparse.Namespace, kinds: list[str], sample_rate_hz: floa
     frames_per_s = sample_rate_hz * frames_per_sync(kinds, buses) + len(kinds) * 1000.0 / heartbeat_ms
     carried = CHAIN_FRAMES_PER_S.get((sandbox.kind_here(), getattr(args, "node_processes", "per-node")),
                                      UML_FRAMES_PER_S)  # fmt: skip
-    scale = max(frames_per_s / carried, UML_SCALE_PER_EMULATED_NODE * emulated)
+    per_node = UML_SCALE_PER_EMULATED_NODE if emulator_lines.available() else UML_SCALE_PER_EMULATED_NODE_IN_GUEST
+    scale = max(frames_per_s / carried, per_node * emulated)
     return max(1.0, round(scale + 0.05, 1))
 
 

@@ -166,7 +166,8 @@ def test_demo_with_emulated_seat_and_oarlocks_equals_the_host_build(tmp_path: Pa
     figure equals the host-build session's exactly: the emulated TPDOs are the host build's bit for
     bit, so the gateway, shore and evaluation see the same numbers (stated tolerance: none).
     Measured on a 10 s session (seed 2027): 72 of 72 figures equal, time scale 12.1 vs 2.7
-    (now 15.1: orac/demo.py UML_SCALE_PER_EMULATED_NODE)."""
+    (15.1 at 5 per emulated node with QEMU inside UML; with QEMU on the host ~6, 2 per node: orac/demo.py
+    UML_SCALE_PER_EMULATED_NODE)."""
     emulated = _demo(tmp_path / "qemu", "--target", "qemu", "--emulate", "seat,oarlock")
     host = _demo(tmp_path / "host")
     assert emulated["samples_lost"] == 0 and emulated["records_incomplete"] == 0, emulated
