@@ -220,13 +220,9 @@ def _connect(port: int, qemu: subprocess.Popen[bytes]) -> socket.socket | None:
 
 
 def _end(qemu: subprocess.Popen[bytes]) -> None:
-    if qemu.poll() is None:
-        qemu.terminate()
-        try:
-            qemu.wait(5.0)
-        except subprocess.TimeoutExpired:
-            qemu.kill()
-            qemu.wait()
+    from orac import nodes  # imported late: orac.nodes imports this module's guest side
+
+    nodes._end_qemu(qemu)
 
 
 # --- guest side --------------------------------------------------------------------------------------------------
