@@ -15,7 +15,7 @@ DEBIAN_PACKAGES := build-essential cmake ninja-build pkg-config can-utils user-m
                    clang libclang-rt-14-dev openssl qemu-system-arm postgresql chromium \
                    qemu-system-x86 linux-image-amd64 busybox-static
 
-.PHONY: all deps build host m4f generate check-generated lint test test-c test-py test-integration \
+.PHONY: all deps build host m4f generate check-generated lint test test-c test-py test-integration conformance-firmware \
         demo bench size firmware clean
 
 all: build
@@ -81,6 +81,12 @@ test-py: build
 
 test-integration: build
 	$(VENV)/bin/pytest -q -m integration --durations=25
+
+# the whole CiA 301 conformance suite against every node kind's emulated image (make test runs it against the
+# emulated seat, and the kind-dependent part against the others); about 35 min on 2 cores
+conformance-firmware: build
+	ORAC_CONFORMANCE_WHOLE=1 $(VENV)/bin/pytest -q -s -m integration \
+		tests/integration/test_firmware_qemu.py::test_conformance_part_against_every_other_kind
 
 test: deps check-generated lint build test-c size firmware test-py test-integration
 	@echo "make test: all passed"

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import signal
 import struct
 import subprocess
@@ -228,8 +229,54 @@ def abort_of(response: bytes | None) -> int | None:
     return int(struct.unpack_from("<I", response, 4)[0])
 
 
+# A kind whose defaults leave an application condition standing runs the suite commissioned, as it is in a boat:
+# the stretcher's coefficient sets are zero until its grid calibration is written, so it raises EMCY 0xFF13 (not
+# calibrated, error register 0x81) and keeps it in 0x1001 and 0x1003, which the communication tests' EMCY
+# expectations do not allow for (5 of them failed against the host build and the emulated image alike). A valid
+# push set (a Hadamard pattern of the four unknowns over the six channels, 1e-4 V/N: full rank, well conditioned;
+# not a real plate's) is written once per session and saved as application parameters (0x1010:3); each test's node
+# starts from a copy of that store. node_at_defaults (the EDS's defaults test) and node_without_storage are not
+# commissioned.
+_PUSH_ROWS = [(1, 1, 1, 1), (1, -1, 1, -1), (1, 1, -1, -1), (1, -1, -1, 1), (1, 1, 0, 0), (1, 0, 1, 0)]
+COMMISSIONING: dict[str, list[tuple[int, int, bytes]]] = {
+    "stretcher": [(0x2100, 4 * ch + k + 1, struct.pack("<f", 1e-4 * row[k]))
+                  for ch, row in enumerate(_PUSH_ROWS) for k in range(4)],
+}
+
+
+@pytest.fixture(scope="session")
+def commissioned_store(tmp_path_factory: pytest.TempPathFactory) -> Path | None:
+    """The store of a node of this kind with its commissioning written and saved; None if it needs none."""
+    if KIND not in COMMISSIONING or not vcan_present():
+        return None
+    tmp = tmp_path_factory.mktemp("commissioned")
+    n = Node(tmp / "node.nv", tmp)
+    try:
+        for index, sub, data in COMMISSIONING[KIND]:
+            n.download(index, sub, data)
+        n.download(0x1010, 3, b"save")
+    finally:
+        n.close()
+    assert (tmp / "node.nv").exists(), "the commissioning was not stored"
+    return tmp / "node.nv"
+
+
 @pytest.fixture
-def node(tmp_path: Path) -> Iterator[Node]:
+def node(tmp_path: Path, commissioned_store: Path | None) -> Iterator[Node]:
+    if commissioned_store is not None:
+        shutil.copyfile(commissioned_store, tmp_path / "node.nv")
+    n = Node(tmp_path / "node.nv", tmp_path)
+    try:
+        yield n
+        assert n.alive(), "the node process died"
+    finally:
+        n.close()
+        assert "runtime error" not in n.stderr(), n.stderr()[-2000:]
+
+
+@pytest.fixture
+def node_at_defaults(tmp_path: Path) -> Iterator[Node]:
+    """A node with an empty store, never commissioned: every value its EDS's default."""
     n = Node(tmp_path / "node.nv", tmp_path)
     try:
         yield n

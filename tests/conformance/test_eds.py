@@ -42,7 +42,8 @@ def _expected(var: Any) -> Any:
     return var.default
 
 
-def test_every_object_in_the_eds_answers_as_described(node: Node) -> None:
+def test_every_object_in_the_eds_answers_as_described(node_at_defaults: Node) -> None:
+    node = node_at_defaults
     od: Any = canopen.import_od(str(EDS), node_id=NODE_ID)
     checked = 0
     for obj in od.values():

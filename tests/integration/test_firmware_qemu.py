@@ -86,16 +86,23 @@ LINE_DEPENDENT = [
 ]
 OTHER_KINDS = {"oarlock": KIND_SPECIFIC + LINE_DEPENDENT, "stretcher": KIND_SPECIFIC, "oarangle": KIND_SPECIFIC,
                "boat": KIND_SPECIFIC, "hr": KIND_SPECIFIC}
+# ORAC_CONFORMANCE_WHOLE=1 (`make conformance-firmware`): the whole suite against every other kind's image
+# instead of the part above, in the same UML boot (about 6 min per kind: too long for `make test`, whose
+# seat run is the whole suite; nodes/README.md has what it measured).
+WHOLE_ENV = "ORAC_CONFORMANCE_WHOLE"
 
 
 def test_conformance_part_against_every_other_kind() -> None:
+    whole = os.environ.get(WHOLE_ENV, "") not in ("", "0")
     runs = []
     for kind, tests in OTHER_KINDS.items():
-        run = shlex.join(_pytest([str(ROOT / "tests" / "conformance" / t) for t in tests]))
+        selection = [str(ROOT / "tests" / "conformance")] if whole else [
+            str(ROOT / "tests" / "conformance" / t) for t in tests]
+        run = shlex.join(_pytest(selection))
         runs.append(f"echo '== {kind}'; ORAC_NODE_KIND={kind} {run}; echo \"== {kind} $?\"")
     env = dict(os.environ, ORAC_NODE_TARGET="qemu")
     r = subprocess.run([str(ORAC), "sandbox", "--", "sh", "-c", "; ".join(runs)],
-                       capture_output=True, text=True, timeout=2400, cwd=ROOT, env=env)
+                       capture_output=True, text=True, timeout=2400 * (6 if whole else 1), cwd=ROOT, env=env)
     results = {}
     for line in r.stdout.splitlines():
         if line.startswith("== ") and len(line.split()) == 3:
