@@ -27,6 +27,17 @@ at 100 Hz in a loaded UML would otherwise lose SYNCs (70 of 300 with the window)
 may lag) is above the server's SDO block-download block (16 segments), so a block a master sends at
 once is not cut.
 
+Each frame line to the image carries, after its data, the frame's SocketCAN receive time (python-can's
+``msg.timestamp``, the kernel's reception edge on vcan0) as 8 hex digits of microseconds modulo 2^32: an
+ORAC extension of SLCAN (``nodes/ports/stm32f405/slcan.h``), which the image carries into its own timer
+(``line_clock.h``: the minimum over lines of its first character's time less the stamp) as bxCAN in
+time-triggered mode captures its timer at a frame's SOF. A serial line cannot do that by itself: the image
+would see each frame when its line completes, a line's length times the byte time after the bus. So that
+the image's estimate has samples of a short transit before a master's first frames, the bridge sends
+CLOCK_BURST clock lines (``z`` and 8 hex digits of its clock as it writes) when it starts, and one whenever
+it has sent nothing for CLOCK_IDLE_S. The image takes lines without a stamp as before (python-can's own
+slcan interface, ``orac bench firmware``).
+
 One thread per direction, each the only reader of its side; a failure in either ends the bridge.
 """
 
@@ -36,6 +47,7 @@ import os
 import socket
 import sys
 import threading
+import time
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -44,10 +56,32 @@ import can
 HEX = "0123456789ABCDEF"
 
 
-def format_frame(msg: can.Message) -> bytes:
-    """``tIIIL<data>\\r`` for a classic standard data frame."""
+STAMP_MODULO = 1 << 32
+
+
+def stamp_us(seconds: float) -> int:
+    """A time in seconds (python-can's ``msg.timestamp``, ``time.time()``) as microseconds modulo 2^32."""
+    return round(seconds * 1e6) % STAMP_MODULO
+
+
+def format_frame(msg: can.Message, stamp: int | None = None) -> bytes:
+    """``tIIIL<data>\\r`` for a classic standard data frame; with ``stamp`` (microseconds modulo 2^32, the
+    frame's reception) ``tIIIL<data><8 hex digits>\\r``."""
     data = bytes(msg.data)[:8]
-    return f"t{msg.arbitration_id & 0x7FF:03X}{len(data)}{data.hex().upper()}\r".encode()
+    suffix = "" if stamp is None else f"{stamp % STAMP_MODULO:08X}"
+    return f"t{msg.arbitration_id & 0x7FF:03X}{len(data)}{data.hex().upper()}{suffix}\r".encode()
+
+
+def format_clock(stamp: int) -> bytes:
+    """``z<8 hex digits>\\r``: the bridge's clock (microseconds modulo 2^32) as it writes the line."""
+    return f"z{stamp % STAMP_MODULO:08X}\r".encode()
+
+
+# Clock lines: CLOCK_BURST at start, CLOCK_SPACING_S apart (each must find the line idle, or its sample only
+# bounds the offset), then one after CLOCK_IDLE_S without a line. Measured: see nodes/README.md.
+CLOCK_BURST = 10
+CLOCK_SPACING_S = 0.02
+CLOCK_IDLE_S = 0.2
 
 
 # Frames in flight to the image at most (sent, not yet reported taken); 0: no bound, the line lags instead
@@ -81,7 +115,7 @@ def parse_line(line: bytes) -> can.Message | list[int] | Taken | None:
     if line[:1] == b"t" and len(line) >= 5:
         text = line.decode("ascii")
         length = int(text[4], 16)
-        if length > 8 or len(text) != 5 + 2 * length:
+        if length > 8 or len(text) != 5 + 2 * length:  # the image sends no stamps
             raise ValueError(f"malformed SLCAN frame from the emulator: {text!r}")
         return can.Message(arbitration_id=int(text[1:4], 16), data=bytes.fromhex(text[5:]), is_extended_id=False)
     if line[:1] == b"A":
@@ -120,6 +154,7 @@ def grow_receive_buffer(bus: can.BusABC, size: int = RECEIVE_BUFFER_B) -> None:
 class BridgeCounts:
     to_bus: int = 0
     to_emulator: int = 0
+    clock_lines: int = 0  # "z" lines sent to the image
     rejected: int = 0  # BEL replies: a line the image could not take
     dropped: int = 0  # frames not sent to the image: WINDOW frames were in flight
     taken: int = 0  # the image's last count of lines taken (modulo 0x10000)
@@ -201,9 +236,23 @@ class SlcanBridge:
                     self.counts.filters = item
                     self.bus.set_filters([{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in item])
 
+    def _send_clock(self) -> None:
+        if self.window and self.in_flight() >= self.window:
+            return
+        self.sock.sendall(format_clock(stamp_us(time.time())))  # the clock of python-can's msg.timestamp
+        self.counts.clock_lines += 1
+
     def _to_emulator(self) -> None:
+        for _ in range(CLOCK_BURST):
+            if self.stop.wait(CLOCK_SPACING_S):
+                return
+            self._send_clock()
+        last_sent = time.monotonic()
         while not self.stop.is_set():
-            msg = self.bus.recv(0.1)
+            msg = self.bus.recv(CLOCK_IDLE_S / 2)
+            if msg is None and time.monotonic() - last_sent >= CLOCK_IDLE_S:
+                self._send_clock()
+                last_sent = time.monotonic()
             if msg is None or msg.is_error_frame or msg.is_remote_frame or msg.is_extended_id or msg.is_fd:
                 continue
             if self.window and self.in_flight() >= self.window:
@@ -212,9 +261,10 @@ class SlcanBridge:
                           "dropped and counted, as a CAN controller's receive FIFO overruns", file=sys.stderr)
                 self.counts.dropped += 1
                 continue
-            self.sock.sendall(format_frame(msg))
+            self.sock.sendall(format_frame(msg, stamp_us(msg.timestamp)))
             self.counts.to_emulator += 1
+            last_sent = time.monotonic()
 
     def in_flight(self) -> int:
-        """Frames sent to the image that it has not reported taken (the bridge sends only frame lines)."""
-        return (self.counts.to_emulator - self.counts.taken) % COUNT_MODULO
+        """Lines (frames and clock lines) sent to the image that it has not reported taken."""
+        return (self.counts.to_emulator + self.counts.clock_lines - self.counts.taken) % COUNT_MODULO

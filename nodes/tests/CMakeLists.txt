@@ -66,3 +66,13 @@ target_link_libraries(test_bridge_input PRIVATE orac_oarlock_app_test orac_stret
 orac_driver_test(test_lsm303agr i2c_model.c i2c_master.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/lsm303agr.c
                  ${PROJECT_SOURCE_DIR}/ports/stm32f405/attitude_input.c)
 target_link_libraries(test_lsm303agr PRIVATE orac_oarangle_app_test orac_boat_app_test)
+# the emulator port's SLCAN parser with the bridge's receive stamp, and the estimate of the bridge's clock
+add_executable(test_slcan test_slcan.c ${PROJECT_SOURCE_DIR}/ports/stm32f405/slcan.c
+               ${PROJECT_SOURCE_DIR}/ports/stm32f405/line_clock.c)
+target_include_directories(test_slcan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/ports/stm32f405
+                           ${PROJECT_SOURCE_DIR}/core)
+target_link_libraries(test_slcan PRIVATE m)
+target_compile_options(test_slcan PRIVATE ${ORAC_SANITIZE_TEST})
+target_link_options(test_slcan PRIVATE ${ORAC_SANITIZE_TEST})
+set_target_properties(test_slcan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME test_slcan COMMAND test_slcan)

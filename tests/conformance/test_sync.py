@@ -133,4 +133,5 @@ def test_timestamp_is_latched_at_sync_reception(node: Node) -> None:
             time.sleep(0.01)
     finally:
         echo.shutdown()
+    print(f"0x1013 stamp errors (us): {errors}")
     assert max(abs(e) for e in errors) <= 50, errors  # the same kernel edge, not a later tick

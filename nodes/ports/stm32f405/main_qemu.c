@@ -2,9 +2,12 @@
  * Emulator main for every node kind (ORAC_APP names the descriptor): the
  * node on QEMU's netduinoplus2 (an STM32F405). QEMU has no CAN controller
  * there, so CAN frames travel over USART1 as SLCAN (slcan.c), bridged to
- * vcan0 by `orac node KIND --target qemu`; the USART receive interrupt
- * latches the 1 MHz timer (TIM2) when a frame's line completes, as the
- * bxCAN receive interrupt does on the board, and applies the node's
+ * vcan0 by `orac node KIND --target qemu`. The bridge stamps each frame
+ * line with its SocketCAN reception time (slcan.h); the USART receive
+ * interrupt latches the 1 MHz timer (TIM2) at each line's first character
+ * and carries the bridge's stamp into that timer (line_clock.h), as bxCAN
+ * in time-triggered mode captures its timer at the frame's SOF; a line
+ * without a stamp is latched when it completes. It also applies the node's
  * acceptance filter. Sensor inputs are the simulator's stimulus file, read
  * over semihosting one record per SYNC; the store (0x1010) is a host file.
  * Everything above this file (fw_loop.c, the core, the app) is the board
@@ -20,6 +23,7 @@
 #include "board.h"
 #include "co_app.h"
 #include "fw_loop.h"
+#include "line_clock.h"
 #include "reg_access.h"
 #include "semihost.h"
 #include "slcan.h"
@@ -60,6 +64,8 @@ static int format_u32(char *out, uint32_t value)
 
 /* --- USART1: SLCAN in, latched and filtered, in the interrupt --- */
 static slcan_parser parser;
+static line_clock bridge_clock;
+static co_time_us line_start_us; /* the timer when the current line's first character arrived */
 static rx_entry rx[RX_QUEUE];
 static volatile uint32_t rx_head, rx_tail;
 static char replies[REPLY_QUEUE][8];
@@ -96,12 +102,21 @@ void USART1_IRQHandler(void)
     char c = (char)REG_RD(USART_DR(USART1_BASE));
     co_frame frame;
     char reply[8];
+    if (slcan_line_starts(&parser, c)) {
+        line_start_us = board_now_us(); /* the sample's instant: a line's first character (line_clock.h) */
+    }
     slcan_event event = slcan_feed(&parser, c, &frame, reply);
     if (event != SLCAN_NONE) {
         lines_in = lines_in + 1u;
     }
-    if (event == SLCAN_FRAME) {
-        co_time_us now = board_now_us(); /* the end of the frame: the SYNC instant */
+    if (event == SLCAN_CLOCK) {
+        (void)line_clock_sample(&bridge_clock, (uint32_t)line_start_us, parser.stamp_us);
+    } else if (event == SLCAN_FRAME) {
+        /* the frame's reception: the bridge's SocketCAN time in the image's clock, or (no stamp: another SLCAN
+         * tool, orac bench firmware) the end of its line */
+        co_time_us now = parser.stamped
+                             ? line_start_us - line_clock_sample(&bridge_clock, (uint32_t)line_start_us, parser.stamp_us)
+                             : board_now_us();
         if (!accepted(frame.id)) {
             rx_filtered++;
         } else if ((rx_head - rx_tail) >= RX_QUEUE) {
@@ -540,6 +555,7 @@ int main(void)
     }
     board_timer_us_init(timer_hz);
     slcan_init(&parser);
+    line_clock_init(&bridge_clock);
     static const uint16_t boot_ids[] = {0x000u};
     (void)can_filters(NULL, boot_ids, 1u);
     usart_init();

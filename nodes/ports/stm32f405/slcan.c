@@ -45,7 +45,12 @@ static slcan_event line_done(slcan_parser *parser, co_frame *frame, char reply[8
         uint32_t id = 0;
         uint32_t dlc = 0;
         if ((length < 5u) || !hex_field(&line[1], 3, &id) || (id > 0x7FFu) || !hex_field(&line[4], 1, &dlc) ||
-            (dlc > 8u) || (length != 5u + 2u * dlc)) {
+            (dlc > 8u) || ((length != 5u + 2u * dlc) && (length != 5u + 2u * dlc + SLCAN_STAMP_DIGITS))) {
+            return reply_with(reply, "\a", SLCAN_REJECTED);
+        }
+        bool stamped = (length == 5u + 2u * dlc + SLCAN_STAMP_DIGITS);
+        uint32_t stamp = 0;
+        if (stamped && !hex_field(&line[5u + 2u * dlc], SLCAN_STAMP_DIGITS, &stamp)) {
             return reply_with(reply, "\a", SLCAN_REJECTED);
         }
         frame->id = (uint16_t)id;
@@ -58,7 +63,17 @@ static slcan_event line_done(slcan_parser *parser, co_frame *frame, char reply[8
             }
             frame->data[i] = (uint8_t)byte;
         }
+        parser->stamped = stamped;
+        parser->stamp_us = stamp;
         return SLCAN_FRAME;
+    }
+    case 'z': {
+        uint32_t clock = 0;
+        if ((length != 1u + SLCAN_STAMP_DIGITS) || !hex_field(&line[1], SLCAN_STAMP_DIGITS, &clock)) {
+            return reply_with(reply, "\a", SLCAN_REJECTED);
+        }
+        parser->stamp_us = clock;
+        return SLCAN_CLOCK;
     }
     case 'O':
     case 'L':
@@ -103,6 +118,11 @@ slcan_event slcan_feed(slcan_parser *parser, char c, co_frame *frame, char reply
     }
     parser->line[parser->length++] = c;
     return SLCAN_NONE;
+}
+
+bool slcan_line_starts(const slcan_parser *parser, char c)
+{
+    return (parser->length == 0u) && !parser->overlong && (c != '\r') && (c != '\n');
 }
 
 size_t slcan_format(const co_frame *frame, char text[SLCAN_FRAME_TEXT_MAX])
