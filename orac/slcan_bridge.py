@@ -78,9 +78,11 @@ def format_clock(stamp: int) -> bytes:
 
 
 # Clock lines: CLOCK_BURST at start, CLOCK_SPACING_S apart (each must find the line idle, or its sample only
-# bounds the offset), then one after CLOCK_IDLE_S without a line. Measured: see nodes/README.md.
-CLOCK_BURST = 10
-CLOCK_SPACING_S = 0.02
+# bounds the offset: a 10-byte line takes ~2 ms with QEMU on the host), then one after CLOCK_IDLE_S without a
+# line. The image holds its boot-up until they have settled its estimate (main_qemu.c, at most 0.3 s).
+# Measured: see nodes/README.md.
+CLOCK_BURST = 12
+CLOCK_SPACING_S = 0.005
 CLOCK_IDLE_S = 0.2
 
 
@@ -243,16 +245,18 @@ class SlcanBridge:
         self.counts.clock_lines += 1
 
     def _to_emulator(self) -> None:
-        for _ in range(CLOCK_BURST):
-            if self.stop.wait(CLOCK_SPACING_S):
-                return
-            self._send_clock()
-        last_sent = time.monotonic()
+        # The clock lines go between frames, never ahead of one that waits: a burst that held the bus's frames
+        # back delayed a master's first SDO request after the boot-up by the burst's 0.2 s.
+        burst = CLOCK_BURST
+        next_clock = time.monotonic() + CLOCK_SPACING_S
         while not self.stop.is_set():
-            msg = self.bus.recv(CLOCK_IDLE_S / 2)
-            if msg is None and time.monotonic() - last_sent >= CLOCK_IDLE_S:
+            msg = self.bus.recv(max(0.0, min(next_clock - time.monotonic(), 0.1)))
+            now = time.monotonic()
+            if msg is None and now >= next_clock:
                 self._send_clock()
-                last_sent = time.monotonic()
+                burst = max(0, burst - 1)
+                next_clock = now + (CLOCK_SPACING_S if burst else CLOCK_IDLE_S)
+                continue
             if msg is None or msg.is_error_frame or msg.is_remote_frame or msg.is_extended_id or msg.is_fd:
                 continue
             if self.window and self.in_flight() >= self.window:
@@ -263,7 +267,8 @@ class SlcanBridge:
                 continue
             self.sock.sendall(format_frame(msg, stamp_us(msg.timestamp)))
             self.counts.to_emulator += 1
-            last_sent = time.monotonic()
+            if not burst:
+                next_clock = time.monotonic() + CLOCK_IDLE_S  # a clock line only when the line has been idle
 
     def in_flight(self) -> int:
         """Lines (frames and clock lines) sent to the image that it has not reported taken."""

@@ -202,6 +202,28 @@ static void test_a_late_line_does_not_move_the_estimate(void)
     CHECK_EQ(clock.offset_us, 255);
 }
 
+static void test_settled_once_the_estimate_stops_falling(void)
+{
+    line_clock clock;
+    line_clock_init(&clock);
+    uint32_t local = 1000000u;
+    static const uint32_t transits[] = {900u, 400u, 300u, 305u, 310u, 295u, 300u}; /* falls, then steady within 10 */
+    for (size_t i = 0; i < sizeof transits / sizeof transits[0]; i++) {
+        CHECK(!line_clock_settled(&clock));
+        local += 5000u;
+        (void)line_clock_sample(&clock, local + transits[i], local);
+    }
+    CHECK(line_clock_settled(&clock)); /* 7 samples, the last 4 within 10 us of the minimum */
+    local += 5000u;
+    (void)line_clock_sample(&clock, local + 250u, local); /* 45 us lower: not settled again until 4 more */
+    CHECK(!line_clock_settled(&clock));
+    for (int i = 0; i < 4; i++) {
+        local += 5000u;
+        (void)line_clock_sample(&clock, local + 2000u, local); /* late lines: steady */
+    }
+    CHECK(line_clock_settled(&clock));
+}
+
 int main(void)
 {
     test_frames_with_and_without_a_stamp();
@@ -209,5 +231,6 @@ int main(void)
     test_clock_lines();
     test_the_minimum_finds_the_offset();
     test_a_late_line_does_not_move_the_estimate();
+    test_settled_once_the_estimate_stops_falling();
     return test_result("test_slcan");
 }

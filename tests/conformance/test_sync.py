@@ -88,10 +88,13 @@ def test_timestamp_is_latched_at_sync_reception(node: Node) -> None:
     The master writes 0x1013 (an arbitrary value, no clock's) and takes the kernel's time of that frame
     from its echo; the stamp of a SYNC sent later is then that value plus the kernel time between the two
     frames, within 50 µs: both frames are stamped at the same kernel edge as the master's echo, not at a
-    later tick. The emulated image cannot pass this (test_firmware_qemu NOT_YET): it receives a frame at
-    the end of its SLCAN line on the emulated USART, a few milliseconds per byte in a loaded User-Mode
-    Linux, so the 22-byte SDO line that sets the value arrives 60-130 ms later than the 8-byte SYNC line
-    would (measured: every stamp that much early). test_od's written-value test covers its time base.
+    later tick. The emulated image (test_firmware_qemu) receives a frame over its SLCAN line, where the
+    22-byte SDO line that sets the value completed 5-13 ms further from its reception than the 8-byte SYNC
+    line did (60-130 ms with QEMU inside User-Mode Linux); its bridge now stamps each frame line with the
+    frame's SocketCAN reception and the image carries that into its timer (nodes/ports/stm32f405/
+    line_clock.h). Measured against the emulated seat: 13 runs of test_sync.py at load average 1-5.5,
+    every error 0-2 µs (the estimate's 5 ppm rise between the write and the SYNCs); without the bridge's
+    clock lines 1 of 3 runs reached 69 µs (the estimate still moving down after the write).
     """
     node.put(0x1802, 1, 0x80000000 | TPDO3, 4)
     node.put(0x1A02, 0, 0, 1)

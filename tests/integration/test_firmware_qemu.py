@@ -1,11 +1,12 @@
 """The firmware images in QEMU (netduinoplus2, STM32F405) against python-canopen and the host builds.
 
 - The CiA 301 conformance suite (tests/conformance, ORAC_NODE_TARGET=qemu) runs against
-  ``orac node seat --target qemu`` less the one test in NOT_YET, with what was measured (whole suite
-  with QEMU on the host and its line carried into UML, orac/emulator_lines.py: 86 of 89 in one run
-  at load average ~6, the two others phase-sensitive heartbeat windows since fixed in orac/nodes.py;
-  83 of 89 with QEMU inside UML), and its kind-dependent part against every other kind's image
-  (ORAC_NODE_KIND).
+  ``orac node seat --target qemu`` whole (NOT_YET is empty; what was measured: with QEMU on the host and
+  its line carried into UML, orac/emulator_lines.py: 86 of 89 in one run at load average ~6, the two
+  others phase-sensitive heartbeat windows since fixed in orac/nodes.py, the third the 0x1013 time
+  stamp, which passes since the bridge stamps each frame with its SocketCAN reception: errors 0-2 µs in
+  13 runs of test_sync.py at load 1-5.5, 5-13 ms before; 83 of 89 with QEMU inside UML), and its
+  kind-dependent part against every other kind's image (ORAC_NODE_KIND).
 - For every node kind, on the simulator's stimulus, every TPDO of the emulated image equals the
   host build's bit for bit on 300 SYNCs at 100 Hz, none missing (qemu_compare.py).
 """
@@ -33,18 +34,13 @@ pytestmark = [
 
 
 # Conformance tests the emulated seat does not pass yet, each with what was measured (nodes/README.md,
-# "Emulated firmware"); everything else in tests/conformance runs against the emulated image here.
-NOT_YET = {
-    "test_timestamp_is_latched_at_sync_reception":
-        "the image runs 0x1013 from the written value (test_od passes), but it receives a frame at the end of its "
-        "SLCAN line on the emulated USART: the 22-byte SDO line that writes the value arrives later than the 8-byte "
-        "SYNC line would, by the line's length times the byte time; with QEMU on the host (orac/emulator_lines.py) "
-        "the stamps differ by 5-13 ms (one run, load average ~6; 60-130 ms with QEMU inside UML), the bound is 50 us",
-}
+# "Emulated firmware"); everything else in tests/conformance runs against the emulated image here. Empty: the
+# last, the 0x1013 time stamp, passes since the bridge stamps each frame with its SocketCAN reception.
+NOT_YET: dict[str, str] = {}
 
 
 def _deselect() -> list[str]:
-    return ["-k", " and ".join(f"not {name}" for name in NOT_YET)]
+    return ["-k", " and ".join(f"not {name}" for name in NOT_YET)] if NOT_YET else []
 
 
 def _pytest(selection: list[str]) -> list[str]:

@@ -16,8 +16,15 @@ uint32_t line_clock_sample(line_clock *clock, uint32_t local_us, uint32_t bridge
     uint32_t rise = (local_us - clock->risen_to) / LINE_CLOCK_RISE_DIVISOR;
     clock->offset_us += rise;
     clock->risen_to += rise * LINE_CLOCK_RISE_DIVISOR;
-    if ((int32_t)(sample - clock->offset_us) < 0) {
+    int32_t below = (int32_t)(clock->offset_us - sample);
+    if (below > 0) {
         clock->offset_us = sample; /* a shorter transit: the minimum moves down */
     }
+    clock->steady = (below > (int32_t)LINE_CLOCK_SETTLE_US) ? 0u : clock->steady + 1u;
     return sample - clock->offset_us;
+}
+
+bool line_clock_settled(const line_clock *clock)
+{
+    return (clock->samples >= LINE_CLOCK_SETTLE_SAMPLES) && (clock->steady >= LINE_CLOCK_SETTLE_STEADY);
 }

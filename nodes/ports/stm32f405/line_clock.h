@@ -23,12 +23,18 @@
 #include <stdint.h>
 
 #define LINE_CLOCK_RISE_DIVISOR 200000u /* the estimate rises 1 us per 200000 us of local time: 5 ppm */
+/* Settled: at least LINE_CLOCK_SETTLE_SAMPLES samples, the last LINE_CLOCK_SETTLE_STEADY of which lowered the
+ * estimate by no more than LINE_CLOCK_SETTLE_US each. */
+#define LINE_CLOCK_SETTLE_SAMPLES 6u
+#define LINE_CLOCK_SETTLE_STEADY 4u
+#define LINE_CLOCK_SETTLE_US 10u
 
 typedef struct line_clock {
     bool valid;         /* a sample has been taken */
     uint32_t offset_us; /* local - bridge estimate (offset + minimum transit), modulo 2^32 */
     uint32_t risen_to;  /* local time up to which the rise has been applied */
     uint32_t samples;
+    uint32_t steady;    /* consecutive samples that lowered the estimate by LINE_CLOCK_SETTLE_US or less */
 } line_clock;
 
 void line_clock_init(line_clock *clock);
@@ -36,5 +42,7 @@ void line_clock_init(line_clock *clock);
  * `bridge_us` by the bridge: updates the estimate, and returns how long before local_us the stamp stands
  * (>= 0: the stamp is local_us minus the returned value). */
 uint32_t line_clock_sample(line_clock *clock, uint32_t local_us, uint32_t bridge_us);
+/* Whether the estimate has stopped falling (see LINE_CLOCK_SETTLE_SAMPLES). */
+bool line_clock_settled(const line_clock *clock);
 
 #endif /* ORAC_LINE_CLOCK_H */

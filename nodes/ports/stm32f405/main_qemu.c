@@ -286,16 +286,21 @@ static bool can_receive(void *context, co_frame *frame, co_time_us *rx_time_us)
     return true;
 }
 
-static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
+static void send_replies(void)
 {
-    (void)context;
-    (void)elapsed_us;
-    send_queued(); /* after fw_run has updated the filter: see can_send */
     while (reply_tail != reply_head) { /* command answers go out from the main loop only */
         const char *reply = replies[reply_tail & (REPLY_QUEUE - 1u)];
         usart_write(reply, strlen(reply));
         reply_tail = reply_tail + 1u;
     }
+}
+
+static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
+{
+    (void)context;
+    (void)elapsed_us;
+    send_queued(); /* after fw_run has updated the filter: see can_send */
+    send_replies();
     /* The emulated USART takes one byte per turn of QEMU's event loop (3-10 ms per byte measured inside a
      * loaded User-Mode Linux), far slower than a CAN bus: what a master sends faster than that waited in the
      * loopback socket's buffers, without bound (a storm of 3000 frames in 4.6 s reached the image over 25 s,
@@ -508,6 +513,28 @@ static void idle(uint32_t next_us)
 void SysTick_Handler(void);
 void SysTick_Handler(void) {} /* ends the idle's WFI: the node's next timer is due */
 
+/* The node boots (its boot-up frame, after which a master's first requests come at once) when the bridge's
+ * clock lines have settled the estimate of its clock (line_clock.h): a frame stamped before that errs by
+ * the estimate's later fall (measured: 170-340 us with the clock lines interleaved with a master's first
+ * requests, against 0-2 us settled). At most CLOCK_SETTLE_MAX_US; not at all past CLOCK_FIRST_MAX_US
+ * without a clock line (python-can's slcan interface, orac bench firmware: no bridge of ours). */
+#define CLOCK_FIRST_MAX_US 50000u
+#define CLOCK_SETTLE_MAX_US 300000u
+
+static void wait_for_the_bridge_clock(void)
+{
+    co_time_us from = board_now_us();
+    for (;;) {
+        co_time_us waited = board_now_us() - from;
+        if (line_clock_settled(&bridge_clock) || (waited >= CLOCK_SETTLE_MAX_US) ||
+            ((bridge_clock.samples == 0u) && (waited >= CLOCK_FIRST_MAX_US))) {
+            return;
+        }
+        send_replies();
+        idle(1000u);
+    }
+}
+
 int main(void)
 {
     static char cmdline[512];
@@ -563,6 +590,7 @@ int main(void)
     REG_WR(SYST_RVR, BOARD_SYSCLK_HZ / 1000u - 1u);
     REG_WR(SYST_CSR, 0x7u);
 
+    wait_for_the_bridge_clock();
     co_port port = {.context = NULL, .can_send = can_send, .nv_read = nv_read, .nv_write = nv_write,
                     .nv_flush = nv_flush};
     co_app_source source = {.context = NULL, .next = stimulus_next};
