@@ -92,7 +92,7 @@ def test_timestamp_is_latched_at_sync_reception(node: Node) -> None:
     22-byte SDO line that sets the value completed 5-13 ms further from its reception than the 8-byte SYNC
     line did (60-130 ms with QEMU inside User-Mode Linux); its bridge now stamps each frame line with the
     frame's SocketCAN reception and the image carries that into its timer (nodes/ports/stm32f405/
-    line_clock.h). Measured against the emulated seat: 13 runs of test_sync.py at load average 1-5.5,
+    line_clock.h). Measured against the emulated seat: 12 runs of test_sync.py at load average 0.4-4.7,
     every error 0-2 µs (the estimate's 5 ppm rise between the write and the SYNCs); without the bridge's
     clock lines 1 of 3 runs reached 69 µs (the estimate still moving down after the write).
     """
