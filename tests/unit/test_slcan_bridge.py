@@ -78,8 +78,9 @@ def test_clock_lines() -> None:
 
 
 def test_the_bridge_sends_clock_lines_then_stamped_frames(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The bridge on a loopback TCP connection (QEMU's serial port) and python-can's virtual bus (no vcan in the unit tests): its clock burst
-    first, each a ``z`` line of the clock msg.timestamp uses, then a frame stamped with its reception."""
+    """The bridge on a loopback TCP connection (QEMU's serial port) and python-can's virtual bus (no vcan in
+    the unit tests): its clock burst first, each a ``z`` line of the clock msg.timestamp uses, then a frame
+    stamped with its reception."""
     import socket
     import threading
     import time
