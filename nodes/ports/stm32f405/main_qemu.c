@@ -2,9 +2,12 @@
  * Emulator main for every node kind (ORAC_APP names the descriptor): the
  * node on QEMU's netduinoplus2 (an STM32F405). QEMU has no CAN controller
  * there, so CAN frames travel over USART1 as SLCAN (slcan.c), bridged to
- * vcan0 by `orac node KIND --target qemu`; the USART receive interrupt
- * latches the 1 MHz timer (TIM2) when a frame's line completes, as the
- * bxCAN receive interrupt does on the board, and applies the node's
+ * vcan0 by `orac node KIND --target qemu`. The bridge stamps each frame
+ * line with its SocketCAN reception time (slcan.h); the USART receive
+ * interrupt latches the 1 MHz timer (TIM2) at each line's first character
+ * and carries the bridge's stamp into that timer (line_clock.h), as bxCAN
+ * in time-triggered mode captures its timer at the frame's SOF; a line
+ * without a stamp is latched when it completes. It also applies the node's
  * acceptance filter. Sensor inputs are the simulator's stimulus file, read
  * over semihosting one record per SYNC; the store (0x1010) is a host file.
  * Everything above this file (fw_loop.c, the core, the app) is the board
@@ -20,6 +23,7 @@
 #include "board.h"
 #include "co_app.h"
 #include "fw_loop.h"
+#include "line_clock.h"
 #include "reg_access.h"
 #include "semihost.h"
 #include "slcan.h"
@@ -60,6 +64,8 @@ static int format_u32(char *out, uint32_t value)
 
 /* --- USART1: SLCAN in, latched and filtered, in the interrupt --- */
 static slcan_parser parser;
+static line_clock bridge_clock;
+static co_time_us line_start_us; /* the timer when the current line's first character arrived */
 static rx_entry rx[RX_QUEUE];
 static volatile uint32_t rx_head, rx_tail;
 static char replies[REPLY_QUEUE][8];
@@ -96,12 +102,21 @@ void USART1_IRQHandler(void)
     char c = (char)REG_RD(USART_DR(USART1_BASE));
     co_frame frame;
     char reply[8];
+    if (slcan_line_starts(&parser, c)) {
+        line_start_us = board_now_us(); /* the sample's instant: a line's first character (line_clock.h) */
+    }
     slcan_event event = slcan_feed(&parser, c, &frame, reply);
     if (event != SLCAN_NONE) {
         lines_in = lines_in + 1u;
     }
-    if (event == SLCAN_FRAME) {
-        co_time_us now = board_now_us(); /* the end of the frame: the SYNC instant */
+    if (event == SLCAN_CLOCK) {
+        (void)line_clock_sample(&bridge_clock, (uint32_t)line_start_us, parser.stamp_us);
+    } else if (event == SLCAN_FRAME) {
+        /* the frame's reception: the bridge's SocketCAN time in the image's clock, or (no stamp: another SLCAN
+         * tool, orac bench firmware) the end of its line */
+        co_time_us now = parser.stamped
+                             ? line_start_us - line_clock_sample(&bridge_clock, (uint32_t)line_start_us, parser.stamp_us)
+                             : board_now_us();
         if (!accepted(frame.id)) {
             rx_filtered++;
         } else if ((rx_head - rx_tail) >= RX_QUEUE) {
@@ -271,16 +286,21 @@ static bool can_receive(void *context, co_frame *frame, co_time_us *rx_time_us)
     return true;
 }
 
-static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
+static void send_replies(void)
 {
-    (void)context;
-    (void)elapsed_us;
-    send_queued(); /* after fw_run has updated the filter: see can_send */
     while (reply_tail != reply_head) { /* command answers go out from the main loop only */
         const char *reply = replies[reply_tail & (REPLY_QUEUE - 1u)];
         usart_write(reply, strlen(reply));
         reply_tail = reply_tail + 1u;
     }
+}
+
+static void can_poll(void *context, uint32_t elapsed_us, fw_can_status *status)
+{
+    (void)context;
+    (void)elapsed_us;
+    send_queued(); /* after fw_run has updated the filter: see can_send */
+    send_replies();
     /* The emulated USART takes one byte per turn of QEMU's event loop (3-10 ms per byte measured inside a
      * loaded User-Mode Linux), far slower than a CAN bus: what a master sends faster than that waited in the
      * loopback socket's buffers, without bound (a storm of 3000 frames in 4.6 s reached the image over 25 s,
@@ -493,6 +513,28 @@ static void idle(uint32_t next_us)
 void SysTick_Handler(void);
 void SysTick_Handler(void) {} /* ends the idle's WFI: the node's next timer is due */
 
+/* The node boots (its boot-up frame, after which a master's first requests come at once) when the bridge's
+ * clock lines have settled the estimate of its clock (line_clock.h): a frame stamped before that errs by
+ * the estimate's later fall (measured: 170-340 us with the clock lines interleaved with a master's first
+ * requests, against 0-2 us settled). At most CLOCK_SETTLE_MAX_US; not at all past CLOCK_FIRST_MAX_US
+ * without a clock line (python-can's slcan interface, orac bench firmware: no bridge of ours). */
+#define CLOCK_FIRST_MAX_US 50000u
+#define CLOCK_SETTLE_MAX_US 300000u
+
+static void wait_for_the_bridge_clock(void)
+{
+    co_time_us from = board_now_us();
+    for (;;) {
+        co_time_us waited = board_now_us() - from;
+        if (line_clock_settled(&bridge_clock) || (waited >= CLOCK_SETTLE_MAX_US) ||
+            ((bridge_clock.samples == 0u) && (waited >= CLOCK_FIRST_MAX_US))) {
+            return;
+        }
+        send_replies();
+        idle(1000u);
+    }
+}
+
 int main(void)
 {
     static char cmdline[512];
@@ -540,6 +582,7 @@ int main(void)
     }
     board_timer_us_init(timer_hz);
     slcan_init(&parser);
+    line_clock_init(&bridge_clock);
     static const uint16_t boot_ids[] = {0x000u};
     (void)can_filters(NULL, boot_ids, 1u);
     usart_init();
@@ -547,6 +590,7 @@ int main(void)
     REG_WR(SYST_RVR, BOARD_SYSCLK_HZ / 1000u - 1u);
     REG_WR(SYST_CSR, 0x7u);
 
+    wait_for_the_bridge_clock();
     co_port port = {.context = NULL, .can_send = can_send, .nv_read = nv_read, .nv_write = nv_write,
                     .nv_flush = nv_flush};
     co_app_source source = {.context = NULL, .next = stimulus_next};
