@@ -6,7 +6,8 @@
   others phase-sensitive heartbeat windows since fixed in orac/nodes.py, the third the 0x1013 time
   stamp, which passes since the bridge stamps each frame with its SocketCAN reception: errors 0-2 µs in
   12 runs of test_sync.py at load 0.4-4.7, 5-13 ms before; 83 of 89 with QEMU inside UML), and its
-  kind-dependent part against every other kind's image (ORAC_NODE_KIND).
+  kind-dependent part against every other kind's image (ORAC_NODE_KIND); `make conformance-firmware` the
+  whole suite against every kind (87 passed, 2 seat-only skipped, each; nodes/README.md).
 - For every node kind, on the simulator's stimulus, every TPDO of the emulated image equals the
   host build's bit for bit on 300 SYNCs at 100 Hz, none missing (qemu_compare.py).
 """
