@@ -261,10 +261,8 @@ def commissioned_store(tmp_path_factory: pytest.TempPathFactory) -> Path | None:
     return tmp / "node.nv"
 
 
-@pytest.fixture
-def node(tmp_path: Path, commissioned_store: Path | None) -> Iterator[Node]:
-    if commissioned_store is not None:
-        shutil.copyfile(commissioned_store, tmp_path / "node.nv")
+def _running(tmp_path: Path) -> Iterator[Node]:
+    """A node with its store in tmp_path, alive to the end of the test, no UBSan report on its stderr."""
     n = Node(tmp_path / "node.nv", tmp_path)
     try:
         yield n
@@ -272,18 +270,19 @@ def node(tmp_path: Path, commissioned_store: Path | None) -> Iterator[Node]:
     finally:
         n.close()
         assert "runtime error" not in n.stderr(), n.stderr()[-2000:]
+
+
+@pytest.fixture
+def node(tmp_path: Path, commissioned_store: Path | None) -> Iterator[Node]:
+    if commissioned_store is not None:
+        shutil.copyfile(commissioned_store, tmp_path / "node.nv")
+    yield from _running(tmp_path)
 
 
 @pytest.fixture
 def node_at_defaults(tmp_path: Path) -> Iterator[Node]:
     """A node with an empty store, never commissioned: every value its EDS's default."""
-    n = Node(tmp_path / "node.nv", tmp_path)
-    try:
-        yield n
-        assert n.alive(), "the node process died"
-    finally:
-        n.close()
-        assert "runtime error" not in n.stderr(), n.stderr()[-2000:]
+    yield from _running(tmp_path)
 
 
 @pytest.fixture

@@ -92,6 +92,7 @@ def test_the_bridge_sends_clock_lines_then_stamped_frames(monkeypatch: pytest.Mo
     server = socket.create_server(("127.0.0.1", 0))
     theirs = socket.create_connection(server.getsockname())
     ours, _ = server.accept()
+    ours.settimeout(10.0)  # a bridge that sends nothing fails the test, not hangs it
     server.close()
     bus = can.Bus(interface="virtual", channel="stamp-test", receive_own_messages=False)
     master = can.Bus(interface="virtual", channel="stamp-test")
