@@ -40,10 +40,10 @@ $(STAMPS)/venv: pyproject.toml constraints.txt | $(STAMPS)/debian
 
 # --- generated code, build --------------------------------------------------------------
 generate: $(STAMPS)/venv
-	$(PY) -m protocol.generate
+	$(PY) -m orac.protocol.generate
 
 check-generated: $(STAMPS)/venv
-	$(PY) -m protocol.generate --check
+	$(PY) -m orac.protocol.generate --check
 
 host: deps
 	cmake -S nodes -B $(HOST_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug >/dev/null
@@ -61,14 +61,14 @@ size: m4f
 # (ELF, BIN, map in build/m4f/bin), then flash, RAM and worst-case stack per image
 firmware: m4f
 	cmake --build $(M4F_BUILD) --target firmware
-	$(PY) -m orac.firmware $(M4F_BUILD)
+	$(PY) -m orac.sandbox.firmware $(M4F_BUILD)
 
 build: host m4f
 
 # --- checks -----------------------------------------------------------------------------
 lint: $(STAMPS)/venv
 	$(VENV)/bin/ruff check .
-	$(VENV)/bin/mypy orac protocol gateway shore sim tests
+	$(VENV)/bin/mypy src tests
 
 test-c: host
 	ctest --test-dir $(HOST_BUILD) --output-on-failure

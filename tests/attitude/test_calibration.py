@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from orac.instruments.oarangle import calibrate as cal
-from sim import scenario
-from sim.output import read_manifest
+from orac.sim import scenario
+from orac.sim.output import read_manifest
 
 
 @pytest.fixture(scope="module")

@@ -23,9 +23,9 @@ import pytest
 
 from orac.instruments import oarangle
 from orac.instruments.oarangle import calibrate as cal
-from sim import field as fx
-from sim import scenario
-from sim.output import read_setup, read_stimulus, read_truth
+from orac.sim import field as fx
+from orac.sim import scenario
+from orac.sim.output import read_setup, read_stimulus, read_truth
 
 DIP_DEG, HEADING_DEG = 1.0, 2.0  # the injected turns: of the field's dip, and about the vertical
 OAR = 1

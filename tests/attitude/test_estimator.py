@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from orac import bench_attitude as bench
+from orac.bench import attitude as bench
 from orac.instruments.oarangle import reference as ref
 
 pytestmark = pytest.mark.skipif(not bench.TOOL.exists(), reason="build/host not built (cmake --build build/host)")
@@ -104,7 +104,7 @@ def test_cayley_is_not_the_misprinted_4_51() -> None:
 
 
 def test_angles_round_trip_both_sides() -> None:
-    from sim.scenario import oar_rotation
+    from orac.sim.scenario import oar_rotation
 
     rng = np.random.default_rng(2)
     sweep, tilt, feather = rng.uniform(-1.2, 0.8, 50), rng.uniform(-0.1, 0.1, 50), rng.uniform(0, 1.57, 50)

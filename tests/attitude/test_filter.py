@@ -15,16 +15,16 @@ import subprocess
 import numpy as np
 import pytest
 
-from orac import bench_attitude as bench
+from orac.bench import attitude as bench
 from orac.instruments import oarangle as inst
 from orac.instruments.oarangle import reference as ref
-from sim import scenario
-from sim.output import read_setup, read_truth
+from orac.sim import scenario
+from orac.sim.output import read_setup, read_truth
 
 pytestmark = pytest.mark.skipif(not bench.TOOL.exists(), reason="build/host not built (cmake --build build/host)")
 
 SETTINGS = (inst.FILTER_JERK_DENSITY, inst.FILTER_MAG_NOISE_UT, inst.FILTER_ACC_NOISE_M_S2)
-LEVER = np.array([0.0, 0.25, 0.03])  # sim.sensors.SensorSuite.loom_cluster_m
+LEVER = np.array([0.0, 0.25, 0.03])  # orac.sim.sensors.SensorSuite.loom_cluster_m
 
 
 # A loom cluster 6 mm off the nominal position across the shaft and 6 mm nearer it (a tape's +-5 mm is one sd)

@@ -11,7 +11,7 @@ import pytest
 
 from orac.instruments.oarangle import calibrate as cal
 from orac.instruments.oarangle import live
-from sim import scenario
+from orac.sim import scenario
 
 SAMPLES = 10
 
@@ -93,7 +93,7 @@ MOUNT_SAMPLES = 20
 @pytest.fixture(scope="module")
 def boat(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
     """(the bench record, the in-boat mounting record) of oar 1, typical field (hand-drawn marks, trim)."""
-    from sim import field as fx
+    from orac.sim import field as fx
 
     out = tmp_path_factory.mktemp("boat")
     scenario.write_session(out, scenario.simulate("steady", "1x", 1.0, 30.0, 100.0, 5,

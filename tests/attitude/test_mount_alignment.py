@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from orac.instruments.oarangle import calibrate as cal
-from sim import scenario
-from sim.output import read_manifest
+from orac.sim import scenario
+from orac.sim.output import read_manifest
 
 # Tolerance on each recovered mount (angle of recovered * drawn^T). What the alignment measures is the
 # enclosure as the bench calibration sees it, so the bench fit's own frame error is in it: each of the 12

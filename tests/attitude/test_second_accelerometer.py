@@ -21,8 +21,8 @@ import pytest
 
 from orac.instruments import oarangle as inst
 from orac.instruments.oarangle import calibrate as cal
-from sim import scenario
-from sim.output import read_manifest, read_setup, read_stimulus, read_truth
+from orac.sim import scenario
+from orac.sim.output import read_manifest, read_setup, read_stimulus, read_truth
 
 SECOND_M = (0.0, 0.125, 0.015)  # half way from the pin to the loom cluster (0, 0.25, 0.03), in line
 

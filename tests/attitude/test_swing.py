@@ -1,4 +1,4 @@
-"""The compass swing (orac/instruments/oarangle/calibrate.fit_swing): the boat's hard and soft iron, fitted in the boat.
+"""The compass swing (src/orac/instruments/oarangle/calibrate.fit_swing): the boat's hard and soft iron, fitted in the boat.
 
 The simulator's boat_iron effect puts hard iron (1 uT sd per axis) and soft iron (2 %) at the rigger cluster
 and a third of the hard iron, fixed in the boat, plus the oar's own at the loom cluster; neither the bench
@@ -13,11 +13,11 @@ import pytest
 
 from orac.instruments import oarangle
 from orac.instruments.oarangle import calibrate as cal
-from orac.records import read_columns
-from protocol.errors import CalibrationError
-from sim import field as fx
-from sim import scenario
-from sim.output import read_manifest
+from orac.instruments.records import read_columns
+from orac.protocol.errors import CalibrationError
+from orac.sim import field as fx
+from orac.sim import scenario
+from orac.sim.output import read_manifest
 
 
 @pytest.fixture(scope="module")

@@ -18,17 +18,17 @@ import pytest
 import zenoh
 from playwright.sync_api import Browser, ConsoleMessage, Page, Request, Response, sync_playwright
 
-from gateway.assembler import NodeSample, Record
-from gateway.publisher import BoatLink, recorded_history
-from gateway.recorder import Recorder
-from protocol.generated import BY_KIND
-from protocol.layout import kind_of
-from protocol.zenoh_link import peer_config
-from shore import dashboard as dash
-from shore.api import make_server
-from shore.store import LiveReader
-from shore.subscriber import ShoreSubscriber
-from shore.synthetic import make_boat
+from orac.gateway.assembler import NodeSample, Record
+from orac.gateway.publisher import BoatLink, recorded_history
+from orac.gateway.recorder import Recorder
+from orac.protocol.generated import BY_KIND
+from orac.protocol.layout import kind_of
+from orac.protocol.zenoh_link import peer_config
+from orac.shore import dashboard as dash
+from orac.shore.api import make_server
+from orac.shore.store import LiveReader
+from orac.shore.subscriber import ShoreSubscriber
+from orac.shore.synthetic import make_boat
 from tests.security.conftest import free_port
 
 CHROMIUM = "/usr/bin/chromium"
@@ -181,7 +181,7 @@ class Gate:
 
 class Boat:
     """The boat's side of the link, for real: the gateway's recorder (the history shore fetches from) and its
-    Zenoh publisher (gateway/publisher.py), fed a finished synthetic session's samples as records."""
+    Zenoh publisher (src/orac/gateway/publisher.py), fed a finished synthetic session's samples as records."""
 
     def __init__(self, z: zenoh.Session, source: Path, directory: Path) -> None:
         reader = LiveReader(source)

@@ -31,12 +31,14 @@ import can
 import canopen
 import pytest
 
+from orac.protocol import EDS_DIR
+
 ROOT = Path(__file__).resolve().parents[2]
 BIN_DIR = Path(os.environ.get("ORAC_NODE_BIN", ROOT / "build" / "host" / "bin"))
 IFACE = "vcan0"
 NODE_ID = 0x20
 KIND = os.environ.get("ORAC_NODE_KIND", "seat")  # the suite is written against the seat; other kinds run a part
-EDS = ROOT / "protocol" / "eds" / f"{KIND}.eds"
+EDS = EDS_DIR / f"{KIND}.eds"
 # a test that uses the seat's own application objects (0x2000-0x2FFF mappings, calibration ranges)
 seat_only = pytest.mark.skipif(KIND != "seat", reason="uses the seat's application objects")
 TARGET = os.environ.get("ORAC_NODE_TARGET", "host")
@@ -91,7 +93,7 @@ class Node:
                 cmd += ["--nv", str(self.nv)]
         self.drain()
         # the emulated line drops what a full window cannot take, as a CAN controller's FIFO overruns, instead of
-        # lagging without bound (a storm reached the image over 25 s): orac/slcan_bridge.py
+        # lagging without bound (a storm reached the image over 25 s): src/orac/sandbox/slcan_bridge.py
         env = dict(os.environ, ORAC_SLCAN_WINDOW="32") if TARGET == "qemu" else None
         with open(self.stderr_path, "a") as err:
             # its own process group: stop() can end the emulator and its bridge with it (orac node --target qemu
@@ -176,7 +178,7 @@ class Node:
 
         One round trip on the host build. The emulated image's line (its USART, one byte per turn of QEMU's
         event loop, 30-100 ms per frame measured in a loaded User-Mode Linux) still holds up to the bridge's
-        window of frames after a burst (orac/slcan_bridge.py) and drops what a full window cannot take, this
+        window of frames after a burst (src/orac/sandbox/slcan_bridge.py) and drops what a full window cannot take, this
         request too: it is repeated until answered. The answer may be an abort (a transfer the burst left
         open is ended by a new initiate); a test that judges the state after a burst asks its own questions
         after this.

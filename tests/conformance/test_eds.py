@@ -8,8 +8,7 @@ import canopen
 import pytest
 from canopen.objectdictionary import ODArray, ODRecord, ODVariable
 
-from protocol import model
-from protocol.generate import ROOT
+from orac.protocol import EDS_DIR, model
 from tests.conformance.conftest import EDS, NODE_ID, Node
 
 # values the node changes itself (process data, the running time stamp)
@@ -18,7 +17,7 @@ LIVE = {0x1013}
 
 @pytest.mark.parametrize("kind", [n.name for n in model.load_all()])
 def test_every_eds_loads_and_matches_the_model(kind: str) -> None:
-    od: Any = canopen.import_od(str(ROOT / "protocol" / "eds" / f"{kind}.eds"), node_id=NODE_ID)
+    od: Any = canopen.import_od(str(EDS_DIR / f"{kind}.eds"), node_id=NODE_ID)
     node = next(n for n in model.load_all() if n.name == kind)
     entries = {(e.index, e.sub): e for o in node.objects for e in o.entries}
     seen = set()

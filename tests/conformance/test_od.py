@@ -8,7 +8,7 @@ import time
 
 import canopen
 
-from protocol import model
+from orac.protocol import model
 from tests.conformance.conftest import EDS, KIND, NODE_ID, Node, seat_only
 
 SAVE = b"save"

@@ -10,7 +10,7 @@ from typing import Any
 import canopen
 import pytest
 
-from protocol import model
+from orac.protocol import model
 from tests.conformance.conftest import KIND, NODE_ID, Node, abort_of
 
 PATTERN = model.diagnostic_pattern()

@@ -1,19 +1,19 @@
-"""Shared test vectors (protocol/vectors/*.json): frames and the values they decode to.
+"""Shared test vectors (src/orac/protocol/vectors/*.json): frames and the values they decode to.
 
 The C side checks the same file in nodes/tests/test_vectors.c (generated header); this
-side decodes with the gateway's tables (protocol.generated). No bus needed.
+side decodes with the gateway's tables (orac.protocol.generated). No bus needed.
 """
 
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
 
-from protocol.generated import BY_KIND
+from orac.protocol import VECTORS_DIR
+from orac.protocol.generated import BY_KIND
 
-VECTORS = sorted((Path(__file__).resolve().parents[2] / "protocol" / "vectors").glob("*.json"))
+VECTORS = sorted(VECTORS_DIR.glob("*.json"))
 
 
 def _cases() -> list[tuple[str, dict[str, object]]]:
@@ -42,4 +42,4 @@ def test_pdo_vector_decodes(kind: str, case: dict[str, object]) -> None:
 
 
 def test_vectors_exist() -> None:
-    assert VECTORS, "no protocol/vectors/*.json"
+    assert VECTORS, "no src/orac/protocol/vectors/*.json"

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from sim import scenario
-from sim.output import Manifest, read_manifest
+from orac.sim import scenario
+from orac.sim.output import Manifest, read_manifest
 
 
 @pytest.fixture(scope="session")

@@ -15,13 +15,13 @@ import pytest
 from orac.instruments import oarlock as instrument
 from orac.instruments.oarlock import calibrate as cal_tool
 from orac.instruments.oarlock import reference as ref
-from sim import sensors as sn
-from sim.output import Manifest, read_setup, read_stimulus, read_truth
+from orac.sim import sensors as sn
+from orac.sim.output import Manifest, read_setup, read_stimulus, read_truth
 
 TOOL = Path(__file__).resolve().parents[2] / "build" / "host" / "bin" / "orac-oarlock-process"
 LSB = sn.BRIDGE_LSB_V
 FS_N = instrument.FULL_SCALE_N
-# Status bits (protocol/nodes/oarlock.toml)
+# Status bits (src/orac/protocol/nodes/oarlock.toml)
 ABSENT, SATURATED, OUT_OF_RANGE, EXTRAPOLATED, TARING, TARE_REFUSED, NOT_CALIBRATED = 1, 2, 4, 8, 16, 32, 128
 
 

@@ -12,8 +12,8 @@ import pytest
 from orac.instruments import stretcher as instrument
 from orac.instruments.stretcher import calibrate as cal_tool
 from orac.instruments.stretcher import reference as ref
-from sim import sensors as sn
-from sim.output import Manifest, read_setup, read_stimulus, read_truth
+from orac.sim import sensors as sn
+from orac.sim.output import Manifest, read_setup, read_stimulus, read_truth
 
 TOOL = Path(__file__).resolve().parents[2] / "build" / "host" / "bin" / "orac-stretcher-process"
 SATURATED, COF_UNDEFINED, PULL, NOT_CALIBRATED = 2, 4, 8, 32

@@ -25,9 +25,9 @@ import can
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from orac.slcan_bridge import grow_receive_buffer  # noqa: E402
-from protocol.generated import BY_KIND  # noqa: E402
-from sim import scenario  # noqa: E402
+from orac.protocol.generated import BY_KIND  # noqa: E402
+from orac.sandbox.slcan_bridge import grow_receive_buffer  # noqa: E402
+from orac.sim import scenario  # noqa: E402
 
 HOST_ID, QEMU_ID = 5, 6
 KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")

@@ -4,7 +4,7 @@ host-built C node, with the gateway and shore, judged against truth (``orac demo
 
 Short sessions (15 s: ~7 strokes per oar after the filters settle) in the ideal field, so the single's bounds
 (tests/integration/test_end_to_end.py, test_forces_end_to_end.py, test_attitude_end_to_end.py: the chain's
-own errors) apply to every seat and oar. The crews' own timing differs (sim/boats.py make_crew), so the
+own errors) apply to every seat and oar. The crews' own timing differs (src/orac/sim/boats.py make_crew), so the
 synchrony figures have something to measure.
 """
 
@@ -17,7 +17,7 @@ from typing import Any
 
 import pytest
 
-from protocol.crew import crew_for
+from orac.protocol.crew import crew_for
 from tests.integration.conftest import ORAC, ROOT
 from tests.integration.test_attitude_end_to_end import SWEEP_BOUND_DEG, TILT_BOUND_DEG
 from tests.integration.test_end_to_end import ACCEL_RMS_BOUND_M_S2, POSITION_RMS_BOUND_M, VELOCITY_RMS_BOUND_M_S
@@ -113,8 +113,8 @@ def quad_demo(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
 
 
 def test_a_quad_rides_two_buses_and_loses_nothing(quad_demo: dict[str, Any]) -> None:
-    from gateway.config import parse
-    from protocol.generated import BY_KIND
+    from orac.gateway.config import parse
+    from orac.protocol.generated import BY_KIND
 
     cfg = parse({"boat": "b", "boat_type": "4x"})
     buses = quad_demo["buses"]
@@ -131,13 +131,13 @@ def test_a_quad_rides_two_buses_and_loses_nothing(quad_demo: dict[str, Any]) -> 
         assert b["kernel_drops"] == 0 and b["sync_gaps"] == 0 and b["silent"] == ""
     assert quad_demo["wrong_bus_frames"] == 0
     # each record carries both buses' SYNC times (the bus_sync stream); the stern bus's offset from the bow's is
-    # in the status: reported for every SYNC, steady (one kernel's timers, gateway/sync.py SyncGroup)
+    # in the status: reported for every SYNC, steady (one kernel's timers, src/orac/gateway/sync.py SyncGroup)
     bow, stern = buses["vcan0"], buses["vcan1"]
     print(f"SYNC on vcan1 from vcan0's: mean {stern['sync_offset_us_mean']} us, worst "
           f"{stern['sync_offset_us_worst']} us, over {stern['sync_offset_syncs']} SYNCs")
     assert bow["sync_offset_reference"] is True and stern["sync_offset_syncs"] == syncs
     assert abs(stern["sync_offset_us_worst"]) < 1e6 * quad_demo["time_scale"] / 100  # within one SYNC period
-    from shore.subscriber import load_samples
+    from orac.shore.subscriber import load_samples
 
     rows = [r for r in load_samples(Path(quad_demo["shore"]), "bus_sync") if r.get("valid")]  # what shore holds
     assert len(rows) == syncs
@@ -158,7 +158,7 @@ def test_a_quad_rides_two_buses_and_loses_nothing(quad_demo: dict[str, Any]) -> 
 
 
 # The nodes one process per rower (orac-node-multi, --node-processes per-rower) on both buses: a short 4x, every
-# SYNC's PDOs of both buses in one record, nothing lost (each process on its own bus, gateway/sync.py SyncGroup).
+# SYNC's PDOs of both buses in one record, nothing lost (each process on its own bus, src/orac/gateway/sync.py SyncGroup).
 # At twice the time scale the demo picks for it in User-Mode Linux (2.3, from 2,600 frames/s): at 2.3, under a
 # load average of 6-7 from other work, the gateway started SYNC 10 s behind the bus, stayed there, and 3 of
 # 400 records were incomplete (one shared process's nodes 0.4-0.7 s late together), so that figure has no

@@ -15,9 +15,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from gateway.recorder import raw_frames
-from shore.subscriber import load_samples
-from sim.output import read_truth
+from orac.gateway.recorder import raw_frames
+from orac.shore.subscriber import load_samples
+from orac.sim.output import read_truth
 from tests.integration.conftest import DEMO_SECONDS as SECONDS
 
 pytestmark = pytest.mark.integration
@@ -98,8 +98,8 @@ def test_the_offline_evaluation_matches_the_c_nodes(demo: dict[str, Any]) -> Non
     field) its figures must be those the C nodes gave through the bus. Tolerances: the references agree with
     the C estimators to rounding on shared vectors; what remains is the PDO scaling (0.1 mm/s, 0.01 deg, 0.1 N)
     and float32 on the nodes, far below these."""
-    from orac.evaluate import evaluate_run
-    from sim.field import Field
+    from orac.cli.evaluate import evaluate_run
+    from orac.sim.field import Field
 
     offline = evaluate_run(2027, 34.0, Field.build("ideal"), seconds=SECONDS)
     for key, tol in (("seat_velocity_rms_error_m_s", 0.002), ("pin_force_rms_error_pct_fs", 0.05),
@@ -111,7 +111,7 @@ def test_the_offline_evaluation_matches_the_c_nodes(demo: dict[str, Any]) -> Non
 
 def test_the_sealed_session_names_what_each_node_was_configured_with(demo: dict[str, Any]) -> None:
     """The gateway's start event carries every parameter it wrote and read back, so the catalog has them."""
-    from shore.store import read_catalog
+    from orac.shore.store import read_catalog
 
     cat = read_catalog(Path(demo["shore"]), "session-1")
     by_node: dict[str, dict[str, Any]] = {}

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from orac import crewstream
+from orac.bench import crewstream
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.integration

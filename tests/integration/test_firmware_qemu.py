@@ -2,8 +2,8 @@
 
 - The CiA 301 conformance suite (tests/conformance, ORAC_NODE_TARGET=qemu) runs against
   ``orac node seat --target qemu`` whole (NOT_YET is empty; what was measured: with QEMU on the host and
-  its line carried into UML, orac/emulator_lines.py: 86 of 89 in one run at load average ~6, the two
-  others phase-sensitive heartbeat windows since fixed in orac/nodes.py, the third the 0x1013 time
+  its line carried into UML, src/orac/sandbox/emulator_lines.py: 86 of 89 in one run at load average ~6, the two
+  others phase-sensitive heartbeat windows since fixed in src/orac/sandbox/nodes.py, the third the 0x1013 time
   stamp, which passes since the bridge stamps each frame with its SocketCAN reception: errors 0-2 µs in
   12 runs of test_sync.py at load 0.4-4.7, 5-13 ms before; 83 of 89 with QEMU inside UML), and its
   kind-dependent part against every other kind's image (ORAC_NODE_KIND); `make conformance-firmware` the
@@ -170,7 +170,7 @@ def test_demo_with_emulated_seat_and_oarlocks_equals_the_host_build(tmp_path: Pa
     figure equals the host-build session's exactly: the emulated TPDOs are the host build's bit for
     bit, so the gateway, shore and evaluation see the same numbers (stated tolerance: none).
     Measured on a 10 s session (seed 2027): 72 of 72 figures equal, time scale 12.1 vs 2.7
-    (15.1 at 5 per emulated node with QEMU inside UML; with QEMU on the host ~6, 2 per node: orac/demo.py
+    (15.1 at 5 per emulated node with QEMU inside UML; with QEMU on the host ~6, 2 per node: src/orac/cli/demo.py
     UML_SCALE_PER_EMULATED_NODE)."""
     emulated = _demo(tmp_path / "qemu", "--target", "qemu", "--emulate", "seat,oarlock")
     host = _demo(tmp_path / "host")

@@ -19,7 +19,7 @@ import pytest
 
 from orac.instruments import boat as boat_instrument
 from orac.instruments.boat import reference as boat_node
-from sim.output import read_manifest, read_setup, read_stimulus, read_truth
+from orac.sim.output import read_manifest, read_setup, read_stimulus, read_truth
 
 ROOT = Path(__file__).resolve().parents[2]
 ORAC = str(ROOT / ".venv" / "bin" / "orac")
@@ -101,7 +101,7 @@ def test_boat_against_truth(session: tuple[Path, dict[str, Any]]) -> None:
 
 def test_fused_boat_velocity_beats_the_accelerometer_alone(session: tuple[Path, dict[str, Any]]) -> None:
     """The accelerometer alone as a user computes it: integrated, its one constant from the impeller's distance
-    over the settling time (orac/instruments/boat; the earlier judge started from the simulator's true speed,
+    over the settling time (src/orac/instruments/boat; the earlier judge started from the simulator's true speed,
     which no user has, and is printed beside it)."""
     _, r = session
     print(f"\nboat velocity RMS error: fused {r['boat_velocity_rms_error_m_s']:.4f} m/s, accelerometer alone "

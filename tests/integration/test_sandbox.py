@@ -34,10 +34,11 @@ def test_no_command_is_a_clear_error() -> None:
 def test_guest_threads_keep_their_own_avx512_registers(tmp_path: Path) -> None:
     """The ptrace shim that lets UML boot on AMX hosts (tools/uml-xstate) must not mix threads' vector state."""
     from orac import sandbox
+    from orac.repo import ROOT
 
     if sandbox.native_vcan():
         pytest.skip("vcan is native here: no User-Mode Linux, no shim")
-    src = sandbox.ROOT / "tools" / "uml-xstate" / "xstate_check.c"
+    src = ROOT / "tools" / "uml-xstate" / "xstate_check.c"
     exe = tmp_path / "xstate_check"
     subprocess.run(["cc", "-O1", "-Wall", "-Wextra", "-Werror", "-pthread", "-o", str(exe), str(src)], check=True)
     r = subprocess.run([ORAC, "sandbox", "--", str(exe)], capture_output=True, text=True, timeout=180)

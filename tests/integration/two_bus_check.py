@@ -20,9 +20,9 @@ import can
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
-from gateway.canio import SocketCanSource  # noqa: E402
-from gateway.sync import SyncGroup  # noqa: E402
-from orac import nodes  # noqa: E402
+from orac.gateway.canio import SocketCanSource  # noqa: E402
+from orac.gateway.sync import SyncGroup  # noqa: E402
+from orac.sandbox import nodes  # noqa: E402
 
 SYNCS = 500
 failures: list[str] = []

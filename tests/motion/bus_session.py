@@ -18,13 +18,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from gateway.config import parse
-from gateway.recorder import SessionReader
-from gateway.session import Gateway
-from orac import nodes
+from orac.gateway.config import parse
+from orac.gateway.recorder import SessionReader
+from orac.gateway.session import Gateway
 from orac.instruments import boat, hr, seat
-from sim import scenario
-from sim.output import read_manifest, read_setup
+from orac.sandbox import nodes
+from orac.sim import scenario
+from orac.sim.output import read_manifest, read_setup
 
 INSTRUMENTS = {m.KIND: m for m in (seat, boat, hr)}
 

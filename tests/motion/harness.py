@@ -1,7 +1,7 @@
 """Simulated sessions turned into gateway records without a bus (for the fusion tests).
 
 The nodes' outputs come from the numpy references of their estimators
-(orac/instruments/<kind>/reference.py), quantised to their PDO scaling as the wire does; the C
+(src/orac/instruments/<kind>/reference.py), quantised to their PDO scaling as the wire does; the C
 nodes are checked against the same references end to end on vcan0.
 """
 
@@ -12,11 +12,11 @@ from typing import Any
 
 import numpy as np
 
-from gateway.assembler import NodeSample, Record
-from gateway.config import GatewayConfig, NodeConfig
+from orac.gateway.assembler import NodeSample, Record
+from orac.gateway.config import GatewayConfig, NodeConfig
 from orac.instruments.boat import reference as boat_node
 from orac.instruments.seat import reference as kd
-from sim.scenario import Session, simulate
+from orac.sim.scenario import Session, simulate
 
 EPOCH_S = 1_780_000_000.0  # UTC of the session's first SYNC (any fixed instant)
 SEAT_OMEGA, SEAT_ZETA, SEAT_Q = 4.0, 1e-4, 1e6
@@ -49,7 +49,7 @@ def rest_recording_from_manifest(instance: dict[str, Any], seconds: float = 10.0
     """Codes the simulated boat accelerometer (its drawn axes, gains, offsets, mount) reads at rest, level: built
     from the truth, which only a test isolating the fusion may do (a session's own rest record is
     ``calibration/boat-1-rest.csv``)."""
-    from sim import sensors as sn
+    from orac.sim import sensors as sn
 
     acc = instance["accelerometer"]
     triad = sn.Triad(np.array(acc["axes_in_enclosure"]), np.array(acc["gains"]), np.array(acc["offsets"]),

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gateway import fusion
+from orac.gateway import fusion
 from tests.motion import harness as h
 
 IMPELLER_STOP = (2000, 2500)  # samples: 20-25 s the impeller sends nothing (its pulses are lost)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gateway import fusion
+from orac.gateway import fusion
 from orac.instruments.seat import reference as kd
 from tests.motion import harness as h
 
@@ -54,7 +54,7 @@ def test_speed_and_distance_over_2000_m(course: h.Prepared) -> None:
     assert span > 1990.0
     # The bounds. Measured on this seed: ~0.02 m/s and ~0.1 %; the impeller's missed pulses
     # (1 %, a random walk of ±0.11 m steps) and the accelerometer's slow error (≈0.002 m/s^2 left
-    # after the rest calibration) limit it; see gateway/fusion.py.
+    # after the rest calibration) limit it; see src/orac/gateway/fusion.py.
     assert fused_v <= 0.03
     assert abs(fused_d) <= 0.5
     assert fused_v < imp_v and fused_v < acc_v

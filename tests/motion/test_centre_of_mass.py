@@ -12,7 +12,7 @@ import itertools
 import numpy as np
 import pytest
 
-from gateway import fusion
+from orac.gateway import fusion
 from tests.motion import harness as h
 
 SETTLE = 200
@@ -44,7 +44,7 @@ def test_centre_of_mass_velocity_against_truth(rowed: tuple[h.Prepared, list[dic
           f" per-stroke mean error {stroke_err:.4f} m/s over {len(means)} strokes")
     # Stated bounds: measured 0.21 m/s instantaneous against the boat speed's 0.45, and 0.031 m/s per
     # stroke (0.024 with the accelerometer-bias prior of 0.01 m/s^2, which suits this world's level boat
-    # but not the typical field's trim, gateway/fusion.py initial_bias_sd).
+    # but not the typical field's trim, src/orac/gateway/fusion.py initial_bias_sd).
     # The instantaneous bound is what a seat encoder can give: the body's centre of mass moves
     # with the trunk and arms, which the seat does not see (0.2 m/s RMS of the rower's relative velocity
     # is uncorrelated with the seat's in the simulator's body model).

@@ -8,7 +8,7 @@ boat's acceleration; the boat's speed error falls against the boat-only filter.
 
 from __future__ import annotations
 
-from gateway import fusion
+from orac.gateway import fusion
 from tests.motion import harness as h
 
 SETTLE = 500
@@ -35,7 +35,7 @@ def test_combined_filter_improves_on_the_boat_filter() -> None:
           f"two bias hypotheses: {errors[True, False]:.4f} and {errors[True, True]:.4f}; seat accelerometer bias "
           f"found {bias:.3f} m/s^2 (truth 0.1)")
     # With one (wide) prior on the boat accelerometer's bias the seat's accelerometer helps (measured 0.0184 ->
-    # 0.0176 m/s). With the rest-trim hypothesis (the default, gateway/fusion.py) this level world's boat
+    # 0.0176 m/s). With the rest-trim hypothesis (the default, src/orac/gateway/fusion.py) this level world's boat
     # accelerometer is pinned by its rest calibration and both are better (0.0156, 0.0160): the seat's biased
     # accelerometer then adds nothing the boat's lacks; neither may be worse than with one prior.
     assert errors[False, True] < errors[False, False]

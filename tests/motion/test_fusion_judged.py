@@ -1,13 +1,13 @@
 """The boat fusion against a numpy reference of its filter, and judged against its single inputs and truth.
 
-Sessions from the field simulator (sim.field), configured from what a user has only (``setup.json`` and
+Sessions from the field simulator (orac.sim.field), configured from what a user has only (``setup.json`` and
 ``calibration/``), on tuning seeds (below 1000; docs/field.md): the held-out judgement is ``orac evaluate``.
 
-* numpy reference: a Kalman filter written here from the model of gateway/fusion.py (states w v a j b u s e,
+* numpy reference: a Kalman filter written here from the model of src/orac/gateway/fusion.py (states w v a j b u s e,
   shaping oscillator of eq. 5.27, Van Loan discretisation, stacked impeller and accelerometer update, Joseph
   form) with its two bias hypotheses and their likelihoods, against the gateway's filterpy filter: the
   followed hypothesis and the velocity agree to float precision.
-* single inputs (issue 13): each what a user computes from that one sensor (orac/instruments/boat): the fusion
+* single inputs (issue 13): each what a user computes from that one sensor (src/orac/instruments/boat): the fusion
   is better than the best of them in the level (ideal) world and in the typical field, and with the boat's GPS
   receiver better than the GPS alone.
 """
@@ -22,18 +22,18 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from gateway import fusion, gps
-from gateway.assembler import NodeSample, Record
-from gateway.config import GatewayConfig, NodeConfig
+from orac.gateway import fusion, gps
+from orac.gateway.assembler import NodeSample, Record
+from orac.gateway.config import GatewayConfig, NodeConfig
 from orac.instruments import boat as boat_instrument
 from orac.instruments import node_configs
 from orac.instruments.boat import reference as boat_node
-from sim import field as fx
-from sim import gps as simgps
-from sim import scenario
-from sim.output import read_setup, read_stimulus, read_truth
+from orac.sim import field as fx
+from orac.sim import gps as simgps
+from orac.sim import scenario
+from orac.sim.output import read_setup, read_stimulus, read_truth
 
-SETTLE = 500  # samples: the 5 s the evaluation does not judge (orac/instruments/boat SETTLE_S)
+SETTLE = 500  # samples: the 5 s the evaluation does not judge (src/orac/instruments/boat SETTLE_S)
 
 
 def _session(tmp: Path, seed: int, rate: float, field: str) -> dict[str, Any]:

@@ -13,8 +13,8 @@ import time
 import numpy as np
 import pytest
 
-from gateway import fusion, gps
-from sim import gps as simgps
+from orac.gateway import fusion, gps
+from orac.sim import gps as simgps
 from tests.motion import harness as h
 
 CURRENT = 0.3

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from orac.instruments.boat import calibrate as cal
-from sim import field as fx
-from sim import scenario
+from orac.sim import field as fx
+from orac.sim import scenario
 
 ORAC = str(Path(__file__).resolve().parents[2] / ".venv" / "bin" / "orac")
 
@@ -27,7 +27,7 @@ def rest(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def _codes(path: Path) -> np.ndarray:
-    from orac.records import read_columns
+    from orac.instruments.records import read_columns
 
     r = read_columns(path, ("acc_x", "acc_y", "acc_z"))
     return np.column_stack([r[f"acc_{a}"] for a in "xyz"])

@@ -10,8 +10,8 @@ from collections.abc import Callable, Iterator
 import pytest
 import zenoh
 
-from orac.squad import init_squad
-from protocol.security import Squad
+from orac.cli.squad import init_squad
+from orac.protocol.security import Squad
 
 BOATS = ("A", "B")
 NODES = ("seat1", "oar1")

@@ -9,8 +9,8 @@ from typing import Any
 import pytest
 import zenoh
 
-from gateway.commands import COMMANDS, CommandServer, parse_arguments, send_command
-from protocol.security import COMMAND_NAMES
+from orac.gateway.commands import COMMANDS, CommandServer, parse_arguments, send_command
+from orac.protocol.security import COMMAND_NAMES
 from tests.security.conftest import NODES, base_config
 
 

@@ -1,6 +1,6 @@
 """Scale-out on Zenoh routers (issue 16, item 2): a boat reaches a coach's shore station over three router
 hops, launch -> club -> federation, each a Zenoh router with the squad's mutual TLS, user/password and ACL
-(protocol/security.py), as they run over a lake: the boat connects to the launch's router, the launch's router
+(src/orac/protocol/security.py), as they run over a lake: the boat connects to the launch's router, the launch's router
 to the club's, the club's to the federation's, and the coach's shore to the federation's. Live samples and
 the history the shore fetches after a radio cut both cross all three hops; the shore store ends complete
 and equal to the boat's record. An analyst (no rights) on the club router receives nothing."""
@@ -12,13 +12,13 @@ import time
 from pathlib import Path
 from typing import Any
 
-from gateway.assembler import NodeSample, Record
-from gateway.publisher import BoatLink, recorded_history
-from gateway.recorder import Recorder, SessionReader
-from orac.squad import init_squad
-from protocol.security import apply_client_security, apply_server_security
-from shore.store import load_samples
-from shore.subscriber import ShoreSubscriber
+from orac.cli.squad import init_squad
+from orac.gateway.assembler import NodeSample, Record
+from orac.gateway.publisher import BoatLink, recorded_history
+from orac.gateway.recorder import Recorder, SessionReader
+from orac.protocol.security import apply_client_security, apply_server_security
+from orac.shore.store import load_samples
+from orac.shore.subscriber import ShoreSubscriber
 from tests.security.conftest import Sessions, base_config, free_port, wait_until
 
 

@@ -18,8 +18,8 @@ from typing import Any
 import pytest
 import zenoh
 
-from gateway.commands import NO_REPLY, CommandServer, send_command
-from protocol.security import Squad, apply_client_security, apply_server_security
+from orac.gateway.commands import NO_REPLY, CommandServer, send_command
+from orac.protocol.security import Squad, apply_client_security, apply_server_security
 from tests.security.conftest import NODES, Sessions, base_config, free_port, wait_until
 
 N_SAMPLES = 300

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 import zenoh
 
-from orac import squad as squad_cmd
-from protocol.security import (
+from orac.cli import squad as squad_cmd
+from orac.protocol.security import (
     COMMAND_NAMES,
     Squad,
     SquadError,

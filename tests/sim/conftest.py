@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from sim.scenario import Session, simulate
+from orac.sim.scenario import Session, simulate
 
 
 @pytest.fixture(scope="session")
@@ -27,7 +27,7 @@ def eight() -> Session:
 
 @pytest.fixture(scope="session")
 def default_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    from sim.scenario import generate
+    from orac.sim.scenario import generate
 
     out = tmp_path_factory.mktemp("default")
     generate(out)

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sim.cli import main
-from sim.output import read_manifest, read_stimulus, read_truth
+from orac.sim.cli import main
+from orac.sim.output import read_manifest, read_stimulus, read_truth
 
 
 def test_default_scenario_contract(default_dir: Path) -> None:

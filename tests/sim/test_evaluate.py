@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from orac import bench_budget, evaluate
-from sim import field as fx
+from orac.bench import budget as bench_budget
+from orac.cli import evaluate
+from orac.sim import field as fx
 
 
 def test_summary_keeps_the_worst_magnitude_and_its_sign() -> None:
@@ -28,7 +29,7 @@ def test_a_short_held_out_run_reports_every_headline_figure() -> None:
 
 def test_a_crew_run_reports_the_demos_crew_keys() -> None:
     """A pair (2-) held out: the single's names hold the worst over the crew, each seat's and oar's figures and
-    the crew's synchrony are summarised too (the demo's keys, orac/demo.py)."""
+    the crew's synchrony are summarised too (the demo's keys, src/orac/cli/demo.py)."""
     result = evaluate.run([3003], [30.0], fx.Field.build("typical"), seconds=10.0, gps=False, boat_type="2-")
     assert result["boat_type"] == "2-" and result["runs"][0]["boat_type"] == "2-"
     for key in ("crew_catch_timing_error_ms_rms", "crew_force_onset_error_ms_rms", "oar1_sweep_rms_error_deg",

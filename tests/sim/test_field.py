@@ -1,4 +1,4 @@
-"""Field effects (sim/field.py): each one visibly changes what it says it changes, and nothing when off.
+"""Field effects (src/orac/sim/field.py): each one visibly changes what it says it changes, and nothing when off.
 
 Each effect is switched on alone at its typical scale over a 20 s session and compared with the ideal
 field on the same seed; every output the effect declares (stimulus column, truth column, calibration
@@ -13,8 +13,8 @@ from functools import cache
 import numpy as np
 import pytest
 
-from sim import field as fx
-from sim.scenario import Session, simulate
+from orac.sim import field as fx
+from orac.sim.scenario import Session, simulate
 
 SECONDS, SEED = 20.0, 7
 

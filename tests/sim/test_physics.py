@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim.scenario import Session
+from orac.sim.scenario import Session
 
 
 def _v(s: Session, name: str) -> np.ndarray:
@@ -138,7 +138,7 @@ def test_crew_boat_physics(eight: Session) -> None:
 
 
 def test_determinism() -> None:
-    from sim.scenario import simulate
+    from orac.sim.scenario import simulate
 
     a = simulate("steady", "2x", seconds=3.0, seed=11, calibration=False)
     b = simulate("steady", "2x", seconds=3.0, seed=11, calibration=False)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from sim.scenario import Session, simulate
+from orac.sim.scenario import Session, simulate
 
 
 def test_elite_single_at_race_pace(single_minute: Session) -> None:

@@ -7,8 +7,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from sim import sensors as sn
-from sim.scenario import Session, simulate
+from orac.sim import sensors as sn
+from orac.sim.scenario import Session, simulate
 
 
 def _stim(s: Session, path: str, column: str) -> np.ndarray:
@@ -210,7 +210,7 @@ def test_attitude_clusters_see_the_configured_earth_field_and_rotation_term(sing
     np.column_stack([_truth(s, f"oar1_loom_specific_force_{ax}_m_s2") for ax in "xyz"])
     # Back in the rigger frame (through the truth angles) the field dips by the configured angle:
     # it points upward at Christchurch (negative inclination).
-    from sim.scenario import oar_rotation
+    from orac.sim.scenario import oar_rotation
 
     side = -1  # oar 1 of a single is the starboard (bow-side) scull
     rot = oar_rotation(side, _truth(s, "oar1_sweep_rad"), _truth(s, "oar1_tilt_rad"), _truth(s, "oar1_feather_rad"))

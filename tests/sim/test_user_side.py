@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gateway.config import parse
+from orac.gateway.config import parse
 from orac.instruments import node_configs
-from sim import field as fx
-from sim import scenario
-from sim.output import read_manifest, read_setup
+from orac.sim import field as fx
+from orac.sim import scenario
+from orac.sim.output import read_manifest, read_setup
 
 
 @pytest.fixture(scope="module")

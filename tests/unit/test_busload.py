@@ -1,10 +1,10 @@
-"""Bus load from the protocol tables (protocol/busload.py): frame sizes, and whole crews at 100 Hz."""
+"""Bus load from the protocol tables (src/orac/protocol/busload.py): frame sizes, and whole crews at 100 Hz."""
 
 from __future__ import annotations
 
 import pytest
 
-from protocol.busload import THINNED_FOR_LARGE_CREWS, bus_load, crew_kinds, frame_bits
+from orac.protocol.busload import THINNED_FOR_LARGE_CREWS, bus_load, crew_kinds, frame_bits
 
 
 def test_frame_bits_classic_can_11_bit() -> None:
@@ -51,7 +51,7 @@ def test_bad_configuration_is_a_clear_error() -> None:
 
 
 def test_can_fd_frame_bits_by_phase() -> None:
-    from protocol.busload import Link, fd_frame_bits, fd_payload
+    from orac.protocol.busload import Link, fd_frame_bits, fd_payload
 
     # 8 data bytes: 30 bits at the nominal rate (SOF..BRS, CRC delimiter..intermission), 5 + 64 + 4 + 17 + 6
     # fixed stuff bits at the data rate; a 13-byte payload is padded to the 16 bytes a DLC codes
@@ -65,8 +65,8 @@ def test_can_fd_frame_bits_by_phase() -> None:
 
 
 def test_every_boat_type_fits_its_buses_at_100_hz_without_decimation() -> None:
-    from protocol.busload import BUDGET_PCT, plan
-    from protocol.crew import BOAT_TYPES
+    from orac.protocol.busload import BUDGET_PCT, plan
+    from orac.protocol.crew import BOAT_TYPES
 
     for bt in BOAT_TYPES:
         p = plan(bt, 100.0)
@@ -80,7 +80,7 @@ def test_every_boat_type_fits_its_buses_at_100_hz_without_decimation() -> None:
     # bytes already fill the fewest frames they can)
     one = plan("8+", 100.0, buses=1)
     assert one.worst_pct > 90.0
-    from protocol.busload import packed_lower_bound
-    from protocol.crew import crew_for
+    from orac.protocol.busload import packed_lower_bound
+    from orac.protocol.crew import crew_for
 
     assert packed_lower_bound(crew_for("8+").kinds(), 100.0).worst_pct == pytest.approx(one.worst_pct)

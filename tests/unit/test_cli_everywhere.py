@@ -44,20 +44,20 @@ def test_short_real_runs_from_another_directory(tmp_path: Path) -> None:
 
 def test_one_root_exception() -> None:
     """Every exception ORAC raises on purpose is an OracError; one CalibrationError for every instrument."""
-    from gateway.commands import CommandError
-    from gateway.config import ConfigError
-    from gateway.gps import NmeaError
-    from gateway.session import GatewayError
+    from orac.cli.squad import OpensslError
+    from orac.gateway.commands import CommandError
+    from orac.gateway.config import ConfigError
+    from orac.gateway.gps import NmeaError
+    from orac.gateway.session import GatewayError
     from orac.instruments.oarangle import calibrate as calibrate_oarangle
     from orac.instruments.oarlock import calibrate as calibrate_oarlock
     from orac.instruments.stretcher import calibrate as calibrate_stretcher
-    from orac.nodes import NodeBinaryMissing
+    from orac.protocol.errors import CalibrationError, OracError
+    from orac.protocol.model import ProtocolError
+    from orac.protocol.security import SquadError
     from orac.sandbox import SandboxError
-    from orac.squad import OpensslError
-    from protocol.errors import CalibrationError, OracError
-    from protocol.model import ProtocolError
-    from protocol.security import SquadError
-    from shore.dashboard import StoreError
+    from orac.sandbox.nodes import NodeBinaryMissing
+    from orac.shore.dashboard import StoreError
 
     for cls in (CommandError, ConfigError, NmeaError, GatewayError, NodeBinaryMissing, SandboxError, OpensslError,
                 CalibrationError, ProtocolError, SquadError, StoreError):

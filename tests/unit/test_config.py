@@ -7,7 +7,7 @@ from typing import Any
 
 import pytest
 
-from gateway.config import ConfigError, load, parse
+from orac.gateway.config import ConfigError, load, parse
 
 
 def _base() -> dict[str, Any]:
@@ -62,7 +62,7 @@ def test_unreadable_files_are_named(tmp_path: Path) -> None:
 def test_check_reports_the_bus_load_and_warns_above_60_percent(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from gateway import cli
+    from orac.gateway import cli
 
     single = tmp_path / "single.toml"
     single.write_text('boat = "b"\n[[nodes]]\nkind = "seat"\ninstance = 1\nnode_id = 0x20\n')

@@ -1,14 +1,14 @@
-"""The crew model (protocol/crew.py): layouts of every boat type, node ids and names, overrides, and the gateway
+"""The crew model (src/orac/protocol/crew.py): layouts of every boat type, node ids and names, overrides, and the gateway
 configuration's ``boat_type`` expansion."""
 
 from __future__ import annotations
 
 import pytest
 
-from gateway.config import ConfigError, parse
-from protocol import crew as pc
-from protocol.generated import BY_KIND
-from sim.boats import BOATS, oar_layout
+from orac.gateway.config import ConfigError, parse
+from orac.protocol import crew as pc
+from orac.protocol.generated import BY_KIND
+from orac.sim.boats import BOATS, oar_layout
 
 SINGLE_NODES = [("boat", 1, 0x10), ("seat", 1, 0x20), ("stretcher", 1, 0x50), ("hr", 1, 0x60),
                 ("oarlock", 1, 0x30), ("oarangle", 1, 0x40), ("oarlock", 2, 0x31), ("oarangle", 2, 0x41)]

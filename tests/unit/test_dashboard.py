@@ -1,4 +1,4 @@
-"""The shore dashboard (shore/dashboard.py, shore/api.py): a live HTTP server over the shore store (shore/store.py)
+"""The shore dashboard (src/orac/shore/dashboard.py, src/orac/shore/api.py): a live HTTP server over the shore store (src/orac/shore/store.py)
 as the subscriber writes it."""
 
 from __future__ import annotations
@@ -17,14 +17,14 @@ import numpy as np
 import pytest
 
 from orac import cli
-from protocol.crew import crew_for
-from shore import dashboard as dash
-from shore import strokes as st
-from shore.api import make_server
-from shore.store import LiveStore
-from sim import output, scenario
+from orac.protocol.crew import crew_for
+from orac.shore import dashboard as dash
+from orac.shore import strokes as st
+from orac.shore.api import make_server
+from orac.shore.store import LiveStore
+from orac.sim import output, scenario
 
-LAG = 2  # the motion stream's record seq describes SYNC seq - LAG (gateway/fusion.py), as with a seat smoother
+LAG = 2  # the motion stream's record seq describes SYNC seq - LAG (src/orac/gateway/fusion.py), as with a seat smoother
 
 
 @pytest.fixture(scope="module")
@@ -69,7 +69,7 @@ NODES = ("oarangle1", "oarlock1", "oarangle2", "oarlock2", "motion")
 
 def write_store(directory: Path, truth: dict[str, np.ndarray], seqs: range, mode: str = "w",
                 nodes: tuple[str, ...] = NODES, boat: str | None = None) -> None:
-    """Store samples as the subscriber does (shore/store.py LiveStore); the boat id defaults to the folder's
+    """Store samples as the subscriber does (src/orac/shore/store.py LiveStore); the boat id defaults to the folder's
     name."""
     directory.mkdir(parents=True, exist_ok=True)
     if mode == "w":
@@ -316,7 +316,7 @@ def test_stroke_table_has_the_rowers_catch_factor_and_foot_force(
     tmp_path: Path, truth: dict[str, np.ndarray]
 ) -> None:
     """With the rower's seat and stretcher in the store, the table carries catch factor and peak foot force,
-    the same as shore/strokes.py computes from those columns (a single: both oars belong to seat 1)."""
+    the same as src/orac/shore/strokes.py computes from those columns (a single: both oars belong to seat 1)."""
     store = tmp_path / "boat"
     write_store(store, truth, range(1, 1201))
     for node, key, col in (("seat1", "velocity", "seat1_velocity_m_s"),

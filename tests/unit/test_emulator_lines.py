@@ -1,4 +1,4 @@
-"""The serial lines that carry a host QEMU's USART into User-Mode Linux (orac/emulator_lines.py): framing, the
+"""The serial lines that carry a host QEMU's USART into User-Mode Linux (src/orac/sandbox/emulator_lines.py): framing, the
 end report, and a request the host refuses. The whole path (QEMU on the host, the bridge inside UML) runs in
 tests/integration/test_firmware_qemu.py."""
 
@@ -9,8 +9,8 @@ import socket
 
 import pytest
 
-from orac import emulator_lines
-from orac.emulator_lines import END, START, HostLine, LineServer, _split_control
+from orac.sandbox import emulator_lines
+from orac.sandbox.emulator_lines import END, START, HostLine, LineServer, _split_control
 
 
 def test_split_at_the_first_control_byte() -> None:

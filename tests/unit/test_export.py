@@ -1,4 +1,4 @@
-"""orac export (shore/export.py): every format read back by a reader that is not ours, values equal to the
+"""orac export (src/orac/shore/export.py): every format read back by a reader that is not ours, values equal to the
 store's (pyarrow's CSV reader for rowingdata and NK LiNK, fitparse and Garmin's own FIT decoder, pyarrow for
 Parquet). rowingdata itself does not install here (its dependency pycairo needs the cairo headers), so its
 column names are checked against its ``defaultcolumnnames`` list, spelled out below."""
@@ -15,9 +15,9 @@ import pyarrow.csv as pacsv
 import pyarrow.parquet as pq
 import pytest
 
-from shore import store
-from shore.export import HAND_LEVER_M, LBS_N
-from shore.synthetic import make_boat
+from orac.shore import store
+from orac.shore.export import HAND_LEVER_M, LBS_N
+from orac.shore.synthetic import make_boat
 
 ROOT = Path(__file__).resolve().parents[2]
 ORAC = str(ROOT / ".venv" / "bin" / "orac")

@@ -13,13 +13,13 @@ import can
 import pytest
 import zenoh
 
-from gateway.assembler import ExpectedNode, NodeSample, Record
-from gateway.pipeline import Pipeline
-from gateway.publisher import BoatLink, recorded_history
-from gateway.recorder import Recorder, SessionReader
-from protocol.generated import SEAT
-from protocol.zenoh_link import peer_config
-from shore.subscriber import LatencyHistogram, NodeProgress, ShoreSubscriber, load_samples
+from orac.gateway.assembler import ExpectedNode, NodeSample, Record
+from orac.gateway.pipeline import Pipeline
+from orac.gateway.publisher import BoatLink, recorded_history
+from orac.gateway.recorder import Recorder, SessionReader
+from orac.protocol.generated import SEAT
+from orac.protocol.zenoh_link import peer_config
+from orac.shore.subscriber import LatencyHistogram, NodeProgress, ShoreSubscriber, load_samples
 
 
 def _sync(counter: int, t: float) -> can.Message:
@@ -175,7 +175,7 @@ def test_shore_catches_up_once_per_range_ignores_its_acks_and_finishes(tmp_path:
         seen |= span
     assert summary.history_queries <= 4, "one query per round for every stream"
     assert finished_s < 5.0, "shore does not wait out its silence timeout after the end"
-    stored = [r["seq"] for r in load_samples(tmp_path / "shore", "seat1")]  # the shore store (shore/store.py)
+    stored = [r["seq"] for r in load_samples(tmp_path / "shore", "seat1")]  # the shore store (src/orac/shore/store.py)
     assert sorted(stored) == list(range(1, n + 1))
 
 

@@ -1,4 +1,4 @@
-"""protocol/ is the single source of truth: generated files are current and agree with each other."""
+"""src/orac/protocol/ is the single source of truth: generated files are current and agree with each other."""
 
 from __future__ import annotations
 
@@ -8,20 +8,21 @@ from typing import Any
 import canopen
 import pytest
 
-from protocol import generate, model
-from protocol.generated import BY_KIND
+from orac.protocol import EDS_DIR, generate, model
+from orac.protocol.generated import BY_KIND
+from orac.repo import ROOT
 
 
 def test_generated_files_are_current() -> None:
     files = generate.outputs()
-    stale = [rel for rel, text in files.items() if not (generate.ROOT / rel).exists()
-             or (generate.ROOT / rel).read_text() != text]
+    stale = [rel for rel, text in files.items() if not (ROOT / rel).exists()
+             or (ROOT / rel).read_text() != text]
     assert not stale, f"run `make generate`: stale {stale}"
 
 
 @pytest.mark.parametrize("kind", sorted(BY_KIND))
 def test_eds_loads_in_canopen_and_matches_python_tables(kind: str) -> None:
-    od: Any = canopen.import_od(str(generate.ROOT / "protocol" / "eds" / f"{kind}.eds"), node_id=0x21)
+    od: Any = canopen.import_od(str(EDS_DIR / f"{kind}.eds"), node_id=0x21)
     tables = BY_KIND[kind]
     for pdo in tables.tpdos:
         comm = od[0x1800 + pdo.number - 1]
@@ -68,7 +69,7 @@ def test_communication_area_is_one_table_in_the_core() -> None:
     import dataclasses
     import re
 
-    from protocol import emit_c
+    from orac.protocol import emit_c
 
     nodes = model.load_all()
     core = emit_c.emit_core(nodes)[f"{emit_c.CORE_BASE}.c"]

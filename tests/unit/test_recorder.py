@@ -1,4 +1,4 @@
-"""The record (gateway/recorder.py) and the wire (protocol/wire.py): what SessionReader gives back is
+"""The record (src/orac/gateway/recorder.py) and the wire (src/orac/protocol/wire.py): what SessionReader gives back is
 exactly what was published, the raw log reads back through python-can segment by segment, older record
 formats still read, and the compact record is several times smaller than the JSON rows it replaces."""
 
@@ -13,11 +13,11 @@ import can
 import numpy as np
 import pytest
 
-from gateway.assembler import NodeSample, Record
-from gateway.canio import FrameBatch
-from gateway.recorder import Recorder, RecordingError, SessionReader, candump_lines, raw_frames
-from protocol import wire
-from protocol.generated import OARLOCK, SEAT
+from orac.gateway.assembler import NodeSample, Record
+from orac.gateway.canio import FrameBatch
+from orac.gateway.recorder import Recorder, RecordingError, SessionReader, candump_lines, raw_frames
+from orac.protocol import wire
+from orac.protocol.generated import OARLOCK, SEAT
 
 STREAMS = [wire.StreamSpec("seat1", "seat"), wire.StreamSpec("oarlock1", "oarlock", {2: 10}),
            wire.StreamSpec("motion", None, fields=("velocity", "status")), wire.StreamSpec("notes", None)]

@@ -1,4 +1,4 @@
-"""orac report (shore/report.py): one self-contained HTML file (no script, no external resource), with the
+"""orac report (src/orac/shore/report.py): one self-contained HTML file (no script, no external resource), with the
 sections the issue asks for, parsed by the standard library's HTML parser."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import subprocess
 from html.parser import HTMLParser
 from pathlib import Path
 
-from shore.synthetic import make_boat
+from orac.shore.synthetic import make_boat
 
 ROOT = Path(__file__).resolve().parents[2]
 

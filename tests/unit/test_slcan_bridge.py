@@ -1,11 +1,11 @@
-"""The emulator bridge's SLCAN lines (orac/slcan_bridge.py), against the image's format (slcan.c)."""
+"""The emulator bridge's SLCAN lines (src/orac/sandbox/slcan_bridge.py), against the image's format (slcan.c)."""
 
 from __future__ import annotations
 
 import can
 import pytest
 
-from orac.slcan_bridge import Taken, format_clock, format_frame, parse_line, stamp_us, window_from_env
+from orac.sandbox.slcan_bridge import Taken, format_clock, format_frame, parse_line, stamp_us, window_from_env
 
 
 def test_frames_round_trip() -> None:
@@ -85,7 +85,7 @@ def test_the_bridge_sends_clock_lines_then_stamped_frames(monkeypatch: pytest.Mo
     import threading
     import time
 
-    from orac import slcan_bridge
+    from orac.sandbox import slcan_bridge
 
     monkeypatch.setattr(slcan_bridge, "CLOCK_BURST", 3)
     monkeypatch.setattr(slcan_bridge, "CLOCK_SPACING_S", 0.001)

@@ -1,4 +1,4 @@
-"""A shortened soak (orac/bench_soak.py): eight minutes of a single through the gateway's per-frame path,
+"""A shortened soak (src/orac/bench/soak.py): eight minutes of a single through the gateway's per-frame path,
 the recorder and the publisher to a real shore process. Nothing per SYNC may grow with the session, so the
 last chunks must cost no more than 1.2x the first, in CPU per SYNC and in memory, and shore ends with
 everything. The full two-hour single and one-hour eight are ``orac bench soak``.
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import statistics
 
-from orac import bench_soak
+from orac.bench import soak as bench_soak
 
 
 def test_cost_and_memory_stay_flat_over_a_session() -> None:

@@ -1,4 +1,4 @@
-"""The shore store (shore/store.py): typed live rows, sealed Parquet, the catalog, and the same questions asked
+"""The shore store (src/orac/shore/store.py): typed live rows, sealed Parquet, the catalog, and the same questions asked
 of DuckDB (embedded) and PostgreSQL (a temporary Debian cluster)."""
 
 from __future__ import annotations
@@ -16,10 +16,10 @@ from typing import Any
 import pyarrow.parquet as pq
 import pytest
 
-from protocol.layout import columns, kind_of
-from shore import store
-from shore.query import QUERIES, DuckStore
-from shore.synthetic import make_boat
+from orac.protocol.layout import columns, kind_of
+from orac.shore import store
+from orac.shore.query import QUERIES, DuckStore
+from orac.shore.synthetic import make_boat
 from tests import pgcluster
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -69,7 +69,7 @@ def test_json_lines_directories_still_read(tmp_path: Path) -> None:
 WRITER = """
 import sys, time
 from pathlib import Path
-from shore.store import LiveStore
+from orac.shore.store import LiveStore
 live = LiveStore(Path(sys.argv[1]), "crash", commit_interval_s=0.05)
 seq = 0
 while True:
@@ -169,7 +169,7 @@ def _same(a: list[dict[str, Any]], b: list[dict[str, Any]]) -> None:
 
 @pytest.mark.skipif(pgcluster.available() is not None, reason=str(pgcluster.available()))
 def test_postgresql_answers_the_same(squad: Path) -> None:
-    from shore.pgstore import PgStore
+    from orac.shore.pgstore import PgStore
 
     with pgcluster.cluster() as dsn:
         pg = PgStore(dsn)
@@ -204,7 +204,7 @@ def test_a_season_of_sessions_is_not_all_in_memory(tmp_path: Path) -> None:
     MAX_SEALED_LOADED of them."""
     import threading
 
-    from shore.boatdata import MAX_SEALED_LOADED, BoatFeed
+    from orac.shore.boatdata import MAX_SEALED_LOADED, BoatFeed
 
     boat = tmp_path / "a"
     n = MAX_SEALED_LOADED + 2

@@ -1,4 +1,4 @@
-"""Per-stroke metrics (shore/strokes.py): exact answers on a constructed stroke, the simulator's truth, bad input."""
+"""Per-stroke metrics (src/orac/shore/strokes.py): exact answers on a constructed stroke, the simulator's truth, bad input."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shore import strokes as st
-from sim import output, scenario
-from sim.field import play
+from orac.shore import strokes as st
+from orac.sim import output, scenario
+from orac.sim.field import play
 
 RATE_HZ = 100.0
 CATCH, FINISH = -60.0, 40.0  # deg
@@ -359,7 +359,7 @@ def _turn(t: np.ndarray, t_catch: float, accel: float, growth: float = 10.0) -> 
 
 
 def test_catch_fit_through_the_gates_play() -> None:
-    """The gate potentiometer reads the oar through the gate's play (sim/field.py play, the backlash operator):
+    """The gate potentiometer reads the oar through the gate's play (src/orac/sim/field.py play, the backlash operator):
     on the way in it reads the angle plus the half width, then holds from the catch until the oar has crossed the
     clearance (45 ms at 20 spm for 0.5 deg), then the angle minus it. Noise-free readings at the PDO's 0.01 deg, a
     slow (20 spm, 500 deg/s^2) and a fast (35 spm, 1300) turn, play 0, 0.25 and 0.5 deg (half width), ten phases of
@@ -387,7 +387,7 @@ def test_catch_fit_through_the_gates_play() -> None:
 
 def test_synchrony_through_unequal_play() -> None:
     """Two oars whose gates have different play (half width 0.15 and 0.35 deg: each gate its own clearance) and
-    whose rowers turn a little differently, read with the potentiometer's 0.05 deg noise (sim/sensors.py) at
+    whose rowers turn a little differently, read with the potentiometer's 0.05 deg noise (src/orac/sim/sensors.py) at
     0.01 deg: each catch fitted as strokes() does (the play the median of each catch's own fit so far, the time
     fitted through it), their offset against the true one over 10 x 9 strokes after 3 to settle, seeded.
     Measured: 1.48 ms RMS at 20 spm's turn (500/450 deg/s^2) and 1.00 ms at 35 spm's (1300/1200); bounds 2.5 and

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import pytest
 
-from gateway.assembler import Assembler, ExpectedNode
-from gateway.sync import SyncCounter, sync_frames
-from protocol.generated import SEAT
-from protocol.tables import PdoLayout
-from protocol.wire import pack_values
+from orac.gateway.assembler import Assembler, ExpectedNode
+from orac.gateway.sync import SyncCounter, sync_frames
+from orac.protocol.generated import SEAT
+from orac.protocol.tables import PdoLayout
+from orac.protocol.wire import pack_values
 
 
 def test_sync_frames_count_one_to_overflow() -> None:

@@ -9,15 +9,15 @@ from typing import Any
 import can
 import pytest
 
-from gateway.assembler import ExpectedNode
-from gateway.canio import FrameBatch
-from gateway.config import ConfigError, parse
-from gateway.pipeline import Pipeline
-from gateway.recorder import Recorder, raw_frames
-from protocol.busload import plan
-from protocol.crew import crew_for
-from protocol.generated import SEAT
-from protocol.wire import pack_values
+from orac.gateway.assembler import ExpectedNode
+from orac.gateway.canio import FrameBatch
+from orac.gateway.config import ConfigError, parse
+from orac.gateway.pipeline import Pipeline
+from orac.gateway.recorder import Recorder, raw_frames
+from orac.protocol.busload import plan
+from orac.protocol.crew import crew_for
+from orac.protocol.generated import SEAT
+from orac.protocol.wire import pack_values
 
 
 @pytest.mark.parametrize("boat_type", ["1x", "2x", "2-", "2+", "4-", "4+", "4x", "8+"])
@@ -239,7 +239,7 @@ class _Heartbeats:
 
 
 def test_the_session_refuses_a_node_on_the_wrong_bus(tmp_path: Any) -> None:
-    from gateway.session import Gateway, GatewayError
+    from orac.gateway.session import Gateway, GatewayError
 
     cfg = parse({"boat": "b", "can": {"channels": [BOW, STERN]}, "boot_timeout_s": 0.5,
                  "nodes": [{"kind": "seat", "instance": 1, "bus": BOW}, {"kind": "seat", "instance": 3, "bus": STERN}]})
@@ -259,7 +259,7 @@ def test_the_session_refuses_a_node_on_the_wrong_bus(tmp_path: Any) -> None:
 
 
 def test_replay_by_channel_routes_each_frame_to_its_bus(tmp_path: Any) -> None:
-    from orac.replay import replay
+    from orac.cli.replay import replay
 
     rec = Recorder(tmp_path / "s", "s", ["seat1", "seat3"])
     for b in _interleave(_chunks(_bus(BOW, 0x20, range(1, 11)), 4), _chunks(_bus(STERN, 0x22, range(1, 11)), 4)):
@@ -284,8 +284,8 @@ def test_each_record_carries_both_buses_sync_times_and_the_status_their_offset(t
     """The stern bus's SYNC echo 137 us after the bow's (the producers started back to back), and missed twice:
     every record holds each bus's SYNC time, the derived ``bus_sync`` stream carries the offsets into the
     record and what is published, and the bus report (the gateway's status) shows the offset."""
-    from gateway.derived import BUS_SYNC_STREAM, BusSync, apply
-    from protocol.wire import Schema, StreamSpec
+    from orac.gateway.derived import BUS_SYNC_STREAM, BusSync, apply
+    from orac.protocol.wire import Schema, StreamSpec
 
     p = Pipeline(NODES, buses=ON)
     bow = _bus(BOW, 0x20, range(1, 301))
@@ -326,7 +326,7 @@ def test_each_record_carries_both_buses_sync_times_and_the_status_their_offset(t
 
 
 def test_one_bus_has_no_bus_sync_stream() -> None:
-    from gateway.derived import BUS_SYNC_STREAM, processors_for
+    from orac.gateway.derived import BUS_SYNC_STREAM, processors_for
 
     one = parse({"boat": "b", "boat_type": "2x"})
     two = parse({"boat": "b", "boat_type": "4x"})
@@ -342,9 +342,9 @@ def test_the_first_configured_channel_is_the_reference_and_reprocessing_derives_
     stern bus); ``orac sessions reprocess`` derives the same ``bus_sync`` stream from the raw log."""
     from dataclasses import asdict
 
-    from gateway.derived import BUS_SYNC_STREAM, apply
-    from gateway.session import Gateway
-    from orac.sessions import reprocess
+    from orac.cli.sessions import reprocess
+    from orac.gateway.derived import BUS_SYNC_STREAM, apply
+    from orac.gateway.session import Gateway
 
     quad = Gateway(parse({"boat": "b", "boat_type": "4x"}))
     assert quad.buses is not None and list(dict.fromkeys(quad.buses.values())) == [BOW, STERN]

@@ -12,8 +12,8 @@ from typing import Any
 
 import pytest
 
-from orac import nodes
-from sim import scenario
+from orac.sandbox import nodes
+from orac.sim import scenario
 
 ROOT = Path(__file__).resolve().parents[3]
 HAVE_VCAN = Path("/sys/class/net/vcan0").exists()

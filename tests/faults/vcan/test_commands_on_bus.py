@@ -11,14 +11,14 @@ from pathlib import Path
 import can
 import zenoh
 
-from gateway.commands import send_command
-from gateway.recorder import SessionReader
-from gateway.session import TARE_OUTCOMES
-from orac import nodes
+from orac.gateway.commands import send_command
+from orac.gateway.recorder import SessionReader
+from orac.gateway.session import TARE_OUTCOMES
 from orac.instruments import oarlock
-from protocol.generated import BY_KIND
-from protocol.zenoh_link import peer_config
-from sim.output import read_manifest, read_setup
+from orac.protocol.generated import BY_KIND
+from orac.protocol.zenoh_link import peer_config
+from orac.sandbox import nodes
+from orac.sim.output import read_manifest, read_setup
 from tests.faults.vcan.harness import finish, needs_vcan, simulate, start_gateway, stop, wait_for, write_boat
 
 pytestmark = needs_vcan

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import can
 
-from gateway.recorder import SessionReader, raw_frames
+from orac.gateway.recorder import SessionReader, raw_frames
 from tests.faults.vcan.harness import (
     finish,
     needs_vcan,

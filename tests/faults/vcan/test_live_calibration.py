@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orac import nodes
 from orac.instruments.oarangle import calibrate as cal
 from orac.instruments.oarangle.live import save_record
-from sim import scenario
+from orac.sandbox import nodes
+from orac.sim import scenario
 
 from .harness import needs_vcan, stop
 
@@ -89,7 +89,7 @@ def test_live_mount_alignment_reads_the_bench_from_the_node_and_writes_the_align
     node's float32 bench calibration."""
     from orac.instruments.oarangle.live import bench_keys, save_mount_record
     from orac.instruments.oarlock.calibrate import write_to_node
-    from sim import field as fx
+    from orac.sim import field as fx
 
     out = tmp_path / "sim"
     scenario.write_session(out, scenario.simulate("steady", "1x", 1.0, 30.0, 100.0, 6,

@@ -1,6 +1,6 @@
 """The host-built seat node on vcan0 takes its SYNC latch from the stimulus (``sync_latch_us``, the typical
 field's 0-135 us SYNC delays) and moves each reading back to the SYNC grid: its TPDO1 equals the numpy
-reference with the latch offsets (orac/instruments/seat/reference.py), to the wire's resolution, and differs
+reference with the latch offsets (src/orac/instruments/seat/reference.py), to the wire's resolution, and differs
 visibly from the reference on the nominal grid (so the path is exercised, not bypassed)."""
 
 from __future__ import annotations
@@ -12,14 +12,14 @@ from pathlib import Path
 import can
 import numpy as np
 
-from orac import nodes
 from orac.instruments import seat
 from orac.instruments.oarlock.calibrate import write_to_node
 from orac.instruments.seat import reference as kd
-from protocol.generated import BY_KIND
-from sim import field as fx
-from sim import scenario
-from sim.output import read_setup, read_stimulus
+from orac.protocol.generated import BY_KIND
+from orac.sandbox import nodes
+from orac.sim import field as fx
+from orac.sim import scenario
+from orac.sim.output import read_setup, read_stimulus
 
 from .harness import needs_vcan, stop
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from gateway.recorder import SessionReader, raw_frames
+from orac.gateway.recorder import SessionReader, raw_frames
 
 from .harness import finish, needs_vcan, simulate, start_gateway, start_node, stop, write_config
 

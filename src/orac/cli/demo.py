@@ -1,0 +1,422 @@
+"""``orac demo``: a simulated session of one boat type (``--boat-type``, default a single scull), end to end.
+
+simulator → host-built C nodes on vcan0 (every node of the crew, src/orac/protocol/crew.py; a crew on two buses, the
+4x and the 8+, rides vcan0 (bow half) and vcan1 (stern half and the boat node), docs/bus.md) → gateway
+(python-can + canopen, kernel-timed SYNC, one counter on every bus, recording, Zenoh) → shore subscriber →
+judged against truth. Runs inside ``orac sandbox`` when this kernel has no vcan.
+
+JSON keys: the single's names hold the worst over the crew (``seat_position_rms_error_m`` the worst seat's,
+``pin_force_rms_error_pct_fs`` the worst oar's, ...); ``seat{s}_...`` and ``oar{o}_...`` each seat's and oar's
+figures; ``crew_catch_timing_error_ms_rms`` and ``crew_force_onset_error_ms_rms`` the synchrony shore measures
+(each oar's catch and force onset against the stroke seat's) against the simulator's truth
+(src/orac/instruments/strokes.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import zenoh
+
+from orac import sandbox
+from orac.gateway.config import parse
+from orac.gateway.publisher import BoatLink, recorded_history, session_config
+from orac.gateway.session import Gateway, GatewayError
+from orac.instruments import INSTRUMENTS, node_configs
+from orac.protocol.busload import plan
+from orac.protocol.crew import crew_for
+from orac.protocol.errors import OracError
+from orac.repo import ROOT
+from orac.sandbox import emulator_lines, nodes
+from orac.shore.store import has_samples
+from orac.shore.subscriber import load_samples
+from orac.sim import scenario
+from orac.sim.field import Field
+from orac.sim.output import read_manifest
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _log(msg: str) -> None:
+    sys.stderr.write(f"demo: {msg}\n")  # one write: lines of processes sharing stderr never interleave
+    sys.stderr.flush()
+
+
+# Frames per second the demo lets a sandbox carry through the whole chain (nodes, gateway, recording, Zenoh,
+# shore). One process per node (the default), measured with one reader per frame
+# (src/orac/gateway/canio.py): a single scull at 607 frames/s kept UML's CPU busy about half the time, so 600 leaves
+# a margin of about 2x. One process per rower (--node-processes per-rower, orac-node-multi), measured with
+# `orac demo --boat-type B --seconds 10 --time-scale S` in UML: the single (1,581 frames/s) at time scale 1
+# and the eight (7,811 frames/s) at 2 lost nothing (gateway lag 0.14 and 0.97 s), the eight at 1 lost 32 %
+# of its samples (the gateway's socket overflowed); 2,600 leaves the eight a margin of 1.5x (time scale
+# 3.1); but under make test's load a 2- at time scale 1.0 lost 59 of 1500 samples when one shared process
+# stalled (all its nodes' heartbeats late together, 0.35-0.38 s), which is why per node stays the default.
+# KVM (several vCPUs) is not measured here (this host's KVM runs no Debian kernel) and gets UML's
+# figure; TCG-emulated vCPUs carried the eight's nodes alone at 1,300-2,500 frames/s (orac bench sandbox), the
+# chain there is not measured (a fifth of that assumed).
+UML_FRAMES_PER_S = 600.0
+CHAIN_FRAMES_PER_S = {("uml", "per-node"): UML_FRAMES_PER_S, ("uml", "per-rower"): 2600.0,
+                      ("kvm", "per-node"): UML_FRAMES_PER_S, ("kvm", "per-rower"): 2600.0,
+                      ("tcg", "per-node"): 300.0, ("tcg", "per-rower"): 500.0}  # fmt: skip
+
+
+def frames_per_sync(kinds: list[str], buses: int = 1) -> int:
+    """Frames the buses carry per SYNC: the SYNC on each bus and every TPDO of every node (protocol tables)."""
+    from orac.protocol.generated import BY_KIND
+
+    return buses + sum(len(BY_KIND[k].tpdos) for k in kinds)
+
+
+# Time scale per emulated node inside User-Mode Linux: QEMU's translated code is cheap, its event
+# loop's thread hand-offs per byte of the emulated USART are not (6-7 % of a native CPU per node at
+# 100 Hz, much more in UML). Measured (load average ~8 on the 2 host cores): with the seat and both
+# oarlocks emulated at scale 8 the seat kept up and the oarlocks fell 41 and 26 SYNCs behind over
+# 1000 SYNCs (late, none lost); 4 per emulated node left a margin of ~1.5x over that. Since the oar attitude
+# nodes estimate the lever arm (12 states), the host nodes beside the emulated ones take more of UML's one CPU:
+# at 4 (time scale 12.1 for three emulated nodes) the emulated nodes fell up to 15 s behind in 3 of 4 runs on
+# a quiet machine (those records closed incomplete), and kept up with the lever states off; so 5.
+# That was with QEMU inside UML (ORAC_QEMU_IN_GUEST=1). With QEMU on the host (src/orac/sandbox/emulator_lines.py), the
+# seat and both oarlocks emulated at 2 per node (time scale 6.0, 8 s, load average ~5): 800 of 800 samples,
+# 0 incomplete, gateway lag at most 0.13 and 0.17 s in 2 of 2 runs; so 2.
+UML_SCALE_PER_EMULATED_NODE_IN_GUEST = 5.0
+UML_SCALE_PER_EMULATED_NODE = 2.0
+EMULATED_BOOT_S = 60.0
+EMULATED_SDO_S = 3.0
+
+
+class DemoArgumentError(OracError, ValueError):
+    pass
+
+
+def emulated_kinds(args: argparse.Namespace, kinds: set[str]) -> set[str]:
+    """The node kinds this demo runs as firmware images in QEMU (none for --target host)."""
+    if getattr(args, "target", "host") != "qemu":
+        return set()
+    if not getattr(args, "emulate", None):
+        return set(kinds)
+    chosen = {k.strip() for k in args.emulate.split(",") if k.strip()}
+    unknown = chosen - kinds
+    if unknown:
+        raise DemoArgumentError(f"--emulate names kinds this session has not: {', '.join(sorted(unknown))} "
+                         f"(it has {', '.join(sorted(kinds))})")
+    return chosen
+
+
+def _time_scale(args: argparse.Namespace, kinds: list[str], sample_rate_hz: float,
+                heartbeat_ms: float = 100.0, emulated: int = 0, buses: int = 1) -> float:
+    if args.time_scale is not None:
+        return float(args.time_scale)
+    if not sandbox.in_sandbox():
+        return 1.0
+    frames_per_s = sample_rate_hz * frames_per_sync(kinds, buses) + len(kinds) * 1000.0 / heartbeat_ms
+    carried = CHAIN_FRAMES_PER_S.get((sandbox.kind_here(), getattr(args, "node_processes", "per-node")),
+                                     UML_FRAMES_PER_S)  # fmt: skip
+    per_node = UML_SCALE_PER_EMULATED_NODE if emulator_lines.available() else UML_SCALE_PER_EMULATED_NODE_IN_GUEST
+    scale = max(frames_per_s / carried, per_node * emulated)
+    return max(1.0, round(scale + 0.05, 1))
+
+
+SECOND_ACCELEROMETER_M = (0.0, 0.125, 0.015)  # half way from the pin to the loom cluster, in line (eq. 4.87)
+
+
+def _reexec_in_sandbox(args: argparse.Namespace, out: Path) -> int:
+    argv = [sys.executable, "-m", "orac.cli", "demo", "--seconds", str(args.seconds), "--out", str(out),
+            "--seed", str(args.seed), "--rate", str(args.rate), "--boat", args.boat, "--boat-type", args.boat_type]
+    if args.json:
+        argv.append("--json")
+    if args.second_accelerometer:
+        argv.append("--second-accelerometer")
+    argv += ["--field", args.field] + [f"--effect={e}" for e in args.effect]
+    if args.time_scale is not None:
+        argv += ["--time-scale", str(args.time_scale)]
+    argv += ["--node-processes", getattr(args, "node_processes", "per-node")]
+    if args.target != "host":
+        argv += ["--target", args.target]
+        if args.emulate:
+            argv += ["--emulate", args.emulate]
+    _log("this kernel has no vcan0: running the session in a sandbox (orac sandbox says which)")
+    return sandbox.run(argv)
+
+
+def _stop(proc: subprocess.Popen[bytes], name: str, timeout_s: float = 5.0) -> int:
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            _log(f"{name} did not stop on SIGTERM; killing it")
+            proc.kill()
+            proc.wait()
+    return proc.returncode
+
+
+# Shore's Zenoh subscriber must match within this long of its start (a second or two on a quiet machine).
+SHORE_APPEAR_S = 60.0
+# After the session's end, shore fetches what it lacks from the boat's record and stops; given this long
+# it is stopped (SIGTERM: it still writes its summary) and the demo reports what it lacked.
+SHORE_FINISH_S = 60.0
+SHORE_SEAL_S_PER_S = 0.3  # and this long per second of session to seal it into Parquet (measured ~0.1 in UML)
+
+
+def shore_timeout_s(nodes: int) -> float:
+    """How long shore waits for the boat's first word: the gateway first finds and configures every node over
+    SDO (measured in UML under load: an eight's 41 nodes took over 20 s, and shore, given 20 s, had stopped
+    before the session started); 20 s and 2 s per node."""
+    return 20.0 + 2.0 * nodes
+
+
+def _wait_for_shore(shore: subprocess.Popen[bytes], timeout_s: float) -> dict[str, Any]:
+    """Shore's JSON summary line; a shore that does not finish in time is stopped and says what it lacks."""
+    late = False
+    try:
+        out, _ = shore.communicate(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        late = True
+        _log(f"shore did not finish within {timeout_s:g} s of the session's end; stopping it")
+        shore.terminate()
+        try:
+            out, _ = shore.communicate(timeout=15)
+        except subprocess.TimeoutExpired:
+            shore.kill()
+            out, _ = shore.communicate()
+    lines = out.decode(errors="replace").strip().splitlines()
+    try:
+        result: dict[str, Any] = json.loads(lines[-1]) if lines else {}
+    except ValueError:
+        result = {}
+    if not result:
+        _log(f"shore ended (exit status {shore.returncode}) without a summary")
+    result["finished_in_time"] = not late
+    return result
+
+
+def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
+    sim_dir = out / "sim"
+    _log(f"simulating {args.seconds:g} s of a {args.boat_type} at {args.rate:g} spm into {sim_dir}")
+    second = SECOND_ACCELEROMETER_M if args.second_accelerometer else None
+    fld = Field.build(args.field, args.effect)
+    scenario.generate(sim_dir, seconds=args.seconds, rate_spm=args.rate, seed=args.seed, boat=args.boat_type,
+                      second_accelerometer_m=second, field=fld)  # fmt: skip
+    manifest = read_manifest(sim_dir)
+    run_nodes = [n for n in manifest.nodes if n.kind in INSTRUMENTS]
+    emulated = emulated_kinds(args, {n.kind for n in run_nodes})
+    for kind in emulated:
+        nodes.qemu_image(kind)  # a clear error before anything starts
+    port = _free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    config = parse({
+        "boat": args.boat,
+        "sample_rate_hz": manifest.sample_rate_hz,
+        "recording_dir": str(out / "gateway"),
+        "zenoh": {"listen": [endpoint]},
+        "boat_type": args.boat_type,  # the crew's nodes (src/orac/protocol/crew.py), configured below
+        "nodes": node_configs(sim_dir),  # from what a user has only (setup.json, calibration/)
+        # an emulated node starts QEMU first, and translates each code path on its first run
+        **({"boot_timeout_s": EMULATED_BOOT_S, "sdo_timeout_s": EMULATED_SDO_S} if emulated else {}),
+    })
+    channel_of = {n.name: n.channel for n in config.nodes}
+    procs: list[tuple[str, subprocess.Popen[bytes]]] = []
+    result: dict[str, Any] = {}
+    with zenoh.open(session_config(config.zenoh_listen)) as z:
+        recordings = out / "gateway"
+        gateway = Gateway(config, time_scale=_time_scale(args, [n.kind for n in run_nodes], manifest.sample_rate_hz,
+                                                             config.heartbeat_ms,
+                                                             sum(n.kind in emulated for n in run_nodes),
+                                                             len(config.can_channels)))
+        publisher = BoatLink(z, config.boat, gateway.stream_names(), recorded_history(recordings))
+        gateway.link = publisher
+        shore_dir = out / "shore"
+        shore = subprocess.Popen([sys.executable, "-m", "orac.cli", "shore", "--boat", config.boat,
+                                  "--connect", endpoint, "--out", str(shore_dir),
+                                  "--timeout", str(EMULATED_BOOT_S * 2 if emulated else
+                                                   shore_timeout_s(len(config.nodes))), "--json"],
+                                 stdout=subprocess.PIPE)
+        procs.append(("shore", shore))
+        try:
+            for n in run_nodes:  # an emulated node: QEMU and its bridge, one process each
+                if n.kind in emulated:
+                    cmd = [sys.executable, "-m", "orac.cli", "node", n.kind, "--target", "qemu", "--node-id",
+                           str(n.node_id), "--stimulus", str(sim_dir / n.stimulus), "--nv",
+                           str(out / f"nv-{n.kind}{n.instance}.bin"), "--iface", channel_of[f"{n.kind}{n.instance}"]]
+                    procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
+            for channel in config.can_channels:  # each node on its own bus
+                host_nodes = [n for n in run_nodes if n.kind not in emulated
+                              and channel_of[f"{n.kind}{n.instance}"] == channel]  # fmt: skip
+                specs = [(n.kind, n.node_id, sim_dir / n.stimulus, out / f"nv-{n.kind}{n.instance}.bin")
+                         for n in host_nodes]
+                if getattr(args, "node_processes", "per-node") == "per-rower":
+                    # a rower's nodes in one process (at most one of a kind each): an eight is 8 processes, not 41
+                    for cmd in nodes.grouped_commands(specs, iface=channel):
+                        procs.append((f"nodes{len(procs)}", subprocess.Popen(cmd)))
+                else:
+                    for (kind, node_id, stimulus, nv), n in zip(specs, host_nodes, strict=True):
+                        cmd = nodes.command(kind, node_id, iface=channel, stimulus=stimulus, nv=nv)
+                        procs.append((f"{n.kind}{n.instance}", subprocess.Popen(cmd)))
+            _log(f"{len(run_nodes)} nodes in {len(procs) - 1} processes ({sandbox.kind_here()}) on "
+                 + ", ".join(f"{ch} ({len(config.nodes_on(ch))} nodes)" for ch in config.can_channels))
+            # shore is a process of its own, started before the nodes; on a loaded machine (emulated nodes
+            # booting beside it in one UML CPU) its Zenoh subscriber has taken more than 15 s to match
+            if not publisher.wait_for_subscribers(SHORE_APPEAR_S):
+                raise GatewayError(f"the shore subscriber did not appear within {SHORE_APPEAR_S:.0f} s")
+            _log("shore subscribed; starting the session")
+            t0 = time.monotonic()
+            summary = gateway.run(manifest.n_samples, recordings / "session-1")
+            wall = time.monotonic() - t0
+            shore_result = _wait_for_shore(shore, SHORE_FINISH_S + SHORE_SEAL_S_PER_S * args.seconds)
+        finally:
+            for name, proc in reversed(procs):
+                _stop(proc, name)
+            publisher.close()
+    received = _complete_at_shore(shore_dir, [n.name for n in config.nodes], manifest.n_samples)
+    result = {
+        "samples_expected": manifest.n_samples,
+        "samples_received": received,
+        "samples_lost": manifest.n_samples - received,
+        "records_complete": summary.records_complete,
+        "records_incomplete": summary.records_incomplete,
+        "kernel_drops": summary.kernel_drops,
+        "time_scale": gateway.time_scale,
+        "sandbox": sandbox.kind_here(),
+        "node_processes": len(procs) - 1,
+        "shore_fetched_from_history": sum(shore_result.get("fetched", {}).values()),
+        "shore_finished": bool(shore_result.get("finished_in_time")) and bool(shore_result.get("ended")),
+        "shore_history_queries": shore_result.get("history_queries"),
+        "gateway_lag_max_s": summary.lag_max_s,
+        "syncs_missed": summary.syncs_missed,
+        "sync_gaps": summary.sync_gaps,
+        "session_wall_s": round(wall, 2),
+        "recording": summary.recording,
+        "shore": str(shore_dir),
+        "field": fld.describe(),
+        "boat_type": args.boat_type,
+        "nodes": len(config.nodes),
+        "target": args.target,
+        # per bus: its nodes, the frames the gateway received from it (all), their rate from its first SYNC to
+        # its last (kernel time, so at the session's time scale: frames_per_s x time_scale is the bus's rate at
+        # 100 Hz in real time), kernel drops, SYNCs it missed
+        "buses": {ch: {**{k: v for k, v in b.items() if k != "frames_per_s_during_sync"},
+                       "frames_per_s": b.get("frames_per_s_during_sync")} for ch, b in summary.buses.items()},
+        "wrong_bus_frames": summary.wrong_bus,
+        "emulated": sorted(f"{n.kind}{n.instance}" for n in run_nodes if n.kind in emulated),
+    }
+    without = [n.name for n in config.nodes if not has_samples(shore_dir, n.name)]
+    if without:  # nothing to judge (shore stopped early, say): the loss is the result, not a traceback
+        result["not_judged"] = f"shore holds no samples of {', '.join(without[:6])}" + (
+            f" and {len(without) - 6} more" if len(without) > 6 else "")
+        _log(f"not judged against truth: {result['not_judged']}")
+        return result
+    for kind in sorted({n.kind for n in run_nodes}):
+        result.update(INSTRUMENTS[kind].evaluate(shore_dir, sim_dir, manifest))
+    if {"oarangle", "oarlock"} <= {n.kind for n in run_nodes}:
+        from orac.instruments import strokes
+
+        result.update(strokes.evaluate(shore_dir, sim_dir, manifest))
+    return result
+
+
+def _complete_at_shore(shore_dir: Path, nodes: list[str], n: int) -> int:
+    """SYNCs for which shore holds a valid sample of every node: what 'received' means to a user."""
+    valid: set[int] | None = None
+    for node in nodes:
+        seqs = {int(r["seq"]) for r in load_samples(shore_dir, node) if r.get("valid")} if has_samples(
+            shore_dir, node) else set()
+        valid = seqs if valid is None else valid & seqs
+    return len({s for s in (valid or set()) if 1 <= s <= n})
+
+
+def _human(result: dict[str, Any]) -> str:
+    nan = float("nan")
+    lines = [
+        f"ORAC demo: simulated {crew_for(result.get('boat_type', '1x')).description}, end to end "
+        f"({result.get('nodes', '?')} nodes, time scale {result.get('time_scale', 1)})",
+        f"  samples: {result['samples_received']}/{result['samples_expected']} at shore, "
+        f"{result['samples_lost']} lost, {result['sync_gaps']} SYNC gaps, gateway lag max "
+        f"{result.get('gateway_lag_max_s', nan):.2f} s",
+        "  buses: " + "; ".join(f"{ch} {b.get('nodes')} nodes, {b.get('frames_per_s')} frames/s, kernel drops "
+                                f"{b.get('kernel_drops')}" + (
+                                    f", SYNC {b['sync_offset_us_mean']:+.0f} us from the first bus's (worst "
+                                    f"{b['sync_offset_us_worst']:+.0f})" if b.get("sync_offset_us_mean") is not None
+                                    else "") for ch, b in result.get("buses", {}).items()),
+        f"  seat position RMS error {result.get('seat_position_rms_error_m', nan) * 1000:.3f} mm, "
+        f"velocity {result.get('seat_velocity_rms_error_m_s', nan):.4f} m/s, "
+        f"acceleration {result.get('seat_accel_rms_error_m_s2', nan):.3f} m/s²",
+        f"  encoder: worst raw reading {result.get('seat_encoder_max_error_counts', nan):.2f} counts from truth",
+    ]
+    if "pin_force_rms_error_pct_fs" in result:
+        lines.append(f"  pin force RMS error {result['pin_force_rms_error_pct_fs']:.2f} % of full scale; stretcher "
+                     f"{result.get('stretcher_force_rms_error_pct_fs', nan):.2f} %, centre of force "
+                     f"{result.get('stretcher_cof_rms_error_mm', nan):.2f} mm")  # fmt: skip
+    if "stroke_work_error_pct_worst" in result:
+        mean, worst = result["stroke_work_error_pct_mean"], result["stroke_work_error_pct_worst"]
+        judged = result["stroke_work_strokes_judged"]
+        lines.append(f"  work per stroke (pin force x oar angle, src/orac/shore/strokes.py) against truth: mean "
+                     f"{mean:+.2f} %, worst {worst:+.2f} % over {judged} strokes; catch factor "
+                     f"{result.get('catch_factor_error_ms_rms', nan):.1f} ms RMS, peak foot force "
+                     f"{result.get('peak_foot_force_error_pct_worst', nan):+.2f} % worst")  # fmt: skip
+    if "boat_velocity_rms_error_m_s" in result:
+        lines.append(f"  boat velocity RMS error {result['boat_velocity_rms_error_m_s']:.3f} m/s "
+                     f"(impeller alone {result.get('boat_velocity_rms_error_impeller_only_m_s', nan):.3f}, "
+                     f"accelerometer alone {result.get('boat_velocity_rms_error_accel_only_m_s', nan):.3f}), distance "
+                     f"{result.get('boat_distance_error_pct', nan):+.3f} %")  # fmt: skip
+    if "oarangle_not_judged" in result:
+        lines.append(f"  oar angles: not judged, {result['oarangle_not_judged']}")
+    if "sweep_rms_error_deg" in result:
+
+        def angles(prefix: str) -> str:
+            keys = (f"{prefix}{a}_rms_error_deg" for a in ("sweep", "tilt", "feather"))
+            return "/".join(f"{result.get(k, nan):.2f}" for k in keys)
+
+        bench, bare = angles("bench_only_"), angles("uncalibrated_")
+        lines.append(f"  oar angles RMS error sweep/tilt/feather {angles('')} deg (bench calibration, no "
+                     f"mounting alignment {bench}; uncalibrated {bare})")  # fmt: skip
+    if "crew_catch_timing_error_ms_rms" in result:
+        lines.append(f"  synchrony against the stroke seat, measured minus true: catch "
+                     f"{result['crew_catch_timing_error_ms_rms']:.2f} ms RMS, force onset "
+                     f"{result.get('crew_force_onset_error_ms_rms', nan):.2f} ms RMS over "
+                     f"{result.get('crew_synchrony_strokes_judged', 0)} strokes (the crew's own catch offsets "
+                     f"{result.get('crew_catch_offset_true_ms_rms', nan):.1f} ms RMS)")  # fmt: skip
+    lines += [f"  recording: {result['recording']}",
+              f"  strokes and curves in the browser: orac dashboard --store {result['shore']}"]  # fmt: skip
+    return "\n".join(lines)
+
+
+def main(args: argparse.Namespace) -> int:
+    if args.seconds <= 0:
+        print("orac demo: --seconds must be positive", file=sys.stderr)
+        return 2
+    try:
+        Field.build(args.field, args.effect)
+    except ValueError as exc:
+        print(f"orac demo: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.out) if args.out else ROOT / "runs" / time.strftime("demo-%Y%m%d-%H%M%S")
+    out = out.resolve()
+    channels = ("vcan0", "vcan1") if len(plan(args.boat_type).buses) > 1 else ("vcan0",)
+    if not args.no_sandbox and not sandbox.in_sandbox() and not all(sandbox.native_vcan(ch) for ch in channels):
+        try:
+            return _reexec_in_sandbox(args, out)
+        except sandbox.SandboxError as exc:
+            print(f"orac demo: {exc}", file=sys.stderr)
+            return 125
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        result = run_session(args, out)
+    except (GatewayError, nodes.NodeBinaryMissing, DemoArgumentError) as exc:
+        print(f"orac demo: {exc}", file=sys.stderr)
+        return 1
+    (out / "demo-result.json").write_text(json.dumps(result, indent=2, sort_keys=True) + "\n")
+    print(_human(result))
+    if args.json:
+        print(json.dumps(result, sort_keys=True))
+    return 0 if result["samples_lost"] == 0 else 1

@@ -1,0 +1,75 @@
+"""Derived streams: quantities the gateway computes from each assembled record.
+
+A processor sees every record once, in sequence order, and returns the
+values of its stream for that SYNC (or None when it has nothing yet). Its
+stream is recorded and published like a node's samples, under its
+``name`` (``orac/<boat>/sample/<name>``), so shore, history and exports
+treat it the same way.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Protocol
+
+from orac.gateway.assembler import NodeSample, Record
+from orac.gateway.config import GatewayConfig
+
+
+class DerivedProcessor(Protocol):
+    name: str
+
+    def process(self, record: Record) -> dict[str, float] | None: ...
+
+
+BUS_SYNC_STREAM = "bus_sync"
+
+
+class BusSync:
+    """A boat on several buses (docs/bus.md): each record's SYNC as every bus brought it, so the record and the
+    recording show what only the raw log held. ``<channel>_sync_offset_us``: the kernel time stamp of the
+    SYNC's echo on that bus minus the record's time (``t``, the first bus's to bring it), microseconds;
+    absent for a bus whose echo was missed. ``sync_skew_us``: the latest bus's time minus the earliest's, when
+    every bus brought it. A few floats per SYNC, whatever the session's length."""
+
+    name = BUS_SYNC_STREAM
+
+    def __init__(self, channels: tuple[str, ...]) -> None:
+        self.channels = channels
+        self._keys = {ch: f"{ch}_sync_offset_us" for ch in channels}
+
+    @property
+    def fields(self) -> tuple[str, ...]:
+        return (*self._keys.values(), "sync_skew_us")
+
+    def process(self, record: Record) -> dict[str, float] | None:
+        times = record.bus_sync_s
+        if not times:
+            return None
+        out = {self._keys[ch]: (t - record.sync_time_s) * 1e6 for ch, t in times.items() if ch in self._keys}
+        if len(out) == len(self.channels):
+            out["sync_skew_us"] = (max(times.values()) - min(times.values())) * 1e6
+        return out
+
+
+def processors_for(config: GatewayConfig) -> list[DerivedProcessor]:
+    """Every derived stream this boat's configuration calls for: the boat's motion when it has a boat node, and
+    on several buses each SYNC's time on every bus (:class:`BusSync`)."""
+    found: list[DerivedProcessor] = []
+    try:
+        fusion = importlib.import_module("orac.gateway.fusion")
+    except ModuleNotFoundError:  # fusion arrives with the boat-motion issue
+        fusion = None
+    if fusion is not None:
+        found.extend(fusion.processors(config))
+    if len(config.can_channels) > 1:
+        found.append(BusSync(tuple(config.can_channels)))
+    return found
+
+
+def apply(processors: list[DerivedProcessor], record: Record) -> None:
+    """Run each processor on ``record`` and attach its stream to it."""
+    for p in processors:
+        values = p.process(record)
+        if values is not None:
+            record.samples[p.name] = NodeSample(p.name, dict(values))

@@ -1,0 +1,648 @@
+"""Boat-motion fusion, centre of mass and GPS in the gateway (thesis 5.3-5.4, 6.5).
+
+Boat motion (thesis 5.3.3, eq. 5.34-5.35): the boat node sends the impeller
+distance (c x pulses, eq. 5.33) and the surge acceleration with its static
+tilt removed. Neither alone gives the speed (5.3.4): the impeller is quantised
+(0.11 m a pulse), reads the water, not the ground, and is "temperamental"
+(6.1); the accelerometer's integral drifts with its bias. A Kalman filter
+(filterpy) over one model fuses them. State (units m, s)::
+
+    x = [w, v, a, j, b, u, s, e]
+    w  distance through the water (what the impeller measures)
+    v  boat velocity over ground
+    a  boat acceleration, j its rate; a is the shaping oscillator of eq. 5.27
+       (j' = -omega^2 a - 2 zeta omega j + noise), omega the stroke frequency
+    b  accelerometer bias (random walk)
+    u  water current along the course (random walk): w' = v - u
+    s  distance over ground
+    e  the impeller's accumulated error (random walk): every missed pulse is a
+       0.11 m step the calibration c only removes on average (the impeller is
+       "temperamental", 6.1); without this state the filter would read each
+       step as a speed dip (0.065 m/s RMS instead of 0.01 on the simulator)
+
+    impeller  z = w + e        (R1 = c^2/12, quantisation)          eq. 5.35
+    accel     z = a + b        (R2 = sensor noise + pitch gravity)  eq. 5.35
+    GPS SOG   z = v            (R3 = receiver's Doppler noise)
+
+Without a GPS receiver u is not observable: it is held at 0 with zero
+variance, v is the speed through the water and the stream says so
+(``current_observable`` = 0, status bit ``current_unobservable``). With GPS
+fixes the filter estimates the current and the speed over ground.
+
+Bias hypotheses (issue 13, docs/field.md): without GPS the accelerometer's bias is learned only against the
+impeller, whose missed pulses make its distance a random walk. Two filters run on the same measurements, one
+with a prior for a boat that trims as at its rest recording (``rest_bias_sd``), one for a boat that trims
+differently under way (``initial_bias_sd``); the stream follows the one whose measurements are the more
+likely so far (the summed log-density of its innovations: MAP model selection). With GPS, one filter.
+
+Combined seat + boat filter (6.5): when the seat carries an accelerometer (a
+seat sample field ``absolute_acceleration``, m/s^2, the seat's acceleration in
+the boat's direction at this SYNC), one filter holds the boat and the seat
+(bow seat): the states grow by the seat's shaping model [d_s, v_s, a_s, j_s]
+(eq. 5.27, the node's omega) and the seat accelerometer's bias b_s, with two
+more measurements each SYNC::
+
+    encoder        z = d_s          (the raw count, ``encoder_counts`` x scale; R = scale^2/12)
+    seat accel     z = a + a_s + b_s
+
+so the seat's accelerometer is a second, independent reading of the boat's
+acceleration once the encoder has told the filter the seat's own motion. The
+gateway builds it when ``[motion] seat_accelerometer = true`` (none of ORAC's
+seat nodes has one yet; tests/motion/test_combined_filter.py simulates one).
+
+Centre of mass (5.4, eq. 5.37): (m_r + m_b) a_sys = m_r (a_r + a_b) + m_b a_b,
+so a_sys = a_b + sum(m_r a_r) / M and likewise for the velocity, with a_r the
+rower's acceleration relative to the boat. The seat node measures the seat,
+not the body's centre of mass; the body's centre moves ``com_seat_ratio``
+(default 0.58 = 0.36 m of body travel over 0.62 m of slide) as far as the
+seat. Rower absolute velocity and acceleration are the seat's plus the boat's.
+
+Alignment: the seat node (lag-1 smoother, seat.toml 0x2100:7) reports in the
+sample of SYNC k its estimate of SYNC k-1. So that every field of this stream
+belongs to one instant, the stream at record k describes SYNC k - L (L =
+``lag_samples``, the seat's lag; 0 without seats): the boat estimate is held
+back L records.
+
+Status bits (``status`` field; names in ``FLAGS``) say what each sample rests
+on; a sample that rests on nothing (no impeller, no accelerometer) is flagged
+``dead_reckoning`` and after ``DEAD_RECKONING_LIMIT_S`` its speeds are withheld
+rather than silently wrong.
+
+For recorded sessions :func:`smooth` runs the same filter forward and the
+Rauch-Tung-Striebel smoother backward (filterpy), which removes the filter's
+lag and halves its error.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field, fields
+from typing import Any, Protocol
+
+import numpy as np
+import scipy.linalg
+from filterpy.kalman import KalmanFilter
+
+from orac.gateway.assembler import NodeSample, Record
+from orac.gateway.config import GatewayConfig
+from orac.gateway.derived import DerivedProcessor
+from orac.gateway.gps import Fix
+
+STREAM = "motion"
+
+FLAGS: dict[int, str] = {
+    0: "impeller_unused",  # no usable impeller distance this sample (missing, stopped, or rejected by the gate)
+    1: "accel_unused",  # no usable accelerometer reading (missing, rail, stuck)
+    2: "dead_reckoning",  # neither: the estimate is a prediction only
+    3: "impeller_reanchored",  # the impeller came back with a step; the filter re-anchored on it
+    4: "gps_fix",  # a GPS fix was used at this sample
+    5: "gps_lost",  # a GPS receiver is configured but gave no valid fix for GPS_TIMEOUT_S
+    6: "current_unobservable",  # no GPS: the speed is through the water; the current cannot be seen
+    7: "seat_unusable",  # a seat sample is missing or flagged: centre-of-mass fields withheld
+    8: "settling",  # within SETTLE_S of the start: the filter is still converging
+    9: "speed_withheld",  # dead reckoning for longer than DEAD_RECKONING_LIMIT_S: speeds not reported
+}
+BIT = {name: 1 << b for b, name in FLAGS.items()}
+
+SETTLE_S = 5.0  # from v = 0 the filter needs ~2 strokes of impeller pulses to find the speed (flagged)
+GPS_TIMEOUT_S = 2.0
+DEAD_RECKONING_LIMIT_S = 2.0
+GATE_SIGMAS = 6.0  # impeller innovations beyond this many standard deviations are not used
+REANCHOR_S = 0.5  # after this long of gated impeller readings that move again, re-anchor on them
+STOPPED_SPEED_M_S = 0.3  # a silent impeller is believed below this speed through the water
+
+W, V, A, J, B, U, S, E, DS, VS, AS, JS, BS = range(13)
+N_BOAT = 8  # the boat block; the combined filter adds the seat block DS..BS
+N_STATES = 13
+
+
+@dataclass(frozen=True)
+class MotionSettings:
+    """Configuration of the fusion (boat TOML ``[motion]`` table; every key optional).
+
+    Defaults: an elite men's single (FISA minimum 14 kg hull, 90 kg rower) at race pace.
+    """
+
+    hull_mass_kg: float = 14.0  # boat rigged, plus cox
+    rower_mass_kg: float = 90.0  # each rower unless rower_masses_kg says otherwise
+    rower_masses_kg: tuple[float, ...] = ()  # by seat, bow = 1
+    com_seat_ratio: float = 0.58  # body centre-of-mass travel / seat travel
+    stroke_frequency_rad_s: float = 3.5  # omega of the shaping filter (34 spm)
+    damping_ratio: float = 0.1
+    jerk_noise_density: float = 1.0e4  # (m/s^3)^2/Hz = m^2/s^5, drives the shaping filter
+    bias_noise_density: float = 1.0e-8  # accelerometer bias random walk, (m/s^2)^2/s
+    current_noise_density: float = 1.0e-5  # current random walk, (m/s)^2/s
+    impeller_noise_m2: float = 1.0e-3  # R1: c^2/12 for c = 0.11 m (quantisation)
+    # missed pulses: rate p x pulse rate, each a step c: density p c^2 f = 0.01 x 0.0121 x 45 = 5.5e-3
+    # m^2/s; 0.05 (9x) measured best on the simulator (tests/motion/test_boat_fusion.py): it also
+    # covers what the model lacks (the impeller's speed-dependent slip, the hull's surge-pitch coupling)
+    impeller_slip_density: float = 5.0e-2
+    accel_noise_m2_s4: float = 1.0e-3  # R2: 0.02 m/s^2 sensor noise plus the hull's pitch (g sin)
+    gps_speed_noise_m2_s2: float = 0.05**2  # R3: the receiver's Doppler speed noise
+    # m/s^2: what the rest calibration of the tilt (orac calibrate boat) cannot see: the boat trims
+    # differently at the dock than under way (crew position, squat; ~0.2 deg, g sin 0.2 deg = 0.034 m/s^2).
+    # The bias state learns it against the impeller within ~5 s (tests/motion/test_boat_fusion.py); with
+    # 0.01 it was held near the rest value and a 0.04 m/s^2 trim bias integrated to 0.2 m/s (issue 13).
+    initial_bias_sd: float = 0.03
+    # Without GPS the filter cannot tell, early in a session, whether the boat trims as it did at the
+    # rest recording (bias = the rest calibration's residual: at most 0.0011 m/s^2 over the session in a
+    # level world, tuning seeds 11-18) or differently (initial_bias_sd). One filter per hypothesis runs
+    # on the same measurements and the stream follows the one whose measurements are the more likely so
+    # far (multiple-model adaptive estimation; MAP model). With the wide prior alone the level boat's
+    # fused speed was worse than its accelerometer alone (issue 13). bias_hypotheses = false, or a GPS
+    # receiver (which observes the bias within seconds): one filter with initial_bias_sd.
+    rest_bias_sd: float = 0.002
+    bias_hypotheses: bool = True
+    gps_port: str = ""  # serial device of an NMEA receiver; "" = no GPS
+    seat_accelerometer: bool = False  # the bow seat reports absolute_acceleration: use the combined filter
+    seat_frequency_rad_s: float = 4.0  # the seat block's shaping filter (as the seat node, seat.toml 0x2100)
+    seat_damping_ratio: float = 1e-4
+    seat_jerk_noise_density: float = 1.0e6
+    encoder_scale_m: float = 1e-4  # the bow seat's 0x2100:1, for its raw counts and R = scale^2/12
+    seat_accel_noise_m2_s4: float = 1.0e-3
+    seat_accel_bias_sd: float = 0.3
+    gps_baudrate: int = 9600
+
+    @staticmethod
+    def from_mapping(raw: Mapping[str, Any] | None) -> MotionSettings:
+        if not raw:
+            return MotionSettings()
+        known = {f.name for f in fields(MotionSettings)}
+        unknown = sorted(set(raw) - known)
+        if unknown:
+            raise ValueError(f"[motion]: unknown keys {', '.join(unknown)}; known: {', '.join(sorted(known))}")
+        values = dict(raw)
+        if "rower_masses_kg" in values:
+            values["rower_masses_kg"] = tuple(float(m) for m in values["rower_masses_kg"])
+        return MotionSettings(**values)
+
+    def rower_mass(self, seat: int) -> float:
+        return self.rower_masses_kg[seat - 1] if seat - 1 < len(self.rower_masses_kg) else self.rower_mass_kg
+
+
+def discretise(a: np.ndarray, qc: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Phi = expm(A T) and Qd = integral of expm(A t) Qc expm(A^T t), by Van Loan (as the seat node)."""
+    n = a.shape[0]
+    m = np.zeros((2 * n, 2 * n))
+    m[:n, :n] = -a
+    m[:n, n:] = qc
+    m[n:, n:] = a.T
+    e = scipy.linalg.expm(m * dt)
+    phi = e[n:, n:].T
+    qd = phi @ e[:n, n:]
+    return phi, 0.5 * (qd + qd.T)
+
+
+def continuous_model(settings: MotionSettings, with_current: bool,
+                     with_seat: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    w, z = settings.stroke_frequency_rad_s, settings.damping_ratio
+    a = np.zeros((N_STATES, N_STATES))
+    a[W, V], a[W, U] = 1.0, -1.0
+    a[V, A] = 1.0
+    a[A, J] = 1.0
+    a[J, A], a[J, J] = -(w**2), -2.0 * z * w
+    a[S, V] = 1.0
+    qc = np.zeros((N_STATES, N_STATES))
+    qc[J, J] = settings.jerk_noise_density
+    qc[B, B] = settings.bias_noise_density
+    qc[U, U] = settings.current_noise_density if with_current else 0.0
+    qc[E, E] = settings.impeller_slip_density
+    if with_seat:
+        ws, zs = settings.seat_frequency_rad_s, settings.seat_damping_ratio
+        a[DS, VS], a[VS, AS], a[AS, JS] = 1.0, 1.0, 1.0
+        a[JS, AS], a[JS, JS] = -(ws**2), -2.0 * zs * ws
+        qc[JS, JS] = settings.seat_jerk_noise_density
+        qc[BS, BS] = settings.bias_noise_density
+    return a, qc
+
+
+def _row(*ones: int) -> np.ndarray:
+    h = np.zeros((1, N_STATES))
+    for i in ones:
+        h[0, i] = 1.0
+    return h
+
+
+H_IMPELLER = _row(W, E)
+H_ACCEL = _row(A, B)
+H_SOG = _row(V)
+H_ENCODER = _row(DS)
+H_SEAT_ACCEL = _row(A, AS, BS)
+
+
+@dataclass
+class Measurement:
+    """What one SYNC gave the filter (None = not available or not usable)."""
+
+    distance_m: float | None = None
+    accel_m_s2: float | None = None
+    speed_over_ground_m_s: float | None = None
+    seat_position_m: float | None = None  # combined filter: the bow seat's raw encoder reading
+    seat_accel_m_s2: float | None = None  # combined filter: the bow seat's accelerometer
+    impeller_stopped: bool = False  # the node reports no pulse for longer than its maximum gap
+
+
+class BoatFilter:
+    """The boat-motion Kalman filter (filterpy) over impeller, accelerometer and optional GPS speed."""
+
+    def __init__(self, settings: MotionSettings, dt: float, with_current: bool, with_seat: bool = False,
+                 bias_sd: float | None = None) -> None:
+        self.settings = settings
+        self.bias_sd = settings.initial_bias_sd if bias_sd is None else bias_sd
+        self.log_likelihood = 0.0  # of every measurement so far under this filter's model
+        self.dt = dt
+        self.with_current = with_current
+        self.with_seat = with_seat
+        a, qc = continuous_model(settings, with_current, with_seat)
+        phi, qd = discretise(a, qc, dt)
+        self.kf = KalmanFilter(dim_x=N_STATES, dim_z=1)
+        self.kf.F = phi
+        self.kf.Q = qd
+        self.started = False
+        self.history_x: list[np.ndarray | None] = []  # posterior per sample, None before the start
+        self.history_p: list[np.ndarray | None] = []
+        self.keep_history = False
+
+    def start(self, distance_m: float) -> None:
+        self.kf.x = np.zeros((N_STATES, 1))
+        self.kf.x[W, 0] = distance_m
+        seat = [1.0, 4.0, 100.0, 1e4, self.settings.seat_accel_bias_sd**2] if self.with_seat else [0.0] * 5
+        p0 = np.diag([self.settings.impeller_noise_m2, 25.0, 25.0, 1e3, self.bias_sd**2,
+                      0.5**2 if self.with_current else 0.0, 0.0, 0.0, *seat])
+        self.kf.P = p0
+        self.started = True
+
+    def innovation_sigma(self, h: np.ndarray, r: float) -> tuple[float, float]:
+        """(innovation of a measurement z = h x against the prediction, its standard deviation) helper."""
+        s = float((h @ self.kf.P @ h.T)[0, 0]) + r
+        return float((h @ self.kf.x)[0, 0]), math.sqrt(s)
+
+    def predict(self) -> None:
+        self.kf.predict()
+
+    def update(self, z: float, h: np.ndarray, r: float) -> None:
+        self.kf.update(np.array([[z]]), R=np.array([[r]]), H=h)
+
+    def update_many(self, rows: Sequence[tuple[float, np.ndarray, float]]) -> None:
+        """One filterpy update with the measurements stacked (independent noises: R diagonal)."""
+        z = np.array([[r[0]] for r in rows])
+        h = np.vstack([r[1] for r in rows])
+        self.kf.update(z, R=np.diag([r[2] for r in rows]), H=h)
+        # the innovation's log density (filterpy's y and S of this update), summed for model selection
+        y = np.asarray(self.kf.y)[:, 0]
+        sign, logdet = np.linalg.slogdet(np.asarray(self.kf.S))
+        if sign > 0:
+            mahalanobis = float(y @ np.asarray(self.kf.SI) @ y)
+            self.log_likelihood -= 0.5 * (mahalanobis + logdet + len(y) * math.log(2 * math.pi))
+
+    def record(self) -> None:
+        if self.keep_history:
+            self.history_x.append(self.kf.x.copy() if self.started else None)
+            self.history_p.append(self.kf.P.copy() if self.started else None)
+
+    @property
+    def x(self) -> np.ndarray:
+        x: np.ndarray = np.asarray(self.kf.x)[:, 0]
+        return x
+
+    @property
+    def p(self) -> np.ndarray:
+        p: np.ndarray = np.asarray(self.kf.P)
+        return p
+
+
+class GpsSource(Protocol):
+    def poll(self) -> list[Fix]: ...
+
+
+@dataclass
+class _Seat:
+    name: str
+    seat: int
+    mass_kg: float
+
+
+@dataclass
+class MotionProcessor:
+    """The ``motion`` derived stream: fused boat motion, current, centre of mass, rowers' absolute motion."""
+
+    settings: MotionSettings
+    dt: float
+    boat: str = "boat1"
+    seats: list[_Seat] = field(default_factory=list)
+    lag_samples: int = 0
+    gps: GpsSource | None = None
+    name: str = STREAM
+    record_history: bool = False
+
+    def __post_init__(self) -> None:
+        with_seat = self.settings.seat_accelerometer and bool(self.seats)
+        priors = [self.settings.initial_bias_sd]
+        if self.settings.bias_hypotheses and self.gps is None:
+            priors = [self.settings.rest_bias_sd, self.settings.initial_bias_sd]
+        self.filters = [BoatFilter(self.settings, self.dt, with_current=self.gps is not None, with_seat=with_seat,
+                                   bias_sd=sd) for sd in priors]  # fmt: skip
+        for f in self.filters:
+            f.keep_history = self.record_history
+        self.selected = len(self.filters) - 1  # the wide prior until the measurements say otherwise
+        self._pending: deque[Fix] = deque()
+        self._held: deque[tuple[np.ndarray, int, float]] = deque()
+        self._samples = 0
+        self._dead_reckoning = 0
+        self._gated = 0
+        self._impeller_offset = 0.0
+        self._last_fix_time: float | None = None
+        self._last_distance: float | None = None
+        self.counts: dict[str, int] = {name: 0 for name in FLAGS.values()}
+        self.gps_fixes_used = 0
+        self.gps_fixes_stale = 0
+
+    @property
+    def filter(self) -> BoatFilter:
+        """The filter the stream follows: of the bias hypotheses, the one whose measurements are the more likely."""
+        return self.filters[self.selected]
+
+    @property
+    def fields(self) -> tuple[str, ...]:
+        """Every value this stream can carry (the wire's f32 layout, src/orac/protocol/wire.py)."""
+        out = ["velocity", "velocity_sd", "water_speed", "acceleration", "distance_water", "distance_ground",
+               "accel_bias", "current_observable", "current", "lag_samples"]
+        for seat in self.seats:
+            out += [f"rower{seat.seat}_velocity", f"rower{seat.seat}_acceleration"]
+        return (*out, "com_velocity", "com_acceleration", "status")
+
+    # -- inputs ------------------------------------------------------------------------------------
+    def close(self) -> None:
+        """Release the GPS receiver (its serial port and reader thread), if there is one."""
+        close = getattr(self.gps, "close", None)
+        if callable(close):
+            close()
+
+    def _boat_measurement(self, record: Record) -> tuple[Measurement, int]:
+        from orac.protocol.generated import BOAT
+
+        flags = BOAT.flags["boat_status"]
+        bit = {name: 1 << b for b, name in flags.items()}
+        m = Measurement()
+        status = 0
+        sample = record.samples.get(self.boat)
+        missing = set(record.missing)
+        values = sample.values if sample is not None else {}
+        node_status = int(values.get("status", 0))
+        pdo1_ok = f"{self.boat}.tpdo1" not in missing and "distance" in values
+        if pdo1_ok and not node_status & bit["sensor_absent"]:
+            m.distance_m = float(values["distance"])
+            m.impeller_stopped = bool(node_status & bit["impeller_stopped"])
+            if not node_status & bit["accel_fault"]:
+                m.accel_m_s2 = float(values["surge_acceleration"])
+        if m.accel_m_s2 is None:
+            status |= BIT["accel_unused"]
+        if self.filter.with_seat:
+            seat = record.samples.get(self.seats[0].name)
+            sv = seat.values if seat is not None else {}
+            if "encoder_counts" in sv and f"{self.seats[0].name}.tpdo2" not in missing:
+                m.seat_position_m = (float(sv["encoder_counts"]) + 0.5) * self.settings.encoder_scale_m
+            if "absolute_acceleration" in sv:
+                m.seat_accel_m_s2 = float(sv["absolute_acceleration"])
+        return m, status
+
+    def _gps_measurement(self, record: Record, m: Measurement) -> int:
+        if self.gps is None:
+            return BIT["current_unobservable"]
+        self._pending.extend(self.gps.poll())
+        status = 0
+        now = record.sync_time_s
+        while self._pending and self._pending[0].time_s <= now + 0.5 * self.dt:
+            fix = self._pending.popleft()
+            if now - fix.time_s > 1.0:
+                self.gps_fixes_stale += 1
+                continue
+            if fix.valid and math.isfinite(fix.speed_m_s):
+                m.speed_over_ground_m_s = fix.speed_m_s
+                self._last_fix_time = fix.time_s
+                self.gps_fixes_used += 1
+                status |= BIT["gps_fix"]
+        if self._last_fix_time is None or now - self._last_fix_time > GPS_TIMEOUT_S:
+            status |= BIT["gps_lost"]
+        return status
+
+    # -- the filter step ---------------------------------------------------------------------------
+    def _step(self, m: Measurement) -> int:
+        f = self.filter
+        s = self.settings
+        status = 0
+        if not f.started:
+            if m.distance_m is None:
+                return BIT["dead_reckoning"]
+            for g in self.filters:
+                g.start(m.distance_m)
+                if g.with_seat and m.seat_position_m is not None:
+                    g.kf.x[DS, 0] = m.seat_position_m
+            self._impeller_offset = 0.0
+            self._last_distance = m.distance_m
+            return 0
+        for g in self.filters:  # every hypothesis sees the same measurements; the gate is the followed one's
+            g.predict()
+        rows: list[tuple[float, np.ndarray, float]] = []  # (z, H row, R): one stacked update per SYNC
+        if m.distance_m is not None and m.impeller_stopped and abs(float(f.x[V] - f.x[U])) > STOPPED_SPEED_M_S:
+            # no pulses for the node's maximum gap while the boat moves through the water: a fouled or
+            # broken impeller, not a boat at rest (at rest a silent impeller is right, and is used)
+            m.distance_m = None
+        if m.distance_m is None:
+            status |= BIT["impeller_unused"]
+        else:
+            z = m.distance_m - self._impeller_offset
+            predicted, sigma = f.innovation_sigma(H_IMPELLER, s.impeller_noise_m2)
+            settled = self._samples * self.dt >= SETTLE_S
+            moved = self._last_distance is not None and m.distance_m != self._last_distance
+            self._last_distance = m.distance_m
+            if settled and abs(z - predicted) > GATE_SIGMAS * sigma:
+                self._gated += 1
+                status |= BIT["impeller_unused"]
+                if moved and self._gated * self.dt >= REANCHOR_S:
+                    # the impeller is turning again but sits off the filter's track (pulses lost while
+                    # it was stopped, a counter reset): take the step into its zero and follow it
+                    self._impeller_offset += z - predicted
+                    rows.append((m.distance_m - self._impeller_offset, H_IMPELLER, s.impeller_noise_m2))
+                    self._gated = 0
+                    status |= BIT["impeller_reanchored"]
+            else:
+                self._gated = 0
+                rows.append((z, H_IMPELLER, s.impeller_noise_m2))
+        if m.accel_m_s2 is not None:
+            rows.append((m.accel_m_s2, H_ACCEL, s.accel_noise_m2_s4))
+        if m.speed_over_ground_m_s is not None:
+            rows.append((m.speed_over_ground_m_s, H_SOG, s.gps_speed_noise_m2_s2))
+        if m.seat_position_m is not None:
+            rows.append((m.seat_position_m, H_ENCODER, s.encoder_scale_m**2 / 12.0))
+        if m.seat_accel_m_s2 is not None:
+            rows.append((m.seat_accel_m_s2, H_SEAT_ACCEL, s.seat_accel_noise_m2_s4))
+        used = bool(rows)
+        if rows:
+            for g in self.filters:
+                g.update_many(rows)
+            if len(self.filters) > 1:
+                self.selected = int(np.argmax([g.log_likelihood for g in self.filters]))
+        if not used:
+            status |= BIT["dead_reckoning"]
+        return status
+
+    def process(self, record: Record) -> dict[str, float] | None:
+        m, status = self._boat_measurement(record)
+        status |= self._gps_measurement(record, m)
+        status |= self._step(m)
+        self._samples += 1
+        for f in self.filters:
+            f.record()
+        if status & BIT["dead_reckoning"]:
+            self._dead_reckoning += 1
+        else:
+            self._dead_reckoning = 0
+        if not self.filter.started:
+            return None
+        if self._samples * self.dt < SETTLE_S:
+            status |= BIT["settling"]
+        self._held.append((self.filter.x.copy(), status, float(np.sqrt(max(self.filter.p[V, V], 0.0)))))
+        if len(self._held) <= self.lag_samples:
+            return None
+        x, boat_status, v_sd = self._held.popleft()
+        out = self._values(record, x, boat_status, v_sd)
+        for b, name in FLAGS.items():
+            if int(out["status"]) & (1 << b):
+                self.counts[name] += 1
+        return out
+
+    def _values(self, record: Record, x: np.ndarray, status: int, v_sd: float) -> dict[str, float]:
+        out: dict[str, float] = {}
+        withheld = self._dead_reckoning * self.dt > DEAD_RECKONING_LIMIT_S
+        if withheld:
+            status |= BIT["speed_withheld"]
+        else:
+            out["velocity"] = float(x[V])
+            out["velocity_sd"] = v_sd
+            out["water_speed"] = float(x[V] - x[U])
+            out["acceleration"] = float(x[A])
+        out["distance_water"] = float(x[W])
+        out["distance_ground"] = float(x[S])
+        out["accel_bias"] = float(x[B])
+        out["current_observable"] = 1.0 if self.gps is not None else 0.0
+        if self.gps is not None:
+            out["current"] = float(x[U])
+        out["lag_samples"] = float(self.lag_samples)
+        if self.seats and not withheld:
+            status |= self._centre_of_mass(record, x, out)
+        out["status"] = float(status)
+        return out
+
+    def _centre_of_mass(self, record: Record, x: np.ndarray, out: dict[str, float]) -> int:
+        """eq. 5.37: a_sys = a_b + sum(m_r a_r)/M, v_sys likewise, a_r the rower relative to the boat."""
+        from orac.protocol.generated import SEAT
+
+        bits = {name: 1 << b for b, name in SEAT.flags["seat_status"].items()}
+        bad = bits["sensor_absent"] | bits["encoder_jump"] | bits["saturated"]
+        total = self.settings.hull_mass_kg + sum(s.mass_kg for s in self.seats)
+        momentum_v = 0.0
+        momentum_a = 0.0
+        for seat in self.seats:
+            sample: NodeSample | None = record.samples.get(seat.name)
+            missing = any(name.startswith(seat.name + ".tpdo1") for name in record.missing)
+            if sample is None or missing or "velocity" not in sample.values or int(sample.values.get(
+                    "status", 0)) & bad:
+                return BIT["seat_unusable"]
+            v_seat = float(sample.values["velocity"])
+            a_seat = float(sample.values["acceleration"])
+            out[f"rower{seat.seat}_velocity"] = float(x[V]) + v_seat
+            out[f"rower{seat.seat}_acceleration"] = float(x[A]) + a_seat
+            momentum_v += seat.mass_kg * self.settings.com_seat_ratio * v_seat
+            momentum_a += seat.mass_kg * self.settings.com_seat_ratio * a_seat
+        out["com_velocity"] = float(x[V]) + momentum_v / total
+        out["com_acceleration"] = float(x[A]) + momentum_a / total
+        return 0
+
+
+def _motion_table(config: GatewayConfig) -> Mapping[str, Any] | None:
+    raw = getattr(config, "motion", None)
+    return raw if isinstance(raw, Mapping) else None
+
+
+def processor_for(config: GatewayConfig, gps: GpsSource | None = None,
+                  record_history: bool = False) -> MotionProcessor | None:
+    """The motion processor for this boat (None when the boat has no boat node)."""
+    settings = MotionSettings.from_mapping(_motion_table(config))
+    boats = [n for n in config.nodes if n.kind == "boat"]
+    if not boats:
+        return None
+    seats = [_Seat(n.name, n.instance, settings.rower_mass(n.instance)) for n in config.nodes if n.kind == "seat"]
+    lag = 0
+    if seats:
+        from orac.protocol.generated import SEAT
+
+        default_lag = next((int(p.default) for p in SEAT.parameters if p.key == "smoother_lag"), 0)
+        lags = {int(n.parameters.get("smoother_lag", default_lag)) for n in config.nodes if n.kind == "seat"}
+        if len(lags) != 1:
+            raise ValueError(f"seats have different smoother lags {sorted(lags)}: the centre of mass needs one")
+        lag = lags.pop()
+    return MotionProcessor(settings, config.sample_period_s, boats[0].name, seats, lag, gps, STREAM,
+                           record_history)
+
+
+def processors(config: GatewayConfig) -> list[DerivedProcessor]:
+    """Derived streams of the boat-motion issue: ``motion`` when the boat has a boat node.
+
+    With ``[motion] gps_port`` set, an NMEA receiver on that serial port feeds the filter."""
+    settings = MotionSettings.from_mapping(_motion_table(config))
+    gps: GpsSource | None = None
+    if settings.gps_port:
+        from orac.gateway.gps import SerialReceiver
+
+        gps = SerialReceiver(settings.gps_port, settings.gps_baudrate)
+    p = processor_for(config, gps)
+    return [p] if p is not None else []
+
+
+# -- recorded sessions: forward filter + Rauch-Tung-Striebel smoother ------------------------------
+
+def smooth(processor: MotionProcessor) -> np.ndarray:
+    """RTS-smoothed states (N x 7) of a processor that ran with ``record_history=True`` over a session.
+
+    Samples before the filter started are NaN. The smoother is filterpy's ``rts_smoother`` on the
+    filter's stored posteriors; the model is time-invariant so F and Q are the same every step."""
+    f = processor.filter
+    if not f.history_x:
+        raise ValueError("the processor kept no history: create it with record_history=True")
+    n_total = len(f.history_x)
+    first = next((i for i, x in enumerate(f.history_x) if x is not None), n_total)
+    # Without a current the states u (held at 0) and s (= w + constant) carry no information of
+    # their own and make P singular: smooth the rest, then s follows w.
+    keep = list(range(N_BOAT)) if f.with_current else [W, V, A, J, B, E]
+    if f.with_seat:
+        keep += [DS, VS, AS, JS, BS]
+    sub = np.ix_(keep, keep)
+    xs = np.array([x[keep, 0] for x in f.history_x[first:] if x is not None])
+    ps = np.array([p[sub] for p in f.history_p[first:] if p is not None])
+    m = len(xs)
+    fs = np.repeat(f.kf.F[sub][None, :, :], m, axis=0)
+    qs = np.repeat(f.kf.Q[sub][None, :, :], m, axis=0)
+    out = np.full((n_total, N_STATES), np.nan)
+    if m:
+        smoothed, _, _, _ = f.kf.rts_smoother(xs, ps, fs, qs)
+        out[first:, keep] = smoothed
+        if not f.with_current:
+            out[first:, U] = 0.0
+            out[first:, S] = smoothed[:, 0] - smoothed[0, 0]
+    return out
+
+
+def replay(records: Iterable[Record], processor: MotionProcessor) -> list[dict[str, float] | None]:
+    """Run a processor over records (offline): its output per record."""
+    return [processor.process(r) for r in records]
+
+
+def flag_names(status: float) -> list[str]:
+    return [name for b, name in FLAGS.items() if int(status) & (1 << b)]
+
+
+__all__: Sequence[str] = ("FLAGS", "STREAM", "BoatFilter", "MotionProcessor", "MotionSettings", "flag_names",
+                          "processor_for", "processors", "replay", "smooth")

@@ -1,0 +1,507 @@
+"""One recording session: find the nodes, configure them, SYNC, assemble, record, publish.
+
+The CANopen services (NMT, SDO) go through python-canopen on its own
+socket, one Network per bus; the sample path reads a second socket per bus
+in this thread (one ``select`` over them, with kernel drop counting,
+src/orac/gateway/canio.py) and hands every frame to the recorder and to the
+pipeline. A crew on two buses (docs/bus.md) gets SYNC on both from one
+counter (src/orac/gateway/sync.py ``SyncGroup``); its records hold both buses'
+PDOs of each SYNC. A node that boots mid-session is re-configured and
+started again from this loop without operator action; its missing samples
+are marked in the records, never filled.
+"""
+
+from __future__ import annotations
+
+import queue
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import can
+import canopen
+
+from orac.gateway.assembler import ExpectedNode, Record
+from orac.gateway.canio import SDO_RESPONSE_FILTER, FrameBatch, FrameSource, MultiSource, open_sources
+from orac.gateway.commands import CommandError, CommandServer
+from orac.gateway.config import GatewayConfig, NodeConfig
+from orac.gateway.derived import DerivedProcessor, apply, processors_for
+from orac.gateway.pipeline import Event, Pipeline
+from orac.gateway.publisher import BoatLink
+from orac.gateway.recorder import Recorder
+from orac.gateway.sync import DEFAULT_OVERFLOW, SYNC_COB_ID, SyncGroup
+from orac.protocol import EDS_DIR as PROTOCOL_EDS_DIR
+from orac.protocol.errors import OracError
+from orac.protocol.generated import BY_KIND
+from orac.protocol.wire import Schema, StreamSpec
+
+EDS_DIR = PROTOCOL_EDS_DIR
+# Final values of a node's ``tare_status`` field (src/orac/protocol/nodes/oarlock.toml, 0x2000:6); 1 = running.
+TARE_OUTCOMES = {2: "done", 3: "refused: the oar is loaded", 4: "refused: bridge missing or saturated",
+                 5: "refused: tare settings"}
+
+
+class GatewayError(OracError, RuntimeError):
+    """The session cannot run (a node missing, refusing its configuration ...)."""
+
+
+@dataclass
+class SessionSummary:
+    session: str = ""
+    samples_expected: int = 0
+    syncs_seen: int = 0
+    sync_gaps: int = 0
+    syncs_missed: int = 0
+    records: int = 0
+    records_complete: int = 0
+    records_incomplete: int = 0
+    orphan_pdos: int = 0
+    unexpected_frames: int = 0
+    kernel_drops: int | None = None
+    lag_max_s: float = 0.0  # the most the gateway fell behind the bus (wall time - kernel time of a frame)
+    reconfigurations: int = 0
+    published: int = 0
+    recording: str = ""
+    nodes: dict[str, dict[str, Any]] = field(default_factory=dict)
+    events: int = 0
+    # per CAN channel: frames received, kernel drops, its nodes, SYNCs it missed, why it went silent
+    buses: dict[str, dict[str, Any]] = field(default_factory=dict)
+    wrong_bus: int = 0  # frames of a node heard on another bus than configured
+
+
+def _log(msg: str) -> None:
+    sys.stderr.write(f"gateway: {msg}\n")  # one write: lines of processes sharing stderr never interleave
+    sys.stderr.flush()
+
+
+# Behind the bus by more than this, the gateway says so: the socket queue is filling and will overflow.
+LAG_WARNING_S = 1.0
+
+
+@dataclass
+class Lag:
+    """How far the sample loop is behind the bus: wall time now minus the kernel time of the frame it is at."""
+
+    now_s: float = 0.0
+    window_max_s: float = 0.0  # since the last report
+    max_s: float = 0.0  # whole session
+
+    def observe(self, frame_time_s: float, wall_s: float) -> None:
+        if frame_time_s <= 0:
+            return
+        lag = wall_s - frame_time_s
+        self.now_s = lag
+        if lag > self.window_max_s:
+            self.window_max_s = lag
+            if lag > self.max_s:
+                self.max_s = lag
+
+    def report(self) -> tuple[float, float]:
+        """(lag now, worst since the last report); starts a new window."""
+        out = (self.now_s, self.window_max_s)
+        self.window_max_s = self.now_s
+        return out
+
+
+class Gateway:
+    def __init__(self, config: GatewayConfig, link: BoatLink | None = None, allow_missing: bool = False,
+                 derived: list[DerivedProcessor] | None = None, time_scale: float = 1.0) -> None:
+        if not 0.1 <= time_scale <= 100:
+            raise GatewayError(f"time scale {time_scale} outside 0.1..100")
+        self.config = config
+        # Wall-clock stretch of the SYNC period (a simulation on a slow machine may run slower than real
+        # time). Nodes and estimators keep the nominal period from the configuration (DESIGN §3), so no
+        # estimate changes; only the wall time per sample does.
+        self.time_scale = time_scale
+        self.derived = processors_for(config) if derived is None else derived
+        self.link = link
+        self.allow_missing = allow_missing
+        self.expected = [ExpectedNode(n.name, n.node_id, BY_KIND[n.kind], dict(n.tpdo_every)) for n in config.nodes]
+        # node name -> channel, for a boat on several buses (the pipeline keeps a SYNC counter per bus)
+        # (in the configuration's channel order: the first channel is the reference of the buses' SYNC offsets)
+        self.buses = {n.name: n.channel for ch in config.can_channels for n in config.nodes_on(ch)} \
+            if len(config.can_channels) > 1 else None
+        self._by_id = {n.node_id: n for n in config.nodes}
+        self._by_name = {n.name: n for n in config.nodes}
+        self._remote: dict[str, canopen.RemoteNode] = {}
+        # what each node was configured with (read back equal): the session's start event carries it
+        self._calibrations: dict[str, list[dict[str, Any]]] = {}
+        # commands from shore arrive on a Zenoh thread; the sample loop carries them out
+        self._requests: queue.Queue[tuple[str, dict[str, str]]] = queue.Queue()
+        self._taring: dict[str, bool] = {}  # node -> seen the tare running
+        self._stop_requested = False
+        self.tare_results: dict[str, str] = {}
+        self.lag = Lag()
+
+    def stream_names(self) -> list[str]:
+        """Every stream this gateway records and publishes: one per node, then the derived ones."""
+        return [e.name for e in self.expected] + [p.name for p in self.derived]
+
+    def stream_specs(self) -> list[StreamSpec]:
+        """The streams of the wire and the record (src/orac/protocol/wire.py): node TPDOs, then derived JSON."""
+        return ([StreamSpec(n.name, n.kind, dict(n.tpdo_every)) for n in self.config.nodes]
+                + [StreamSpec(p.name, None, fields=tuple(getattr(p, "fields", ()))) for p in self.derived])
+
+    # --- CANopen services -------------------------------------------------------------------
+    def _wait_present(self, source: FrameSource, recorder: Recorder, pipeline: Pipeline) -> list[NodeConfig]:
+        """Wait for boot-up or heartbeat of every node; refuse when a required one is absent."""
+        deadline = time.monotonic() + self.config.boot_timeout_s
+        waiting = {n.node_id for n in self.config.nodes}
+        wrong: dict[str, str] = {}  # node -> the channel it was heard on, not its own
+        several = len(self.config.can_channels) > 1
+        while waiting and time.monotonic() < deadline:
+            msg = source.recv(0.1)
+            if msg is None:
+                continue
+            recorder.frame(msg)
+            pipeline.feed(msg)
+            if 0x701 <= msg.arbitration_id <= 0x77F:
+                node_id = msg.arbitration_id - 0x700
+                waiting.discard(node_id)
+                n = self._by_id.get(node_id)
+                if several and n is not None and msg.channel != n.channel:
+                    wrong[n.name] = str(msg.channel)
+        if wrong:
+            raise GatewayError("node(s) on the wrong bus: " + "; ".join(
+                f"{name} (id {self._by_name[name].node_id}) answers on {ch}, but the configuration puts it on "
+                f"{self._by_name[name].channel}" for name, ch in sorted(wrong.items()))
+                + " (docs/bus.md: the bow half's seats ride the first channel, the stern half's and the boat "
+                  "node the second): move each to its bus, or give it bus = \"<channel>\" in its [[nodes]] entry")
+        absent = [self._by_id[i] for i in sorted(waiting)]
+        missing_required = [n for n in absent if n.required]
+        if missing_required and not self.allow_missing:
+            raise GatewayError(
+                f"required node(s) not on the bus after {self.config.boot_timeout_s:g} s: "
+                + ", ".join(f"{n.name} (id {n.node_id})" for n in missing_required)
+                + " (start anyway with --allow-missing)"
+            )
+        for n in absent:
+            _log(f"node {n.name} (id {n.node_id}) absent; its samples are recorded as missing")
+        return [n for n in self.config.nodes if n not in absent]
+
+    def _configure(self, network: canopen.Network, node_cfg: NodeConfig) -> None:
+        tables = BY_KIND[node_cfg.kind]
+        node = self._remote.get(node_cfg.name)
+        if node is None:
+            node = network.add_node(node_cfg.node_id, str(EDS_DIR / f"{node_cfg.kind}.eds"))
+            node.sdo.RESPONSE_TIMEOUT = self.config.sdo_timeout_s
+            self._remote[node_cfg.name] = node
+        params: dict[str, float | int] = dict(node_cfg.parameters)
+        if any(p.key == "sample_period" for p in tables.parameters):
+            params.setdefault("sample_period", round(1e6 / self.config.sample_rate_hz))
+        written: list[dict[str, Any]] = []
+        try:
+            node.sdo.download(0x1017, 0, self.config.heartbeat_ms.to_bytes(2, "little"))
+            for key, value in params.items():
+                p = tables.parameter(key)
+                data = p.encode(value)
+                node.sdo.download(p.index, p.sub, data)
+                back = node.sdo.upload(p.index, p.sub)
+                if back != data:
+                    raise GatewayError(f"{node_cfg.name}: {key} reads back {back.hex()} after writing {data.hex()}")
+                written.append({"node": node_cfg.name, "parameter": key, "value": float(value), "unit": p.unit})
+            self._calibrations[node_cfg.name] = written
+            if node_cfg.tpdo_every:
+                self._thin_tpdos(node, node_cfg)
+        except canopen.SdoAbortedError as exc:
+            raise GatewayError(f"{node_cfg.name} (id {node_cfg.node_id}) refused its configuration: {exc}") from exc
+        except canopen.SdoCommunicationError as exc:
+            raise GatewayError(f"{node_cfg.name} (id {node_cfg.node_id}) does not answer SDO: {exc}") from exc
+        node.nmt.send_command(0x01)  # start remote node
+        _log(f"configured and started {node_cfg.name} (id {node_cfg.node_id}): {len(params)} parameters")
+
+    @staticmethod
+    def _thin_tpdos(node: canopen.RemoteNode, node_cfg: NodeConfig) -> None:
+        """Secondary TPDOs on every Nth SYNC only (config ``tpdo_every``): the node counts SYNCs by the counter
+        (0x1019 = 240, before the PDOs are re-armed) and starts each at counter 1 (0x1800+n:6, which CiA 301
+        lets change only while the PDO is disabled), so the gateway knows which SYNCs carry it."""
+        node.sdo.download(0x1019, 0, bytes([DEFAULT_OVERFLOW]))
+        for number, every in sorted(node_cfg.tpdo_every.items()):
+            index = 0x1800 + number - 1
+            cob = int.from_bytes(node.sdo.upload(index, 1), "little")
+            node.sdo.download(index, 1, (cob | 0x80000000).to_bytes(4, "little"))
+            node.sdo.download(index, 2, bytes([every]))
+            node.sdo.download(index, 6, bytes([1]))
+            node.sdo.download(index, 1, (cob & ~0x80000000).to_bytes(4, "little"))
+
+    # --- the session ------------------------------------------------------------------------
+    def run(self, samples: int | None, directory: Path, stop_file: Path | None = None) -> SessionSummary:
+        """Record ``samples`` SYNCs (or until ``stop_file`` appears / Ctrl-C) into ``directory``."""
+        cfg = self.config
+        session = directory.name
+        summary = SessionSummary(session=session, samples_expected=samples or 0, recording=str(directory))
+        source, buses = open_sources(cfg.can_interface, cfg.can_channels)
+        networks = {ch: canopen.Network() for ch in cfg.can_channels}
+        pipeline = Pipeline(self.expected, heartbeat_timeout_s=3.5 * cfg.heartbeat_ms / 1000, buses=self.buses)
+        recorder = Recorder(directory, session, self.stream_specs(),
+                            meta={"boat": cfg.boat, "sample_rate_hz": cfg.sample_rate_hz,
+                                  "channels": list(cfg.can_channels),
+                                  "nodes_config": [asdict(n) for n in cfg.nodes]})
+        if len(cfg.can_channels) > 1:
+            _log("buses: " + "; ".join(f"{ch} {len(cfg.nodes_on(ch))} nodes" for ch in cfg.can_channels)
+                 + " (one SYNC counter)")
+        try:
+            # canopen reads SDO responses only: the sample loop is the one reader of everything else
+            for ch, network in networks.items():
+                network.connect(interface=cfg.can_interface, channel=ch, can_filters=SDO_RESPONSE_FILTER)
+            present = self._wait_present(source, recorder, pipeline)
+            for n in present:
+                self._configure(networks[n.channel], n)
+                self._drain(source, recorder, pipeline)  # the SDO exchange is on the bus too: keep up
+            self._wait_operational(source, recorder, pipeline, [n.name for n in present], timeout_s=3.0)
+            pipeline.booted.clear()
+            commands = self._serve_commands()
+            if self.link is not None:
+                self.link.event("start", session=session, samples_expected=samples,
+                                nodes=[e.name for e in self.expected], sample_rate_hz=cfg.sample_rate_hz,
+                                schema=Schema(self.stream_specs()).as_dict(), layout=cfg.layout(),
+                                calibrations=[c for n in self.expected for c in self._calibrations.get(n.name, [])])
+            # what queued while the command server and the start event were set up (heartbeats only: seconds
+            # of them in a loaded sandbox): read before SYNC starts, so the lag shown is the session's
+            self._drain(source, recorder, pipeline)
+            try:
+                self._sample_loop(source, buses, networks, recorder, pipeline, samples, summary, stop_file)
+            finally:
+                if commands is not None:
+                    commands.close()
+            for remote in self._remote.values():
+                remote.nmt.send_command(0x80)  # back to pre-operational: configuration stays
+        finally:
+            c = pipeline.counters
+            summary.syncs_seen, summary.sync_gaps, summary.syncs_missed = c.syncs, c.sync_gaps, c.syncs_missed
+            summary.records, summary.records_complete = c.records, c.records_complete
+            summary.records_incomplete, summary.orphan_pdos = c.records_incomplete, c.orphan_pdos
+            summary.unexpected_frames = c.unexpected_frames
+            summary.kernel_drops = source.kernel_drops
+            summary.lag_max_s = round(self.lag.max_s, 4)
+            summary.nodes = {name: asdict(h) for name, h in pipeline.health.items()}
+            summary.buses = self._bus_report(pipeline, source)
+            summary.wrong_bus = c.wrong_bus
+            self._drain_events(pipeline, recorder, summary)
+            if self.link is not None:
+                summary.published = self.link.published
+            recorder.write_summary(asdict(summary))
+            recorder.close()
+            for processor in self.derived:
+                close = getattr(processor, "close", None)
+                if callable(close):
+                    close()
+            for network in networks.values():
+                network.disconnect()
+            source.close()
+            for bus in buses:
+                bus.shutdown()
+        if self.link is not None:
+            self.link.event("end", **{k: v for k, v in asdict(summary).items() if k != "nodes"})
+        return summary
+
+    # --- commands from shore ----------------------------------------------------------------
+    def tare_capable(self) -> list[str]:
+        return [n.name for n in self.config.nodes
+                if any(p.key == "tare_command" for p in BY_KIND[n.kind].parameters) and n.name in self._remote]
+
+    def _serve_commands(self) -> CommandServer | None:
+        if self.link is None:
+            return None
+
+        def queued(name: str) -> Callable[..., dict[str, Any]]:
+            def handler(**args: str) -> dict[str, Any]:
+                if name == "start_session":
+                    raise CommandError("a session is already running on this gateway")
+                if name == "tare" and args.get("node") not in self.tare_capable():
+                    raise CommandError(f"{args.get('node')} cannot tare (only force nodes can)")
+                self._requests.put((name, args))
+                return {"queued": True}
+            return handler
+
+        names = ("start_session", "stop_session", "tare", "mark")
+        return CommandServer(self.link.session, self.config.boat, {n: queued(n) for n in names},
+                             nodes=[n.name for n in self.config.nodes], log=_log)
+
+    def _start_tare(self, name: str, pipeline: Pipeline) -> None:
+        node = self._remote[name]
+        tables = BY_KIND[self._by_name[name].kind]
+        window = tables.parameter("tare_window")
+        command = tables.parameter("tare_command")
+        try:
+            node.sdo.download(window.index, window.sub, window.encode(50))
+            node.sdo.download(command.index, command.sub, command.encode(1))
+        except (canopen.SdoAbortedError, canopen.SdoCommunicationError) as exc:
+            self.tare_results[name] = f"refused: {exc}"
+            pipeline.events.append(Event(time.time(), "tare", name, f"could not start: {exc}"))
+            return
+        self._taring[name] = False
+        pipeline.events.append(Event(time.time(), "tare", name, "started (50 samples)"))
+
+    def _follow_tares(self, records: list[Record], pipeline: Pipeline) -> None:
+        """A tare's outcome is in the node's own samples (tare_status): no SDO polling from this loop."""
+        for rec in records:
+            for name in list(self._taring):
+                sample = rec.samples.get(name)
+                if sample is None or "tare_status" not in sample.values:
+                    continue
+                state = int(sample.values["tare_status"])
+                if state == 1:
+                    self._taring[name] = True
+                elif self._taring[name] and state in TARE_OUTCOMES:
+                    del self._taring[name]
+                    self.tare_results[name] = TARE_OUTCOMES[state]
+                    pipeline.events.append(Event(rec.sync_time_s, "tare", name, TARE_OUTCOMES[state]))
+
+    def _handle_requests(self, pipeline: Pipeline) -> None:
+        while True:
+            try:
+                name, args = self._requests.get_nowait()
+            except queue.Empty:
+                return
+            if name == "mark":
+                pipeline.events.append(Event(time.time(), "mark", "", args.get("label", "")))
+            elif name == "tare":
+                self._start_tare(args["node"], pipeline)
+            elif name == "stop_session":
+                pipeline.events.append(Event(time.time(), "command", "", "stop_session from shore"))
+                self._stop_requested = True
+
+    def _drain(self, source: FrameSource, recorder: Recorder, pipeline: Pipeline) -> None:
+        while (msg := source.recv(0.0)) is not None:
+            recorder.frame(msg)
+            pipeline.feed(msg)
+
+    def _wait_operational(self, source: FrameSource, recorder: Recorder, pipeline: Pipeline, names: list[str],
+                          timeout_s: float) -> None:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if all(pipeline.health[n].state == "OPERATIONAL" for n in names):
+                return
+            msg = source.recv(0.05)
+            if msg is not None:
+                recorder.frame(msg)
+                pipeline.feed(msg)
+        late = [n for n in names if pipeline.health[n].state != "OPERATIONAL"]
+        raise GatewayError(f"node(s) did not reach OPERATIONAL within {timeout_s:g} s: {', '.join(late)}")
+
+    def process_batch(self, batch: FrameBatch, recorder: Recorder, pipeline: Pipeline) -> None:
+        """Frames of the session as the sample loop receives them (and the soak benchmark replays them):
+        logged, assembled, and every record they complete derived, recorded and published."""
+        self.lag.observe(batch.t[-1], time.time())
+        recorder.frames_batch(batch)
+        self._emit(pipeline.feed_batch(batch), recorder, pipeline)
+
+    def _emit(self, records: list[Record], recorder: Recorder, pipeline: Pipeline | None = None) -> None:
+        if self._taring and pipeline is not None:
+            self._follow_tares(records, pipeline)
+        for rec in records:
+            apply(self.derived, rec)
+            message = recorder.record(rec)
+            if self.link is not None:
+                self.link.publish(message)
+
+    def _drain_events(self, pipeline: Pipeline, recorder: Recorder, summary: SessionSummary) -> None:
+        for ev in pipeline.events:
+            recorder.event(ev)
+            summary.events += 1
+            if ev.kind != "sync_gap" or summary.events < 100:
+                _log(f"{ev.kind} {ev.node}: {ev.detail}")
+        pipeline.events.clear()
+
+    def _bus_report(self, pipeline: Pipeline, source: FrameSource) -> dict[str, dict[str, Any]]:
+        report = pipeline.bus_report()
+        drops = source.drops_by_channel if isinstance(source, MultiSource) else {
+            self.config.can_channel: source.kernel_drops}
+        for ch in self.config.can_channels:
+            report.setdefault(ch, {"frames": 0, "nodes": len(self.config.nodes_on(ch))})["kernel_drops"] = drops.get(ch)
+        return {ch: report[ch] for ch in self.config.can_channels}
+
+    def _status(self, pipeline: Pipeline, source: FrameSource, summary: SessionSummary,
+                lag: tuple[float, float]) -> dict[str, Any]:
+        return {"session": summary.session, "sequence": pipeline.sequence,
+                "counters": asdict(pipeline.counters), "kernel_drops": source.kernel_drops,
+                "buses": self._bus_report(pipeline, source),
+                "lag_s": round(lag[0], 4), "lag_max_s": round(lag[1], 4),
+                "reconfigurations": summary.reconfigurations,
+                "nodes": {n: asdict(h) for n, h in pipeline.health.items()}}
+
+    def _sample_loop(self, source: FrameSource, buses: list[can.BusABC], networks: dict[str, canopen.Network],
+                     recorder: Recorder, pipeline: Pipeline, samples: int | None, summary: SessionSummary,
+                     stop_file: Path | None) -> None:
+        cfg = self.config
+        wall_period_s = cfg.sample_period_s * self.time_scale
+        sync = SyncGroup(buses, wall_period_s)  # one SYNC counter on every bus
+        sync.start(count=samples)
+        if cfg.tare_at_start:
+            for name in self.tare_capable():
+                self._start_tare(name, pipeline)
+        slower = f" (wall clock {1 / wall_period_s:g} Hz, time scale {self.time_scale:g})" * (self.time_scale != 1)
+        _log(f"SYNC started: {samples if samples else 'until stopped'} at {cfg.sample_rate_hz:g} Hz{slower}")
+        last_report = last_sync = time.monotonic()
+        time_due = last_sync  # the first TIME with the first SYNCs, then every time_period_s (canopen's producer)
+        try:
+            while True:
+                batches = source.recv_batches(0.05)
+                now = time.monotonic()
+                for batch in batches:
+                    self.process_batch(batch, recorder, pipeline)
+                    if SYNC_COB_ID in batch.cob:
+                        last_sync = now
+                if cfg.time_period_s > 0 and now >= time_due:
+                    time_due = now + cfg.time_period_s
+                    for network in networks.values():
+                        network.time.transmit()  # the raw sockets read it back: logged with the session's frames
+                if pipeline.booted:
+                    self._reconfigure(networks, pipeline, summary)
+                if not self._requests.empty():
+                    self._handle_requests(pipeline)
+                stop_now = self._stop_requested or (stop_file is not None and stop_file.exists())
+                if stop_now and (samples is None or pipeline.sequence < samples):
+                    sync.stop()  # end here, but collect the PDOs of the SYNCs already sent
+                    samples = pipeline.sequence
+                    _log(f"stopping after SYNC {samples}")
+                if pipeline.events:
+                    self._drain_events(pipeline, recorder, summary)
+                recorder.maybe_sync()
+                # the last SYNC sent: wait for its PDOs (a loaded computer answers late), at most as long as a
+                # stopped SYNC is waited for; 0.3 s at least for whatever else follows (EMCY, heartbeats)
+                if samples is not None and pipeline.sequence >= samples and now - last_sync > 0.3 and (
+                        pipeline.open_records == 0 or now - last_sync > 2.0 + 10 * wall_period_s):
+                    break
+                if now - last_sync > 2.0 + 10 * wall_period_s:
+                    raise GatewayError(f"SYNC stopped after {pipeline.sequence} of {samples}")
+                if now - last_report >= 1.0:
+                    last_report = now
+                    lag = self.lag.report()
+                    status = self._status(pipeline, source, summary, lag)
+                    if self.link is not None:
+                        self.link.status(status)
+                    c = pipeline.counters
+                    # several buses: each bus's SYNC echo against the first channel's (the buses keep the
+                    # offset their producers started with, src/orac/gateway/sync.py SyncGroup)
+                    offsets = "".join(f", SYNC on {ch} {o.last_us:+.0f} us (worst {o.worst_us:+.0f})"
+                                      for ch, o in pipeline.sync_offsets.items() if o.syncs)
+                    _log(f"{c.syncs}/{samples or '-'} SYNCs, {c.records_complete} complete records, "
+                         f"{c.records_incomplete} incomplete, kernel drops {source.kernel_drops}, "
+                         f"lag {lag[0]:.3f} s (max {lag[1]:.3f}){offsets}")
+                    if lag[1] > LAG_WARNING_S:
+                        _log(f"WARNING: {lag[1]:.1f} s behind the bus: this computer does not keep up; the "
+                             f"socket queue fills and will drop frames")
+        except KeyboardInterrupt:
+            _log("stopped by the operator")
+        finally:
+            sync.stop()
+        self._emit(pipeline.finish(), recorder)
+
+    def _reconfigure(self, networks: dict[str, canopen.Network], pipeline: Pipeline, summary: SessionSummary) -> None:
+        """Nodes that rebooted mid-session get their configuration again and are restarted."""
+        names, pipeline.booted = list(dict.fromkeys(pipeline.booted)), []
+        for name in names:
+            node_cfg = self._by_name.get(name)
+            if node_cfg is None:
+                continue
+            _log(f"{name} rebooted mid-session: re-configuring")
+            try:
+                self._configure(networks[node_cfg.channel], node_cfg)
+                summary.reconfigurations += 1
+            except GatewayError as exc:
+                _log(f"re-configuring {name} failed: {exc}; it stays out of the stream until it boots again")

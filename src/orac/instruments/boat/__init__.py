@@ -1,0 +1,225 @@
+"""The boat node and the gateway's ``motion`` stream in the demo, judged against truth.
+
+Node configuration as a crew would set it (``orac calibrate boat``): the
+impeller constant from a surveyed 500 m course rowed in still water before
+the session (``calibration/boat-1-course.csv``: the same crew and impeller,
+30 spm), the accelerometer's tilt from 10 s recorded at rest on the water
+(``calibration/boat-1-rest.csv``).
+
+Figures (``orac demo --json``), each beside the single-sensor estimate it improves on:
+``boat_velocity_rms_error_m_s`` (fused) vs ``boat_velocity_rms_error_impeller_only_m_s``
+and ``boat_velocity_rms_error_accel_only_m_s``; ``boat_distance_error_pct`` (fused) vs
+``boat_distance_error_impeller_only_pct`` (c x pulses) and ``..._accel_only_pct``;
+``com_velocity_rms_error_m_s`` (eq. 5.37 against the simulator's system centre of mass);
+``boat_velocity_through_water_rms_error_m_s``: the fused velocity against the hull's speed through the
+water, which is what an impeller and an accelerometer can see (the current is invisible to both; the
+truth of the other figures is over ground).
+
+Single inputs, each what a user computes from that one sensor (issue 13): the impeller alone through the
+fusion's own model; the accelerometer alone integrated, its one integration constant from the impeller's
+distance over the settling time (an accelerometer has no speed of its own; ``accel_only_velocity``); the GPS
+receiver alone, its latest fix's speed held (``gps_only_velocity``; when the session has the receiver's log).
+``boat_velocity_rms_error_accel_only_true_start_m_s`` is the earlier judge, integrated from the simulator's
+true speed (no user has it), kept for comparison. ``*_with_gps``: the fusion with the GPS receiver
+(``orac evaluate``'s ``motion_gps`` stream), its distance over ground.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orac.instruments.boat.calibrate import impeller_constant, rest_tilt
+from orac.shore.subscriber import load_samples
+from orac.sim.gps import LOG_PATH
+from orac.sim.output import Manifest, read_truth
+
+KIND = "boat"
+# The live filter starts from v = 0 and needs ~5 s (two strokes of impeller pulses, against the
+# impeller's missed-pulse noise) to converge; it flags those samples "settling" (src/orac/gateway/fusion.py).
+# The RTS-smoothed figure (recorded sessions) is counted after 2 s.
+SETTLE_S = 5.0
+SMOOTHED_SETTLE_S = 2.0
+GPS_STREAM = "motion_gps"  # orac evaluate: the fusion run again with the boat's GPS receiver
+GPS_LOG = LOG_PATH  # the receiver's log in a session
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
+
+
+def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
+    from orac.instruments.records import read_columns
+
+    course = read_columns(user_dir / "calibration" / f"boat-{instance}-course.csv", ("course_m", "pulses"))
+    rest = read_columns(user_dir / "calibration" / f"boat-{instance}-rest.csv", ("acc_x", "acc_y", "acc_z"))
+    codes = np.column_stack([rest[f"acc_{a}"] for a in "xyz"])
+    return {"impeller_constant": impeller_constant(float(course["course_m"][0]), int(course["pulses"][0])),
+            "mounting_tilt": rest_tilt(codes), "tilt_time_constant": 0.0,
+            "sample_period": round(1e6 / float(setup["sample_rate_hz"]))}
+
+
+def _series(rows: list[dict[str, Any]], key: str, lag: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    idx = np.array([int(r["seq"]) - 1 - lag for r in rows if key in r["values"]], dtype=np.int64)
+    val = np.array([float(r["values"][key]) for r in rows if key in r["values"]])
+    return idx, val
+
+
+def _smoothed_velocity(shore_dir: Path, manifest: Manifest) -> np.ndarray | None:
+    """The recorded session's boat velocity, forward filter + RTS smoother (orac.gateway.fusion.smooth),
+    rebuilt from the stored boat and seat samples."""
+    from orac.gateway.assembler import NodeSample, Record
+    from orac.gateway.config import GatewayConfig, NodeConfig
+    from orac.gateway.fusion import V, processor_for, smooth
+
+    boat_rows = load_samples(shore_dir, "boat1")
+    if not boat_rows:
+        return None
+    config = GatewayConfig("replay", manifest.sample_rate_hz, shore_dir, nodes=(NodeConfig("boat", 1, 0x10),))
+    proc = processor_for(config, record_history=True)
+    if proc is None:
+        return None
+    for r in boat_rows:
+        rec = Record(int(r["seq"]), int(r["sync_counter"]), float(r["t"]), missing=list(r.get("missing", [])))
+        if r.get("values"):
+            rec.samples["boat1"] = NodeSample("boat1", dict(r["values"]))
+        proc.process(rec)
+    states = smooth(proc)
+    first = int(boat_rows[0]["seq"]) - 1
+    velocity = np.full(first + len(states), np.nan)
+    velocity[first:] = states[:, V]
+    return velocity
+
+
+def accel_only_velocity(acc: np.ndarray, dist: np.ndarray, anchor: int, dt: float) -> np.ndarray:
+    """The accelerometer alone, as a user computes it: v = C + integral of the surge acceleration.
+
+    An accelerometer has no speed of its own, only its changes: the one integration constant C is what a user
+    takes from the boat's speed log once. Here it is the impeller's distance over the samples before ``anchor``
+    (the settling time, which no figure judges): C = (distance - sum of the integral) / time, so the
+    anchor rests on no truth (issue 13: the earlier judge started from the simulator's true speed). A steady
+    session starts at speed, so "from rest at the dock" would start 4-5 m/s wrong."""
+    integral = np.concatenate([[0.0], np.cumsum(acc[1:]) * dt])
+    span = anchor * dt
+    c = ((dist[anchor] - dist[0]) - float(np.sum(integral[:anchor])) * dt) / span
+    out: np.ndarray = c + integral
+    return out
+
+
+def gps_only_velocity(log: Path, n: int, fs: float) -> np.ndarray:
+    """The GPS receiver alone: at each SYNC the speed over ground of the latest valid fix (held; NaN before
+    the first), as a speed coach's GPS shows it."""
+    from orac.gateway.gps import parse_lines
+    from orac.sim.gps import SESSION_EPOCH_S
+
+    fixes, _parser = parse_lines(log.read_text(encoding="ascii").splitlines())
+    v = np.full(n, np.nan)
+    for fix in fixes:
+        k = int(np.ceil((fix.time_s - SESSION_EPOCH_S) * fs - 1e-6))
+        if fix.valid and np.isfinite(fix.speed_m_s) and 0 <= k < n:
+            v[k:] = fix.speed_m_s
+    return v
+
+
+def _fused(shore_dir: Path, stream: str, suffix: str, truth: dict[str, Any], settle: int) -> dict[str, Any]:
+    """One configuration's fused figures (the stream ``motion``: impeller + accelerometer; ``motion_gps``: with
+    the boat's GPS receiver), against truth over ground and, for the speed, through the water."""
+    out: dict[str, Any] = {}
+    try:
+        motion = load_samples(shore_dir, stream)
+    except FileNotFoundError:
+        if not suffix:
+            out["motion_samples"] = 0
+        return out
+    if not suffix:
+        out["motion_samples"] = len(motion)
+    if not motion:
+        return out
+    v_true = np.asarray(truth["boat_velocity_m_s"])
+    d_true = np.asarray(truth["boat_distance_m"])
+    lag = int(motion[-1]["values"].get("lag_samples", 0))
+    idx, v = _series(motion, "velocity", lag)
+    ok = (idx >= settle) & (idx < len(v_true))
+    out[f"boat_velocity_rms_error{suffix}_m_s"] = _rms(v[ok] - v_true[idx[ok]])
+    if "boat_water_speed_m_s" in truth:  # what an impeller and an accelerometer can observe: no current
+        water = np.asarray(truth["boat_water_speed_m_s"])
+        out[f"boat_velocity_through_water_rms_error{suffix}_m_s"] = _rms(v[ok] - water[idx[ok]])
+    # without GPS the distance is through the water (all the fusion can see); with it, over ground
+    idx, d = _series(motion, "distance_ground" if suffix else "distance_water", lag)
+    span = d_true[idx[-1]] - d_true[idx[0]]
+    if not suffix:
+        out["boat_distance_m"] = float(span)
+    out[f"boat_distance_error{suffix}_pct"] = float(100 * ((d[-1] - d[0]) - span) / span)
+    return out
+
+
+def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
+    truth, _units, _ = read_truth(sim_dir / "truth.parquet")
+    fs = manifest.sample_rate_hz
+    dt = 1.0 / fs
+    out: dict[str, Any] = {}
+    raw = [r for r in load_samples(shore_dir, "boat1") if r.get("valid")]
+    out["boat_samples_valid"] = len(raw)
+    v_true = np.asarray(truth["boat_velocity_m_s"])
+    d_true = np.asarray(truth["boat_distance_m"])
+    settle = round(SETTLE_S * fs)
+    # single-sensor estimates from the node's own values, each what a user computes from that sensor alone
+    if raw:
+        idx, dist = _series(raw, "distance")
+        _, acc = _series(raw, "surge_acceleration")
+        span = d_true[idx[-1]] - d_true[idx[0]]
+        out["boat_distance_error_impeller_only_pct"] = float(100 * ((dist[-1] - dist[0]) - span) / span)
+        # impeller only: the same model without the accelerometer (the best one can do with it alone)
+        from orac.gateway.fusion import H_IMPELLER, BoatFilter, MotionSettings
+
+        f = BoatFilter(MotionSettings(), dt, with_current=False)
+        f.start(float(dist[0]))
+        v_imp = [0.0]
+        for z in dist[1:]:
+            f.predict()
+            f.update(float(z), H_IMPELLER, f.settings.impeller_noise_m2)
+            v_imp.append(float(f.x[1]))
+        ok = idx >= settle
+        out["boat_velocity_rms_error_impeller_only_m_s"] = _rms((np.array(v_imp) - v_true[idx])[ok])
+        start = int(np.argmax(ok))
+        if start > 0:
+            # accelerometer only, its integration constant from the impeller over the settling time
+            v_acc = accel_only_velocity(acc, dist, start, dt)[start:]
+            d_acc = np.concatenate([[0.0], np.cumsum(v_acc[1:]) * dt])
+            out["boat_velocity_rms_error_accel_only_m_s"] = _rms(v_acc - v_true[idx[start:]])
+            span_acc = d_true[idx[-1]] - d_true[idx[start]]
+            out["boat_distance_error_accel_only_pct"] = float(100 * (d_acc[-1] - span_acc) / span_acc)
+            # the earlier judge, kept for comparison: integrated from the simulator's TRUE speed at the settling
+            # time (information no user has)
+            v_true_start = v_true[idx[start]] + np.concatenate([[0.0], np.cumsum(acc[start + 1:]) * dt])
+            out["boat_velocity_rms_error_accel_only_true_start_m_s"] = _rms(v_true_start - v_true[idx[start:]])
+    log = sim_dir / GPS_LOG
+    if log.exists():
+        v_gps = gps_only_velocity(log, len(v_true), fs)
+        ok = (np.arange(len(v_gps)) >= settle) & np.isfinite(v_gps)
+        out["boat_velocity_rms_error_gps_only_m_s"] = _rms((v_gps - v_true)[ok])
+    out.update(_fused(shore_dir, "motion", "", truth, settle))
+    out.update(_fused(shore_dir, GPS_STREAM, "_with_gps", truth, settle))
+    if not out.get("motion_samples"):
+        return out
+    motion = load_samples(shore_dir, "motion")
+    lag = int(motion[-1]["values"].get("lag_samples", 0))
+    idx, c = _series(motion, "com_velocity", lag)
+    if len(idx):
+        ok = (idx >= settle) & (idx < len(v_true))
+        com = np.asarray(truth["com_velocity_m_s"])
+        out["com_velocity_rms_error_m_s"] = _rms(c[ok] - com[idx[ok]])
+    smoothed = _smoothed_velocity(shore_dir, manifest)
+    if smoothed is not None:
+        ok = np.arange(len(smoothed)) >= round(SMOOTHED_SETTLE_S * fs)
+        ok &= np.isfinite(smoothed)
+        n = min(len(smoothed), len(v_true))
+        out["boat_velocity_rms_error_smoothed_m_s"] = _rms((smoothed[:n] - v_true[:n])[ok[:n]])
+    statuses = [int(r["values"].get("status", 0)) for r in motion]
+    from orac.gateway.fusion import FLAGS
+
+    out["motion_flags"] = {name: sum(1 for s in statuses if s & (1 << b)) for b, name in FLAGS.items()
+                           if any(s & (1 << b) for s in statuses)}
+    return out

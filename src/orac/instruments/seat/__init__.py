@@ -1,0 +1,70 @@
+"""The seat node in the demo: encoder scale from the scenario, errors against truth."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orac.shore.subscriber import load_samples
+from orac.sim.output import Manifest, read_truth
+
+KIND = "seat"
+# Seconds skipped at the start before errors are counted: the Kalman
+# differentiator starts from v = a = 0 and needs a few time constants.
+SETTLE_S = 2.0
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
+
+
+# The seat node's lag-1 smoother (seat.toml 0x2100:7): each sample carries the estimate of the
+# previous SYNC, 10 ms late at 100 Hz (under the 20 ms the seat issue allows); errors are taken
+# against the truth of the instant the estimate belongs to, and the lag is reported.
+SMOOTHER_LAG = 1
+
+
+def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
+    scale = float(setup["encoder_scale_m"])  # the encoder's data sheet
+    # R: the variance of a count's quantisation error (uniform over one count, scale^2/12). The SYNC's wait
+    # behind a frame (0-135 us, DESIGN section 3) no longer adds to it: the node moves each reading back to the
+    # SYNC grid from its latched SYNC time (kd_latch_offset; the tracker's ~3 us of noise is 2 um at 0.8 m/s).
+    # Before, R carried (0.8 m/s x 39 us)^2 for it. Tuning seeds 11-18 (20-40 spm, typical field): worst
+    # acceleration error 0.69 m/s^2 (nominal grid, that R) -> 0.32 (latch, that R) -> 0.25 (latch, this R).
+    r = scale**2 / 12.0
+    return {"encoder_scale": scale, "measurement_noise_r": r, "smoother_lag": SMOOTHER_LAG,
+            "sample_period": round(1e6 / float(setup["sample_rate_hz"]))}
+
+
+def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
+    """Errors of every seat node against truth, from what shore stored: ``seat{s}_...`` per seat, and the
+    single's key names (``seat_position_rms_error_m``, ...) for the worst seat of the crew."""
+    truth, _units, _ = read_truth(sim_dir / "truth.parquet")
+    seats = sorted(n.instance for n in manifest.nodes if n.kind == KIND)
+    out: dict[str, Any] = {"seat_samples_valid": 0, "seat_lag_ms": 1e3 * SMOOTHER_LAG / manifest.sample_rate_hz}
+    worst: dict[str, float] = {}
+    for seat in seats:
+        rows = [r for r in load_samples(shore_dir, f"seat{seat}") if r.get("valid")]
+        if not rows:
+            continue
+        raw_idx = np.array([int(r["seq"]) for r in rows], dtype=np.int64) - 1
+        idx = raw_idx - SMOOTHER_LAG  # the instant each estimate belongs to
+        scale = float(manifest.parameters.get("encoder_scale_m", 1e-4))
+        values = {k: np.array([r["values"][k] for r in rows]) for k in ("encoder_counts", "position", "velocity",
+                                                                         "acceleration")}
+        settled = idx >= round(SETTLE_S * manifest.sample_rate_hz)
+        pos, vel, acc = (np.asarray(truth[f"seat{seat}_{k}"]) for k in ("position_m", "velocity_m_s", "accel_m_s2"))
+        figures = {
+            "encoder_max_error_counts": float(np.max(np.abs(values["encoder_counts"] - pos[raw_idx] / scale))),
+            "position_rms_error_m": _rms((values["position"] - pos[idx])[settled]),
+            "velocity_rms_error_m_s": _rms((values["velocity"] - vel[idx])[settled]),
+            "accel_rms_error_m_s2": _rms((values["acceleration"] - acc[idx])[settled]),
+        }
+        out["seat_samples_valid"] += len(rows)
+        for key, value in figures.items():
+            out[f"seat{seat}_{key}"] = value
+            worst[key] = max(worst.get(key, value), value)
+    out.update({f"seat_{key}": value for key, value in worst.items()})
+    return out

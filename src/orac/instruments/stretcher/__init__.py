@@ -1,0 +1,92 @@
+"""The stretcher (foot plate) nodes in the demo: calibration from the simulated grid, errors against truth.
+
+Full scale for ``stretcher_force_rms_error_pct_fs``: 2000 N normal force, about
+where the most loaded channel of the thesis's plate (Table 3.1 coefficients,
+~0.045 V/kgf toward the toe edge) reaches the node's +-10 V ADC range; rowing
+peaks are ~1500 N. The centre-of-force error counts samples where the true
+normal force exceeds 100 N and the node reported a centre of force.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orac.instruments.stretcher.calibrate import fit, read_record_any
+from orac.shore.subscriber import load_samples
+from orac.sim.output import Manifest, read_truth
+
+KIND = "stretcher"
+FULL_SCALE_N = 2000.0
+COF_FORCE_THRESHOLD_N = 100.0
+# Status bits under which the values are not measurements (stretcher.toml [flags.stretcher_status]).
+INVALID_BITS = (1 << 0) | (1 << 1) | (1 << 4) | (1 << 5)
+COF_UNDEFINED = 1 << 2
+SETTLE_S = 0.1
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
+
+
+def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
+    """The grid calibration; the channel offsets from the tare window recorded unloaded in the boat
+    (``calibration/stretcher-<s>-rest.csv``), which holds the installation preload the grid cannot know."""
+    cal = fit(read_record_any(user_dir / "calibration" / f"stretcher-{instance}-grid.csv"))
+    params: dict[str, float | int] = dict(cal.parameters())
+    rest = user_dir / "calibration" / f"stretcher-{instance}-rest.csv"
+    if rest.exists():
+        from orac.instruments.records import read_columns
+        from orac.instruments.stretcher.calibrate import PLATE_LSB_V
+
+        record = read_columns(rest, tuple(f"ch{j}" for j in range(1, 7)))
+        for j in range(1, 7):
+            params[f"offset_ch{j}"] = float(np.mean(record[f"ch{j}"]) * PLATE_LSB_V)
+    params["cof_force_threshold"] = COF_FORCE_THRESHOLD_N
+    return params
+
+
+def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
+    truth, _units, _ = read_truth(sim_dir / "truth.parquet")
+    instances = sorted(n.instance for n in manifest.nodes if n.kind == KIND)
+    out: dict[str, Any] = {}
+    cof_errors: list[float] = []
+    force_errors: list[float] = []
+    for s in instances:
+        rows = [r for r in load_samples(shore_dir, f"stretcher{s}") if r.get("valid")]
+        ok = [r for r in rows if not int(r["values"]["status"]) & INVALID_BITS]
+        n_truth = len(truth[f"stretcher{s}_normal_force_n"])
+        idx = np.array([int(r["seq"]) for r in ok], dtype=np.int64) - 1
+        keep = (idx >= round(SETTLE_S * manifest.sample_rate_hz)) & (idx < n_truth)
+        ok = [r for r, k in zip(ok, keep, strict=True) if k]
+        idx = idx[keep]
+        f_true = np.asarray(truth[f"stretcher{s}_normal_force_n"])[idx]
+        f = np.array([float(r["values"]["normal_force"]) for r in ok])
+        has_cof = np.array([not int(r["values"]["status"]) & COF_UNDEFINED for r in ok], dtype=bool)
+        x = np.array([float(r["values"]["centre_of_force_x"]) for r in ok])
+        y = np.array([float(r["values"]["centre_of_force_y"]) for r in ok])
+        loaded = (np.abs(f_true) > COF_FORCE_THRESHOLD_N) & has_cof
+        dx = x[loaded] - np.asarray(truth[f"stretcher{s}_cof_x_m"])[idx[loaded]]
+        dy = y[loaded] - np.asarray(truth[f"stretcher{s}_cof_y_m"])[idx[loaded]]
+        cof = 1e3 * float(np.sqrt(np.mean(dx**2 + dy**2))) if loaded.any() else float("nan")
+        ferr = _rms(f - f_true)
+        shear_err = _rms(np.array([float(r["values"]["shear_force"]) for r in ok])
+                         - np.asarray(truth[f"stretcher{s}_shear_force_n"])[idx])
+        out[f"stretcher{s}_samples_valid"] = len(ok)
+        out[f"stretcher{s}_cof_samples"] = int(loaded.sum())
+        out[f"stretcher{s}_shear_rms_error_n"] = shear_err
+        out[f"seat{s}_stretcher_force_rms_error_pct_fs"] = 100.0 * ferr / FULL_SCALE_N
+        out[f"seat{s}_stretcher_cof_rms_error_mm"] = cof
+        cof_errors.append(cof)
+        force_errors.append(ferr)
+    if not force_errors:
+        return {"stretcher_samples_valid": 0}
+    out.update({
+        "stretcher_force_full_scale_n": FULL_SCALE_N,
+        "stretcher_force_rms_error_n": max(force_errors),
+        "stretcher_force_rms_error_pct_fs": 100.0 * max(force_errors) / FULL_SCALE_N,
+        "stretcher_cof_rms_error_mm": max(cof_errors),
+    })
+    return out

@@ -1,0 +1,237 @@
+"""Per-stroke power in the demo: what shore computes from the nodes' pin force and oar angle
+(src/orac/shore/strokes.py) against the simulator's truth (DESIGN §10: within ±2 % of simulated truth).
+
+Truth per stroke is the handle power the simulator integrates over the drive (catch to finish of the
+truth's sweep): the work the rower puts into the oar. Measured is the moment arm (from the boat's rig in
+the manifest) times the integral of the oarlock node's pin force over the oar attitude node's sweep. The
+catch factor (seat node) and the peak foot force (stretcher node) of the same strokes are compared likewise.
+Strokes are matched by their catch time (within 0.1 s); the first SETTLE_S are the attitude filter's start.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orac.instruments.oarangle import SETTLE_S  # the attitude filter's start transient
+from orac.protocol.crew import Crew, crew_for
+from orac.shore import strokes as st
+from orac.shore.store import has_samples
+from orac.shore.subscriber import load_samples
+from orac.sim.output import Manifest, read_truth
+
+MATCH_S = 0.1
+NAN = float("nan")
+
+
+def _series(shore_dir: Path, node: str, key: str, n: int) -> np.ndarray:
+    out = np.full(n, np.nan)
+    for r in load_samples(shore_dir, node):
+        seq = int(r["seq"]) - 1
+        if 0 <= seq < n and r.get("valid") and key in r["values"]:
+            out[seq] = float(r["values"][key])
+    return out
+
+
+def _arm(sim_dir: Path) -> float:
+    """The moment arm from the rig as the user measured it (setup.json), not the simulator's own."""
+    from orac.sim.output import read_setup
+
+    rig = read_setup(sim_dir)["rig"]
+    keys = ("oar_length_m", "inboard_m", "hand_from_end_m", "blade_centre_from_tip_m")  # handle_moment_arm_m's
+    return st.handle_moment_arm_m(**{k: float(rig[k]) for k in keys if k in rig})
+
+
+def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]:
+    n, fs = manifest.n_samples, float(manifest.sample_rate_hz)
+    truth, _u, _ = read_truth(sim_dir / "truth.parquet")
+    t = np.arange(n) / fs
+    arm = _arm(sim_dir)
+    crew = crew_for(str(manifest.parameters.get("boat_type", "1x")))
+    errors: list[float] = []
+    catch_factor: list[float] = []
+    foot: list[float] = []
+    out: dict[str, Any] = {}
+    measured_by_oar: dict[int, list[st.Stroke]] = {}
+    oars = sorted(int(node.instance) for node in manifest.nodes if node.kind == "oarangle")
+    for o in oars:
+        if not has_samples(shore_dir, f"oarangle{o}") or not has_samples(shore_dir, f"oarlock{o}"):
+            continue
+        s_no = crew.seat_of_oar(o)
+        seat = _series(shore_dir, f"seat{s_no}", "velocity", n) if has_samples(shore_dir, f"seat{s_no}") else None
+        plate = (_series(shore_dir, f"stretcher{s_no}", "normal_force", n)
+                 if has_samples(shore_dir, f"stretcher{s_no}") else None)  # fmt: skip
+        pot = _series(shore_dir, f"oarlock{o}", "sweep_angle", n)  # times the catch, as src/orac/shore/boatdata.py does
+        measured = st.strokes(t, _series(shore_dir, f"oarangle{o}", "sweep", n),
+                              _series(shore_dir, f"oarlock{o}", "pin_force", n), moment_arm_m=arm,
+                              seat_velocity_m_s=seat, foot_force_n=plate,
+                              timing_sweep_deg=pot if np.isfinite(pot).any() else None)  # fmt: skip
+        measured_by_oar[o] = measured
+        true_sweep = np.asarray(truth[f"oar{o}_sweep_deg"][:n], dtype=float)
+        power = np.asarray(truth[f"oar{o}_handle_power_w"][:n], dtype=float)
+        reference = st.strokes(t, true_sweep, np.asarray(truth[f"oarlock{o}_pin_force_n"][:n], dtype=float),
+                               moment_arm_m=arm, seat_velocity_m_s=np.asarray(truth[f"seat{s_no}_velocity_m_s"][:n]),
+                               foot_force_n=np.asarray(truth[f"stretcher{s_no}_normal_force_n"][:n]))  # fmt: skip
+        oar_work: list[float] = []
+        oar_cf: list[float] = []
+        for s in measured:
+            if not s.complete or s.t_catch_s < SETTLE_S:
+                continue
+            ref = [r for r in reference if r.complete and abs(r.t_catch_s - s.t_catch_s) < MATCH_S]
+            if not ref:
+                continue
+            i0, i1 = ref[0].i_catch, ref[0].i_finish
+            true_work = float(np.trapezoid(power[i0 : i1 + 1], dx=1.0 / fs))
+            oar_work.append(100.0 * (s.work_j - true_work) / true_work)
+            if seat is not None:
+                oar_cf.append(s.catch_factor_ms - ref[0].catch_factor_ms)
+            if plate is not None:
+                foot.append(100.0 * (s.peak_foot_force_n - ref[0].peak_foot_force_n) / ref[0].peak_foot_force_n)
+        errors += oar_work
+        catch_factor += oar_cf
+        out[f"oar{o}_strokes"] = sum(1 for s in measured if s.complete)
+        if oar_work:
+            w = np.array(oar_work)
+            out[f"oar{o}_stroke_work_error_pct_worst"] = round(float(w[np.argmax(np.abs(w))]), 3)
+        cf_o = np.array([x for x in oar_cf if np.isfinite(x)])
+        if cf_o.size:
+            out[f"oar{o}_catch_factor_error_ms_rms"] = round(float(np.sqrt(np.mean(cf_o**2))), 2)
+    if errors:
+        e = np.array(errors)
+        out["stroke_work_error_pct_mean"] = round(float(e.mean()), 3)
+        out["stroke_work_error_pct_worst"] = round(float(e[np.argmax(np.abs(e))]), 3)
+        out["stroke_work_strokes_judged"] = len(errors)
+    # catch factor (seat node velocity vs oar attitude node sweep) and peak foot force, against the same
+    # metrics of the truth (the simulated rower's catch factor is about +50 ms: its seat turns after the handle)
+    cf = np.array([x for x in catch_factor if np.isfinite(x)])
+    if cf.size:
+        out["catch_factor_error_ms_rms"] = round(float(np.sqrt(np.mean(cf**2))), 2)
+    ff = np.array([x for x in foot if np.isfinite(x)])
+    if ff.size:
+        out["peak_foot_force_error_pct_worst"] = round(float(ff[np.argmax(np.abs(ff))]), 3)
+    out.update(synchrony(measured_by_oar, truth, crew, n, fs))
+    return out
+
+
+# -- crew synchrony against truth -------------------------------------------------------------------------------
+
+
+def _hermite_root(t0: float, t1: float, y0: float, y1: float, d0: float, d1: float) -> float:
+    """Where the cubic Hermite interpolant of (y, dy/dt) between two samples crosses zero (y0, y1 of opposite
+    signs), by bisection: the simulator's exact derivatives make it exact to O(h^4) (microseconds at 100 Hz)."""
+    h = t1 - t0
+
+    def f(u: float) -> float:
+        return ((2 * u**3 - 3 * u**2 + 1) * y0 + (u**3 - 2 * u**2 + u) * h * d0 + (-2 * u**3 + 3 * u**2) * y1
+                + (u**3 - u**2) * h * d1)  # fmt: skip
+
+    lo, hi, f_lo = 0.0, 1.0, f(0.0)
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        f_mid = f(mid)
+        if (f_mid > 0) == (f_lo > 0):
+            lo, f_lo = mid, f_mid
+        else:
+            hi = mid
+    return t0 + 0.5 * (lo + hi) * h
+
+
+def true_events(truth: Any, oar: int, n: int, fs: float,
+                threshold_n: float = st.CATCH_THRESHOLD_N) -> list[tuple[float, float]]:  # fmt: skip
+    """The simulator's (catch, force onset) times of every stroke of ``oar``: the catch where the true sweep rate
+    turns positive (the sweep's minimum; its rate and acceleration are truth columns), the onset where the true
+    pin force first reaches ``threshold_n`` after it (the force's rate is a truth column too), both between the
+    samples by cubic Hermite interpolation. NaN onset when the force never gets there before the next catch."""
+    rate = np.asarray(truth[f"oar{oar}_sweep_rate_rad_s"][:n], dtype=float)
+    acc = np.asarray(truth[f"oar{oar}_sweep_accel_rad_s2"][:n], dtype=float)
+    sweep = np.asarray(truth[f"oar{oar}_sweep_rad"][:n], dtype=float)
+    force = np.asarray(truth[f"oarlock{oar}_pin_force_n"][:n], dtype=float) - threshold_n
+    force_rate = np.asarray(truth[f"oarlock{oar}_pin_force_rate_n_s"][:n], dtype=float)
+    dt = 1.0 / fs
+    # a catch: the rate crosses zero upward with the oar toward the catch side (the finish's reversal is downward)
+    ks = np.flatnonzero((rate[:-1] < 0) & (rate[1:] >= 0) & (sweep[:-1] < 0))
+    out: list[tuple[float, float]] = []
+    for j, k in enumerate(int(x) for x in ks):
+        tc = _hermite_root(k * dt, (k + 1) * dt, rate[k], rate[k + 1], acc[k], acc[k + 1])
+        end = int(ks[j + 1]) if j + 1 < len(ks) else n - 1
+        up = np.flatnonzero((force[k:end] < 0) & (force[k + 1:end + 1] >= 0))
+        if up.size:
+            m = k + int(up[0])
+            ton = _hermite_root(m * dt, (m + 1) * dt, force[m], force[m + 1], force_rate[m], force_rate[m + 1])
+        else:
+            ton = float("nan")
+        out.append((tc, ton))
+    return out
+
+
+def synchrony(measured: dict[int, list[st.Stroke]], truth: Any, crew: Crew, n: int, fs: float) -> dict[str, Any]:
+    """Crew synchrony as shore measures it (src/orac/shore/strokes.py crew_synchrony: each oar's catch, the sweep minimum
+    between samples, and force onset, 196 N reached, against the stroke seat's oar) minus the same offsets from
+    the simulator's truth (:func:`true_events`), per stroke after SETTLE_S. ``crew_*_error_ms_rms`` pools every
+    other oar's errors; ``oar{o}_catch_offset_ms_mean`` is the measured mean offset, ``..._true_ms_mean`` the
+    truth's. In a single the two sculls are one rower's hands (their offset is the hands', ~0)."""
+    if len(measured) < 2:
+        return {}
+    ref_oar = max(measured)  # the stroke seat's (stroke side) oar, shore's reference
+    by_name = {f"oar{o}": seq for o, seq in measured.items()}
+    rows = st.crew_synchrony(by_name, f"oar{ref_oar}")
+    events = {o: true_events(truth, o, n, fs) for o in measured}
+    ref_true = events[ref_oar]
+    ref_catch = np.array([c for c, _ in ref_true])
+    out: dict[str, Any] = {"crew_reference_oar": ref_oar}
+    all_catch: list[float] = []
+    all_force: list[float] = []
+    true_offsets: list[float] = []
+    for o in sorted(measured):
+        if o == ref_oar:
+            continue
+        own = np.array([c for c, _ in events[o]])
+        e_catch: list[float] = []
+        e_force: list[float] = []
+        m_off: list[float] = []
+        t_off: list[float] = []
+        for row in rows:
+            if row.t_catch_s < SETTLE_S:
+                continue
+            meas_c, meas_f = row.catch_offset_ms.get(f"oar{o}", NAN), row.force_offset_ms.get(f"oar{o}", NAN)
+            if not math.isfinite(meas_c) or ref_catch.size == 0 or own.size == 0:
+                continue
+            i = int(np.argmin(np.abs(ref_catch - row.t_catch_s)))
+            if abs(ref_catch[i] - row.t_catch_s) > MATCH_S:
+                continue
+            ref_c, ref_f = ref_true[i]
+            j = int(np.argmin(np.abs(own - ref_c)))
+            if abs(own[j] - ref_c) > 0.3:
+                continue
+            c, f = events[o][j]
+            true_c = 1e3 * (c - ref_c)
+            e_catch.append(meas_c - true_c)
+            m_off.append(meas_c)
+            t_off.append(true_c)
+            if math.isfinite(meas_f) and math.isfinite(f - ref_f):
+                e_force.append(meas_f - 1e3 * (f - ref_f))
+        all_catch += e_catch
+        all_force += e_force
+        true_offsets += t_off
+        if e_catch:
+            out[f"oar{o}_catch_timing_error_ms_rms"] = _rms(e_catch)
+            out[f"oar{o}_catch_offset_ms_mean"] = round(float(np.mean(m_off)), 2)
+            out[f"oar{o}_catch_offset_true_ms_mean"] = round(float(np.mean(t_off)), 2)
+        if e_force:
+            out[f"oar{o}_force_onset_error_ms_rms"] = _rms(e_force)
+    if all_catch:
+        out["crew_catch_timing_error_ms_rms"] = _rms(all_catch)
+        out["crew_catch_timing_error_ms_worst"] = round(float(np.max(np.abs(all_catch))), 3)
+        out["crew_synchrony_strokes_judged"] = len(all_catch)
+        out["crew_catch_offset_true_ms_rms"] = _rms(true_offsets)  # how unsynchronised the simulated crew is
+    if all_force:
+        out["crew_force_onset_error_ms_rms"] = _rms(all_force)
+        out["crew_force_onset_error_ms_worst"] = round(float(np.max(np.abs(all_force))), 3)
+    return out
+
+
+def _rms(x: list[float]) -> float:
+    return round(float(np.sqrt(np.mean(np.square(x)))), 3)

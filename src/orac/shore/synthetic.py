@@ -1,0 +1,109 @@
+"""A boat's shore store filled from the simulator's truth, without the CAN chain (for squads, sizes, tests).
+
+What ``orac demo`` gets by running the nodes, the gateway and Zenoh (minutes inside User-Mode Linux), this
+gets in a second for any crew: one payload per node per SYNC, shaped as the gateway publishes it
+(src/orac/gateway/recorder.py sample_payload), each value the simulator's truth quantised to its PDO field
+(src/orac/protocol/layout.py: ``raw = round(truth / scale)``, value ``raw * scale``, clamped to the field's integer
+range) and the ``motion`` stream's fused velocity replaced by the truth. It is the store's input, not a
+measurement: no sensor error, no filter. The stores, exports, report, dashboard and queries are judged on
+it; the sensing chain is judged by the demo.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orac.protocol.crew import crew_for
+from orac.protocol.layout import Column, columns
+from orac.shore.store import EVENTS_FILE, LiveStore, seal
+from orac.sim import output, scenario
+
+_LIMITS = {"b": (-128, 127), "B": (0, 255), "h": (-32768, 32767), "H": (0, 65535),
+           "i": (-(1 << 31), (1 << 31) - 1), "I": (0, (1 << 32) - 1)}  # fmt: skip
+
+# node kind -> value -> truth column template ({n} the node's instance)
+TRUTH = {
+    "oarlock": {"pin_force": "oarlock{n}_pin_force_n", "sweep_angle": "oar{n}_sweep_deg"},
+    "oarangle": {"sweep": "oar{n}_sweep_deg", "tilt": "oar{n}_tilt_deg", "feather": "oar{n}_feather_deg"},
+    "seat": {"position": "seat{n}_position_m", "velocity": "seat{n}_velocity_m_s",
+             "acceleration": "seat{n}_accel_m_s2", "encoder_counts": "seat{n}_encoder_counts"},
+    "stretcher": {"normal_force": "stretcher{n}_normal_force_n", "shear_force": "stretcher{n}_shear_force_n",
+                  "centre_of_force_x": "stretcher{n}_cof_x_m", "centre_of_force_y": "stretcher{n}_cof_y_m"},
+    "hr": {"heart_rate": "hr{n}_bpm", "beats_accepted": "hr{n}_beat_count"},
+    "boat": {"surge_acceleration": "boat_accel_m_s2", "distance": "boat_distance_m"},
+}  # fmt: skip
+
+
+def _quantise(col: Column, x: float) -> float:
+    lo, hi = _LIMITS.get(col.code, (-(1 << 62), 1 << 62))
+    raw = int(min(hi, max(lo, round(x / col.scale)))) if np.isfinite(x) else 0
+    return float(raw) * col.scale
+
+
+def payloads(node: str, kind: str, n: int, truth: dict[str, np.ndarray], i: int) -> dict[str, float]:
+    """The values of ``node`` (kind ``kind``, instance ``n``) at sample index ``i``."""
+    out: dict[str, float] = {}
+    for col in columns(kind):
+        if col.name == "sync_counter":
+            out[col.name] = float(i % 240 + 1)
+            continue
+        src = TRUTH.get(kind, {}).get(col.name)
+        x = float(truth[src.format(n=n)][i]) if src and src.format(n=n) in truth else 0.0
+        out[col.name] = _quantise(col, x)
+    return out
+
+
+def make_boat(directory: Path, boat: str, *, boat_type: str = "1x", seconds: float = 30.0, rate_spm: float = 30.0,
+              seed: int = 1, session: str = "session-1", crew: dict[int, str] | None = None,
+              start_utc: float | None = None, sim_dir: Path | None = None, do_seal: bool = True,
+              drop: tuple[int, int] | None = None) -> dict[str, Any]:
+    """Simulate ``seconds`` of ``boat_type`` and store it as ``boat`` would arrive at shore; seal it.
+
+    ``drop`` (first, last) leaves those sequence numbers out (a radio gap). Returns what was written."""
+    sim = sim_dir or directory.parent / f".sim-{boat}-{session}"
+    manifest = scenario.generate(sim, seconds=seconds, rate_spm=rate_spm, seed=seed, boat=boat_type,
+                                 calibration=False)  # fmt: skip
+    truth, _units, _ = output.read_truth(sim / "truth.parquet")
+    rate = manifest.sample_rate_hz
+    nodes = [(f"{nd.kind}{nd.instance}", nd.kind, nd.instance) for nd in manifest.nodes]
+    t0 = start_utc if start_utc is not None else time.time() - seconds
+    start = {"event": "start", "session": session, "samples_expected": manifest.n_samples,
+             "nodes": [nm for nm, _k, _n in nodes] + ["motion"], "sample_rate_hz": rate,
+             "layout": crew_for(boat_type).describe()}
+    if crew:
+        start["crew"] = {str(k): v for k, v in crew.items()}
+    directory.mkdir(parents=True, exist_ok=True)
+    with (directory / EVENTS_FILE).open("a") as fh:
+        fh.write(json.dumps(start) + "\n")
+    live = LiveStore(directory, boat)
+    stored = 0
+    try:
+        for i in range(manifest.n_samples):
+            seq = i + 1
+            if drop is not None and drop[0] <= seq <= drop[1]:
+                continue
+            base = {"seq": seq, "sync_counter": i % 240 + 1, "t": t0 + i / rate, "valid": True, "missing": [],
+                    "session": session}
+            for name, kind, n in nodes:
+                live.append(name, {**base, "values": payloads(name, kind, n, truth, i)})
+            motion = {"velocity": float(truth["boat_velocity_m_s"][i]),
+                      "acceleration": float(truth["boat_accel_m_s2"][i]),
+                      "com_velocity": float(truth["com_velocity_m_s"][i]), "lag_samples": 0.0, "status": 0.0}
+            live.append("motion", {**base, "values": motion})
+            stored += len(nodes) + 1
+    finally:
+        live.close()
+    end = {"event": "end", "session": session, "samples_expected": manifest.n_samples,
+           "syncs_seen": manifest.n_samples}
+    with (directory / EVENTS_FILE).open("a") as fh:
+        fh.write(json.dumps(end) + "\n")
+    out = {"boat": boat, "session": session, "samples": manifest.n_samples, "stored": stored,
+           "nodes": len(nodes) + 1}
+    if do_seal:
+        out["sealed"] = str(seal(directory, session))
+    return out

@@ -1,0 +1,359 @@
+"""The field: the second-order physics of a real outing that the estimators do not model.
+
+The base simulator (:mod:`orac.sim.model`, :mod:`orac.sim.sensors`) reads every sensor
+through the thesis's own error models (quadratic bridge, offsets, gains,
+non-orthogonal axes, noise, quantisation). A real boat adds more, and each
+addition below is one :class:`Effect`: a physical cause, where its size comes
+from, its typical magnitude, and what it changes. Every effect has its own
+switch and scale (0 off, 1 typical, 2 harsh); ``--field ideal|typical|harsh``
+sets all of them and ``--effect NAME=SCALE`` (repeatable) overrides one.
+``orac sim`` and ``orac demo`` run the typical field by default; the Python
+API (:func:`orac.sim.scenario.simulate`) runs the ideal field unless told, so the
+estimators' unit tests keep judging their algebra in the world it was written for.
+
+Each effect draws its own random numbers from its own stream
+(``seed``, ``"field-<name>-<instance>"``), so switching one effect on or off
+changes nothing else. :data:`EFFECTS` is the registry; the table in
+``docs/field.md`` is generated from it (``python -m orac.sim.field``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+PRESETS: dict[str, float] = {"ideal": 0.0, "typical": 1.0, "harsh": 2.0}
+DEFAULT_PRESET = "typical"
+
+
+@dataclass(frozen=True)
+class Effect:
+    name: str
+    group: str  # oarlock, oar, oarangle, boat, seat, stretcher, crew, time
+    what: str  # the physics, in one sentence
+    magnitude: float  # the typical value of its main parameter (scale 1)
+    unit: str
+    source: str  # where the typical magnitude comes from
+    changes: tuple[str, ...]  # outputs it changes: "stimulus/<kind>:<column>", "truth:<column>", "calibration/<...>"
+
+
+def _e(name: str, group: str, what: str, magnitude: float, unit: str, source: str, *changes: str) -> Effect:
+    return Effect(name, group, what, magnitude, unit, source, tuple(changes))
+
+
+EFFECTS: dict[str, Effect] = {e.name: e for e in (
+    # -- oarlock (pin bridge) -----------------------------------------------------------------------------------
+    _e("gate_backlash", "oarlock",
+       "clearance between gate and pin: the sweep potentiometer reads through the play (a backlash of this total "
+       "width), and the bridge carries no load until the gate has taken up the clearance at the catch (contact "
+       "closes above 15 N x scale, opens below 2 N)", 0.5, "deg",
+       "0.3-0.5 mm clearance of a swivel's bushing on a 60 mm lever (rigging manuals: 'no play at the gate')",
+       "stimulus/oarlock:sweep_code", "stimulus/oarlock:bridge_code"),
+    _e("bridge_hysteresis", "oarlock",
+       "loading/unloading hysteresis of the bonded pin bridge: the strain follows the load through a play "
+       "operator of this half width", 2.5, "N",
+       "0.1 % of 2500 N full scale: load-cell data sheets give 0.02-0.1 % FS; a bonded pin more",
+       "stimulus/oarlock:bridge_code"),
+    _e("bridge_creep", "oarlock",
+       "creep of the adhesive under sustained load: the output follows a first-order lag of the load by this "
+       "fraction (time constant 300 s)", 5e-4, "1",
+       "load-cell creep 0.03-0.05 % of load over 20-30 min (OIML R60 class C3 allows 0.049 %)",
+       "stimulus/oarlock:bridge_code"),
+    _e("bridge_cross_axis", "oarlock",
+       "the pin's sensitivity to vertical force (oar weight share, the loom's tilt, the rower pressing the "
+       "handle down on the recovery), as a fraction of the vertical force", 0.02, "1",
+       "single-axis force pins: 1-3 % cross-talk (data sheets); vertical force 15 N static + F tan(tilt)",
+       "stimulus/oarlock:bridge_code"),
+    _e("oarlock_temperature", "oarlock",
+       "offset (this many N per K) and gain (0.01 %/K) tempco of the bridge: calibrated on the bench at 20 C, "
+       "rowed 6 K colder, warming 2 K with a 300 s time constant", 0.5, "N/K",
+       "0.02 % FS/K zero tempco of strain-gauge amplifiers and bridges (data sheets)",
+       "stimulus/oarlock:bridge_code", "calibration/oarlock-*-rest"),
+    _e("installation_offset", "oarlock",
+       "preload of the pin when it is tightened in the rigger: a bridge offset (sd, N) the bench calibration "
+       "does not know; a tare before the session removes it", 20.0, "N",
+       "~1 % of full scale from the clamping torque of an M10 pin nut (strain-gauge pins are zeroed installed)",
+       "stimulus/oarlock:bridge_code", "calibration/oarlock-*-rest"),
+    # -- oar -----------------------------------------------------------------------------------------------------
+    _e("shaft_bending", "oar",
+       "the shaft bends under the blade force and the loom cluster turns with it: rotation at the cluster per "
+       "newton of blade force", 5.7e-5, "rad/N",
+       "cantilever slope at 0.25 m of a shaft with EI = 8.6 kN m^2 (3.5 cm tip deflection under 10 kg at 2.1 m, "
+       "a medium sculling shaft's stiffness test)", "stimulus/oarangle:oar_mag_x", "stimulus/oarangle:oar_acc_x"),
+    _e("oar_inertia", "oar",
+       "the oar's moment of inertia about the pin: the handle force is not the static lever, "
+       "F_hand l_in = F_blade l_out + I dtheta'/dt, and the pin carries the difference", 0.6, "kg m^2",
+       "a 1.6 kg sculling oar of 2.89 m, blade-heavy: 0.5-0.8 kg m^2 about the pin (Kleshnev 2016)",
+       "truth:oar*_handle_force_n", "stimulus/oarlock:bridge_code"),
+    _e("catch_vibration", "oar",
+       "the blade's entry excites the shaft's first bending mode (12 Hz, damping ratio 0.05): this peak "
+       "acceleration at the loom cluster, and 5 x scale N on the pin", 3.0, "m/s^2",
+       "first flexural mode of sculling oars 10-15 Hz; loom accelerometers show 2-5 m/s^2 bursts at entry",
+       "stimulus/oarangle:oar_acc_x", "stimulus/oarlock:bridge_code"),
+    _e("centre_of_pressure", "oar",
+       "the blade's centre of pressure moves along the blade during the drive (outward at the catch, inward at "
+       "the finish): this shift at the ends of the drive; the user knows only the nominal blade centre", 0.03, "m",
+       "CFD and pressure-tapped blades: the centre of pressure moves by ~10 % of the 0.45 m blade (Coppel 2010)",
+       "truth:oar*_handle_force_n", "stimulus/oarlock:bridge_code"),
+    # -- attitude clusters ---------------------------------------------------------------------------------------
+    _e("boat_iron", "oarangle",
+       "hard iron (sd per axis, uT) and soft iron (2 % x scale) of the rigger, gate and bolts, absent on the bench: "
+       "the rigger cluster sees it fixed in its frame, the loom cluster 1/15 of it fixed in the boat (a dipole "
+       "falls as r^-3: the rigger cluster ~0.1 m from the pin's steel, the loom cluster 0.25 m)", 1.0, "uT",
+       "stainless fittings a few cm from a magnetometer: 0.5-3 uT (AN4246, NXP; compass deviation of small craft)",
+       "stimulus/oarangle:rig_mag_x", "stimulus/oarangle:oar_mag_x", "calibration/oarangle-*-mount"),
+    _e("cluster_temperature", "oarangle",
+       "offset tempco of the cluster sensors: accelerometer this many m/s^2 per K, magnetometer 0.03 uT/K; "
+       "the same 6 K below the bench and 2 K rise as the oarlock", 0.005, "m/s^2/K",
+       "MEMS accelerometers 0.2-1 mg/K zero-g drift, magnetometers 0.02-0.05 uT/K (data sheets)",
+       "stimulus/oarangle:oar_acc_x", "stimulus/oarangle:rig_mag_x"),
+    _e("boat_motion", "oarangle",
+       "roll (sd this many degrees, 0.3-1 Hz), yaw wander (a third of it) and pitch chop (a fifth, 1.5 Hz) of the "
+       "hull: gravity and the Earth field turn in the boat frame and the pins accelerate", 1.5, "deg",
+       "single sculls roll 1-3 deg peak to peak through the stroke (Kleshnev; IMU studies of boat roll)",
+       "stimulus/oarangle:rig_acc_y", "stimulus/boat:acc_y", "truth:boat_roll_rad"),
+    _e("mark_errors", "oarangle",
+       "in-boat alignment poses held against marks a person drew: a systematic error per mark (sd, deg) and the "
+       "boat's trim at rest (sd 0.5 deg x scale in pitch and roll)", 0.5, "deg",
+       "a pencil mark on a gate or deck read by eye to ~1 mm at 10 cm; a boat at a dock is not level",
+       "calibration/oarangle-*-mount"),
+    _e("lever_arm_tolerance", "oarangle",
+       "the loom cluster's position from the pin is known only to a tape's tolerance: true position = nominal + "
+       "this sd per axis", 0.005, "m", "a tape measure on a curved loom, to the sensor's hidden centre: +-5 mm",
+       "stimulus/oarangle:oar_acc_y"),
+    # -- boat ----------------------------------------------------------------------------------------------------
+    _e("impeller_slip", "boat",
+       "speed-dependent impeller slip: pulses per metre fall as gain (1 - v0/v) with this v0", 0.1, "m/s",
+       "paddle-wheel and impeller logs under-read by 2-5 % at low speed (NK SpeedCoach manual: calibrate at "
+       "rowing speed)", "stimulus/boat:impeller_pulses"),
+    _e("impeller_fouling", "boat",
+       "weed picked up at a random moment of the session lowers the impeller's gain by this fraction", 0.02, "1",
+       "weed and slime on an impeller: 1-5 % low until cleared (NK SpeedCoach manual, 'check the impeller')",
+       "stimulus/boat:impeller_pulses"),
+    _e("current_wind", "boat",
+       "a current along the course (sd of its mean, m/s) varying by half that with a 60 s period as the boat "
+       "moves, and a head/tail wind (sd 2 m/s x scale) with aerodynamic drag 0.5 rho CdA (v - w)|v - w|, "
+       "CdA 0.35 m^2", 0.03, "m/s",
+       "regatta lakes: wind drift 1-3 % of wind speed, 0.02-0.05 m/s; crew and hull CdA 0.3-0.4 m^2 (Filter 2000)",
+       "truth:boat_velocity_m_s", "stimulus/boat:impeller_pulses"),
+    _e("accel_tilt", "boat",
+       "the boat accelerometer's mount tilts by this sd (pitch and roll) beyond its base misalignment, and the "
+       "rest recording is made with the boat trimmed 0.2 deg x scale differently from rowing", 0.5, "deg",
+       "a hull's inner skin is curved; a node glued by eye is within a degree",
+       "stimulus/boat:acc_x", "calibration/boat-*-rest"),
+    # -- seat, stretcher -------------------------------------------------------------------------------------------
+    _e("encoder_missed_counts", "seat",
+       "the seat encoder misses this fraction of counts (dirt on the magnetic strip, vibration); the error "
+       "accumulates", 2e-5, "1", "magnetic strip encoders: occasional missed counts at 1-2 m/s under vibration",
+       "stimulus/seat:encoder_counts"),
+    _e("stretcher_drift", "stretcher",
+       "the foot plate's channel offsets: an installation preload (sd, V) when the plate is bolted in, unknown to "
+       "the grid calibration, and a 0.3 mV/K x scale tempco over the session's temperature", 0.005, "V",
+       "bolting a strain-gauged plate to the stretcher preloads it by ~1 % of its range",
+       "stimulus/stretcher:ch1", "calibration/stretcher-*-rest"),
+    # -- rig -------------------------------------------------------------------------------------------------------
+    _e("rig_tolerance", "rig",
+       "the rig as the user measured it: oar length and inboard to a tape's +-2 mm x scale, where the hands "
+       "pull to +-10 mm, the blade centre from its data sheet to +-20 mm (true values differ by that sd)", 1.0,
+       "x tolerance", "a tape along an oar; the hand's grip and the blade's centre are not marked on an oar",
+       "setup:rig"),
+    # -- crew ------------------------------------------------------------------------------------------------------
+    _e("stroke_variability", "crew",
+       "stroke-to-stroke variability beyond the base plan: catch timing (sd, s), force 4 % x scale, "
+       "stroke length 3 % x scale", 0.01, "s", "elite scullers: 1-2 % force and 1-3 % length per stroke (Kleshnev)",
+       "truth:oar*_handle_force_n"),
+    _e("rate_changes", "crew",
+       "rate changes within the session: a start (+this many spm decaying over 10 s), settle, steady, and a "
+       "sprint (+this many spm over the last 15 %)", 4.0, "spm", "race pieces: start 40-44, settle 34-36, sprint +2-4",
+       "truth:oar*_sweep_rad"),
+    _e("fatigue", "crew",
+       "pressure and length fall through the session by this fraction per 10 minutes", 0.03, "1",
+       "force decline of 3-8 % over a 2 km test (rowing physiology literature)", "truth:oar*_handle_force_n"),
+    # -- time ------------------------------------------------------------------------------------------------------
+    _e("clock_drift", "time",
+       "crystals within +-this many ppm: the SYNC producer's period differs from the nominal one the estimators "
+       "use, and each node measures beat-to-beat ages with its own clock", 50.0, "ppm",
+       "+-50 ppm: the common crystal tolerance plus temperature (data sheets)", "truth:t_s",
+       "stimulus/hr:last_beat_age_us"),
+    _e("sync_jitter", "time",
+       "a SYNC waits behind a frame already on the wire (uniform 0 to this many s, common to every node) and "
+       "each node latches it with its own interrupt latency (sd 2 us x scale)", 135e-6, "s",
+       "one 8-byte frame at 1 Mbit/s with stuffing: 135 us (DESIGN section 3)",
+       "stimulus/seat:encoder_counts", "stimulus/oarlock:bridge_code"),
+)}
+
+
+@dataclass(frozen=True)
+class Field:
+    """The scale of every effect (absent = 0). ``preset`` names where it started."""
+
+    preset: str = "ideal"
+    scales: Mapping[str, float] = field(default_factory=dict)
+
+    def scale(self, name: str) -> float:
+        if name not in EFFECTS:
+            raise KeyError(f"unknown field effect {name!r}")
+        return float(self.scales.get(name, 0.0))
+
+    def amount(self, name: str) -> float:
+        """The effect's main parameter at this field's scale (0 when off)."""
+        return self.scale(name) * EFFECTS[name].magnitude
+
+    def on(self, name: str) -> bool:
+        return self.scale(name) != 0.0
+
+    @property
+    def ideal(self) -> bool:
+        return not any(self.scales.values())
+
+    def describe(self) -> dict[str, Any]:
+        """What ``orac demo --json`` reports as ``field``."""
+        return {"preset": self.preset, "effects": {n: self.scale(n) for n in EFFECTS}}
+
+    @staticmethod
+    def build(preset: str = DEFAULT_PRESET, overrides: Iterable[str] | Mapping[str, float] = ()) -> Field:
+        """A preset with ``NAME=SCALE`` overrides (strings, as on the command line, or a mapping)."""
+        if preset not in PRESETS:
+            raise ValueError(f"unknown field {preset!r}; choose one of {', '.join(PRESETS)}")
+        scales = {n: PRESETS[preset] for n in EFFECTS}
+        items = overrides.items() if isinstance(overrides, Mapping) else (_parse(o) for o in overrides)
+        changed = False
+        for name, value in items:
+            if name not in EFFECTS:
+                raise ValueError(f"unknown field effect {name!r}; choose from {', '.join(EFFECTS)}")
+            if not (math.isfinite(value) and 0.0 <= value <= 10.0):
+                raise ValueError(f"effect {name}: scale must be between 0 and 10, not {value!r}")
+            scales[name] = float(value)
+            changed = True
+        return Field(preset + ("+overrides" if changed else ""), scales)
+
+    @staticmethod
+    def only(name: str, scale: float = 1.0) -> Field:
+        """One effect alone (the uncertainty budget's unit)."""
+        return Field.build("ideal", {name: scale})
+
+
+IDEAL = Field()
+
+
+def _parse(text: str) -> tuple[str, float]:
+    name, sep, value = text.partition("=")
+    if not sep:
+        raise ValueError(f"--effect wants NAME=SCALE, not {text!r}")
+    try:
+        return name.strip(), float(value)
+    except ValueError:
+        raise ValueError(f"--effect {name}: scale {value!r} is not a number") from None
+
+
+def from_description(raw: Mapping[str, Any] | None) -> Field:
+    """The field a manifest recorded (ideal when it recorded none)."""
+    if not raw:
+        return IDEAL
+    return Field(str(raw.get("preset", "custom")), {k: float(v) for k, v in raw.get("effects", {}).items()})
+
+
+def add_arguments(parser: Any) -> None:
+    """``--field`` and ``--effect`` for a command line (orac sim, demo, evaluate)."""
+    parser.add_argument("--field", default=DEFAULT_PRESET, choices=sorted(PRESETS),
+                        help=f"second-order physics of a real outing (default {DEFAULT_PRESET}; see docs/field.md)")
+    parser.add_argument("--effect", action="append", default=[], metavar="NAME=SCALE",
+                        help="scale one field effect (0 off, 1 typical); repeatable; names in docs/field.md")
+
+
+def markdown_table() -> str:
+    lines = ["| effect | group | physics | typical | source |", "| --- | --- | --- | --- | --- |"]
+    for e in EFFECTS.values():
+        lines.append(f"| `{e.name}` | {e.group} | {e.what} | {e.magnitude:g} {e.unit} | {e.source} |")
+    return "\n".join(lines)
+
+
+# -- the physics the effects share (pure numpy; used by orac.sim.scenario) ------------------------------------------
+
+import numpy as np  # noqa: E402
+
+BENCH_TEMPERATURE_OFFSET_K = -6.0  # the session starts this far below the bench's 20 C ...
+SESSION_WARMING_K, SESSION_WARMING_TAU_S = 2.0, 300.0  # ... and warms this much (sun on dark carbon)
+
+
+def temperature_change(t_s: np.ndarray | float) -> np.ndarray:
+    """Temperature of the boat's sensors relative to the bench where they were calibrated, K."""
+    t = np.maximum(np.asarray(t_s, dtype=float), 0.0)
+    out: np.ndarray = BENCH_TEMPERATURE_OFFSET_K + SESSION_WARMING_K * (1.0 - np.exp(-t / SESSION_WARMING_TAU_S))
+    return out
+
+
+def play(x: np.ndarray, half_width: float) -> np.ndarray:
+    """Backlash (play) operator: the output follows the input only once it has crossed the play."""
+    if half_width <= 0:
+        return np.asarray(x, dtype=float).copy()
+    out = np.empty(len(x))
+    y = float(x[0])
+    for k, v in enumerate(np.asarray(x, dtype=float)):
+        if v > y + half_width:
+            y = v - half_width
+        elif v < y - half_width:
+            y = v + half_width
+        out[k] = y
+    return out
+
+
+def contact(force: np.ndarray, close_n: float, open_n: float) -> np.ndarray:
+    """The load the bridge carries through a clearance: none until the force exceeds ``close_n``, then all of
+    it until it falls below ``open_n``."""
+    if close_n <= 0:
+        return np.asarray(force, dtype=float).copy()
+    out = np.zeros(len(force))
+    touching = False
+    for k, f in enumerate(np.asarray(force, dtype=float)):
+        touching = f > close_n if not touching else f > open_n
+        out[k] = f if touching else 0.0
+    return out
+
+
+def lag(x: np.ndarray, tau_s: float, fs: float) -> np.ndarray:
+    """First-order lag from the first value (exact discretisation)."""
+    a = float(np.exp(-1.0 / (tau_s * fs)))
+    out = np.empty(len(x))
+    y = float(x[0])
+    for k, v in enumerate(np.asarray(x, dtype=float)):
+        y = a * y + (1 - a) * v
+        out[k] = y
+    return out
+
+
+def band_noise(t: np.ndarray, sd: float, f_lo: float, f_hi: float, rng: np.random.Generator,
+               parts: int = 6) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A smooth random motion of standard deviation ``sd`` from ``parts`` sinusoids in [f_lo, f_hi] Hz:
+    (value, rate, acceleration)."""
+    f = rng.uniform(f_lo, f_hi, parts)
+    phase = rng.uniform(0, 2 * np.pi, parts)
+    amp = sd * np.sqrt(2.0 / parts)
+    w = 2 * np.pi * f
+    arg = np.outer(t, w) + phase
+    return (amp * np.sin(arg).sum(1), amp * (w * np.cos(arg)).sum(1), -amp * (w**2 * np.sin(arg)).sum(1))
+
+
+def ring(t: np.ndarray, starts: list[float], freq_hz: float, damping: float) -> np.ndarray:
+    """Unit-peak damped oscillations starting at each of ``starts``."""
+    out = np.zeros(len(t))
+    w = 2 * np.pi * freq_hz
+    for t0 in starts:
+        u = t - t0
+        on = (u >= 0) & (u < 10.0 / (damping * w))
+        out[on] += np.exp(-damping * w * u[on]) * np.sin(w * np.sqrt(1 - damping**2) * u[on])
+    return out
+
+
+def late(x: np.ndarray, delay_s: np.ndarray | float, fs: float) -> np.ndarray:
+    """``x`` sampled ``delay_s`` after each nominal instant (first-order, from the central difference)."""
+    d = np.asarray(delay_s, dtype=float)
+    grad = np.gradient(np.asarray(x, dtype=float), axis=0) * fs
+    out: np.ndarray = x + grad * (d[:, None] if grad.ndim == 2 and d.ndim == 1 else d)
+    return out
+
+
+if __name__ == "__main__":
+    print(markdown_table())

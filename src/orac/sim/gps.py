@@ -1,0 +1,173 @@
+"""The simulated GPS receiver: NMEA 0183 sentences from truth, to a file or a pseudo-terminal.
+
+The receiver reports the boat's position and speed over ground (RMC, GGA) at
+``rate_hz`` (default 5 Hz, as speed coaches do), with the errors of a consumer
+GNSS module: Doppler speed noise ``speed_sd_m_s`` (u-blox M8 datasheet: 0.05 m/s)
+and a slowly wandering position error (first-order Gauss-Markov, ``position_sd_m``,
+60 s correlation). The boat travels along ``heading_deg`` from ``start``. Faults for
+tests: a fraction of sentences with corrupted checksums and intervals without fix
+(status V, quality 0).
+
+The gateway reads the sentences with :class:`orac.gateway.gps.SerialReceiver` from
+the pseudo-terminal :func:`serve_pty` opens.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import threading
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+KNOT_M_S = 1852.0 / 3600.0
+EARTH_RADIUS_M = 6371000.0
+LAKE_RUATANIWHA = (-44.2670, 170.0790)  # the New Zealand rowing venue (degrees)
+
+
+@dataclass(frozen=True)
+class GpsConfig:
+    rate_hz: float = 5.0
+    speed_sd_m_s: float = 0.05
+    position_sd_m: float = 1.5
+    heading_deg: float = 45.0
+    start: tuple[float, float] = LAKE_RUATANIWHA
+    bad_checksum_fraction: float = 0.0
+    no_fix: tuple[tuple[float, float], ...] = ()  # (t0, t1) seconds of the session without fix
+
+
+def _checksum(body: str) -> str:
+    value = 0
+    for ch in body:
+        value ^= ord(ch)
+    return f"{value:02X}"
+
+
+def _sentence(body: str, corrupt: bool = False) -> str:
+    cs = _checksum(body)
+    if corrupt:
+        cs = f"{(int(cs, 16) ^ 0x5A):02X}"
+    return f"${body}*{cs}\r\n"
+
+
+def _lat(value: float) -> tuple[str, str]:
+    a = abs(value)
+    d = int(a)
+    return f"{d:02d}{(a - d) * 60:07.4f}", "S" if value < 0 else "N"
+
+
+def _lon(value: float) -> tuple[str, str]:
+    a = abs(value)
+    d = int(a)
+    return f"{d:03d}{(a - d) * 60:07.4f}", "W" if value < 0 else "E"
+
+
+def sentences(t_s: np.ndarray, distance_m: np.ndarray, speed_m_s: np.ndarray, epoch_s: float,
+              config: GpsConfig = GpsConfig(), seed: int = 1) -> list[tuple[float, str]]:
+    """(session time, sentence lines) of every epoch: GGA then RMC, from truth sampled at ``t_s``.
+
+    ``distance_m`` and ``speed_m_s`` are over ground along the course; ``epoch_s`` is the UTC
+    time (Unix seconds) of ``t_s == 0``.
+    """
+    rng = np.random.default_rng(seed)
+    out: list[tuple[float, str]] = []
+    period = 1.0 / config.rate_hz
+    times = np.arange(math.ceil(t_s[0] / period) * period, t_s[-1], period)
+    d = np.interp(times, t_s, distance_m)
+    v = np.interp(times, t_s, speed_m_s)
+    h = math.radians(config.heading_deg)
+    lat0, lon0 = config.start
+    alpha = math.exp(-period / 60.0)
+    err = rng.normal(0.0, config.position_sd_m, 2)
+    for k, t in enumerate(times):
+        err = alpha * err + math.sqrt(1 - alpha**2) * rng.normal(0.0, config.position_sd_m, 2)
+        north = d[k] * math.cos(h) + err[0]
+        east = d[k] * math.sin(h) + err[1]
+        lat = lat0 + math.degrees(north / EARTH_RADIUS_M)
+        lon = lon0 + math.degrees(east / (EARTH_RADIUS_M * math.cos(math.radians(lat0))))
+        fix = not any(a <= t < b for a, b in config.no_fix)
+        sog = max(v[k] + rng.normal(0.0, config.speed_sd_m_s), 0.0) if fix else 0.0
+        utc = time.gmtime(epoch_s + t)
+        frac = (epoch_s + t) % 1.0
+        hms = f"{utc.tm_hour:02d}{utc.tm_min:02d}{utc.tm_sec:02d}.{round(frac * 100) % 100:02d}"
+        date = f"{utc.tm_mday:02d}{utc.tm_mon:02d}{utc.tm_year % 100:02d}"
+        la, ns = _lat(lat)
+        lo, ew = _lon(lon)
+        if fix:
+            gga = f"GPGGA,{hms},{la},{ns},{lo},{ew},1,09,0.9,10.0,M,0.0,M,,"
+            rmc = f"GPRMC,{hms},A,{la},{ns},{lo},{ew},{sog / KNOT_M_S:.3f},{config.heading_deg:.1f},{date},,,A"
+        else:
+            gga = f"GPGGA,{hms},,,,,0,00,99.9,,M,,M,,"
+            rmc = f"GPRMC,{hms},V,,,,,,,{date},,,N"
+        lines = ""
+        for body in (gga, rmc):
+            lines += _sentence(body, corrupt=bool(rng.random() < config.bad_checksum_fraction))
+        out.append((float(t), lines))
+    return out
+
+
+def write(path: str | os.PathLike[str], epochs: Sequence[tuple[float, str]]) -> None:
+    """All sentences to a file (an NMEA log)."""
+    with open(path, "w", encoding="ascii", newline="") as f:
+        for _, lines in epochs:
+            f.write(lines)
+
+
+def serve_pty(epochs: Sequence[tuple[float, str]], pace_s: float | None = None,
+              start_delay_s: float = 0.5) -> tuple[str, threading.Thread]:
+    """Open a pseudo-terminal and write the sentences to it from a thread; returns the device path
+    the receiver opens (``SerialReceiver(path)``) and the thread. ``pace_s``: seconds of wall time
+    per second of session time (None: as fast as the reader takes them). Writing starts after
+    ``start_delay_s``: pyserial flushes the input when it opens a port, like a receiver that was
+    plugged in late."""
+    import tty
+
+    master, slave = os.openpty()
+    tty.setraw(slave)
+    path = os.ttyname(slave)
+
+    def run() -> None:
+        time.sleep(start_delay_s)
+        start = time.monotonic()
+        try:
+            for t, lines in epochs:
+                if pace_s is not None:
+                    delay = start + t * pace_s - time.monotonic()
+                    if delay > 0:
+                        time.sleep(delay)
+                os.write(master, lines.encode("ascii"))
+            time.sleep(0.5)  # let the reader drain before the terminal closes
+        finally:
+            os.close(master)
+            os.close(slave)
+
+    thread = threading.Thread(target=run, name="sim-gps", daemon=True)
+    thread.start()
+    return path, thread
+
+
+SESSION_EPOCH_S = 1_780_000_000.0  # UTC of a simulated session's first SYNC (the gateway's TIME object, DESIGN 3)
+LOG_PATH = "stimulus/gps-1.nmea"  # a session's receiver log, on the user's side of the session
+
+
+def write_session_log(sim_dir: str | os.PathLike[str], seed: int, config: GpsConfig = GpsConfig()) -> str:
+    """The boat's GPS receiver over a written session: NMEA sentences at ``config.rate_hz`` of the simulator's
+    truth over ground (distance, speed) with the receiver's errors, written to ``<sim_dir>/stimulus/gps-1.nmea``
+    (what a user's receiver logs; a speed coach carries one). The simulator reads its own truth here, as it
+    does for every sensor; the estimators read only the log. Returns the path written."""
+    from pathlib import Path
+
+    from orac.sim.output import read_truth
+
+    root = Path(sim_dir)
+    truth, _units, _ = read_truth(root / "truth.parquet")
+    epochs = sentences(np.asarray(truth["t_s"]), np.asarray(truth["boat_distance_m"]),
+                       np.asarray(truth["boat_velocity_m_s"]), SESSION_EPOCH_S, config,
+                       seed=seed * 7919 + 17)  # fmt: skip
+    path = root / LOG_PATH
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write(path, epochs)
+    return str(path)
