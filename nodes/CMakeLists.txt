@@ -48,6 +48,9 @@ if(ORAC_FUZZ)
   list(REMOVE_ITEM ORAC_WARNINGS -Werror)
 endif()
 add_compile_options(${ORAC_WARNINGS})
+if(ORAC_HOST)
+  add_compile_definitions(CO_APP_WITH_HELP) # the descriptors' usage text (core/co_app.h); firmware has none
+endif()
 
 # Sanitizers (host): the ctest executables get ASan + UBSan. The bin/ executables get UBSan
 # only by default, because they must also run under User-Mode Linux (DESIGN.md §9), where
@@ -87,7 +90,8 @@ set(ORAC_CORE_SOURCES
     core/co_emcy.c
     core/co_storage.c
     core/co_node.c
-    core/co_leds.c)
+    core/co_leds.c
+    core/co_app.c)
 
 function(orac_apply_flags variant)
   foreach(target IN LISTS ARGN)
@@ -113,6 +117,7 @@ function(orac_libraries variant)
   set(targets orac_core${variant} orac_estimators${variant})
   if(ORAC_HOST)
     add_library(orac_port_host${variant} STATIC
+        ports/host/host_app.c
         ports/host/host_args.c
         ports/host/host_can.c
         ports/host/host_loop.c
@@ -129,23 +134,15 @@ function(orac_libraries variant)
   orac_apply_flags("${variant}" ${targets})
 endfunction()
 
-# One node application: `orac_node_app(<kind> [SOURCES file.c ...] [LIBRARIES lib ...])`.
-#   sources default to apps/<kind>/<kind>_app.c; the generated dictionary
-#   apps/<kind>/generated/od_<kind>.c is always added. LIBRARIES are core
-#   libraries without variant suffix (e.g. orac_estimators).
-# Makes the library orac_<kind>_app (and orac_<kind>_app_test for ctest) and,
-# on the host, the executable bin/orac-node-<kind> from apps/<kind>/main_host.c.
+# One node application per kind: `orac_node_app(<kind>)`. The kinds are generated from protocol/nodes/*.toml
+# (generated/kinds.cmake); nothing here names one. The library orac_<kind>_app (and orac_<kind>_app_test for
+# ctest) is every apps/<kind>/*.c but the offline tools (*_tool.c), with the generated dictionary
+# apps/<kind>/generated/od_<kind>.c and the estimators; on the host, bin/orac-node-<kind> is
+# ports/host/main_host.c on its descriptor co_app_<kind> (nodes/README.md, "Adding an app").
 function(orac_node_app kind)
-  cmake_parse_arguments(APP "" "" "SOURCES;LIBRARIES" ${ARGN})
-  if(NOT APP_SOURCES)
-    set(APP_SOURCES ${kind}_app.c)
-  endif()
-  list(TRANSFORM APP_SOURCES PREPEND apps/${kind}/)
-  # the app's descriptor (core/co_app.h) for the emulator and board mains
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/${kind}/${kind}_descriptor.c)
-    list(APPEND APP_SOURCES apps/${kind}/${kind}_descriptor.c)
-  endif()
-  foreach(source IN LISTS APP_SOURCES ITEMS apps/${kind}/generated/od_${kind}.c)
+  file(GLOB APP_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/${kind}/*.c)
+  list(FILTER APP_SOURCES EXCLUDE REGEX "_tool\\.c$")
+  foreach(source IN ITEMS apps/${kind}/${kind}_app.c apps/${kind}/${kind}_descriptor.c apps/${kind}/generated/od_${kind}.c)
     if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
       message(WARNING "node app ${kind}: ${source} is missing; the app is not built")
       return()
@@ -159,15 +156,13 @@ function(orac_node_app kind)
     set(library orac_${kind}_app${variant})
     add_library(${library} STATIC ${APP_SOURCES} apps/${kind}/generated/od_${kind}.c)
     target_include_directories(${library} PUBLIC apps/${kind} apps/${kind}/generated)
-    target_link_libraries(${library} PUBLIC orac_core${variant})
-    foreach(extra IN LISTS APP_LIBRARIES)
-      target_link_libraries(${library} PUBLIC ${extra}${variant})
-    endforeach()
-    target_link_libraries(${library} PUBLIC m)
+    target_link_libraries(${library} PUBLIC orac_core${variant} orac_estimators${variant} m)
     orac_apply_flags("${variant}" ${library})
   endforeach()
-  if(ORAC_HOST AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/${kind}/main_host.c)
-    add_executable(orac-node-${kind} apps/${kind}/main_host.c)
+  if(ORAC_HOST)
+    add_executable(orac-node-${kind} ports/host/main_host.c)
+    target_compile_definitions(orac-node-${kind} PRIVATE ORAC_APP=co_app_${kind})
+    target_include_directories(orac-node-${kind} PRIVATE generated)
     target_link_libraries(orac-node-${kind} PRIVATE orac_${kind}_app orac_port_host)
   endif()
 endfunction()
@@ -177,19 +172,21 @@ if(ORAC_HOST)
   orac_libraries(_test ${ORAC_SANITIZE_TEST})
 endif()
 
-# --- node applications: one line each ---
-orac_node_app(seat LIBRARIES orac_estimators)
-orac_node_app(oarlock SOURCES oarlock_app.c oarlock_channel.c LIBRARIES orac_estimators)
-orac_node_app(stretcher SOURCES stretcher_app.c stretcher_channel.c LIBRARIES orac_estimators)
-orac_node_app(oarangle LIBRARIES orac_estimators)
-orac_node_app(boat LIBRARIES orac_estimators)
-orac_node_app(hr LIBRARIES orac_estimators)
+# --- node applications: one per kind of protocol/nodes/ ---
+include(generated/kinds.cmake)
+set(ORAC_APP_LIBRARIES "")
+foreach(kind IN LISTS ORAC_KINDS)
+  orac_node_app(${kind})
+  if(TARGET orac_${kind}_app)
+    list(APPEND ORAC_APP_LIBRARIES orac_${kind}_app)
+  endif()
+endforeach()
 
 if(ORAC_HOST)
   # one node of each kind in one process, each on its own socket (orac-node-multi --node KIND:ID ...)
-  add_executable(orac-node-multi ports/host/main_multi.c)
-  target_link_libraries(orac-node-multi PRIVATE orac_seat_app orac_oarlock_app orac_stretcher_app orac_oarangle_app
-                        orac_boat_app orac_hr_app orac_port_host)
+  add_executable(orac-node-multi ports/host/main_multi.c generated/co_apps.c)
+  target_include_directories(orac-node-multi PRIVATE generated)
+  target_link_libraries(orac-node-multi PRIVATE ${ORAC_APP_LIBRARIES} orac_port_host)
 
   add_executable(orac-oarlock-process apps/oarlock/oarlock_tool.c)
   target_link_libraries(orac-oarlock-process PRIVATE orac_oarlock_app m)

@@ -313,6 +313,40 @@ def _scale_macros(node: Node, prefix: str, names: dict[int, tuple[str, dict[int,
     return lines
 
 
+# the limits of each integer field type a scaled value can be encoded into (co_quantise's lo, hi)
+ENCODE_LIMITS = {
+    "INTEGER8": ("INT8_MIN", "INT8_MAX"), "UNSIGNED8": ("0", "UINT8_MAX"),
+    "INTEGER16": ("INT16_MIN", "INT16_MAX"), "UNSIGNED16": ("0", "UINT16_MAX"),
+    "INTEGER32": ("INT32_MIN", "INT32_MAX"),
+}
+
+
+def _encoders(node: Node, prefix: str, names: dict[int, tuple[str, dict[int, str]]]) -> list[str]:
+    """One encoder per scaled field: physical value to the field (core/co_quantise.h: rounded to nearest,
+    halves away from zero; NaN 0 and beyond the type's limits the limit, both setting *clipped)."""
+    lines: list[str] = []
+    name = identifier(node.name)
+    for obj in node.objects:
+        obj_name, subs = names[obj.index]
+        for entry in obj.entries:
+            if entry.scale == 1.0:
+                continue
+            where = f"{node.name} 0x{entry.index:04X}:{entry.sub}"
+            if entry.type not in ENCODE_LIMITS:
+                raise ValueError(f"{where}: a scaled {entry.type} has no encoder (co_quantise is int32)")
+            member = f"{obj_name}_{subs[entry.sub]}" if obj.is_record else obj_name
+            lo, hi = ENCODE_LIMITS[entry.type]
+            lines += [
+                f"/* 0x{entry.index:04X}:{entry.sub} {entry.name}: {entry.unit} to its {entry.type} field */",
+                f"static inline {_c_type(entry)} od_{name}_encode_{member}(double value, bool *clipped)",
+                "{",
+                f"    return ({_c_type(entry)})co_quantise(value, {prefix}_SCALE_{member.upper()}, {lo}, {hi}, clipped);",
+                "}",
+                "",
+            ]
+    return lines
+
+
 def _banner(node: Node) -> str:
     return (
         f"/* generated from protocol/nodes/{node.name}.toml by protocol/generate.py — do not edit */\n"
@@ -333,6 +367,7 @@ def _header(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         "#include <stdint.h>",
         "",
         '#include "co_od.h"',
+        '#include "co_quantise.h"',
         "",
         f"#define {prefix}_DEFAULT_NODE_ID {node.default_node_id}u",
         f"#define {prefix}_PRODUCT_CODE 0x{node.product_code:08X}u",
@@ -342,9 +377,18 @@ def _header(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
     for column in node.stimulus_columns:
         lines.append(f'#define {prefix}_STIMULUS_COLUMN_{identifier(column).upper()} "{column}"')
     if node.stimulus_columns:
-        lines.append("")
+        lines += [
+            f"#define {prefix}_STIMULUS_COLUMN_COUNT {len(node.stimulus_columns)}u",
+            f"extern const char *const od_{name}_stimulus_columns[{prefix}_STIMULUS_COLUMN_COUNT];",
+            "",
+            "/* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */",
+            f'#define {prefix}_APP_FIELDS .kind = "{node.name}", .default_node_id = {prefix}_DEFAULT_NODE_ID, \\',
+            f"    .columns = od_{name}_stimulus_columns, .count = {prefix}_STIMULUS_COLUMN_COUNT",
+            "",
+        ]
     lines += _flag_macros(node, prefix)
     lines += _scale_macros(node, prefix, names)
+    lines += _encoders(node, prefix, names)
     lines += [
         "/* Every non-constant dictionary value: the communication area, then the",
         "   application and diagnostic objects in index order. Zero until",
@@ -397,6 +441,10 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         f"struct od_{name} od_{name};",
         "",
     ]
+    if node.stimulus_columns:
+        prefix = f"OD_{name.upper()}"
+        columns = ", ".join(f"{prefix}_STIMULUS_COLUMN_{identifier(c).upper()}" for c in node.stimulus_columns)
+        lines += [f"const char *const od_{name}_stimulus_columns[{prefix}_STIMULUS_COLUMN_COUNT] = {{{columns}}};", ""]
     limit_lines: list[str] = []
     limit_index: dict[tuple[int, int], int] = {}
     for obj in node.objects:
@@ -560,7 +608,52 @@ def emit_core(nodes: list[Node]) -> dict[str, str]:
         "/* clang-format on */",
         "",
     ])
-    return {f"{CORE_BASE}.h": header, f"{CORE_BASE}.c": source}
+    return {f"{CORE_BASE}.h": header, f"{CORE_BASE}.c": source, **emit_apps(nodes)}
+
+
+APPS_BASE = "nodes/generated"
+
+
+def emit_apps(nodes: list[Node]) -> dict[str, str]:
+    """The list of kinds, from protocol/nodes/*.toml: the C table of their descriptors (nodes/generated/co_apps.*,
+    for the host mains) and the CMake list (nodes/generated/kinds.cmake, one app library, host executable and
+    firmware image per kind). A kind's folder nodes/apps/<kind>/ defines `co_app_<kind>` (nodes/README.md)."""
+    banner = "generated from protocol/nodes/<kind>.toml by protocol/generate.py — do not edit"
+    kinds = [identifier(node.name) for node in nodes]
+    header = "\n".join([
+        f"/* {banner} */",
+        "#ifndef ORAC_CO_APPS_H",
+        "#define ORAC_CO_APPS_H",
+        "",
+        '#include "co_app.h"',
+        "",
+        "/* Each kind's descriptor (apps/<kind>/<kind>_descriptor.c). */",
+        *(f"extern const co_app co_app_{kind};" for kind in kinds),
+        "",
+        f"#define CO_APP_KINDS {len(kinds)}u",
+        "",
+        "/* Every kind's descriptor, in the order of protocol/nodes/ (co_apps.c). */",
+        "extern const co_app *const co_apps[CO_APP_KINDS];",
+        "",
+        "#endif /* ORAC_CO_APPS_H */",
+        "",
+    ])
+    source = "\n".join([
+        f"/* {banner} */",
+        '#include "co_apps.h"',
+        "",
+        "const co_app *const co_apps[CO_APP_KINDS] = {",
+        *(f"    &co_app_{kind}," for kind in kinds),
+        "};",
+        "",
+    ])
+    cmake = "\n".join([
+        f"# {banner}",
+        "# the node kinds: nodes/apps/<kind>/ and protocol/nodes/<kind>.toml each",
+        f"set(ORAC_KINDS {' '.join(node.name for node in nodes)})",
+        "",
+    ])
+    return {f"{APPS_BASE}/co_apps.h": header, f"{APPS_BASE}/co_apps.c": source, f"{APPS_BASE}/kinds.cmake": cmake}
 
 
 def _check_sorted(node: Node) -> None:

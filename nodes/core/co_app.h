@@ -11,6 +11,7 @@
 #ifndef ORAC_CO_APP_H
 #define ORAC_CO_APP_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "co_node.h"
@@ -44,23 +45,107 @@ typedef struct co_app_source {
 #define CO_APP_CONDITION_INPUT_OVERRUN 15u
 #define CO_APP_EMCY_CODE_INPUT_OVERRUN 0xFF00u
 
+/* The host executables' usage text for --stimulus and --nv (CO_APP_HELP: kept on a hosted build, NULL in a
+ * firmware image, which has no command line). */
+#ifdef CO_APP_WITH_HELP
+#define CO_APP_HELP(text) (text)
+#else
+#define CO_APP_HELP(text) NULL
+#endif
+
+/* A counter a host executable reports with --verbose when it stops ("%u <name>"). */
+typedef struct co_app_counter {
+    const char *name;
+    size_t offset; /* of its uint32_t in the app struct */
+} co_app_counter;
+
+#define CO_APP_COUNTERS_MAX 8
+
 typedef struct co_app {
     const char *kind;
     uint8_t default_node_id;
     const char *const *columns; /* stimulus column names, in record order */
     uint8_t required;           /* columns every record must have */
     uint8_t count;              /* required + optional */
+    const char *stimulus_help;  /* CO_APP_HELP: the --stimulus and --nv lines of the usage text */
+    const co_app_counter *counters; /* reported with --verbose (NULL or terminated by a NULL name) */
     /* Initialise the app's (static) instance `slot` (0..CO_APP_INSTANCES-1) on `port` with `source` (both
      * copied); sends boot-up. CO_ERR_ARGUMENT for a slot out of range. */
     int (*init)(uint8_t slot, const co_port *port, const co_app_source *source, uint8_t node_id);
     co_node *(*node)(uint8_t slot); /* instance `slot`'s node (slot < CO_APP_INSTANCES) */
 } co_app;
 
-extern const co_app co_app_seat;
-extern const co_app co_app_oarlock;
-extern const co_app co_app_stretcher;
-extern const co_app co_app_oarangle;
-extern const co_app co_app_boat;
-extern const co_app co_app_hr;
+/* The descriptor's init and node (`init`, `node`) over static slots `slots[CO_APP_INSTANCES]` of
+ * `slot_type`, which has the members `app` (the app struct, its co_node first) and `source`; `start(slot,
+ * port, node_id)` initialises the slot's app on inputs that read `slot->source`. */
+#define CO_APP_SLOTS(slot_type, start)                                                                        \
+    static slot_type slots[CO_APP_INSTANCES];                                                                 \
+    static int init(uint8_t index, const co_port *port, const co_app_source *source, uint8_t node_id)         \
+    {                                                                                                         \
+        if (index >= CO_APP_INSTANCES) {                                                                      \
+            return CO_ERR_ARGUMENT;                                                                           \
+        }                                                                                                     \
+        slots[index].source = *source;                                                                        \
+        return start(&slots[index], port, node_id);                                                           \
+    }                                                                                                         \
+    static co_node *node(uint8_t index)                                                                       \
+    {                                                                                                         \
+        return &slots[index].app.node;                                                                        \
+    }
+
+/* This SYNC's record from `source` into values[]: how many values it holds, or 0 when fewer than `required`
+ * (no sample). */
+int co_app_source_read(const co_app_source *source, int32_t values[CO_APP_VALUES_MAX], int required);
+
+/* --- the application skeleton: what every apps/<kind>/<kind>_app.c shares ---------------------------------
+ *
+ * An app is a struct whose first member is its `co_node node`, and which keeps a copy of its input hooks
+ * (`inputs`). Its class names its dictionary and its three behaviours; co_app_node_init() clears the struct,
+ * copies the inputs, and starts the node with hooks that call them: `sample` at every SYNC while
+ * OPERATIONAL, `start` on entering OPERATIONAL (the configuration is applied then), `reset` on NMT reset
+ * application. */
+
+/* What every app's input hooks return (<KIND>_INPUT_OK and <KIND>_INPUT_ABSENT are these). */
+enum co_app_input_result {
+    CO_APP_INPUT_OK = 0,
+    CO_APP_INPUT_ABSENT = 1 /* no reading this sample (negative values mean the same) */
+};
+
+typedef struct co_app_class {
+    const co_od *dictionary;
+    size_t size;          /* of the app struct */
+    size_t inputs_offset; /* of its copy of the input hooks */
+    size_t inputs_size;
+    void (*sample)(void *app, uint8_t counter, co_time_us rx_time_us);
+    void (*start)(void *app); /* NULL: nothing to configure */
+    void (*reset)(void *app); /* NULL: nothing to reset */
+} co_app_class;
+
+/* The class of app struct `type` (first member `node`, inputs in member `inputs`) on `dictionary`. */
+#define CO_APP_CLASS(type, dictionary_, sample_, start_, reset_)                                              \
+    {                                                                                                         \
+        .dictionary = &(dictionary_), .size = sizeof(type), .inputs_offset = offsetof(type, inputs),          \
+        .inputs_size = sizeof(((type *)NULL)->inputs), .sample = (sample_), .start = (start_),                \
+        .reset = (reset_)                                                                                     \
+    }
+
+/*
+ * Initialise `app` (an instance of `app_class`): cleared, `inputs` (may be NULL: none) copied, the node
+ * started on the class's dictionary with `port` (copied); sends boot-up. CO_ERR_ARGUMENT for NULL app or
+ * port, a node id outside 1..127, a port without can_send. No heap.
+ */
+int co_app_node_init(const co_app_class *app_class, void *app, const co_port *port, const void *inputs,
+                     uint8_t node_id);
+
+/*
+ * An application EMCY condition n (0..6: condition 15 is the port's input overrun) that follows a per-sample state:
+ * raised (condition CO_EMCY_APPLICATION + n, code code_base + n, `info`) when it becomes active, cleared
+ * when it stops; `raised` holds one bit per condition (the app's own, zero at init).
+ */
+void co_app_condition(co_node *node, uint16_t *raised, uint16_t code_base, unsigned condition, bool active,
+                      uint32_t info);
+
+/* Each kind's descriptor is `co_app_<kind>` (apps/<kind>/<kind>_descriptor.c); the list of every kind is
+ * generated: nodes/generated/co_apps.h. */
 
 #endif /* ORAC_CO_APP_H */

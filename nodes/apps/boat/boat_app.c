@@ -1,9 +1,10 @@
 #include "boat_app.h"
 
-#include <string.h>
+#include "co_app.h"
 
-static void configure(boat_app *app)
+static void configure(void *context)
 {
+    boat_app *app = context;
     const struct od_boat_boat_configuration *c = &od_boat.ram.boat_configuration;
     bc_settings settings = {
         .impeller_m_per_pulse = (double)c->impeller_constant,
@@ -21,51 +22,14 @@ static void configure(boat_app *app)
     }
 }
 
-static int16_t to_int16(double value, double scale, bool *saturated)
-{
-    double counts = value / scale;
-    if (counts != counts) {
-        *saturated = true;
-        return 0;
-    }
-    if (counts >= 32767.0) {
-        *saturated = *saturated || (counts > 32767.0);
-        return INT16_MAX;
-    }
-    if (counts <= -32768.0) {
-        *saturated = *saturated || (counts < -32768.0);
-        return INT16_MIN;
-    }
-    return (int16_t)((counts >= 0.0) ? (counts + 0.5) : (counts - 0.5));
-}
-
-static int32_t to_int32(double value, double scale, bool *saturated)
-{
-    double counts = value / scale;
-    if (counts != counts) {
-        *saturated = true;
-        return 0;
-    }
-    if (counts >= 2147483647.0) {
-        *saturated = true;
-        return INT32_MAX;
-    }
-    if (counts <= -2147483648.0) {
-        *saturated = true;
-        return INT32_MIN;
-    }
-    return (int32_t)((counts >= 0.0) ? (counts + 0.5) : (counts - 0.5));
-}
-
 static int16_t clip_code(int32_t code)
 {
     return (int16_t)((code > INT16_MAX) ? INT16_MAX : ((code < INT16_MIN) ? INT16_MIN : code));
 }
 
-static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx_time_us)
+static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
 {
     boat_app *app = context;
-    (void)node;
     (void)rx_time_us;
     struct od_boat_boat_sample *sample = &od_boat.ram.boat_sample;
     int32_t codes[3] = {0, 0, 0};
@@ -90,9 +54,9 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         bc_update(&app->conditioning, codes, pulses, &out);
         bool saturated = false;
         sample->surge_acceleration =
-            to_int16(out.surge_acceleration_m_per_s2, OD_BOAT_SCALE_BOAT_SAMPLE_SURGE_ACCELERATION, &saturated);
-        sample->distance = to_int32(out.distance_m, OD_BOAT_SCALE_BOAT_SAMPLE_DISTANCE, &saturated);
-        sample->tilt = to_int16(out.tilt_rad, OD_BOAT_SCALE_BOAT_SAMPLE_TILT, &saturated);
+            od_boat_encode_boat_sample_surge_acceleration(out.surge_acceleration_m_per_s2, &saturated);
+        sample->distance = od_boat_encode_boat_sample_distance(out.distance_m, &saturated);
+        sample->tilt = od_boat_encode_boat_sample_tilt(out.tilt_rad, &saturated);
         sample->impeller_pulses = pulses;
         sample->accelerometer_x = clip_code(codes[0]);
         sample->accelerometer_y = clip_code(codes[1]);
@@ -120,32 +84,15 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     sample->status = status;
 }
 
-static void on_state(void *context, co_node *node, co_nmt_state previous, co_nmt_state current)
+static void reset(void *context)
 {
     boat_app *app = context;
-    (void)node;
-    (void)previous;
-    if (current == CO_NMT_OPERATIONAL) {
-        configure(app);
-    }
-}
-
-static void on_reset_application(void *context, co_node *node)
-{
-    boat_app *app = context;
-    (void)node;
     bc_reset(&app->conditioning);
 }
 
+static const co_app_class boat_class = CO_APP_CLASS(boat_app, od_boat_dictionary, sample_sync, configure, reset);
+
 int boat_app_init(boat_app *app, const co_port *port, const boat_inputs *inputs, uint8_t node_id)
 {
-    if ((app == NULL) || (port == NULL)) {
-        return CO_ERR_ARGUMENT;
-    }
-    memset(app, 0, sizeof *app);
-    if (inputs != NULL) {
-        app->inputs = *inputs;
-    }
-    co_node_hooks hooks = {app, on_sync, on_state, on_reset_application};
-    return co_node_init(&app->node, &od_boat_dictionary, port, &hooks, node_id);
+    return co_app_node_init(&boat_class, app, port, inputs, node_id);
 }

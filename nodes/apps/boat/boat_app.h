@@ -17,14 +17,13 @@
 #ifndef ORAC_BOAT_APP_H
 #define ORAC_BOAT_APP_H
 
-#include "co_node.h"
+#include "co_app.h"
 #include "estimators/boat_conditioning.h"
 #include "od_boat.h"
 
-enum boat_input_result {
-    BOAT_INPUT_OK = 0,
-    BOAT_INPUT_ABSENT = 1 /* no reading this sample (negative values mean the same) */
-};
+/* What the input hooks return (core/co_app.h). */
+#define BOAT_INPUT_OK CO_APP_INPUT_OK
+#define BOAT_INPUT_ABSENT CO_APP_INPUT_ABSENT
 
 typedef struct boat_inputs {
     void *context;
@@ -47,6 +46,9 @@ typedef struct boat_app {
     boat_inputs inputs;
     boat_app_errors err;
 } boat_app;
+
+/* The descriptor (core/co_app.h) of this kind for the host, emulator and board mains. */
+extern const co_app co_app_boat;
 
 /* Initialise the CANopen node on the generated boat dictionary (sends boot-up).
  * CO_ERR_ARGUMENT on NULL / bad node id. Memory: sizeof(boat_app), no heap. */

@@ -1,4 +1,7 @@
-/* The boat app for the emulator and board mains (core/co_app.h): three accelerometer codes, impeller pulses. */
+/* The boat app for the host, emulator and board mains (core/co_app.h): three accelerometer codes, impeller
+ * pulses. */
+#include <stddef.h>
+
 #include "boat_app.h"
 #include "co_app.h"
 
@@ -6,13 +9,12 @@ typedef struct slot {
     boat_app app;
     co_app_source source;
 } slot;
-static slot slots[CO_APP_INSTANCES];
 
 static int read_inputs(void *context, int32_t acc_codes[3], int32_t *pulses)
 {
     slot *self = context;
     int32_t values[CO_APP_VALUES_MAX];
-    if (self->source.next(self->source.context, values) < 4) {
+    if (co_app_source_read(&self->source, values, 4) == 0) {
         return BOAT_INPUT_ABSENT;
     }
     acc_codes[0] = values[0];
@@ -22,21 +24,31 @@ static int read_inputs(void *context, int32_t acc_codes[3], int32_t *pulses)
     return BOAT_INPUT_OK;
 }
 
-static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
+static int start(slot *self, const co_port *port, uint8_t node_id)
 {
-    if (index >= CO_APP_INSTANCES) {
-        return CO_ERR_ARGUMENT;
-    }
-    slot *self = &slots[index];
-    self->source = *input;
     boat_inputs inputs = {.context = self, .read = read_inputs};
     return boat_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(uint8_t index) { return &slots[index].app.node; }
+CO_APP_SLOTS(slot, start)
 
-static const char *const columns[] = {OD_BOAT_STIMULUS_COLUMN_ACC_X, OD_BOAT_STIMULUS_COLUMN_ACC_Y,
-                                      OD_BOAT_STIMULUS_COLUMN_ACC_Z, OD_BOAT_STIMULUS_COLUMN_IMPELLER_PULSES};
+static const co_app_counter counters[] = {
+    {"without reading", offsetof(boat_app, err.sensor_absent)},
+    {"accelerometer faults", offsetof(boat_app, err.accel_fault)},
+    {"impeller stopped", offsetof(boat_app, err.impeller_stopped)},
+    {"suspected missing pulses", offsetof(boat_app, err.pulse_missing)},
+    {NULL, 0},
+};
 
-const co_app co_app_boat = {.kind = "boat", .default_node_id = OD_BOAT_DEFAULT_NODE_ID, .columns = columns,
-                            .required = 4, .count = 4, .init = init, .node = node};
+const co_app co_app_boat = {
+    OD_BOAT_APP_FIELDS,
+    .required = 4,
+    .stimulus_help = CO_APP_HELP(
+        "  --stimulus FILE   stimulus: '#' comments, a header with columns 'acc_x', 'acc_y', 'acc_z',\n"
+        "                    'impeller_pulses',\n"
+        "                    then one record per SYNC received while OPERATIONAL\n"
+        "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"),
+    .counters = counters,
+    .init = init,
+    .node = node,
+};

@@ -1,9 +1,10 @@
 #include "hr_app.h"
 
-#include <string.h>
+#include "co_app.h"
 
-static void configure(hr_app *app)
+static void configure(void *context)
 {
+    hr_app *app = context;
     const struct od_hr_heart_configuration *c = &od_hr.ram.heart_configuration;
     hb_settings settings = {
         .minimum_interval_s = (double)c->minimum_interval,
@@ -17,24 +18,9 @@ static void configure(hr_app *app)
     }
 }
 
-static uint16_t to_uint16(double value, double scale, bool *saturated)
-{
-    double counts = value / scale;
-    if ((counts != counts) || (counts < 0.0)) {
-        *saturated = true;
-        return 0;
-    }
-    if (counts >= 65535.0) {
-        *saturated = *saturated || (counts > 65535.0);
-        return UINT16_MAX;
-    }
-    return (uint16_t)(counts + 0.5);
-}
-
-static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx_time_us)
+static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
 {
     hr_app *app = context;
-    (void)node;
     (void)rx_time_us;
     struct od_hr_heart_sample *sample = &od_hr.ram.heart_sample;
     int32_t count = 0;
@@ -52,8 +38,8 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         hb_output out;
         hb_update(&app->estimator, count, age_us, &out);
         bool saturated = false;
-        sample->heart_rate = to_uint16(out.rate_per_min, OD_HR_SCALE_HEART_SAMPLE_HEART_RATE, &saturated);
-        sample->beat_interval = to_uint16(out.interval_s, OD_HR_SCALE_HEART_SAMPLE_BEAT_INTERVAL, &saturated);
+        sample->heart_rate = od_hr_encode_heart_sample_heart_rate(out.rate_per_min, &saturated);
+        sample->beat_interval = od_hr_encode_heart_sample_beat_interval(out.interval_s, &saturated);
         sample->beats_accepted = (uint16_t)(out.accepted & 0xFFFFu);
         sample->beats_rejected = (uint16_t)(out.rejected & 0xFFFFu);
         if ((out.flags & HB_NO_BEAT_YET) != 0u) {
@@ -76,32 +62,15 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     sample->status = status;
 }
 
-static void on_state(void *context, co_node *node, co_nmt_state previous, co_nmt_state current)
+static void reset(void *context)
 {
     hr_app *app = context;
-    (void)node;
-    (void)previous;
-    if (current == CO_NMT_OPERATIONAL) {
-        configure(app);
-    }
-}
-
-static void on_reset_application(void *context, co_node *node)
-{
-    hr_app *app = context;
-    (void)node;
     hb_reset(&app->estimator);
 }
 
+static const co_app_class hr_class = CO_APP_CLASS(hr_app, od_hr_dictionary, sample_sync, configure, reset);
+
 int hr_app_init(hr_app *app, const co_port *port, const hr_inputs *inputs, uint8_t node_id)
 {
-    if ((app == NULL) || (port == NULL)) {
-        return CO_ERR_ARGUMENT;
-    }
-    memset(app, 0, sizeof *app);
-    if (inputs != NULL) {
-        app->inputs = *inputs;
-    }
-    co_node_hooks hooks = {app, on_sync, on_state, on_reset_application};
-    return co_node_init(&app->node, &od_hr_dictionary, port, &hooks, node_id);
+    return co_app_node_init(&hr_class, app, port, inputs, node_id);
 }

@@ -17,14 +17,13 @@
 #ifndef ORAC_HR_APP_H
 #define ORAC_HR_APP_H
 
-#include "co_node.h"
+#include "co_app.h"
 #include "estimators/heart_beat.h"
 #include "od_hr.h"
 
-enum hr_input_result {
-    HR_INPUT_OK = 0,
-    HR_INPUT_ABSENT = 1
-};
+/* What the input hooks return (core/co_app.h). */
+#define HR_INPUT_OK CO_APP_INPUT_OK
+#define HR_INPUT_ABSENT CO_APP_INPUT_ABSENT
 
 typedef struct hr_inputs {
     void *context;
@@ -44,6 +43,9 @@ typedef struct hr_app {
     hr_inputs inputs;
     hr_app_errors err;
 } hr_app;
+
+/* The descriptor (core/co_app.h) of this kind for the host, emulator and board mains. */
+extern const co_app co_app_hr;
 
 /* Initialise the CANopen node on the generated hr dictionary (sends boot-up). */
 int hr_app_init(hr_app *app, const co_port *port, const hr_inputs *inputs, uint8_t node_id);

@@ -1,4 +1,7 @@
-/* The heart-rate app for the emulator and board mains (core/co_app.h): beat count, age of the last beat. */
+/* The heart-rate app for the host, emulator and board mains (core/co_app.h): beat count, age of the last
+ * beat. */
+#include <stddef.h>
+
 #include "co_app.h"
 #include "hr_app.h"
 
@@ -6,13 +9,12 @@ typedef struct slot {
     hr_app app;
     co_app_source source;
 } slot;
-static slot slots[CO_APP_INSTANCES];
 
 static int read_inputs(void *context, int32_t *beat_count, int32_t *last_beat_age_us)
 {
     slot *self = context;
     int32_t values[CO_APP_VALUES_MAX];
-    if (self->source.next(self->source.context, values) < 2) {
+    if (co_app_source_read(&self->source, values, 2) == 0) {
         return HR_INPUT_ABSENT;
     }
     *beat_count = values[0];
@@ -20,20 +22,27 @@ static int read_inputs(void *context, int32_t *beat_count, int32_t *last_beat_ag
     return HR_INPUT_OK;
 }
 
-static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
+static int start(slot *self, const co_port *port, uint8_t node_id)
 {
-    if (index >= CO_APP_INSTANCES) {
-        return CO_ERR_ARGUMENT;
-    }
-    slot *self = &slots[index];
-    self->source = *input;
     hr_inputs inputs = {.context = self, .read = read_inputs};
     return hr_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(uint8_t index) { return &slots[index].app.node; }
+CO_APP_SLOTS(slot, start)
 
-static const char *const columns[] = {OD_HR_STIMULUS_COLUMN_BEAT_COUNT, OD_HR_STIMULUS_COLUMN_LAST_BEAT_AGE_US};
+static const co_app_counter counters[] = {
+    {"samples without reading", offsetof(hr_app, err.sensor_absent)},
+    {NULL, 0},
+};
 
-const co_app co_app_hr = {.kind = "hr", .default_node_id = OD_HR_DEFAULT_NODE_ID, .columns = columns,
-                          .required = 2, .count = 2, .init = init, .node = node};
+const co_app co_app_hr = {
+    OD_HR_APP_FIELDS,
+    .required = 2,
+    .stimulus_help = CO_APP_HELP(
+        "  --stimulus FILE   stimulus: '#' comments, a header with columns 'beat_count', 'last_beat_age_us',\n"
+        "                    then one record per SYNC received while OPERATIONAL\n"
+        "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"),
+    .counters = counters,
+    .init = init,
+    .node = node,
+};

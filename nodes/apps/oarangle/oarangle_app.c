@@ -1,5 +1,6 @@
 #include "oarangle_app.h"
 
+#include "co_app.h"
 #include "estimators/orac_math.h"
 
 #include <math.h>
@@ -19,8 +20,9 @@
         (target)->offset[2] = c->prefix##_offset_z;                                                                  \
     } while (0)
 
-static void configure(oarangle_app *app)
+static void configure(void *context)
 {
+    oarangle_app *app = context;
     const struct od_oarangle_attitude_configuration *cfg = &od_oarangle.ram.attitude_configuration;
     app->settings.accelerometer_base_weight = cfg->accelerometer_base_weight;
     app->settings.accelerometer_weight_constant = cfg->accelerometer_weight_constant;
@@ -47,25 +49,6 @@ static void configure(oarangle_app *app)
     att_filter_reset(&app->filter);
     app->have_previous = false;
     memset(app->unchanged, 0, sizeof app->unchanged);
-}
-
-/* value / scale rounded to the nearest integer, clipped to [lo, hi] (setting *clipped). */
-static int32_t to_code(double value, double scale, int32_t lo, int32_t hi, bool *clipped)
-{
-    double counts = value / scale;
-    if (counts != counts) {
-        *clipped = true;
-        return 0;
-    }
-    if (counts >= (double)hi) {
-        *clipped = *clipped || (counts > (double)hi);
-        return hi;
-    }
-    if (counts <= (double)lo) {
-        *clipped = *clipped || (counts < (double)lo);
-        return lo;
-    }
-    return (int32_t)((counts >= 0.0) ? (counts + 0.5) : (counts - 0.5));
 }
 
 static void clear_sample(struct od_oarangle_oar_attitude_sample *sample)
@@ -126,10 +109,9 @@ static void publish_raw(const int32_t codes[OARANGLE_AXES])
     raw->raw_sample_count++;
 }
 
-static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx_time_us)
+static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
 {
     oarangle_app *app = context;
-    (void)node;
     (void)rx_time_us; /* the sample instant; the host stimulus is indexed by SYNC, not time */
     const struct od_oarangle_attitude_configuration *cfg = &od_oarangle.ram.attitude_configuration;
     struct od_oarangle_oar_attitude_sample *sample = &od_oarangle.ram.oar_attitude_sample;
@@ -216,53 +198,31 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         status |= OD_OARANGLE_OARANGLE_STATUS_ACCELEROMETER_DYNAMIC;
     }
     bool clipped = false;
-    sample->sweep = (int16_t)to_code((double)sweep * RAD_TO_DEG, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_SWEEP,
-                                     INT16_MIN, INT16_MAX, &clipped);
-    sample->tilt = (int16_t)to_code((double)tilt * RAD_TO_DEG, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_TILT, INT16_MIN,
-                                    INT16_MAX, &clipped);
-    sample->feather = (int16_t)to_code((double)feather * RAD_TO_DEG, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_FEATHER,
-                                       INT16_MIN, INT16_MAX, &clipped);
-    sample->residual = (uint16_t)to_code((double)estimate->residual_rad * RAD_TO_DEG,
-                                         OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_RESIDUAL, 0, UINT16_MAX, &clipped);
+    sample->sweep = od_oarangle_encode_oar_attitude_sample_sweep((double)sweep * RAD_TO_DEG, &clipped);
+    sample->tilt = od_oarangle_encode_oar_attitude_sample_tilt((double)tilt * RAD_TO_DEG, &clipped);
+    sample->feather = od_oarangle_encode_oar_attitude_sample_feather((double)feather * RAD_TO_DEG, &clipped);
+    sample->residual = od_oarangle_encode_oar_attitude_sample_residual((double)estimate->residual_rad * RAD_TO_DEG, &clipped);
     sample->accelerometer_weight =
-        (uint16_t)to_code((double)estimate->accelerometer_weight,
-                          OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_ACCELEROMETER_WEIGHT, 0, UINT16_MAX, &clipped);
-    sample->loom_field_magnitude = (uint16_t)to_code(
-        (double)loom_field, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_LOOM_FIELD_MAGNITUDE, 0, UINT16_MAX, &clipped);
+        od_oarangle_encode_oar_attitude_sample_accelerometer_weight((double)estimate->accelerometer_weight, &clipped);
+    sample->loom_field_magnitude = od_oarangle_encode_oar_attitude_sample_loom_field_magnitude((double)loom_field, &clipped);
     if (clipped) {
         status |= OD_OARANGLE_OARANGLE_STATUS_CLIPPED;
     }
     sample->status = status;
 }
 
-static void on_state(void *context, co_node *node, co_nmt_state previous, co_nmt_state current)
+static void reset(void *context)
 {
     oarangle_app *app = context;
-    (void)node;
-    (void)previous;
-    if (current == CO_NMT_OPERATIONAL) {
-        configure(app);
-    }
-}
-
-static void on_reset_application(void *context, co_node *node)
-{
-    oarangle_app *app = context;
-    (void)node;
     att_reset(&app->estimator);
     att_filter_reset(&app->filter);
     app->have_previous = false;
 }
 
+static const co_app_class oarangle_class =
+    CO_APP_CLASS(oarangle_app, od_oarangle_dictionary, sample_sync, configure, reset);
+
 int oarangle_app_init(oarangle_app *app, const co_port *port, const oarangle_inputs *inputs, uint8_t node_id)
 {
-    if ((app == NULL) || (port == NULL)) {
-        return CO_ERR_ARGUMENT;
-    }
-    memset(app, 0, sizeof *app);
-    if (inputs != NULL) {
-        app->inputs = *inputs;
-    }
-    co_node_hooks hooks = {app, on_sync, on_state, on_reset_application};
-    return co_node_init(&app->node, &od_oarangle_dictionary, port, &hooks, node_id);
+    return co_app_node_init(&oarangle_class, app, port, inputs, node_id);
 }

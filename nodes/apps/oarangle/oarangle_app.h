@@ -30,16 +30,15 @@
 #ifndef ORAC_OARANGLE_APP_H
 #define ORAC_OARANGLE_APP_H
 
-#include "co_node.h"
+#include "co_app.h"
 #include "estimators/attitude.h"
 #include "od_oarangle.h"
 
 #define OARANGLE_AXES 12
 
-enum oarangle_input_result {
-    OARANGLE_INPUT_OK = 0,
-    OARANGLE_INPUT_ABSENT = 1 /* no reading this sample (negative values mean the same) */
-};
+/* What the input hooks return (core/co_app.h). */
+#define OARANGLE_INPUT_OK CO_APP_INPUT_OK
+#define OARANGLE_INPUT_ABSENT CO_APP_INPUT_ABSENT
 
 typedef struct oarangle_inputs {
     void *context;
@@ -72,6 +71,9 @@ typedef struct oarangle_app {
     att_estimate last_estimate; /* of the last estimated sample, for diagnostics */
     oarangle_app_errors err;
 } oarangle_app;
+
+/* The descriptor (core/co_app.h) of this kind for the host, emulator and board mains. */
+extern const co_app co_app_oarangle;
 
 /*
  * Initialise the CANopen node on the generated oarangle dictionary (sends the

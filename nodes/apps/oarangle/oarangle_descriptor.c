@@ -1,5 +1,7 @@
-/* The oarangle app for the emulator and board mains (core/co_app.h): 12 cluster axes, optional second
+/* The oarangle app for the host, emulator and board mains (core/co_app.h): 12 cluster axes, optional second
  * loom accelerometer (3 axes). */
+#include <stdbool.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "co_app.h"
@@ -10,24 +12,22 @@
 typedef struct slot {
     oarangle_app app;
     co_app_source source;
-    int32_t second[SECOND_AXES];
-    int second_fresh;
+    int32_t second[SECOND_AXES]; /* the second accelerometer's codes of the record just read */
+    bool second_fresh;
 } slot;
-static slot slots[CO_APP_INSTANCES];
 
 static int read_axes(void *context, int32_t codes[OARANGLE_AXES])
 {
     slot *self = context;
     int32_t values[CO_APP_VALUES_MAX];
-    int count = self->source.next(self->source.context, values);
-    self->second_fresh = 0;
-    if (count < OARANGLE_AXES) {
+    int count = co_app_source_read(&self->source, values, OARANGLE_AXES);
+    self->second_fresh = count >= OARANGLE_AXES + SECOND_AXES;
+    if (count == 0) {
         return OARANGLE_INPUT_ABSENT;
     }
     memcpy(codes, values, sizeof(int32_t) * OARANGLE_AXES);
-    if (count >= OARANGLE_AXES + SECOND_AXES) {
+    if (self->second_fresh) {
         memcpy(self->second, &values[OARANGLE_AXES], sizeof self->second);
-        self->second_fresh = 1;
     }
     return OARANGLE_INPUT_OK;
 }
@@ -42,30 +42,30 @@ static int read_second_accelerometer(void *context, int32_t codes[3])
     return OARANGLE_INPUT_OK;
 }
 
-static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
+static int start(slot *self, const co_port *port, uint8_t node_id)
 {
-    if (index >= CO_APP_INSTANCES) {
-        return CO_ERR_ARGUMENT;
-    }
-    slot *self = &slots[index];
-    self->source = *input;
     oarangle_inputs inputs = {.context = self, .read_axes = read_axes,
                               .read_second_accelerometer = read_second_accelerometer};
     return oarangle_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(uint8_t index) { return &slots[index].app.node; }
+CO_APP_SLOTS(slot, start)
 
-static const char *const columns[OARANGLE_AXES + SECOND_AXES] = {
-    OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_X, OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_Y,
-    OD_OARANGLE_STIMULUS_COLUMN_OAR_MAG_Z, OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC_X,
-    OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC_Y, OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC_Z,
-    OD_OARANGLE_STIMULUS_COLUMN_RIG_MAG_X, OD_OARANGLE_STIMULUS_COLUMN_RIG_MAG_Y,
-    OD_OARANGLE_STIMULUS_COLUMN_RIG_MAG_Z, OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_X,
-    OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_Y, OD_OARANGLE_STIMULUS_COLUMN_RIG_ACC_Z,
-    OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC2_X, OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC2_Y,
-    OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC2_Z};
+static const co_app_counter counters[] = {
+    {"samples without reading", offsetof(oarangle_app, err.sensor_absent)},
+    {NULL, 0},
+};
 
-const co_app co_app_oarangle = {.kind = "oarangle", .default_node_id = OD_OARANGLE_DEFAULT_NODE_ID,
-                                .columns = columns, .required = OARANGLE_AXES,
-                                .count = OARANGLE_AXES + SECOND_AXES, .init = init, .node = node};
+const co_app co_app_oarangle = {
+    OD_OARANGLE_APP_FIELDS,
+    .required = OARANGLE_AXES,
+    .stimulus_help = CO_APP_HELP(
+        "  --stimulus FILE   cluster stimulus: '#' comments, a header with the columns oar_mag_x..z,\n"
+        "                    oar_acc_x..z, rig_mag_x..z, rig_acc_x..z (raw codes) and, for a second\n"
+        "                    loom accelerometer (eq. 4.87), oar_acc2_x..z,\n"
+        "                    then one record per SYNC received while OPERATIONAL\n"
+        "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"),
+    .counters = counters,
+    .init = init,
+    .node = node,
+};

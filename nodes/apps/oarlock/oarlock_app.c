@@ -1,7 +1,8 @@
 #include "oarlock_app.h"
 
-#include <math.h>
 #include <string.h>
+
+#include "co_app.h"
 
 void oarlock_app_settings(oarlock_settings *settings)
 {
@@ -29,53 +30,27 @@ void oarlock_app_settings(oarlock_settings *settings)
     settings->tare_max_variation_n = (double)tare->tare_max_variation;
 }
 
-/* Raise (rising edge) or clear (falling edge) an application EMCY condition: code 0xFF01 + condition
- * (manufacturer specific, CiA 301 Table 21), info = the raw bridge code or the tare state. */
-static void oarlock_app_condition(oarlock_app *app, enum oarlock_condition condition, bool active, uint32_t info)
+/* An application EMCY condition: code 0xFF01 + condition, info = the raw bridge code or the tare state. */
+static void condition(oarlock_app *app, enum oarlock_condition which, bool active, uint32_t info)
 {
-    if (active && !app->condition_active[condition]) {
-        (void)co_node_emcy_raise(&app->node, (uint8_t)(CO_EMCY_APPLICATION + (unsigned)condition),
-                                 (uint16_t)(OARLOCK_EMCY_CODE_BASE + (unsigned)condition), info);
-    } else if (!active && app->condition_active[condition]) {
-        (void)co_node_emcy_clear(&app->node, (uint8_t)(CO_EMCY_APPLICATION + (unsigned)condition));
-    }
-    app->condition_active[condition] = active;
+    co_app_condition(&app->node, &app->conditions, OARLOCK_EMCY_CODE_BASE, (unsigned)which, active, info);
 }
 
-/* value / scale rounded to the nearest integer, clipped to int16 (setting *clipped). */
-static int16_t to_int16(double value, double scale, bool *clipped)
+static void configure(void *context)
 {
-    double counts = value / scale;
-    if (!isfinite(counts)) {
-        *clipped = true;
-        return 0;
-    }
-    if (counts >= 32767.0) {
-        *clipped = *clipped || (counts > 32767.0);
-        return INT16_MAX;
-    }
-    if (counts <= -32768.0) {
-        *clipped = *clipped || (counts < -32768.0);
-        return INT16_MIN;
-    }
-    return (int16_t)((counts >= 0.0) ? (counts + 0.5) : (counts - 0.5));
-}
-
-static void configure(oarlock_app *app)
-{
+    oarlock_app *app = context;
     oarlock_settings settings;
     oarlock_app_settings(&settings);
     bool refused = oarlock_channel_configure(&app->channel, &settings) != OARLOCK_OK;
     if (refused) {
         app->err.configuration++;
     }
-    oarlock_app_condition(app, OARLOCK_CONDITION_NOT_CALIBRATED, refused, 0u);
+    condition(app, OARLOCK_CONDITION_NOT_CALIBRATED, refused, 0u);
 }
 
-static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx_time_us)
+static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
 {
     oarlock_app *app = context;
-    (void)node;
     (void)rx_time_us; /* the sample instant; the host stimulus is indexed by SYNC, not time */
     struct od_oarlock_oarlock_sample *sample = &od_oarlock.ram.oarlock_sample;
     struct od_oarlock_oarlock_tare *tare = &od_oarlock.ram.oarlock_tare;
@@ -109,24 +84,24 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         od_oarlock.ram.oarlock_calibration.c0 = (float)app->channel.settings.calibration.c0_v;
         tare->tare_offset_change = (float)app->channel.tare.last_change_v;
         app->err.tare_done++;
-        oarlock_app_condition(app, OARLOCK_CONDITION_TARE_REFUSED, false, 0u);
+        condition(app, OARLOCK_CONDITION_TARE_REFUSED, false, 0u);
     }
     if ((out->status & OARLOCK_TARE_REFUSED) != 0u) {
         app->err.tare_refused++;
-        oarlock_app_condition(app, OARLOCK_CONDITION_TARE_REFUSED, true, out->tare_state);
+        condition(app, OARLOCK_CONDITION_TARE_REFUSED, true, out->tare_state);
     }
     app->err.sensor_absent += ((out->status & OARLOCK_SENSOR_ABSENT) != 0u) ? 1u : 0u;
     app->err.saturated += ((out->status & OARLOCK_SATURATED) != 0u) ? 1u : 0u;
     app->err.out_of_range += ((out->status & OARLOCK_OUT_OF_RANGE) != 0u) ? 1u : 0u;
-    oarlock_app_condition(app, OARLOCK_CONDITION_SATURATED, (out->status & OARLOCK_SATURATED) != 0u,
+    condition(app, OARLOCK_CONDITION_SATURATED, (out->status & OARLOCK_SATURATED) != 0u,
                           (uint32_t)out->bridge_code);
-    oarlock_app_condition(app, OARLOCK_CONDITION_OUT_OF_RANGE, (out->status & OARLOCK_OUT_OF_RANGE) != 0u,
+    condition(app, OARLOCK_CONDITION_OUT_OF_RANGE, (out->status & OARLOCK_OUT_OF_RANGE) != 0u,
                           (uint32_t)out->bridge_code);
 
     bool clipped = false;
     sample->sync_counter = counter;
-    sample->pin_force = to_int16(out->pin_force_n, OD_OARLOCK_SCALE_OARLOCK_SAMPLE_PIN_FORCE, &clipped);
-    sample->sweep_angle = to_int16(out->sweep_deg, OD_OARLOCK_SCALE_OARLOCK_SAMPLE_SWEEP_ANGLE, &clipped);
+    sample->pin_force = od_oarlock_encode_oarlock_sample_pin_force(out->pin_force_n, &clipped);
+    sample->sweep_angle = od_oarlock_encode_oarlock_sample_sweep_angle(out->sweep_deg, &clipped);
     sample->bridge_code = out->bridge_code;
     sample->tare_status = out->tare_state;
     sample->status = out->status;
@@ -135,32 +110,15 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     }
 }
 
-static void on_state(void *context, co_node *node, co_nmt_state previous, co_nmt_state current)
+static void reset(void *context)
 {
     oarlock_app *app = context;
-    (void)node;
-    (void)previous;
-    if (current == CO_NMT_OPERATIONAL) {
-        configure(app);
-    }
-}
-
-static void on_reset_application(void *context, co_node *node)
-{
-    oarlock_app *app = context;
-    (void)node;
     memset(&app->channel, 0, sizeof app->channel);
 }
 
+static const co_app_class oarlock_class = CO_APP_CLASS(oarlock_app, od_oarlock_dictionary, sample_sync, configure, reset);
+
 int oarlock_app_init(oarlock_app *app, const co_port *port, const oarlock_inputs *inputs, uint8_t node_id)
 {
-    if ((app == NULL) || (port == NULL)) {
-        return CO_ERR_ARGUMENT;
-    }
-    memset(app, 0, sizeof *app);
-    if (inputs != NULL) {
-        app->inputs = *inputs;
-    }
-    co_node_hooks hooks = {app, on_sync, on_state, on_reset_application};
-    return co_node_init(&app->node, &od_oarlock_dictionary, port, &hooks, node_id);
+    return co_app_node_init(&oarlock_class, app, port, inputs, node_id);
 }

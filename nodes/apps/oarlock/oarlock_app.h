@@ -29,14 +29,13 @@
 #ifndef ORAC_OARLOCK_APP_H
 #define ORAC_OARLOCK_APP_H
 
-#include "co_node.h"
+#include "co_app.h"
 #include "oarlock_channel.h"
 #include "od_oarlock.h"
 
-enum oarlock_input_result {
-    OARLOCK_INPUT_OK = 0,
-    OARLOCK_INPUT_ABSENT = 1 /* no reading this sample (negative values mean the same) */
-};
+/* What the input hooks return (core/co_app.h). */
+#define OARLOCK_INPUT_OK CO_APP_INPUT_OK
+#define OARLOCK_INPUT_ABSENT CO_APP_INPUT_ABSENT
 
 typedef struct oarlock_inputs {
     void *context;
@@ -71,10 +70,13 @@ typedef struct oarlock_app {
     co_node node;
     oarlock_channel channel;
     oarlock_inputs inputs;
-    bool condition_active[OARLOCK_CONDITIONS];
+    uint16_t conditions; /* raised EMCY conditions, one bit each (co_app_condition) */
     oarlock_output last;      /* the last sample, for diagnostics */
     oarlock_app_errors err;
 } oarlock_app;
+
+/* The descriptor (core/co_app.h) of this kind for the host, emulator and board mains. */
+extern const co_app co_app_oarlock;
 
 /* Initialise the node on the generated oarlock dictionary (sends boot-up). As seat_app_init. */
 int oarlock_app_init(oarlock_app *app, const co_port *port, const oarlock_inputs *inputs, uint8_t node_id);

@@ -1,5 +1,7 @@
-/* The oarlock app for the emulator and board mains (core/co_app.h): bridge code, optional sweep code; with a
- * source that has `codes`, every bridge code converted since the previous SYNC. */
+/* The oarlock app for the host, emulator and board mains (core/co_app.h): bridge code, optional sweep code;
+ * with a source that has `codes`, every bridge code converted since the previous SYNC. */
+#include <stddef.h>
+
 #include "co_app.h"
 #include "oarlock_app.h"
 
@@ -9,15 +11,13 @@ typedef struct slot {
     int32_t record[CO_APP_VALUES_MAX];
     int record_count; /* values of this SYNC's record (read_bridge reads, read_sweep follows) */
 } slot;
-static slot slots[CO_APP_INSTANCES];
 
 static int read_bridge(void *context, int32_t *codes, uint32_t capacity, uint32_t *count)
 {
     slot *self = context;
     *count = 0;
-    self->record_count = (capacity < 1u) ? 0 : self->source.next(self->source.context, self->record);
-    if (self->record_count < 1) {
-        self->record_count = 0;
+    self->record_count = (capacity < 1u) ? 0 : co_app_source_read(&self->source, self->record, 1);
+    if (self->record_count == 0) {
         return OARLOCK_INPUT_ABSENT;
     }
     if (self->source.codes != NULL) { /* every code since the previous SYNC (a board's converter queue) */
@@ -29,6 +29,7 @@ static int read_bridge(void *context, int32_t *codes, uint32_t capacity, uint32_
     return OARLOCK_INPUT_OK;
 }
 
+/* The sweep code of the record read_bridge took this SYNC (called after it). */
 static int read_sweep(void *context, int32_t *code)
 {
     const slot *self = context;
@@ -39,20 +40,31 @@ static int read_sweep(void *context, int32_t *code)
     return OARLOCK_INPUT_OK;
 }
 
-static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
+static int start(slot *self, const co_port *port, uint8_t node_id)
 {
-    if (index >= CO_APP_INSTANCES) {
-        return CO_ERR_ARGUMENT;
-    }
-    slot *self = &slots[index];
-    self->source = *input;
     oarlock_inputs inputs = {.context = self, .read_bridge = read_bridge, .read_sweep = read_sweep};
     return oarlock_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(uint8_t index) { return &slots[index].app.node; }
+CO_APP_SLOTS(slot, start)
 
-static const char *const columns[] = {OD_OARLOCK_STIMULUS_COLUMN_BRIDGE_CODE, OD_OARLOCK_STIMULUS_COLUMN_SWEEP_CODE};
+static const co_app_counter counters[] = {
+    {"without reading", offsetof(oarlock_app, err.sensor_absent)},
+    {"saturated", offsetof(oarlock_app, err.saturated)},
+    {"out of range", offsetof(oarlock_app, err.out_of_range)},
+    {"tares done", offsetof(oarlock_app, err.tare_done)},
+    {"refused", offsetof(oarlock_app, err.tare_refused)},
+    {NULL, 0},
+};
 
-const co_app co_app_oarlock = {.kind = "oarlock", .default_node_id = OD_OARLOCK_DEFAULT_NODE_ID,
-                               .columns = columns, .required = 1, .count = 2, .init = init, .node = node};
+const co_app co_app_oarlock = {
+    OD_OARLOCK_APP_FIELDS,
+    .required = 1,
+    .stimulus_help = CO_APP_HELP(
+        "  --stimulus FILE   bridge stimulus: '#' comments, a header with column 'bridge_code' (and\n"
+        "                    optionally 'sweep_code'), then one record per SYNC received while OPERATIONAL\n"
+        "  --nv FILE         non-volatile storage file (store/restore)\n"),
+    .counters = counters,
+    .init = init,
+    .node = node,
+};

@@ -2,6 +2,8 @@
 
 #include <string.h>
 
+#include "co_app.h"
+
 static void configure_filter(seat_app *app)
 {
     const struct od_seat_ram *ram = &od_seat.ram;
@@ -23,29 +25,9 @@ static void configure_filter(seat_app *app)
     kd_latch_reset(&app->latch);
 }
 
-/* value / scale rounded to the nearest integer, clipped to int16 (setting *saturated). */
-static int16_t to_int16(double value, double scale, bool *saturated)
-{
-    double counts = value / scale;
-    if (counts != counts) {
-        *saturated = true;
-        return 0;
-    }
-    if (counts >= 32767.0) {
-        *saturated = *saturated || (counts > 32767.0);
-        return INT16_MAX;
-    }
-    if (counts <= -32768.0) {
-        *saturated = *saturated || (counts < -32768.0);
-        return INT16_MIN;
-    }
-    return (int16_t)((counts >= 0.0) ? (counts + 0.5) : (counts - 0.5));
-}
-
-static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx_time_us)
+static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
 {
     seat_app *app = context;
-    (void)node;
     struct od_seat_seat_sample *sample = &od_seat.ram.seat_sample;
     uint8_t status = 0;
     int32_t counts = 0;
@@ -95,11 +77,11 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         }
         bool saturated = false;
         /* with the lag-1 smoother the sample carries the estimate of the previous SYNC (0x2100:7) */
-        sample->position = to_int16(estimate->lagged_position_m, OD_SEAT_SCALE_SEAT_SAMPLE_POSITION, &saturated);
+        sample->position = od_seat_encode_seat_sample_position(estimate->lagged_position_m, &saturated);
         sample->velocity =
-            to_int16(estimate->lagged_velocity_m_per_s, OD_SEAT_SCALE_SEAT_SAMPLE_VELOCITY, &saturated);
+            od_seat_encode_seat_sample_velocity(estimate->lagged_velocity_m_per_s, &saturated);
         sample->acceleration =
-            to_int16(estimate->lagged_acceleration_m_per_s2, OD_SEAT_SCALE_SEAT_SAMPLE_ACCELERATION, &saturated);
+            od_seat_encode_seat_sample_acceleration(estimate->lagged_acceleration_m_per_s2, &saturated);
         sample->encoder_counts = counts;
         if (saturated) {
             status |= OD_SEAT_SEAT_STATUS_SATURATED;
@@ -109,33 +91,21 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     sample->status = status;
 }
 
-static void on_state(void *context, co_node *node, co_nmt_state previous, co_nmt_state current)
+static void configure(void *app)
 {
-    seat_app *app = context;
-    (void)node;
-    (void)previous;
-    if (current == CO_NMT_OPERATIONAL) {
-        configure_filter(app); /* also resets: the first sample carries filter_reset */
-    }
+    configure_filter(app); /* also resets: the first sample carries filter_reset */
 }
 
-static void on_reset_application(void *context, co_node *node)
+static void reset(void *context)
 {
     seat_app *app = context;
-    (void)node;
     kd_reset(&app->filter);
     kd_latch_reset(&app->latch);
 }
 
+static const co_app_class seat_class = CO_APP_CLASS(seat_app, od_seat_dictionary, sample_sync, configure, reset);
+
 int seat_app_init(seat_app *app, const co_port *port, const seat_inputs *inputs, uint8_t node_id)
 {
-    if ((app == NULL) || (port == NULL)) {
-        return CO_ERR_ARGUMENT;
-    }
-    memset(app, 0, sizeof *app);
-    if (inputs != NULL) {
-        app->inputs = *inputs;
-    }
-    co_node_hooks hooks = {app, on_sync, on_state, on_reset_application};
-    return co_node_init(&app->node, &od_seat_dictionary, port, &hooks, node_id);
+    return co_app_node_init(&seat_class, app, port, inputs, node_id);
 }

@@ -38,15 +38,13 @@
 #ifndef ORAC_SEAT_APP_H
 #define ORAC_SEAT_APP_H
 
-#include "co_node.h"
+#include "co_app.h"
 #include "estimators/kalman_differentiator.h"
 #include "od_seat.h"
 
-/* Results of the encoder input hook. */
-enum seat_input_result {
-    SEAT_INPUT_OK = 0,
-    SEAT_INPUT_ABSENT = 1 /* no reading this sample (negative values mean the same) */
-};
+/* What the input hooks return (core/co_app.h). */
+#define SEAT_INPUT_OK CO_APP_INPUT_OK
+#define SEAT_INPUT_ABSENT CO_APP_INPUT_ABSENT
 
 typedef struct seat_inputs {
     void *context;
@@ -77,6 +75,9 @@ typedef struct seat_app {
     kd_estimate last_estimate;     /* of the last sample, for diagnostics */
     seat_app_errors err;
 } seat_app;
+
+/* The descriptor (core/co_app.h) of this kind for the host, emulator and board mains. */
+extern const co_app co_app_seat;
 
 /*
  * Initialise the CANopen node on the generated seat dictionary (sends the

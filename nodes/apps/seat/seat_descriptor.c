@@ -1,6 +1,7 @@
-/* The seat app for the emulator and board mains (core/co_app.h): the encoder count, optionally the node's
+/* The seat app for the host, emulator and board mains (core/co_app.h): the encoder count, optionally the node's
  * microsecond counter latched at that SYNC (the simulator's sync_latch_us; a board's source gives none). */
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "co_app.h"
 #include "seat_app.h"
@@ -11,25 +12,25 @@ typedef struct slot {
     int32_t latch_us;
     bool have_latch;
 } slot;
-static slot slots[CO_APP_INSTANCES];
 
 static int read_encoder(void *context, int32_t *counts)
 {
     slot *self = context;
     int32_t values[CO_APP_VALUES_MAX];
-    int count = self->source.next(self->source.context, values);
-    self->have_latch = false;
+    int count = co_app_source_read(&self->source, values, 1);
+    self->have_latch = count >= 2;
     if (count < 1) {
         return SEAT_INPUT_ABSENT;
     }
     *counts = values[0];
-    if (count >= 2) {
+    if (self->have_latch) {
         self->latch_us = values[1];
-        self->have_latch = true;
     }
     return SEAT_INPUT_OK;
 }
 
+/* The simulated node's latch is the stimulus's (the host's own clock is not the simulated bus's: the stimulus
+ * is indexed by SYNC, and a sandbox may run slower than real time). */
 static int read_latch(void *context, co_time_us rx_time_us, uint32_t *latch_us)
 {
     const slot *self = context;
@@ -41,20 +42,28 @@ static int read_latch(void *context, co_time_us rx_time_us, uint32_t *latch_us)
     return SEAT_INPUT_OK;
 }
 
-static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
+static int start(slot *self, const co_port *port, uint8_t node_id)
 {
-    if (index >= CO_APP_INSTANCES) {
-        return CO_ERR_ARGUMENT;
-    }
-    slot *self = &slots[index];
-    self->source = *input;
     seat_inputs inputs = {.context = self, .read_encoder = read_encoder, .read_latch = read_latch};
     return seat_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(uint8_t index) { return &slots[index].app.node; }
+CO_APP_SLOTS(slot, start)
 
-static const char *const columns[] = {OD_SEAT_STIMULUS_COLUMN_ENCODER_COUNTS, OD_SEAT_STIMULUS_COLUMN_SYNC_LATCH_US};
+static const co_app_counter counters[] = {
+    {"samples without reading", offsetof(seat_app, err.sensor_absent)},
+    {NULL, 0},
+};
 
-const co_app co_app_seat = {.kind = "seat", .default_node_id = OD_SEAT_DEFAULT_NODE_ID, .columns = columns,
-                            .required = 1, .count = 2, .init = init, .node = node};
+const co_app co_app_seat = {
+    OD_SEAT_APP_FIELDS,
+    .required = 1,
+    .stimulus_help = CO_APP_HELP(
+        "  --stimulus FILE   encoder stimulus: '#' comments, a header with column 'encoder_counts' (and\n"
+        "                    optionally 'sync_latch_us', the node's us counter latched at that SYNC),\n"
+        "                    then one record per SYNC received while OPERATIONAL\n"
+        "  --nv FILE         non-volatile storage file for 0x1010/0x1011 (none: store refused)\n"),
+    .counters = counters,
+    .init = init,
+    .node = node,
+};

@@ -1,7 +1,8 @@
 #include "stretcher_app.h"
 
-#include <math.h>
 #include <string.h>
+
+#include "co_app.h"
 
 _Static_assert(sizeof(struct od_stretcher_stretcher_push_coefficients) == SL_CHANNELS * SL_UNKNOWNS * sizeof(float),
                "push coefficients: 24 floats, ch1 Cf Cx Cy Cs, ch2 ...");
@@ -40,35 +41,12 @@ void stretcher_app_settings(stretcher_settings *settings)
 
 static void condition(stretcher_app *app, enum stretcher_condition which, bool active, uint32_t info)
 {
-    if (active && !app->condition_active[which]) {
-        (void)co_node_emcy_raise(&app->node, (uint8_t)(CO_EMCY_APPLICATION + (unsigned)which),
-                                 (uint16_t)(STRETCHER_EMCY_CODE_BASE + (unsigned)which), info);
-    } else if (!active && app->condition_active[which]) {
-        (void)co_node_emcy_clear(&app->node, (uint8_t)(CO_EMCY_APPLICATION + (unsigned)which));
-    }
-    app->condition_active[which] = active;
+    co_app_condition(&app->node, &app->conditions, STRETCHER_EMCY_CODE_BASE, (unsigned)which, active, info);
 }
 
-static int16_t to_int16(double value, double scale, bool *clipped)
+static void configure(void *context)
 {
-    double counts = value / scale;
-    if (!isfinite(counts)) {
-        *clipped = true;
-        return 0;
-    }
-    if (counts >= 32767.0) {
-        *clipped = *clipped || (counts > 32767.0);
-        return INT16_MAX;
-    }
-    if (counts <= -32768.0) {
-        *clipped = *clipped || (counts < -32768.0);
-        return INT16_MIN;
-    }
-    return (int16_t)((counts >= 0.0) ? (counts + 0.5) : (counts - 0.5));
-}
-
-static void configure(stretcher_app *app)
-{
+    stretcher_app *app = context;
     stretcher_settings settings;
     stretcher_app_settings(&settings);
     int result = stretcher_channel_configure(&app->channel, &settings);
@@ -81,10 +59,9 @@ static void configure(stretcher_app *app)
     condition(app, STRETCHER_CONDITION_NOT_CALIBRATED, result != STRETCHER_OK, refused);
 }
 
-static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx_time_us)
+static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
 {
     stretcher_app *app = context;
-    (void)node;
     (void)rx_time_us;
     struct od_stretcher_stretcher_sample *sample = &od_stretcher.ram.stretcher_sample;
     int32_t codes[SL_CHANNELS] = {0};
@@ -96,12 +73,12 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     bool clipped = false;
     const sl_estimate *e = &out->estimate;
     sample->sync_counter = counter;
-    sample->normal_force = to_int16(e->normal_force, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_NORMAL_FORCE, &clipped);
-    sample->shear_force = to_int16(e->shear_force, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_SHEAR_FORCE, &clipped);
-    sample->centre_of_force_x = to_int16(e->x, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_X, &clipped);
-    sample->centre_of_force_y = to_int16(e->y, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_Y, &clipped);
-    double residual = e->residual_rms_v / OD_STRETCHER_SCALE_STRETCHER_SAMPLE_FIT_RESIDUAL;
-    sample->fit_residual = (residual >= 65535.0) ? UINT16_MAX : (uint16_t)(residual + 0.5);
+    sample->normal_force = od_stretcher_encode_stretcher_sample_normal_force(e->normal_force, &clipped);
+    sample->shear_force = od_stretcher_encode_stretcher_sample_shear_force(e->shear_force, &clipped);
+    sample->centre_of_force_x = od_stretcher_encode_stretcher_sample_centre_of_force_x(e->x, &clipped);
+    sample->centre_of_force_y = od_stretcher_encode_stretcher_sample_centre_of_force_y(e->y, &clipped);
+    bool residual_clipped = false; /* the residual is a quality figure: clipping it does not flag the sample */
+    sample->fit_residual = od_stretcher_encode_stretcher_sample_fit_residual(e->residual_rms_v, &residual_clipped);
     uint8_t status = out->status;
     if (clipped) {
         app->err.clipped++;
@@ -115,32 +92,15 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
     condition(app, STRETCHER_CONDITION_OUT_OF_RANGE, (status & STRETCHER_OUT_OF_RANGE) != 0u, 0u);
 }
 
-static void on_state(void *context, co_node *node, co_nmt_state previous, co_nmt_state current)
+static void reset(void *context)
 {
     stretcher_app *app = context;
-    (void)node;
-    (void)previous;
-    if (current == CO_NMT_OPERATIONAL) {
-        configure(app);
-    }
-}
-
-static void on_reset_application(void *context, co_node *node)
-{
-    stretcher_app *app = context;
-    (void)node;
     memset(&app->channel, 0, sizeof app->channel);
 }
 
+static const co_app_class stretcher_class = CO_APP_CLASS(stretcher_app, od_stretcher_dictionary, sample_sync, configure, reset);
+
 int stretcher_app_init(stretcher_app *app, const co_port *port, const stretcher_inputs *inputs, uint8_t node_id)
 {
-    if ((app == NULL) || (port == NULL)) {
-        return CO_ERR_ARGUMENT;
-    }
-    memset(app, 0, sizeof *app);
-    if (inputs != NULL) {
-        app->inputs = *inputs;
-    }
-    co_node_hooks hooks = {app, on_sync, on_state, on_reset_application};
-    return co_node_init(&app->node, &od_stretcher_dictionary, port, &hooks, node_id);
+    return co_app_node_init(&stretcher_class, app, port, inputs, node_id);
 }

@@ -18,14 +18,13 @@
 #ifndef ORAC_STRETCHER_APP_H
 #define ORAC_STRETCHER_APP_H
 
-#include "co_node.h"
+#include "co_app.h"
 #include "od_stretcher.h"
 #include "stretcher_channel.h"
 
-enum stretcher_input_result {
-    STRETCHER_INPUT_OK = 0,
-    STRETCHER_INPUT_ABSENT = 1
-};
+/* What the input hooks return (core/co_app.h). */
+#define STRETCHER_INPUT_OK CO_APP_INPUT_OK
+#define STRETCHER_INPUT_ABSENT CO_APP_INPUT_ABSENT
 
 typedef struct stretcher_inputs {
     void *context;
@@ -54,10 +53,13 @@ typedef struct stretcher_app {
     co_node node;
     stretcher_channel channel;
     stretcher_inputs inputs;
-    bool condition_active[STRETCHER_CONDITIONS];
+    uint16_t conditions; /* raised EMCY conditions, one bit each (co_app_condition) */
     stretcher_output last;
     stretcher_app_errors err;
 } stretcher_app;
+
+/* The descriptor (core/co_app.h) of this kind for the host, emulator and board mains. */
+extern const co_app co_app_stretcher;
 
 int stretcher_app_init(stretcher_app *app, const co_port *port, const stretcher_inputs *inputs, uint8_t node_id);
 

@@ -1,4 +1,5 @@
-/* The stretcher app for the emulator and board mains (core/co_app.h): six bridge channels. */
+/* The stretcher app for the host, emulator and board mains (core/co_app.h): six bridge channels. */
+#include <stddef.h>
 #include <string.h>
 
 #include "co_app.h"
@@ -8,36 +9,42 @@ typedef struct slot {
     stretcher_app app;
     co_app_source source;
 } slot;
-static slot slots[CO_APP_INSTANCES];
 
 static int read_channels(void *context, int32_t codes[SL_CHANNELS])
 {
     slot *self = context;
     int32_t values[CO_APP_VALUES_MAX];
-    if (self->source.next(self->source.context, values) < SL_CHANNELS) {
+    if (co_app_source_read(&self->source, values, SL_CHANNELS) == 0) {
         return STRETCHER_INPUT_ABSENT;
     }
     memcpy(codes, values, sizeof(int32_t) * SL_CHANNELS);
     return STRETCHER_INPUT_OK;
 }
 
-static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
+static int start(slot *self, const co_port *port, uint8_t node_id)
 {
-    if (index >= CO_APP_INSTANCES) {
-        return CO_ERR_ARGUMENT;
-    }
-    slot *self = &slots[index];
-    self->source = *input;
     stretcher_inputs inputs = {.context = self, .read_channels = read_channels};
     return stretcher_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(uint8_t index) { return &slots[index].app.node; }
+CO_APP_SLOTS(slot, start)
 
-static const char *const columns[SL_CHANNELS] = {
-    OD_STRETCHER_STIMULUS_COLUMN_CH1, OD_STRETCHER_STIMULUS_COLUMN_CH2, OD_STRETCHER_STIMULUS_COLUMN_CH3,
-    OD_STRETCHER_STIMULUS_COLUMN_CH4, OD_STRETCHER_STIMULUS_COLUMN_CH5, OD_STRETCHER_STIMULUS_COLUMN_CH6};
+static const co_app_counter counters[] = {
+    {"without reading", offsetof(stretcher_app, err.sensor_absent)},
+    {"saturated", offsetof(stretcher_app, err.saturated)},
+    {"out of range", offsetof(stretcher_app, err.out_of_range)},
+    {"starts without calibration", offsetof(stretcher_app, err.configuration)},
+    {NULL, 0},
+};
 
-const co_app co_app_stretcher = {.kind = "stretcher", .default_node_id = OD_STRETCHER_DEFAULT_NODE_ID,
-                                 .columns = columns, .required = SL_CHANNELS, .count = SL_CHANNELS,
-                                 .init = init, .node = node};
+const co_app co_app_stretcher = {
+    OD_STRETCHER_APP_FIELDS,
+    .required = SL_CHANNELS,
+    .stimulus_help = CO_APP_HELP(
+        "  --stimulus FILE   plate stimulus: '#' comments, a header with columns 'ch1' .. 'ch6',\n"
+        "                    then one record per SYNC received while OPERATIONAL\n"
+        "  --nv FILE         non-volatile storage file (store/restore)\n"),
+    .counters = counters,
+    .init = init,
+    .node = node,
+};

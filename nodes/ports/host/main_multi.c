@@ -18,35 +18,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "co_app.h"
-#include "host_args.h"
+#include "co_apps.h"
+#include "host_app.h"
 #include "host_loop.h"
-#include "host_port.h"
-#include "host_source.h"
 
 #define PROGRAM "orac-node-multi"
-#define NAME_MAX_LENGTH 40
 
-static const co_app *const apps[] = {&co_app_seat, &co_app_oarlock, &co_app_stretcher,
-                                     &co_app_oarangle, &co_app_boat, &co_app_hr};
-#define APP_KINDS (sizeof apps / sizeof apps[0])
-
-typedef struct instance {
-    const co_app *app;
-    uint8_t slot;
-    host_node_args args;
-    host_port host;
-    host_source source;
-    char name[NAME_MAX_LENGTH];
-} instance;
-
-static instance instances[HOST_LOOP_MAX_NODES]; /* static: the sources' line buffers stay off the stack */
-
-static int next_record(void *context, int32_t values[CO_APP_VALUES_MAX])
-{
-    host_source *source = context;
-    return host_source_next(source, values) ? host_source_columns(source) : 0;
-}
+static host_app_node instances[HOST_LOOP_MAX_NODES]; /* static: the sources' line buffers stay off the stack */
 
 static void usage(FILE *out)
 {
@@ -70,28 +48,29 @@ static int bad(const char *reason, const char *value)
     return 2;
 }
 
-static const co_app *find_app(const char *kind, size_t length)
+/* The index in co_apps of the kind named by kind[0..length), or CO_APP_KINDS. */
+static size_t find_app(const char *kind, size_t length)
 {
-    for (size_t i = 0; i < APP_KINDS; i++) {
-        if ((strlen(apps[i]->kind) == length) && (strncmp(apps[i]->kind, kind, length) == 0)) {
-            return apps[i];
-        }
+    size_t i = 0;
+    while ((i < CO_APP_KINDS) && !((strlen(co_apps[i]->kind) == length) && (strncmp(co_apps[i]->kind, kind, length) == 0))) {
+        i++;
     }
-    return NULL;
+    return i;
 }
 
 /* "KIND[:ID]" into a new instance; 0, or an exit status. */
-static int add_node(const char *spec, size_t *count, uint8_t used[APP_KINDS])
+static int add_node(const char *spec, size_t *count, uint8_t used[CO_APP_KINDS])
 {
     if (*count >= HOST_LOOP_MAX_NODES) {
         return bad("too many nodes", spec);
     }
     const char *colon = strchr(spec, ':');
     size_t kind_length = (colon != NULL) ? (size_t)(colon - spec) : strlen(spec);
-    const co_app *app = find_app(spec, kind_length);
-    if (app == NULL) {
+    size_t kind_index = find_app(spec, kind_length);
+    if (kind_index >= CO_APP_KINDS) {
         return bad("unknown node kind", spec);
     }
+    const co_app *app = co_apps[kind_index];
     long id = app->default_node_id;
     if (colon != NULL) {
         char *end = NULL;
@@ -99,10 +78,6 @@ static int add_node(const char *spec, size_t *count, uint8_t used[APP_KINDS])
         if ((end == colon + 1) || (*end != '\0') || (id < 1) || (id > 127)) {
             return bad("the node id must be an integer 1..127", spec);
         }
-    }
-    size_t kind_index = 0;
-    while (apps[kind_index] != app) {
-        kind_index++;
     }
     if (used[kind_index] >= CO_APP_INSTANCES) {
         return bad("a process runs one node of each kind (the generated object dictionary is one per kind); start "
@@ -113,7 +88,7 @@ static int add_node(const char *spec, size_t *count, uint8_t used[APP_KINDS])
             return bad("node id given twice", spec);
         }
     }
-    instance *node = &instances[*count];
+    host_app_node *node = &instances[*count];
     memset(node, 0, sizeof *node);
     node->app = app;
     node->slot = used[kind_index]++;
@@ -132,7 +107,7 @@ int main(int argc, char **argv)
     const char *interface = NULL;
     bool verbose = false;
     size_t count = 0;
-    uint8_t used[APP_KINDS] = {0};
+    uint8_t used[CO_APP_KINDS] = {0};
     int option;
     opterr = 0;
     while ((option = getopt_long(argc, argv, "+i:n:s:V:vh", options, NULL)) != -1) {
@@ -169,43 +144,20 @@ int main(int argc, char **argv)
     static host_can *cans[HOST_LOOP_MAX_NODES];
     static const char *names[HOST_LOOP_MAX_NODES];
     int status = 0;
-    size_t opened = 0;
     for (size_t i = 0; (i < count) && (status == 0); i++) {
-        instance *node = &instances[i];
+        host_app_node *node = &instances[i];
         node->args.interface = interface;
         node->args.verbose = verbose;
-        if (host_source_open_optional(&node->source, node->name, node->args.stimulus_path, node->app->columns,
-                                      node->app->required, node->app->count, verbose) != HOST_STIMULUS_OK) {
-            status = 1;
-            break;
-        }
-        co_port port;
-        if (host_node_open(&node->host, &node->args, node->name, &port) != CO_OK) {
-            host_source_close(&node->source);
-            status = 1;
-            break;
-        }
-        opened++;
-        co_app_source source = {.context = &node->source, .next = next_record};
-        if (node->app->init(node->slot, &port, &source, node->args.node_id) != CO_OK) {
-            fprintf(stderr, "%s: cannot initialise the node\n", node->name);
-            status = 1;
-            break;
-        }
-        nodes[i] = node->app->node(node->slot);
+        status = host_app_start(node);
+        nodes[i] = host_app_co_node(node);
         cans[i] = &node->host.can;
         names[i] = node->name;
     }
     if (status == 0) {
         status = host_loop_run_many(nodes, cans, names, count, verbose);
     }
-    for (size_t i = 0; i < opened; i++) {
-        if (verbose) {
-            fprintf(stderr, "%s: %lu stimulus records used, %lu malformed\n", instances[i].name,
-                    instances[i].source.records, instances[i].source.malformed);
-        }
-        host_source_close(&instances[i].source);
-        host_can_close(&instances[i].host.can);
+    for (size_t i = 0; i < count; i++) {
+        host_app_stop(&instances[i]);
     }
     return status;
 }

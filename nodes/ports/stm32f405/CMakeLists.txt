@@ -7,12 +7,11 @@ set(F405_LD ${F405_DIR}/stm32f405.ld)
 set(ORAC_OBJCOPY_TOOL arm-none-eabi-objcopy)
 
 add_library(orac_f405_common STATIC fw_loop.c)
-target_include_directories(orac_f405_common PUBLIC ${F405_DIR})
+target_include_directories(orac_f405_common PUBLIC ${F405_DIR} ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(orac_f405_common PUBLIC orac_core)
 
-set(ORAC_FIRMWARE_KINDS seat oarlock stretcher oarangle boat hr)
 set(firmware_targets "")
-foreach(kind IN LISTS ORAC_FIRMWARE_KINDS)
+foreach(kind IN LISTS ORAC_KINDS) # generated/kinds.cmake
   if(NOT TARGET orac_${kind}_app)
     continue()
   endif()

@@ -11,6 +11,7 @@
 #include "board.h"
 #include "bxcan.h"
 #include "co_app.h"
+#include "co_apps.h"
 #include "flash_nv.h"
 #include "fw_loop.h"
 #if defined(ORAC_KIND_HR) || defined(ORAC_KIND_BOAT)

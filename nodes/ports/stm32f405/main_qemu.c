@@ -22,6 +22,7 @@
 
 #include "board.h"
 #include "co_app.h"
+#include "co_apps.h"
 #include "fw_loop.h"
 #include "line_clock.h"
 #include "reg_access.h"

@@ -262,6 +262,8 @@ const struct od_boat_constants od_boat_constants = {
 /* Zero until co_node_init() restores the defaults: no initialised data section. */
 struct od_boat od_boat;
 
+const char *const od_boat_stimulus_columns[OD_BOAT_STIMULUS_COLUMN_COUNT] = {OD_BOAT_STIMULUS_COLUMN_ACC_X, OD_BOAT_STIMULUS_COLUMN_ACC_Y, OD_BOAT_STIMULUS_COLUMN_ACC_Z, OD_BOAT_STIMULUS_COLUMN_IMPELLER_PULSES};
+
 static const float min_2100_1 = 9.999999747378752e-05f;
 static const float max_2100_1 = 10.0f;
 static const float min_2100_2 = 9.999999974752427e-07f;

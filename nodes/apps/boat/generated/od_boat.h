@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "co_od.h"
+#include "co_quantise.h"
 
 #define OD_BOAT_DEFAULT_NODE_ID 16u
 #define OD_BOAT_PRODUCT_CODE 0x00000006u
@@ -16,6 +17,12 @@
 #define OD_BOAT_STIMULUS_COLUMN_ACC_Y "acc_y"
 #define OD_BOAT_STIMULUS_COLUMN_ACC_Z "acc_z"
 #define OD_BOAT_STIMULUS_COLUMN_IMPELLER_PULSES "impeller_pulses"
+#define OD_BOAT_STIMULUS_COLUMN_COUNT 4u
+extern const char *const od_boat_stimulus_columns[OD_BOAT_STIMULUS_COLUMN_COUNT];
+
+/* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
+#define OD_BOAT_APP_FIELDS .kind = "boat", .default_node_id = OD_BOAT_DEFAULT_NODE_ID, \
+    .columns = od_boat_stimulus_columns, .count = OD_BOAT_STIMULUS_COLUMN_COUNT
 
 /* [flags.boat_status] bit masks */
 #define OD_BOAT_BOAT_STATUS_SENSOR_ABSENT (1u << 0)
@@ -29,6 +36,24 @@
 #define OD_BOAT_SCALE_BOAT_SAMPLE_SURGE_ACCELERATION 0.001 /* m/s^2 per count */
 #define OD_BOAT_SCALE_BOAT_SAMPLE_DISTANCE 0.001 /* m per count */
 #define OD_BOAT_SCALE_BOAT_SAMPLE_TILT 0.0001 /* rad per count */
+
+/* 0x2000:3 Surge acceleration: m/s^2 to its INTEGER16 field */
+static inline int16_t od_boat_encode_boat_sample_surge_acceleration(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_BOAT_SCALE_BOAT_SAMPLE_SURGE_ACCELERATION, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:4 Distance: m to its INTEGER32 field */
+static inline int32_t od_boat_encode_boat_sample_distance(double value, bool *clipped)
+{
+    return (int32_t)co_quantise(value, OD_BOAT_SCALE_BOAT_SAMPLE_DISTANCE, INT32_MIN, INT32_MAX, clipped);
+}
+
+/* 0x2000:6 Tilt: rad to its INTEGER16 field */
+static inline int16_t od_boat_encode_boat_sample_tilt(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_BOAT_SCALE_BOAT_SAMPLE_TILT, INT16_MIN, INT16_MAX, clipped);
+}
 
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until

@@ -254,6 +254,8 @@ const struct od_hr_constants od_hr_constants = {
 /* Zero until co_node_init() restores the defaults: no initialised data section. */
 struct od_hr od_hr;
 
+const char *const od_hr_stimulus_columns[OD_HR_STIMULUS_COLUMN_COUNT] = {OD_HR_STIMULUS_COLUMN_BEAT_COUNT, OD_HR_STIMULUS_COLUMN_LAST_BEAT_AGE_US};
+
 static const float min_2100_1 = 0.10000000149011612f;
 static const float max_2100_1 = 2.0f;
 static const float min_2100_2 = 0.30000001192092896f;

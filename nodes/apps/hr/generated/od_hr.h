@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "co_od.h"
+#include "co_quantise.h"
 
 #define OD_HR_DEFAULT_NODE_ID 96u
 #define OD_HR_PRODUCT_CODE 0x00000007u
@@ -14,6 +15,12 @@
 
 #define OD_HR_STIMULUS_COLUMN_BEAT_COUNT "beat_count"
 #define OD_HR_STIMULUS_COLUMN_LAST_BEAT_AGE_US "last_beat_age_us"
+#define OD_HR_STIMULUS_COLUMN_COUNT 2u
+extern const char *const od_hr_stimulus_columns[OD_HR_STIMULUS_COLUMN_COUNT];
+
+/* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
+#define OD_HR_APP_FIELDS .kind = "hr", .default_node_id = OD_HR_DEFAULT_NODE_ID, \
+    .columns = od_hr_stimulus_columns, .count = OD_HR_STIMULUS_COLUMN_COUNT
 
 /* [flags.hr_status] bit masks */
 #define OD_HR_HR_STATUS_SENSOR_ABSENT (1u << 0)
@@ -25,6 +32,18 @@
 /* physical value = raw value x scale */
 #define OD_HR_SCALE_HEART_SAMPLE_HEART_RATE 0.01 /* 1/min per count */
 #define OD_HR_SCALE_HEART_SAMPLE_BEAT_INTERVAL 0.0001 /* s per count */
+
+/* 0x2000:3 Heart rate: 1/min to its UNSIGNED16 field */
+static inline uint16_t od_hr_encode_heart_sample_heart_rate(double value, bool *clipped)
+{
+    return (uint16_t)co_quantise(value, OD_HR_SCALE_HEART_SAMPLE_HEART_RATE, 0, UINT16_MAX, clipped);
+}
+
+/* 0x2000:4 Beat interval: s to its UNSIGNED16 field */
+static inline uint16_t od_hr_encode_heart_sample_beat_interval(double value, bool *clipped)
+{
+    return (uint16_t)co_quantise(value, OD_HR_SCALE_HEART_SAMPLE_BEAT_INTERVAL, 0, UINT16_MAX, clipped);
+}
 
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until

@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "co_od.h"
+#include "co_quantise.h"
 
 #define OD_OARANGLE_DEFAULT_NODE_ID 64u
 #define OD_OARANGLE_PRODUCT_CODE 0x00000006u
@@ -27,6 +28,12 @@
 #define OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC2_X "oar_acc2_x"
 #define OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC2_Y "oar_acc2_y"
 #define OD_OARANGLE_STIMULUS_COLUMN_OAR_ACC2_Z "oar_acc2_z"
+#define OD_OARANGLE_STIMULUS_COLUMN_COUNT 15u
+extern const char *const od_oarangle_stimulus_columns[OD_OARANGLE_STIMULUS_COLUMN_COUNT];
+
+/* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
+#define OD_OARANGLE_APP_FIELDS .kind = "oarangle", .default_node_id = OD_OARANGLE_DEFAULT_NODE_ID, \
+    .columns = od_oarangle_stimulus_columns, .count = OD_OARANGLE_STIMULUS_COLUMN_COUNT
 
 /* [flags.oarangle_status] bit masks */
 #define OD_OARANGLE_OARANGLE_STATUS_SENSOR_ABSENT (1u << 0)
@@ -45,6 +52,42 @@
 #define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_RESIDUAL 0.001 /* deg per count */
 #define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_ACCELEROMETER_WEIGHT 0.0001 /* 1 per count */
 #define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_LOOM_FIELD_MAGNITUDE 0.01 /* uT per count */
+
+/* 0x2000:3 Sweep: deg to its INTEGER16 field */
+static inline int16_t od_oarangle_encode_oar_attitude_sample_sweep(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_SWEEP, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:4 Tilt: deg to its INTEGER16 field */
+static inline int16_t od_oarangle_encode_oar_attitude_sample_tilt(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_TILT, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:5 Feather: deg to its INTEGER16 field */
+static inline int16_t od_oarangle_encode_oar_attitude_sample_feather(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_FEATHER, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:6 Residual: deg to its UNSIGNED16 field */
+static inline uint16_t od_oarangle_encode_oar_attitude_sample_residual(double value, bool *clipped)
+{
+    return (uint16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_RESIDUAL, 0, UINT16_MAX, clipped);
+}
+
+/* 0x2000:7 Accelerometer weight: 1 to its UNSIGNED16 field */
+static inline uint16_t od_oarangle_encode_oar_attitude_sample_accelerometer_weight(double value, bool *clipped)
+{
+    return (uint16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_ACCELEROMETER_WEIGHT, 0, UINT16_MAX, clipped);
+}
+
+/* 0x2000:8 Loom field magnitude: uT to its UNSIGNED16 field */
+static inline uint16_t od_oarangle_encode_oar_attitude_sample_loom_field_magnitude(double value, bool *clipped)
+{
+    return (uint16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_LOOM_FIELD_MAGNITUDE, 0, UINT16_MAX, clipped);
+}
 
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until

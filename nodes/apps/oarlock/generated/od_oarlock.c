@@ -270,6 +270,8 @@ const struct od_oarlock_constants od_oarlock_constants = {
 /* Zero until co_node_init() restores the defaults: no initialised data section. */
 struct od_oarlock od_oarlock;
 
+const char *const od_oarlock_stimulus_columns[OD_OARLOCK_STIMULUS_COLUMN_COUNT] = {OD_OARLOCK_STIMULUS_COLUMN_BRIDGE_CODE, OD_OARLOCK_STIMULUS_COLUMN_SWEEP_CODE};
+
 static const float min_2100_1 = -2.5f;
 static const float max_2100_1 = 2.5f;
 static const float min_2100_2 = 9.999999717180685e-10f;

@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "co_od.h"
+#include "co_quantise.h"
 
 #define OD_OARLOCK_DEFAULT_NODE_ID 48u
 #define OD_OARLOCK_PRODUCT_CODE 0x00000006u
@@ -14,6 +15,12 @@
 
 #define OD_OARLOCK_STIMULUS_COLUMN_BRIDGE_CODE "bridge_code"
 #define OD_OARLOCK_STIMULUS_COLUMN_SWEEP_CODE "sweep_code"
+#define OD_OARLOCK_STIMULUS_COLUMN_COUNT 2u
+extern const char *const od_oarlock_stimulus_columns[OD_OARLOCK_STIMULUS_COLUMN_COUNT];
+
+/* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
+#define OD_OARLOCK_APP_FIELDS .kind = "oarlock", .default_node_id = OD_OARLOCK_DEFAULT_NODE_ID, \
+    .columns = od_oarlock_stimulus_columns, .count = OD_OARLOCK_STIMULUS_COLUMN_COUNT
 
 /* [flags.oarlock_status] bit masks */
 #define OD_OARLOCK_OARLOCK_STATUS_SENSOR_ABSENT (1u << 0)
@@ -28,6 +35,18 @@
 /* physical value = raw value x scale */
 #define OD_OARLOCK_SCALE_OARLOCK_SAMPLE_PIN_FORCE 0.1 /* N per count */
 #define OD_OARLOCK_SCALE_OARLOCK_SAMPLE_SWEEP_ANGLE 0.01 /* deg per count */
+
+/* 0x2000:3 Pin force: N to its INTEGER16 field */
+static inline int16_t od_oarlock_encode_oarlock_sample_pin_force(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_OARLOCK_SCALE_OARLOCK_SAMPLE_PIN_FORCE, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:4 Sweep angle: deg to its INTEGER16 field */
+static inline int16_t od_oarlock_encode_oarlock_sample_sweep_angle(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_OARLOCK_SCALE_OARLOCK_SAMPLE_SWEEP_ANGLE, INT16_MIN, INT16_MAX, clipped);
+}
 
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until

@@ -258,6 +258,8 @@ const struct od_seat_constants od_seat_constants = {
 /* Zero until co_node_init() restores the defaults: no initialised data section. */
 struct od_seat od_seat;
 
+const char *const od_seat_stimulus_columns[OD_SEAT_STIMULUS_COLUMN_COUNT] = {OD_SEAT_STIMULUS_COLUMN_ENCODER_COUNTS, OD_SEAT_STIMULUS_COLUMN_SYNC_LATCH_US};
+
 static const float min_2100_1 = 1.0000000116860974e-07f;
 static const float max_2100_1 = 0.10000000149011612f;
 static const float min_2100_2 = 0.009999999776482582f;

@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "co_od.h"
+#include "co_quantise.h"
 
 #define OD_SEAT_DEFAULT_NODE_ID 32u
 #define OD_SEAT_PRODUCT_CODE 0x00000005u
@@ -14,6 +15,12 @@
 
 #define OD_SEAT_STIMULUS_COLUMN_ENCODER_COUNTS "encoder_counts"
 #define OD_SEAT_STIMULUS_COLUMN_SYNC_LATCH_US "sync_latch_us"
+#define OD_SEAT_STIMULUS_COLUMN_COUNT 2u
+extern const char *const od_seat_stimulus_columns[OD_SEAT_STIMULUS_COLUMN_COUNT];
+
+/* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
+#define OD_SEAT_APP_FIELDS .kind = "seat", .default_node_id = OD_SEAT_DEFAULT_NODE_ID, \
+    .columns = od_seat_stimulus_columns, .count = OD_SEAT_STIMULUS_COLUMN_COUNT
 
 /* [flags.seat_status] bit masks */
 #define OD_SEAT_SEAT_STATUS_SENSOR_ABSENT (1u << 0)
@@ -25,6 +32,24 @@
 #define OD_SEAT_SCALE_SEAT_SAMPLE_POSITION 0.0001 /* m per count */
 #define OD_SEAT_SCALE_SEAT_SAMPLE_VELOCITY 0.0001 /* m/s per count */
 #define OD_SEAT_SCALE_SEAT_SAMPLE_ACCELERATION 0.001 /* m/s^2 per count */
+
+/* 0x2000:3 Position: m to its INTEGER16 field */
+static inline int16_t od_seat_encode_seat_sample_position(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_SEAT_SCALE_SEAT_SAMPLE_POSITION, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:4 Velocity: m/s to its INTEGER16 field */
+static inline int16_t od_seat_encode_seat_sample_velocity(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_SEAT_SCALE_SEAT_SAMPLE_VELOCITY, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:5 Acceleration: m/s^2 to its INTEGER16 field */
+static inline int16_t od_seat_encode_seat_sample_acceleration(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_SEAT_SCALE_SEAT_SAMPLE_ACCELERATION, INT16_MIN, INT16_MAX, clipped);
+}
 
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until

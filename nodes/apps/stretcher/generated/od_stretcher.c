@@ -311,6 +311,8 @@ const struct od_stretcher_constants od_stretcher_constants = {
 /* Zero until co_node_init() restores the defaults: no initialised data section. */
 struct od_stretcher od_stretcher;
 
+const char *const od_stretcher_stimulus_columns[OD_STRETCHER_STIMULUS_COLUMN_COUNT] = {OD_STRETCHER_STIMULUS_COLUMN_CH1, OD_STRETCHER_STIMULUS_COLUMN_CH2, OD_STRETCHER_STIMULUS_COLUMN_CH3, OD_STRETCHER_STIMULUS_COLUMN_CH4, OD_STRETCHER_STIMULUS_COLUMN_CH5, OD_STRETCHER_STIMULUS_COLUMN_CH6};
+
 static const float min_2100_1 = -1000.0f;
 static const float max_2100_1 = 1000.0f;
 static const float min_2100_2 = -1000.0f;

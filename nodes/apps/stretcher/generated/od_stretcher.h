@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "co_od.h"
+#include "co_quantise.h"
 
 #define OD_STRETCHER_DEFAULT_NODE_ID 80u
 #define OD_STRETCHER_PRODUCT_CODE 0x00000007u
@@ -18,6 +19,12 @@
 #define OD_STRETCHER_STIMULUS_COLUMN_CH4 "ch4"
 #define OD_STRETCHER_STIMULUS_COLUMN_CH5 "ch5"
 #define OD_STRETCHER_STIMULUS_COLUMN_CH6 "ch6"
+#define OD_STRETCHER_STIMULUS_COLUMN_COUNT 6u
+extern const char *const od_stretcher_stimulus_columns[OD_STRETCHER_STIMULUS_COLUMN_COUNT];
+
+/* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
+#define OD_STRETCHER_APP_FIELDS .kind = "stretcher", .default_node_id = OD_STRETCHER_DEFAULT_NODE_ID, \
+    .columns = od_stretcher_stimulus_columns, .count = OD_STRETCHER_STIMULUS_COLUMN_COUNT
 
 /* [flags.stretcher_status] bit masks */
 #define OD_STRETCHER_STRETCHER_STATUS_SENSOR_ABSENT (1u << 0)
@@ -34,6 +41,36 @@
 #define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_X 1e-05 /* m per count */
 #define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_Y 1e-05 /* m per count */
 #define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_FIT_RESIDUAL 1e-05 /* V per count */
+
+/* 0x2000:3 Normal force: N to its INTEGER16 field */
+static inline int16_t od_stretcher_encode_stretcher_sample_normal_force(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_NORMAL_FORCE, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:4 Shear force: N to its INTEGER16 field */
+static inline int16_t od_stretcher_encode_stretcher_sample_shear_force(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_SHEAR_FORCE, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:5 Centre of force x: m to its INTEGER16 field */
+static inline int16_t od_stretcher_encode_stretcher_sample_centre_of_force_x(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_X, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:6 Centre of force y: m to its INTEGER16 field */
+static inline int16_t od_stretcher_encode_stretcher_sample_centre_of_force_y(double value, bool *clipped)
+{
+    return (int16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_Y, INT16_MIN, INT16_MAX, clipped);
+}
+
+/* 0x2000:7 Fit residual: V to its UNSIGNED16 field */
+static inline uint16_t od_stretcher_encode_stretcher_sample_fit_residual(double value, bool *clipped)
+{
+    return (uint16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_FIT_RESIDUAL, 0, UINT16_MAX, clipped);
+}
 
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until

@@ -1,0 +1,11 @@
+/* generated from protocol/nodes/<kind>.toml by protocol/generate.py — do not edit */
+#include "co_apps.h"
+
+const co_app *const co_apps[CO_APP_KINDS] = {
+    &co_app_boat,
+    &co_app_hr,
+    &co_app_oarangle,
+    &co_app_oarlock,
+    &co_app_seat,
+    &co_app_stretcher,
+};
