@@ -171,7 +171,9 @@ def _taken_addresses(elf: Path, functions: dict[str, Function]) -> set[str]:
             wm = _WORD.match(f"{im.group(2)} {im.group(3)}")
             if wm:
                 words.add(int(wm.group(1), 16))
-    dump = subprocess.run([OBJDUMP, "-s", "-j", ".rodata", "-j", ".data", "-j", ".isr_vector", str(elf)],
+    # .text too: the board's linker script puts constant data there (tables of function pointers, e.g. an
+    # app's class and descriptor, core/co_app.h), which the disassembly shows as bytes, not .word
+    dump = subprocess.run([OBJDUMP, "-s", "-j", ".text", "-j", ".rodata", "-j", ".data", "-j", ".isr_vector", str(elf)],
                           capture_output=True, text=True).stdout
     for line in dump.splitlines():
         parts = line.split()
