@@ -272,11 +272,51 @@ def _member_path(obj: Object, entry: Entry, names: dict[int, tuple[str, dict[int
     return f"{name}.{subs[entry.sub]}" if obj.is_record else name
 
 
+def _comm_defaults(node: Node) -> dict[str, str]:
+    """The node's communication-area defaults, co_communication member -> C value."""
+    values: dict[str, str] = {}
+    for obj in node.objects:
+        for entry in obj.entries:
+            if entry.index < 0x2000 and not _is_const(entry):
+                where = f"{node.name} 0x{entry.index:04X}:{entry.sub}"
+                value = c_literal(entry.type, entry.default, where)  # type: ignore[arg-type]
+                values[f"comm.{comm_member(entry.index, entry.sub)}"] = f"{value}, /* 0x{entry.index:04X}:{entry.sub} */"
+    return values
+
+
+_KNOWN_NODES: list[Node] = []
+
+
+def _known_nodes() -> list[Node]:
+    """Every node of protocol/nodes (loaded once): the communication defaults they share are written once."""
+    if not _KNOWN_NODES:
+        from orac.protocol import model
+
+        _KNOWN_NODES.extend(model.load_all())
+    return _KNOWN_NODES
+
+
+def common_comm_defaults(nodes: list[Node]) -> dict[str, str]:
+    """The communication defaults every node in ``nodes`` has (member -> value): CO_COMM_DEFAULTS, written
+    once (nodes/core/generated/co_comm_defaults.h); each node's file sets the others, where kinds differ."""
+    each = [_comm_defaults(node) for node in nodes]
+    if not each:
+        return {}
+    return {member: value for member, value in each[0].items() if all(other.get(member) == value for other in each)}
+
+
 def _initialiser(node: Node, names: dict[int, tuple[str, dict[int, str]]], constants: bool) -> list[str]:
     lines: list[str] = []
+    common: dict[str, str] = {}
+    if not constants:
+        known = _known_nodes()
+        common = common_comm_defaults(known if any(n.name == node.name for n in known) else [*known, node])
+        lines.append("    CO_COMM_DEFAULTS /* what every kind shares (nodes/core/generated/co_comm_defaults.h), then its own */")
     for obj in node.objects:
         for entry in obj.entries:
             if _is_const(entry) != constants or (constants and _shared(entry)):
+                continue
+            if not constants and obj.index < 0x2000 and f"comm.{comm_member(entry.index, entry.sub)}" in common:
                 continue
             where = f"{node.name} 0x{obj.index:04X}:{entry.sub}"
             path = _const_name(obj, entry, names) if constants else _member_path(obj, entry, names, where)
@@ -427,6 +467,8 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         f'#include "od_{name}.h"',
         "",
         "#include <stddef.h>",
+        "",
+        '#include "generated/co_comm_defaults.h"',
         "",
         "/* clang-format off */",
         f"const struct od_{name}_ram od_{name}_defaults = {{",
@@ -608,7 +650,26 @@ def emit_core(nodes: list[Node]) -> dict[str, str]:
         "/* clang-format on */",
         "",
     ])
-    return {f"{CORE_BASE}.h": header, f"{CORE_BASE}.c": source, **emit_apps(nodes)}
+    common = common_comm_defaults(nodes)
+    defaults = "\n".join([
+        banner.rstrip("\n"),
+        "#ifndef ORAC_CO_COMM_DEFAULTS_H",
+        "#define ORAC_CO_COMM_DEFAULTS_H",
+        "",
+        "/* The communication area's defaults every kind shares, the designated initialisers of a dictionary's",
+        "   `struct od_<kind>_ram` defaults (its .comm); the node's own file sets the entries where kinds differ",
+        "   (identity, PDOs). */",
+        "/* clang-format off */",
+        "#define CO_COMM_DEFAULTS \\",
+        *(f"    .{member} = {value} \\" for member, value in common.items()),
+        "    /* the end of CO_COMM_DEFAULTS */",
+        "/* clang-format on */",
+        "",
+        "#endif /* ORAC_CO_COMM_DEFAULTS_H */",
+        "",
+    ])
+    return {f"{CORE_BASE}.h": header, f"{CORE_BASE}.c": source, "nodes/core/generated/co_comm_defaults.h": defaults,
+            **emit_apps(nodes)}
 
 
 APPS_BASE = "nodes/generated"
