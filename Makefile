@@ -13,7 +13,7 @@ M4F_BUILD := build/m4f
 DEBIAN_PACKAGES := build-essential cmake ninja-build pkg-config can-utils user-mode-linux kmod iproute2 \
                    gcc-arm-none-eabi libnewlib-arm-none-eabi valgrind python3-venv \
                    clang libclang-rt-14-dev openssl qemu-system-arm postgresql chromium \
-                   qemu-system-x86 linux-image-amd64 busybox-static
+                   qemu-system-x86 linux-image-amd64 busybox-static clang-format
 
 .PHONY: all deps build host m4f generate check-generated lint test test-c test-py test-integration conformance-firmware \
         demo bench size firmware clean
@@ -42,8 +42,11 @@ $(STAMPS)/venv: pyproject.toml constraints.txt | $(STAMPS)/debian
 generate: $(STAMPS)/venv
 	$(PY) -m orac.protocol.generate
 
+# the generated files are current, and written as clang-format (the repository's .clang-format) would write them
+GENERATED_C = $(shell git ls-files -co --exclude-standard 'nodes/*generated/*.[ch]' 2>/dev/null)
 check-generated: $(STAMPS)/venv
 	$(PY) -m orac.protocol.generate --check
+	clang-format --dry-run -Werror $(GENERATED_C)
 
 host: deps
 	cmake -S nodes -B $(HOST_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug >/dev/null

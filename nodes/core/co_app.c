@@ -36,8 +36,7 @@ static void on_reset_application(void *context, co_node *node)
     }
 }
 
-int co_app_node_init(const co_app_class *app_class, void *app, const co_port *port, const void *inputs,
-                     uint8_t node_id)
+int co_app_node_init(const co_app_class *app_class, void *app, const co_port *port, const void *inputs, uint8_t node_id)
 {
     if ((app_class == NULL) || (app == NULL) || (port == NULL)) {
         return CO_ERR_ARGUMENT;
@@ -57,8 +56,8 @@ void co_app_condition(co_node *node, uint16_t *raised, uint16_t code_base, unsig
     uint16_t bit = (uint16_t)(1u << condition);
     bool was_raised = (*raised & bit) != 0u;
     if (active && !was_raised) {
-        (void)co_node_emcy_raise(node, (uint8_t)(CO_EMCY_APPLICATION + condition),
-                                 (uint16_t)(code_base + condition), info);
+        (void)co_node_emcy_raise(node, (uint8_t)(CO_EMCY_APPLICATION + condition), (uint16_t)(code_base + condition),
+                                 info);
     } else if (!active && was_raised) {
         (void)co_node_emcy_clear(node, (uint8_t)(CO_EMCY_APPLICATION + condition));
     }

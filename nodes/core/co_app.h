@@ -64,10 +64,10 @@ typedef struct co_app_counter {
 typedef struct co_app {
     const char *kind;
     uint8_t default_node_id;
-    const char *const *columns; /* stimulus column names, in record order */
-    uint8_t required;           /* columns every record must have */
-    uint8_t count;              /* required + optional */
-    const char *stimulus_help;  /* CO_APP_HELP: the --stimulus and --nv lines of the usage text */
+    const char *const *columns;     /* stimulus column names, in record order */
+    uint8_t required;               /* columns every record must have */
+    uint8_t count;                  /* required + optional */
+    const char *stimulus_help;      /* CO_APP_HELP: the --stimulus and --nv lines of the usage text */
     const co_app_counter *counters; /* reported with --verbose (NULL or terminated by a NULL name) */
     /* Initialise the app's (static) instance `slot` (0..CO_APP_INSTANCES-1) on `port` with `source` (both
      * copied); sends boot-up. CO_ERR_ARGUMENT for a slot out of range. */
@@ -78,19 +78,19 @@ typedef struct co_app {
 /* The descriptor's init and node (`init`, `node`) over static slots `slots[CO_APP_INSTANCES]` of
  * `slot_type`, which has the members `app` (the app struct, its co_node first) and `source`; `start(slot,
  * port, node_id)` initialises the slot's app on inputs that read `slot->source`. */
-#define CO_APP_SLOTS(slot_type, start)                                                                        \
-    static slot_type slots[CO_APP_INSTANCES];                                                                 \
-    static int init(uint8_t index, const co_port *port, const co_app_source *source, uint8_t node_id)         \
-    {                                                                                                         \
-        if (index >= CO_APP_INSTANCES) {                                                                      \
-            return CO_ERR_ARGUMENT;                                                                           \
-        }                                                                                                     \
-        slots[index].source = *source;                                                                        \
-        return start(&slots[index], port, node_id);                                                           \
-    }                                                                                                         \
-    static co_node *node(uint8_t index)                                                                       \
-    {                                                                                                         \
-        return &slots[index].app.node;                                                                        \
+#define CO_APP_SLOTS(slot_type, start)                                                                                 \
+    static slot_type slots[CO_APP_INSTANCES];                                                                          \
+    static int init(uint8_t index, const co_port *port, const co_app_source *source, uint8_t node_id)                  \
+    {                                                                                                                  \
+        if (index >= CO_APP_INSTANCES) {                                                                               \
+            return CO_ERR_ARGUMENT;                                                                                    \
+        }                                                                                                              \
+        slots[index].source = *source;                                                                                 \
+        return start(&slots[index], port, node_id);                                                                    \
+    }                                                                                                                  \
+    static co_node *node(uint8_t index)                                                                                \
+    {                                                                                                                  \
+        return &slots[index].app.node;                                                                                 \
     }
 
 /* This SYNC's record from `source` into values[]: how many values it holds, or 0 when fewer than `required`
@@ -122,11 +122,10 @@ typedef struct co_app_class {
 } co_app_class;
 
 /* The class of app struct `type` (first member `node`, inputs in member `inputs`) on `dictionary`. */
-#define CO_APP_CLASS(type, dictionary_, sample_, start_, reset_)                                              \
-    {                                                                                                         \
-        .dictionary = &(dictionary_), .size = sizeof(type), .inputs_offset = offsetof(type, inputs),          \
-        .inputs_size = sizeof(((type *)NULL)->inputs), .sample = (sample_), .start = (start_),                \
-        .reset = (reset_)                                                                                     \
+#define CO_APP_CLASS(type, dictionary_, sample_, start_, reset_)                                                       \
+    {                                                                                                                  \
+        .dictionary = &(dictionary_), .size = sizeof(type), .inputs_offset = offsetof(type, inputs),                   \
+        .inputs_size = sizeof(((type *)NULL)->inputs), .sample = (sample_), .start = (start_), .reset = (reset_)       \
     }
 
 /*

@@ -1,6 +1,7 @@
 /* generated from protocol/nodes/<kind>.toml by protocol/generate.py — do not edit */
 #include "co_apps.h"
 
+/* clang-format off */
 const co_app *const co_apps[CO_APP_KINDS] = {
     &co_app_boat,
     &co_app_hr,
@@ -9,3 +10,4 @@ const co_app *const co_apps[CO_APP_KINDS] = {
     &co_app_seat,
     &co_app_stretcher,
 };
+/* clang-format on */

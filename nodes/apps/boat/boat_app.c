@@ -34,8 +34,7 @@ static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
     struct od_boat_boat_sample *sample = &od_boat.ram.boat_sample;
     int32_t codes[3] = {0, 0, 0};
     int32_t pulses = 0;
-    int input = (app->inputs.read != NULL) ? app->inputs.read(app->inputs.context, codes, &pulses)
-                                           : BOAT_INPUT_ABSENT;
+    int input = (app->inputs.read != NULL) ? app->inputs.read(app->inputs.context, codes, &pulses) : BOAT_INPUT_ABSENT;
     uint8_t status = 0;
     sample->sync_counter = counter;
     if ((input != BOAT_INPUT_OK) || !app->conditioning.configured) {
@@ -53,8 +52,8 @@ static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
         bc_output out;
         bc_update(&app->conditioning, codes, pulses, &out);
         bool saturated = false;
-        sample->surge_acceleration =
-            od_boat_encode_boat_sample_surge_acceleration(out.surge_acceleration_m_per_s2, &saturated);
+        sample->surge_acceleration = od_boat_encode_boat_sample_surge_acceleration(out.surge_acceleration_m_per_s2,
+                                                                                   &saturated);
         sample->distance = od_boat_encode_boat_sample_distance(out.distance_m, &saturated);
         sample->tilt = od_boat_encode_boat_sample_tilt(out.tilt_rad, &saturated);
         sample->impeller_pulses = pulses;

@@ -8,16 +8,16 @@
 
 #define RAD_TO_DEG 57.29577951308232
 
-#define COPY_TRIAD(target, record, prefix)                                                                           \
-    do {                                                                                                             \
-        const struct od_oarangle_##record *c = &od_oarangle.ram.record;                                              \
-        float m[3][3] = {{c->prefix##_m11, c->prefix##_m12, c->prefix##_m13},                                       \
-                         {c->prefix##_m21, c->prefix##_m22, c->prefix##_m23},                                       \
-                         {c->prefix##_m31, c->prefix##_m32, c->prefix##_m33}};                                      \
-        memcpy((target)->matrix, m, sizeof m);                                                                       \
-        (target)->offset[0] = c->prefix##_offset_x;                                                                  \
-        (target)->offset[1] = c->prefix##_offset_y;                                                                  \
-        (target)->offset[2] = c->prefix##_offset_z;                                                                  \
+#define COPY_TRIAD(target, record, prefix)                                                                             \
+    do {                                                                                                               \
+        const struct od_oarangle_##record *c = &od_oarangle.ram.record;                                                \
+        float m[3][3] = {{c->prefix##_m11, c->prefix##_m12, c->prefix##_m13},                                          \
+                         {c->prefix##_m21, c->prefix##_m22, c->prefix##_m23},                                          \
+                         {c->prefix##_m31, c->prefix##_m32, c->prefix##_m33}};                                         \
+        memcpy((target)->matrix, m, sizeof m);                                                                         \
+        (target)->offset[0] = c->prefix##_offset_x;                                                                    \
+        (target)->offset[1] = c->prefix##_offset_y;                                                                    \
+        (target)->offset[2] = c->prefix##_offset_z;                                                                    \
     } while (0)
 
 static void configure(void *context)
@@ -201,10 +201,12 @@ static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
     sample->sweep = od_oarangle_encode_oar_attitude_sample_sweep((double)sweep * RAD_TO_DEG, &clipped);
     sample->tilt = od_oarangle_encode_oar_attitude_sample_tilt((double)tilt * RAD_TO_DEG, &clipped);
     sample->feather = od_oarangle_encode_oar_attitude_sample_feather((double)feather * RAD_TO_DEG, &clipped);
-    sample->residual = od_oarangle_encode_oar_attitude_sample_residual((double)estimate->residual_rad * RAD_TO_DEG, &clipped);
-    sample->accelerometer_weight =
-        od_oarangle_encode_oar_attitude_sample_accelerometer_weight((double)estimate->accelerometer_weight, &clipped);
-    sample->loom_field_magnitude = od_oarangle_encode_oar_attitude_sample_loom_field_magnitude((double)loom_field, &clipped);
+    sample->residual = od_oarangle_encode_oar_attitude_sample_residual((double)estimate->residual_rad * RAD_TO_DEG,
+                                                                       &clipped);
+    sample->accelerometer_weight = od_oarangle_encode_oar_attitude_sample_accelerometer_weight(
+        (double)estimate->accelerometer_weight, &clipped);
+    sample->loom_field_magnitude = od_oarangle_encode_oar_attitude_sample_loom_field_magnitude((double)loom_field,
+                                                                                               &clipped);
     if (clipped) {
         status |= OD_OARANGLE_OARANGLE_STATUS_CLIPPED;
     }
@@ -219,8 +221,8 @@ static void reset(void *context)
     app->have_previous = false;
 }
 
-static const co_app_class oarangle_class =
-    CO_APP_CLASS(oarangle_app, od_oarangle_dictionary, sample_sync, configure, reset);
+static const co_app_class oarangle_class = CO_APP_CLASS(oarangle_app, od_oarangle_dictionary, sample_sync, configure,
+                                                        reset);
 
 int oarangle_app_init(oarangle_app *app, const co_port *port, const oarangle_inputs *inputs, uint8_t node_id)
 {

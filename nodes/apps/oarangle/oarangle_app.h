@@ -60,7 +60,7 @@ typedef struct oarangle_app {
     co_node node;
     att_estimator estimator;
     att_settings settings;
-    att_filter filter;                 /* the recursive filter (0x2105), used when its jerk density > 0 */
+    att_filter filter; /* the recursive filter (0x2105), used when its jerk density > 0 */
     att_filter_settings filter_settings;
     bool filtered;
     att_triad_calibration calibration[5]; /* loom mag, loom acc, rigger mag, rigger acc, second loom acc */

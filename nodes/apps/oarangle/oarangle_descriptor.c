@@ -44,8 +44,8 @@ static int read_second_accelerometer(void *context, int32_t codes[3])
 
 static int start(slot *self, const co_port *port, uint8_t node_id)
 {
-    oarangle_inputs inputs = {.context = self, .read_axes = read_axes,
-                              .read_second_accelerometer = read_second_accelerometer};
+    oarangle_inputs inputs = {
+        .context = self, .read_axes = read_axes, .read_second_accelerometer = read_second_accelerometer};
     return oarangle_app_init(&self->app, port, &inputs, node_id);
 }
 

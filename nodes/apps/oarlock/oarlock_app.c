@@ -93,10 +93,9 @@ static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
     app->err.sensor_absent += ((out->status & OARLOCK_SENSOR_ABSENT) != 0u) ? 1u : 0u;
     app->err.saturated += ((out->status & OARLOCK_SATURATED) != 0u) ? 1u : 0u;
     app->err.out_of_range += ((out->status & OARLOCK_OUT_OF_RANGE) != 0u) ? 1u : 0u;
-    condition(app, OARLOCK_CONDITION_SATURATED, (out->status & OARLOCK_SATURATED) != 0u,
-                          (uint32_t)out->bridge_code);
+    condition(app, OARLOCK_CONDITION_SATURATED, (out->status & OARLOCK_SATURATED) != 0u, (uint32_t)out->bridge_code);
     condition(app, OARLOCK_CONDITION_OUT_OF_RANGE, (out->status & OARLOCK_OUT_OF_RANGE) != 0u,
-                          (uint32_t)out->bridge_code);
+              (uint32_t)out->bridge_code);
 
     bool clipped = false;
     sample->sync_counter = counter;
@@ -116,7 +115,8 @@ static void reset(void *context)
     memset(&app->channel, 0, sizeof app->channel);
 }
 
-static const co_app_class oarlock_class = CO_APP_CLASS(oarlock_app, od_oarlock_dictionary, sample_sync, configure, reset);
+static const co_app_class oarlock_class = CO_APP_CLASS(oarlock_app, od_oarlock_dictionary, sample_sync, configure,
+                                                       reset);
 
 int oarlock_app_init(oarlock_app *app, const co_port *port, const oarlock_inputs *inputs, uint8_t node_id)
 {

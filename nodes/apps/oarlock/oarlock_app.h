@@ -57,13 +57,13 @@ enum oarlock_condition {
 #define OARLOCK_CONDITIONS 4
 
 typedef struct oarlock_app_errors {
-    uint32_t sensor_absent;   /* samples without a bridge reading */
-    uint32_t saturated;       /* samples with a code at a rail */
-    uint32_t out_of_range;    /* samples with no valid force */
-    uint32_t tare_refused;    /* tare commands refused */
-    uint32_t tare_done;       /* tares that replaced C0 */
-    uint32_t configuration;   /* starts whose settings were refused */
-    uint32_t clipped;         /* values that did not fit their PDO field */
+    uint32_t sensor_absent; /* samples without a bridge reading */
+    uint32_t saturated;     /* samples with a code at a rail */
+    uint32_t out_of_range;  /* samples with no valid force */
+    uint32_t tare_refused;  /* tare commands refused */
+    uint32_t tare_done;     /* tares that replaced C0 */
+    uint32_t configuration; /* starts whose settings were refused */
+    uint32_t clipped;       /* values that did not fit their PDO field */
 } oarlock_app_errors;
 
 typedef struct oarlock_app {
@@ -71,7 +71,7 @@ typedef struct oarlock_app {
     oarlock_channel channel;
     oarlock_inputs inputs;
     uint16_t conditions; /* raised EMCY conditions, one bit each (co_app_condition) */
-    oarlock_output last;      /* the last sample, for diagnostics */
+    oarlock_output last; /* the last sample, for diagnostics */
     oarlock_app_errors err;
 } oarlock_app;
 

@@ -49,12 +49,9 @@ static int start(slot *self, const co_port *port, uint8_t node_id)
 CO_APP_SLOTS(slot, start)
 
 static const co_app_counter counters[] = {
-    {"without reading", offsetof(oarlock_app, err.sensor_absent)},
-    {"saturated", offsetof(oarlock_app, err.saturated)},
-    {"out of range", offsetof(oarlock_app, err.out_of_range)},
-    {"tares done", offsetof(oarlock_app, err.tare_done)},
-    {"refused", offsetof(oarlock_app, err.tare_refused)},
-    {NULL, 0},
+    {"without reading", offsetof(oarlock_app, err.sensor_absent)}, {"saturated", offsetof(oarlock_app, err.saturated)},
+    {"out of range", offsetof(oarlock_app, err.out_of_range)},     {"tares done", offsetof(oarlock_app, err.tare_done)},
+    {"refused", offsetof(oarlock_app, err.tare_refused)},          {NULL, 0},
 };
 
 const co_app co_app_oarlock = {

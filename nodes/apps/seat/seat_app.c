@@ -78,10 +78,9 @@ static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
         bool saturated = false;
         /* with the lag-1 smoother the sample carries the estimate of the previous SYNC (0x2100:7) */
         sample->position = od_seat_encode_seat_sample_position(estimate->lagged_position_m, &saturated);
-        sample->velocity =
-            od_seat_encode_seat_sample_velocity(estimate->lagged_velocity_m_per_s, &saturated);
-        sample->acceleration =
-            od_seat_encode_seat_sample_acceleration(estimate->lagged_acceleration_m_per_s2, &saturated);
+        sample->velocity = od_seat_encode_seat_sample_velocity(estimate->lagged_velocity_m_per_s, &saturated);
+        sample->acceleration = od_seat_encode_seat_sample_acceleration(estimate->lagged_acceleration_m_per_s2,
+                                                                       &saturated);
         sample->encoder_counts = counts;
         if (saturated) {
             status |= OD_SEAT_SEAT_STATUS_SATURATED;

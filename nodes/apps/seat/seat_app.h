@@ -67,12 +67,12 @@ typedef struct seat_app_errors {
 typedef struct seat_app {
     co_node node;
     kd_filter filter;
-    kd_latch_tracker latch;        /* the SYNC grid from the latched SYNC times */
-    double period_s;               /* the nominal sample period (0x2100:6) */
+    kd_latch_tracker latch; /* the SYNC grid from the latched SYNC times */
+    double period_s;        /* the nominal sample period (0x2100:6) */
     seat_inputs inputs;
     double jump_threshold_m;
-    double slip_offset_m;          /* sum of the encoder jumps since the start */
-    kd_estimate last_estimate;     /* of the last sample, for diagnostics */
+    double slip_offset_m;      /* sum of the encoder jumps since the start */
+    kd_estimate last_estimate; /* of the last sample, for diagnostics */
     seat_app_errors err;
 } seat_app;
 

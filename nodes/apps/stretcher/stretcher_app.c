@@ -98,7 +98,8 @@ static void reset(void *context)
     memset(&app->channel, 0, sizeof app->channel);
 }
 
-static const co_app_class stretcher_class = CO_APP_CLASS(stretcher_app, od_stretcher_dictionary, sample_sync, configure, reset);
+static const co_app_class stretcher_class = CO_APP_CLASS(stretcher_app, od_stretcher_dictionary, sample_sync, configure,
+                                                         reset);
 
 int stretcher_app_init(stretcher_app *app, const co_port *port, const stretcher_inputs *inputs, uint8_t node_id)
 {

@@ -44,8 +44,8 @@ typedef struct stretcher_app_errors {
     uint32_t sensor_absent;
     uint32_t saturated;
     uint32_t out_of_range;
-    uint32_t configuration;   /* starts with no usable coefficient set */
-    uint32_t set_refused;     /* starts where one of the two sets was singular */
+    uint32_t configuration; /* starts with no usable coefficient set */
+    uint32_t set_refused;   /* starts where one of the two sets was singular */
     uint32_t clipped;
 } stretcher_app_errors;
 

@@ -47,7 +47,8 @@ void host_app_stop(host_app_node *node)
     if (node->args.verbose) {
         fprintf(stderr, "%s: %lu stimulus records used, %lu malformed", node->name, node->source.records,
                 node->source.malformed);
-        const uint8_t *app = (const uint8_t *)(const void *)host_app_co_node(node); /* the node is the app's first member */
+        const uint8_t *app = (const uint8_t *)(const void *)host_app_co_node(
+            node); /* the node is the app's first member */
         for (const co_app_counter *counter = node->app->counters; (counter != NULL) && (counter->name != NULL);
              counter++) {
             const uint32_t *value = (const uint32_t *)(const void *)(app + counter->offset);

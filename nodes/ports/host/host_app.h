@@ -17,11 +17,11 @@
 
 typedef struct host_app_node {
     const co_app *app;
-    uint8_t slot;               /* the app's instance (< CO_APP_INSTANCES) */
-    host_node_args args;        /* interface, node id, stimulus and NV paths, verbose */
+    uint8_t slot;        /* the app's instance (< CO_APP_INSTANCES) */
+    host_node_args args; /* interface, node id, stimulus and NV paths, verbose */
     host_port host;
     host_source source;
-    bool opened;                /* the source and the CAN socket are open */
+    bool opened;                  /* the source and the CAN socket are open */
     char name[HOST_APP_NAME_MAX]; /* prefixes its messages */
 } host_app_node;
 

@@ -52,7 +52,8 @@ static int bad(const char *reason, const char *value)
 static size_t find_app(const char *kind, size_t length)
 {
     size_t i = 0;
-    while ((i < CO_APP_KINDS) && !((strlen(co_apps[i]->kind) == length) && (strncmp(co_apps[i]->kind, kind, length) == 0))) {
+    while ((i < CO_APP_KINDS) &&
+           !((strlen(co_apps[i]->kind) == length) && (strncmp(co_apps[i]->kind, kind, length) == 0))) {
         i++;
     }
     return i;
@@ -81,7 +82,8 @@ static int add_node(const char *spec, size_t *count, uint8_t used[CO_APP_KINDS])
     }
     if (used[kind_index] >= CO_APP_INSTANCES) {
         return bad("a process runs one node of each kind (the generated object dictionary is one per kind); start "
-                   "another process for this one", spec);
+                   "another process for this one",
+                   spec);
     }
     for (size_t i = 0; i < *count; i++) {
         if (instances[i].args.node_id == (uint8_t)id) {
@@ -100,10 +102,13 @@ static int add_node(const char *spec, size_t *count, uint8_t used[CO_APP_KINDS])
 
 int main(int argc, char **argv)
 {
-    static const struct option options[] = {
-        {"iface", required_argument, NULL, 'i'}, {"node", required_argument, NULL, 'n'},
-        {"stimulus", required_argument, NULL, 's'}, {"nv", required_argument, NULL, 'V'},
-        {"verbose", no_argument, NULL, 'v'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+    static const struct option options[] = {{"iface", required_argument, NULL, 'i'},
+                                            {"node", required_argument, NULL, 'n'},
+                                            {"stimulus", required_argument, NULL, 's'},
+                                            {"nv", required_argument, NULL, 'V'},
+                                            {"verbose", no_argument, NULL, 'v'},
+                                            {"help", no_argument, NULL, 'h'},
+                                            {NULL, 0, NULL, 0}};
     const char *interface = NULL;
     bool verbose = false;
     size_t count = 0;

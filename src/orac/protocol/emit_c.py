@@ -280,7 +280,8 @@ def _comm_defaults(node: Node) -> dict[str, str]:
             if entry.index < 0x2000 and not _is_const(entry):
                 where = f"{node.name} 0x{entry.index:04X}:{entry.sub}"
                 value = c_literal(entry.type, entry.default, where)  # type: ignore[arg-type]
-                values[f"comm.{comm_member(entry.index, entry.sub)}"] = f"{value}, /* 0x{entry.index:04X}:{entry.sub} */"
+                member = f"comm.{comm_member(entry.index, entry.sub)}"
+                values[member] = f"{value}, /* 0x{entry.index:04X}:{entry.sub} */"
     return values
 
 
@@ -311,7 +312,7 @@ def _initialiser(node: Node, names: dict[int, tuple[str, dict[int, str]]], const
     if not constants:
         known = _known_nodes()
         common = common_comm_defaults(known if any(n.name == node.name for n in known) else [*known, node])
-        lines.append("    CO_COMM_DEFAULTS /* what every kind shares (nodes/core/generated/co_comm_defaults.h), then its own */")
+        lines.append("    CO_COMM_DEFAULTS /* what every kind shares (core/generated/co_comm_defaults.h) */")
     for obj in node.objects:
         for entry in obj.entries:
             if _is_const(entry) != constants or (constants and _shared(entry)):
@@ -337,22 +338,6 @@ def _flag_macros(node: Node, prefix: str) -> list[str]:
     return lines
 
 
-def _scale_macros(node: Node, prefix: str, names: dict[int, tuple[str, dict[int, str]]]) -> list[str]:
-    """Scale of each scaled entry: physical value = raw integer x scale (unit in the comment)."""
-    lines: list[str] = []
-    for obj in node.objects:
-        obj_name, subs = names[obj.index]
-        for entry in obj.entries:
-            if entry.scale == 1.0:
-                continue
-            member = f"{obj_name}_{subs[entry.sub]}" if obj.is_record else obj_name
-            lines.append(f"#define {prefix}_SCALE_{member.upper()} {entry.scale!r} /* {entry.unit} per count */")
-    if lines:
-        lines.insert(0, "/* physical value = raw value x scale */")
-        lines.append("")
-    return lines
-
-
 # the limits of each integer field type a scaled value can be encoded into (co_quantise's lo, hi)
 ENCODE_LIMITS = {
     "INTEGER8": ("INT8_MIN", "INT8_MAX"), "UNSIGNED8": ("0", "UINT8_MAX"),
@@ -360,10 +345,13 @@ ENCODE_LIMITS = {
     "INTEGER32": ("INT32_MIN", "INT32_MAX"),
 }
 
+LINE_LIMIT = 120  # .clang-format's ColumnLimit
 
-def _encoders(node: Node, prefix: str, names: dict[int, tuple[str, dict[int, str]]]) -> list[str]:
-    """One encoder per scaled field: physical value to the field (core/co_quantise.h: rounded to nearest,
-    halves away from zero; NaN 0 and beyond the type's limits the limit, both setting *clipped)."""
+
+def _scales_and_encoders(node: Node, prefix: str, names: dict[int, tuple[str, dict[int, str]]]) -> list[str]:
+    """Each scaled field's scale (physical value = raw value x scale) and its encoder, physical value to the
+    field (core/co_quantise.h: rounded to nearest, halves away from zero; NaN 0 and beyond the type's limits
+    the limit, both setting *clipped): one encoder per PDO field, for every app alike."""
     lines: list[str] = []
     name = identifier(node.name)
     for obj in node.objects:
@@ -376,15 +364,42 @@ def _encoders(node: Node, prefix: str, names: dict[int, tuple[str, dict[int, str
                 raise ValueError(f"{where}: a scaled {entry.type} has no encoder (co_quantise is int32)")
             member = f"{obj_name}_{subs[entry.sub]}" if obj.is_record else obj_name
             lo, hi = ENCODE_LIMITS[entry.type]
+            c_type = _c_type(entry)
+            scale = f"{prefix}_SCALE_{member.upper()}"
+            call = f"    return ({c_type})co_quantise(value, {scale}, {lo}, {hi}, clipped);"
+            if len(call) > LINE_LIMIT:  # as clang-format breaks it: the arguments aligned after the parenthesis
+                head = f"    return ({c_type})co_quantise("
+                call = f"{head}value, {scale}, {lo}, {hi},\n{' ' * len(head)}clipped);"
             lines += [
-                f"/* 0x{entry.index:04X}:{entry.sub} {entry.name}: {entry.unit} to its {entry.type} field */",
-                f"static inline {_c_type(entry)} od_{name}_encode_{member}(double value, bool *clipped)",
+                f"/* 0x{entry.index:04X}:{entry.sub} {entry.name}: {entry.unit} per count, into its {entry.type} */",
+                f"#define {scale} {entry.scale!r}",
+                f"static inline {c_type} od_{name}_encode_{member}(double value, bool *clipped)",
                 "{",
-                f"    return ({_c_type(entry)})co_quantise(value, {prefix}_SCALE_{member.upper()}, {lo}, {hi}, clipped);",
+                call,
                 "}",
                 "",
             ]
     return lines
+
+
+def _macro(name: str, items: list[str]) -> list[str]:
+    """``#define name items...`` as clang-format writes it: on one line if it fits, else the items packed
+    on the lines after the name's, each line's backslash in the last column."""
+    one = f"#define {name} {', '.join(items)}"
+    if len(one) <= LINE_LIMIT:
+        return [one]
+    rows: list[str] = []
+    row = ""
+    for k, item in enumerate(items):
+        word = item + ("," if k < len(items) - 1 else "")
+        candidate = f"{row} {word}" if row else f"    {word}"
+        if row and len(candidate) > LINE_LIMIT - 2:
+            rows.append(row)
+            candidate = f"    {word}"
+        row = candidate
+    rows.append(row)
+    return [f"#define {name}".ljust(LINE_LIMIT - 1) + "\\", *(r.ljust(LINE_LIMIT - 1) + "\\" for r in rows[:-1]),
+            rows[-1]]
 
 
 def _banner(node: Node) -> str:
@@ -422,17 +437,18 @@ def _header(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
             f"extern const char *const od_{name}_stimulus_columns[{prefix}_STIMULUS_COLUMN_COUNT];",
             "",
             "/* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */",
-            f'#define {prefix}_APP_FIELDS .kind = "{node.name}", .default_node_id = {prefix}_DEFAULT_NODE_ID, \\',
-            f"    .columns = od_{name}_stimulus_columns, .count = {prefix}_STIMULUS_COLUMN_COUNT",
+            *_macro(f"{prefix}_APP_FIELDS", [f'.kind = "{node.name}"', f".default_node_id = {prefix}_DEFAULT_NODE_ID",
+                                              f".columns = od_{name}_stimulus_columns",
+                                              f".count = {prefix}_STIMULUS_COLUMN_COUNT"]),
             "",
         ]
     lines += _flag_macros(node, prefix)
-    lines += _scale_macros(node, prefix, names)
-    lines += _encoders(node, prefix, names)
+    lines += _scales_and_encoders(node, prefix, names)
     lines += [
         "/* Every non-constant dictionary value: the communication area, then the",
         "   application and diagnostic objects in index order. Zero until",
         "   co_node_init() restores the defaults (and stored parameters). */",
+        "/* clang-format off */",
         f"struct od_{name}_ram {{",
         *_struct_body(node, names),
         "};",
@@ -441,6 +457,7 @@ def _header(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         f"struct od_{name}_constants {{",
         *_const_body(node, names),
         "};",
+        "/* clang-format on */",
         "",
         f"struct od_{name} {{",
         f"    struct od_{name}_ram ram;",
@@ -675,6 +692,16 @@ def emit_core(nodes: list[Node]) -> dict[str, str]:
 APPS_BASE = "nodes/generated"
 
 
+def _table(declaration: str, items: list[str]) -> list[str]:
+    """``declaration = {items};`` as clang-format writes it (one line, or one item a line when it does not fit,
+    kept so by clang-format off)."""
+    one = f"{declaration} = {{{', '.join(items)}}};"
+    if len(one) <= LINE_LIMIT:
+        return [one]
+    return ["/* clang-format off */", f"{declaration} = {{", *(f"    {item}," for item in items), "};",
+            "/* clang-format on */"]
+
+
 def emit_apps(nodes: list[Node]) -> dict[str, str]:
     """The list of kinds, from protocol/nodes/*.toml: the C table of their descriptors (nodes/generated/co_apps.*,
     for the host mains) and the CMake list (nodes/generated/kinds.cmake, one app library, host executable and
@@ -703,9 +730,7 @@ def emit_apps(nodes: list[Node]) -> dict[str, str]:
         f"/* {banner} */",
         '#include "co_apps.h"',
         "",
-        "const co_app *const co_apps[CO_APP_KINDS] = {",
-        *(f"    &co_app_{kind}," for kind in kinds),
-        "};",
+        *_table("const co_app *const co_apps[CO_APP_KINDS]", [f"&co_app_{kind}" for kind in kinds]),
         "",
     ])
     cmake = "\n".join([
@@ -745,6 +770,7 @@ def emit_vectors(node: Node) -> dict[str, str]:
         "",
         '#include "vectors.h"',
         "",
+        "/* clang-format off */",
         f"static const pdo_vector {name}_pdo_vectors[] = {{",
     ]
     for case in doc["pdo"]:
@@ -754,7 +780,7 @@ def emit_vectors(node: Node) -> dict[str, str]:
         data = ", ".join(f"0x{b:02X}" for b in frame)
         head = f'"{case["name"]}", {pdo.number}u, {len(frame)}u'
         lines.append(f"    {{{head}, {{{data}}}, {len(pdo.mapping)}u, {{{values}}}}},")
-    lines += ["};", "", f"#endif /* ORAC_VECTORS_{name.upper()}_H */", ""]
+    lines += ["};", "/* clang-format on */", "", f"#endif /* ORAC_VECTORS_{name.upper()}_H */", ""]
     return {f"nodes/tests/generated/vectors_{name}.h": "\n".join(lines)}
 
 

@@ -21,8 +21,9 @@
 extern const char *const od_boat_stimulus_columns[OD_BOAT_STIMULUS_COLUMN_COUNT];
 
 /* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
-#define OD_BOAT_APP_FIELDS .kind = "boat", .default_node_id = OD_BOAT_DEFAULT_NODE_ID, \
-    .columns = od_boat_stimulus_columns, .count = OD_BOAT_STIMULUS_COLUMN_COUNT
+#define OD_BOAT_APP_FIELDS                                                                                             \
+    .kind = "boat", .default_node_id = OD_BOAT_DEFAULT_NODE_ID, .columns = od_boat_stimulus_columns,                   \
+    .count = OD_BOAT_STIMULUS_COLUMN_COUNT
 
 /* [flags.boat_status] bit masks */
 #define OD_BOAT_BOAT_STATUS_SENSOR_ABSENT (1u << 0)
@@ -32,24 +33,22 @@ extern const char *const od_boat_stimulus_columns[OD_BOAT_STIMULUS_COLUMN_COUNT]
 #define OD_BOAT_BOAT_STATUS_SATURATED (1u << 4)
 #define OD_BOAT_BOAT_STATUS_TILT_SETTLING (1u << 5)
 
-/* physical value = raw value x scale */
-#define OD_BOAT_SCALE_BOAT_SAMPLE_SURGE_ACCELERATION 0.001 /* m/s^2 per count */
-#define OD_BOAT_SCALE_BOAT_SAMPLE_DISTANCE 0.001 /* m per count */
-#define OD_BOAT_SCALE_BOAT_SAMPLE_TILT 0.0001 /* rad per count */
-
-/* 0x2000:3 Surge acceleration: m/s^2 to its INTEGER16 field */
+/* 0x2000:3 Surge acceleration: m/s^2 per count, into its INTEGER16 */
+#define OD_BOAT_SCALE_BOAT_SAMPLE_SURGE_ACCELERATION 0.001
 static inline int16_t od_boat_encode_boat_sample_surge_acceleration(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_BOAT_SCALE_BOAT_SAMPLE_SURGE_ACCELERATION, INT16_MIN, INT16_MAX, clipped);
 }
 
-/* 0x2000:4 Distance: m to its INTEGER32 field */
+/* 0x2000:4 Distance: m per count, into its INTEGER32 */
+#define OD_BOAT_SCALE_BOAT_SAMPLE_DISTANCE 0.001
 static inline int32_t od_boat_encode_boat_sample_distance(double value, bool *clipped)
 {
     return (int32_t)co_quantise(value, OD_BOAT_SCALE_BOAT_SAMPLE_DISTANCE, INT32_MIN, INT32_MAX, clipped);
 }
 
-/* 0x2000:6 Tilt: rad to its INTEGER16 field */
+/* 0x2000:6 Tilt: rad per count, into its INTEGER16 */
+#define OD_BOAT_SCALE_BOAT_SAMPLE_TILT 0.0001
 static inline int16_t od_boat_encode_boat_sample_tilt(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_BOAT_SCALE_BOAT_SAMPLE_TILT, INT16_MIN, INT16_MAX, clipped);
@@ -58,6 +57,7 @@ static inline int16_t od_boat_encode_boat_sample_tilt(double value, bool *clippe
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until
    co_node_init() restores the defaults (and stored parameters). */
+/* clang-format off */
 struct od_boat_ram {
     co_communication comm; /* 0x1000-0x1FFF, layout in nodes/core/co_comm.h */
     struct od_boat_boat_sample { /* 0x2000 Boat sample */
@@ -102,6 +102,7 @@ struct od_boat_constants {
     uint8_t diagnostic_loopback_highest_sub_index_supported; /* 0x5000:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_pattern[1024]; /* 0x5001:0, Diagnostic pattern, DOMAIN, const */
 };
+/* clang-format on */
 
 struct od_boat {
     struct od_boat_ram ram;

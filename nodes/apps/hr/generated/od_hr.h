@@ -19,8 +19,9 @@
 extern const char *const od_hr_stimulus_columns[OD_HR_STIMULUS_COLUMN_COUNT];
 
 /* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
-#define OD_HR_APP_FIELDS .kind = "hr", .default_node_id = OD_HR_DEFAULT_NODE_ID, \
-    .columns = od_hr_stimulus_columns, .count = OD_HR_STIMULUS_COLUMN_COUNT
+#define OD_HR_APP_FIELDS                                                                                               \
+    .kind = "hr", .default_node_id = OD_HR_DEFAULT_NODE_ID, .columns = od_hr_stimulus_columns,                         \
+    .count = OD_HR_STIMULUS_COLUMN_COUNT
 
 /* [flags.hr_status] bit masks */
 #define OD_HR_HR_STATUS_SENSOR_ABSENT (1u << 0)
@@ -29,17 +30,15 @@ extern const char *const od_hr_stimulus_columns[OD_HR_STIMULUS_COLUMN_COUNT];
 #define OD_HR_HR_STATUS_BEAT_TIMEOUT (1u << 3)
 #define OD_HR_HR_STATUS_SATURATED (1u << 4)
 
-/* physical value = raw value x scale */
-#define OD_HR_SCALE_HEART_SAMPLE_HEART_RATE 0.01 /* 1/min per count */
-#define OD_HR_SCALE_HEART_SAMPLE_BEAT_INTERVAL 0.0001 /* s per count */
-
-/* 0x2000:3 Heart rate: 1/min to its UNSIGNED16 field */
+/* 0x2000:3 Heart rate: 1/min per count, into its UNSIGNED16 */
+#define OD_HR_SCALE_HEART_SAMPLE_HEART_RATE 0.01
 static inline uint16_t od_hr_encode_heart_sample_heart_rate(double value, bool *clipped)
 {
     return (uint16_t)co_quantise(value, OD_HR_SCALE_HEART_SAMPLE_HEART_RATE, 0, UINT16_MAX, clipped);
 }
 
-/* 0x2000:4 Beat interval: s to its UNSIGNED16 field */
+/* 0x2000:4 Beat interval: s per count, into its UNSIGNED16 */
+#define OD_HR_SCALE_HEART_SAMPLE_BEAT_INTERVAL 0.0001
 static inline uint16_t od_hr_encode_heart_sample_beat_interval(double value, bool *clipped)
 {
     return (uint16_t)co_quantise(value, OD_HR_SCALE_HEART_SAMPLE_BEAT_INTERVAL, 0, UINT16_MAX, clipped);
@@ -48,6 +47,7 @@ static inline uint16_t od_hr_encode_heart_sample_beat_interval(double value, boo
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until
    co_node_init() restores the defaults (and stored parameters). */
+/* clang-format off */
 struct od_hr_ram {
     co_communication comm; /* 0x1000-0x1FFF, layout in nodes/core/co_comm.h */
     struct od_hr_heart_sample { /* 0x2000 Heart sample */
@@ -84,6 +84,7 @@ struct od_hr_constants {
     uint8_t diagnostic_loopback_highest_sub_index_supported; /* 0x5000:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_pattern[1024]; /* 0x5001:0, Diagnostic pattern, DOMAIN, const */
 };
+/* clang-format on */
 
 struct od_hr {
     struct od_hr_ram ram;

@@ -8,7 +8,7 @@
 
 /* clang-format off */
 const struct od_oarangle_ram od_oarangle_defaults = {
-    CO_COMM_DEFAULTS /* what every kind shares (nodes/core/generated/co_comm_defaults.h), then its own */
+    CO_COMM_DEFAULTS /* what every kind shares (core/generated/co_comm_defaults.h) */
     .comm.identity[1] = 6u, /* 0x1018:2 */
     .comm.tpdo_communication[1].cob_id = 0x280u, /* 0x1801:1 */
     .comm.tpdo_communication[1].transmission_type = 1u, /* 0x1801:2 */

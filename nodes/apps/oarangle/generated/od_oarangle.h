@@ -32,8 +32,9 @@
 extern const char *const od_oarangle_stimulus_columns[OD_OARANGLE_STIMULUS_COLUMN_COUNT];
 
 /* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
-#define OD_OARANGLE_APP_FIELDS .kind = "oarangle", .default_node_id = OD_OARANGLE_DEFAULT_NODE_ID, \
-    .columns = od_oarangle_stimulus_columns, .count = OD_OARANGLE_STIMULUS_COLUMN_COUNT
+#define OD_OARANGLE_APP_FIELDS                                                                                         \
+    .kind = "oarangle", .default_node_id = OD_OARANGLE_DEFAULT_NODE_ID, .columns = od_oarangle_stimulus_columns,       \
+    .count = OD_OARANGLE_STIMULUS_COLUMN_COUNT
 
 /* [flags.oarangle_status] bit masks */
 #define OD_OARANGLE_OARANGLE_STATUS_SENSOR_ABSENT (1u << 0)
@@ -45,53 +46,54 @@ extern const char *const od_oarangle_stimulus_columns[OD_OARANGLE_STIMULUS_COLUM
 #define OD_OARANGLE_OARANGLE_STATUS_UNCALIBRATED (1u << 6)
 #define OD_OARANGLE_OARANGLE_STATUS_CLIPPED (1u << 7)
 
-/* physical value = raw value x scale */
-#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_SWEEP 0.01 /* deg per count */
-#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_TILT 0.01 /* deg per count */
-#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_FEATHER 0.01 /* deg per count */
-#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_RESIDUAL 0.001 /* deg per count */
-#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_ACCELEROMETER_WEIGHT 0.0001 /* 1 per count */
-#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_LOOM_FIELD_MAGNITUDE 0.01 /* uT per count */
-
-/* 0x2000:3 Sweep: deg to its INTEGER16 field */
+/* 0x2000:3 Sweep: deg per count, into its INTEGER16 */
+#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_SWEEP 0.01
 static inline int16_t od_oarangle_encode_oar_attitude_sample_sweep(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_SWEEP, INT16_MIN, INT16_MAX, clipped);
 }
 
-/* 0x2000:4 Tilt: deg to its INTEGER16 field */
+/* 0x2000:4 Tilt: deg per count, into its INTEGER16 */
+#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_TILT 0.01
 static inline int16_t od_oarangle_encode_oar_attitude_sample_tilt(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_TILT, INT16_MIN, INT16_MAX, clipped);
 }
 
-/* 0x2000:5 Feather: deg to its INTEGER16 field */
+/* 0x2000:5 Feather: deg per count, into its INTEGER16 */
+#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_FEATHER 0.01
 static inline int16_t od_oarangle_encode_oar_attitude_sample_feather(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_FEATHER, INT16_MIN, INT16_MAX, clipped);
 }
 
-/* 0x2000:6 Residual: deg to its UNSIGNED16 field */
+/* 0x2000:6 Residual: deg per count, into its UNSIGNED16 */
+#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_RESIDUAL 0.001
 static inline uint16_t od_oarangle_encode_oar_attitude_sample_residual(double value, bool *clipped)
 {
     return (uint16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_RESIDUAL, 0, UINT16_MAX, clipped);
 }
 
-/* 0x2000:7 Accelerometer weight: 1 to its UNSIGNED16 field */
+/* 0x2000:7 Accelerometer weight: 1 per count, into its UNSIGNED16 */
+#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_ACCELEROMETER_WEIGHT 0.0001
 static inline uint16_t od_oarangle_encode_oar_attitude_sample_accelerometer_weight(double value, bool *clipped)
 {
-    return (uint16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_ACCELEROMETER_WEIGHT, 0, UINT16_MAX, clipped);
+    return (uint16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_ACCELEROMETER_WEIGHT, 0, UINT16_MAX,
+                                 clipped);
 }
 
-/* 0x2000:8 Loom field magnitude: uT to its UNSIGNED16 field */
+/* 0x2000:8 Loom field magnitude: uT per count, into its UNSIGNED16 */
+#define OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_LOOM_FIELD_MAGNITUDE 0.01
 static inline uint16_t od_oarangle_encode_oar_attitude_sample_loom_field_magnitude(double value, bool *clipped)
 {
-    return (uint16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_LOOM_FIELD_MAGNITUDE, 0, UINT16_MAX, clipped);
+    return (uint16_t)co_quantise(value, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_LOOM_FIELD_MAGNITUDE, 0, UINT16_MAX,
+                                 clipped);
 }
 
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until
    co_node_init() restores the defaults (and stored parameters). */
+/* clang-format off */
 struct od_oarangle_ram {
     co_communication comm; /* 0x1000-0x1FFF, layout in nodes/core/co_comm.h */
     struct od_oarangle_oar_attitude_sample { /* 0x2000 Oar attitude sample */
@@ -241,6 +243,7 @@ struct od_oarangle_constants {
     uint8_t diagnostic_loopback_highest_sub_index_supported; /* 0x5000:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_pattern[1024]; /* 0x5001:0, Diagnostic pattern, DOMAIN, const */
 };
+/* clang-format on */
 
 struct od_oarangle {
     struct od_oarangle_ram ram;

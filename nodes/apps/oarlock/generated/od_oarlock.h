@@ -19,8 +19,9 @@
 extern const char *const od_oarlock_stimulus_columns[OD_OARLOCK_STIMULUS_COLUMN_COUNT];
 
 /* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
-#define OD_OARLOCK_APP_FIELDS .kind = "oarlock", .default_node_id = OD_OARLOCK_DEFAULT_NODE_ID, \
-    .columns = od_oarlock_stimulus_columns, .count = OD_OARLOCK_STIMULUS_COLUMN_COUNT
+#define OD_OARLOCK_APP_FIELDS                                                                                          \
+    .kind = "oarlock", .default_node_id = OD_OARLOCK_DEFAULT_NODE_ID, .columns = od_oarlock_stimulus_columns,          \
+    .count = OD_OARLOCK_STIMULUS_COLUMN_COUNT
 
 /* [flags.oarlock_status] bit masks */
 #define OD_OARLOCK_OARLOCK_STATUS_SENSOR_ABSENT (1u << 0)
@@ -32,17 +33,15 @@ extern const char *const od_oarlock_stimulus_columns[OD_OARLOCK_STIMULUS_COLUMN_
 #define OD_OARLOCK_OARLOCK_STATUS_SWEEP_ABSENT (1u << 6)
 #define OD_OARLOCK_OARLOCK_STATUS_NOT_CALIBRATED (1u << 7)
 
-/* physical value = raw value x scale */
-#define OD_OARLOCK_SCALE_OARLOCK_SAMPLE_PIN_FORCE 0.1 /* N per count */
-#define OD_OARLOCK_SCALE_OARLOCK_SAMPLE_SWEEP_ANGLE 0.01 /* deg per count */
-
-/* 0x2000:3 Pin force: N to its INTEGER16 field */
+/* 0x2000:3 Pin force: N per count, into its INTEGER16 */
+#define OD_OARLOCK_SCALE_OARLOCK_SAMPLE_PIN_FORCE 0.1
 static inline int16_t od_oarlock_encode_oarlock_sample_pin_force(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_OARLOCK_SCALE_OARLOCK_SAMPLE_PIN_FORCE, INT16_MIN, INT16_MAX, clipped);
 }
 
-/* 0x2000:4 Sweep angle: deg to its INTEGER16 field */
+/* 0x2000:4 Sweep angle: deg per count, into its INTEGER16 */
+#define OD_OARLOCK_SCALE_OARLOCK_SAMPLE_SWEEP_ANGLE 0.01
 static inline int16_t od_oarlock_encode_oarlock_sample_sweep_angle(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_OARLOCK_SCALE_OARLOCK_SAMPLE_SWEEP_ANGLE, INT16_MIN, INT16_MAX, clipped);
@@ -51,6 +50,7 @@ static inline int16_t od_oarlock_encode_oarlock_sample_sweep_angle(double value,
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until
    co_node_init() restores the defaults (and stored parameters). */
+/* clang-format off */
 struct od_oarlock_ram {
     co_communication comm; /* 0x1000-0x1FFF, layout in nodes/core/co_comm.h */
     struct od_oarlock_oarlock_sample { /* 0x2000 Oarlock sample */
@@ -107,6 +107,7 @@ struct od_oarlock_constants {
     uint8_t diagnostic_loopback_highest_sub_index_supported; /* 0x5000:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_pattern[1024]; /* 0x5001:0, Diagnostic pattern, DOMAIN, const */
 };
+/* clang-format on */
 
 struct od_oarlock {
     struct od_oarlock_ram ram;

@@ -19,8 +19,9 @@
 extern const char *const od_seat_stimulus_columns[OD_SEAT_STIMULUS_COLUMN_COUNT];
 
 /* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
-#define OD_SEAT_APP_FIELDS .kind = "seat", .default_node_id = OD_SEAT_DEFAULT_NODE_ID, \
-    .columns = od_seat_stimulus_columns, .count = OD_SEAT_STIMULUS_COLUMN_COUNT
+#define OD_SEAT_APP_FIELDS                                                                                             \
+    .kind = "seat", .default_node_id = OD_SEAT_DEFAULT_NODE_ID, .columns = od_seat_stimulus_columns,                   \
+    .count = OD_SEAT_STIMULUS_COLUMN_COUNT
 
 /* [flags.seat_status] bit masks */
 #define OD_SEAT_SEAT_STATUS_SENSOR_ABSENT (1u << 0)
@@ -28,24 +29,22 @@ extern const char *const od_seat_stimulus_columns[OD_SEAT_STIMULUS_COLUMN_COUNT]
 #define OD_SEAT_SEAT_STATUS_SATURATED (1u << 2)
 #define OD_SEAT_SEAT_STATUS_FILTER_RESET (1u << 3)
 
-/* physical value = raw value x scale */
-#define OD_SEAT_SCALE_SEAT_SAMPLE_POSITION 0.0001 /* m per count */
-#define OD_SEAT_SCALE_SEAT_SAMPLE_VELOCITY 0.0001 /* m/s per count */
-#define OD_SEAT_SCALE_SEAT_SAMPLE_ACCELERATION 0.001 /* m/s^2 per count */
-
-/* 0x2000:3 Position: m to its INTEGER16 field */
+/* 0x2000:3 Position: m per count, into its INTEGER16 */
+#define OD_SEAT_SCALE_SEAT_SAMPLE_POSITION 0.0001
 static inline int16_t od_seat_encode_seat_sample_position(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_SEAT_SCALE_SEAT_SAMPLE_POSITION, INT16_MIN, INT16_MAX, clipped);
 }
 
-/* 0x2000:4 Velocity: m/s to its INTEGER16 field */
+/* 0x2000:4 Velocity: m/s per count, into its INTEGER16 */
+#define OD_SEAT_SCALE_SEAT_SAMPLE_VELOCITY 0.0001
 static inline int16_t od_seat_encode_seat_sample_velocity(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_SEAT_SCALE_SEAT_SAMPLE_VELOCITY, INT16_MIN, INT16_MAX, clipped);
 }
 
-/* 0x2000:5 Acceleration: m/s^2 to its INTEGER16 field */
+/* 0x2000:5 Acceleration: m/s^2 per count, into its INTEGER16 */
+#define OD_SEAT_SCALE_SEAT_SAMPLE_ACCELERATION 0.001
 static inline int16_t od_seat_encode_seat_sample_acceleration(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_SEAT_SCALE_SEAT_SAMPLE_ACCELERATION, INT16_MIN, INT16_MAX, clipped);
@@ -54,6 +53,7 @@ static inline int16_t od_seat_encode_seat_sample_acceleration(double value, bool
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until
    co_node_init() restores the defaults (and stored parameters). */
+/* clang-format off */
 struct od_seat_ram {
     co_communication comm; /* 0x1000-0x1FFF, layout in nodes/core/co_comm.h */
     struct od_seat_seat_sample { /* 0x2000 Seat sample */
@@ -94,6 +94,7 @@ struct od_seat_constants {
     uint8_t diagnostic_loopback_highest_sub_index_supported; /* 0x5000:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_pattern[1024]; /* 0x5001:0, Diagnostic pattern, DOMAIN, const */
 };
+/* clang-format on */
 
 struct od_seat {
     struct od_seat_ram ram;

@@ -23,8 +23,9 @@
 extern const char *const od_stretcher_stimulus_columns[OD_STRETCHER_STIMULUS_COLUMN_COUNT];
 
 /* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */
-#define OD_STRETCHER_APP_FIELDS .kind = "stretcher", .default_node_id = OD_STRETCHER_DEFAULT_NODE_ID, \
-    .columns = od_stretcher_stimulus_columns, .count = OD_STRETCHER_STIMULUS_COLUMN_COUNT
+#define OD_STRETCHER_APP_FIELDS                                                                                        \
+    .kind = "stretcher", .default_node_id = OD_STRETCHER_DEFAULT_NODE_ID, .columns = od_stretcher_stimulus_columns,    \
+    .count = OD_STRETCHER_STIMULUS_COLUMN_COUNT
 
 /* [flags.stretcher_status] bit masks */
 #define OD_STRETCHER_STRETCHER_STATUS_SENSOR_ABSENT (1u << 0)
@@ -35,38 +36,38 @@ extern const char *const od_stretcher_stimulus_columns[OD_STRETCHER_STIMULUS_COL
 #define OD_STRETCHER_STRETCHER_STATUS_NOT_CALIBRATED (1u << 5)
 #define OD_STRETCHER_STRETCHER_STATUS_POOR_FIT (1u << 6)
 
-/* physical value = raw value x scale */
-#define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_NORMAL_FORCE 0.1 /* N per count */
-#define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_SHEAR_FORCE 0.1 /* N per count */
-#define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_X 1e-05 /* m per count */
-#define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_Y 1e-05 /* m per count */
-#define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_FIT_RESIDUAL 1e-05 /* V per count */
-
-/* 0x2000:3 Normal force: N to its INTEGER16 field */
+/* 0x2000:3 Normal force: N per count, into its INTEGER16 */
+#define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_NORMAL_FORCE 0.1
 static inline int16_t od_stretcher_encode_stretcher_sample_normal_force(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_NORMAL_FORCE, INT16_MIN, INT16_MAX, clipped);
 }
 
-/* 0x2000:4 Shear force: N to its INTEGER16 field */
+/* 0x2000:4 Shear force: N per count, into its INTEGER16 */
+#define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_SHEAR_FORCE 0.1
 static inline int16_t od_stretcher_encode_stretcher_sample_shear_force(double value, bool *clipped)
 {
     return (int16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_SHEAR_FORCE, INT16_MIN, INT16_MAX, clipped);
 }
 
-/* 0x2000:5 Centre of force x: m to its INTEGER16 field */
+/* 0x2000:5 Centre of force x: m per count, into its INTEGER16 */
+#define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_X 1e-05
 static inline int16_t od_stretcher_encode_stretcher_sample_centre_of_force_x(double value, bool *clipped)
 {
-    return (int16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_X, INT16_MIN, INT16_MAX, clipped);
+    return (int16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_X, INT16_MIN, INT16_MAX,
+                                clipped);
 }
 
-/* 0x2000:6 Centre of force y: m to its INTEGER16 field */
+/* 0x2000:6 Centre of force y: m per count, into its INTEGER16 */
+#define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_Y 1e-05
 static inline int16_t od_stretcher_encode_stretcher_sample_centre_of_force_y(double value, bool *clipped)
 {
-    return (int16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_Y, INT16_MIN, INT16_MAX, clipped);
+    return (int16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_CENTRE_OF_FORCE_Y, INT16_MIN, INT16_MAX,
+                                clipped);
 }
 
-/* 0x2000:7 Fit residual: V to its UNSIGNED16 field */
+/* 0x2000:7 Fit residual: V per count, into its UNSIGNED16 */
+#define OD_STRETCHER_SCALE_STRETCHER_SAMPLE_FIT_RESIDUAL 1e-05
 static inline uint16_t od_stretcher_encode_stretcher_sample_fit_residual(double value, bool *clipped)
 {
     return (uint16_t)co_quantise(value, OD_STRETCHER_SCALE_STRETCHER_SAMPLE_FIT_RESIDUAL, 0, UINT16_MAX, clipped);
@@ -75,6 +76,7 @@ static inline uint16_t od_stretcher_encode_stretcher_sample_fit_residual(double 
 /* Every non-constant dictionary value: the communication area, then the
    application and diagnostic objects in index order. Zero until
    co_node_init() restores the defaults (and stored parameters). */
+/* clang-format off */
 struct od_stretcher_ram {
     co_communication comm; /* 0x1000-0x1FFF, layout in nodes/core/co_comm.h */
     struct od_stretcher_stretcher_sample { /* 0x2000 Stretcher sample */
@@ -172,6 +174,7 @@ struct od_stretcher_constants {
     uint8_t diagnostic_loopback_highest_sub_index_supported; /* 0x5000:0, Highest sub-index supported, UNSIGNED8, const */
     uint8_t diagnostic_pattern[1024]; /* 0x5001:0, Diagnostic pattern, DOMAIN, const */
 };
+/* clang-format on */
 
 struct od_stretcher {
     struct od_stretcher_ram ram;
