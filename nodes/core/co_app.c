@@ -50,14 +50,19 @@ int co_app_node_init(const co_app_class *app_class, void *app, const co_port *po
     return co_node_init(app, app_class->dictionary, port, &hooks, node_id);
 }
 
-void co_app_condition(co_node *node, uint16_t *raised, uint16_t code_base, unsigned condition, bool active,
-                      uint32_t info)
+void co_app_condition(co_node *node, unsigned condition, bool active, uint32_t info)
 {
+    const co_app_class *app_class = class_of(node->hooks.context);
+    if ((app_class == NULL) || (app_class->conditions_offset == 0u) ||
+        (condition >= CO_APP_CONDITION_INPUT_OVERRUN - CO_EMCY_APPLICATION)) {
+        return;
+    }
+    uint16_t *raised = (uint16_t *)(void *)((uint8_t *)node + app_class->conditions_offset);
     uint16_t bit = (uint16_t)(1u << condition);
     bool was_raised = (*raised & bit) != 0u;
     if (active && !was_raised) {
-        (void)co_node_emcy_raise(node, (uint8_t)(CO_EMCY_APPLICATION + condition), (uint16_t)(code_base + condition),
-                                 info);
+        (void)co_node_emcy_raise(node, (uint8_t)(CO_EMCY_APPLICATION + condition),
+                                 (uint16_t)(app_class->emcy_code_base + condition), info);
     } else if (!active && was_raised) {
         (void)co_node_emcy_clear(node, (uint8_t)(CO_EMCY_APPLICATION + condition));
     }

@@ -53,32 +53,40 @@ typedef struct co_app_source {
 #define CO_APP_HELP(text) NULL
 #endif
 
-/* A counter a host executable reports with --verbose when it stops ("%u <name>"). */
-typedef struct co_app_counter {
-    const char *name;
-    size_t offset; /* of its uint32_t in the app struct */
-} co_app_counter;
-
-#define CO_APP_COUNTERS_MAX 8
-
 typedef struct co_app {
     const char *kind;
     uint8_t default_node_id;
-    const char *const *columns;     /* stimulus column names, in record order */
-    uint8_t required;               /* columns every record must have */
-    uint8_t count;                  /* required + optional */
-    const char *stimulus_help;      /* CO_APP_HELP: the --stimulus and --nv lines of the usage text */
-    const co_app_counter *counters; /* reported with --verbose (NULL or terminated by a NULL name) */
+    const char *const *columns; /* stimulus column names, in record order */
+    uint8_t required;           /* columns every record must have */
+    uint8_t count;              /* required + optional */
+    const char *stimulus_help;  /* CO_APP_HELP: the --stimulus and --nv lines of the usage text */
+    /* The app's error counters (uint32_t each, its member `err`), which a host executable reports with
+     * --verbose when it stops, ", %u <name>" each: error_names has one name per counter, in order, separated
+     * by '|'; an empty name is not reported. */
+    const char *error_names;
+    size_t errors_offset; /* of the counters in the app struct */
+    uint8_t error_count;
     /* Initialise the app's (static) instance `slot` (0..CO_APP_INSTANCES-1) on `port` with `source` (both
      * copied); sends boot-up. CO_ERR_ARGUMENT for a slot out of range. */
     int (*init)(uint8_t slot, const co_port *port, const co_app_source *source, uint8_t node_id);
     co_node *(*node)(uint8_t slot); /* instance `slot`'s node (slot < CO_APP_INSTANCES) */
 } co_app;
 
-/* The descriptor's init and node (`init`, `node`) over static slots `slots[CO_APP_INSTANCES]` of
- * `slot_type`, which has the members `app` (the app struct, its co_node first) and `source`; `start(slot,
- * port, node_id)` initialises the slot's app on inputs that read `slot->source`. */
-#define CO_APP_SLOTS(slot_type, start)                                                                                 \
+/* The instance of an app that reads the source through input hooks of its own: the app, and the source. */
+#define CO_APP_SLOT(app_type)                                                                                          \
+    struct {                                                                                                           \
+        app_type app;                                                                                                  \
+        co_app_source source;                                                                                          \
+    }
+
+/*
+ * The descriptor `name` (apps/<kind>/<kind>_descriptor.c): static instances `slots[CO_APP_INSTANCES]` of
+ * `slot_type` (members `app`, an app struct of `app_type` whose first member is its co_node, and `source`),
+ * `start(slot, port, node_id)` initialising a slot's app on input hooks that read `slot->source`; `fields`
+ * the generated OD_<KIND>_APP_FIELDS, `required` the stimulus columns every record must have, `help` the usage
+ * lines, `error_names` the names of app_type's counters `err`.
+ */
+#define CO_APP_DESCRIPTOR(name, fields, required_, slot_type, start, app_type, error_names_, help)                     \
     static slot_type slots[CO_APP_INSTANCES];                                                                          \
     static int init(uint8_t index, const co_port *port, const co_app_source *source, uint8_t node_id)                  \
     {                                                                                                                  \
@@ -91,7 +99,15 @@ typedef struct co_app {
     static co_node *node(uint8_t index)                                                                                \
     {                                                                                                                  \
         return &slots[index].app.node;                                                                                 \
-    }
+    }                                                                                                                  \
+    const co_app name = {fields,                                                                                       \
+                         .required = (required_),                                                                      \
+                         .stimulus_help = CO_APP_HELP(help),                                                           \
+                         .error_names = (error_names_),                                                                \
+                         .errors_offset = offsetof(app_type, err),                                                     \
+                         .error_count = (uint8_t)(sizeof(((app_type *)NULL)->err) / sizeof(uint32_t)),                 \
+                         .init = init,                                                                                 \
+                         .node = node}
 
 /* This SYNC's record from `source` into values[]: how many values it holds, or 0 when fewer than `required`
  * (no sample). */
@@ -119,6 +135,10 @@ typedef struct co_app_class {
     void (*sample)(void *app, uint8_t counter, co_time_us rx_time_us);
     void (*start)(void *app); /* NULL: nothing to configure */
     void (*reset)(void *app); /* NULL: nothing to reset */
+    /* EMCY conditions (co_app_condition): code of condition 0, and where the app keeps its raised ones
+     * (uint16_t, one bit each; 0: the app has none) */
+    uint16_t emcy_code_base;
+    size_t conditions_offset;
 } co_app_class;
 
 /* The class of app struct `type` (first member `node`, inputs in member `inputs`) on `dictionary`. */
@@ -126,6 +146,14 @@ typedef struct co_app_class {
     {                                                                                                                  \
         .dictionary = &(dictionary_), .size = sizeof(type), .inputs_offset = offsetof(type, inputs),                   \
         .inputs_size = sizeof(((type *)NULL)->inputs), .sample = (sample_), .start = (start_), .reset = (reset_)       \
+    }
+
+/* As CO_APP_CLASS, for an app with EMCY conditions: codes code_base + n, raised ones in member `conditions`. */
+#define CO_APP_CLASS_EMCY(type, dictionary_, sample_, start_, reset_, code_base)                                       \
+    {                                                                                                                  \
+        .dictionary = &(dictionary_), .size = sizeof(type), .inputs_offset = offsetof(type, inputs),                   \
+        .inputs_size = sizeof(((type *)NULL)->inputs), .sample = (sample_), .start = (start_), .reset = (reset_),      \
+        .emcy_code_base = (code_base), .conditions_offset = offsetof(type, conditions)                                 \
     }
 
 /*
@@ -137,12 +165,12 @@ int co_app_node_init(const co_app_class *app_class, void *app, const co_port *po
                      uint8_t node_id);
 
 /*
- * An application EMCY condition n (0..6: condition 15 is the port's input overrun) that follows a per-sample state:
- * raised (condition CO_EMCY_APPLICATION + n, code code_base + n, `info`) when it becomes active, cleared
- * when it stops; `raised` holds one bit per condition (the app's own, zero at init).
+ * The app's EMCY condition n (0..6; condition 15 is the port's input overrun) following a per-sample state: raised
+ * (condition CO_EMCY_APPLICATION + n, code emcy_code_base + n, `info`) when it becomes active, cleared when it
+ * stops. `node` is the node of an app started by co_app_node_init on a CO_APP_CLASS_EMCY class (otherwise
+ * nothing happens).
  */
-void co_app_condition(co_node *node, uint16_t *raised, uint16_t code_base, unsigned condition, bool active,
-                      uint32_t info);
+void co_app_condition(co_node *node, unsigned condition, bool active, uint32_t info);
 
 /* Each kind's descriptor is `co_app_<kind>` (apps/<kind>/<kind>_descriptor.c); the list of every kind is
  * generated: nodes/generated/co_apps.h. */

@@ -40,13 +40,7 @@ static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
     if ((input != BOAT_INPUT_OK) || !app->conditioning.configured) {
         status |= OD_BOAT_BOAT_STATUS_SENSOR_ABSENT;
         bc_reset(&app->conditioning);
-        sample->surge_acceleration = 0;
-        sample->distance = 0;
-        sample->impeller_pulses = 0;
-        sample->tilt = 0;
-        sample->accelerometer_x = 0;
-        sample->accelerometer_y = 0;
-        sample->accelerometer_z = 0;
+        *sample = (struct od_boat_boat_sample){.sync_counter = counter}; /* every value 0 */
         app->err.sensor_absent++;
     } else {
         bc_output out;

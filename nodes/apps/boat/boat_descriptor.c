@@ -5,10 +5,13 @@
 #include "boat_app.h"
 #include "co_app.h"
 
-typedef struct slot {
-    boat_app app;
-    co_app_source source;
-} slot;
+#define STIMULUS_HELP                                                                                                  \
+    "  --stimulus FILE   stimulus: '#' comments, a header with columns 'acc_x', 'acc_y', 'acc_z',\n"                   \
+    "                    'impeller_pulses',\n"                                                                         \
+    "                    then one record per SYNC received while OPERATIONAL\n"                                        \
+    "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"
+
+typedef CO_APP_SLOT(boat_app) slot;
 
 static int read_inputs(void *context, int32_t acc_codes[3], int32_t *pulses)
 {
@@ -30,25 +33,5 @@ static int start(slot *self, const co_port *port, uint8_t node_id)
     return boat_app_init(&self->app, port, &inputs, node_id);
 }
 
-CO_APP_SLOTS(slot, start)
-
-static const co_app_counter counters[] = {
-    {"without reading", offsetof(boat_app, err.sensor_absent)},
-    {"accelerometer faults", offsetof(boat_app, err.accel_fault)},
-    {"impeller stopped", offsetof(boat_app, err.impeller_stopped)},
-    {"suspected missing pulses", offsetof(boat_app, err.pulse_missing)},
-    {NULL, 0},
-};
-
-const co_app co_app_boat = {
-    OD_BOAT_APP_FIELDS,
-    .required = 4,
-    .stimulus_help = CO_APP_HELP(
-        "  --stimulus FILE   stimulus: '#' comments, a header with columns 'acc_x', 'acc_y', 'acc_z',\n"
-        "                    'impeller_pulses',\n"
-        "                    then one record per SYNC received while OPERATIONAL\n"
-        "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"),
-    .counters = counters,
-    .init = init,
-    .node = node,
-};
+CO_APP_DESCRIPTOR(co_app_boat, OD_BOAT_APP_FIELDS, 4, slot, start, boat_app,
+                  "without reading||accelerometer faults|impeller stopped|suspected missing pulses|", STIMULUS_HELP);

@@ -5,10 +5,12 @@
 #include "co_app.h"
 #include "hr_app.h"
 
-typedef struct slot {
-    hr_app app;
-    co_app_source source;
-} slot;
+#define STIMULUS_HELP                                                                                                  \
+    "  --stimulus FILE   stimulus: '#' comments, a header with columns 'beat_count', 'last_beat_age_us',\n"            \
+    "                    then one record per SYNC received while OPERATIONAL\n"                                        \
+    "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"
+
+typedef CO_APP_SLOT(hr_app) slot;
 
 static int read_inputs(void *context, int32_t *beat_count, int32_t *last_beat_age_us)
 {
@@ -28,21 +30,4 @@ static int start(slot *self, const co_port *port, uint8_t node_id)
     return hr_app_init(&self->app, port, &inputs, node_id);
 }
 
-CO_APP_SLOTS(slot, start)
-
-static const co_app_counter counters[] = {
-    {"samples without reading", offsetof(hr_app, err.sensor_absent)},
-    {NULL, 0},
-};
-
-const co_app co_app_hr = {
-    OD_HR_APP_FIELDS,
-    .required = 2,
-    .stimulus_help = CO_APP_HELP(
-        "  --stimulus FILE   stimulus: '#' comments, a header with columns 'beat_count', 'last_beat_age_us',\n"
-        "                    then one record per SYNC received while OPERATIONAL\n"
-        "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"),
-    .counters = counters,
-    .init = init,
-    .node = node,
-};
+CO_APP_DESCRIPTOR(co_app_hr, OD_HR_APP_FIELDS, 2, slot, start, hr_app, "samples without reading||", STIMULUS_HELP);

@@ -51,14 +51,10 @@ static void configure(void *context)
     memset(app->unchanged, 0, sizeof app->unchanged);
 }
 
+/* Every value 0 but the SYNC counter (the status follows). */
 static void clear_sample(struct od_oarangle_oar_attitude_sample *sample)
 {
-    sample->sweep = 0;
-    sample->tilt = 0;
-    sample->feather = 0;
-    sample->residual = 0;
-    sample->accelerometer_weight = 0;
-    sample->loom_field_magnitude = 0;
+    *sample = (struct od_oarangle_oar_attitude_sample){.sync_counter = sample->sync_counter};
 }
 
 /* Full scale or stuck axes: returns the status bits (0 = all axes live). */

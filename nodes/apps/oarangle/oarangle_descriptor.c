@@ -7,6 +7,13 @@
 #include "co_app.h"
 #include "oarangle_app.h"
 
+#define STIMULUS_HELP                                                                                                  \
+    "  --stimulus FILE   cluster stimulus: '#' comments, a header with the columns oar_mag_x..z,\n"                    \
+    "                    oar_acc_x..z, rig_mag_x..z, rig_acc_x..z (raw codes) and, for a second\n"                     \
+    "                    loom accelerometer (eq. 4.87), oar_acc2_x..z,\n"                                              \
+    "                    then one record per SYNC received while OPERATIONAL\n"                                        \
+    "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"
+
 #define SECOND_AXES 3
 
 typedef struct slot {
@@ -49,23 +56,5 @@ static int start(slot *self, const co_port *port, uint8_t node_id)
     return oarangle_app_init(&self->app, port, &inputs, node_id);
 }
 
-CO_APP_SLOTS(slot, start)
-
-static const co_app_counter counters[] = {
-    {"samples without reading", offsetof(oarangle_app, err.sensor_absent)},
-    {NULL, 0},
-};
-
-const co_app co_app_oarangle = {
-    OD_OARANGLE_APP_FIELDS,
-    .required = OARANGLE_AXES,
-    .stimulus_help = CO_APP_HELP(
-        "  --stimulus FILE   cluster stimulus: '#' comments, a header with the columns oar_mag_x..z,\n"
-        "                    oar_acc_x..z, rig_mag_x..z, rig_acc_x..z (raw codes) and, for a second\n"
-        "                    loom accelerometer (eq. 4.87), oar_acc2_x..z,\n"
-        "                    then one record per SYNC received while OPERATIONAL\n"
-        "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"),
-    .counters = counters,
-    .init = init,
-    .node = node,
-};
+CO_APP_DESCRIPTOR(co_app_oarangle, OD_OARANGLE_APP_FIELDS, OARANGLE_AXES, slot, start, oarangle_app,
+                  "samples without reading||||", STIMULUS_HELP);

@@ -30,12 +30,6 @@ void oarlock_app_settings(oarlock_settings *settings)
     settings->tare_max_variation_n = (double)tare->tare_max_variation;
 }
 
-/* An application EMCY condition: code 0xFF01 + condition, info = the raw bridge code or the tare state. */
-static void condition(oarlock_app *app, enum oarlock_condition which, bool active, uint32_t info)
-{
-    co_app_condition(&app->node, &app->conditions, OARLOCK_EMCY_CODE_BASE, (unsigned)which, active, info);
-}
-
 static void configure(void *context)
 {
     oarlock_app *app = context;
@@ -45,7 +39,7 @@ static void configure(void *context)
     if (refused) {
         app->err.configuration++;
     }
-    condition(app, OARLOCK_CONDITION_NOT_CALIBRATED, refused, 0u);
+    co_app_condition(&app->node, OARLOCK_CONDITION_NOT_CALIBRATED, refused, 0u);
 }
 
 static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
@@ -84,18 +78,19 @@ static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
         od_oarlock.ram.oarlock_calibration.c0 = (float)app->channel.settings.calibration.c0_v;
         tare->tare_offset_change = (float)app->channel.tare.last_change_v;
         app->err.tare_done++;
-        condition(app, OARLOCK_CONDITION_TARE_REFUSED, false, 0u);
+        co_app_condition(&app->node, OARLOCK_CONDITION_TARE_REFUSED, false, 0u);
     }
     if ((out->status & OARLOCK_TARE_REFUSED) != 0u) {
         app->err.tare_refused++;
-        condition(app, OARLOCK_CONDITION_TARE_REFUSED, true, out->tare_state);
+        co_app_condition(&app->node, OARLOCK_CONDITION_TARE_REFUSED, true, out->tare_state);
     }
     app->err.sensor_absent += ((out->status & OARLOCK_SENSOR_ABSENT) != 0u) ? 1u : 0u;
     app->err.saturated += ((out->status & OARLOCK_SATURATED) != 0u) ? 1u : 0u;
     app->err.out_of_range += ((out->status & OARLOCK_OUT_OF_RANGE) != 0u) ? 1u : 0u;
-    condition(app, OARLOCK_CONDITION_SATURATED, (out->status & OARLOCK_SATURATED) != 0u, (uint32_t)out->bridge_code);
-    condition(app, OARLOCK_CONDITION_OUT_OF_RANGE, (out->status & OARLOCK_OUT_OF_RANGE) != 0u,
-              (uint32_t)out->bridge_code);
+    co_app_condition(&app->node, OARLOCK_CONDITION_SATURATED, (out->status & OARLOCK_SATURATED) != 0u,
+                     (uint32_t)out->bridge_code);
+    co_app_condition(&app->node, OARLOCK_CONDITION_OUT_OF_RANGE, (out->status & OARLOCK_OUT_OF_RANGE) != 0u,
+                     (uint32_t)out->bridge_code);
 
     bool clipped = false;
     sample->sync_counter = counter;
@@ -115,8 +110,8 @@ static void reset(void *context)
     memset(&app->channel, 0, sizeof app->channel);
 }
 
-static const co_app_class oarlock_class = CO_APP_CLASS(oarlock_app, od_oarlock_dictionary, sample_sync, configure,
-                                                       reset);
+static const co_app_class oarlock_class = CO_APP_CLASS_EMCY(oarlock_app, od_oarlock_dictionary, sample_sync, configure,
+                                                            reset, OARLOCK_EMCY_CODE_BASE);
 
 int oarlock_app_init(oarlock_app *app, const co_port *port, const oarlock_inputs *inputs, uint8_t node_id)
 {

@@ -5,6 +5,11 @@
 #include "co_app.h"
 #include "oarlock_app.h"
 
+#define STIMULUS_HELP                                                                                                  \
+    "  --stimulus FILE   bridge stimulus: '#' comments, a header with column 'bridge_code' (and\n"                     \
+    "                    optionally 'sweep_code'), then one record per SYNC received while OPERATIONAL\n"              \
+    "  --nv FILE         non-volatile storage file (store/restore)\n"
+
 typedef struct slot {
     oarlock_app app;
     co_app_source source;
@@ -46,22 +51,5 @@ static int start(slot *self, const co_port *port, uint8_t node_id)
     return oarlock_app_init(&self->app, port, &inputs, node_id);
 }
 
-CO_APP_SLOTS(slot, start)
-
-static const co_app_counter counters[] = {
-    {"without reading", offsetof(oarlock_app, err.sensor_absent)}, {"saturated", offsetof(oarlock_app, err.saturated)},
-    {"out of range", offsetof(oarlock_app, err.out_of_range)},     {"tares done", offsetof(oarlock_app, err.tare_done)},
-    {"refused", offsetof(oarlock_app, err.tare_refused)},          {NULL, 0},
-};
-
-const co_app co_app_oarlock = {
-    OD_OARLOCK_APP_FIELDS,
-    .required = 1,
-    .stimulus_help = CO_APP_HELP(
-        "  --stimulus FILE   bridge stimulus: '#' comments, a header with column 'bridge_code' (and\n"
-        "                    optionally 'sweep_code'), then one record per SYNC received while OPERATIONAL\n"
-        "  --nv FILE         non-volatile storage file (store/restore)\n"),
-    .counters = counters,
-    .init = init,
-    .node = node,
-};
+CO_APP_DESCRIPTOR(co_app_oarlock, OD_OARLOCK_APP_FIELDS, 1, slot, start, oarlock_app,
+                  "without reading|saturated|out of range|tares refused|tares done||", STIMULUS_HELP);

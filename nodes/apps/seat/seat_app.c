@@ -39,10 +39,7 @@ static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
         kd_reset(&app->filter);
         kd_latch_reset(&app->latch);
         memset(&app->last_estimate, 0, sizeof app->last_estimate);
-        sample->position = 0;
-        sample->velocity = 0;
-        sample->acceleration = 0;
-        sample->encoder_counts = 0;
+        *sample = (struct od_seat_seat_sample){.sync_counter = counter}; /* every value 0 */
         app->err.sensor_absent++;
     } else {
         bool first = !app->filter.initialised;

@@ -6,6 +6,12 @@
 #include "co_app.h"
 #include "seat_app.h"
 
+#define STIMULUS_HELP                                                                                                  \
+    "  --stimulus FILE   encoder stimulus: '#' comments, a header with column 'encoder_counts' (and\n"                 \
+    "                    optionally 'sync_latch_us', the node's us counter latched at that SYNC),\n"                   \
+    "                    then one record per SYNC received while OPERATIONAL\n"                                        \
+    "  --nv FILE         non-volatile storage file for 0x1010/0x1011 (none: store refused)\n"
+
 typedef struct slot {
     seat_app app;
     co_app_source source;
@@ -48,22 +54,5 @@ static int start(slot *self, const co_port *port, uint8_t node_id)
     return seat_app_init(&self->app, port, &inputs, node_id);
 }
 
-CO_APP_SLOTS(slot, start)
-
-static const co_app_counter counters[] = {
-    {"samples without reading", offsetof(seat_app, err.sensor_absent)},
-    {NULL, 0},
-};
-
-const co_app co_app_seat = {
-    OD_SEAT_APP_FIELDS,
-    .required = 1,
-    .stimulus_help = CO_APP_HELP(
-        "  --stimulus FILE   encoder stimulus: '#' comments, a header with column 'encoder_counts' (and\n"
-        "                    optionally 'sync_latch_us', the node's us counter latched at that SYNC),\n"
-        "                    then one record per SYNC received while OPERATIONAL\n"
-        "  --nv FILE         non-volatile storage file for 0x1010/0x1011 (none: store refused)\n"),
-    .counters = counters,
-    .init = init,
-    .node = node,
-};
+CO_APP_DESCRIPTOR(co_app_seat, OD_SEAT_APP_FIELDS, 1, slot, start, seat_app, "samples without reading|||",
+                  STIMULUS_HELP);

@@ -39,11 +39,6 @@ void stretcher_app_settings(stretcher_settings *settings)
     settings->force_range_n = (double)cfg->normal_force_range;
 }
 
-static void condition(stretcher_app *app, enum stretcher_condition which, bool active, uint32_t info)
-{
-    co_app_condition(&app->node, &app->conditions, STRETCHER_EMCY_CODE_BASE, (unsigned)which, active, info);
-}
-
 static void configure(void *context)
 {
     stretcher_app *app = context;
@@ -56,7 +51,7 @@ static void configure(void *context)
     } else if (refused != 0u) {
         app->err.set_refused++;
     }
-    condition(app, STRETCHER_CONDITION_NOT_CALIBRATED, result != STRETCHER_OK, refused);
+    co_app_condition(&app->node, STRETCHER_CONDITION_NOT_CALIBRATED, result != STRETCHER_OK, refused);
 }
 
 static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
@@ -88,8 +83,8 @@ static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
     app->err.sensor_absent += ((status & STRETCHER_SENSOR_ABSENT) != 0u) ? 1u : 0u;
     app->err.saturated += ((status & STRETCHER_SATURATED) != 0u) ? 1u : 0u;
     app->err.out_of_range += ((status & STRETCHER_OUT_OF_RANGE) != 0u) ? 1u : 0u;
-    condition(app, STRETCHER_CONDITION_SATURATED, (status & STRETCHER_SATURATED) != 0u, 0u);
-    condition(app, STRETCHER_CONDITION_OUT_OF_RANGE, (status & STRETCHER_OUT_OF_RANGE) != 0u, 0u);
+    co_app_condition(&app->node, STRETCHER_CONDITION_SATURATED, (status & STRETCHER_SATURATED) != 0u, 0u);
+    co_app_condition(&app->node, STRETCHER_CONDITION_OUT_OF_RANGE, (status & STRETCHER_OUT_OF_RANGE) != 0u, 0u);
 }
 
 static void reset(void *context)
@@ -98,8 +93,8 @@ static void reset(void *context)
     memset(&app->channel, 0, sizeof app->channel);
 }
 
-static const co_app_class stretcher_class = CO_APP_CLASS(stretcher_app, od_stretcher_dictionary, sample_sync, configure,
-                                                         reset);
+static const co_app_class stretcher_class = CO_APP_CLASS_EMCY(stretcher_app, od_stretcher_dictionary, sample_sync,
+                                                              configure, reset, STRETCHER_EMCY_CODE_BASE);
 
 int stretcher_app_init(stretcher_app *app, const co_port *port, const stretcher_inputs *inputs, uint8_t node_id)
 {

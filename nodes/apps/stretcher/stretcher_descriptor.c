@@ -5,10 +5,12 @@
 #include "co_app.h"
 #include "stretcher_app.h"
 
-typedef struct slot {
-    stretcher_app app;
-    co_app_source source;
-} slot;
+#define STIMULUS_HELP                                                                                                  \
+    "  --stimulus FILE   plate stimulus: '#' comments, a header with columns 'ch1' .. 'ch6',\n"                        \
+    "                    then one record per SYNC received while OPERATIONAL\n"                                        \
+    "  --nv FILE         non-volatile storage file (store/restore)\n"
+
+typedef CO_APP_SLOT(stretcher_app) slot;
 
 static int read_channels(void *context, int32_t codes[SL_CHANNELS])
 {
@@ -27,24 +29,5 @@ static int start(slot *self, const co_port *port, uint8_t node_id)
     return stretcher_app_init(&self->app, port, &inputs, node_id);
 }
 
-CO_APP_SLOTS(slot, start)
-
-static const co_app_counter counters[] = {
-    {"without reading", offsetof(stretcher_app, err.sensor_absent)},
-    {"saturated", offsetof(stretcher_app, err.saturated)},
-    {"out of range", offsetof(stretcher_app, err.out_of_range)},
-    {"starts without calibration", offsetof(stretcher_app, err.configuration)},
-    {NULL, 0},
-};
-
-const co_app co_app_stretcher = {
-    OD_STRETCHER_APP_FIELDS,
-    .required = SL_CHANNELS,
-    .stimulus_help = CO_APP_HELP(
-        "  --stimulus FILE   plate stimulus: '#' comments, a header with columns 'ch1' .. 'ch6',\n"
-        "                    then one record per SYNC received while OPERATIONAL\n"
-        "  --nv FILE         non-volatile storage file (store/restore)\n"),
-    .counters = counters,
-    .init = init,
-    .node = node,
-};
+CO_APP_DESCRIPTOR(co_app_stretcher, OD_STRETCHER_APP_FIELDS, SL_CHANNELS, slot, start, stretcher_app,
+                  "without reading|saturated|out of range|starts without calibration||", STIMULUS_HELP);

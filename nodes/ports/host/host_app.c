@@ -1,6 +1,7 @@
 #include "host_app.h"
 
 #include <stdio.h>
+#include <string.h>
 
 static int next_record(void *context, int32_t values[CO_APP_VALUES_MAX])
 {
@@ -47,12 +48,18 @@ void host_app_stop(host_app_node *node)
     if (node->args.verbose) {
         fprintf(stderr, "%s: %lu stimulus records used, %lu malformed", node->name, node->source.records,
                 node->source.malformed);
-        const uint8_t *app = (const uint8_t *)(const void *)host_app_co_node(
-            node); /* the node is the app's first member */
-        for (const co_app_counter *counter = node->app->counters; (counter != NULL) && (counter->name != NULL);
-             counter++) {
-            const uint32_t *value = (const uint32_t *)(const void *)(app + counter->offset);
-            fprintf(stderr, ", %u %s", (unsigned)*value, counter->name);
+        /* the node is the app's first member; its counters are uint32_t each */
+        const uint8_t *errors = (const uint8_t *)(const void *)host_app_co_node(node) + node->app->errors_offset;
+        const char *name = node->app->error_names;
+        for (uint8_t k = 0; (k < node->app->error_count) && (name != NULL); k++) {
+            const char *end = strchr(name, '|');
+            int length = (end != NULL) ? (int)(end - name) : (int)strlen(name);
+            uint32_t value;
+            memcpy(&value, errors + k * sizeof(uint32_t), sizeof value);
+            if (length > 0) {
+                fprintf(stderr, ", %u %.*s", (unsigned)value, length, name);
+            }
+            name = (end != NULL) ? end + 1 : NULL;
         }
         fprintf(stderr, "\n");
     }
