@@ -83,8 +83,8 @@ static void jacobi_largest(float k[4][4], float vector[4])
 /* noinline: callgrind counts it as one function (orac bench attitude) */
 __attribute__((noinline)) static int qmethod(const att_settings *settings, const att_observation *o, float rotation[3][3], float *weight_out)
 {
-    const om_vec3 raw[2][2] = {{om_vec3_load(o->magnetometer_rigger), om_vec3_load(o->magnetometer_loom)},
-                               {om_vec3_load(o->accelerometer_rigger), om_vec3_load(o->accelerometer_loom)}};
+    const om_vec3 raw[2][2] = {{o->magnetometer_rigger, o->magnetometer_loom},
+                               {o->accelerometer_rigger, o->accelerometer_loom}};
     float w[2] = {1.0f, att_accelerometer_weight(om_vec3_norm(raw[1][1]), om_vec3_norm(raw[1][0]),
                                                  settings->accelerometer_weight_constant,
                                                  settings->accelerometer_base_weight)};
@@ -177,10 +177,10 @@ int main(int argc, char **argv)
             return 1;
         }
         att_observation o;
-        memcpy(o.magnetometer_loom, &v[0], sizeof o.magnetometer_loom);
-        memcpy(o.accelerometer_loom, &v[3], sizeof o.accelerometer_loom);
-        memcpy(o.magnetometer_rigger, &v[6], sizeof o.magnetometer_rigger);
-        memcpy(o.accelerometer_rigger, &v[9], sizeof o.accelerometer_rigger);
+        o.magnetometer_loom = om_vec3_load(&v[0]);
+        o.accelerometer_loom = om_vec3_load(&v[3]);
+        o.magnetometer_rigger = om_vec3_load(&v[6]);
+        o.accelerometer_rigger = om_vec3_load(&v[9]);
         att_estimate e;
         memset(&e, 0, sizeof e);
         int status;

@@ -11,13 +11,10 @@
 #define COPY_TRIAD(target, record, prefix)                                                                             \
     do {                                                                                                               \
         const struct od_oarangle_##record *c = &od_oarangle.ram.record;                                                \
-        float m[3][3] = {{c->prefix##_m11, c->prefix##_m12, c->prefix##_m13},                                          \
-                         {c->prefix##_m21, c->prefix##_m22, c->prefix##_m23},                                          \
-                         {c->prefix##_m31, c->prefix##_m32, c->prefix##_m33}};                                         \
-        memcpy((target)->matrix, m, sizeof m);                                                                         \
-        (target)->offset[0] = c->prefix##_offset_x;                                                                    \
-        (target)->offset[1] = c->prefix##_offset_y;                                                                    \
-        (target)->offset[2] = c->prefix##_offset_z;                                                                    \
+        (target)->matrix = (om_mat3){.array = {{c->prefix##_m11, c->prefix##_m12, c->prefix##_m13},                    \
+                                               {c->prefix##_m21, c->prefix##_m22, c->prefix##_m23},                    \
+                                               {c->prefix##_m31, c->prefix##_m32, c->prefix##_m33}}};                  \
+        (target)->offset = om_vec3_make(c->prefix##_offset_x, c->prefix##_offset_y, c->prefix##_offset_z);             \
     } while (0)
 
 static void configure(void *context)
@@ -142,38 +139,34 @@ static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
         }
         return;
     }
-    float triad[4][3];
+    om_vec3 triad[4]; /* calibrated: loom magnetometer, loom accelerometer, rigger magnetometer, rigger accelerometer */
     for (int t = 0; t < 4; t++) {
         float lsb = ((t % 2) == 0) ? cfg->magnetometer_lsb : cfg->accelerometer_lsb;
-        om_vec3 reading = reading_of(&codes[3 * t], lsb);
-        att_calibrate(&app->calibration[t], reading.array, triad[t]);
+        triad[t] = att_calibrate(&app->calibration[t], reading_of(&codes[3 * t], lsb));
     }
     att_filter_settings filter_settings = app->filter_settings;
     if ((cfg->second_accelerometer_lever_ratio > 0.0f) && (app->inputs.read_second_accelerometer != NULL)) {
         int32_t second[3];
         if (app->inputs.read_second_accelerometer(app->inputs.context, second) == OARANGLE_INPUT_OK) {
             /* calibrated by its own bench fit (0x2106), into the loom cluster's frame */
-            om_vec3 reading = reading_of(second, cfg->accelerometer_lsb);
-            float acc2[3];
-            att_calibrate(&app->calibration[4], reading.array, acc2);
-            att_two_accelerometer(triad[1], acc2, cfg->second_accelerometer_lever_ratio, triad[1]);
+            om_vec3 acc2 = att_calibrate(&app->calibration[4], reading_of(second, cfg->accelerometer_lsb));
+            att_two_accelerometer(triad[1].array, acc2.array, cfg->second_accelerometer_lever_ratio, triad[1].array);
             /* cancelled: the loom reading is now the boat's specific force, as if at the pin */
             memset(filter_settings.lever_arm, 0, sizeof filter_settings.lever_arm);
             memset(filter_settings.lever_arm_sigma, 0, sizeof filter_settings.lever_arm_sigma);
         }
     }
-    float loom_field = om_vec3_norm(om_vec3_load(triad[0]));
-    float rigger_field = om_vec3_norm(om_vec3_load(triad[2]));
+    float loom_field = om_vec3_norm(triad[0]);
+    float rigger_field = om_vec3_norm(triad[2]);
     float tolerance = cfg->field_tolerance * cfg->earth_field;
     if ((fabsf(loom_field - cfg->earth_field) > tolerance) || (fabsf(rigger_field - cfg->earth_field) > tolerance)) {
         status |= OD_OARANGLE_OARANGLE_STATUS_MAGNETIC_DISTURBANCE;
         app->err.disturbance++;
     }
-    att_observation observation;
-    memcpy(observation.magnetometer_loom, triad[0], sizeof triad[0]);
-    memcpy(observation.accelerometer_loom, triad[1], sizeof triad[1]);
-    memcpy(observation.magnetometer_rigger, triad[2], sizeof triad[2]);
-    memcpy(observation.accelerometer_rigger, triad[3], sizeof triad[3]);
+    att_observation observation = {.magnetometer_loom = triad[0],
+                                   .accelerometer_loom = triad[1],
+                                   .magnetometer_rigger = triad[2],
+                                   .accelerometer_rigger = triad[3]};
     att_estimate *estimate = &app->last_estimate;
     int result = app->filtered
                      ? att_filter_update(&app->filter, &filter_settings, &app->settings, &observation, estimate)

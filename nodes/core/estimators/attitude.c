@@ -34,10 +34,10 @@ OM_INLINE bool direction(om_vec3 a, om_vec3 *out)
     return true;
 }
 
-void att_calibrate(const att_triad_calibration *calibration, const float reading[3], float calibrated[3])
+om_vec3 att_calibrate(const att_triad_calibration *calibration, om_vec3 reading)
 {
-    om_vec3 d = om_vec3_subtract(om_vec3_load(reading), om_vec3_load(calibration->offset));
-    om_vec3_store(om_mat3_multiply_vec3(om_mat3_load(calibration->matrix), d), calibrated);
+    om_vec3 d = om_vec3_subtract(reading, calibration->offset);
+    return om_mat3_multiply_vec3(calibration->matrix, d);
 }
 
 float att_accelerometer_weight(float norm_loom, float norm_rigger, float constant_per_g, float base_weight)
@@ -252,11 +252,11 @@ int att_update(att_estimator *estimator, const att_settings *settings, const att
     if ((estimator == NULL) || (settings == NULL) || (observation == NULL) || (estimate == NULL)) {
         return ATT_ERR_ARGUMENT;
     }
-    om_vec3 accelerometer_loom = om_vec3_load(observation->accelerometer_loom);
-    om_vec3 accelerometer_rigger = om_vec3_load(observation->accelerometer_rigger);
+    om_vec3 accelerometer_loom = observation->accelerometer_loom;
+    om_vec3 accelerometer_rigger = observation->accelerometer_rigger;
     om_vec3 rigger[2], loom[2];
-    if (!directions(om_vec3_load(observation->magnetometer_rigger), accelerometer_rigger,
-                    om_vec3_load(observation->magnetometer_loom), accelerometer_loom, rigger, loom)) {
+    if (!directions(observation->magnetometer_rigger, accelerometer_rigger,
+                    observation->magnetometer_loom, accelerometer_loom, rigger, loom)) {
         att_reset(estimator);
         return ATT_ERR_DEGENERATE;
     }
@@ -464,10 +464,10 @@ static void filter_correct(att_filter *f, const att_filter_settings *s, const at
     om_vec3 wv = om_vec3_load(f->omega), al = om_vec3_load(f->alpha);
     om_vec3 rr = om_mat3_multiply_vec3(a, lever_arm(f, s));
     om_vec3 arot = rotational_term(wv, al, rr);
-    om_vec3 amu = om_mat3_multiply_vec3(a, om_vec3_load(obs->magnetometer_loom));
-    om_vec3 afu = om_mat3_multiply_vec3(a, om_vec3_load(obs->accelerometer_loom));
-    om_vec3 nu_mag = om_vec3_subtract(om_vec3_load(obs->magnetometer_rigger), amu);
-    om_vec3 nu_acc = om_vec3_subtract(om_vec3_load(obs->accelerometer_rigger), om_vec3_subtract(afu, arot));
+    om_vec3 amu = om_mat3_multiply_vec3(a, obs->magnetometer_loom);
+    om_vec3 afu = om_mat3_multiply_vec3(a, obs->accelerometer_loom);
+    om_vec3 nu_mag = om_vec3_subtract(obs->magnetometer_rigger, amu);
+    om_vec3 nu_acc = om_vec3_subtract(obs->accelerometer_rigger, om_vec3_subtract(afu, arot));
     float nu[6] = {nu_mag.array[0], nu_mag.array[1], nu_mag.array[2],
                    nu_acc.array[0], nu_acc.array[1], nu_acc.array[2]};
     float h[6][ATT_FILTER_STATES];
@@ -558,8 +558,8 @@ int att_filter_update(att_filter *filter, const att_filter_settings *settings, c
         (estimate == NULL) || !filter_settings_ok(settings)) {
         return ATT_ERR_ARGUMENT;
     }
-    if (!finite3(observation->magnetometer_loom) || !finite3(observation->accelerometer_loom) ||
-        !finite3(observation->magnetometer_rigger) || !finite3(observation->accelerometer_rigger)) {
+    if (!om_vec3_is_finite(observation->magnetometer_loom) || !om_vec3_is_finite(observation->accelerometer_loom) ||
+        !om_vec3_is_finite(observation->magnetometer_rigger) || !om_vec3_is_finite(observation->accelerometer_rigger)) {
         att_filter_reset(filter);
         return ATT_ERR_DEGENERATE;
     }
@@ -622,12 +622,12 @@ int att_filter_update(att_filter *filter, const att_filter_settings *settings, c
     }
     om_vec3 rr = om_mat3_multiply_vec3(a, lever_arm(filter, settings));
     om_vec3 arot = rotational_term(om_vec3_load(filter->omega), om_vec3_load(filter->alpha), rr);
-    om_vec3 accelerometer_rigger = om_vec3_load(observation->accelerometer_rigger);
-    om_vec3 compensated = om_vec3_subtract(om_vec3_load(observation->accelerometer_loom),
+    om_vec3 accelerometer_rigger = observation->accelerometer_rigger;
+    om_vec3 compensated = om_vec3_subtract(observation->accelerometer_loom,
                                            om_mat3_transpose_multiply_vec3(a, arot)); /* − Aᵀ arot */
     om_vec3 rigger[2], loom[2];
-    if (!directions(om_vec3_load(observation->magnetometer_rigger), accelerometer_rigger,
-                    om_vec3_load(observation->magnetometer_loom), compensated, rigger, loom)) {
+    if (!directions(observation->magnetometer_rigger, accelerometer_rigger,
+                    observation->magnetometer_loom, compensated, rigger, loom)) {
         att_filter_reset(filter);
         return ATT_ERR_DEGENERATE;
     }

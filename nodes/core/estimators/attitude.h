@@ -45,6 +45,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "orac_math.h"
+
 #define ATT_STANDARD_GRAVITY_M_S2 9.80665f
 
 /* Error contract: 0 ok, negative named codes. */
@@ -57,8 +59,8 @@ enum att_result {
 
 /* One triad's calibration: calibrated = matrix · (reading − offset). */
 typedef struct att_triad_calibration {
-    float matrix[3][3];
-    float offset[3];
+    om_mat3 matrix;
+    om_vec3 offset;
 } att_triad_calibration;
 
 typedef struct att_settings {
@@ -69,10 +71,10 @@ typedef struct att_settings {
 
 /* Calibrated observations of one sample, physical units (uT, m/s²). */
 typedef struct att_observation {
-    float magnetometer_loom[3];
-    float accelerometer_loom[3];
-    float magnetometer_rigger[3];
-    float accelerometer_rigger[3];
+    om_vec3 magnetometer_loom;
+    om_vec3 accelerometer_loom;
+    om_vec3 magnetometer_rigger;
+    om_vec3 accelerometer_rigger;
 } att_observation;
 
 typedef struct att_estimate {
@@ -89,7 +91,7 @@ typedef struct att_estimator {
 } att_estimator;
 
 /* y = M (x − o). Never fails; cost 9 multiply-adds. */
-void att_calibrate(const att_triad_calibration *calibration, const float reading[3], float calibrated[3]);
+om_vec3 att_calibrate(const att_triad_calibration *calibration, om_vec3 reading);
 
 /* Eq. 4.92, bounded: base · min(1, 1 / (c |norm_loom − norm_rigger| / g)). Returns a value in
  * [0, base]; 0 if an input is not finite; base if c ≤ 0 or the norms agree within g/c. */

@@ -10,6 +10,11 @@
  *
  * Conventions: quaternions [w x y z], Hamilton product, A(p ⊗ q) = A(p) A(q); a matrix is
  * row-major (`array[row][column]`, `row[i]` the i-th row as a vector).
+ *
+ * Names: om_ (ORAC maths), then the type the function works on (om_vec3_, om_quat_, om_mat3_) and the
+ * operation (om_mat3_multiply_vec3: a matrix times a vector). The estimators' public types take these by
+ * value where they carry vectors (attitude.h: att_triad_calibration, att_observation, att_calibrate), so an
+ * app fills them without copying arrays.
  */
 #ifndef ORAC_MATH_H
 #define ORAC_MATH_H
