@@ -1,18 +1,23 @@
-/* The boat app for the emulator and board mains (core/co_app.h): three accelerometer codes, impeller pulses. */
+/* The boat app for the host, emulator and board mains (core/co_app.h): three accelerometer codes, impeller
+ * pulses. */
+#include <stddef.h>
+
 #include "boat_app.h"
 #include "co_app.h"
 
-typedef struct slot {
-    boat_app app;
-    co_app_source source;
-} slot;
-static slot slots[CO_APP_INSTANCES];
+#define STIMULUS_HELP                                                                                                  \
+    "  --stimulus FILE   stimulus: '#' comments, a header with columns 'acc_x', 'acc_y', 'acc_z',\n"                   \
+    "                    'impeller_pulses',\n"                                                                         \
+    "                    then one record per SYNC received while OPERATIONAL\n"                                        \
+    "  --nv FILE         non-volatile storage file (store/restore: not used yet)\n"
+
+typedef CO_APP_SLOT(boat_app) slot;
 
 static int read_inputs(void *context, int32_t acc_codes[3], int32_t *pulses)
 {
     slot *self = context;
     int32_t values[CO_APP_VALUES_MAX];
-    if (self->source.next(self->source.context, values) < 4) {
+    if (co_app_source_read(&self->source, values, 4) == 0) {
         return BOAT_INPUT_ABSENT;
     }
     acc_codes[0] = values[0];
@@ -22,21 +27,11 @@ static int read_inputs(void *context, int32_t acc_codes[3], int32_t *pulses)
     return BOAT_INPUT_OK;
 }
 
-static int init(uint8_t index, const co_port *port, const co_app_source *input, uint8_t node_id)
+static int start(slot *self, const co_port *port, uint8_t node_id)
 {
-    if (index >= CO_APP_INSTANCES) {
-        return CO_ERR_ARGUMENT;
-    }
-    slot *self = &slots[index];
-    self->source = *input;
     boat_inputs inputs = {.context = self, .read = read_inputs};
     return boat_app_init(&self->app, port, &inputs, node_id);
 }
 
-static co_node *node(uint8_t index) { return &slots[index].app.node; }
-
-static const char *const columns[] = {OD_BOAT_STIMULUS_COLUMN_ACC_X, OD_BOAT_STIMULUS_COLUMN_ACC_Y,
-                                      OD_BOAT_STIMULUS_COLUMN_ACC_Z, OD_BOAT_STIMULUS_COLUMN_IMPELLER_PULSES};
-
-const co_app co_app_boat = {.kind = "boat", .default_node_id = OD_BOAT_DEFAULT_NODE_ID, .columns = columns,
-                            .required = 4, .count = 4, .init = init, .node = node};
+CO_APP_DESCRIPTOR(co_app_boat, OD_BOAT_APP_FIELDS, 4, slot, start, boat_app,
+                  "without reading||accelerometer faults|impeller stopped|suspected missing pulses|", STIMULUS_HELP);

@@ -1,5 +1,6 @@
 #include "oarangle_app.h"
 
+#include "co_app.h"
 #include "estimators/orac_math.h"
 
 #include <math.h>
@@ -7,20 +8,18 @@
 
 #define RAD_TO_DEG 57.29577951308232
 
-#define COPY_TRIAD(target, record, prefix)                                                                           \
-    do {                                                                                                             \
-        const struct od_oarangle_##record *c = &od_oarangle.ram.record;                                              \
-        float m[3][3] = {{c->prefix##_m11, c->prefix##_m12, c->prefix##_m13},                                       \
-                         {c->prefix##_m21, c->prefix##_m22, c->prefix##_m23},                                       \
-                         {c->prefix##_m31, c->prefix##_m32, c->prefix##_m33}};                                      \
-        memcpy((target)->matrix, m, sizeof m);                                                                       \
-        (target)->offset[0] = c->prefix##_offset_x;                                                                  \
-        (target)->offset[1] = c->prefix##_offset_y;                                                                  \
-        (target)->offset[2] = c->prefix##_offset_z;                                                                  \
+#define COPY_TRIAD(target, record, prefix)                                                                             \
+    do {                                                                                                               \
+        const struct od_oarangle_##record *c = &od_oarangle.ram.record;                                                \
+        (target)->matrix = (om_mat3){.array = {{c->prefix##_m11, c->prefix##_m12, c->prefix##_m13},                    \
+                                               {c->prefix##_m21, c->prefix##_m22, c->prefix##_m23},                    \
+                                               {c->prefix##_m31, c->prefix##_m32, c->prefix##_m33}}};                  \
+        (target)->offset = om_vec3_make(c->prefix##_offset_x, c->prefix##_offset_y, c->prefix##_offset_z);             \
     } while (0)
 
-static void configure(oarangle_app *app)
+static void configure(void *context)
 {
+    oarangle_app *app = context;
     const struct od_oarangle_attitude_configuration *cfg = &od_oarangle.ram.attitude_configuration;
     app->settings.accelerometer_base_weight = cfg->accelerometer_base_weight;
     app->settings.accelerometer_weight_constant = cfg->accelerometer_weight_constant;
@@ -49,33 +48,10 @@ static void configure(oarangle_app *app)
     memset(app->unchanged, 0, sizeof app->unchanged);
 }
 
-/* value / scale rounded to the nearest integer, clipped to [lo, hi] (setting *clipped). */
-static int32_t to_code(double value, double scale, int32_t lo, int32_t hi, bool *clipped)
-{
-    double counts = value / scale;
-    if (counts != counts) {
-        *clipped = true;
-        return 0;
-    }
-    if (counts >= (double)hi) {
-        *clipped = *clipped || (counts > (double)hi);
-        return hi;
-    }
-    if (counts <= (double)lo) {
-        *clipped = *clipped || (counts < (double)lo);
-        return lo;
-    }
-    return (int32_t)((counts >= 0.0) ? (counts + 0.5) : (counts - 0.5));
-}
-
+/* Every value 0 but the SYNC counter (the status follows). */
 static void clear_sample(struct od_oarangle_oar_attitude_sample *sample)
 {
-    sample->sweep = 0;
-    sample->tilt = 0;
-    sample->feather = 0;
-    sample->residual = 0;
-    sample->accelerometer_weight = 0;
-    sample->loom_field_magnitude = 0;
+    *sample = (struct od_oarangle_oar_attitude_sample){.sync_counter = sample->sync_counter};
 }
 
 /* Full scale or stuck axes: returns the status bits (0 = all axes live). */
@@ -126,10 +102,9 @@ static void publish_raw(const int32_t codes[OARANGLE_AXES])
     raw->raw_sample_count++;
 }
 
-static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx_time_us)
+static void sample_sync(void *context, uint8_t counter, co_time_us rx_time_us)
 {
     oarangle_app *app = context;
-    (void)node;
     (void)rx_time_us; /* the sample instant; the host stimulus is indexed by SYNC, not time */
     const struct od_oarangle_attitude_configuration *cfg = &od_oarangle.ram.attitude_configuration;
     struct od_oarangle_oar_attitude_sample *sample = &od_oarangle.ram.oar_attitude_sample;
@@ -164,38 +139,34 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         }
         return;
     }
-    float triad[4][3];
+    om_vec3 triad[4]; /* calibrated: loom magnetometer, loom accelerometer, rigger magnetometer, rigger accelerometer */
     for (int t = 0; t < 4; t++) {
         float lsb = ((t % 2) == 0) ? cfg->magnetometer_lsb : cfg->accelerometer_lsb;
-        om_vec3 reading = reading_of(&codes[3 * t], lsb);
-        att_calibrate(&app->calibration[t], reading.array, triad[t]);
+        triad[t] = att_calibrate(&app->calibration[t], reading_of(&codes[3 * t], lsb));
     }
     att_filter_settings filter_settings = app->filter_settings;
     if ((cfg->second_accelerometer_lever_ratio > 0.0f) && (app->inputs.read_second_accelerometer != NULL)) {
         int32_t second[3];
         if (app->inputs.read_second_accelerometer(app->inputs.context, second) == OARANGLE_INPUT_OK) {
             /* calibrated by its own bench fit (0x2106), into the loom cluster's frame */
-            om_vec3 reading = reading_of(second, cfg->accelerometer_lsb);
-            float acc2[3];
-            att_calibrate(&app->calibration[4], reading.array, acc2);
-            att_two_accelerometer(triad[1], acc2, cfg->second_accelerometer_lever_ratio, triad[1]);
+            om_vec3 acc2 = att_calibrate(&app->calibration[4], reading_of(second, cfg->accelerometer_lsb));
+            att_two_accelerometer(triad[1].array, acc2.array, cfg->second_accelerometer_lever_ratio, triad[1].array);
             /* cancelled: the loom reading is now the boat's specific force, as if at the pin */
             memset(filter_settings.lever_arm, 0, sizeof filter_settings.lever_arm);
             memset(filter_settings.lever_arm_sigma, 0, sizeof filter_settings.lever_arm_sigma);
         }
     }
-    float loom_field = om_vec3_norm(om_vec3_load(triad[0]));
-    float rigger_field = om_vec3_norm(om_vec3_load(triad[2]));
+    float loom_field = om_vec3_norm(triad[0]);
+    float rigger_field = om_vec3_norm(triad[2]);
     float tolerance = cfg->field_tolerance * cfg->earth_field;
     if ((fabsf(loom_field - cfg->earth_field) > tolerance) || (fabsf(rigger_field - cfg->earth_field) > tolerance)) {
         status |= OD_OARANGLE_OARANGLE_STATUS_MAGNETIC_DISTURBANCE;
         app->err.disturbance++;
     }
-    att_observation observation;
-    memcpy(observation.magnetometer_loom, triad[0], sizeof triad[0]);
-    memcpy(observation.accelerometer_loom, triad[1], sizeof triad[1]);
-    memcpy(observation.magnetometer_rigger, triad[2], sizeof triad[2]);
-    memcpy(observation.accelerometer_rigger, triad[3], sizeof triad[3]);
+    att_observation observation = {.magnetometer_loom = triad[0],
+                                   .accelerometer_loom = triad[1],
+                                   .magnetometer_rigger = triad[2],
+                                   .accelerometer_rigger = triad[3]};
     att_estimate *estimate = &app->last_estimate;
     int result = app->filtered
                      ? att_filter_update(&app->filter, &filter_settings, &app->settings, &observation, estimate)
@@ -216,53 +187,33 @@ static void on_sync(void *context, co_node *node, uint8_t counter, co_time_us rx
         status |= OD_OARANGLE_OARANGLE_STATUS_ACCELEROMETER_DYNAMIC;
     }
     bool clipped = false;
-    sample->sweep = (int16_t)to_code((double)sweep * RAD_TO_DEG, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_SWEEP,
-                                     INT16_MIN, INT16_MAX, &clipped);
-    sample->tilt = (int16_t)to_code((double)tilt * RAD_TO_DEG, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_TILT, INT16_MIN,
-                                    INT16_MAX, &clipped);
-    sample->feather = (int16_t)to_code((double)feather * RAD_TO_DEG, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_FEATHER,
-                                       INT16_MIN, INT16_MAX, &clipped);
-    sample->residual = (uint16_t)to_code((double)estimate->residual_rad * RAD_TO_DEG,
-                                         OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_RESIDUAL, 0, UINT16_MAX, &clipped);
-    sample->accelerometer_weight =
-        (uint16_t)to_code((double)estimate->accelerometer_weight,
-                          OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_ACCELEROMETER_WEIGHT, 0, UINT16_MAX, &clipped);
-    sample->loom_field_magnitude = (uint16_t)to_code(
-        (double)loom_field, OD_OARANGLE_SCALE_OAR_ATTITUDE_SAMPLE_LOOM_FIELD_MAGNITUDE, 0, UINT16_MAX, &clipped);
+    sample->sweep = od_oarangle_encode_oar_attitude_sample_sweep((double)sweep * RAD_TO_DEG, &clipped);
+    sample->tilt = od_oarangle_encode_oar_attitude_sample_tilt((double)tilt * RAD_TO_DEG, &clipped);
+    sample->feather = od_oarangle_encode_oar_attitude_sample_feather((double)feather * RAD_TO_DEG, &clipped);
+    sample->residual = od_oarangle_encode_oar_attitude_sample_residual((double)estimate->residual_rad * RAD_TO_DEG,
+                                                                       &clipped);
+    sample->accelerometer_weight = od_oarangle_encode_oar_attitude_sample_accelerometer_weight(
+        (double)estimate->accelerometer_weight, &clipped);
+    sample->loom_field_magnitude = od_oarangle_encode_oar_attitude_sample_loom_field_magnitude((double)loom_field,
+                                                                                               &clipped);
     if (clipped) {
         status |= OD_OARANGLE_OARANGLE_STATUS_CLIPPED;
     }
     sample->status = status;
 }
 
-static void on_state(void *context, co_node *node, co_nmt_state previous, co_nmt_state current)
+static void reset(void *context)
 {
     oarangle_app *app = context;
-    (void)node;
-    (void)previous;
-    if (current == CO_NMT_OPERATIONAL) {
-        configure(app);
-    }
-}
-
-static void on_reset_application(void *context, co_node *node)
-{
-    oarangle_app *app = context;
-    (void)node;
     att_reset(&app->estimator);
     att_filter_reset(&app->filter);
     app->have_previous = false;
 }
 
+static const co_app_class oarangle_class = CO_APP_CLASS(oarangle_app, od_oarangle_dictionary, sample_sync, configure,
+                                                        reset);
+
 int oarangle_app_init(oarangle_app *app, const co_port *port, const oarangle_inputs *inputs, uint8_t node_id)
 {
-    if ((app == NULL) || (port == NULL)) {
-        return CO_ERR_ARGUMENT;
-    }
-    memset(app, 0, sizeof *app);
-    if (inputs != NULL) {
-        app->inputs = *inputs;
-    }
-    co_node_hooks hooks = {app, on_sync, on_state, on_reset_application};
-    return co_node_init(&app->node, &od_oarangle_dictionary, port, &hooks, node_id);
+    return co_app_node_init(&oarangle_class, app, port, inputs, node_id);
 }

@@ -272,11 +272,52 @@ def _member_path(obj: Object, entry: Entry, names: dict[int, tuple[str, dict[int
     return f"{name}.{subs[entry.sub]}" if obj.is_record else name
 
 
+def _comm_defaults(node: Node) -> dict[str, str]:
+    """The node's communication-area defaults, co_communication member -> C value."""
+    values: dict[str, str] = {}
+    for obj in node.objects:
+        for entry in obj.entries:
+            if entry.index < 0x2000 and not _is_const(entry):
+                where = f"{node.name} 0x{entry.index:04X}:{entry.sub}"
+                value = c_literal(entry.type, entry.default, where)  # type: ignore[arg-type]
+                member = f"comm.{comm_member(entry.index, entry.sub)}"
+                values[member] = f"{value}, /* 0x{entry.index:04X}:{entry.sub} */"
+    return values
+
+
+_KNOWN_NODES: list[Node] = []
+
+
+def _known_nodes() -> list[Node]:
+    """Every node of protocol/nodes (loaded once): the communication defaults they share are written once."""
+    if not _KNOWN_NODES:
+        from orac.protocol import model
+
+        _KNOWN_NODES.extend(model.load_all())
+    return _KNOWN_NODES
+
+
+def common_comm_defaults(nodes: list[Node]) -> dict[str, str]:
+    """The communication defaults every node in ``nodes`` has (member -> value): CO_COMM_DEFAULTS, written
+    once (nodes/core/generated/co_comm_defaults.h); each node's file sets the others, where kinds differ."""
+    each = [_comm_defaults(node) for node in nodes]
+    if not each:
+        return {}
+    return {member: value for member, value in each[0].items() if all(other.get(member) == value for other in each)}
+
+
 def _initialiser(node: Node, names: dict[int, tuple[str, dict[int, str]]], constants: bool) -> list[str]:
     lines: list[str] = []
+    common: dict[str, str] = {}
+    if not constants:
+        known = _known_nodes()
+        common = common_comm_defaults(known if any(n.name == node.name for n in known) else [*known, node])
+        lines.append("    CO_COMM_DEFAULTS /* what every kind shares (core/generated/co_comm_defaults.h) */")
     for obj in node.objects:
         for entry in obj.entries:
             if _is_const(entry) != constants or (constants and _shared(entry)):
+                continue
+            if not constants and obj.index < 0x2000 and f"comm.{comm_member(entry.index, entry.sub)}" in common:
                 continue
             where = f"{node.name} 0x{obj.index:04X}:{entry.sub}"
             path = _const_name(obj, entry, names) if constants else _member_path(obj, entry, names, where)
@@ -297,20 +338,68 @@ def _flag_macros(node: Node, prefix: str) -> list[str]:
     return lines
 
 
-def _scale_macros(node: Node, prefix: str, names: dict[int, tuple[str, dict[int, str]]]) -> list[str]:
-    """Scale of each scaled entry: physical value = raw integer x scale (unit in the comment)."""
+# the limits of each integer field type a scaled value can be encoded into (co_quantise's lo, hi)
+ENCODE_LIMITS = {
+    "INTEGER8": ("INT8_MIN", "INT8_MAX"), "UNSIGNED8": ("0", "UINT8_MAX"),
+    "INTEGER16": ("INT16_MIN", "INT16_MAX"), "UNSIGNED16": ("0", "UINT16_MAX"),
+    "INTEGER32": ("INT32_MIN", "INT32_MAX"),
+}
+
+LINE_LIMIT = 120  # .clang-format's ColumnLimit
+
+
+def _scales_and_encoders(node: Node, prefix: str, names: dict[int, tuple[str, dict[int, str]]]) -> list[str]:
+    """Each scaled field's scale (physical value = raw value x scale) and its encoder, physical value to the
+    field (core/co_quantise.h: rounded to nearest, halves away from zero; NaN 0 and beyond the type's limits
+    the limit, both setting *clipped): one encoder per PDO field, for every app alike."""
     lines: list[str] = []
+    name = identifier(node.name)
     for obj in node.objects:
         obj_name, subs = names[obj.index]
         for entry in obj.entries:
             if entry.scale == 1.0:
                 continue
+            where = f"{node.name} 0x{entry.index:04X}:{entry.sub}"
+            if entry.type not in ENCODE_LIMITS:
+                raise ValueError(f"{where}: a scaled {entry.type} has no encoder (co_quantise is int32)")
             member = f"{obj_name}_{subs[entry.sub]}" if obj.is_record else obj_name
-            lines.append(f"#define {prefix}_SCALE_{member.upper()} {entry.scale!r} /* {entry.unit} per count */")
-    if lines:
-        lines.insert(0, "/* physical value = raw value x scale */")
-        lines.append("")
+            lo, hi = ENCODE_LIMITS[entry.type]
+            c_type = _c_type(entry)
+            scale = f"{prefix}_SCALE_{member.upper()}"
+            call = f"    return ({c_type})co_quantise(value, {scale}, {lo}, {hi}, clipped);"
+            if len(call) > LINE_LIMIT:  # as clang-format breaks it: the arguments aligned after the parenthesis
+                head = f"    return ({c_type})co_quantise("
+                call = f"{head}value, {scale}, {lo}, {hi},\n{' ' * len(head)}clipped);"
+            lines += [
+                f"/* 0x{entry.index:04X}:{entry.sub} {entry.name}: {entry.unit} per count, into its {entry.type} */",
+                f"#define {scale} {entry.scale!r}",
+                f"static inline {c_type} od_{name}_encode_{member}(double value, bool *clipped)",
+                "{",
+                call,
+                "}",
+                "",
+            ]
     return lines
+
+
+def _macro(name: str, items: list[str]) -> list[str]:
+    """``#define name items...`` as clang-format writes it: on one line if it fits, else the items packed
+    on the lines after the name's, each line's backslash in the last column."""
+    one = f"#define {name} {', '.join(items)}"
+    if len(one) <= LINE_LIMIT:
+        return [one]
+    rows: list[str] = []
+    row = ""
+    for k, item in enumerate(items):
+        word = item + ("," if k < len(items) - 1 else "")
+        candidate = f"{row} {word}" if row else f"    {word}"
+        if row and len(candidate) > LINE_LIMIT - 2:
+            rows.append(row)
+            candidate = f"    {word}"
+        row = candidate
+    rows.append(row)
+    return [f"#define {name}".ljust(LINE_LIMIT - 1) + "\\", *(r.ljust(LINE_LIMIT - 1) + "\\" for r in rows[:-1]),
+            rows[-1]]
 
 
 def _banner(node: Node) -> str:
@@ -333,6 +422,7 @@ def _header(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         "#include <stdint.h>",
         "",
         '#include "co_od.h"',
+        '#include "co_quantise.h"',
         "",
         f"#define {prefix}_DEFAULT_NODE_ID {node.default_node_id}u",
         f"#define {prefix}_PRODUCT_CODE 0x{node.product_code:08X}u",
@@ -342,13 +432,23 @@ def _header(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
     for column in node.stimulus_columns:
         lines.append(f'#define {prefix}_STIMULUS_COLUMN_{identifier(column).upper()} "{column}"')
     if node.stimulus_columns:
-        lines.append("")
+        lines += [
+            f"#define {prefix}_STIMULUS_COLUMN_COUNT {len(node.stimulus_columns)}u",
+            f"extern const char *const od_{name}_stimulus_columns[{prefix}_STIMULUS_COLUMN_COUNT];",
+            "",
+            "/* The fields of the kind's descriptor (core/co_app.h) its dictionary defines. */",
+            *_macro(f"{prefix}_APP_FIELDS", [f'.kind = "{node.name}"', f".default_node_id = {prefix}_DEFAULT_NODE_ID",
+                                              f".columns = od_{name}_stimulus_columns",
+                                              f".count = {prefix}_STIMULUS_COLUMN_COUNT"]),
+            "",
+        ]
     lines += _flag_macros(node, prefix)
-    lines += _scale_macros(node, prefix, names)
+    lines += _scales_and_encoders(node, prefix, names)
     lines += [
         "/* Every non-constant dictionary value: the communication area, then the",
         "   application and diagnostic objects in index order. Zero until",
         "   co_node_init() restores the defaults (and stored parameters). */",
+        "/* clang-format off */",
         f"struct od_{name}_ram {{",
         *_struct_body(node, names),
         "};",
@@ -357,6 +457,7 @@ def _header(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         f"struct od_{name}_constants {{",
         *_const_body(node, names),
         "};",
+        "/* clang-format on */",
         "",
         f"struct od_{name} {{",
         f"    struct od_{name}_ram ram;",
@@ -384,6 +485,8 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         "",
         "#include <stddef.h>",
         "",
+        '#include "generated/co_comm_defaults.h"',
+        "",
         "/* clang-format off */",
         f"const struct od_{name}_ram od_{name}_defaults = {{",
         *_initialiser(node, names, constants=False),
@@ -397,6 +500,10 @@ def _source(node: Node, names: dict[int, tuple[str, dict[int, str]]]) -> str:
         f"struct od_{name} od_{name};",
         "",
     ]
+    if node.stimulus_columns:
+        prefix = f"OD_{name.upper()}"
+        columns = ", ".join(f"{prefix}_STIMULUS_COLUMN_{identifier(c).upper()}" for c in node.stimulus_columns)
+        lines += [f"const char *const od_{name}_stimulus_columns[{prefix}_STIMULUS_COLUMN_COUNT] = {{{columns}}};", ""]
     limit_lines: list[str] = []
     limit_index: dict[tuple[int, int], int] = {}
     for obj in node.objects:
@@ -560,7 +667,79 @@ def emit_core(nodes: list[Node]) -> dict[str, str]:
         "/* clang-format on */",
         "",
     ])
-    return {f"{CORE_BASE}.h": header, f"{CORE_BASE}.c": source}
+    common = common_comm_defaults(nodes)
+    defaults = "\n".join([
+        banner.rstrip("\n"),
+        "#ifndef ORAC_CO_COMM_DEFAULTS_H",
+        "#define ORAC_CO_COMM_DEFAULTS_H",
+        "",
+        "/* The communication area's defaults every kind shares, the designated initialisers of a dictionary's",
+        "   `struct od_<kind>_ram` defaults (its .comm); the node's own file sets the entries where kinds differ",
+        "   (identity, PDOs). */",
+        "/* clang-format off */",
+        "#define CO_COMM_DEFAULTS \\",
+        *(f"    .{member} = {value} \\" for member, value in common.items()),
+        "    /* the end of CO_COMM_DEFAULTS */",
+        "/* clang-format on */",
+        "",
+        "#endif /* ORAC_CO_COMM_DEFAULTS_H */",
+        "",
+    ])
+    return {f"{CORE_BASE}.h": header, f"{CORE_BASE}.c": source, "nodes/core/generated/co_comm_defaults.h": defaults,
+            **emit_apps(nodes)}
+
+
+APPS_BASE = "nodes/generated"
+
+
+def _table(declaration: str, items: list[str]) -> list[str]:
+    """``declaration = {items};`` as clang-format writes it (one line, or one item a line when it does not fit,
+    kept so by clang-format off)."""
+    one = f"{declaration} = {{{', '.join(items)}}};"
+    if len(one) <= LINE_LIMIT:
+        return [one]
+    return ["/* clang-format off */", f"{declaration} = {{", *(f"    {item}," for item in items), "};",
+            "/* clang-format on */"]
+
+
+def emit_apps(nodes: list[Node]) -> dict[str, str]:
+    """The list of kinds, from protocol/nodes/*.toml: the C table of their descriptors (nodes/generated/co_apps.*,
+    for the host mains) and the CMake list (nodes/generated/kinds.cmake, one app library, host executable and
+    firmware image per kind). A kind's folder nodes/apps/<kind>/ defines `co_app_<kind>` (nodes/README.md)."""
+    banner = "generated from protocol/nodes/<kind>.toml by protocol/generate.py — do not edit"
+    kinds = [identifier(node.name) for node in nodes]
+    header = "\n".join([
+        f"/* {banner} */",
+        "#ifndef ORAC_CO_APPS_H",
+        "#define ORAC_CO_APPS_H",
+        "",
+        '#include "co_app.h"',
+        "",
+        "/* Each kind's descriptor (apps/<kind>/<kind>_descriptor.c). */",
+        *(f"extern const co_app co_app_{kind};" for kind in kinds),
+        "",
+        f"#define CO_APP_KINDS {len(kinds)}u",
+        "",
+        "/* Every kind's descriptor, in the order of protocol/nodes/ (co_apps.c). */",
+        "extern const co_app *const co_apps[CO_APP_KINDS];",
+        "",
+        "#endif /* ORAC_CO_APPS_H */",
+        "",
+    ])
+    source = "\n".join([
+        f"/* {banner} */",
+        '#include "co_apps.h"',
+        "",
+        *_table("const co_app *const co_apps[CO_APP_KINDS]", [f"&co_app_{kind}" for kind in kinds]),
+        "",
+    ])
+    cmake = "\n".join([
+        f"# {banner}",
+        "# the node kinds: nodes/apps/<kind>/ and protocol/nodes/<kind>.toml each",
+        f"set(ORAC_KINDS {' '.join(node.name for node in nodes)})",
+        "",
+    ])
+    return {f"{APPS_BASE}/co_apps.h": header, f"{APPS_BASE}/co_apps.c": source, f"{APPS_BASE}/kinds.cmake": cmake}
 
 
 def _check_sorted(node: Node) -> None:
@@ -591,6 +770,7 @@ def emit_vectors(node: Node) -> dict[str, str]:
         "",
         '#include "vectors.h"',
         "",
+        "/* clang-format off */",
         f"static const pdo_vector {name}_pdo_vectors[] = {{",
     ]
     for case in doc["pdo"]:
@@ -600,7 +780,7 @@ def emit_vectors(node: Node) -> dict[str, str]:
         data = ", ".join(f"0x{b:02X}" for b in frame)
         head = f'"{case["name"]}", {pdo.number}u, {len(frame)}u'
         lines.append(f"    {{{head}, {{{data}}}, {len(pdo.mapping)}u, {{{values}}}}},")
-    lines += ["};", "", f"#endif /* ORAC_VECTORS_{name.upper()}_H */", ""]
+    lines += ["};", "/* clang-format on */", "", f"#endif /* ORAC_VECTORS_{name.upper()}_H */", ""]
     return {f"nodes/tests/generated/vectors_{name}.h": "\n".join(lines)}
 
 
