@@ -25,9 +25,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from orac.protocol import kinds
 from orac.sandbox import nodes
 
-KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")
+KINDS = kinds.FIRMWARE  # every kind whose TOML says firmware = true (src/orac/protocol/kinds.py)
 SYNC_PERIOD_S = 0.01
 CORE_HZ = 168_000_000
 INSTRUCTIONS_PER_TICK = 1000  # -icount shift=0: 1 ns per instruction; the timer ticks every 1000 ns

@@ -7,10 +7,15 @@ and ``orac evaluate`` (the gateway needs none of it; it runs on a boat).
 * ``__init__.py``: the interface below (configuration from the user's side, evaluation against truth);
 * ``calibrate.py``: its calibration fit and ``orac calibrate <kind>`` (oarlock, stretcher, oarangle, boat);
 * ``reference.py``: the numpy reference of the node's estimator (the C is checked against it on shared
-  vectors; ``orac evaluate`` runs it offline).
+  vectors; ``orac evaluate`` runs it offline);
+* ``stimulus.py``: the simulator's side of the kind (its sensor's raw stimulus from the simulated world, its
+  calibration records, setup entries and truth columns). It is simulator code kept in the kind's folder: the
+  simulator loads it by its path (:mod:`orac.sim.stimulus` says why), it imports only ``orac.sim`` and
+  ``orac.protocol``, and nothing in this package imports it.
 
-Its sensor and field models stay in ``src/orac/sim/`` (``src/orac/sim/sensors.py``, ``src/orac/sim/field.py``): the simulator is the
-world, not the estimator's mirror, and the estimator's package does not import it.
+The shared sensor and field models stay in ``src/orac/sim/`` (``src/orac/sim/sensors.py``,
+``src/orac/sim/field.py``): the simulator is the world, not the estimator's mirror, and the estimator's modules
+(``__init__``, ``calibrate``, ``reference``) do not import it for its constants.
 
 Each package provides:
 
@@ -27,17 +32,22 @@ Each package provides:
     error-against-truth figures for ``orac demo --json`` (keys named in the
     instrument's issue, e.g. ``seat_velocity_rms_error_m_s``).
 
-Add a module to ``INSTRUMENTS`` and the demo runs that node for every
-instance the scenario's manifest lists.
+The registry is discovered, not written: every kind of ``src/orac/protocol/nodes/*.toml``
+(:mod:`orac.protocol.kinds`) that has a package here is in ``INSTRUMENTS``, and every one of those with a
+``calibrate.py`` is in ``CALIBRATIONS`` (``orac calibrate <kind>`` runs its ``main``). The simulator's side of a
+kind, ``stimulus.py`` beside these (:mod:`orac.sim.stimulus`), is loaded by the simulator, never from here.
+Adding a kind: nodes/README.md, "Adding a kind"; ``src/orac/instruments/_template/`` is a start.
 """
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
 from pathlib import Path
 from types import ModuleType
 from typing import Any, Protocol
 
-from orac.instruments import boat, hr, oarangle, oarlock, seat, stretcher
+from orac.protocol import kinds
 from orac.sim.output import Manifest
 
 
@@ -49,10 +59,26 @@ class Instrument(Protocol):
     def evaluate(self, shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, Any]: ...
 
 
-INSTRUMENTS: dict[str, ModuleType] = {m.KIND: m for m in (seat, oarlock, stretcher, oarangle, boat, hr)}
-# ``orac calibrate KIND``: the module whose main() fits and stores that instrument's calibration
-CALIBRATIONS: dict[str, str] = {k: f"orac.instruments.{k}.calibrate" for k in ("oarlock", "stretcher", "oarangle",
-                                                                            "boat")}
+def _has(module: str) -> bool:
+    return importlib.util.find_spec(module) is not None
+
+
+def _discover() -> dict[str, ModuleType]:
+    found: dict[str, ModuleType] = {}
+    for kind in kinds.ALL:  # the kinds of src/orac/protocol/nodes/*.toml, in their crew order
+        if _has(f"{__name__}.{kind}"):
+            module = importlib.import_module(f"{__name__}.{kind}")
+            if getattr(module, "KIND", None) != kind:
+                raise ImportError(f"{module.__name__} must define KIND = {kind!r}")
+            found[kind] = module
+    return found
+
+
+# every kind with a package src/orac/instruments/<kind>/
+INSTRUMENTS: dict[str, ModuleType] = _discover()
+# ``orac calibrate KIND``: the module whose main() fits and stores that instrument's calibration (its calibrate.py)
+CALIBRATIONS: dict[str, str] = {k: f"{__name__}.{k}.calibrate" for k in INSTRUMENTS
+                                if _has(f"{__name__}.{k}.calibrate")}
 
 
 def node_configs(user_dir: Path, setup: dict[str, Any] | None = None) -> list[dict[str, Any]]:

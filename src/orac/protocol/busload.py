@@ -26,6 +26,7 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
+from orac.protocol import kinds
 from orac.protocol.crew import crew_for
 from orac.protocol.generated import BY_KIND
 
@@ -190,8 +191,9 @@ def bus_load(kinds: Iterable[NodeEntry], sample_rate_hz: float, heartbeat_ms: fl
 # Secondary TPDOs a large crew can thin without losing a primary value of any sample: the oarlock's raw bridge
 # code and tare state, the oar attitude node's quality figures (its status flags stay in TPDO 1, every sample).
 # The seat's raw encoder counts (the boat-motion fusion's measurement) and the stretcher's centre of force y
-# stay every SYNC.
-THINNED_FOR_LARGE_CREWS: dict[str, dict[int, int]] = {"oarlock": {2: 10}, "oarangle": {2: 10}}
+# stay every SYNC. Each kind's [node] large_crew_tpdo_every (src/orac/protocol/nodes/<kind>.toml): TPDO number ->
+# every Nth SYNC.
+THINNED_FOR_LARGE_CREWS: dict[str, dict[int, int]] = kinds.large_crew_tpdo_every()
 
 
 def crew_kinds(boat_type: str) -> list[str]:

@@ -15,11 +15,12 @@ Conventions (DESIGN §7):
 * Sculling: seat ``s`` holds oar ``2s-1`` (bow side, starboard scull) and oar ``2s`` (stroke side, port
   scull). Sweep: seat ``s`` holds oar ``s``; odd seats row bow side, even seats stroke side (the usual rig,
   stroke seat on stroke side).
-* Nodes: per seat a ``seat`` (slide), ``stretcher`` (foot forces) and ``hr`` (heart rate) node, instance =
-  seat number; per oar an ``oarlock`` (pin force) and ``oarangle`` (oar attitude) node, instance = oar
-  number; one ``boat`` node. Node id = the kind's base (``default_node_id`` in ``src/orac/protocol/nodes/<kind>.toml``)
-  + instance - 1: seat 0x20+s-1, oarlock 0x30+o-1, oarangle 0x40+o-1, stretcher 0x50+s-1, hr 0x60+s-1, boat
-  0x10. A node's name is ``<kind><instance>`` (``oarlock3``), the stream name everywhere downstream.
+* Nodes: one node of every kind whose ``role`` (``src/orac/protocol/nodes/<kind>.toml``, :mod:`orac.protocol.kinds`)
+  is ``"boat"``, per seat one of every ``"rower"`` kind (instance = seat number: today ``seat``, ``stretcher``,
+  ``hr``), per oar one of every ``"oar"`` kind (instance = oar number: ``oarlock``, ``oarangle``). Node id = the
+  kind's base (``default_node_id`` in its TOML) + instance - 1: seat 0x20+s-1, oarlock 0x30+o-1, oarangle
+  0x40+o-1, stretcher 0x50+s-1, hr 0x60+s-1, boat 0x10. A node's name is ``<kind><instance>`` (``oarlock3``),
+  the stream name everywhere downstream.
 
 Hull figures are nominal: ``hull_mass_kg`` the World Rowing minimum boat weights (Rules of Racing, bye-law
 to rule 39: 1x 14, 2x/2- 27, 2+ 32, 4x 52, 4- 50, 4+ 51, 8+ 96 kg, rigged, without crew);
@@ -35,19 +36,20 @@ from collections.abc import Collection, Iterable, Mapping
 from dataclasses import dataclass, replace
 from typing import Any, Literal
 
-from orac.protocol.generated import BY_KIND
+from orac.protocol import kinds as _kinds
 
 BoatType = Literal["1x", "2x", "2-", "2+", "4x", "4-", "4+", "8+"]
 BOAT_TYPES: tuple[BoatType, ...] = ("1x", "2x", "2-", "2+", "4x", "4-", "4+", "8+")
 BOW_SIDE, STROKE_SIDE = -1, +1  # starboard, port (the sign of the boat frame's y)
 COX_MASS_KG = 55.0  # World Rowing's minimum cox weight (men's and mixed crews), nominal
 
-# Node kinds and what one instance instruments; the order is the order nodes are listed (and start) in.
-SEAT_KINDS = ("seat", "stretcher", "hr")
-OAR_KINDS = ("oarlock", "oarangle")
-BOAT_KINDS = ("boat",)
+# Node kinds by what one instance instruments ([node] role in src/orac/protocol/nodes/<kind>.toml); the order
+# (the kinds' id bases) is the order nodes are listed (and start) in.
+SEAT_KINDS = _kinds.by_role("rower")
+OAR_KINDS = _kinds.by_role("oar")
+BOAT_KINDS = _kinds.by_role("boat")
 # Node id bases: each kind's ``default_node_id`` (src/orac/protocol/nodes/<kind>.toml), instance 1's id.
-NODE_ID_BASE = {k: BY_KIND[k].default_node_id for k in (*BOAT_KINDS, *SEAT_KINDS, *OAR_KINDS)}
+NODE_ID_BASE = {k: _kinds.tables(k).default_node_id for k in (*BOAT_KINDS, *SEAT_KINDS, *OAR_KINDS)}
 MAX_OARS = 16  # 0x30 + 15 = 0x3F: oarlock ids stay below the oarangle base
 
 
@@ -137,13 +139,13 @@ class Crew:
 
     def nodes(self, overrides: Mapping[str, Mapping[str, Any]] | None = None,
               absent: Collection[str] = ()) -> tuple[Node, ...]:  # fmt: skip
-        """Every instrument node of this crew, boat node first, then per seat from the bow its seat,
-        stretcher and heart-rate nodes, then per oar its oarlock and oar attitude nodes.
+        """Every instrument node of this crew, boat nodes first, then per seat from the bow its rower kinds'
+        nodes (seat, stretcher, heart rate), then per oar its oar kinds' nodes (oarlock, oar attitude).
 
         ``overrides`` maps a node name (``oarlock3``) to fields to change (``node_id``, ``required``,
         ``parameters``); ``absent`` names nodes the boat does not carry. Naming a node this crew has not is
         an error (a typo must not silently leave an instrument unconfigured)."""
-        full = [Node("boat", 1, NODE_ID_BASE["boat"], None)]
+        full = [Node(k, 1, NODE_ID_BASE[k], None) for k in BOAT_KINDS]
         for s in self.seats:
             full += [Node(k, s.number, NODE_ID_BASE[k] + s.number - 1, s.number) for k in SEAT_KINDS]
         for o in self.oars:

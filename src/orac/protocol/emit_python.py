@@ -59,6 +59,9 @@ def emit(node: Node) -> dict[str, str]:
             lines.append(f"            {bit}: {bname!r},")
         lines.append("        },")
     lines.append("    },")
+    lines.append(f"    role={node.role!r},")
+    lines.append(f"    firmware={node.firmware!r},")
+    lines.append(f"    large_crew_tpdo_every={dict(sorted(node.large_crew_tpdo_every.items()))!r},")
     lines.append(")")
     return {f"src/orac/protocol/generated/{node.name}.py": "\n".join(lines) + "\n"}
 

@@ -41,6 +41,10 @@ DATA_TYPES: dict[str, tuple[int, str, int]] = {
 
 ACCESS = ("ro", "wo", "rw", "const")
 
+# What one instance of a kind instruments ([node] role): the boat (one node), a rower (one per seat,
+# instance = seat number) or an oar (one per oar, instance = oar number). src/orac/protocol/kinds.py.
+ROLES = ("boat", "rower", "oar")
+
 BYTE_TYPES = ("OCTET_STRING", "DOMAIN")
 STRING_TYPES = ("VISIBLE_STRING", *BYTE_TYPES)
 
@@ -173,6 +177,9 @@ class Node:
     tpdos: tuple[Pdo, ...]
     flags: dict[str, dict[int, str]] = field(default_factory=dict)
     rpdos: tuple[Pdo, ...] = ()
+    role: str = "boat"  # what one instance instruments: one of ROLES (src/orac/protocol/kinds.py)
+    firmware: bool = True  # a firmware image is built from nodes/apps/<kind>/
+    large_crew_tpdo_every: dict[int, int] = field(default_factory=dict)  # TPDO number -> every Nth SYNC
 
     def object(self, index: int) -> Object:
         for o in self.objects:
@@ -324,6 +331,13 @@ def load(path: Path) -> Node:
         if key not in node:
             raise ProtocolError(f"{where}: [node] lacks '{key}'")
     nid = _int(node["default_node_id"], f"{where}: node.default_node_id")
+    every_raw = node.get("large_crew_tpdo_every", {})
+    if not isinstance(every_raw, dict):
+        raise ProtocolError(f"{where}: node.large_crew_tpdo_every must be a table {{ <TPDO number> = <every N> }}")
+    try:
+        every = {int(k): int(v) for k, v in every_raw.items()}
+    except (TypeError, ValueError):
+        raise ProtocolError(f"{where}: node.large_crew_tpdo_every: keys are TPDO numbers, values SYNC counts") from None
     if not 1 <= nid <= 127:
         raise ProtocolError(f"{where}: node.default_node_id {nid} outside 1..127")
 
@@ -410,6 +424,9 @@ def load(path: Path) -> Node:
         return sorted(out, key=lambda q: q.number)
 
     tpdos = pdos("tpdo")
+    for number in every:
+        if number not in {p.number for p in tpdos}:
+            raise ProtocolError(f"{where}: node.large_crew_tpdo_every names TPDO {number}, which is not defined")
     rpdos = pdos("rpdo")
 
     flags: dict[str, dict[int, str]] = {}
@@ -420,6 +437,14 @@ def load(path: Path) -> Node:
             if en.flags is not None and en.flags not in flags:
                 raise ProtocolError(f"{where}: 0x{en.index:04X}:{en.sub} refers to undefined flags {en.flags!r}")
 
+    # where the kind sits in a crew (src/orac/protocol/kinds.py), checked once the dictionary is sound
+    role = node.get("role")
+    if role not in ROLES:
+        raise ProtocolError(f"{where}: node.role must be one of {', '.join(ROLES)} (what one instance instruments), "
+                            f"not {role!r}")
+    firmware = node.get("firmware", True)
+    if not isinstance(firmware, bool):
+        raise ProtocolError(f"{where}: node.firmware must be true or false")
     objects = communication_objects(node, tpdos, rpdos) + app_objects + diagnostic_objects()
     return Node(
         name=str(node["name"]),
@@ -435,6 +460,9 @@ def load(path: Path) -> Node:
         tpdos=tuple(tpdos),
         flags=flags,
         rpdos=tuple(rpdos),
+        role=str(role),
+        firmware=firmware,
+        large_crew_tpdo_every=every,
     )
 
 

@@ -81,6 +81,9 @@ class NodeTables:
     tpdos: tuple[PdoLayout, ...]
     parameters: tuple[Parameter, ...]
     flags: dict[str, dict[int, str]]
+    role: str = "boat"  # what one instance instruments: "boat", "rower" or "oar" (src/orac/protocol/kinds.py)
+    firmware: bool = True  # a firmware image is built from nodes/apps/<kind>/
+    large_crew_tpdo_every: dict[int, int] = field(default_factory=dict)  # TPDO number -> every Nth SYNC
 
     def parameter(self, key: str) -> Parameter:
         for p in self.parameters:

@@ -18,25 +18,18 @@ from typing import Any
 
 import numpy as np
 
+from orac.protocol import kinds
 from orac.protocol.crew import crew_for
 from orac.protocol.layout import Column, columns
 from orac.shore.store import EVENTS_FILE, LiveStore, seal
-from orac.sim import output, scenario
+from orac.sim import output, scenario, stimulus
 
 _LIMITS = {"b": (-128, 127), "B": (0, 255), "h": (-32768, 32767), "H": (0, 65535),
            "i": (-(1 << 31), (1 << 31) - 1), "I": (0, (1 << 32) - 1)}  # fmt: skip
 
-# node kind -> value -> truth column template ({n} the node's instance)
-TRUTH = {
-    "oarlock": {"pin_force": "oarlock{n}_pin_force_n", "sweep_angle": "oar{n}_sweep_deg"},
-    "oarangle": {"sweep": "oar{n}_sweep_deg", "tilt": "oar{n}_tilt_deg", "feather": "oar{n}_feather_deg"},
-    "seat": {"position": "seat{n}_position_m", "velocity": "seat{n}_velocity_m_s",
-             "acceleration": "seat{n}_accel_m_s2", "encoder_counts": "seat{n}_encoder_counts"},
-    "stretcher": {"normal_force": "stretcher{n}_normal_force_n", "shear_force": "stretcher{n}_shear_force_n",
-                  "centre_of_force_x": "stretcher{n}_cof_x_m", "centre_of_force_y": "stretcher{n}_cof_y_m"},
-    "hr": {"heart_rate": "hr{n}_bpm", "beats_accepted": "hr{n}_beat_count"},
-    "boat": {"surge_acceleration": "boat_accel_m_s2", "distance": "boat_distance_m"},
-}  # fmt: skip
+# node kind -> value -> truth column template ({n} the node's instance): each kind's stimulus module's TRUTH
+# (src/orac/instruments/<kind>/stimulus.py, loaded by the simulator: orac.sim.stimulus)
+TRUTH = {kind: stimulus.truth_columns(kind) for kind in kinds.ALL}
 
 
 def _quantise(col: Column, x: float) -> float:

@@ -39,4 +39,7 @@ TABLES = NodeTables(
             5: 'tilt_settling',
         },
     },
+    role='boat',
+    firmware=True,
+    large_crew_tpdo_every={},
 )

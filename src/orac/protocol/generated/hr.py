@@ -34,4 +34,7 @@ TABLES = NodeTables(
             4: 'saturated',
         },
     },
+    role='rower',
+    firmware=True,
+    large_crew_tpdo_every={},
 )

@@ -121,4 +121,7 @@ TABLES = NodeTables(
             7: 'clipped',
         },
     },
+    role='oar',
+    firmware=True,
+    large_crew_tpdo_every={2: 10},
 )

@@ -54,4 +54,7 @@ TABLES = NodeTables(
             7: 'not_calibrated',
         },
     },
+    role='oar',
+    firmware=True,
+    large_crew_tpdo_every={2: 10},
 )

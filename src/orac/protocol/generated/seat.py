@@ -41,4 +41,7 @@ TABLES = NodeTables(
             3: 'filter_reset',
         },
     },
+    role='rower',
+    firmware=True,
+    large_crew_tpdo_every={},
 )

@@ -95,4 +95,7 @@ TABLES = NodeTables(
             6: 'poor_fit',
         },
     },
+    role='rower',
+    firmware=True,
+    large_crew_tpdo_every={},
 )

@@ -1,0 +1,206 @@
+"""The oar attitude node's stimulus: the loom and rigger clusters' magnetometer and accelerometer codes (and an
+optional second loom accelerometer), from the oar's rotation, the boat's motion and the iron around them; its
+bench (12 orientations), in-boat mounting and compass-swing records (simulator code, loaded by
+:mod:`orac.sim.stimulus` from this path; it imports only the simulator)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from orac.sim import field as fx
+from orac.sim import sensors as sn
+from orac.sim.boats import G_M_S2
+from orac.sim.stimulus import World, oar_rotation, rot_x, rot_y, rot_z
+
+KIND = "oarangle"
+SCALINGS = {"oar_mag_[xyz], rig_mag_[xyz]": f"int16, uT = code * {sn.MAG_LSB_UT!r}",
+            "oar_acc_[xyz], rig_acc_[xyz]": f"int16, m/s^2 = code * {sn.ACC_LSB!r} (specific force)"}  # fmt: skip
+TRUTH = {"sweep": "oar{n}_sweep_deg", "tilt": "oar{n}_tilt_deg", "feather": "oar{n}_feather_deg"}
+LOOM_CLUSTER_TOLERANCE_M = 0.005
+LOOM_IRON_FRACTION = (0.1 / 0.25) ** 3  # the gate's iron at the loom cluster: a dipole at 0.25 m vs the rigger's 0.1
+
+
+def setup(suite: sn.SensorSuite) -> dict[str, Any]:
+    return {"loom_cluster_m": list(suite.loom_cluster_m), "loom_cluster_tolerance_m": LOOM_CLUSTER_TOLERANCE_M,
+            "loom_second_accelerometer_m": (list(suite.loom_second_accelerometer_m)
+                                            if suite.loom_second_accelerometer_m is not None else None)}  # fmt: skip
+
+
+def stimulate(w: World, o: int) -> None:
+    fld, suite, n, d_temp, g = w.fld, w.suite, w.n, w.d_temp, G_M_S2
+    rig = w.crew.boat.rigging
+    f_boat, b_boat, b_h, b_world, omega_b, omega_b_dot = w.f_boat, w.b_boat, w.b_h, w.b_world, w.omega_b, w.omega_b_dot
+    oar = w.oar(o)
+    side, sweep, att, omega, omega_dot = oar.side, oar.sweep, oar.attitude, oar.omega, oar.omega_dot
+    f_blade, catch_ring = oar.f_blade, oar.catch_ring
+    r_u = np.array(suite.loom_cluster_m)
+    # Attitude clusters: rigger cluster at the pin (boat motion only), loom cluster on the oar.
+    sm = np.diag([float(side), float(side), 1.0])
+    pin = np.array([0.0, side * rig.span_m / 2, rig.pin_height_m])  # boat frame
+    f_rig = (f_boat + w.turning(pin) if fld.on("boat_motion") else f_boat) @ sm
+    b_rig = b_boat @ sm
+    rot = oar_rotation(side, sweep, att["tilt"], att["feather"])
+    # lever_arm_tolerance: where the loom cluster really sits (the user knows the nominal r_u to a tape's +-5 mm)
+    r_true = r_u + fld.amount("lever_arm_tolerance") * w.frng(f"lever_arm_tolerance-{o}").normal(0.0, 1.0, 3)
+    r_rig = np.einsum("nij,j->ni", rot, r_true)
+    a_rot = np.cross(omega_dot, r_rig) + np.cross(omega, np.cross(omega, r_rig))  # eq. 4.67-4.68
+    if fld.on("boat_motion"):  # the hull's rotation at the loom, and its Coriolis term with the oar's
+        w_b, w_b_dot = omega_b @ sm, omega_b_dot @ sm
+        a_rot = a_rot + np.cross(w_b_dot, r_rig) + np.cross(w_b, np.cross(w_b, r_rig))
+        a_rot = a_rot + 2 * np.cross(w_b, np.cross(omega, r_rig))  # fmt: skip
+    # boat_iron: the rigger's and gate's iron, fixed in the boat (the loom cluster sees LOOM_IRON_FRACTION of it)
+    # and in
+    # the oar (its fittings); soft iron distorts the field at the rigger cluster
+    iron = w.frng(f"boat_iron-{o}")
+    hard_rig = fld.amount("boat_iron") * iron.normal(0.0, 1.0, 3)
+    soft_rig = np.eye(3) + 0.02 * fld.scale("boat_iron") * iron.normal(0.0, 1.0, (3, 3))
+    hard_oar = 0.3 * fld.amount("boat_iron") * iron.normal(0.0, 1.0, 3)
+    f_oar = np.einsum("nji,nj->ni", rot, f_rig + a_rot)
+    b_oar = np.einsum("nji,nj->ni", rot, b_rig + hard_rig * LOOM_IRON_FRACTION) + hard_oar  # fmt: skip
+    b_rig_seen = b_rig @ soft_rig.T + hard_rig
+    if fld.on("shaft_bending"):  # the loom cluster turns with the bent shaft: the blade trails the pin
+        bend = -side * fld.amount("shaft_bending") * f_blade
+        cb, sb = np.cos(bend), np.sin(bend)
+        f_oar = np.column_stack([cb * f_oar[:, 0] + sb * f_oar[:, 1], -sb * f_oar[:, 0] + cb * f_oar[:, 1],
+                                 f_oar[:, 2]])  # fmt: skip
+        b_oar = np.column_stack([cb * b_oar[:, 0] + sb * b_oar[:, 1], -sb * b_oar[:, 0] + cb * b_oar[:, 1],
+                                 b_oar[:, 2]])  # fmt: skip
+    if fld.on("catch_vibration"):  # the shaft's first bending mode, across the loom (the face normal)
+        f_oar = f_oar.copy()
+        f_oar[:, 0] += fld.amount("catch_vibration") * catch_ring
+    w.col(f"oar{o}_loom_cluster_x_m", np.full(n, r_true[0]), "m", "true loom cluster position, oar frame x")
+    w.col(f"oar{o}_loom_cluster_y_m", np.full(n, r_true[1]), "m", "true loom cluster position, oar frame y")
+    w.col(f"oar{o}_loom_cluster_z_m", np.full(n, r_true[2]), "m", "true loom cluster position, oar frame z")
+    dn = w.rng(f"oarangle-{o}-draw")
+    triads = {"oar_mag": sn.Triad.draw(suite.mag, dn), "oar_acc": sn.Triad.draw(suite.acc, dn),
+              "rig_mag": sn.Triad.draw(suite.mag, dn), "rig_acc": sn.Triad.draw(suite.acc, dn)}  # fmt: skip
+    # A cluster's magnetometer and accelerometer share one enclosure, so one mounting rotation:
+    # their misalignment relative to the enclosure is in their axes (which the 12-orientation
+    # calibration of 4.10.2 measures), the enclosure's on the oar or rigger is common to both.
+    for cluster in ("oar", "rig"):
+        triads[f"{cluster}_acc"] = replace(triads[f"{cluster}_acc"], mount=triads[f"{cluster}_mag"].mount)
+    an = w.rng(f"oarangle-{o}-noise")
+    inputs = {"oar_mag": b_oar, "oar_acc": f_oar, "rig_mag": b_rig_seen, "rig_acc": f_rig}
+    inputs = {name: w.late(x, f"oarangle-{o}") for name, x in inputs.items()}
+    # cluster_temperature: offset tempcos of each sensor, from the bench's temperature
+    trng = w.frng(f"cluster_temperature-{o}")
+    drifts = {name: trng.normal(0.0, fld.amount("cluster_temperature") if "acc" in name
+                                else 0.03 * fld.scale("cluster_temperature"), 3) for name in triads}  # fmt: skip
+    readings = {name: triads[name].read(inputs[name], an, d_temp[:, None] * drifts[name][None, :])
+                for name in triads}  # fmt: skip
+    second: sn.Triad | None = None
+    if suite.loom_second_accelerometer_m is not None:
+        # eq. 4.86-4.87: a second accelerometer on a rigid extension of the loom cluster (its mount), with
+        # errors of its own; its own random streams, so every other output is as without it
+        r2 = np.array(suite.loom_second_accelerometer_m)
+        r2_rig = np.einsum("nij,j->ni", rot, r2)
+        a_rot2 = np.cross(omega_dot, r2_rig) + np.cross(omega, np.cross(omega, r2_rig))
+        f_oar2 = np.einsum("nji,nj->ni", rot, f_rig + a_rot2)
+        second = replace(sn.Triad.draw(suite.acc, w.rng(f"oarangle-{o}-acc2-draw")),
+                         mount=triads["oar_mag"].mount)  # fmt: skip
+        readings["oar_acc2"] = second.read(f_oar2, w.rng(f"oarangle-{o}-acc2-noise"))
+    columns: dict[str, tuple[np.ndarray, str]] = {}
+    for name, codes in readings.items():
+        for j, ax in enumerate("xyz"):
+            columns[f"{name}_{ax}"] = (codes[:, j], "code")
+    for j, ax in enumerate("xyz"):
+        w.col(
+            f"oar{o}_loom_specific_force_{ax}_m_s2",
+            f_oar[:, j],
+            "m/s^2",
+            "specific force at the loom cluster, oar frame",
+        )
+        w.col(f"oar{o}_loom_field_{ax}_ut", b_oar[:, j], "uT", "Earth field at the loom cluster, oar frame")
+    w.stim[f"stimulus/oarangle-{o}.csv"] = (
+        "oarangle", columns,
+        f"mag LSB {sn.MAG_LSB_UT} uT, acc LSB {sn.ACC_LSB!r} m/s^2; oar_ = loom cluster, rig_ = rigger cluster; "
+        f"side {'port' if side > 0 else 'starboard'}",
+    )  # fmt: skip
+    w.instances[f"oarangle-{o}"] = {name: tr.describe() for name, tr in triads.items()} | {
+        "side": "port" if side > 0 else "starboard",
+        "loom_cluster_m": r_true.tolist(),
+        "rig_hard_iron_ut": hard_rig.tolist(), "rig_soft_iron": soft_rig.tolist(),
+        "oar_hard_iron_ut": hard_oar.tolist(),
+    }
+    if second is not None:
+        w.instances[f"oarangle-{o}"]["oar_acc2"] = second.describe()
+        w.instances[f"oarangle-{o}"]["loom_second_accelerometer_m"] = list(suite.loom_second_accelerometer_m or ())
+    if w.calibration:
+        site = np.array([b_world[0], b_world[1], b_world[2]])  # table frame = world frame at the calibration site
+        fields = {
+            "oar_mag": site,
+            "rig_mag": site,
+            "oar_acc": np.array([0.0, 0.0, g]),
+            "rig_acc": np.array([0.0, 0.0, g]),
+        }
+        data = sn.twelve_orientation_data(triads, fields, an)
+        flat: dict[str, np.ndarray] = {k: data[k] for k in ("orientation", "placement", "turn", "sample")}
+        for name in triads:
+            for j, ax in enumerate("xyz"):
+                flat[f"{name}_{ax}"] = data[name][:, j]
+        if second is not None:  # calibrated in a cube of its own: its own placement errors
+            data2 = sn.twelve_orientation_data({"oar_acc2": second}, {"oar_acc2": fields["oar_acc"]},
+                                               w.rng(f"oarangle-{o}-acc2-cal"))  # fmt: skip
+            for j, ax in enumerate("xyz"):
+                flat[f"oar_acc2_{ax}"] = data2["oar_acc2"][:, j]
+        w.cal[f"calibration/oarangle-{o}-12orient.csv"] = (
+            flat, "12-orientation calibration (thesis 4.10.2): placement 0 X_C=X_F, 1 X_C=Y_F Y_C=Z_F, 2 X_C=Z_F "
+            "Y_C=X_F; turn 0 none, 1 180deg about Z_F, 2 about X_F, 3 about Y_F; table frame x north y west z up",
+        )  # fmt: skip
+        # In-boat mounting alignment (boat at rest, level): the oar held in known poses; its own stream,
+        # so every other output is as before.
+        mn = w.rng(f"oarangle-{o}-mount")
+        poses_deg = sn.MOUNT_POSES
+        poses = np.radians(np.array(poses_deg))
+        rots = [oar_rotation(side, p[:1], p[1:2], p[2:3])[0] for p in poses]
+        # mark_errors: each pose is held against a mark drawn by hand, and the boat at the dock is trimmed
+        marks = w.frng(f"mark_errors-{o}")
+        rots = [r @ sn._small_rotation(marks, fld.amount("mark_errors") / np.sqrt(3)) for r in rots]
+        trim = np.radians(0.5 * fld.scale("mark_errors")) * w.frng("mark_errors-trim").normal(0.0, 1.0, 2)
+        r_trim = rot_y(np.array([-trim[0]]))[0] @ rot_x(np.array([trim[1]]))[0]
+        mag_rest, acc_rest = (r_trim.T @ b_h) @ sm, (r_trim.T @ np.array([0.0, 0.0, g])) @ sm
+        rest = {"mag": mag_rest + hard_rig * LOOM_IRON_FRACTION, "acc": acc_rest,
+                "rig_mag": soft_rig @ mag_rest + hard_rig}
+        d0 = float(fx.temperature_change(0.0))
+        offsets = {name: d0 * drifts[name] + (hard_oar if name == "oar_mag" else 0.0) for name in triads}
+        mdata = sn.mount_alignment_data(triads, rots, rest, mn, extra=offsets)
+        mflat: dict[str, np.ndarray] = {"pose": mdata["pose"]}
+        mflat["side"] = np.full(mdata["pose"].size, side, dtype=np.int64)
+        for j, angle in enumerate(("sweep_deg", "tilt_deg", "feather_deg")):
+            mflat[angle] = np.array(sn.MOUNT_POSES)[mdata["pose"] - 1, j]
+        mflat["sample"] = mdata["sample"]
+        for name in triads:
+            for j, ax in enumerate("xyz"):
+                mflat[f"{name}_{ax}"] = mdata[name][:, j]
+        w.cal[f"calibration/oarangle-{o}-mount.csv"] = (
+            mflat, "in-boat mounting alignment: boat at rest, oar held still in each pose (sweep, tilt, "
+            f"feather deg, rowing convention; side +1 port, -1 starboard) for {mdata['sample'].max() + 1} "
+            f"samples; poses {'; '.join(f'{k + 1}: {a:g} {b:g} {c:g}' for k, (a, b, c) in enumerate(poses_deg))}",
+        )  # fmt: skip
+        # A compass swing at the dock: the boat turned through a full circle in ~10 deg steps (headings not
+        # recorded), the oar held square; what the in-boat hard-iron calibration fits (its own stream)
+        sw = w.rng(f"oarangle-{o}-swing")
+        steps = 36
+        swing: dict[str, list[np.ndarray]] = {"step": [], "sample": [], **{name: [] for name in triads}}
+        for k in range(steps):
+            psi = np.radians(360.0 * k / steps + float(sw.uniform(-3, 3)))
+            turn = rot_z(np.array([psi]))[0]
+            mag = (r_trim.T @ (turn.T @ b_h)) @ sm
+            fields = {"rig_mag": soft_rig @ mag + hard_rig, "oar_mag": mag + hard_rig * LOOM_IRON_FRACTION,
+                      "rig_acc": acc_rest, "oar_acc": acc_rest}  # fmt: skip
+            swing["step"].append(np.full(50, k))
+            swing["sample"].append(np.arange(50))
+            for name, triad in triads.items():
+                swing[name].append(triad.read(np.tile(fields[name], (50, 1)), sw, offsets[name]))
+        sflat: dict[str, np.ndarray] = {"step": np.concatenate(swing["step"]),
+                                        "sample": np.concatenate(swing["sample"])}  # fmt: skip
+        for name in triads:
+            codes = np.concatenate(swing[name])
+            for j, ax in enumerate("xyz"):
+                sflat[f"{name}_{ax}"] = codes[:, j]
+        w.cal[f"calibration/oarangle-{o}-swing.csv"] = (
+            sflat, "compass swing at the dock: the boat turned through 360 deg in 36 steps of ~10 deg (headings "
+            "not recorded), oar held square in the gate, 50 samples per step: raw codes of both clusters")
