@@ -75,12 +75,6 @@ def _write(shore: Path, node: str, rows: list[dict[str, Any]]) -> None:
             fh.write(json.dumps(r) + "\n")
 
 
-def _default(kind: str, key: str) -> float:
-    from orac.protocol.generated import BY_KIND
-
-    return float(next(p.default for p in BY_KIND[kind].parameters if p.key == key))
-
-
 def offline_shore(user_dir: Path, shore: Path) -> None:
     """Every node's output from its numpy reference on the stimulus, configured from what the user has only,
     and the gateway's motion stream from them, stored as shore stores them (``<node>.jsonl``)."""
@@ -88,12 +82,8 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
     from orac.gateway.config import parse
     from orac.gateway.fusion import GpsSource, processor_for
     from orac.gateway.gps import ListSource, parse_lines
-    from orac.instruments import node_configs, oarangle
+    from orac.instruments import INSTRUMENTS, node_configs
     from orac.instruments.boat import GPS_STREAM
-    from orac.instruments.boat import reference as boat_node
-    from orac.instruments.oarlock import reference as force_oarlock
-    from orac.instruments.seat import reference as kd
-    from orac.instruments.stretcher import reference as force_stretcher
     from orac.sim import gps as simgps
     from orac.sim.output import read_setup, read_stimulus
 
@@ -104,60 +94,14 @@ def offline_shore(user_dir: Path, shore: Path) -> None:
     n = int(setup["n_samples"])
     shore.mkdir(parents=True, exist_ok=True)
     outputs: dict[str, dict[str, np.ndarray]] = {}
-    for node in nodes:
+    for node in nodes:  # every kind whose package has a numpy reference to run offline (its ``offline``)
         kind, inst, prm = node["kind"], node["instance"], node["parameters"]
+        offline = getattr(INSTRUMENTS[kind], "offline", None)
+        if offline is None:
+            continue
         stim = read_stimulus(user_dir / "stimulus" / f"{kind}-{inst}.csv")
         name = f"{kind}{inst}"
-        if kind == "seat":
-            scale = float(prm["encoder_scale"])
-            counts = np.asarray(stim["encoder_counts"], dtype=np.int64)
-            offsets = kd.latch_offsets(np.asarray(stim["sync_latch_us"], dtype=np.int64), dt) \
-                if "sync_latch_us" in stim else None  # the node's latched SYNC times (DESIGN section 3)
-            est = kd.run_lagged((counts + 0.5) * scale, _default("seat", "natural_frequency"),
-                                _default("seat", "damping_ratio"), _default("seat", "process_noise_q"),
-                                float(prm["measurement_noise_r"]), dt, offsets)  # fmt: skip
-            outputs[name] = {"status": np.zeros(n), "position": est[:, 0], "velocity": est[:, 1],
-                             "acceleration": est[:, 2], "encoder_counts": counts.astype(float)}  # fmt: skip
-        elif kind == "oarlock":
-            from orac.instruments.oarlock.calibrate import BRIDGE_LSB_V
-
-            volts = force_oarlock.antialias(np.asarray(stim["bridge_code"], dtype=float) * BRIDGE_LSB_V, fs,
-                                            _default("oarlock", "anti_alias_cutoff"))  # fmt: skip
-            f = force_oarlock.force(volts, float(prm["c0"]), float(prm["c1"]), float(prm["c2"]))
-            outputs[name] = {"status": np.where(np.isfinite(f), 0.0, 1.0), "pin_force": np.nan_to_num(f)}
-            if "sweep_code" in stim:  # the gate's sweep potentiometer, as the node scales it (oarlock_channel.c);
-                # shore times each catch from it (src/orac/instruments/strokes.py), so the crew's synchrony does
-                sweep = ((np.asarray(stim["sweep_code"], dtype=float) - float(prm.get("sweep_zero_code", _default(
-                    "oarlock", "sweep_zero_code")))) * float(prm.get("sweep_lsb", _default("oarlock", "sweep_lsb")))
-                    + float(prm.get("sweep_offset", _default("oarlock", "sweep_offset"))))  # fmt: skip
-                outputs[name]["sweep_angle"] = np.round(sweep / 0.01) * 0.01  # the PDO's INTEGER16 of 0.01 deg
-        elif kind == "stretcher":
-            from orac.instruments.stretcher.calibrate import PLATE_LSB_V
-
-            cutoff = _default("stretcher", "anti_alias_cutoff")  # each channel's anti-alias filter, as the node
-            v = np.column_stack([force_oarlock.antialias(np.asarray(stim[f"ch{j}"], dtype=float) * PLATE_LSB_V, fs,
-                                                         cutoff) for j in range(1, 7)])  # fmt: skip
-            mats = {s: np.array([[float(prm[f"{s}_{c}_ch{j}"]) for c in ("cf", "cx", "cy", "cs")]
-                                 for j in range(1, 7)]) for s in ("push", "pull")}  # fmt: skip
-            offsets = np.array([float(prm[f"offset_ch{j}"]) for j in range(1, 7)])
-            e = force_stretcher.estimate(mats["push"], mats["pull"], v, offsets, float(prm["cof_force_threshold"]))
-            outputs[name] = {"status": np.where(e["cof_valid"], 0.0, 4.0), "normal_force": e["normal"],
-                             "centre_of_force_x": e["x"], "centre_of_force_y": e["y"], "shear_force": e["shear"]}
-        elif kind == "oarangle":
-            est = oarangle.offline_angles(user_dir, inst, prm)
-            outputs[name] = {"status": np.zeros(n), "sweep": est[:, 0], "tilt": est[:, 1], "feather": est[:, 2]}
-        elif kind == "boat":
-            acc = np.column_stack([stim[f"acc_{a}"] for a in "xyz"]).astype(np.int64)
-            bo = boat_node.run(acc, np.asarray(stim["impeller_pulses"], dtype=np.int64),
-                                float(prm["impeller_constant"]), dt=dt,
-                                tilt_time_constant_s=float(prm["tilt_time_constant"]),
-                                mounting_tilt_rad=float(prm["mounting_tilt"]))  # fmt: skip
-            status = np.where(bo.accel_fault, 2.0, 0.0) + np.where(bo.impeller_stopped, 4.0, 0.0)
-            outputs[name] = {"status": status, "surge_acceleration": bo.surge_acceleration_m_s2,
-                             "distance": bo.distance_m, "impeller_pulses": np.asarray(stim["impeller_pulses"],
-                                                                                       dtype=float)}  # fmt: skip
-        else:
-            continue
+        outputs[name] = offline(user_dir, stim, prm, inst, n, fs)
         _write(shore, name, _rows(outputs[name], n))
     config = parse({"boat": "evaluate", "sample_rate_hz": fs, "recording_dir": str(shore / "unused"),
                     "nodes": nodes})  # fmt: skip
@@ -211,9 +155,10 @@ def evaluate_run(seed: int, rate: float, fld: fx.Field, seconds: float = 30.0,
         offline_shore(sim_dir, shore)
         manifest = read_manifest(sim_dir)
         result: dict[str, Any] = {"seed": seed, "rate_spm": rate, "boat_type": boat_type}
-        for kind in sorted({n.kind for n in manifest.nodes if n.kind in INSTRUMENTS and n.kind != "hr"}):
-            result.update(INSTRUMENTS[kind].evaluate(shore, sim_dir, manifest, **(
-                {"offline": False} if kind == "oarangle" else {})))
+        # the kinds offline_shore estimated (those with ``offline``), each judged with its own EVALUATE_OFFLINE options
+        for kind in sorted({n.kind for n in manifest.nodes if hasattr(INSTRUMENTS.get(n.kind), "offline")}):
+            module = INSTRUMENTS[kind]
+            result.update(module.evaluate(shore, sim_dir, manifest, **getattr(module, "EVALUATE_OFFLINE", {})))
         result.update(strokes.evaluate(shore, sim_dir, manifest))
     result.update(best_single_input(result))
     return result

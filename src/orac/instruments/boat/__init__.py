@@ -223,3 +223,18 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     out["motion_flags"] = {name: sum(1 for s in statuses if s & (1 << b)) for b, name in FLAGS.items()
                            if any(s & (1 << b) for s in statuses)}
     return out
+
+
+def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | int], instance: int, n: int,
+            fs: float) -> dict[str, np.ndarray]:
+    """The node's outputs from its numpy reference on its raw stimulus ``stim``, configured with ``prm`` (what
+    ``node_parameters`` gives), as shore stores them (``orac evaluate``, :func:`orac.cli.evaluate.offline_shore`)."""
+    from orac.instruments.boat import reference as boat_node
+
+    acc = np.column_stack([stim[f"acc_{a}"] for a in "xyz"]).astype(np.int64)
+    bo = boat_node.run(acc, np.asarray(stim["impeller_pulses"], dtype=np.int64), float(prm["impeller_constant"]),
+                       dt=1.0 / fs, tilt_time_constant_s=float(prm["tilt_time_constant"]),
+                       mounting_tilt_rad=float(prm["mounting_tilt"]))  # fmt: skip
+    status = np.where(bo.accel_fault, 2.0, 0.0) + np.where(bo.impeller_stopped, 4.0, 0.0)
+    return {"status": status, "surge_acceleration": bo.surge_acceleration_m_s2, "distance": bo.distance_m,
+            "impeller_pulses": np.asarray(stim["impeller_pulses"], dtype=float)}  # fmt: skip

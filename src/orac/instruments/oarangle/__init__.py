@@ -24,6 +24,9 @@ from orac.shore.subscriber import load_samples
 from orac.sim.output import Manifest, read_stimulus, read_truth
 
 KIND = "oarangle"
+# evaluate()'s options when ``orac evaluate`` judges the offline outputs: the bench-only and uncalibrated
+# figures (the reference filter run twice more) are the demo's, not the held-out evaluation's
+EVALUATE_OFFLINE: dict[str, Any] = {"offline": False}
 # Data-sheet white noise of the cluster sensors (uT, m/s^2 per axis) over the field they see: the
 # Wahba-optimal weight ratio of the two unit-vector pairs is (sigma_mag / sigma_acc)^2.
 MAG_NOISE_UT, ACC_NOISE_M_S2, EARTH_FIELD_UT = 0.05, 0.02, 57.0
@@ -270,3 +273,11 @@ def offline_errors(
     if pooled:
         return e
     return {f"{a}_rms_error_deg": round(_rms(e[:, j]), 4) for j, a in enumerate(ANGLES)}
+
+
+def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | int], instance: int, n: int,
+            fs: float) -> dict[str, np.ndarray]:
+    """The node's outputs from its numpy reference on its raw stimulus ``stim``, configured with ``prm`` (what
+    ``node_parameters`` gives), as shore stores them (``orac evaluate``, :func:`orac.cli.evaluate.offline_shore`)."""
+    est = offline_angles(user_dir, instance, prm)
+    return {"status": np.zeros(n), "sweep": est[:, 0], "tilt": est[:, 1], "feather": est[:, 2]}

@@ -68,3 +68,26 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
             worst[key] = max(worst.get(key, value), value)
     out.update({f"seat_{key}": value for key, value in worst.items()})
     return out
+
+
+def _default(key: str) -> float:
+    from orac.protocol.generated import BY_KIND
+
+    return float(BY_KIND[KIND].parameter(key).default)
+
+
+def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | int], instance: int, n: int,
+            fs: float) -> dict[str, np.ndarray]:
+    """The node's outputs from its numpy reference on its raw stimulus ``stim``, configured with ``prm`` (what
+    ``node_parameters`` gives), as shore stores them (``orac evaluate``, :func:`orac.cli.evaluate.offline_shore`)."""
+    from orac.instruments.seat import reference as kd
+
+    dt = 1.0 / fs
+    scale = float(prm["encoder_scale"])
+    counts = np.asarray(stim["encoder_counts"], dtype=np.int64)
+    offsets = kd.latch_offsets(np.asarray(stim["sync_latch_us"], dtype=np.int64), dt) \
+        if "sync_latch_us" in stim else None  # the node's latched SYNC times (DESIGN section 3)
+    est = kd.run_lagged((counts + 0.5) * scale, _default("natural_frequency"), _default("damping_ratio"),
+                        _default("process_noise_q"), float(prm["measurement_noise_r"]), dt, offsets)  # fmt: skip
+    return {"status": np.zeros(n), "position": est[:, 0], "velocity": est[:, 1], "acceleration": est[:, 2],
+            "encoder_counts": counts.astype(float)}  # fmt: skip

@@ -90,3 +90,28 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
         "stretcher_cof_rms_error_mm": max(cof_errors),
     })
     return out
+
+
+def _default(key: str) -> float:
+    from orac.protocol.generated import BY_KIND
+
+    return float(BY_KIND[KIND].parameter(key).default)
+
+
+def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | int], instance: int, n: int,
+            fs: float) -> dict[str, np.ndarray]:
+    """The node's outputs from its numpy reference on its raw stimulus ``stim``, configured with ``prm`` (what
+    ``node_parameters`` gives), as shore stores them (``orac evaluate``, :func:`orac.cli.evaluate.offline_shore`)."""
+    from orac.instruments.oarlock import reference as force_oarlock
+    from orac.instruments.stretcher import reference as force_stretcher
+    from orac.instruments.stretcher.calibrate import PLATE_LSB_V
+
+    cutoff = _default("anti_alias_cutoff")  # each channel's anti-alias filter, as the node
+    v = np.column_stack([force_oarlock.antialias(np.asarray(stim[f"ch{j}"], dtype=float) * PLATE_LSB_V, fs,
+                                                 cutoff) for j in range(1, 7)])  # fmt: skip
+    mats = {s: np.array([[float(prm[f"{s}_{c}_ch{j}"]) for c in ("cf", "cx", "cy", "cs")]
+                         for j in range(1, 7)]) for s in ("push", "pull")}  # fmt: skip
+    offsets = np.array([float(prm[f"offset_ch{j}"]) for j in range(1, 7)])
+    e = force_stretcher.estimate(mats["push"], mats["pull"], v, offsets, float(prm["cof_force_threshold"]))
+    return {"status": np.where(e["cof_valid"], 0.0, 4.0), "normal_force": e["normal"],
+            "centre_of_force_x": e["x"], "centre_of_force_y": e["y"], "shear_force": e["shear"]}
