@@ -31,6 +31,10 @@ Each package provides:
 ``evaluate(shore_dir, sim_dir, manifest) -> dict``
     error-against-truth figures for ``orac demo --json`` (keys named in the
     instrument's issue, e.g. ``seat_velocity_rms_error_m_s``).
+``offline(user_dir, stim, prm, instance, n, fs) -> dict`` (optional)
+    the node's values from its numpy reference on its raw stimulus, as shore stores them: ``orac evaluate``
+    estimates and judges offline every kind that has it (``evaluate`` called with ``EVALUATE_OFFLINE``,
+    optional, as keyword arguments).
 
 The registry is discovered, not written: every kind of ``src/orac/protocol/nodes/*.toml``
 (:mod:`orac.protocol.kinds`) that has a package here is in ``INSTRUMENTS``, and every one of those with a

@@ -3,7 +3,9 @@
 A scenario is a crew programme (rate, pressure and stroke length through
 time) run through the physical model of :mod:`orac.sim.model`, with the 3-D oar
 motion, boat pitch and heave added, and every instrument read through its
-sensor model (:mod:`orac.sim.sensors`).
+sensor model (:mod:`orac.sim.sensors`): the world is computed here, and each node's stimulus from it by its
+kind's own module, ``src/orac/instruments/<kind>/stimulus.py`` (:mod:`orac.sim.stimulus`: the interface, and
+how the simulator loads it without importing the instruments' packages).
 
 Nodes, their names and ids: one node per instrument instance (DESIGN §2), the crew
 model's (:mod:`orac.protocol.crew`); the stimulus of node ``<kind><instance>`` is
