@@ -29,6 +29,7 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from orac.protocol import kinds
 from orac.repo import ROOT
 
 FLASH_BYTES = 1024 * 1024 - 48 * 1024  # stm32f405.ld: the image region
@@ -272,6 +273,14 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'image':<22}{'flash B':>9}{'flash %':>9}{'RAM B':>8}{'stack B':>9}{'RAM+stack %':>13}"
           f"{'stack/reserve':>15}")
     worst_status = 0
+    # every kind whose TOML says firmware = true (src/orac/protocol/kinds.py) has both images: a kind the
+    # build left out is an error here, not a line missing from the table
+    names = {elf.name for elf in images}
+    missing = [f"orac-{kind}-{target}.elf" for kind in kinds.FIRMWARE for target in ("f405", "qemu")
+               if f"orac-{kind}-{target}.elf" not in names]
+    if missing:
+        print(f"orac firmware: images missing from {build / 'bin'}: {', '.join(missing)}", file=sys.stderr)
+        worst_status = 1
     for elf in images:
         r = image_report(elf, build)
         map_text = elf.with_suffix(".map").read_text() if elf.with_suffix(".map").exists() else ""
