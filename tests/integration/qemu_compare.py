@@ -25,12 +25,13 @@ import can
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
+from orac.protocol import kinds  # noqa: E402
 from orac.protocol.generated import BY_KIND  # noqa: E402
 from orac.sandbox.slcan_bridge import grow_receive_buffer  # noqa: E402
 from orac.sim import scenario  # noqa: E402
 
 HOST_ID, QEMU_ID = 5, 6
-KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")
+KINDS = kinds.FIRMWARE  # every kind with a firmware image (its TOML: firmware = true)
 COUNTER_PERIOD = 240
 
 

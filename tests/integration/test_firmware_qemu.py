@@ -24,6 +24,8 @@ from typing import Any
 
 import pytest
 
+from orac.protocol import kinds
+
 ROOT = Path(__file__).resolve().parents[2]
 ORAC = ROOT / ".venv" / "bin" / "orac"
 pytestmark = [
@@ -111,7 +113,7 @@ def test_conformance_part_against_every_other_kind() -> None:
                                                                             r.stderr[-2000:])
 
 
-KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")
+KINDS = kinds.FIRMWARE  # every kind with a firmware image (its TOML: firmware = true)
 SYNCS = 300
 
 
