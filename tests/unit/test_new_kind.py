@@ -101,3 +101,20 @@ def test_a_new_kind_is_a_toml_a_c_folder_and_a_package(tmp_path: Path) -> None:
     assert not (ROOT / "src" / "orac" / "protocol" / "nodes" / f"{KIND}.toml").exists()
     assert not (ROOT / "src" / "orac" / "instruments" / KIND).exists()
     assert not (ROOT / "nodes" / "apps" / KIND).exists()
+
+
+def test_every_kind_writes_the_stimulus_columns_its_toml_names() -> None:
+    """Each kind's stimulus module writes its TOML's ``stimulus_columns`` (the host build reads them), in that
+    order; the optional ones (oarangle's second accelerometer, say) may be left out."""
+    from orac.protocol import model
+    from orac.sim.scenario import simulate
+
+    session = simulate("single-steady", "1x", seconds=0.5, seed=2, calibration=False)
+    written: dict[str, list[str]] = {}
+    for kind, columns, _comment in session.stimulus.values():
+        written.setdefault(kind, list(columns))
+    assert sorted(written) == sorted(kinds.ALL)
+    for kind in kinds.ALL:
+        named = list(model.load(model.NODES_DIR / f"{kind}.toml").stimulus_columns)
+        assert written[kind] == [c for c in named if c in written[kind]], kind
+        assert written[kind][:1] == named[:1], kind
