@@ -1,4 +1,4 @@
-/* generated from protocol/nodes/<kind>.toml by protocol/generate.py — do not edit */
+/* generated from src/orac/protocol/nodes/<kind>.toml by orac.protocol.generate — do not edit */
 #include "co_apps.h"
 
 /* clang-format off */

@@ -1,4 +1,4 @@
-/* generated from protocol/nodes/<kind>.toml by protocol/generate.py — do not edit */
+/* generated from src/orac/protocol/nodes/<kind>.toml by orac.protocol.generate — do not edit */
 #ifndef ORAC_CO_APPS_H
 #define ORAC_CO_APPS_H
 

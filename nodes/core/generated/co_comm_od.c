@@ -1,4 +1,4 @@
-/* generated from the communication objects (protocol/model.py, the same in every protocol/nodes/ file) by protocol/generate.py — do not edit */
+/* generated from the communication objects (src/orac/protocol/model.py, the same in every src/orac/protocol/nodes/ file) by orac.protocol.generate — do not edit */
 #include "co_od.h"
 
 #include <stddef.h>

@@ -1,4 +1,4 @@
-/* generated from protocol/vectors/seat.json by protocol/generate.py — do not edit */
+/* generated from src/orac/protocol/vectors/seat.json by orac.protocol.generate — do not edit */
 #ifndef ORAC_VECTORS_SEAT_H
 #define ORAC_VECTORS_SEAT_H
 

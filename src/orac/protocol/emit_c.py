@@ -404,7 +404,7 @@ def _macro(name: str, items: list[str]) -> list[str]:
 
 def _banner(node: Node) -> str:
     return (
-        f"/* generated from protocol/nodes/{node.name}.toml by protocol/generate.py — do not edit */\n"
+        f"/* generated from src/orac/protocol/nodes/{node.name}.toml by orac.protocol.generate — do not edit */\n"
         f"/* {node.description} */\n"
     )
 
@@ -610,8 +610,8 @@ def emit_core(nodes: list[Node]) -> dict[str, str]:
         if len(other) != len(shared):
             raise ValueError(f"{node.name}: {len(other)} communication entries, {first.name} has {len(shared)}")
     names = _member_names(first)
-    banner = ("/* generated from the communication objects (protocol/model.py, the same in every "
-              "protocol/nodes/ file) by protocol/generate.py — do not edit */\n")
+    banner = ("/* generated from the communication objects (src/orac/protocol/model.py, the same in every "
+              "src/orac/protocol/nodes/ file) by orac.protocol.generate — do not edit */\n")
     constants: list[str] = []
     values: list[str] = []
     rows: list[str] = []
@@ -706,7 +706,8 @@ def emit_apps(nodes: list[Node]) -> dict[str, str]:
     """The list of kinds, from protocol/nodes/*.toml: the C table of their descriptors (nodes/generated/co_apps.*,
     for the host mains) and the CMake list (nodes/generated/kinds.cmake, one app library, host executable and
     firmware image per kind). A kind's folder nodes/apps/<kind>/ defines `co_app_<kind>` (nodes/README.md)."""
-    banner = "generated from protocol/nodes/<kind>.toml by protocol/generate.py — do not edit"
+    banner = "generated from src/orac/protocol/nodes/<kind>.toml by orac.protocol.generate — do not edit"
+    nodes = [node for node in nodes if node.firmware]  # a kind without firmware has no nodes/apps/<kind>/
     kinds = [identifier(node.name) for node in nodes]
     header = "\n".join([
         f"/* {banner} */",
@@ -735,7 +736,7 @@ def emit_apps(nodes: list[Node]) -> dict[str, str]:
     ])
     cmake = "\n".join([
         f"# {banner}",
-        "# the node kinds: nodes/apps/<kind>/ and protocol/nodes/<kind>.toml each",
+        "# the node kinds with firmware: nodes/apps/<kind>/ and src/orac/protocol/nodes/<kind>.toml each",
         f"set(ORAC_KINDS {' '.join(node.name for node in nodes)})",
         "",
     ])
@@ -764,7 +765,7 @@ def emit_vectors(node: Node) -> dict[str, str]:
     doc = json.loads(path.read_text())
     name = identifier(node.name)
     lines = [
-        f"/* generated from protocol/vectors/{node.name}.json by protocol/generate.py — do not edit */",
+        f"/* generated from src/orac/protocol/vectors/{node.name}.json by orac.protocol.generate — do not edit */",
         f"#ifndef ORAC_VECTORS_{name.upper()}_H",
         f"#define ORAC_VECTORS_{name.upper()}_H",
         "",
@@ -789,6 +790,8 @@ def emit(node: Node) -> dict[str, str]:
     _check_sorted(node)
     for obj in node.objects:
         _object_check(obj)
+    if not node.firmware:  # no nodes/apps/<kind>/ to hold its tables
+        return {}
     names = _member_names(node)
     name = identifier(node.name)
     base = f"nodes/apps/{node.name}/generated/od_{name}"

@@ -1,4 +1,4 @@
-/* generated from protocol/nodes/boat.toml by protocol/generate.py — do not edit */
+/* generated from src/orac/protocol/nodes/boat.toml by orac.protocol.generate — do not edit */
 /* ORAC boat node: surge acceleration (tilt removed) and impeller distance */
 #ifndef ORAC_OD_BOAT_H
 #define ORAC_OD_BOAT_H

@@ -1,4 +1,4 @@
-/* generated from protocol/nodes/hr.toml by protocol/generate.py — do not edit */
+/* generated from src/orac/protocol/nodes/hr.toml by orac.protocol.generate — do not edit */
 /* ORAC heart-rate node: beat-to-beat interval and heart rate */
 #ifndef ORAC_OD_HR_H
 #define ORAC_OD_HR_H

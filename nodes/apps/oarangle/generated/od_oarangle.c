@@ -1,4 +1,4 @@
-/* generated from protocol/nodes/oarangle.toml by protocol/generate.py — do not edit */
+/* generated from src/orac/protocol/nodes/oarangle.toml by orac.protocol.generate — do not edit */
 /* ORAC oar attitude node: sweep, tilt and feather of an oar relative to its rigger */
 #include "od_oarangle.h"
 

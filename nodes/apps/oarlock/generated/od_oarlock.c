@@ -1,4 +1,4 @@
-/* generated from protocol/nodes/oarlock.toml by protocol/generate.py — do not edit */
+/* generated from src/orac/protocol/nodes/oarlock.toml by orac.protocol.generate — do not edit */
 /* ORAC oarlock force node: pin force normal to the oar, optional sweep angle */
 #include "od_oarlock.h"
 

@@ -1,4 +1,4 @@
-/* generated from protocol/nodes/seat.toml by protocol/generate.py — do not edit */
+/* generated from src/orac/protocol/nodes/seat.toml by orac.protocol.generate — do not edit */
 /* ORAC seat node: seat position, velocity and acceleration relative to the boat */
 #ifndef ORAC_OD_SEAT_H
 #define ORAC_OD_SEAT_H

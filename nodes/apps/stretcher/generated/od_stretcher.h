@@ -1,4 +1,4 @@
-/* generated from protocol/nodes/stretcher.toml by protocol/generate.py — do not edit */
+/* generated from src/orac/protocol/nodes/stretcher.toml by orac.protocol.generate — do not edit */
 /* ORAC stretcher force node: foot-plate normal force, centre of force and shear */
 #ifndef ORAC_OD_STRETCHER_H
 #define ORAC_OD_STRETCHER_H
