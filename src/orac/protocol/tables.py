@@ -91,6 +91,10 @@ class NodeTables:
                 return p
         raise KeyError(f"{self.kind} has no parameter {key!r}; known: {', '.join(p.key for p in self.parameters)}")
 
+    def default(self, key: str) -> float:
+        """Parameter ``key``'s default (the node's value until the gateway writes another)."""
+        return float(self.parameter(key).default)
+
     def flag_names(self, flags: str, value: int) -> list[str]:
         table = self.flags.get(flags, {})
         return [name for bit, name in sorted(table.items()) if value & (1 << bit)]

@@ -22,6 +22,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from orac.instruments.oarlock.calibrate import fit, lever_ratio_from_geometry, read_record
+from orac.protocol.generated import BY_KIND
 from orac.shore.subscriber import load_samples
 from orac.sim.output import Manifest, read_truth
 
@@ -136,12 +137,6 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     return out
 
 
-def _default(key: str) -> float:
-    from orac.protocol.generated import BY_KIND
-
-    return float(BY_KIND[KIND].parameter(key).default)
-
-
 def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | int], instance: int, n: int,
             fs: float) -> dict[str, np.ndarray]:
     """The node's outputs from its numpy reference on its raw stimulus ``stim``, configured with ``prm`` (what
@@ -150,13 +145,13 @@ def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | 
     from orac.instruments.oarlock.calibrate import BRIDGE_LSB_V
 
     volts = force_oarlock.antialias(np.asarray(stim["bridge_code"], dtype=float) * BRIDGE_LSB_V, fs,
-                                    _default("anti_alias_cutoff"))  # fmt: skip
+                                    BY_KIND[KIND].default("anti_alias_cutoff"))  # fmt: skip
     f = force_oarlock.force(volts, float(prm["c0"]), float(prm["c1"]), float(prm["c2"]))
     out = {"status": np.where(np.isfinite(f), 0.0, 1.0), "pin_force": np.nan_to_num(f)}
     if "sweep_code" in stim:  # the gate's sweep potentiometer, as the node scales it (oarlock_channel.c);
         # shore times each catch from it (src/orac/instruments/strokes.py), so the crew's synchrony does
-        sweep = ((np.asarray(stim["sweep_code"], dtype=float) - float(prm.get("sweep_zero_code", _default(
-            "sweep_zero_code")))) * float(prm.get("sweep_lsb", _default("sweep_lsb")))
-            + float(prm.get("sweep_offset", _default("sweep_offset"))))  # fmt: skip
+        sweep = ((np.asarray(stim["sweep_code"], dtype=float) - float(prm.get("sweep_zero_code", BY_KIND[KIND].default(
+            "sweep_zero_code")))) * float(prm.get("sweep_lsb", BY_KIND[KIND].default("sweep_lsb")))
+            + float(prm.get("sweep_offset", BY_KIND[KIND].default("sweep_offset"))))  # fmt: skip
         out["sweep_angle"] = np.round(sweep / 0.01) * 0.01  # the PDO's INTEGER16 of 0.01 deg
     return out

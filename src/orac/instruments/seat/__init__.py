@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from orac.protocol.generated import BY_KIND
 from orac.shore.subscriber import load_samples
 from orac.sim.output import Manifest, read_truth
 
@@ -70,12 +71,6 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     return out
 
 
-def _default(key: str) -> float:
-    from orac.protocol.generated import BY_KIND
-
-    return float(BY_KIND[KIND].parameter(key).default)
-
-
 def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | int], instance: int, n: int,
             fs: float) -> dict[str, np.ndarray]:
     """The node's outputs from its numpy reference on its raw stimulus ``stim``, configured with ``prm`` (what
@@ -87,7 +82,8 @@ def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | 
     counts = np.asarray(stim["encoder_counts"], dtype=np.int64)
     offsets = kd.latch_offsets(np.asarray(stim["sync_latch_us"], dtype=np.int64), dt) \
         if "sync_latch_us" in stim else None  # the node's latched SYNC times (DESIGN section 3)
-    est = kd.run_lagged((counts + 0.5) * scale, _default("natural_frequency"), _default("damping_ratio"),
-                        _default("process_noise_q"), float(prm["measurement_noise_r"]), dt, offsets)  # fmt: skip
+    tables = BY_KIND[KIND]
+    est = kd.run_lagged((counts + 0.5) * scale, tables.default("natural_frequency"), tables.default("damping_ratio"),
+                        tables.default("process_noise_q"), float(prm["measurement_noise_r"]), dt, offsets)  # fmt: skip
     return {"status": np.zeros(n), "position": est[:, 0], "velocity": est[:, 1], "acceleration": est[:, 2],
             "encoder_counts": counts.astype(float)}  # fmt: skip

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from orac.instruments.stretcher.calibrate import fit, read_record_any
+from orac.protocol.generated import BY_KIND
 from orac.shore.subscriber import load_samples
 from orac.sim.output import Manifest, read_truth
 
@@ -92,12 +93,6 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     return out
 
 
-def _default(key: str) -> float:
-    from orac.protocol.generated import BY_KIND
-
-    return float(BY_KIND[KIND].parameter(key).default)
-
-
 def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | int], instance: int, n: int,
             fs: float) -> dict[str, np.ndarray]:
     """The node's outputs from its numpy reference on its raw stimulus ``stim``, configured with ``prm`` (what
@@ -106,7 +101,7 @@ def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | 
     from orac.instruments.stretcher import reference as force_stretcher
     from orac.instruments.stretcher.calibrate import PLATE_LSB_V
 
-    cutoff = _default("anti_alias_cutoff")  # each channel's anti-alias filter, as the node
+    cutoff = BY_KIND[KIND].default("anti_alias_cutoff")  # each channel's anti-alias filter, as the node
     v = np.column_stack([force_oarlock.antialias(np.asarray(stim[f"ch{j}"], dtype=float) * PLATE_LSB_V, fs,
                                                  cutoff) for j in range(1, 7)])  # fmt: skip
     mats = {s: np.array([[float(prm[f"{s}_{c}_ch{j}"]) for c in ("cf", "cx", "cy", "cs")]
