@@ -38,7 +38,7 @@ from typing import Any
 import zenoh
 
 from orac.protocol.errors import OracError
-from orac.protocol.security import COMMAND_NAMES, command_key, command_keys
+from orac.protocol.security import COMMAND_NAMES, acl_key
 
 MAX_PAYLOAD = 1024
 MAX_LABEL = 64
@@ -130,13 +130,13 @@ class CommandServer:
         self.boat = boat
         self._handlers = dict(handlers)
         self._nodes = tuple(nodes)
-        self._prefix = command_key(boat, "")
+        self._prefix = acl_key(boat, "command", "")
         self._lock = threading.Lock()  # one handler at a time
         self._count_lock = threading.Lock()
         self._log = log
         self.accepted = 0
         self.refused = 0
-        self._queryable = session.declare_queryable(command_keys(boat), self._on_query)
+        self._queryable = session.declare_queryable(acl_key(boat, "command", "**"), self._on_query)
 
     def _on_query(self, query: zenoh.Query) -> None:
         key = str(query.key_expr)
@@ -212,7 +212,7 @@ def send_command(session: zenoh.Session, boat: str, name: str, *, timeout_s: flo
     """
     if not name or any(c in name for c in "/*$?#"):
         raise ValueError(f"invalid command name {name!r}")
-    replies = session.get(command_key(boat, name), payload=json.dumps(args), timeout=timeout_s)
+    replies = session.get(acl_key(boat, "command", name), payload=json.dumps(args), timeout=timeout_s)
     for reply in replies:
         ok = reply.ok
         body = (ok.payload if ok is not None else reply.err.payload).to_bytes()  # type: ignore[union-attr]

@@ -239,28 +239,10 @@ def rules_toml(squad_name: str, identities: Iterable[Identity]) -> str:
 
 
 # -- key expressions -------------------------------------------------------------------------------------------
-def boat_keys(boat: str) -> str:
-    return f"orac/{boat}/**"
-
-
-def command_key(boat: str, name: str) -> str:
-    return f"orac/{boat}/command/{name}"
-
-
-def command_keys(boat: str) -> str:
-    return f"orac/{boat}/command/**"
-
-
-def history_keys(boat: str) -> str:
-    return f"orac/{boat}/history/**"
-
-
-def ack_key(boat: str, shore: str) -> str:
-    return f"orac/{boat}/ack/{shore}"
-
-
-def ack_keys(boat: str) -> str:
-    return f"orac/{boat}/ack/**"
+def acl_key(boat: str, *parts: str) -> str:
+    """``orac/<boat>/<parts...>`` (``"**"`` for everything below): the rules name identities' keys unchecked,
+    as the squad's names are checked already (``check_name``)."""
+    return "/".join(("orac", boat, *parts))
 
 
 # -- access control --------------------------------------------------------------------------------------------
@@ -285,31 +267,31 @@ def identity_rules(ident: Identity) -> list[dict[str, Any]]:
         every = ["put", "delete", "declare_subscriber", "declare_queryable", "query", "reply"]
         return [_rule(f"{n}:router-in", "ingress", every, ["orac/**"]),
                 _rule(f"{n}:router-out", "egress", every, ["orac/**"])]
-    own = [boat_keys(b) for b in ident.publish]
+    own = [acl_key(b, "**") for b in ident.publish]
     if own:
         # a boat sends its samples/events, declares its command queryable, answers queries, all on its keys
         rules.append(_rule(f"{n}:publish", "ingress", [*_PUBLISH, "declare_queryable", "reply"], own))
         # and is told about subscribers and receives queries on its keys (queries are filtered on the querier)
         rules.append(_rule(f"{n}:publish-back", "egress", ["declare_subscriber", "query"], own))
         # shore's acknowledgements of what it holds (the boat's backlog view)
-        acks = [ack_keys(b) for b in ident.publish]
+        acks = [acl_key(b, "ack", "**") for b in ident.publish]
         rules.append(_rule(f"{n}:acks-in", "ingress", ["declare_subscriber"], acks))
         rules.append(_rule(f"{n}:acks-out", "egress", _PUBLISH, acks))
-    subs = [boat_keys(b) for b in ident.subscribe]
+    subs = [acl_key(b, "**") for b in ident.subscribe]
     if subs:
         rules.append(_rule(f"{n}:subscribe", "ingress", ["declare_subscriber"], subs))
         rules.append(_rule(f"{n}:receive", "egress", _PUBLISH, subs))
         # catch-up: a subscriber may query the boat's record and acknowledge what it holds, as itself
-        history = [history_keys(b) for b in ident.subscribe]
+        history = [acl_key(b, "history", "**") for b in ident.subscribe]
         rules.append(_rule(f"{n}:history", "ingress", ["query"], history))
         rules.append(_rule(f"{n}:history-reply", "egress", ["reply", "declare_queryable"], history))
-        rules.append(_rule(f"{n}:ack", "ingress", _PUBLISH, [ack_key(b, n) for b in ident.subscribe]))
+        rules.append(_rule(f"{n}:ack", "ingress", _PUBLISH, [acl_key(b, "ack", n) for b in ident.subscribe]))
         rules.append(_rule(f"{n}:ack-subscribers", "egress", ["declare_subscriber"],
-                           [ack_keys(b) for b in ident.subscribe]))
-    cmds = [command_key(b, c) for b, names in ident.commands.items() for c in names]
+                           [acl_key(b, "ack", "**") for b in ident.subscribe]))
+    cmds = [acl_key(b, "command", c) for b, names in ident.commands.items() for c in names]
     if cmds:
         rules.append(_rule(f"{n}:command", "ingress", ["query"], cmds))
-        cmd_boats = [command_keys(b) for b in ident.commands]
+        cmd_boats = [acl_key(b, "command", "**") for b in ident.commands]
         rules.append(_rule(f"{n}:command-reply", "egress", ["reply", "declare_queryable"], cmd_boats))
     return rules
 
@@ -353,31 +335,31 @@ def client_acl(squad: Squad, identity: str) -> dict[str, Any]:
     if ident.role == "router":
         raise SquadError(f"{identity!r} is a router: it listens (apply_server_security)")
     rules: list[dict[str, Any]] = []
-    own = [boat_keys(b) for b in ident.publish]
+    own = [acl_key(b, "**") for b in ident.publish]
     if own:
         rules.append(_rule("own-publish", "egress", [*_PUBLISH, "declare_queryable", "reply"], own))
         rules.append(_rule("own-subscribers", "ingress", ["declare_subscriber"], own))
         rules.append(_rule("own-commands", "ingress", ["query"],
-                           [command_key(b, c) for b in ident.publish for c in COMMAND_NAMES]))
-        rules.append(_rule("own-history", "ingress", ["query"], [history_keys(b) for b in ident.publish]))
-        rules.append(_rule("own-acks", "ingress", _PUBLISH, [ack_keys(b) for b in ident.publish]))
+                           [acl_key(b, "command", c) for b in ident.publish for c in COMMAND_NAMES]))
+        rules.append(_rule("own-history", "ingress", ["query"], [acl_key(b, "history", "**") for b in ident.publish]))
+        rules.append(_rule("own-acks", "ingress", _PUBLISH, [acl_key(b, "ack", "**") for b in ident.publish]))
         rules.append(_rule("own-ack-subscriber", "egress", ["declare_subscriber"],
-                           [ack_keys(b) for b in ident.publish]))
-    subs = [boat_keys(b) for b in ident.subscribe]
+                           [acl_key(b, "ack", "**") for b in ident.publish]))
+    subs = [acl_key(b, "**") for b in ident.subscribe]
     if subs:
         rules.append(_rule("subscribe", "egress", ["declare_subscriber"], subs))
         rules.append(_rule("receive", "ingress", _PUBLISH, subs))
-        history = [history_keys(b) for b in ident.subscribe]
+        history = [acl_key(b, "history", "**") for b in ident.subscribe]
         rules.append(_rule("history", "egress", ["query"], history))
         rules.append(_rule("history-reply", "ingress", ["reply", "declare_queryable"], history))
-        rules.append(_rule("ack", "egress", _PUBLISH, [ack_key(b, identity) for b in ident.subscribe]))
+        rules.append(_rule("ack", "egress", _PUBLISH, [acl_key(b, "ack", identity) for b in ident.subscribe]))
         rules.append(_rule("ack-subscribers", "ingress", ["declare_subscriber"],
-                           [ack_keys(b) for b in ident.subscribe]))
-    cmds = [command_key(b, c) for b, names in ident.commands.items() for c in names]
+                           [acl_key(b, "ack", "**") for b in ident.subscribe]))
+    cmds = [acl_key(b, "command", c) for b, names in ident.commands.items() for c in names]
     if cmds:
         rules.append(_rule("command", "egress", ["query"], cmds))
         rules.append(_rule("command-reply", "ingress", ["reply", "declare_queryable"],
-                           [command_keys(b) for b in ident.commands]))
+                           [acl_key(b, "command", "**") for b in ident.commands]))
     policies = [{"id": "own-rights", "subjects": ["squad"], "rules": [r["id"] for r in rules]}] if rules else []
     return {"enabled": True, "default_permission": "deny", "rules": rules, "subjects": [{"id": "squad"}],
             "policies": policies}
