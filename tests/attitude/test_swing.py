@@ -1,4 +1,5 @@
-"""The compass swing (src/orac/instruments/oarangle/calibrate.fit_swing): the boat's hard and soft iron, fitted in the boat.
+"""The compass swing (src/orac/instruments/oarangle/calibrate.fit_swing): the boat's hard and soft iron, fitted in the
+boat.
 
 The simulator's boat_iron effect puts hard iron (1 uT sd per axis) and soft iron (2 %) at the rigger cluster
 and a third of the hard iron, fixed in the boat, plus the oar's own at the loom cluster; neither the bench

@@ -158,7 +158,8 @@ def test_a_quad_rides_two_buses_and_loses_nothing(quad_demo: dict[str, Any]) -> 
 
 
 # The nodes one process per rower (orac-node-multi, --node-processes per-rower) on both buses: a short 4x, every
-# SYNC's PDOs of both buses in one record, nothing lost (each process on its own bus, src/orac/gateway/sync.py SyncGroup).
+# SYNC's PDOs of both buses in one record, nothing lost (each process on its own bus, src/orac/gateway/sync.py
+# SyncGroup).
 # At twice the time scale the demo picks for it in User-Mode Linux (2.3, from 2,600 frames/s): at 2.3, under a
 # load average of 6-7 from other work, the gateway started SYNC 10 s behind the bus, stayed there, and 3 of
 # 400 records were incomplete (one shared process's nodes 0.4-0.7 s late together), so that figure has no

@@ -1,5 +1,5 @@
-"""The crew model (src/orac/protocol/crew.py): layouts of every boat type, node ids and names, overrides, and the gateway
-configuration's ``boat_type`` expansion."""
+"""The crew model (src/orac/protocol/crew.py): layouts of every boat type, node ids and names, overrides, and the
+gateway configuration's ``boat_type`` expansion."""
 
 from __future__ import annotations
 

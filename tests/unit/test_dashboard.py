@@ -1,5 +1,5 @@
-"""The shore dashboard (src/orac/shore/dashboard.py, src/orac/shore/api.py): a live HTTP server over the shore store (src/orac/shore/store.py)
-as the subscriber writes it."""
+"""The shore dashboard (src/orac/shore/dashboard.py, src/orac/shore/api.py): a live HTTP server over the shore store
+(src/orac/shore/store.py) as the subscriber writes it."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
-"""The serial lines that carry a host QEMU's USART into User-Mode Linux (src/orac/sandbox/emulator_lines.py): framing, the
-end report, and a request the host refuses. The whole path (QEMU on the host, the bridge inside UML) runs in
+"""The serial lines that carry a host QEMU's USART into User-Mode Linux (src/orac/sandbox/emulator_lines.py): framing,
+the end report, and a request the host refuses. The whole path (QEMU on the host, the bridge inside UML) runs in
 tests/integration/test_firmware_qemu.py."""
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""The QEMU guest's pieces that need no guest (src/orac/sandbox/__init__.py): its initramfs, module order, kind choice."""
+"""The QEMU guest's pieces that need no guest (src/orac/sandbox/__init__.py): its initramfs, module order, kind
+choice."""
 
 from __future__ import annotations
 

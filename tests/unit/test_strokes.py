@@ -1,4 +1,5 @@
-"""Per-stroke metrics (src/orac/shore/strokes.py): exact answers on a constructed stroke, the simulator's truth, bad input."""
+"""Per-stroke metrics (src/orac/shore/strokes.py): exact answers on a constructed stroke, the simulator's truth, bad
+input."""
 
 from __future__ import annotations
 

@@ -100,7 +100,8 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     work = Path(tempfile.mkdtemp(prefix="orac-bench-store-"))
     try:
-        print(f"shore store, {args.seconds:g} s of each boat scaled to an hour (synthetic, src/orac/shore/synthetic.py)")
+        print(f"shore store, {args.seconds:g} s of each boat scaled to an hour "
+              "(synthetic, src/orac/shore/synthetic.py)")
         for boat_type in ("1x", "8+"):
             r = sizes(work, boat_type, args.seconds, args.seed)
             print(f"  {r['boat']:<3} {r['streams']} streams: JSON lines {r['jsonl_mb_h']:7.1f} MB/h | live SQLite "

@@ -9,8 +9,8 @@ and ``orac evaluate`` (the gateway needs none of it; it runs on a boat).
 * ``reference.py``: the numpy reference of the node's estimator (the C is checked against it on shared
   vectors; ``orac evaluate`` runs it offline).
 
-Its sensor and field models stay in ``src/orac/sim/`` (``src/orac/sim/sensors.py``, ``src/orac/sim/field.py``): the simulator is the
-world, not the estimator's mirror, and the estimator's package does not import it.
+Its sensor and field models stay in ``src/orac/sim/`` (``src/orac/sim/sensors.py``, ``src/orac/sim/field.py``): the
+simulator is the world, not the estimator's mirror, and the estimator's package does not import it.
 
 Each package provides:
 

@@ -168,8 +168,8 @@ def true_events(truth: Any, oar: int, n: int, fs: float,
 
 
 def synchrony(measured: dict[int, list[st.Stroke]], truth: Any, crew: Crew, n: int, fs: float) -> dict[str, Any]:
-    """Crew synchrony as shore measures it (src/orac/shore/strokes.py crew_synchrony: each oar's catch, the sweep minimum
-    between samples, and force onset, 196 N reached, against the stroke seat's oar) minus the same offsets from
+    """Crew synchrony as shore measures it (src/orac/shore/strokes.py crew_synchrony: each oar's catch, the sweep
+    minimum between samples, and force onset, 196 N reached, against the stroke seat's oar) minus the same offsets from
     the simulator's truth (:func:`true_events`), per stroke after SETTLE_S. ``crew_*_error_ms_rms`` pools every
     other oar's errors; ``oar{o}_catch_offset_ms_mean`` is the measured mean offset, ``..._true_ms_mean`` the
     truth's. In a single the two sculls are one rower's hands (their offset is the hands', ~0)."""

@@ -280,7 +280,8 @@ def run_in_uml(argv: Sequence[str], memory_mb: int = 8192) -> int:
     if warning:
         print(f"orac sandbox: {warning}", file=sys.stderr)
     work = Path(tempfile.mkdtemp(prefix="orac-sandbox-"))
-    # QEMU's emulated nodes run here on the host, their USART lines carried into the guest: src/orac/sandbox/emulator_lines.py
+    # QEMU's emulated nodes run here on the host, their USART lines carried into the guest:
+    # src/orac/sandbox/emulator_lines.py
     lines = emulator_lines.LineServer() if emulator_lines.wanted() and shutil.which("qemu-system-arm") else None
     try:
         init = work / "init"

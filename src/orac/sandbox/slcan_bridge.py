@@ -164,7 +164,8 @@ class BridgeCounts:
 
 
 class Line(Protocol):
-    """QEMU's serial line: its TCP socket, or a serial line to a QEMU on the host (src/orac/sandbox/emulator_lines.py)."""
+    """QEMU's serial line: its TCP socket, or a serial line to a QEMU on the host
+    (src/orac/sandbox/emulator_lines.py)."""
 
     def recv(self, size: int, /) -> bytes: ...
 

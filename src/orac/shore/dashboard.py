@@ -1,7 +1,7 @@
 """``orac dashboard``: the coach's web dashboard over a shore store, in three layers.
 
-1. **Store access** (src/orac/shore/boatdata.py): one :class:`~orac.shore.boatdata.BoatFeed` per boat directory reads its
-   sealed sessions once and its live rows by SQLite rowid as they arrive; each session is a
+1. **Store access** (src/orac/shore/boatdata.py): one :class:`~orac.shore.boatdata.BoatFeed` per boat directory reads
+   its sealed sessions once and its live rows by SQLite rowid as they arrive; each session is a
    :class:`~orac.shore.boatdata.BoatStore` whose strokes (src/orac/shore/strokes.py) are recomputed from the earliest
    sample that changed. History across sessions (rowers, the session browser) is asked of DuckDB over the
    sealed Parquet (src/orac/shore/query.py).

@@ -54,8 +54,8 @@ def rest_tilt(acc_codes: np.ndarray, lsb: float = ACC_LSB) -> float:
 
 REST_NOT_OBSERVABLE = ("the difference between the boat's trim at rest and under way (crew position, squat: "
                        "~0.2 deg is g sin 0.2 deg = 0.034 m/s^2 of surge bias), which the fusion's bias state learns "
-                       "against the impeller (src/orac/gateway/fusion.py initial_bias_sd); an x-axis offset, indistinguishable "
-                       "from a tilt at rest and absorbed by it (the same effect on the surge output)")
+                       "against the impeller (src/orac/gateway/fusion.py initial_bias_sd); an x-axis offset, "
+                       "indistinguishable from a tilt at rest and absorbed by it (the same effect on the surge output)")
 
 
 def rest_report(acc_codes: np.ndarray, lsb: float = ACC_LSB) -> dict[str, float | str]:

@@ -673,7 +673,8 @@ MOUNT_LIVE = Path("<record the mounting poses live>")  # --mount without a file
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="orac calibrate oarangle", description=__doc__.split("\n\n")[0])
     p.add_argument("record", type=Path, nargs="?", default=None,
-                   help="12-orientation record CSV (e.g. src/orac/sim/calibration/oarangle-1-12orient.csv); omit with --live")
+                   help="12-orientation record CSV (e.g. src/orac/sim/calibration/oarangle-1-12orient.csv); "
+                        "omit with --live")
     live = p.add_argument_group("live: record the 12 poses through the node (guided), then fit and store")
     live.add_argument("--live", action="store_true", help="guide the 12 poses on the node at --node-id on --iface")
     live.add_argument("--samples", type=int, default=50, help="samples per pose (default 50, one per SYNC)")
@@ -685,9 +686,9 @@ def build_parser() -> argparse.ArgumentParser:
     live.add_argument("--no-write", action="store_true", help="with --live: fit and report, but do not write")
     p.add_argument(
         "--mount", type=Path, nargs="?", default=None, const=MOUNT_LIVE,
-        help="in-boat mounting-alignment record (e.g. src/orac/sim/calibration/oarangle-1-mount.csv): fold the clusters' "
-        "mounting rotations into the calibration; without a file, with --live, record the mounting poses through "
-        "the node (the bench calibration from RECORD, or read back from the node), fold in, write and store",
+        help="in-boat mounting-alignment record (e.g. src/orac/sim/calibration/oarangle-1-mount.csv): fold the "
+        "clusters' mounting rotations into the calibration; without a file, with --live, record the mounting poses "
+        "through the node (the bench calibration from RECORD, or read back from the node), fold in, write and store",
     )  # fmt: skip
     p.add_argument("--side", choices=("port", "starboard"), default=None,
                    help="with --mount --live: the rigger the oar is in")

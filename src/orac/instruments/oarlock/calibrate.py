@@ -269,7 +269,8 @@ def plot(cal: OarlockCalibration, path: Path) -> None:
 
 def write_to_node(kind: str, node_id: int, parameters: dict[str, float], channel: str = "vcan0", store: bool = True,
                   progress: Callable[[str], None] | None = None) -> None:
-    """Write parameters (keys of src/orac/protocol/generated/<kind>.py) over SDO, read each back, then store (0x1010:1)."""
+    """Write parameters (keys of src/orac/protocol/generated/<kind>.py) over SDO, read each back, then store
+    (0x1010:1)."""
     import canopen
 
     from orac.protocol.generated import BY_KIND
