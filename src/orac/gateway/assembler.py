@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections import OrderedDict
 from dataclasses import dataclass, field
+from typing import Protocol
 
 from orac.protocol.tables import NodeTables, PdoLayout
 
@@ -79,6 +80,15 @@ class Record:
     @property
     def complete(self) -> bool:
         return not self.missing
+
+
+class DerivedProcessor(Protocol):
+    """A derived stream (src/orac/gateway/derived.py): sees every record once, in sequence order, and returns the
+    values of its stream ``name`` for that SYNC (or None when it has nothing yet)."""
+
+    name: str
+
+    def process(self, record: Record) -> dict[str, float] | None: ...
 
 
 @dataclass(frozen=True)

@@ -9,18 +9,9 @@ treat it the same way.
 
 from __future__ import annotations
 
-import importlib
-from typing import Protocol
-
-from orac.gateway.assembler import NodeSample, Record
+from orac.gateway import fusion
+from orac.gateway.assembler import DerivedProcessor, NodeSample, Record
 from orac.gateway.config import GatewayConfig
-
-
-class DerivedProcessor(Protocol):
-    name: str
-
-    def process(self, record: Record) -> dict[str, float] | None: ...
-
 
 BUS_SYNC_STREAM = "bus_sync"
 
@@ -55,13 +46,7 @@ class BusSync:
 def processors_for(config: GatewayConfig) -> list[DerivedProcessor]:
     """Every derived stream this boat's configuration calls for: the boat's motion when it has a boat node, and
     on several buses each SYNC's time on every bus (:class:`BusSync`)."""
-    found: list[DerivedProcessor] = []
-    try:
-        fusion = importlib.import_module("orac.gateway.fusion")
-    except ModuleNotFoundError:  # fusion arrives with the boat-motion issue
-        fusion = None
-    if fusion is not None:
-        found.extend(fusion.processors(config))
+    found: list[DerivedProcessor] = list(fusion.processors(config))
     if len(config.can_channels) > 1:
         found.append(BusSync(tuple(config.can_channels)))
     return found

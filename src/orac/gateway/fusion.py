@@ -85,9 +85,8 @@ import numpy as np
 import scipy.linalg
 from filterpy.kalman import KalmanFilter
 
-from orac.gateway.assembler import NodeSample, Record
+from orac.gateway.assembler import DerivedProcessor, NodeSample, Record
 from orac.gateway.config import GatewayConfig
-from orac.gateway.derived import DerivedProcessor
 from orac.gateway.gps import Fix
 
 STREAM = "motion"

@@ -24,14 +24,15 @@ from typing import Any
 import can
 import canopen
 
-from orac.gateway.assembler import ExpectedNode, Record
+from orac.gateway.assembler import DerivedProcessor, ExpectedNode, Record
 from orac.gateway.canio import SDO_RESPONSE_FILTER, FrameBatch, FrameSource, MultiSource, open_sources
 from orac.gateway.commands import CommandError, CommandServer
 from orac.gateway.config import GatewayConfig, NodeConfig
-from orac.gateway.derived import DerivedProcessor, apply, processors_for
+from orac.gateway.derived import apply, processors_for
 from orac.gateway.pipeline import Event, Pipeline
 from orac.gateway.publisher import BoatLink
 from orac.gateway.recorder import Recorder
+from orac.gateway.sdo import ReadBackError, write_verified
 from orac.gateway.sync import DEFAULT_OVERFLOW, SYNC_COB_ID, SyncGroup
 from orac.protocol import EDS_DIR as PROTOCOL_EDS_DIR
 from orac.protocol.errors import OracError
@@ -192,18 +193,15 @@ class Gateway:
         params: dict[str, float | int] = dict(node_cfg.parameters)
         if any(p.key == "sample_period" for p in tables.parameters):
             params.setdefault("sample_period", round(1e6 / self.config.sample_rate_hz))
-        written: list[dict[str, Any]] = []
         try:
             node.sdo.download(0x1017, 0, self.config.heartbeat_ms.to_bytes(2, "little"))
-            for key, value in params.items():
-                p = tables.parameter(key)
-                data = p.encode(value)
-                node.sdo.download(p.index, p.sub, data)
-                back = node.sdo.upload(p.index, p.sub)
-                if back != data:
-                    raise GatewayError(f"{node_cfg.name}: {key} reads back {back.hex()} after writing {data.hex()}")
-                written.append({"node": node_cfg.name, "parameter": key, "value": float(value), "unit": p.unit})
-            self._calibrations[node_cfg.name] = written
+            try:
+                written = write_verified(node, tables, params)
+            except ReadBackError as exc:
+                raise GatewayError(f"{node_cfg.name}: {exc}") from None
+            self._calibrations[node_cfg.name] = [
+                {"node": node_cfg.name, "parameter": p.key, "value": float(value), "unit": p.unit}
+                for p, value in written]
             if node_cfg.tpdo_every:
                 self._thin_tpdos(node, node_cfg)
         except canopen.SdoAbortedError as exc:

@@ -87,8 +87,8 @@ def test_live_mount_alignment_reads_the_bench_from_the_node_and_writes_the_align
     four mounting poses (the node replays the simulator's in-boat record, typical field: hand-drawn marks and
     the boat's trim), fits, and writes the aligned matrices back. Same numbers as the recorded-file fit on the
     node's float32 bench calibration."""
+    from orac.gateway.sdo import write_to_node
     from orac.instruments.oarangle.live import bench_keys, save_mount_record
-    from orac.instruments.oarlock.calibrate import write_to_node
     from orac.sim import field as fx
 
     out = tmp_path / "sim"

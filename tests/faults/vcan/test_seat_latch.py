@@ -12,8 +12,8 @@ from pathlib import Path
 import can
 import numpy as np
 
+from orac.gateway.sdo import write_to_node
 from orac.instruments import seat
-from orac.instruments.oarlock.calibrate import write_to_node
 from orac.instruments.seat import reference as kd
 from orac.protocol.generated import BY_KIND
 from orac.sandbox import nodes

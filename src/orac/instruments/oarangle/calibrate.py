@@ -55,35 +55,27 @@ from typing import Any
 
 import numpy as np
 
+from orac.gateway.sdo import write_to_node
+from orac.instruments.oarangle import live
+from orac.instruments.oarangle.rig import ACC_LSB_M_S2 as ACC_LSB_M_S2
+from orac.instruments.oarangle.rig import CODE_MAX as CODE_MAX
+from orac.instruments.oarangle.rig import CODE_MIN as CODE_MIN
+from orac.instruments.oarangle.rig import G_M_S2 as G_M_S2
+from orac.instruments.oarangle.rig import MAG_LSB_UT as MAG_LSB_UT
+from orac.instruments.oarangle.rig import MOUNT_POSES as MOUNT_POSES
+from orac.instruments.oarangle.rig import POSE_TOLERANCE_DEG as POSE_TOLERANCE_DEG
+from orac.instruments.oarangle.rig import STILL_ACC_SD_M_S2 as STILL_ACC_SD_M_S2
+from orac.instruments.oarangle.rig import TRIADS as TRIADS
+from orac.instruments.oarangle.rig import orientation_matrix as orientation_matrix
+from orac.instruments.records import read_columns
 from orac.protocol.crew import default_node_id
 from orac.protocol.errors import CalibrationError as CalibrationError
 
-G_M_S2 = 9.80665
-MAG_LSB_UT = 0.01  # oarangle.toml 0x2100:2
-ACC_LSB_M_S2 = 8 * G_M_S2 / 65536  # 0x2100:3
-CODE_MAX, CODE_MIN = 32767, -32768
 MIN_SAMPLES = 5
-STILL_ACC_SD_M_S2 = 0.1  # 5x the accelerometer noise (0.02 m/s^2): more means the enclosure moved
-POSE_TOLERANCE_DEG = 15.0  # misplacement error is ~0.2 deg, a wrong pose is >= 90 deg off
-TRIADS = {  # stimulus/record prefix -> (node parameter prefix, field kind)
-    "oar_mag": ("loom_magnetometer", "mag"),
-    "oar_acc": ("loom_accelerometer", "acc"),
-    "rig_mag": ("rigger_magnetometer", "mag"),
-    "rig_acc": ("rigger_accelerometer", "acc"),
-}
 # A second loom accelerometer (eq. 4.87), calibrated with the others when the record has its columns.
 OPTIONAL_TRIADS = {"oar_acc2": ("loom_second_accelerometer", "acc")}
 # The 4x4 system of eq. 4.102: rows = turns (none, 180 about Z_F, X_F, Y_F).
 TURN_SIGNS = np.array([[1, 1, 1, 1], [-1, -1, 1, 1], [1, -1, -1, 1], [-1, 1, -1, 1]], dtype=float)
-
-
-def orientation_matrix(placement: int, turn: int) -> np.ndarray:
-    """Enclosure-to-fixed rotation of pose (placement, turn) (as in the thesis and orac.sim.sensors)."""
-    ex, ey, ez = np.eye(3)
-    placements = [np.eye(3), np.column_stack([ey, ez, ex]), np.column_stack([ez, ex, ey])]
-    turns = [np.eye(3), np.diag([-1.0, -1.0, 1.0]), np.diag([1.0, -1.0, -1.0]), np.diag([-1.0, 1.0, -1.0])]
-    out: np.ndarray = turns[turn] @ placements[placement]
-    return out
 
 
 @dataclass
@@ -306,12 +298,6 @@ def calibrate(
 
 # -- in-boat mounting alignment ----------------------------------------------------------------
 
-MOUNT_POSES: tuple[tuple[float, float, float], ...] = (
-    (-45.0, 0.0, 0.0),
-    (0.0, 0.0, 0.0),
-    (45.0, 0.0, 0.0),
-    (0.0, 0.0, 90.0),
-)
 STILL_MAG_SD_UT = 0.5  # 10x the magnetometer noise (0.05 uT)
 BOAT_REST_DEG = 1.0  # the rigger cluster's vectors may differ by this much between poses (boat at rest)
 MOUNT_PLAUSIBLE_DEG = 15.0  # before the fit: enclosure misalignment is ~1 deg, a wrong pose is >= 45 deg off
@@ -727,9 +713,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         record: dict[str, np.ndarray] | None = None
         if args.live and not mount_live:
-            from orac.instruments.oarangle.live import run_live
-
-            record = run_live(args, say)
+            record = live.run_live(args, say)
             args.write = args.write or not args.no_write
         elif args.record is not None:
             say(f"reading {args.record}: 12 still poses (thesis 4.10.2) of both clusters")
@@ -738,15 +722,11 @@ def main(argv: list[str] | None = None) -> int:
             params, report = calibrate(record, args.mag_lsb, args.acc_lsb, args.id, say)
         mount_record: dict[str, np.ndarray] | None = None
         if mount_live:
-            from orac.instruments.oarangle.live import run_live_mount
-
-            mount_record, bench = run_live_mount(args, say, params if record is not None else None)
+            mount_record, bench = live.run_live_mount(args, say, params if record is not None else None)
             if record is None:
                 params, report = dict(bench), {"bench": "read back from the node (its stored bench calibration)"}
             args.write = args.write or not args.no_write
         if args.swing is not None:
-            from orac.instruments.records import read_columns
-
             say(f"reading {args.swing}: the compass swing (the boat turned through a circle, oars square)")
             params, report["swing"] = fit_swing(read_columns(args.swing), params, args.mag_lsb, args.acc_lsb,
                                                 bench=record)  # fmt: skip
@@ -765,19 +745,12 @@ def main(argv: list[str] | None = None) -> int:
             args.out.write_text(json.dumps(params, indent=1) + "\n")
             say(f"wrote the node parameters to {args.out}")
         if args.write:
-            from orac.instruments.oarlock.calibrate import write_to_node
-
             write_to_node(
                 "oarangle", args.node_id, {k: v for k, v in params.items()}, args.iface, not args.no_store, say
             )
     except CalibrationError as exc:
         print(f"calibrate oarangle: error: {exc}", file=sys.stderr)
         return 1
-    except Exception as exc:  # the oarlock writer raises its own CalibrationError type
-        if type(exc).__name__ == "CalibrationError":
-            print(f"calibrate oarangle: error: {exc}", file=sys.stderr)
-            return 1
-        raise
     if args.json:
         print(json.dumps({"parameters": params, "report": report}))
     return 0

@@ -21,16 +21,19 @@ from typing import Any
 
 import numpy as np
 
-from orac.instruments.oarangle.calibrate import (
+from orac import protocol
+from orac.instruments.oarangle.rig import (
     ACC_LSB_M_S2,
     CODE_MAX,
     CODE_MIN,
+    MOUNT_POSES,
     POSE_TOLERANCE_DEG,
     STILL_ACC_SD_M_S2,
     TRIADS,
-    CalibrationError,
     orientation_matrix,
 )
+from orac.protocol.errors import CalibrationError
+from orac.protocol.generated import BY_KIND
 
 RAW_INDEX = 0x2001  # src/orac/protocol/nodes/oarangle.toml: subs 1-12 raw codes in TRIADS order, 13 the sample count
 RAW_COUNT_SUB = 13
@@ -56,14 +59,12 @@ class LiveNode:
     """The node's raw sensor codes over SDO, one sample per SYNC this tool sends."""
 
     def __init__(self, node_id: int, channel: str = "vcan0", send_sync: bool = True) -> None:
-        import canopen
+        import canopen  # optional here: only the live guide talks to a node (orac[gateway] installs it)
 
         self._canopen = canopen
         self.node_id, self.channel, self.send_sync = node_id, channel, send_sync
         self.network = canopen.Network()
         self.network.connect(interface="socketcan", channel=channel)
-        from orac import protocol
-
         eds = Path(protocol.__file__).resolve().parent / "eds" / "oarangle.eds"
         self.node = self.network.add_node(node_id, str(eds))
         try:
@@ -227,8 +228,6 @@ def check_mount_pose(codes: np.ndarray, k: int, acc_lsb: float = ACC_LSB_M_S2) -
     """Why the readings of one mounting pose cannot be used, or None: an axis at full scale or the oar (or
     boat) moving. Whether the pose is the one described is judged by the fit on all poses
     (``align_mounts``: each pose's residual), which needs the other poses."""
-    from orac.instruments.oarangle.calibrate import MOUNT_POSES
-
     label = f"mounting pose {k + 1} of {len(MOUNT_POSES)}"
     rail = np.any((codes >= CODE_MAX) | (codes <= CODE_MIN), axis=0)
     if rail.any():
@@ -253,8 +252,6 @@ def guided_mount_record(
 ) -> dict[str, np.ndarray]:
     """The in-boat mounting record (``MOUNT_POSES``), one pose at a time, in the format of
     ``calibration/oarangle-<o>-mount.csv`` (``read_mount_record``). CalibrationError as ``guided_record``."""
-    from orac.instruments.oarangle.calibrate import MOUNT_POSES
-
     cols: dict[str, list[np.ndarray]] = {c: [] for c in MOUNT_COLUMNS}
     for k, (sw, ti, fe) in enumerate(MOUNT_POSES):
         text = f"mounting pose {k + 1} of {len(MOUNT_POSES)}: {mount_instructions(side, sw, ti, fe)}"
@@ -279,9 +276,6 @@ def save_mount_record(record: dict[str, np.ndarray], path: Path) -> None:
 
 def bench_keys() -> list[str]:
     """The node parameters of the bench calibration the mount alignment starts from (matrices, offsets)."""
-    from orac.instruments.oarangle.calibrate import TRIADS
-    from orac.protocol.generated import BY_KIND
-
     prefixes = tuple(key for key, _kind in TRIADS.values())
     return [p.key for p in BY_KIND["oarangle"].parameters
             if p.key.startswith(prefixes) and ("_m" in p.key or "_offset_" in p.key)]  # fmt: skip
@@ -289,8 +283,6 @@ def bench_keys() -> list[str]:
 
 def read_node_parameters(node: Any, keys: list[str]) -> dict[str, float | int]:
     """Parameters read back from the node over SDO (its stored bench calibration)."""
-    from orac.protocol.generated import BY_KIND
-
     tables = BY_KIND["oarangle"]
     out: dict[str, float | int] = {}
     for key in keys:

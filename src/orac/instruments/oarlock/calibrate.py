@@ -35,6 +35,7 @@ from typing import Any
 
 import numpy as np
 
+from orac.gateway.sdo import write_to_node
 from orac.protocol.crew import default_node_id
 from orac.protocol.errors import CalibrationError as CalibrationError
 
@@ -43,7 +44,6 @@ BRIDGE_LSB_V = 2.5 / 2**23  # the oarlock node's ADC (oarlock.toml 0x2100:5)
 CODE_MAX = 2**23 - 1
 CODE_MIN = -(2**23)
 MIN_LEVELS = 4  # three coefficients and at least one degree of freedom for the residual
-STORE_SIGNATURE = b"save"  # CiA 301 0x1010: "save" in ASCII, little-endian 0x65766173
 
 
 @dataclass
@@ -265,41 +265,6 @@ def plot(cal: OarlockCalibration, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
-
-
-def write_to_node(kind: str, node_id: int, parameters: dict[str, float], channel: str = "vcan0", store: bool = True,
-                  progress: Callable[[str], None] | None = None) -> None:
-    """Write parameters (keys of src/orac/protocol/generated/<kind>.py) over SDO, read each back, then store
-    (0x1010:1)."""
-    import canopen
-
-    from orac.protocol.generated import BY_KIND
-
-    say = progress or (lambda _m: None)
-    tables = BY_KIND[kind]
-    network = canopen.Network()
-    network.connect(interface="socketcan", channel=channel)
-    try:
-        from orac import protocol
-
-        eds = Path(protocol.__file__).resolve().parent / "eds" / f"{kind}.eds"
-        node = network.add_node(node_id, str(eds))
-        for key, value in parameters.items():
-            p = tables.parameter(key)
-            data = p.encode(value)
-            node.sdo.download(p.index, p.sub, data)
-            if node.sdo.upload(p.index, p.sub) != data:
-                raise CalibrationError(f"node {node_id}: {key} did not read back as written")
-            say(f"wrote {key} = {value:.6g} to 0x{p.index:04X}:{p.sub}")
-        if store:
-            node.sdo.download(0x1010, 1, STORE_SIGNATURE)
-            say("stored (0x1010:1 'save'): the calibration survives a power cycle")
-    except canopen.SdoAbortedError as exc:
-        raise CalibrationError(f"node {node_id} refused: {exc}") from None
-    except canopen.SdoCommunicationError as exc:
-        raise CalibrationError(f"node {node_id} does not answer SDO on {channel}: {exc}") from None
-    finally:
-        network.disconnect()
 
 
 def build_parser() -> argparse.ArgumentParser:

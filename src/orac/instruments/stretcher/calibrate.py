@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from orac.instruments.oarlock.calibrate import write_to_node
+from orac.gateway.sdo import write_to_node
 from orac.protocol.crew import default_node_id
 from orac.protocol.errors import CalibrationError as CalibrationError
 
