@@ -66,9 +66,11 @@ firmware: m4f
 build: host m4f
 
 # --- checks -----------------------------------------------------------------------------
+# ruff, mypy --strict, and the import direction of src/orac (tools/check_layers.py: the layers, no import circle)
 lint: $(STAMPS)/venv
 	$(VENV)/bin/ruff check .
-	$(VENV)/bin/mypy src tests
+	$(VENV)/bin/mypy src tests tools/check_layers.py
+	$(PY) tools/check_layers.py
 
 test-c: host
 	ctest --test-dir $(HOST_BUILD) --output-on-failure

@@ -1,12 +1,14 @@
 """The import-direction check of the Python package (`make lint` runs it).
 
 Reads every module under ``src/orac`` with the standard library's ``ast`` (nothing is imported), and every
-import in it: top-level, function-local, under ``if TYPE_CHECKING:``, and ``importlib.import_module("...")``
-with a literal name. Two rules:
+import in it: top-level, function-local, under ``if TYPE_CHECKING:``, and a module named by a string literal
+given straight to a call (``importlib.import_module("orac.x")``, the command table's ``Command(..., "orac.x")``:
+a lazy import is still an import). Two rules:
 
 1. A layer imports only the layers below it (and itself). ``LAYERS`` below is the order, lowest first, written
-   here once; layers on one rank are siblings and never import each other (the gateway runs on a boat where
-   there is no simulator, the simulator needs no gateway).
+   here once (README.md's layout section describes it); layers on one rank are siblings and never import each
+   other: the gateway runs on a boat where there is no simulator and no shore, the shore on a coach's laptop
+   with neither a gateway nor a simulator (DESIGN.md §1: they meet only through ``orac.protocol``).
 2. No import circle between modules, whatever the layers (a circle hidden behind a function-local import is
    still a circle).
 
@@ -26,16 +28,21 @@ from pathlib import Path
 ROOT = "orac"
 
 # The layers, lowest first. A rank is one layer or a set of siblings. A module belongs to the layer of its
-# longest matching prefix; `orac` itself (the package's __init__) sits at the bottom.
+# longest matching prefix; `orac` itself (the package's __init__) sits at the bottom and imports nothing.
+#   repo         the checkout's paths
+#   protocol     the shared vocabulary: what crosses the bus and the radio, the crew, the errors
+#   gateway      the boat computer;  sim  the simulator;  shore  the coach's side;
+#   sandbox      vcan, User-Mode Linux, QEMU, the node builds (siblings: none imports another)
+#   instruments  per kind: sensor model, calibration fit, reference estimator, evaluation against truth (on the parts)
+#   bench        the benchmarks and their synthetic traffic and stores
+#   cli          the `orac` command: its table reaches every part (lazily: a role's install has only its own)
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("orac.repo",),
     ("orac.protocol",),
-    ("orac.gateway", "orac.sim"),
-    ("orac.shore",),
+    ("orac.gateway", "orac.sim", "orac.shore", "orac.sandbox"),
     ("orac.instruments",),
-    ("orac.sandbox",),
-    ("orac.cli",),
     ("orac.bench",),
+    ("orac.cli",),
 )
 
 
@@ -58,7 +65,11 @@ class Violation:
     why: str
 
     def __str__(self) -> str:
-        return f"{self.file}:{self.line}: {self.importer} imports {self.imported}: {self.why}"
+        try:
+            where = self.file.resolve().relative_to(Path.cwd())
+        except ValueError:
+            where = self.file
+        return f"{where}:{self.line}: {self.importer} imports {self.imported}: {self.why}"
 
 
 def module_name(src: Path, path: Path) -> tuple[str, bool]:
@@ -97,13 +108,14 @@ def _imports_in(tree: ast.AST, importer: str, is_package: bool) -> Iterator[tupl
             else:
                 module = node.module or ""
             yield node.lineno, module, tuple(alias.name for alias in node.names)
-        elif isinstance(node, ast.Call):
-            func = node.func
-            named = (isinstance(func, ast.Attribute) and func.attr == "import_module") or (
-                isinstance(func, ast.Name) and func.id in ("import_module", "__import__")
-            )
-            if named and node.args and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str):
-                yield node.lineno, node.args[0].value, ()
+        elif isinstance(node, ast.Call):  # a module named by a string given to a call: import_module, Command
+            for arg in (*node.args, *(k.value for k in node.keywords)):
+                if isinstance(arg, ast.Constant) and isinstance(arg.value, str) and _dotted(arg.value):
+                    yield arg.lineno, arg.value, ("",)
+
+
+def _dotted(text: str) -> bool:
+    return text.startswith(ROOT + ".") and all(part.isidentifier() for part in text.split("."))
 
 
 def collect(src: Path) -> tuple[dict[str, Path], list[Import]]:
@@ -116,6 +128,10 @@ def collect(src: Path) -> tuple[dict[str, Path], list[Import]]:
         for line, module, names in _imports_in(tree, importer, is_package):
             if module != ROOT and not module.startswith(ROOT + "."):
                 continue
+            if names == ("",):  # a string naming a module: only one that exists counts
+                if module not in modules:
+                    continue
+                names = ()
             targets = [f"{module}.{n}" for n in names if f"{module}.{n}" in modules]
             if len(targets) < len(names) or not names:
                 # something taken from the module itself (or `import a.b`): the module, or its nearest package

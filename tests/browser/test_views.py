@@ -18,6 +18,7 @@ import pytest
 import zenoh
 from playwright.sync_api import Browser, ConsoleMessage, Page, Request, Response, sync_playwright
 
+from orac.bench.synthetic_store import make_boat
 from orac.gateway.assembler import NodeSample, Record
 from orac.gateway.publisher import BoatLink, recorded_history
 from orac.gateway.recorder import Recorder
@@ -28,7 +29,6 @@ from orac.shore import dashboard as dash
 from orac.shore.api import make_server
 from orac.shore.store import LiveReader
 from orac.shore.subscriber import ShoreSubscriber
-from orac.shore.synthetic import make_boat
 from tests.security.conftest import free_port
 
 CHROMIUM = "/usr/bin/chromium"

@@ -15,9 +15,9 @@ import pyarrow.csv as pacsv
 import pyarrow.parquet as pq
 import pytest
 
+from orac.bench.synthetic_store import make_boat
 from orac.shore import store
 from orac.shore.export import HAND_LEVER_M, LBS_N
-from orac.shore.synthetic import make_boat
 
 ROOT = Path(__file__).resolve().parents[2]
 ORAC = str(ROOT / ".venv" / "bin" / "orac")

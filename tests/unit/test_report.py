@@ -7,7 +7,7 @@ import subprocess
 from html.parser import HTMLParser
 from pathlib import Path
 
-from orac.shore.synthetic import make_boat
+from orac.bench.synthetic_store import make_boat
 
 ROOT = Path(__file__).resolve().parents[2]
 

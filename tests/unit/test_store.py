@@ -16,10 +16,10 @@ from typing import Any
 import pyarrow.parquet as pq
 import pytest
 
+from orac.bench.synthetic_store import make_boat
 from orac.protocol.layout import columns, kind_of
-from orac.shore import store
+from orac.shore import catalog, store
 from orac.shore.query import QUERIES, DuckStore
-from orac.shore.synthetic import make_boat
 from tests import pgcluster
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -102,7 +102,7 @@ def test_seal_round_trip_and_catalog(tmp_path: Path) -> None:
     before = {n: store.load_samples(boat, n) for n in store.stream_names(boat)}
     assert sum(len(v) for v in before.values()) == info["stored"]
     live_bytes = (boat / store.LIVE_FILE).stat().st_size
-    out = store.seal(boat)
+    out = catalog.seal(boat)
     assert (boat / store.LIVE_FILE).stat().st_size < live_bytes / 4, "the sealed session's pages are given back"
     after = {n: store.load_samples(boat, n) for n in store.stream_names(boat)}
     assert after == before  # sealed Parquet gives every payload back, bit for bit

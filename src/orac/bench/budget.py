@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from orac.cli import evaluate as ev
+from orac.instruments import evaluation as ev
 from orac.sim import field as fx
 
 SIGNED = {"boat_distance_error_pct", "stroke_work_error_pct_mean"}

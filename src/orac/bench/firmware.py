@@ -25,7 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from orac.sandbox import nodes
+from orac.sandbox import builds
 
 KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")
 SYNC_PERIOD_S = 0.01
@@ -38,8 +38,8 @@ LINE = re.compile(r"ticks per SYNC mean (\d+) max (\d+)")
 
 def measure(kind: str, stimulus: Path) -> tuple[float, float]:
     """(mean, max) instructions per SYNC of ``kind``'s emulator image."""
-    port = nodes._free_port()
-    cmd = nodes.qemu_command(kind, 5, port, stimulus, None)
+    port = builds.free_port()
+    cmd = builds.qemu_command(kind, 5, port, stimulus, None)
     i = cmd.index("-semihosting-config")
     cmd[i + 1] += ",arg=--cycles,arg=100"
     cmd[1:1] = ["-icount", "shift=0"]
@@ -93,8 +93,8 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         for kind in KINDS:
-            nodes.qemu_image(kind)
-    except nodes.NodeBinaryMissing as exc:
+            builds.qemu_image(kind)
+    except builds.NodeBinaryMissing as exc:
         print(f"orac bench firmware: {exc}", file=sys.stderr)
         return 2
     budget = CORE_HZ * SYNC_PERIOD_S

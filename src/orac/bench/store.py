@@ -1,7 +1,7 @@
 """``orac bench store``: the shore store's size per hour and its query times, beside the store it replaced.
 
-A single and an eight, from the simulator's truth quantised to the PDO fields (src/orac/shore/synthetic.py: the store's
-input without the CAN chain), ``--seconds`` of each (default 60), scaled to an hour. Sizes: the JSON-lines
+A single and an eight, from the simulator's truth quantised to the PDO fields (src/orac/bench/synthetic_store.py: the
+store's input without the CAN chain), ``--seconds`` of each (default 60), scaled to an hour. Sizes: the JSON-lines
 store before (one line per sample, the published payload, as src/orac/shore/subscriber.py wrote it), the live SQLite
 journal (typed columns, src/orac/protocol/layout.py) and the sealed Parquet (raw codes, zstd). Speed: rows appended per
 second into the live store (synchronous=FULL, commits every 0.25 s) against what the boat sends. Queries: each
@@ -20,10 +20,10 @@ import time
 from pathlib import Path
 from typing import Any
 
-from orac.shore import store
+from orac.bench.synthetic_store import make_boat
+from orac.shore import catalog, store
 from orac.shore.boatdata import load_session
 from orac.shore.query import DuckStore
-from orac.shore.synthetic import make_boat
 
 MB = 1e6
 
@@ -50,7 +50,7 @@ def sizes(work: Path, boat_type: str, seconds: float, seed: int) -> dict[str, An
     db.close()
     live = (d / store.LIVE_FILE).stat().st_size
     t1 = time.perf_counter()
-    out = store.seal(d, delete_live=False)
+    out = catalog.seal(d, delete_live=False)
     seal_s = time.perf_counter() - t1
     sealed = _dir_bytes(out)
     per_hour = 3600.0 / seconds
@@ -101,7 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     work = Path(tempfile.mkdtemp(prefix="orac-bench-store-"))
     try:
         print(f"shore store, {args.seconds:g} s of each boat scaled to an hour "
-              "(synthetic, src/orac/shore/synthetic.py)")
+              "(synthetic, src/orac/bench/synthetic_store.py)")
         for boat_type in ("1x", "8+"):
             r = sizes(work, boat_type, args.seconds, args.seed)
             print(f"  {r['boat']:<3} {r['streams']} streams: JSON lines {r['jsonl_mb_h']:7.1f} MB/h | live SQLite "

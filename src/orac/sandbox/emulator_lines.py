@@ -38,6 +38,9 @@ import tty
 from collections.abc import Sequence
 from pathlib import Path
 
+from orac.protocol.errors import OracError
+from orac.sandbox.builds import end_qemu, free_port, qemu_command
+
 LINES = 12  # serial lines given to User-Mode Linux: the demo with every node emulated runs 8 images
 LINES_ENV = "ORAC_EMULATOR_LINES"  # set inside the guest: the serial lines' device paths, comma-separated
 IN_GUEST_ENV = "ORAC_QEMU_IN_GUEST"  # "1": run QEMU inside the guest instead
@@ -115,14 +118,12 @@ class LineServer:
     def _run(self, index: int, sock: socket.socket, request: bytes, pending: bytes) -> bytes:
         """Start the QEMU ``request`` asks for and relay until either side ends; returns what the line sent
         after a new request's start byte (that request), else b""."""
-        from orac.sandbox import nodes
-
         try:
             ask = json.loads(request)
-            port = nodes._free_port()
-            cmd = nodes.qemu_command(str(ask["kind"]), int(ask["node_id"]), port,
-                                     Path(ask["stimulus"]) if ask.get("stimulus") else None,
-                                     Path(ask["nv"]) if ask.get("nv") else None)  # fmt: skip
+            port = free_port()
+            cmd = qemu_command(str(ask["kind"]), int(ask["node_id"]), port,
+                               Path(ask["stimulus"]) if ask.get("stimulus") else None,
+                               Path(ask["nv"]) if ask.get("nv") else None)  # fmt: skip
         except (ValueError, KeyError, TypeError, OSError) as exc:
             sock.sendall(START + f"error: {exc}".replace("\n", " ").encode() + b"\n")
             return b""
@@ -220,13 +221,11 @@ def _connect(port: int, qemu: subprocess.Popen[bytes]) -> socket.socket | None:
 
 
 def _end(qemu: subprocess.Popen[bytes]) -> None:
-    from orac.sandbox import nodes  # imported late: orac.sandbox.nodes imports this module's guest side
-
-    nodes._end_qemu(qemu)
+    end_qemu(qemu)
 
 
 # --- guest side --------------------------------------------------------------------------------------------------
-class LineError(RuntimeError):
+class LineError(OracError, RuntimeError):
     pass
 
 

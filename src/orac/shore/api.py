@@ -31,7 +31,7 @@ from typing import Any
 from urllib.parse import parse_qs, unquote, urlsplit
 
 from orac.shore.boatdata import NotFound, clean
-from orac.shore.dashboard import Dashboard, ReaderFailed
+from orac.shore.reader import Dashboard, ReaderFailed
 
 WEB = Path(__file__).resolve().parent / "web"
 Query = dict[str, list[str]]

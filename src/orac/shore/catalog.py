@@ -25,6 +25,8 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from orac.shore import store
+from orac.shore.boatdata import load_session
 from orac.shore.strokes import MAX_STROKE_S, PAUSED, Stroke
 
 # The per-stroke columns every store (DuckDB over Parquet, PostgreSQL) holds, with their SQL types.
@@ -119,8 +121,6 @@ def write_session(directory: Path, out: Path, boat: str, session: str, counts: d
                   events: list[dict[str, Any]], crew: dict[int, str], calibrations: list[dict[str, Any]],
                   started_utc: float | None = None) -> None:
     """Compute the session's strokes and write strokes.parquet and catalog.json (last: it marks it sealed)."""
-    from orac.shore.boatdata import load_session
-
     start = next((e for e in events if e.get("event") == "start"), {})
     end = next((e for e in reversed(events) if e.get("event") == "end"), None)
     crew = {**_crew_rows(start.get("crew")), **crew}
@@ -158,3 +158,18 @@ def write_session(directory: Path, out: Path, boat: str, session: str, counts: d
     with tmp_json.open("rb") as fh:
         os.fsync(fh.fileno())
     tmp_json.replace(path)
+
+
+def seal(directory: Path, session: str | None = None, *, crew: dict[int, str] | None = None,
+         calibrations: list[dict[str, Any]] | None = None, boat: str | None = None,
+         delete_live: bool = True) -> Path:
+    """Write one session of the live store to Parquet, with its strokes and catalog; return its directory.
+
+    ``session`` defaults to the newest one with live rows. ``crew`` (seat -> rower) and ``calibrations``
+    (rows of node, parameter, value, unit) add to what the session's start event carries."""
+    out, session, boat, counts, first_t = store.seal_streams(directory, session, boat)
+    events = [e for e in store.read_events(directory) if str(e.get("session", "")) in ("", session)]
+    write_session(directory, out, boat, session, counts, events, crew or {}, calibrations or [], first_t)
+    if delete_live:
+        store.delete_live(directory, session)
+    return out

@@ -11,7 +11,8 @@ from pathlib import Path
 import zenoh
 
 from orac.protocol.zenoh_link import peer_config
-from orac.shore.store import StoreError, read_catalog, seal
+from orac.shore.catalog import seal
+from orac.shore.store import StoreError, read_catalog
 from orac.shore.subscriber import ShoreSubscriber
 
 

@@ -16,9 +16,10 @@ never dropped. Rows are committed every ``commit_interval_s`` (0.25 s) with ``sy
 power loss loses at most that much, which the subscriber fetches again from the boat's history. WAL lets any
 number of readers (the dashboard, :func:`load_samples`) read while the subscriber writes.
 
-**Sealed.** :func:`seal` writes one ended session to Parquet (zstd; the same raw integer codes, each column's
-``scale`` in its field metadata, delta-encoded; floats byte-stream-split), computes its strokes, writes its
-catalog rows, and only then deletes the session's live rows. Parquet files are immutable once written:
+**Sealed.** src/orac/shore/catalog.py's ``seal`` writes one ended session to Parquet (:func:`seal_streams`: zstd;
+the same raw integer codes, each column's ``scale`` in its field metadata, delta-encoded; floats
+byte-stream-split), computes its strokes, writes its catalog rows, and only then deletes the session's live
+rows (:func:`delete_live`). Parquet files are immutable once written:
 DuckDB (src/orac/shore/query.py) reads them from an in-memory connection, so no process ever opens a DuckDB database
 file and DuckDB's one-writer rule cannot bite (the live writer is SQLite's, the readers are read-only).
 """
@@ -37,6 +38,7 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from orac.protocol.errors import OracError
 from orac.protocol.layout import Column, columns, kind_of, real_column
 
 LIVE_FILE = "live.sqlite"
@@ -55,8 +57,8 @@ CREATE TABLE IF NOT EXISTS streams (node TEXT PRIMARY KEY, kind TEXT NOT NULL, t
 """
 
 
-class StoreError(Exception):
-    """A store that cannot be used: missing, or not a shore store."""
+class StoreError(OracError):
+    """A store that cannot be used: missing, not a shore store, or without the session asked for."""
 
 
 def _table(node: str) -> str:
@@ -333,15 +335,11 @@ def read_events(directory: Path) -> list[dict[str, Any]]:
     return out
 
 
-def seal(directory: Path, session: str | None = None, *, crew: dict[int, str] | None = None,
-         calibrations: list[dict[str, Any]] | None = None, boat: str | None = None,
-         delete_live: bool = True) -> Path:
-    """Write one session of the live store to Parquet, with its strokes and catalog; return its directory.
-
-    ``session`` defaults to the newest one with live rows. ``crew`` (seat -> rower) and ``calibrations``
-    (rows of node, parameter, value, unit) add to what the session's start event carries."""
-    from orac.shore import catalog
-
+def seal_streams(directory: Path, session: str | None = None,
+                 boat: str | None = None) -> tuple[Path, str, str, dict[str, int], float | None]:
+    """Sealing's first step (src/orac/shore/catalog.py ``seal``): every stream of one session of the live store
+    written to Parquet. ``session`` defaults to the newest one with live rows; ``boat`` to the store's.
+    Returns the session's directory, the session, the boat, the rows per stream and the earliest sample's time."""
     reader = LiveReader(directory)
     try:
         live = reader.session_of_rows()
@@ -368,14 +366,11 @@ def seal(directory: Path, session: str | None = None, *, crew: dict[int, str] | 
             _fsync_write(out / f"{node}.parquet", _arrow_table(cols, payloads))
     finally:
         reader.close()
-    events = [e for e in read_events(directory) if str(e.get("session", "")) in ("", session)]
-    catalog.write_session(directory, out, boat, session, counts, events, crew or {}, calibrations or [], first_t)
-    if delete_live:
-        _delete_live(directory, session)
-    return out
+    return out, session, str(boat), counts, first_t
 
 
-def _delete_live(directory: Path, session: str) -> None:
+def delete_live(directory: Path, session: str) -> None:
+    """Sealing's last step: the session's live rows deleted (once its catalog is written)."""
     db = sqlite3.connect(directory / LIVE_FILE, isolation_level=None)
     try:
         db.execute("PRAGMA synchronous=FULL")

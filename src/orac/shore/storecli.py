@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from orac.shore import store
+from orac.shore import catalog, store
 from orac.shore.cli import parse_crew
 from orac.shore.query import QUERIES, DuckStore, Store
 
@@ -54,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
             n = store.import_jsonl(args.source, args.out, args.boat)
             print(f"orac store: {n} samples imported into {args.out}")
         elif args.cmd == "seal":
-            out = store.seal(args.directory, args.session, crew=parse_crew(args.crew))
+            out = catalog.seal(args.directory, args.session, crew=parse_crew(args.crew))
             print(f"orac store: sealed {out}")
         elif args.cmd == "sessions":
             for row in DuckStore(args.root).query("sessions"):

@@ -20,7 +20,8 @@ import numpy as np
 
 from orac.protocol.crew import crew_for
 from orac.protocol.layout import Column, columns
-from orac.shore.store import EVENTS_FILE, LiveStore, seal
+from orac.shore.catalog import seal
+from orac.shore.store import EVENTS_FILE, LiveStore
 from orac.sim import output, scenario
 
 _LIMITS = {"b": (-128, 127), "B": (0, 255), "h": (-32768, 32767), "H": (0, 65535),
