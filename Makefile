@@ -15,7 +15,8 @@ DEBIAN_PACKAGES := build-essential cmake ninja-build pkg-config can-utils user-m
                    clang libclang-rt-14-dev openssl qemu-system-arm postgresql chromium \
                    qemu-system-x86 linux-image-amd64 busybox-static
 
-.PHONY: all deps build host m4f generate check-generated lint test test-c test-py test-integration conformance-firmware \
+.PHONY: all deps build host m4f generate check-generated lint test test-c test-py test-integration test-install \
+        conformance-firmware \
         demo bench size firmware clean
 
 all: build
@@ -83,6 +84,11 @@ test-py: build
 
 test-integration: build
 	$(VENV)/bin/pytest -q -m integration --durations=25
+
+# the boat computer's install alone: pip install '.[gateway]' into a fresh venv (constraints.txt), then
+# orac gateway --check there, without the shore's or the simulator's packages (about 3 min; test-integration runs it too)
+test-install: $(STAMPS)/venv
+	$(VENV)/bin/pytest -q -m integration tests/install
 
 # the whole CiA 301 conformance suite against every node kind's emulated image (make test runs it against the
 # emulated seat, and the kind-dependent part against the others); about 35 min on 2 cores

@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from orac.protocol import EDS_DIR
+from orac.protocol.errors import OracError
 from orac.repo import ROOT
 
 HOST_BIN = ROOT / "build" / "host" / "bin"
@@ -46,7 +47,7 @@ CANOPENNODE_TICK_US = 1000.0
 # other modules that register benchmarks when imported
 MODULES: list[str] = []
 # the modules of this package that are not benchmarks: the package itself and the benchmarks' traffic feeders
-NOT_BENCHMARKS = frozenset({"__init__", "__main__", "synthetic", "crewstream"})
+NOT_BENCHMARKS = frozenset({"__init__", "__main__", "synthetic", "synthetic_store", "crewstream"})
 
 
 @dataclass
@@ -87,7 +88,7 @@ def benchmark(name: str, about: str) -> Callable[[Callable[[], list[Figure]]], C
     return register
 
 
-class Unavailable(RuntimeError):
+class Unavailable(OracError, RuntimeError):
     """A tool or build the benchmark needs is missing (printed, not fatal)."""
 
 
@@ -354,6 +355,14 @@ def _load_modules() -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``orac bench NAME [OPTIONS]``: a benchmark module of its own (src/orac/bench/NAME.py) with its options;
+    otherwise the registry: all, or the benchmarks named."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    name = argv[0].replace("-", "_") if argv and not argv[0].startswith("-") else ""
+    if name and name not in NOT_BENCHMARKS and importlib.util.find_spec(f"orac.bench.{name}") is not None:
+        module = importlib.import_module(f"orac.bench.{name}")
+        result: int = module.main(argv[1:])
+        return result
     parser = argparse.ArgumentParser(prog="orac bench", description=__doc__.splitlines()[0] if __doc__ else None)
     parser.add_argument("names", nargs="*", help="benchmarks to run (default: all)")
     parser.add_argument("--list", action="store_true", help="list the benchmarks")

@@ -31,7 +31,7 @@ from orac.gateway.publisher import BoatLink, recorded_history, session_config
 from orac.gateway.session import Gateway, GatewayError
 from orac.instruments import INSTRUMENTS, node_configs
 from orac.protocol.busload import plan
-from orac.protocol.crew import crew_for
+from orac.protocol.crew import BOAT_TYPES, crew_for
 from orac.protocol.errors import OracError
 from orac.repo import ROOT
 from orac.sandbox import emulator_lines, nodes
@@ -39,6 +39,7 @@ from orac.shore.store import has_samples
 from orac.shore.subscriber import load_samples
 from orac.sim import scenario
 from orac.sim.field import Field
+from orac.sim.field import add_arguments as add_field_arguments
 from orac.sim.output import read_manifest
 
 
@@ -391,7 +392,40 @@ def _human(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def main(args: argparse.Namespace) -> int:
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="orac demo",
+                                description="a simulated session of any boat type (default a single scull), end to end")
+    p.add_argument("--seconds", type=float, default=30.0, help="session length (default 30)")
+    p.add_argument("--json", action="store_true", help="end with one JSON object summarising the run")
+    p.add_argument("--out", default=None, help="directory for the session (default runs/demo-<time>)")
+    p.add_argument("--seed", type=int, default=2027,
+                   help="simulator seed (default 2027: held out from the tuning seeds, docs/field.md)")
+    p.add_argument("--rate", type=float, default=34.0, help="stroke rate, strokes per minute")
+    p.add_argument("--boat", default="demo", help="boat id on the Zenoh key space")
+    p.add_argument("--boat-type", default="1x", choices=BOAT_TYPES,
+                   help="boat type (src/orac/protocol/crew.py; default 1x): every node of that crew runs on the bus")
+    p.add_argument("--second-accelerometer", action="store_true",
+                   help="give each oar attitude node a second loom accelerometer half way to the pin and use the "
+                        "two-accelerometer cancellation (eq. 4.87) instead of the filter's rotational term")
+    add_field_arguments(p)
+    p.add_argument("--no-sandbox", action="store_true", help="run here even if vcan0 is missing (fails)")
+    p.add_argument("--time-scale", type=float, default=None,
+                   help="run the bus this many times slower than real time (default: 1 natively, more inside "
+                        "User-Mode Linux, whose one virtual CPU carries every node, the gateway and shore)")
+    p.add_argument("--node-processes", choices=("per-node", "per-rower"), default="per-node",
+                   help="the C nodes one process each (default) or one process per rower (orac-node-multi, at "
+                        "most one node of a kind each: an eight in 8 processes; docs/sandbox.md)")
+    p.add_argument("--target", choices=("host", "qemu"), default="host",
+                   help="host: the nodes' Linux builds; qemu: their firmware images on QEMU's netduinoplus2 "
+                        "(orac node KIND --target qemu), the kinds --emulate names (default host)")
+    p.add_argument("--emulate", default=None,
+                   help="with --target qemu: the node kinds to emulate, comma-separated (default every kind; "
+                        "the others run their host builds)")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     if args.seconds <= 0:
         print("orac demo: --seconds must be positive", file=sys.stderr)
         return 2

@@ -51,6 +51,7 @@ from orac.gateway.assembler import Record
 from orac.gateway.canio import SPECIAL_FLAGS, FrameBatch
 from orac.gateway.pipeline import Event
 from orac.protocol import wire
+from orac.protocol.errors import OracError
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -68,7 +69,7 @@ SEGMENT_RE = re.compile(r"^raw-(\d{4,})\.log(\.gz|\.bz2)?$")
 COMPRESSED = ".bz2"
 
 
-class RecordingError(RuntimeError):
+class RecordingError(OracError, RuntimeError):
     """A session directory that cannot be recorded into (e.g. one written by an older format)."""
 
 

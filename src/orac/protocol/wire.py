@@ -29,6 +29,7 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from orac.protocol.errors import OracError
 from orac.protocol.generated import BY_KIND
 from orac.protocol.tables import PdoLayout
 
@@ -41,7 +42,7 @@ HISTORY_HEADER = struct.Struct("<2sBQI")
 HISTORY_MAGIC = b"OH"
 
 
-class WireError(ValueError):
+class WireError(OracError, ValueError):
     """A message or schema that does not decode."""
 
 

@@ -23,6 +23,7 @@ forwarded into a guest.
 
 from __future__ import annotations
 
+import argparse
 import hashlib
 import json
 import os
@@ -518,3 +519,18 @@ def run(argv: Sequence[str]) -> int:
     if kind == "uml":
         return run_in_uml(argv)
     return run_in_qemu(argv, kind)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``orac sandbox -- CMD [ARGS...]``: :func:`run`, its status the command's; 125 when no sandbox can."""
+    parser = argparse.ArgumentParser(
+        prog="orac sandbox", description="run a command where vcan0 exists (User-Mode Linux when the kernel lacks CAN)")
+    parser.add_argument("command", nargs=argparse.REMAINDER, help="-- CMD [ARGS...]")
+    command = list(parser.parse_args(argv).command)
+    if command and command[0] == "--":
+        command = command[1:]
+    try:
+        return run(command)
+    except SandboxError as exc:
+        print(f"orac sandbox: {exc}", file=sys.stderr)
+        return 125

@@ -138,7 +138,23 @@ def _main_qemu(args: argparse.Namespace, node_id: int, nv: Path | None) -> int:
     return run_qemu(args.kind, node_id, args.iface, Path(args.stimulus) if args.stimulus else None, nv, stop=stop)
 
 
-def main(args: argparse.Namespace) -> int:
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="orac node", description="run the host build of a node on vcan0")
+    p.add_argument("kind", help="node kind, e.g. seat")
+    p.add_argument("--node-id", type=int, default=None, help="CANopen node id (default: the kind's default)")
+    p.add_argument("--stimulus", default=None, help="stimulus file from orac sim (default: idle, flagged absent)")
+    p.add_argument("--iface", default="vcan0", help="CAN interface (default vcan0)")
+    p.add_argument("--nv", default=None,
+                   help="the node's store file for 0x1010/0x1011 (default build/host/nv/KIND-ID.nv, "
+                        "-ID.qemu.nv for --target qemu); 'none' for a node without storage")
+    p.add_argument("--target", choices=("host", "qemu"), default="host",
+                   help="host: the Linux build; qemu: the firmware image on QEMU's netduinoplus2 (STM32F405), "
+                        "its CAN over USART1 as SLCAN bridged to the interface (default host)")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     if getattr(args, "target", "host") == "qemu":
         try:
             node_id = args.node_id if args.node_id is not None else BY_KIND[args.kind].default_node_id

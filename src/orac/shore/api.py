@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Any
 from urllib.parse import parse_qs, unquote, urlsplit
 
+from orac.protocol.errors import OracError
 from orac.shore.boatdata import NotFound, clean
 from orac.shore.reader import Dashboard, ReaderFailed
 
@@ -37,7 +38,7 @@ WEB = Path(__file__).resolve().parent / "web"
 Query = dict[str, list[str]]
 
 
-class BadRequest(Exception):
+class BadRequest(OracError):
     """400: a query parameter that cannot be used."""
 
 

@@ -28,6 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from orac.protocol.crew import Crew, from_dict
+from orac.protocol.errors import OracError
 from orac.protocol.generated import OARANGLE, OARLOCK
 from orac.shore import store
 from orac.shore.strokes import (
@@ -61,7 +62,7 @@ OARLOCK_ABSENT = _bit(OARLOCK.flags["oarlock_status"], "sensor_absent")
 OARLOCK_SWEEP_ABSENT = _bit(OARLOCK.flags["oarlock_status"], "sweep_absent")
 
 
-class NotFound(Exception):
+class NotFound(OracError):
     """404: no such boat, stroke or endpoint."""
 
 

@@ -46,6 +46,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from orac.protocol.errors import OracError
 from orac.shore import store
 from orac.shore.boatdata import BoatStore, load_session
 
@@ -75,7 +76,7 @@ FIT_FIELDS = (("catch", "catch_angle_deg", "deg"), ("finish", "finish_angle_deg"
 FIT_CURVE_KEY = len(FIT_FIELDS)
 
 
-class ExportError(Exception):
+class ExportError(OracError):
     pass
 
 
