@@ -11,6 +11,9 @@ a lazy import is still an import). Two rules:
    with neither a gateway nor a simulator (DESIGN.md §1: they meet only through ``orac.protocol``).
 2. No import circle between modules, whatever the layers (a circle hidden behind a function-local import is
    still a circle).
+3. An import inside a function says why it is not at the top, in a comment on its line or right above it: only
+   a heavy or optional dependency (matplotlib for a plot, psycopg, DuckDB, python-can where a tool runs without
+   a bus) or the command table's lazy reach into every part is a reason.
 
 ``python3 tools/check_layers.py [SRC]`` prints each violation as ``file:line: importer imports imported: why``
 and exits 1 if there is one. ``--graph`` prints every module's imports of the package instead.
@@ -20,7 +23,9 @@ from __future__ import annotations
 
 import argparse
 import ast
+import io
 import sys
+import tokenize
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -144,6 +149,46 @@ def collect(src: Path) -> tuple[dict[str, Path], list[Import]]:
                 if target != importer:
                     edges.append(Import(path, line, importer, target))
     return modules, edges
+
+
+def _comment_lines(text: str) -> tuple[set[int], set[int]]:
+    """(lines holding a comment, lines holding only a comment)."""
+    with_comment: set[int] = set()
+    only_comment: set[int] = set()
+    for tok in tokenize.generate_tokens(io.StringIO(text).readline):
+        if tok.type == tokenize.COMMENT:
+            with_comment.add(tok.start[0])
+            if not tok.line[: tok.start[1]].strip():
+                only_comment.add(tok.start[0])
+    return with_comment, only_comment
+
+
+def unexplained_local_imports(src: Path) -> list[Violation]:
+    """Rule 3: every import in a function body without a comment on its lines or right above its block."""
+    out: list[Violation] = []
+    for importer, path in find_modules(src).items():
+        text = path.read_text(encoding="utf-8")
+        tree = ast.parse(text, filename=str(path))
+        with_comment, only_comment = _comment_lines(text)
+        local: list[ast.Import | ast.ImportFrom] = []
+        for func in ast.walk(tree):
+            if isinstance(func, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                local += [n for n in ast.walk(func) if isinstance(n, (ast.Import, ast.ImportFrom))]
+        import_lines = {line for n in local for line in range(n.lineno, (n.end_lineno or n.lineno) + 1)}
+        for node in sorted(set(local), key=lambda n: n.lineno):
+            end = node.end_lineno or node.lineno
+            if with_comment & set(range(node.lineno, end + 1)):
+                continue
+            above = node.lineno - 1
+            while above in import_lines and not (with_comment & {above}):
+                above -= 1
+            if above in with_comment and (above in only_comment or above in import_lines):
+                continue
+            names = node.module if isinstance(node, ast.ImportFrom) else ", ".join(a.name for a in node.names)
+            out.append(Violation(path, node.lineno, importer, str(names or "."),
+                                 "an import inside a function says why it is not at the top (a comment on its "
+                                 "line or above it: a heavy or optional dependency); else move it to the top"))
+    return out
 
 
 def layer_of(module: str, layers: Sequence[Sequence[str]] = LAYERS) -> tuple[int, str] | None:
@@ -275,6 +320,7 @@ def check(src: Path, layers: Sequence[Sequence[str]] = LAYERS) -> list[Violation
     """Every violation of the two rules in the package under ``src``."""
     _, edges = collect(src)
     out = direction_violations(edges, layers)
+    out += unexplained_local_imports(src)
     for circle in circles(edges):
         names = " -> ".join([circle[0].importer, *(e.imported for e in circle)])
         for edge in circle:

@@ -2,7 +2,8 @@
 constraints.txt) runs ``orac gateway --check`` on the example boat file without the shore's and the simulator's
 packages. ``make test-install`` runs it alone (``make test`` through ``-m integration``); it needs a package index
 or a wheel cache (``PIP_FIND_LINKS``) that holds the gateway's packages, and is skipped where neither answers.
-Measured here: about 3 min, nearly all of it pip fetching numpy, scipy and pyarrow."""
+Measured here (make test-install): 22 s with the packages at hand, 3 min 5 s the first time, nearly all of it pip
+fetching numpy, scipy and pyarrow. The venv and its build directory are removed afterwards."""
 
 from __future__ import annotations
 
@@ -24,7 +25,8 @@ NOT_ON_THE_BOAT = ("duckdb", "psycopg", "psycopg-binary", "garmin-fit-sdk", "fit
 # filterpy (the gateway's Kalman filter) declares matplotlib for its plotting helpers; the gateway never imports it
 MATPLOTLIB_ONLY_FOR = "filterpy"
 OFFLINE = ("Could not find a version", "No matching distribution", "NewConnectionError", "Temporary failure in name",
-           "Network is unreachable", "ConnectTimeoutError", "ReadTimeoutError")
+           "Network is unreachable", "ConnectTimeoutError", "ReadTimeoutError", "Failed to establish a new connection",
+           "ProxyError", "Could not fetch URL")
 
 
 @pytest.fixture(scope="module")

@@ -43,7 +43,7 @@ def test_a_clean_tree_passes(tmp_path: Path) -> None:
     src = _tree(tmp_path, {
         "orac/protocol/words.py": "from orac.repo import *\n",
         "orac/gateway/boat.py": "from orac.protocol import words\n",
-        "orac/cli/main.py": "def gateway() -> None:\n    from orac.gateway import boat\n",
+        "orac/cli/main.py": "def gateway() -> None:\n    from orac.gateway import boat  # lazy: the command table\n",
     })
     assert _messages(src) == []
 
@@ -51,7 +51,7 @@ def test_a_clean_tree_passes(tmp_path: Path) -> None:
 def test_a_sibling_import_hidden_in_a_function_is_rejected(tmp_path: Path) -> None:
     src = _tree(tmp_path, {
         "orac/sim/world.py": "",
-        "orac/gateway/boat.py": '"""The boat."""\n\ndef run() -> None:\n    from orac.sim import world\n',
+        "orac/gateway/boat.py": '"""The boat."""\n\ndef run() -> None:\n    from orac.sim import world  # hidden\n',
     })
     (message,) = _messages(src)
     assert message.startswith(f"{src / 'orac' / 'gateway' / 'boat.py'}:4: ")
@@ -81,7 +81,7 @@ def test_an_import_by_name_counts(tmp_path: Path) -> None:
 def test_a_circle_in_one_layer_is_rejected(tmp_path: Path) -> None:
     src = _tree(tmp_path, {
         "orac/shore/store.py": "from orac.shore import catalog\n",
-        "orac/shore/catalog.py": "def seal() -> None:\n    from . import store\n",
+        "orac/shore/catalog.py": "def seal() -> None:\n    from . import store  # hidden\n",
     })
     messages = _messages(src)
     assert len(messages) == 2
@@ -90,6 +90,17 @@ def test_a_circle_in_one_layer_is_rejected(tmp_path: Path) -> None:
     assert any(m.startswith(f"{src / 'orac' / 'shore' / 'catalog.py'}:2: orac.shore.catalog imports orac.shore.store")
                for m in messages)
     assert all("import circle orac.shore.catalog -> orac.shore.store -> orac.shore.catalog" in m for m in messages)
+
+
+def test_an_import_in_a_function_says_why(tmp_path: Path) -> None:
+    src = _tree(tmp_path, {
+        "orac/shore/plot.py": ("def plot() -> None:\n    import matplotlib  # optional: the plot only\n\n\n"
+                               "def table() -> None:\n    # only here\n    import json\n    import csv\n\n\n"
+                               "def text() -> None:\n    import textwrap\n"),
+    })
+    (message,) = _messages(src)
+    assert message.startswith(f"{src / 'orac' / 'shore' / 'plot.py'}:12: orac.shore.plot imports textwrap: ")
+    assert "an import inside a function says why it is not at the top" in message
 
 
 def test_the_command_line_names_each_violation(tmp_path: Path) -> None:

@@ -21,6 +21,7 @@ import math
 import re
 import shutil
 import statistics
+import struct
 import subprocess
 import sys
 import time
@@ -202,8 +203,8 @@ def _sandboxed(inner: str) -> dict[str, float]:
 
 
 def _inner_node() -> tuple[subprocess.Popen[bytes], Any, Any]:
-    import can
-    import canopen
+    import can  # python-can only where a benchmark drives a bus (the sandbox's inner run)
+    import canopen  # canopen likewise
 
     bus = can.Bus(interface="socketcan", channel="vcan0")
     proc = subprocess.Popen([str(HOST_BIN / "orac-node-seat"), "--iface", "vcan0", "--node-id", "32"])
@@ -230,7 +231,7 @@ def _inner_sdo() -> dict[str, float]:
                     assert len(f.read()) == 1024
             out[f"{name}_bytes_per_s"] = rounds * 1024 / (time.perf_counter() - start)
         # the frame rate python-can reaches here, one way (the limit of any transfer in this sandbox)
-        import can
+        import can  # python-can only where a benchmark drives a bus (the sandbox's inner run)
 
         tx = can.Bus(interface="socketcan", channel="vcan0")
         rx = can.Bus(interface="socketcan", channel="vcan0", can_filters=[{"can_id": 0x7F0, "can_mask": 0x7FF}])
@@ -254,9 +255,7 @@ def _inner_sdo() -> dict[str, float]:
 
 
 def _inner_sync() -> dict[str, float]:
-    import struct
-
-    import can
+    import can  # python-can only where a benchmark drives a bus (the sandbox's inner run)
 
     proc, network, node = _inner_node()
     try:

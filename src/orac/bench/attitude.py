@@ -29,6 +29,9 @@ from typing import Any
 
 import numpy as np
 
+from orac.instruments import oarangle as inst
+from orac.instruments.oarangle import reference as ref
+from orac.instruments.oarangle.reference import cayley, quaternion_to_rotation
 from orac.repo import ROOT
 
 TOOL = ROOT / "build" / "host" / "bin" / "orac-attitude-tool"
@@ -38,8 +41,6 @@ BINS_DEG = (0, 30, 60, 90, 120, 150, 170, 180)
 
 
 def _rotations(rng: np.random.Generator, lo_deg: float, hi_deg: float, n: int) -> np.ndarray:
-    from orac.instruments.oarangle.reference import quaternion_to_rotation
-
     axis = rng.normal(size=(n, 3))
     axis /= np.linalg.norm(axis, axis=1, keepdims=True)
     angle = np.radians(rng.uniform(lo_deg, hi_deg, n))
@@ -87,8 +88,6 @@ def _rms_deg(x: np.ndarray) -> float:
 
 
 def accuracy(per_bin: int, seed: int) -> dict[str, Any]:
-    from orac.instruments.oarangle import reference as ref
-
     rng = np.random.default_rng(seed)
     sig = np.array([MAG_NOISE / FIELD_UT, ACC_NOISE / G])
     weight = float((sig[0] / sig[1]) ** 2)
@@ -119,9 +118,6 @@ def instructions(samples: int, seed: int) -> dict[str, Any]:
     """Instructions per update under callgrind (host -O2 build): ORAC's att_update vs a C q-method."""
     if shutil.which("valgrind") is None:
         return {"callgrind": "valgrind not installed"}
-    from orac.instruments import oarangle as inst
-    from orac.instruments.oarangle.reference import cayley
-
     rng = np.random.default_rng(seed)
     obs = observations(rng, _rotations(rng, 0, 180, samples))
     text = "\n".join(" ".join(f"{v:.9g}" for v in row) for row in obs) + "\n"

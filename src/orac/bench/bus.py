@@ -18,6 +18,7 @@ import sys
 from collections import Counter
 from pathlib import Path
 
+from orac.gateway.recorder import raw_frames, read_log
 from orac.protocol.busload import (
     BUDGET_PCT,
     CLASSIC,
@@ -31,6 +32,7 @@ from orac.protocol.busload import (
     plan,
 )
 from orac.protocol.crew import BOAT_TYPES, crew_for
+from orac.protocol.generated import BY_KIND
 
 THINNED_CREWS = ("4-", "4x", "8+")  # the decimated layout of before, for comparison
 GOAL_PCT = BUDGET_PCT
@@ -43,8 +45,6 @@ OPTIONS: tuple[tuple[str, Link, int], ...] = (
 def recorded_frames(raw_log: Path) -> dict[str, int]:
     """Frames in a candump -L log (a file, or a session directory's segments), counted per CAN identifier
     class (sync, time, heartbeat, emcy, tpdo, ...)."""
-    from orac.gateway.recorder import raw_frames, read_log
-
     classes: Counter[str] = Counter()
     for msg in raw_frames(raw_log) if raw_log.is_dir() else read_log(raw_log):
         can_id = msg.arbitration_id
@@ -106,8 +106,6 @@ def main(argv: list[str] | None = None) -> int:
             print(f"orac bench bus: {args.record}: no such recording", file=sys.stderr)
             return 1
         classes = recorded_frames(args.record)
-        from orac.protocol.generated import BY_KIND
-
         calc = sum(len(BY_KIND[k].tpdos) for k in crew_kinds("1x"))
         per_sync = classes.get("tpdo", 0) / max(classes.get("sync", 0), 1)
         print(f"  recorded single ({args.record}): {per_sync:.2f} TPDOs per SYNC vs {calc} calculated; all frames "

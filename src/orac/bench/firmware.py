@@ -17,6 +17,7 @@ ART accelerator. The budget is one SYNC period at the board's 168 MHz core clock
 
 from __future__ import annotations
 
+import argparse
 import re
 import socket
 import subprocess
@@ -26,6 +27,7 @@ import time
 from pathlib import Path
 
 from orac.sandbox import builds
+from orac.sim import scenario
 
 KINDS = ("seat", "oarlock", "stretcher", "oarangle", "boat", "hr")
 SYNC_PERIOD_S = 0.01
@@ -83,10 +85,6 @@ def measure(kind: str, stimulus: Path) -> tuple[float, float]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    import argparse
-
-    from orac.sim import scenario
-
     argparse.ArgumentParser(prog="orac bench firmware",
                             description="instructions and estimated cycles per SYNC of every node's firmware "
                                         "image (QEMU -icount), against the 10 ms period").parse_args(argv)

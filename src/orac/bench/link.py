@@ -21,6 +21,7 @@ import argparse
 import json
 import os
 import resource
+import socket
 import subprocess
 import sys
 import tempfile
@@ -30,6 +31,7 @@ from typing import Any
 
 import zenoh
 
+from orac import sandbox
 from orac.bench import synthetic
 from orac.bench.synthetic import EIGHT, SINGLE, Crew
 from orac.gateway.config import parse
@@ -161,8 +163,6 @@ def live_latency(crew: Crew, seconds: float) -> dict[str, Any]:
     gateway's per-frame path when the last of them would have arrived (the synthetic traffic's own kernel
     times, set to now), its message published to a shore process, which measures arrival minus the
     SYNC's time. No CAN bus: the receive system call is the part this leaves out."""
-    import socket
-
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))
         port = int(sock.getsockname()[1])
@@ -210,8 +210,6 @@ NETEM = "delay 20ms 5ms loss 1%"  # a poor radio: 20 +- 5 ms each way, 1 % of pa
 def netem_latency(seconds: float, netem: str = NETEM) -> dict[str, Any]:
     """live_latency of the single and the eight inside the sandbox with netem on its loopback (DESIGN §9:
     the UML kernel has sch_netem), so boat and shore talk through an emulated poor radio."""
-    from orac import sandbox
-
     modules = sandbox.uml_modules_dir()
     if modules is None:
         return {"error": "no User-Mode Linux modules (netem needs the sandbox's kernel)"}

@@ -26,7 +26,13 @@ import time
 from pathlib import Path
 from typing import Any
 
+from orac import sandbox
+from orac.gateway.canio import SocketCanSource
+from orac.gateway.sync import SyncProducer
+from orac.protocol.crew import crew_for
+from orac.protocol.generated import BY_KIND
 from orac.repo import ROOT
+from orac.sandbox import nodes
 
 SCALES = (1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0)
 FASTER = (0.5, 1 / 3, 0.25, 0.2, 0.15, 0.1)  # past real time: the most the kind carries (its capacity)
@@ -55,9 +61,6 @@ def _cpu_s(pids: list[int]) -> float:
 
 
 def _start_nodes(layout: str, boat_type: str, iface: str) -> list[subprocess.Popen[bytes]]:
-    from orac.protocol.crew import crew_for
-    from orac.sandbox import nodes
-
     crew = crew_for(boat_type).nodes()
     if layout == "one process per rower":
         return [subprocess.Popen(cmd) for cmd in nodes.grouped_commands([(n.kind, n.node_id, None, None)
@@ -92,8 +95,6 @@ def _operational(source: Any, node_ids: set[int], timeout_s: float) -> set[int]:
 
 
 def _try(bus: Any, source: Any, scale: float, tpdos_per_sync: int, syncs: int, pids: list[int]) -> dict[str, Any]:
-    from orac.gateway.sync import SyncProducer
-
     period = 0.01 * scale
     drops0 = source.kernel_drops
     busy0, total0 = _cpu_busy()
@@ -129,12 +130,7 @@ def _try(bus: Any, source: Any, scale: float, tpdos_per_sync: int, syncs: int, p
 
 def inner(boat_type: str, layouts: list[str], scales: list[float], syncs: int) -> dict[str, Any]:
     """Inside a sandbox: each layout's tries, from the fastest time scale up to the first that carries."""
-    import can
-
-    from orac import sandbox
-    from orac.gateway.canio import SocketCanSource
-    from orac.protocol.crew import crew_for
-    from orac.protocol.generated import BY_KIND
+    import can  # python-can only in the inner run, on the sandbox's bus
 
     crew = crew_for(boat_type).nodes()
     tpdos_per_sync = sum(len(BY_KIND[n.kind].tpdos) for n in crew)
@@ -189,8 +185,6 @@ def inner(boat_type: str, layouts: list[str], scales: list[float], syncs: int) -
 
 def kinds_here() -> list[tuple[str, str]]:
     """(kind, why) of every sandbox kind that can run here, the one ``orac sandbox`` chooses first."""
-    from orac import sandbox
-
     if sandbox.native_vcan():
         return [("native", "vcan0 is native here")]
     found = []
@@ -217,8 +211,6 @@ def main(argv: list[str] | None = None) -> int:
     if args.inner:
         print(json.dumps(inner(args.boat_type, layouts, list(SCALES), args.syncs)))
         return 0
-    from orac import sandbox
-
     wanted = [k for k in args.kinds.split(",") if k]
     results: dict[str, Any] = {}
     for kind, why in kinds_here():

@@ -11,12 +11,15 @@ the baseline is the lag-0 filter at 0.1 mm (the skeleton's node).
 
 from __future__ import annotations
 
+import argparse
 import subprocess
 import sys
 
 import numpy as np
 
+from orac.instruments.seat import reference as kd
 from orac.repo import ROOT
+from orac.sim.scenario import simulate
 
 TOOL = ROOT / "build" / "host" / "bin" / "orac-seat-filter"
 
@@ -39,9 +42,6 @@ def cost() -> None:
 
 def accuracy() -> None:
     sys.path.insert(0, str(ROOT))
-    from orac.instruments.seat import reference as kd
-    from orac.sim.scenario import simulate
-
     s = simulate("single-steady", "1x", 40.0, 34.0, 100.0, 1, 1e-4, calibration=False)
     pos, vel, acc = (np.asarray(s.truth[f"seat1_{k}"].values) for k in ("position_m", "velocity_m_s", "accel_m_s2"))
     base: float | None = None
@@ -59,8 +59,6 @@ def accuracy() -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    import argparse
-
     argparse.ArgumentParser(prog="orac bench seat", description="seat differentiator: cost of each gain mode and "
                             "accuracy on the simulated rower against encoder scale and smoother lag").parse_args(argv)
     print("seat differentiator: cost of each gain mode")

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 import orac.sim.bench
 
 
 def main(argv: list[str] | None = None) -> int:
-    import argparse
-
     argparse.ArgumentParser(prog="orac bench sim", description=__doc__.strip().strip("`")).parse_args(argv)
     orac.sim.bench.main()
     return 0

@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import shutil
+import sqlite3
 import statistics
 import tempfile
 import time
@@ -23,7 +24,7 @@ from typing import Any
 from orac.bench.synthetic_store import make_boat
 from orac.shore import catalog, store
 from orac.shore.boatdata import load_session
-from orac.shore.query import DuckStore
+from orac.shore.query import QUERIES, DuckStore
 
 MB = 1e6
 
@@ -43,8 +44,6 @@ def sizes(work: Path, boat_type: str, seconds: float, seed: int) -> dict[str, An
     for node in reader.streams():
         jsonl += sum(len(json.dumps(p, separators=(",", ":"))) + 1 for _r, p in reader.rows(node))
     reader.close()
-    import sqlite3
-
     db = sqlite3.connect(d / store.LIVE_FILE)
     db.execute("PRAGMA wal_checkpoint(TRUNCATE)")
     db.close()
@@ -74,8 +73,6 @@ def queries(work: Path, sessions: int, seconds: float) -> list[dict[str, Any]]:
               "crew_comparison": {"boat": "boat-4x", "session": "s2"},
               "calibrations": {"boat": "boat-1x", "session": "s0"}}  # fmt: skip
     out = [{"query": "refresh (scan the catalog)", "ms": 1e3 * duck.refresh_s}]
-    from orac.shore.query import QUERIES
-
     for name in QUERIES:
         times = []
         for _ in range(5):

@@ -29,10 +29,11 @@ from orac import sandbox
 from orac.gateway.config import parse
 from orac.gateway.publisher import BoatLink, recorded_history, session_config
 from orac.gateway.session import Gateway, GatewayError
-from orac.instruments import INSTRUMENTS, node_configs
+from orac.instruments import INSTRUMENTS, node_configs, strokes
 from orac.protocol.busload import plan
 from orac.protocol.crew import BOAT_TYPES, crew_for
 from orac.protocol.errors import OracError
+from orac.protocol.generated import BY_KIND
 from orac.repo import ROOT
 from orac.sandbox import emulator_lines, nodes
 from orac.shore.store import has_samples
@@ -74,8 +75,6 @@ CHAIN_FRAMES_PER_S = {("uml", "per-node"): UML_FRAMES_PER_S, ("uml", "per-rower"
 
 def frames_per_sync(kinds: list[str], buses: int = 1) -> int:
     """Frames the buses carry per SYNC: the SYNC on each bus and every TPDO of every node (protocol tables)."""
-    from orac.protocol.generated import BY_KIND
-
     return buses + sum(len(BY_KIND[k].tpdos) for k in kinds)
 
 
@@ -320,8 +319,6 @@ def run_session(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     for kind in sorted({n.kind for n in run_nodes}):
         result.update(INSTRUMENTS[kind].evaluate(shore_dir, sim_dir, manifest))
     if {"oarangle", "oarlock"} <= {n.kind for n in run_nodes}:
-        from orac.instruments import strokes
-
         result.update(strokes.evaluate(shore_dir, sim_dir, manifest))
     return result
 

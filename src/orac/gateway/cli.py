@@ -14,6 +14,7 @@ import zenoh
 from orac.gateway.config import ConfigError, load
 from orac.gateway.publisher import BoatLink, recorded_history, secure_config, session_config
 from orac.gateway.session import Gateway, GatewayError
+from orac.protocol.busload import bus_load
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,8 +39,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"orac gateway: {exc}", file=sys.stderr)
         return 2
     if args.check:
-        from orac.protocol.busload import bus_load
-
         print(f"{args.config}: OK, boat {config.boat}, {len(config.nodes)} node(s), {config.sample_rate_hz:g} Hz, "
               f"{len(config.can_channels)} CAN bus{'es' if len(config.can_channels) > 1 else ''}")  # fmt: skip
         for channel in config.can_channels:

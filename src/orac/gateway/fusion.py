@@ -87,7 +87,8 @@ from filterpy.kalman import KalmanFilter
 
 from orac.gateway.assembler import DerivedProcessor, NodeSample, Record
 from orac.gateway.config import GatewayConfig
-from orac.gateway.gps import Fix
+from orac.gateway.gps import Fix, SerialReceiver
+from orac.protocol.generated import BOAT, SEAT
 
 STREAM = "motion"
 
@@ -380,8 +381,6 @@ class MotionProcessor:
             close()
 
     def _boat_measurement(self, record: Record) -> tuple[Measurement, int]:
-        from orac.protocol.generated import BOAT
-
         flags = BOAT.flags["boat_status"]
         bit = {name: 1 << b for b, name in flags.items()}
         m = Measurement()
@@ -537,8 +536,6 @@ class MotionProcessor:
 
     def _centre_of_mass(self, record: Record, x: np.ndarray, out: dict[str, float]) -> int:
         """eq. 5.37: a_sys = a_b + sum(m_r a_r)/M, v_sys likewise, a_r the rower relative to the boat."""
-        from orac.protocol.generated import SEAT
-
         bits = {name: 1 << b for b, name in SEAT.flags["seat_status"].items()}
         bad = bits["sensor_absent"] | bits["encoder_jump"] | bits["saturated"]
         total = self.settings.hull_mass_kg + sum(s.mass_kg for s in self.seats)
@@ -576,8 +573,6 @@ def processor_for(config: GatewayConfig, gps: GpsSource | None = None,
     seats = [_Seat(n.name, n.instance, settings.rower_mass(n.instance)) for n in config.nodes if n.kind == "seat"]
     lag = 0
     if seats:
-        from orac.protocol.generated import SEAT
-
         default_lag = next((int(p.default) for p in SEAT.parameters if p.key == "smoother_lag"), 0)
         lags = {int(n.parameters.get("smoother_lag", default_lag)) for n in config.nodes if n.kind == "seat"}
         if len(lags) != 1:
@@ -594,8 +589,6 @@ def processors(config: GatewayConfig) -> list[DerivedProcessor]:
     settings = MotionSettings.from_mapping(_motion_table(config))
     gps: GpsSource | None = None
     if settings.gps_port:
-        from orac.gateway.gps import SerialReceiver
-
         gps = SerialReceiver(settings.gps_port, settings.gps_baudrate)
     p = processor_for(config, gps)
     return [p] if p is not None else []

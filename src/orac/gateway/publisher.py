@@ -22,8 +22,10 @@ from typing import Any
 
 import zenoh
 
+from orac.gateway.recorder import SessionReader
 from orac.protocol import wire
 from orac.protocol import zenoh_keys as keys
+from orac.protocol.security import Squad, apply_client_security, apply_server_security
 from orac.protocol.zenoh_link import peer_config
 
 HistorySource = Callable[[str, int, int], list[bytes]]
@@ -38,8 +40,6 @@ def secure_config(conf: zenoh.Config, squad_dir: Path | None, identity: str, lis
     """Apply a squad's TLS, passwords and access rules (src/orac/protocol/security.py) when one is configured."""
     if squad_dir is None:
         return conf
-    from orac.protocol.security import Squad, apply_client_security, apply_server_security
-
     squad = Squad.load(squad_dir)
     if listening:
         return apply_server_security(conf, squad, identity)
@@ -67,8 +67,6 @@ class RecordedHistory:
         self._lock = threading.Lock()
 
     def _reader(self, session: str) -> Any:
-        from orac.gateway.recorder import SessionReader
-
         if not session or "/" in session or session.startswith("."):
             return None
         reader = self._readers.get(session)

@@ -38,7 +38,7 @@ from types import ModuleType
 from typing import Any, Protocol
 
 from orac.instruments import boat, hr, oarangle, oarlock, seat, stretcher
-from orac.sim.output import Manifest
+from orac.sim.output import Manifest, read_setup
 
 
 class Instrument(Protocol):
@@ -57,8 +57,6 @@ CALIBRATIONS: dict[str, str] = {k: f"orac.instruments.{k}.calibrate" for k in ("
 
 def node_configs(user_dir: Path, setup: dict[str, Any] | None = None) -> list[dict[str, Any]]:
     """The ``nodes`` table of the boat's gateway configuration, built from what the user has only."""
-    from orac.sim.output import read_setup
-
     setup = read_setup(user_dir) if setup is None else setup
     return [{"kind": n["kind"], "instance": int(n["instance"]), "node_id": int(n["node_id"]),
              "parameters": INSTRUMENTS[n["kind"]].node_parameters(user_dir, setup, int(n["instance"]))}

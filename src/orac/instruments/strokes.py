@@ -21,7 +21,7 @@ from orac.protocol.crew import Crew, crew_for
 from orac.shore import strokes as st
 from orac.shore.store import has_samples
 from orac.shore.subscriber import load_samples
-from orac.sim.output import Manifest, read_truth
+from orac.sim.output import Manifest, read_setup, read_truth
 
 MATCH_S = 0.1
 NAN = float("nan")
@@ -38,8 +38,6 @@ def _series(shore_dir: Path, node: str, key: str, n: int) -> np.ndarray:
 
 def _arm(sim_dir: Path) -> float:
     """The moment arm from the rig as the user measured it (setup.json), not the simulator's own."""
-    from orac.sim.output import read_setup
-
     rig = read_setup(sim_dir)["rig"]
     keys = ("oar_length_m", "inboard_m", "hand_from_end_m", "blade_centre_from_tip_m")  # handle_moment_arm_m's
     return st.handle_moment_arm_m(**{k: float(rig[k]) for k in keys if k in rig})

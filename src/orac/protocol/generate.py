@@ -15,17 +15,12 @@ import argparse
 import sys
 from collections.abc import Callable
 
-from orac.protocol import emit_eds, emit_python, model
+from orac.protocol import emit_c, emit_eds, emit_python, model
 from orac.repo import ROOT
 
 
 def _emitters() -> list[Callable[[model.Node], dict[str, str]]]:
-    emitters: list[Callable[[model.Node], dict[str, str]]] = [emit_eds.emit, emit_python.emit]
-    try:
-        from orac.protocol import emit_c
-    except ImportError:  # the C emitter arrives with the C stack
-        return emitters
-    return [emit_c.emit, *emitters]
+    return [emit_c.emit, emit_eds.emit, emit_python.emit]
 
 
 def outputs() -> dict[str, str]:
@@ -35,10 +30,7 @@ def outputs() -> dict[str, str]:
         for emit in _emitters():
             files.update(emit(node))
     files.update(emit_python.emit_index(nodes))
-    if any(emit.__module__ == "orac.protocol.emit_c" for emit in _emitters()):
-        from orac.protocol import emit_c
-
-        files.update(emit_c.emit_core(nodes))
+    files.update(emit_c.emit_core(nodes))
     return files
 
 

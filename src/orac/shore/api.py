@@ -31,6 +31,7 @@ from typing import Any
 from urllib.parse import parse_qs, unquote, urlsplit
 
 from orac.protocol.errors import OracError
+from orac.shore import report, store
 from orac.shore.boatdata import NotFound, clean
 from orac.shore.reader import Dashboard, ReaderFailed
 
@@ -97,7 +98,7 @@ def curves(d: Dashboard, m: dict[str, str], q: Query) -> dict[str, Any]:
 
 
 def _duck(d: Dashboard) -> Any:
-    from orac.shore.query import DuckStore
+    from orac.shore.query import DuckStore  # DuckDB, only for the history endpoints
 
     return DuckStore(d.store)
 
@@ -204,8 +205,6 @@ class _Handler(BaseHTTPRequestHandler):
         self._send(200, target.read_bytes(), ctype)
 
     def _report(self, path: str) -> None:
-        from orac.shore import report, store
-
         parts = [unquote(p) for p in path.split("/") if p]
         if len(parts) != 3:
             raise NotFound("give /report/<boat>/<session>")

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import zenoh
 
+from orac.protocol.security import Squad, SquadError, apply_client_security
 from orac.protocol.zenoh_link import peer_config
 from orac.shore.catalog import seal
 from orac.shore.store import StoreError, read_catalog
@@ -55,8 +56,6 @@ def main(argv: list[str] | None = None) -> int:
     connect = args.connect or ["tcp/127.0.0.1:7447"]
     conf = peer_config(listen=args.listen, connect=connect)
     if args.squad is not None:
-        from orac.protocol.security import Squad, SquadError, apply_client_security
-
         try:
             conf = apply_client_security(conf, Squad.load(args.squad), args.id)
         except SquadError as exc:
@@ -82,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"orac shore: sealed session {summary.session} without the {absent} SYNCs its boat's record "
                       f"lacks too (they are absent from the catalog's counts, not lost here)", file=sys.stderr)
             if args.db:
-                from orac.shore.pgstore import PgStore
+                from orac.shore.pgstore import PgStore  # psycopg, only with --db
 
                 pg = PgStore(args.db)
                 try:

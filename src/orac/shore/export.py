@@ -267,7 +267,7 @@ def curve(b: BoatStore, oar: int, row: dict[str, Any]) -> list[int] | None:
 
 def write_fit(path: Path, boat_dir: Path, session: str, rows: list[dict[str, Any]], b: BoatStore, oar: int,
               seat: int | None) -> int:
-    from garmin_fit_sdk import Encoder, Profile
+    from garmin_fit_sdk import Encoder, Profile  # Garmin's FIT SDK, only for --format fit
 
     mn = Profile["mesg_num"]
     t0 = dt.datetime.fromtimestamp(_start_utc(boat_dir, session), dt.UTC)

@@ -25,6 +25,7 @@ from typing import Any, Protocol
 
 import duckdb
 import pyarrow as pa
+import pyarrow.parquet as pq
 
 from orac.shore import catalog, store
 
@@ -164,8 +165,6 @@ class DuckStore:
     def samples(self, boat_dir: Path, session: str, node: str, value: str) -> list[tuple[int, float]]:
         """(seq, physical value) of one stream's value in a sealed session, straight from its Parquet."""
         path = store.session_dir(boat_dir, session) / f"{node}.parquet"
-        import pyarrow.parquet as pq
-
         schema = pq.read_schema(path)
         col = store.stored_name(value)
         meta = schema.field(col).metadata or {}

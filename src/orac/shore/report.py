@@ -23,6 +23,7 @@ import numpy as np
 
 from orac.shore import store
 from orac.shore.boatdata import BoatStore, load_session
+from orac.shore.catalog import pieces
 from orac.shore.export import ExportError, resolve
 from orac.shore.query import DuckStore
 from orac.shore.strokes import crew_synchrony
@@ -104,8 +105,6 @@ def svg_chart(series: list[tuple[str, list[float], list[float]]], xlabel: str, y
 
 def piece_curves(b: BoatStore) -> dict[int, dict[str, tuple[list[float], list[float], int]]]:
     """piece -> oar -> (angle, mean force, strokes averaged): complete strokes' drives resampled in angle."""
-    from orac.shore.catalog import pieces
-
     out: dict[int, dict[str, tuple[list[float], list[float], int]]] = {}
     for name, o in sorted(b.oars.items(), key=lambda kv: kv[1].oar):
         numbers = pieces(o.strokes)

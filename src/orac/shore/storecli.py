@@ -68,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
                 params[k] = _value(v)
             target: Store
             if args.db:
-                from orac.shore.pgstore import PgStore
+                from orac.shore.pgstore import PgStore  # psycopg, only for PostgreSQL
 
                 target = PgStore(args.db)
             else:
@@ -76,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
             for row in target.query(args.name, **params):
                 print(json.dumps(row, default=str))
         elif args.cmd == "publish":
-            from orac.shore.pgstore import PgStore
+            from orac.shore.pgstore import PgStore  # psycopg, only for PostgreSQL
 
             pg = PgStore(args.db)
             try:

@@ -18,10 +18,14 @@ import math
 import os
 import threading
 import time
+import tty
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+
+from orac.sim.output import read_truth
 
 KNOT_M_S = 1852.0 / 3600.0
 EARTH_RADIUS_M = 6371000.0
@@ -123,8 +127,6 @@ def serve_pty(epochs: Sequence[tuple[float, str]], pace_s: float | None = None,
     per second of session time (None: as fast as the reader takes them). Writing starts after
     ``start_delay_s``: pyserial flushes the input when it opens a port, like a receiver that was
     plugged in late."""
-    import tty
-
     master, slave = os.openpty()
     tty.setraw(slave)
     path = os.ttyname(slave)
@@ -158,10 +160,6 @@ def write_session_log(sim_dir: str | os.PathLike[str], seed: int, config: GpsCon
     truth over ground (distance, speed) with the receiver's errors, written to ``<sim_dir>/stimulus/gps-1.nmea``
     (what a user's receiver logs; a speed coach carries one). The simulator reads its own truth here, as it
     does for every sensor; the estimators read only the log. Returns the path written."""
-    from pathlib import Path
-
-    from orac.sim.output import read_truth
-
     root = Path(sim_dir)
     truth, _units, _ = read_truth(root / "truth.parquet")
     epochs = sentences(np.asarray(truth["t_s"]), np.asarray(truth["boat_distance_m"]),

@@ -31,9 +31,14 @@ from typing import Any
 
 import numpy as np
 
+from orac.gateway.assembler import NodeSample, Record
+from orac.gateway.config import GatewayConfig, NodeConfig
+from orac.gateway.fusion import FLAGS, H_IMPELLER, BoatFilter, MotionSettings, V, processor_for, smooth
+from orac.gateway.gps import parse_lines
 from orac.instruments.boat.calibrate import impeller_constant, rest_tilt
+from orac.instruments.records import read_columns
 from orac.shore.subscriber import load_samples
-from orac.sim.gps import LOG_PATH
+from orac.sim.gps import LOG_PATH, SESSION_EPOCH_S
 from orac.sim.output import Manifest, read_truth
 
 KIND = "boat"
@@ -51,8 +56,6 @@ def _rms(x: np.ndarray) -> float:
 
 
 def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dict[str, float | int]:
-    from orac.instruments.records import read_columns
-
     course = read_columns(user_dir / "calibration" / f"boat-{instance}-course.csv", ("course_m", "pulses"))
     rest = read_columns(user_dir / "calibration" / f"boat-{instance}-rest.csv", ("acc_x", "acc_y", "acc_z"))
     codes = np.column_stack([rest[f"acc_{a}"] for a in "xyz"])
@@ -70,10 +73,6 @@ def _series(rows: list[dict[str, Any]], key: str, lag: int = 0) -> tuple[np.ndar
 def _smoothed_velocity(shore_dir: Path, manifest: Manifest) -> np.ndarray | None:
     """The recorded session's boat velocity, forward filter + RTS smoother (orac.gateway.fusion.smooth),
     rebuilt from the stored boat and seat samples."""
-    from orac.gateway.assembler import NodeSample, Record
-    from orac.gateway.config import GatewayConfig, NodeConfig
-    from orac.gateway.fusion import V, processor_for, smooth
-
     boat_rows = load_samples(shore_dir, "boat1")
     if not boat_rows:
         return None
@@ -111,9 +110,6 @@ def accel_only_velocity(acc: np.ndarray, dist: np.ndarray, anchor: int, dt: floa
 def gps_only_velocity(log: Path, n: int, fs: float) -> np.ndarray:
     """The GPS receiver alone: at each SYNC the speed over ground of the latest valid fix (held; NaN before
     the first), as a speed coach's GPS shows it."""
-    from orac.gateway.gps import parse_lines
-    from orac.sim.gps import SESSION_EPOCH_S
-
     fixes, _parser = parse_lines(log.read_text(encoding="ascii").splitlines())
     v = np.full(n, np.nan)
     for fix in fixes:
@@ -172,8 +168,6 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
         span = d_true[idx[-1]] - d_true[idx[0]]
         out["boat_distance_error_impeller_only_pct"] = float(100 * ((dist[-1] - dist[0]) - span) / span)
         # impeller only: the same model without the accelerometer (the best one can do with it alone)
-        from orac.gateway.fusion import H_IMPELLER, BoatFilter, MotionSettings
-
         f = BoatFilter(MotionSettings(), dt, with_current=False)
         f.start(float(dist[0]))
         v_imp = [0.0]
@@ -218,8 +212,6 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
         n = min(len(smoothed), len(v_true))
         out["boat_velocity_rms_error_smoothed_m_s"] = _rms((smoothed[:n] - v_true[:n])[ok[:n]])
     statuses = [int(r["values"].get("status", 0)) for r in motion]
-    from orac.gateway.fusion import FLAGS
-
     out["motion_flags"] = {name: sum(1 for s in statuses if s & (1 << b)) for b, name in FLAGS.items()
                            if any(s & (1 << b) for s in statuses)}
     return out

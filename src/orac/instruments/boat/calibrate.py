@@ -32,6 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
+from orac.instruments.records import read_columns
+
 ACC_LSB = 8 * 9.80665 / 65536
 
 
@@ -74,8 +76,6 @@ def rest_report(acc_codes: np.ndarray, lsb: float = ACC_LSB) -> dict[str, float 
 def from_sim(sim_dir: Path, instance: int = 1) -> dict[str, float | int]:
     """Both calibrations from a simulated session's records of them (``calibration/boat-<n>-course.csv``: pulses
     over a surveyed course in still water; ``calibration/boat-<n>-rest.csv``: 10 s at rest on the water)."""
-    from orac.instruments.records import read_columns
-
     course = read_columns(sim_dir / "calibration" / f"boat-{instance}-course.csv", ("course_m", "pulses"))
     rest = read_columns(sim_dir / "calibration" / f"boat-{instance}-rest.csv", ("acc_x", "acc_y", "acc_z"))
     return {"impeller_constant": impeller_constant(float(course["course_m"][0]), int(course["pulses"][0])),

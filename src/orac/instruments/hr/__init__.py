@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from orac.protocol.generated import HR
 from orac.shore.subscriber import load_samples
 from orac.sim.output import Manifest
 
@@ -22,8 +23,6 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     ``seat{s}_hr_...`` per seat, the single's key names for the crew's totals and worst."""
     out: dict[str, Any] = {"hr_samples_valid": 0, "hr_beats_accepted": 0, "hr_beats_rejected": 0}
     dt = 1.0 / manifest.sample_rate_hz
-    from orac.protocol.generated import HR
-
     new_beat = 1 << next(b for b, n in HR.flags["hr_status"].items() if n == "new_beat")
     rejected = 1 << next(b for b, n in HR.flags["hr_status"].items() if n == "interval_rejected")
     for seat in sorted(n.instance for n in manifest.nodes if n.kind == "hr"):

@@ -18,10 +18,13 @@ from typing import Any
 import numpy as np
 
 from orac.instruments.oarangle import calibrate as calibrate_oarangle
+from orac.instruments.oarangle import reference as ref
+from orac.instruments.records import read_columns
 from orac.protocol.crew import crew_for
+from orac.protocol.generated import BY_KIND
 from orac.shore.store import has_samples
 from orac.shore.subscriber import load_samples
-from orac.sim.output import Manifest, read_stimulus, read_truth
+from orac.sim.output import Manifest, read_setup, read_stimulus, read_truth
 
 KIND = "oarangle"
 # Data-sheet white noise of the cluster sensors (uT, m/s^2 per axis) over the field they see: the
@@ -73,8 +76,6 @@ def calibration_parameters(sim_dir: Path, instance: int, mount_alignment: bool =
     params, _report = calibrate_oarangle.calibrate(record, calibration_id=instance)
     swing = sim_dir / "calibration" / f"oarangle-{instance}-swing.csv"
     if mount_alignment and swing.exists():  # the boat's own hard iron, from a compass swing at the dock
-        from orac.instruments.records import read_columns
-
         params, _swing_report = calibrate_oarangle.fit_swing(read_columns(swing), params, bench=record)
     mount = sim_dir / "calibration" / f"oarangle-{instance}-mount.csv"
     if mount_alignment and mount.exists():
@@ -188,8 +189,6 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest, offline: bool =
 
 def _flag(row: dict[str, Any], names: tuple[str, ...]) -> bool:
     """Whether a stored sample's status byte carries any of the named flags (oarangle.toml)."""
-    from orac.protocol.generated import BY_KIND
-
     status = int(row["values"].get("status", 0))
     bits = {name: bit for bit, name in BY_KIND[KIND].flags.get("oarangle_status", {}).items()}
     return any((status >> bits[n]) & 1 for n in names if n in bits)
@@ -200,8 +199,6 @@ def offline_angles(user_dir: Path, instance: int, params: dict[str, float | int]
     """Sweep, tilt, feather (n, 3) deg of the numpy reference of the node's filter on the raw stimulus of one oar,
     configured with ``params`` (the node's), with ``calibration`` "full" (as the node) or "none" (identity, zero
     offsets: what calibration buys)."""
-    from orac.instruments.oarangle import reference as ref
-
     stim = read_stimulus(user_dir / "stimulus" / f"{KIND}-{instance}.csv")
     names = [("oar_mag", "loom_magnetometer", calibrate_oarangle.MAG_LSB_UT),
              ("oar_acc", "loom_accelerometer", calibrate_oarangle.ACC_LSB_M_S2),
@@ -255,8 +252,6 @@ def offline_errors(
     oar after SETTLE_S, with ``calibration`` "full" (bench + mounting alignment, as the node), "bench" (no
     mounting alignment) or "none" (identity, zero offsets). With ``pooled`` the per-sample errors (n, 3) deg
     are returned instead of the RMS figures."""
-    from orac.sim.output import read_setup
-
     if calibration not in ("full", "bench", "none"):
         raise ValueError(f"calibration must be full, bench or none, not {calibration!r}")
     params = node_parameters(sim_dir, read_setup(sim_dir), instance)

@@ -21,9 +21,10 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from orac.instruments.oarlock.calibrate import fit, lever_ratio_from_geometry, read_record
+from orac.instruments.oarlock.calibrate import BRIDGE_LSB_V, fit, lever_ratio_from_geometry, read_record
+from orac.instruments.records import read_columns
 from orac.shore.subscriber import load_samples
-from orac.sim.output import Manifest, read_truth
+from orac.sim.output import Manifest, read_setup, read_truth
 
 KIND = "oarlock"
 FULL_SCALE_N = 2500.0
@@ -64,9 +65,6 @@ def calibration_for(user_dir: Path, setup: dict[str, Any], instance: int, tare: 
     params = fit(read_record(user_dir / "calibration" / f"oarlock-{instance}-rig.csv"), ratio).parameters()
     rest = user_dir / "calibration" / f"oarlock-{instance}-rest.csv"
     if tare and rest.exists():
-        from orac.instruments.oarlock.calibrate import BRIDGE_LSB_V
-        from orac.instruments.records import read_columns
-
         params["c0"] = float(np.mean(read_columns(rest, ("bridge_code",))["bridge_code"]) * BRIDGE_LSB_V)
     return params
 
@@ -122,8 +120,6 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     if not errors:
         return {"oarlock_samples_valid": 0}
     worst = max(errors)
-    from orac.sim.output import read_setup
-
     cal_max = calibration_for(sim_dir, read_setup(sim_dir), instances[0])["calibrated_force_max"]
     out.update({
         "oarlock_samples_valid": valid_total,

@@ -240,10 +240,10 @@ def report_text(cal: OarlockCalibration, source: str) -> str:
 
 
 def plot(cal: OarlockCalibration, path: Path) -> None:
-    import matplotlib
+    import matplotlib  # optional: the plot only (orac[sim]); the fit runs without it
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # after the Agg backend is chosen
 
     forces = np.array([lv.force_n for lv in cal.levels])
     volts = np.array([lv.mean_v for lv in cal.levels])

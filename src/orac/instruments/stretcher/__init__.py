@@ -14,7 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from orac.instruments.stretcher.calibrate import fit, read_record_any
+from orac.instruments.records import read_columns
+from orac.instruments.stretcher.calibrate import PLATE_LSB_V, fit, read_record_any
 from orac.shore.subscriber import load_samples
 from orac.sim.output import Manifest, read_truth
 
@@ -38,9 +39,6 @@ def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dic
     params: dict[str, float | int] = dict(cal.parameters())
     rest = user_dir / "calibration" / f"stretcher-{instance}-rest.csv"
     if rest.exists():
-        from orac.instruments.records import read_columns
-        from orac.instruments.stretcher.calibrate import PLATE_LSB_V
-
         record = read_columns(rest, tuple(f"ch{j}" for j in range(1, 7)))
         for j in range(1, 7):
             params[f"offset_ch{j}"] = float(np.mean(record[f"ch{j}"]) * PLATE_LSB_V)

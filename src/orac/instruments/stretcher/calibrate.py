@@ -189,10 +189,10 @@ def report_text(cal: StretcherCalibration, source: str) -> str:
 
 
 def plot(cal: StretcherCalibration, record: dict[str, np.ndarray], path: Path, lsb_v: float = PLATE_LSB_V) -> None:
-    import matplotlib
+    import matplotlib  # optional: the plot only (orac[sim]); the fit runs without it
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # after the Agg backend is chosen
 
     f = record["normal_kgf"] * G_M_S2
     u = np.column_stack([f, f * record["x_cm"] / 100, f * record["y_cm"] / 100, record["shear_kgf"] * G_M_S2])
