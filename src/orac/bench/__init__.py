@@ -21,6 +21,7 @@ import math
 import re
 import shutil
 import statistics
+import struct
 import subprocess
 import sys
 import time
@@ -30,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from orac.protocol import EDS_DIR
+from orac.protocol.errors import OracError
 from orac.repo import ROOT
 
 HOST_BIN = ROOT / "build" / "host" / "bin"
@@ -46,7 +48,7 @@ CANOPENNODE_TICK_US = 1000.0
 # other modules that register benchmarks when imported
 MODULES: list[str] = []
 # the modules of this package that are not benchmarks: the package itself and the benchmarks' traffic feeders
-NOT_BENCHMARKS = frozenset({"__init__", "__main__", "synthetic", "crewstream"})
+NOT_BENCHMARKS = frozenset({"__init__", "__main__", "synthetic", "synthetic_store", "crewstream"})
 
 
 @dataclass
@@ -87,7 +89,7 @@ def benchmark(name: str, about: str) -> Callable[[Callable[[], list[Figure]]], C
     return register
 
 
-class Unavailable(RuntimeError):
+class Unavailable(OracError, RuntimeError):
     """A tool or build the benchmark needs is missing (printed, not fatal)."""
 
 
@@ -201,8 +203,8 @@ def _sandboxed(inner: str) -> dict[str, float]:
 
 
 def _inner_node() -> tuple[subprocess.Popen[bytes], Any, Any]:
-    import can
-    import canopen
+    import can  # python-can only where a benchmark drives a bus (the sandbox's inner run)
+    import canopen  # canopen likewise
 
     bus = can.Bus(interface="socketcan", channel="vcan0")
     proc = subprocess.Popen([str(HOST_BIN / "orac-node-seat"), "--iface", "vcan0", "--node-id", "32"])
@@ -229,7 +231,7 @@ def _inner_sdo() -> dict[str, float]:
                     assert len(f.read()) == 1024
             out[f"{name}_bytes_per_s"] = rounds * 1024 / (time.perf_counter() - start)
         # the frame rate python-can reaches here, one way (the limit of any transfer in this sandbox)
-        import can
+        import can  # python-can only where a benchmark drives a bus (the sandbox's inner run)
 
         tx = can.Bus(interface="socketcan", channel="vcan0")
         rx = can.Bus(interface="socketcan", channel="vcan0", can_filters=[{"can_id": 0x7F0, "can_mask": 0x7FF}])
@@ -253,9 +255,7 @@ def _inner_sdo() -> dict[str, float]:
 
 
 def _inner_sync() -> dict[str, float]:
-    import struct
-
-    import can
+    import can  # python-can only where a benchmark drives a bus (the sandbox's inner run)
 
     proc, network, node = _inner_node()
     try:
@@ -354,6 +354,14 @@ def _load_modules() -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``orac bench NAME [OPTIONS]``: a benchmark module of its own (src/orac/bench/NAME.py) with its options;
+    otherwise the registry: all, or the benchmarks named."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    name = argv[0].replace("-", "_") if argv and not argv[0].startswith("-") else ""
+    if name and name not in NOT_BENCHMARKS and importlib.util.find_spec(f"orac.bench.{name}") is not None:
+        module = importlib.import_module(f"orac.bench.{name}")
+        result: int = module.main(argv[1:])
+        return result
     parser = argparse.ArgumentParser(prog="orac bench", description=__doc__.splitlines()[0] if __doc__ else None)
     parser.add_argument("names", nargs="*", help="benchmarks to run (default: all)")
     parser.add_argument("--list", action="store_true", help="list the benchmarks")

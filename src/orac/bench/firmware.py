@@ -17,6 +17,7 @@ ART accelerator. The budget is one SYNC period at the board's 168 MHz core clock
 
 from __future__ import annotations
 
+import argparse
 import re
 import socket
 import subprocess
@@ -26,7 +27,8 @@ import time
 from pathlib import Path
 
 from orac.protocol import kinds
-from orac.sandbox import nodes
+from orac.sandbox import builds
+from orac.sim import scenario
 
 KINDS = kinds.FIRMWARE  # every kind whose TOML says firmware = true (src/orac/protocol/kinds.py)
 SYNC_PERIOD_S = 0.01
@@ -39,8 +41,8 @@ LINE = re.compile(r"ticks per SYNC mean (\d+) max (\d+)")
 
 def measure(kind: str, stimulus: Path) -> tuple[float, float]:
     """(mean, max) instructions per SYNC of ``kind``'s emulator image."""
-    port = nodes._free_port()
-    cmd = nodes.qemu_command(kind, 5, port, stimulus, None)
+    port = builds.free_port()
+    cmd = builds.qemu_command(kind, 5, port, stimulus, None)
     i = cmd.index("-semihosting-config")
     cmd[i + 1] += ",arg=--cycles,arg=100"
     cmd[1:1] = ["-icount", "shift=0"]
@@ -84,18 +86,14 @@ def measure(kind: str, stimulus: Path) -> tuple[float, float]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    import argparse
-
-    from orac.sim import scenario
-
     argparse.ArgumentParser(prog="orac bench firmware",
                             description="instructions and estimated cycles per SYNC of every node's firmware "
                                         "image (QEMU -icount), against the 10 ms period").parse_args(argv)
 
     try:
         for kind in KINDS:
-            nodes.qemu_image(kind)
-    except nodes.NodeBinaryMissing as exc:
+            builds.qemu_image(kind)
+    except builds.NodeBinaryMissing as exc:
         print(f"orac bench firmware: {exc}", file=sys.stderr)
         return 2
     budget = CORE_HZ * SYNC_PERIOD_S

@@ -25,225 +25,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import re
 import sys
-import tempfile
-import time
-from collections.abc import Callable, Sequence
-from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
-import numpy as np
-
+from orac.instruments.evaluation import DEFAULT_RATES, DEFAULT_SEEDS, crew_keys
+from orac.instruments.evaluation import HEADLINE as HEADLINE
+from orac.instruments.evaluation import evaluate_run as evaluate_run
+from orac.instruments.evaluation import run as run
+from orac.instruments.evaluation import summarise as summarise
+from orac.protocol.crew import crew_for
 from orac.sim import field as fx
-
-DEFAULT_SEEDS = tuple(range(3001, 3009))
-DEFAULT_RATES = (20.0, 23.0, 26.0, 29.0, 32.0, 35.0, 38.0, 40.0)
-TUNING_SEEDS = "1-999"  # every seed the estimators' settings and the tests' bounds were chosen on
-HEADLINE = (
-    "pin_force_rms_error_pct_fs", "stretcher_force_rms_error_pct_fs", "stretcher_cof_rms_error_mm",
-    "seat_velocity_rms_error_m_s", "seat_accel_rms_error_m_s2", "sweep_rms_error_deg", "tilt_rms_error_deg",
-    "feather_rms_error_deg", "boat_velocity_rms_error_m_s", "boat_velocity_rms_error_impeller_only_m_s",
-    "boat_velocity_rms_error_accel_only_m_s", "boat_velocity_rms_error_accel_only_true_start_m_s",
-    "boat_velocity_through_water_rms_error_m_s", "boat_distance_error_pct",
-    "boat_velocity_rms_error_with_gps_m_s", "boat_velocity_rms_error_gps_only_m_s", "boat_distance_error_with_gps_pct",
-    "stroke_work_error_pct_mean", "catch_factor_error_ms_rms",
-)  # fmt: skip
-# The issue's "done when" bounds (worst case over held-out runs, typical field); None: reported only.
-BOUNDS: dict[str, float] = {
-    "pin_force_rms_error_pct_fs": 1.0, "stretcher_force_rms_error_pct_fs": 1.0, "stretcher_cof_rms_error_mm": 5.0,
-    "seat_velocity_rms_error_m_s": 0.02, "seat_accel_rms_error_m_s2": 0.3, "sweep_rms_error_deg": 0.75,
-    "tilt_rms_error_deg": 0.75, "feather_rms_error_deg": 2.0, "boat_velocity_rms_error_m_s": 0.03,
-    "boat_distance_error_pct": 0.5, "stroke_work_error_pct_mean": 2.0,
-}  # fmt: skip
-# A crew's figures beside the single's (orac demo's keys): per seat and per oar, and the crew's synchrony.
-CREW_HEADLINE = ("crew_catch_timing_error_ms_rms", "crew_force_onset_error_ms_rms", "crew_catch_offset_true_ms_rms")
-CREW_BOUNDS = {"crew_catch_timing_error_ms_rms": 2.0, "crew_force_onset_error_ms_rms": 3.0}  # issue 14, an eight
-PER_SEAT = re.compile(r"^(seat|oar)\d+_.*(error|offset).*$")
-IDEAL_ATTITUDE_BOUNDS = {"sweep_rms_error_deg": 0.5, "tilt_rms_error_deg": 0.5, "feather_rms_error_deg": 1.5}
-
-
-def _rows(values: dict[str, np.ndarray], n: int) -> list[dict[str, Any]]:
-    keys = list(values)
-    return [{"seq": k + 1, "sync_counter": (k % 240) + 1, "t": k * 0.01, "valid": True,
-             "values": {key: float(values[key][k]) for key in keys}} for k in range(n)]  # fmt: skip
-
-
-def _write(shore: Path, node: str, rows: list[dict[str, Any]]) -> None:
-    with (shore / f"{node}.jsonl").open("w") as fh:
-        for r in rows:
-            fh.write(json.dumps(r) + "\n")
-
-
-def offline_shore(user_dir: Path, shore: Path) -> None:
-    """Every node's output from its numpy reference on the stimulus, configured from what the user has only,
-    and the gateway's motion stream from them, stored as shore stores them (``<node>.jsonl``)."""
-    from orac.gateway.assembler import NodeSample, Record
-    from orac.gateway.config import parse
-    from orac.gateway.fusion import GpsSource, processor_for
-    from orac.gateway.gps import ListSource, parse_lines
-    from orac.instruments import INSTRUMENTS, node_configs
-    from orac.instruments.boat import GPS_STREAM
-    from orac.sim import gps as simgps
-    from orac.sim.output import read_setup, read_stimulus
-
-    setup = read_setup(user_dir)
-    nodes = node_configs(user_dir, setup)
-    fs = float(setup["sample_rate_hz"])
-    dt = 1.0 / fs
-    n = int(setup["n_samples"])
-    shore.mkdir(parents=True, exist_ok=True)
-    outputs: dict[str, dict[str, np.ndarray]] = {}
-    for node in nodes:  # every kind whose package has a numpy reference to run offline (its ``offline``)
-        kind, inst, prm = node["kind"], node["instance"], node["parameters"]
-        offline = getattr(INSTRUMENTS[kind], "offline", None)
-        if offline is None:
-            continue
-        stim = read_stimulus(user_dir / "stimulus" / f"{kind}-{inst}.csv")
-        name = f"{kind}{inst}"
-        outputs[name] = offline(user_dir, stim, prm, inst, n, fs)
-        _write(shore, name, _rows(outputs[name], n))
-    config = parse({"boat": "evaluate", "sample_rate_hz": fs, "recording_dir": str(shore / "unused"),
-                    "nodes": nodes})  # fmt: skip
-    if processor_for(config) is None:
-        return
-    # the boat node and every seat (a crew's centre of mass: src/orac/gateway/fusion.py), as the gateway assembles them
-    streams = [s for s in ("boat1", *sorted((k for k in outputs if k.startswith("seat")), key=lambda k: int(k[4:])))
-               if s in outputs]
-    log = user_dir / simgps.LOG_PATH
-    # the boat as configured (impeller + accelerometer), and, when the session has a receiver's log, the same
-    # boat with its GPS receiver feeding the fusion (the stream ``motion_gps``)
-    runs: list[tuple[str, GpsSource | None]] = [("motion", None)]
-    if log.exists():
-        fixes, _parser = parse_lines(log.read_text(encoding="ascii").splitlines())
-        runs.append((GPS_STREAM, ListSource(fixes)))
-    for stream, source in runs:
-        proc = processor_for(config, gps=source)
-        assert proc is not None
-        motion: list[dict[str, Any]] = []
-        for k in range(n):
-            samples: dict[str, NodeSample] = {s: NodeSample(s, {key: float(v[k]) for key, v in outputs[s].items()})
-                                              for s in streams}  # fmt: skip
-            # the record's time is UTC (the gateway's TIME object), as the receiver's fixes are
-            out = proc.process(Record(k + 1, (k % 240) + 1, simgps.SESSION_EPOCH_S + k * dt, samples))
-            if out is not None:
-                motion.append({"seq": k + 1, "t": k * dt, "valid": True, "values": out})
-        _write(shore, stream, motion)
-
-
-def evaluate_run(seed: int, rate: float, fld: fx.Field, seconds: float = 30.0,
-                 keep: Path | None = None, gps: bool = True, boat_type: str = "1x") -> dict[str, Any]:
-    """One held-out run: simulate, configure from the user's side, estimate offline, judge as the demo does.
-
-    ``boat_type`` (src/orac/protocol/crew.py): the crew simulated; every node of it estimated offline, judged with the
-    demo's crew keys.
-
-    With ``gps`` the session also has the boat's GPS log and the fusion runs a second time with the receiver
-    (``*_with_gps`` figures); the figures without it are the boat as the demo configures it."""
-    from orac.instruments import INSTRUMENTS, strokes
-    from orac.sim import gps as simgps
-    from orac.sim import scenario
-    from orac.sim.output import read_manifest
-
-    with tempfile.TemporaryDirectory(prefix="orac-evaluate-") as tmp:
-        root = keep if keep is not None else Path(tmp)
-        sim_dir, shore = root / "sim", root / "shore"
-        scenario.write_session(sim_dir, scenario.simulate("steady", boat_type, seconds, rate, 100.0, seed,
-                                                              field=fld))
-        if gps:  # the boat's GPS receiver (a speed coach carries one): its NMEA log on the user's side
-            simgps.write_session_log(sim_dir, seed)
-        offline_shore(sim_dir, shore)
-        manifest = read_manifest(sim_dir)
-        result: dict[str, Any] = {"seed": seed, "rate_spm": rate, "boat_type": boat_type}
-        # the kinds offline_shore estimated (those with ``offline``), each judged with its own EVALUATE_OFFLINE options
-        for kind in sorted({n.kind for n in manifest.nodes if hasattr(INSTRUMENTS.get(n.kind), "offline")}):
-            module = INSTRUMENTS[kind]
-            result.update(module.evaluate(shore, sim_dir, manifest, **getattr(module, "EVALUATE_OFFLINE", {})))
-        result.update(strokes.evaluate(shore, sim_dir, manifest))
-    result.update(best_single_input(result))
-    return result
-
-
-# The single inputs each configuration is judged against: every one is what a user computes from that one
-# sensor (src/orac/instruments/boat: the accelerometer's one integration constant comes from the impeller's
-# distance over the settling time, which no figure judges).
-SINGLES = {
-    "": ("boat_velocity_rms_error_impeller_only_m_s", "boat_velocity_rms_error_accel_only_m_s"),
-    "_with_gps": ("boat_velocity_rms_error_impeller_only_m_s", "boat_velocity_rms_error_accel_only_m_s",
-                  "boat_velocity_rms_error_gps_only_m_s"),
-}  # fmt: skip
-
-
-def best_single_input(result: dict[str, Any]) -> dict[str, Any]:
-    """For the fusion without and with GPS: the best single input's figure, and whether the fusion is worse."""
-    out: dict[str, Any] = {}
-    for suffix, keys in SINGLES.items():
-        fused = result.get(f"boat_velocity_rms_error{suffix}_m_s")
-        singles = [float(result[k]) for k in keys if result.get(k) is not None and np.isfinite(float(result[k]))]
-        if fused is None or not singles:
-            continue
-        out[f"boat_velocity_best_single_input{suffix}_m_s"] = min(singles)
-        out[f"boat_velocity_worse_than_best_single_input{suffix}"] = bool(float(fused) > min(singles))
-    return out
-
-
-def summarise(runs: list[dict[str, Any]], keys: Sequence[str] = HEADLINE) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for key in keys:
-        vals = np.array([float(r[key]) for r in runs if r.get(key) is not None and np.isfinite(float(r[key]))])
-        if not vals.size:
-            continue
-        out[f"{key}_mean"] = round(float(vals.mean()), 5)
-        out[f"{key}_worst"] = round(float(vals[np.argmax(np.abs(vals))]), 5)
-    for suffix in SINGLES:
-        judged = [r for r in runs if f"boat_velocity_worse_than_best_single_input{suffix}" in r]
-        if judged:
-            out[f"boat_velocity_runs_worse_than_best_single_input{suffix}"] = sum(
-                1 for r in judged if r[f"boat_velocity_worse_than_best_single_input{suffix}"])
-    return out
-
-
-def crew_keys(runs: list[dict[str, Any]]) -> list[str]:
-    """A crew's keys to summarise beside HEADLINE: the synchrony, then every seat's and oar's error figures
-    (``seat3_sweep_rms_error_deg``, ``oar5_pin_force_rms_error_pct_fs``, ``oar2_catch_offset_true_ms_mean``, ...),
-    ordered by seat or oar number."""
-    found = {k for r in runs for k, v in r.items() if PER_SEAT.match(k) and isinstance(v, (int, float))
-             and not isinstance(v, bool)}  # fmt: skip
-
-    def order(key: str) -> tuple[str, int, str]:
-        m = re.match(r"^(seat|oar)(\d+)_(.*)$", key)
-        assert m is not None
-        return m.group(1), int(m.group(2)), m.group(3)
-
-    return [*CREW_HEADLINE, *sorted(found, key=order)]
-
-
-def run(seeds: Sequence[int], rates: Sequence[float], fld: fx.Field, grid: bool = False, seconds: float = 30.0,
-        progress: Callable[[str], None] | None = None, gps: bool = True, boat_type: str = "1x") -> dict[str, Any]:
-    pairs = [(s, r) for s in seeds for r in rates] if grid else [
-        (s, rates[i % len(rates)]) for i, s in enumerate(seeds)]
-    runs = []
-    for seed, rate in pairs:
-        started = time.monotonic()
-        runs.append(evaluate_run(seed, rate, fld, seconds, gps=gps, boat_type=boat_type))
-        if progress is not None:
-            r = runs[-1]
-            sync = (f", catch timing {r.get('crew_catch_timing_error_ms_rms', float('nan')):.2f} ms RMS"
-                    if boat_type != "1x" else "")  # fmt: skip
-            progress(f"seed {seed} at {rate:g} spm: sweep {r.get('sweep_rms_error_deg', float('nan')):.2f} "
-                     f"deg, boat velocity {r.get('boat_velocity_rms_error_m_s', float('nan')):.3f} m/s{sync} "
-                     f"({time.monotonic() - started:.1f} s)")
-    summary = summarise(runs)
-    if boat_type != "1x":
-        summary.update(summarise(runs, crew_keys(runs)))
-    bounds = IDEAL_ATTITUDE_BOUNDS if fld.ideal else BOUNDS
-    if boat_type != "1x":
-        bounds = {**bounds, **CREW_BOUNDS}
-    failing = {k: summary[f"{k}_worst"] for k, b in bounds.items() if f"{k}_worst" in summary
-               and abs(summary[f"{k}_worst"]) > b}  # fmt: skip
-    return {"field": fld.describe(), "seeds": list(seeds), "rates_spm": list(rates), "grid": grid,
-            "seconds": seconds, "gps": gps, "runs": runs, **summary, "bounds": bounds, "over_bound": failing,
-            "tuning_seeds": TUNING_SEEDS, "boat_type": boat_type}  # fmt: skip
 
 
 def _list(text: str, kind: Callable[[str], Any], what: str = "value") -> list[Any]:
@@ -294,8 +86,6 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     try:
         fld = fx.Field.build(args.field, args.effect)
-        from orac.protocol.crew import crew_for
-
         crew_for(args.boat_type)  # a clear error for a boat type there is not
         seeds = _list(args.seeds, int, "seed")
         rates = _rates(args.rates, len(seeds))

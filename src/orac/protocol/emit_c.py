@@ -33,6 +33,7 @@ import re
 import struct
 from pathlib import Path
 
+from orac.protocol import model
 from orac.protocol.model import BYTE_TYPES, DATA_TYPES, PDO_COUNT, PDO_MAX_MAPPED, Entry, Node, Object
 
 # C type of each CiA 301 data type (strings are char arrays, handled apart).
@@ -291,7 +292,6 @@ _KNOWN_NODES: list[Node] = []
 def _known_nodes() -> list[Node]:
     """Every node of protocol/nodes (loaded once): the communication defaults they share are written once."""
     if not _KNOWN_NODES:
-        from orac.protocol import model
 
         _KNOWN_NODES.extend(model.load_all())
     return _KNOWN_NODES

@@ -30,14 +30,16 @@ from pathlib import Path
 from typing import Any
 from urllib.parse import parse_qs, unquote, urlsplit
 
+from orac.protocol.errors import OracError
+from orac.shore import report, store
 from orac.shore.boatdata import NotFound, clean
-from orac.shore.dashboard import Dashboard, ReaderFailed
+from orac.shore.reader import Dashboard, ReaderFailed
 
 WEB = Path(__file__).resolve().parent / "web"
 Query = dict[str, list[str]]
 
 
-class BadRequest(Exception):
+class BadRequest(OracError):
     """400: a query parameter that cannot be used."""
 
 
@@ -96,7 +98,7 @@ def curves(d: Dashboard, m: dict[str, str], q: Query) -> dict[str, Any]:
 
 
 def _duck(d: Dashboard) -> Any:
-    from orac.shore.query import DuckStore
+    from orac.shore.query import DuckStore  # DuckDB, only for the history endpoints
 
     return DuckStore(d.store)
 
@@ -203,8 +205,6 @@ class _Handler(BaseHTTPRequestHandler):
         self._send(200, target.read_bytes(), ctype)
 
     def _report(self, path: str) -> None:
-        from orac.shore import report, store
-
         parts = [unquote(p) for p in path.split("/") if p]
         if len(parts) != 3:
             raise NotFound("give /report/<boat>/<session>")

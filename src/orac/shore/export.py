@@ -46,6 +46,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from orac.protocol.errors import OracError
 from orac.shore import store
 from orac.shore.boatdata import BoatStore, load_session
 
@@ -75,7 +76,7 @@ FIT_FIELDS = (("catch", "catch_angle_deg", "deg"), ("finish", "finish_angle_deg"
 FIT_CURVE_KEY = len(FIT_FIELDS)
 
 
-class ExportError(Exception):
+class ExportError(OracError):
     pass
 
 
@@ -266,7 +267,7 @@ def curve(b: BoatStore, oar: int, row: dict[str, Any]) -> list[int] | None:
 
 def write_fit(path: Path, boat_dir: Path, session: str, rows: list[dict[str, Any]], b: BoatStore, oar: int,
               seat: int | None) -> int:
-    from garmin_fit_sdk import Encoder, Profile
+    from garmin_fit_sdk import Encoder, Profile  # Garmin's FIT SDK, only for --format fit
 
     mn = Profile["mesg_num"]
     t0 = dt.datetime.fromtimestamp(_start_utc(boat_dir, session), dt.UTC)

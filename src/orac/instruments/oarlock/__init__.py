@@ -21,10 +21,12 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from orac.instruments.oarlock.calibrate import fit, lever_ratio_from_geometry, read_record
+from orac.instruments.oarlock import reference as force_oarlock
+from orac.instruments.oarlock.calibrate import BRIDGE_LSB_V, fit, lever_ratio_from_geometry, read_record
+from orac.instruments.records import read_columns
 from orac.protocol.generated import BY_KIND
 from orac.shore.subscriber import load_samples
-from orac.sim.output import Manifest, read_truth
+from orac.sim.output import Manifest, read_setup, read_truth
 
 KIND = "oarlock"
 FULL_SCALE_N = 2500.0
@@ -65,9 +67,6 @@ def calibration_for(user_dir: Path, setup: dict[str, Any], instance: int, tare: 
     params = fit(read_record(user_dir / "calibration" / f"oarlock-{instance}-rig.csv"), ratio).parameters()
     rest = user_dir / "calibration" / f"oarlock-{instance}-rest.csv"
     if tare and rest.exists():
-        from orac.instruments.oarlock.calibrate import BRIDGE_LSB_V
-        from orac.instruments.records import read_columns
-
         params["c0"] = float(np.mean(read_columns(rest, ("bridge_code",))["bridge_code"]) * BRIDGE_LSB_V)
     return params
 
@@ -123,8 +122,6 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
     if not errors:
         return {"oarlock_samples_valid": 0}
     worst = max(errors)
-    from orac.sim.output import read_setup
-
     cal_max = calibration_for(sim_dir, read_setup(sim_dir), instances[0])["calibrated_force_max"]
     out.update({
         "oarlock_samples_valid": valid_total,
@@ -139,11 +136,7 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
 
 def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | int], instance: int, n: int,
             fs: float) -> dict[str, np.ndarray]:
-    """The node's outputs from its numpy reference on its raw stimulus ``stim``, configured with ``prm`` (what
-    ``node_parameters`` gives), as shore stores them (``orac evaluate``, :func:`orac.cli.evaluate.offline_shore`)."""
-    from orac.instruments.oarlock import reference as force_oarlock
-    from orac.instruments.oarlock.calibrate import BRIDGE_LSB_V
-
+    """The node's values from its numpy reference on its raw stimulus (``offline`` in :mod:`orac.instruments`)."""
     volts = force_oarlock.antialias(np.asarray(stim["bridge_code"], dtype=float) * BRIDGE_LSB_V, fs,
                                     BY_KIND[KIND].default("anti_alias_cutoff"))  # fmt: skip
     f = force_oarlock.force(volts, float(prm["c0"]), float(prm["c1"]), float(prm["c2"]))

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from orac.instruments.seat import reference as kd
 from orac.protocol.generated import BY_KIND
 from orac.shore.subscriber import load_samples
 from orac.sim.output import Manifest, read_truth
@@ -73,10 +74,7 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
 
 def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | int], instance: int, n: int,
             fs: float) -> dict[str, np.ndarray]:
-    """The node's outputs from its numpy reference on its raw stimulus ``stim``, configured with ``prm`` (what
-    ``node_parameters`` gives), as shore stores them (``orac evaluate``, :func:`orac.cli.evaluate.offline_shore`)."""
-    from orac.instruments.seat import reference as kd
-
+    """The node's values from its numpy reference on its raw stimulus (``offline`` in :mod:`orac.instruments`)."""
     dt = 1.0 / fs
     scale = float(prm["encoder_scale"])
     counts = np.asarray(stim["encoder_counts"], dtype=np.int64)

@@ -14,7 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from orac.instruments.stretcher.calibrate import fit, read_record_any
+from orac.instruments.oarlock import reference as force_oarlock
+from orac.instruments.records import read_columns
+from orac.instruments.stretcher import reference as force_stretcher
+from orac.instruments.stretcher.calibrate import PLATE_LSB_V, fit, read_record_any
 from orac.protocol.generated import BY_KIND
 from orac.shore.subscriber import load_samples
 from orac.sim.output import Manifest, read_truth
@@ -39,9 +42,6 @@ def node_parameters(user_dir: Path, setup: dict[str, Any], instance: int) -> dic
     params: dict[str, float | int] = dict(cal.parameters())
     rest = user_dir / "calibration" / f"stretcher-{instance}-rest.csv"
     if rest.exists():
-        from orac.instruments.records import read_columns
-        from orac.instruments.stretcher.calibrate import PLATE_LSB_V
-
         record = read_columns(rest, tuple(f"ch{j}" for j in range(1, 7)))
         for j in range(1, 7):
             params[f"offset_ch{j}"] = float(np.mean(record[f"ch{j}"]) * PLATE_LSB_V)
@@ -95,12 +95,7 @@ def evaluate(shore_dir: Path, sim_dir: Path, manifest: Manifest) -> dict[str, An
 
 def offline(user_dir: Path, stim: dict[str, np.ndarray], prm: dict[str, float | int], instance: int, n: int,
             fs: float) -> dict[str, np.ndarray]:
-    """The node's outputs from its numpy reference on its raw stimulus ``stim``, configured with ``prm`` (what
-    ``node_parameters`` gives), as shore stores them (``orac evaluate``, :func:`orac.cli.evaluate.offline_shore`)."""
-    from orac.instruments.oarlock import reference as force_oarlock
-    from orac.instruments.stretcher import reference as force_stretcher
-    from orac.instruments.stretcher.calibrate import PLATE_LSB_V
-
+    """The node's values from its numpy reference on its raw stimulus (``offline`` in :mod:`orac.instruments`)."""
     cutoff = BY_KIND[KIND].default("anti_alias_cutoff")  # each channel's anti-alias filter, as the node
     v = np.column_stack([force_oarlock.antialias(np.asarray(stim[f"ch{j}"], dtype=float) * PLATE_LSB_V, fs,
                                                  cutoff) for j in range(1, 7)])  # fmt: skip
