@@ -56,6 +56,7 @@ from typing import Any
 import numpy as np
 
 from orac.gateway.sdo import write_to_node
+from orac.instruments import calibration_cli
 from orac.instruments.oarangle import live
 from orac.instruments.oarangle.rig import ACC_LSB_M_S2 as ACC_LSB_M_S2
 from orac.instruments.oarangle.rig import CODE_MAX as CODE_MAX
@@ -68,7 +69,6 @@ from orac.instruments.oarangle.rig import STILL_ACC_SD_M_S2 as STILL_ACC_SD_M_S2
 from orac.instruments.oarangle.rig import TRIADS as TRIADS
 from orac.instruments.oarangle.rig import orientation_matrix as orientation_matrix
 from orac.instruments.records import read_columns
-from orac.protocol.crew import default_node_id
 from orac.protocol.errors import CalibrationError as CalibrationError
 
 MIN_SAMPLES = 5
@@ -685,13 +685,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--acc-lsb", type=float, default=ACC_LSB_M_S2, help="accelerometer m/s^2 per code (8 g/2^16)")
     p.add_argument("--id", type=int, default=1, help="calibration id stored with it (non-zero; default 1)")
     p.add_argument("--out", type=Path, default=None, help="write the node parameters as JSON to this file")
-    p.add_argument("--write", action="store_true", help="write the calibration to the node over SDO and store it")
-    p.add_argument("--node-id", type=lambda s: int(s, 0), default=default_node_id("oarangle"),
-                   help=f"oarangle node id (default {default_node_id('oarangle'):#x}, oar 1's; oar n's is that "
-                        "+ n - 1, src/orac/protocol/crew.py)")
-    p.add_argument("--iface", default="vcan0", help="CAN interface for --write (default vcan0)")
-    p.add_argument("--no-store", action="store_true", help="with --write: do not store (0x1010)")
-    p.add_argument("--json", action="store_true", help="end with one JSON line of the results")
+    calibration_cli.add_node_arguments(p, "oarangle", "write the calibration to the node over SDO and store it")
     return p
 
 

@@ -35,8 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from orac.gateway.sdo import write_to_node
-from orac.protocol.crew import default_node_id
+from orac.instruments import calibration_cli
 from orac.protocol.errors import CalibrationError as CalibrationError
 
 G_M_S2 = 9.80665
@@ -278,13 +277,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--lsb", type=float, default=BRIDGE_LSB_V, help="ADC volts per code (default: 2.5 V/2^23)")
     p.add_argument("--settle", type=float, default=0.0, help="seconds skipped at the start of each level")
     p.add_argument("--out", type=Path, default=None, help="report directory (default: beside the record)")
-    p.add_argument("--write", action="store_true", help="write the calibration to the node over SDO and store it")
-    p.add_argument("--node-id", type=lambda s: int(s, 0), default=default_node_id("oarlock"),
-                   help=f"oarlock node id (default {default_node_id('oarlock'):#x}, oar 1's; oar n's is that "
-                        "+ n - 1, src/orac/protocol/crew.py)")
-    p.add_argument("--iface", default="vcan0", help="CAN interface for --write (default vcan0)")
-    p.add_argument("--no-store", action="store_true", help="with --write: do not store (0x1010)")
-    p.add_argument("--json", action="store_true", help="end with one JSON line of the results")
+    calibration_cli.add_node_arguments(p, "oarlock", "write the calibration to the node over SDO and store it")
     return p
 
 
@@ -307,24 +300,12 @@ def main(argv: list[str] | None = None) -> int:
     except CalibrationError as exc:
         print(f"calibrate oarlock: error: {exc}", file=sys.stderr)
         return 1
-    out = args.out or args.record.parent / (args.record.stem + "-report")
-    out.mkdir(parents=True, exist_ok=True)
-    text = report_text(cal, str(args.record))
-    (out / "report.md").write_text(text)
-    (out / "calibration.json").write_text(json.dumps({**cal.parameters(), "levels": [asdict(lv) for lv in cal.levels]},
-                                                     indent=1))
-    try:
-        plot(cal, out / "fit.png")
-        say(f"report and plot in {out}/ (report.md, fit.png)")
-    except ImportError:
-        say(f"report in {out}/report.md (matplotlib missing: no plot)")
-    print(text)
-    if args.write:
-        try:
-            write_to_node("oarlock", args.node_id, cal.parameters(), args.iface, not args.no_store, say)
-        except CalibrationError as exc:
-            print(f"calibrate oarlock: error: {exc}", file=sys.stderr)
-            return 1
+    calibration_cli.write_report(args.out or args.record.parent / (args.record.stem + "-report"),
+                                 report_text(cal, str(args.record)),
+                                 {**cal.parameters(), "levels": [asdict(lv) for lv in cal.levels]},
+                                 lambda path: plot(cal, path), say)  # fmt: skip
+    if not calibration_cli.write("oarlock", args, cal.parameters(), say):
+        return 1
     if args.json:
         summary: dict[str, Any] = {**cal.parameters(), "residual_rms_n": cal.residual_rms_n,
                                    "hysteresis_max_n": cal.hysteresis_max_n, "repeatability_n": cal.repeatability_n,

@@ -37,8 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from orac.gateway.sdo import write_to_node
-from orac.protocol.crew import default_node_id
+from orac.instruments import calibration_cli
 from orac.protocol.errors import CalibrationError as CalibrationError
 
 G_M_S2 = 9.80665
@@ -220,13 +219,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("record", type=Path, help="grid record CSV (e.g. runs/sim/calibration/stretcher-1-grid.csv)")
     p.add_argument("--lsb", type=float, default=PLATE_LSB_V, help="ADC volts per code (default: 10 V/2^23)")
     p.add_argument("--out", type=Path, default=None, help="report directory (default: beside the record)")
-    p.add_argument("--write", action="store_true", help="write the coefficients to the node over SDO and store them")
-    p.add_argument("--node-id", type=lambda s: int(s, 0), default=default_node_id("stretcher"),
-                   help=f"stretcher node id (default {default_node_id('stretcher'):#x}, seat 1's; seat n's is that "
-                        "+ n - 1, src/orac/protocol/crew.py)")
-    p.add_argument("--iface", default="vcan0", help="CAN interface for --write (default vcan0)")
-    p.add_argument("--no-store", action="store_true", help="with --write: do not store (0x1010)")
-    p.add_argument("--json", action="store_true", help="end with one JSON line of the results")
+    calibration_cli.add_node_arguments(p, "stretcher", "write the coefficients to the node over SDO and store them")
     return p
 
 
@@ -243,23 +236,11 @@ def main(argv: list[str] | None = None) -> int:
     except CalibrationError as exc:
         print(f"calibrate stretcher: error: {exc}", file=sys.stderr)
         return 1
-    out = args.out or args.record.parent / (args.record.stem + "-report")
-    out.mkdir(parents=True, exist_ok=True)
-    text = report_text(cal, str(args.record))
-    (out / "report.md").write_text(text)
-    (out / "calibration.json").write_text(json.dumps(cal.parameters(), indent=1))
-    try:
-        plot(cal, record, out / "fit.png", args.lsb)
-        say(f"report and plot in {out}/ (report.md, fit.png)")
-    except ImportError:
-        say(f"report in {out}/report.md (matplotlib missing: no plot)")
-    print(text)
-    if args.write:
-        try:
-            write_to_node("stretcher", args.node_id, cal.parameters(), args.iface, not args.no_store, say)
-        except CalibrationError as exc:
-            print(f"calibrate stretcher: error: {exc}", file=sys.stderr)
-            return 1
+    calibration_cli.write_report(args.out or args.record.parent / (args.record.stem + "-report"),
+                                 report_text(cal, str(args.record)), cal.parameters(),
+                                 lambda path: plot(cal, record, path, args.lsb), say)  # fmt: skip
+    if not calibration_cli.write("stretcher", args, cal.parameters(), say):
+        return 1
     if args.json:
         summary: dict[str, Any] = {"push_condition": cal.push.condition, "pull_condition": cal.pull.condition,
                                    "push_residual_rms_v": cal.push.residual_rms_v.tolist(),
