@@ -101,9 +101,10 @@ class TriadFit:
         return out
 
 
-def read_record(path: Path) -> dict[str, np.ndarray]:
+def _read(path: Path, what: str, need: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """A record's columns (floats), CalibrationError naming ``what`` is missing or wrong."""
     if not path.exists():
-        raise CalibrationError(f"{path}: no such calibration record")
+        raise CalibrationError(f"{path}: no such {what}")
     with path.open() as fh:
         lines = [ln for ln in fh if ln.strip() and not ln.startswith("#")]
     if len(lines) < 2:
@@ -111,10 +112,14 @@ def read_record(path: Path) -> dict[str, np.ndarray]:
     names = lines[0].strip().split(",")
     data = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
     out = {n: data[:, k] for k, n in enumerate(names)}
-    for col in ("placement", "turn", *(f"{t}_{a}" for t in TRIADS for a in "xyz")):
+    for col in (*need, *(f"{t}_{a}" for t in TRIADS for a in "xyz")):
         if col not in out:
             raise CalibrationError(f"{path}: column {col!r} missing")
     return out
+
+
+def read_record(path: Path) -> dict[str, np.ndarray]:
+    return _read(path, "calibration record", ("placement", "turn"))
 
 
 def pose_means(record: dict[str, np.ndarray], name: str, lsb: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -448,19 +453,7 @@ def fit_swing(record: dict[str, np.ndarray], params: dict[str, float | int], mag
 
 
 def read_mount_record(path: Path) -> dict[str, np.ndarray]:
-    if not path.exists():
-        raise CalibrationError(f"{path}: no such mounting-alignment record")
-    with path.open() as fh:
-        lines = [ln for ln in fh if ln.strip() and not ln.startswith("#")]
-    if len(lines) < 2:
-        raise CalibrationError(f"{path}: no data rows")
-    names = lines[0].strip().split(",")
-    data = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
-    out = {n: data[:, k] for k, n in enumerate(names)}
-    for col in ("side", "sweep_deg", "tilt_deg", "feather_deg", *(f"{t}_{a}" for t in TRIADS for a in "xyz")):
-        if col not in out:
-            raise CalibrationError(f"{path}: column {col!r} missing")
-    return out
+    return _read(path, "mounting-alignment record", ("side", "sweep_deg", "tilt_deg", "feather_deg"))
 
 
 def _triad_matrix(params: dict[str, float | int], key: str) -> tuple[np.ndarray, np.ndarray]:
