@@ -94,6 +94,18 @@ def _operational(source: Any, node_ids: set[int], timeout_s: float) -> set[int]:
     return seen
 
 
+def _attempt(label: str, shown: str, bus: Any, source: Any, scale: float, tpdos_per_sync: int, syncs: int,
+             pids: list[int]) -> dict[str, Any]:
+    """One run at time scale ``scale`` (:func:`_try`), its figures said on stderr."""
+    result = _try(bus, source, scale, tpdos_per_sync, syncs, pids)
+    print(f"bench sandbox [{label}]: time scale {shown}: "
+          f"{result['tpdos_received']}/{result['tpdos_expected']} TPDOs, {result['kernel_drops']} "
+          f"kernel drops, {result['frames_per_s']:.0f} frames/s, CPU {100 * result['cpu_busy']:.0f} % "
+          f"(nodes {result['nodes_cpu_per_s']:.2f} s/s)",
+          file=sys.stderr, flush=True)  # fmt: skip
+    return result
+
+
 def _try(bus: Any, source: Any, scale: float, tpdos_per_sync: int, syncs: int, pids: list[int]) -> dict[str, Any]:
     period = 0.01 * scale
     drops0 = source.kernel_drops
@@ -149,26 +161,15 @@ def inner(boat_type: str, layouts: list[str], scales: list[float], syncs: int) -
             if up != ids:
                 out[layout] = {"error": f"{len(ids - up)} of {len(ids)} nodes not OPERATIONAL"}
                 continue
+            label, pids = f"{out['kind']}, {layout}", [p.pid for p in procs]
             for scale in scales:
-                result = _try(bus, source, scale, tpdos_per_sync, syncs, [p.pid for p in procs])
-                tries.append(result)
-                print(f"bench sandbox [{out['kind']}, {layout}]: time scale {scale:g}: "
-                      f"{result['tpdos_received']}/{result['tpdos_expected']} TPDOs, {result['kernel_drops']} "
-                      f"kernel drops, {result['frames_per_s']:.0f} frames/s, CPU {100 * result['cpu_busy']:.0f} % "
-                      f"(nodes {result['nodes_cpu_per_s']:.2f} s/s)",
-                      file=sys.stderr, flush=True)  # fmt: skip
-                if result["carried"]:
+                tries.append(_attempt(label, f"{scale:g}", bus, source, scale, tpdos_per_sync, syncs, pids))
+                if tries[-1]["carried"]:
                     break
             if tries and tries[0]["carried"]:  # real time carried: how much faster still
                 for scale in FASTER:
-                    result = _try(bus, source, scale, tpdos_per_sync, syncs, [p.pid for p in procs])
-                    tries.append(result)
-                    print(f"bench sandbox [{out['kind']}, {layout}]: time scale {scale:.2g}: "
-                          f"{result['tpdos_received']}/{result['tpdos_expected']} TPDOs, {result['kernel_drops']} "
-                          f"kernel drops, {result['frames_per_s']:.0f} frames/s, CPU {100 * result['cpu_busy']:.0f} % "
-                      f"(nodes {result['nodes_cpu_per_s']:.2f} s/s)",
-                          file=sys.stderr, flush=True)  # fmt: skip
-                    if not result["carried"]:
+                    tries.append(_attempt(label, f"{scale:.2g}", bus, source, scale, tpdos_per_sync, syncs, pids))
+                    if not tries[-1]["carried"]:
                         break
         finally:
             _stop(procs)

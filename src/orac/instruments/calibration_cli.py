@@ -22,6 +22,15 @@ from orac.protocol.generated import BY_KIND
 _INSTANCE = {"oar": "oar", "rower": "seat", "boat": "the boat"}  # what instance 1 of a kind's role is
 
 
+def sayer(kind: str) -> Callable[[str], None]:
+    """The tool's progress lines, on stderr: ``calibrate <kind>: <message>``."""
+
+    def say(message: str) -> None:
+        print(f"calibrate {kind}: {message}", file=sys.stderr, flush=True)
+
+    return say
+
+
 def add_node_arguments(p: argparse.ArgumentParser, kind: str, write_help: str) -> None:
     """``--write`` (``write_help``), ``--node-id`` (default: instance 1's id), ``--iface``, ``--no-store``,
     ``--json``."""

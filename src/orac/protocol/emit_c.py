@@ -120,22 +120,19 @@ def _c_type(entry: Entry) -> str:
 
 def _member_names(node: Node) -> dict[int, tuple[str, dict[int, str]]]:
     """index -> (object member name, sub -> entry member name), unique within their scope."""
+    def unique(name: str, used: set[str], suffix: str) -> str:
+        name = identifier(name)
+        if name in used:
+            name = f"{name}_{suffix}"
+        used.add(name)
+        return name
+
     names: dict[int, tuple[str, dict[int, str]]] = {}
     used: set[str] = set()
     for obj in node.objects:
-        name = identifier(obj.name)
-        if name in used:
-            name = f"{name}_{obj.index:04x}"
-        used.add(name)
-        subs: dict[int, str] = {}
         sub_used: set[str] = set()
-        for entry in obj.entries:
-            sub_name = identifier(entry.name)
-            if sub_name in sub_used:
-                sub_name = f"{sub_name}_{entry.sub}"
-            sub_used.add(sub_name)
-            subs[entry.sub] = sub_name
-        names[obj.index] = (name, subs)
+        names[obj.index] = (unique(obj.name, used, f"{obj.index:04x}"),
+                            {entry.sub: unique(entry.name, sub_used, str(entry.sub)) for entry in obj.entries})
     return names
 
 

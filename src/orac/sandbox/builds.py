@@ -34,14 +34,18 @@ class NodeBinaryMissing(OracError, FileNotFoundError):
     pass
 
 
-def binary(kind: str) -> Path:
-    """Path of the host-built node of ``kind``; a clear error when it is not built."""
+def _built(kind: str, path: Path, target: str) -> Path:
+    """``path``, a build output of ``kind``; a clear error for an unknown kind or an output not built."""
     if kind not in BY_KIND:
         raise KeyError(f"unknown node kind {kind!r}; known: {', '.join(sorted(BY_KIND))}")
-    path = BIN_DIR / f"orac-node-{kind}"
     if not path.exists():
-        raise NodeBinaryMissing(f"{path} is not built: run `make build`")
+        raise NodeBinaryMissing(f"{path} is not built: run `make {target}`")
     return path
+
+
+def binary(kind: str) -> Path:
+    """Path of the host-built node of ``kind``; a clear error when it is not built."""
+    return _built(kind, BIN_DIR / f"orac-node-{kind}", "build")
 
 
 def command(kind: str, node_id: int, iface: str = "vcan0", stimulus: Path | None = None,
@@ -86,12 +90,7 @@ QEMU = "qemu-system-arm"
 
 def qemu_image(kind: str) -> Path:
     """The emulator image of ``kind``; a clear error when it is not built."""
-    if kind not in BY_KIND:
-        raise KeyError(f"unknown node kind {kind!r}; known: {', '.join(sorted(BY_KIND))}")
-    path = QEMU_BIN_DIR / f"orac-{kind}-qemu.elf"
-    if not path.exists():
-        raise NodeBinaryMissing(f"{path} is not built: run `make firmware`")
-    return path
+    return _built(kind, QEMU_BIN_DIR / f"orac-{kind}-qemu.elf", "firmware")
 
 
 def qemu_command(kind: str, node_id: int, port: int, stimulus: Path | None = None,

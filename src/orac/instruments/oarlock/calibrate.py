@@ -284,9 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
 
-    def say(message: str) -> None:
-        print(f"calibrate oarlock: {message}", file=sys.stderr, flush=True)
-
+    say = calibration_cli.sayer("oarlock")
     try:
         if args.lever_ratio is not None:
             ratio = float(args.lever_ratio)

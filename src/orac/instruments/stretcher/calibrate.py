@@ -226,9 +226,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
 
-    def say(message: str) -> None:
-        print(f"calibrate stretcher: {message}", file=sys.stderr, flush=True)
-
+    say = calibration_cli.sayer("stretcher")
     try:
         say(f"reading {args.record}")
         record = read_record_any(args.record)
