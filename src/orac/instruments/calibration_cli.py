@@ -22,6 +22,13 @@ from orac.protocol.generated import BY_KIND
 _INSTANCE = {"oar": "oar", "rower": "seat", "boat": "the boat"}  # what instance 1 of a kind's role is
 
 
+def parser(kind: str, doc: str, record_help: str) -> argparse.ArgumentParser:
+    """``orac calibrate <kind>``'s parser (``doc``'s first paragraph its description) and its record."""
+    p = argparse.ArgumentParser(prog=f"orac calibrate {kind}", description=doc.split("\n\n")[0])
+    p.add_argument("record", type=Path, help=record_help)
+    return p
+
+
 def sayer(kind: str) -> Callable[[str], None]:
     """The tool's progress lines, on stderr: ``calibrate <kind>: <message>``."""
 

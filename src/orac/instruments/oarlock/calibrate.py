@@ -267,8 +267,8 @@ def plot(cal: OarlockCalibration, path: Path) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="orac calibrate oarlock", description=__doc__.split("\n\n")[0])
-    p.add_argument("record", type=Path, help="calibration record CSV (e.g. runs/sim/calibration/oarlock-1-rig.csv)")
+    p = calibration_cli.parser("oarlock", __doc__ or "",
+                               "calibration record CSV (e.g. runs/sim/calibration/oarlock-1-rig.csv)")
     g = p.add_argument_group("oar geometry (thesis 2.5: lock force = lever ratio x hung weight)")
     g.add_argument("--oar-length", type=float, help="overall oar length, m")
     g.add_argument("--inboard", type=float, help="handle end to the oarlock pin, m")
