@@ -51,19 +51,34 @@ def add_node_arguments(p: argparse.ArgumentParser, kind: str, write_help: str) -
     p.add_argument("--json", action="store_true", help="end with one JSON line of the results")
 
 
-def write_report(out: Path, text: str, parameters: Mapping[str, Any], plot: Callable[[Path], None],
-                 say: Callable[[str], None]) -> None:
-    """The report folder: ``report.md`` (``text``, also printed), ``calibration.json`` and ``fit.png`` (``plot``;
-    none where matplotlib is missing, said so)."""
+def error(kind: str, exc: Exception) -> int:
+    """A tool's failure, said on stderr: exit status 1."""
+    print(f"calibrate {kind}: error: {exc}", file=sys.stderr)
+    return 1
+
+
+def finish(kind: str, args: argparse.Namespace, say: Callable[[str], None], *, report: str,
+           calibration: Mapping[str, Any], plot: Callable[[Path], None], parameters: Mapping[str, float | int],
+           summary: Mapping[str, Any]) -> int:
+    """After a fit from ``args.record``: the report folder (``args.out``, default beside the record):
+    ``report.md`` (``report``, also printed), ``calibration.json`` and ``fit.png`` (``plot``; none where
+    matplotlib is missing, said so); with ``--write`` the node's ``parameters``; with ``--json`` the
+    ``summary`` as one JSON line. The tool's exit status."""
+    out = args.out or args.record.parent / (args.record.stem + "-report")
     out.mkdir(parents=True, exist_ok=True)
-    (out / "report.md").write_text(text)
-    (out / "calibration.json").write_text(json.dumps(parameters, indent=1))
+    (out / "report.md").write_text(report)
+    (out / "calibration.json").write_text(json.dumps(calibration, indent=1))
     try:
         plot(out / "fit.png")
         say(f"report and plot in {out}/ (report.md, fit.png)")
     except ImportError:
         say(f"report in {out}/report.md (matplotlib missing: no plot)")
-    print(text)
+    print(report)
+    if not write(kind, args, parameters, say):
+        return 1
+    if args.json:
+        print(json.dumps(summary))
+    return 0
 
 
 def write(kind: str, args: argparse.Namespace, parameters: Mapping[str, float | int],
@@ -75,6 +90,6 @@ def write(kind: str, args: argparse.Namespace, parameters: Mapping[str, float | 
     try:
         write_to_node(kind, args.node_id, parameters, args.iface, not args.no_store, say)
     except CalibrationError as exc:
-        print(f"calibrate {kind}: error: {exc}", file=sys.stderr)
+        error(kind, exc)
         return False
     return True

@@ -26,12 +26,10 @@ optionally ``t_s`` and ``lock_force_n`` (checked against the geometry).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -296,20 +294,14 @@ def main(argv: list[str] | None = None) -> int:
         record = read_record(args.record)
         cal = fit(record, ratio, args.lsb, args.settle, say)
     except CalibrationError as exc:
-        print(f"calibrate oarlock: error: {exc}", file=sys.stderr)
-        return 1
-    calibration_cli.write_report(args.out or args.record.parent / (args.record.stem + "-report"),
-                                 report_text(cal, str(args.record)),
-                                 {**cal.parameters(), "levels": [asdict(lv) for lv in cal.levels]},
-                                 lambda path: plot(cal, path), say)  # fmt: skip
-    if not calibration_cli.write("oarlock", args, cal.parameters(), say):
-        return 1
-    if args.json:
-        summary: dict[str, Any] = {**cal.parameters(), "residual_rms_n": cal.residual_rms_n,
-                                   "hysteresis_max_n": cal.hysteresis_max_n, "repeatability_n": cal.repeatability_n,
-                                   "noise_n": cal.noise_n, "warnings": cal.warnings}
-        print(json.dumps(summary))
-    return 0
+        return calibration_cli.error("oarlock", exc)
+    return calibration_cli.finish(
+        "oarlock", args, say, report=report_text(cal, str(args.record)),
+        calibration={**cal.parameters(), "levels": [asdict(lv) for lv in cal.levels]},
+        plot=lambda path: plot(cal, path), parameters=cal.parameters(),
+        summary={**cal.parameters(), "residual_rms_n": cal.residual_rms_n, "hysteresis_max_n": cal.hysteresis_max_n,
+                 "repeatability_n": cal.repeatability_n, "noise_n": cal.noise_n, "warnings": cal.warnings},
+    )  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -28,12 +28,10 @@ comments; what ``orac sim`` writes in ``calibration/stretcher-<s>-grid.csv``):
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -232,19 +230,14 @@ def main(argv: list[str] | None = None) -> int:
         record = read_record_any(args.record)
         cal = fit(record, args.lsb, say)
     except CalibrationError as exc:
-        print(f"calibrate stretcher: error: {exc}", file=sys.stderr)
-        return 1
-    calibration_cli.write_report(args.out or args.record.parent / (args.record.stem + "-report"),
-                                 report_text(cal, str(args.record)), cal.parameters(),
-                                 lambda path: plot(cal, record, path, args.lsb), say)  # fmt: skip
-    if not calibration_cli.write("stretcher", args, cal.parameters(), say):
-        return 1
-    if args.json:
-        summary: dict[str, Any] = {"push_condition": cal.push.condition, "pull_condition": cal.pull.condition,
-                                   "push_residual_rms_v": cal.push.residual_rms_v.tolist(),
-                                   "pull_residual_rms_v": cal.pull.residual_rms_v.tolist(), "warnings": cal.warnings}
-        print(json.dumps(summary))
-    return 0
+        return calibration_cli.error("stretcher", exc)
+    return calibration_cli.finish(
+        "stretcher", args, say, report=report_text(cal, str(args.record)), calibration=cal.parameters(),
+        plot=lambda path: plot(cal, record, path, args.lsb), parameters=cal.parameters(),
+        summary={"push_condition": cal.push.condition, "pull_condition": cal.pull.condition,
+                 "push_residual_rms_v": cal.push.residual_rms_v.tolist(),
+                 "pull_residual_rms_v": cal.pull.residual_rms_v.tolist(), "warnings": cal.warnings},
+    )  # fmt: skip
 
 
 def read_record_any(path: Path) -> dict[str, np.ndarray]:
