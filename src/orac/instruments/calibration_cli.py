@@ -22,10 +22,14 @@ from orac.protocol.generated import BY_KIND
 _INSTANCE = {"oar": "oar", "rower": "seat", "boat": "the boat"}  # what instance 1 of a kind's role is
 
 
-def parser(kind: str, doc: str, record_help: str) -> argparse.ArgumentParser:
-    """``orac calibrate <kind>``'s parser (``doc``'s first paragraph its description) and its record."""
+def parser(kind: str, doc: str, record_help: str, write_help: str) -> argparse.ArgumentParser:
+    """The parser of a tool that fits one record and ends with :func:`finish` (``doc``'s first paragraph its
+    description): the record, ``--out`` (its report folder) and the node's arguments (:func:`add_node_arguments`);
+    the tool adds its own."""
     p = argparse.ArgumentParser(prog=f"orac calibrate {kind}", description=doc.split("\n\n")[0])
     p.add_argument("record", type=Path, help=record_help)
+    p.add_argument("--out", type=Path, default=None, help="report directory (default: beside the record)")
+    add_node_arguments(p, kind, write_help)
     return p
 
 

@@ -266,7 +266,8 @@ def plot(cal: OarlockCalibration, path: Path) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     p = calibration_cli.parser("oarlock", __doc__ or "",
-                               "calibration record CSV (e.g. runs/sim/calibration/oarlock-1-rig.csv)")
+                               "calibration record CSV (e.g. runs/sim/calibration/oarlock-1-rig.csv)",
+                               "write the calibration to the node over SDO and store it")
     g = p.add_argument_group("oar geometry (thesis 2.5: lock force = lever ratio x hung weight)")
     g.add_argument("--oar-length", type=float, help="overall oar length, m")
     g.add_argument("--inboard", type=float, help="handle end to the oarlock pin, m")
@@ -274,8 +275,6 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--lever-ratio", type=float, help="give the ratio directly instead of the geometry")
     p.add_argument("--lsb", type=float, default=BRIDGE_LSB_V, help="ADC volts per code (default: 2.5 V/2^23)")
     p.add_argument("--settle", type=float, default=0.0, help="seconds skipped at the start of each level")
-    p.add_argument("--out", type=Path, default=None, help="report directory (default: beside the record)")
-    calibration_cli.add_node_arguments(p, "oarlock", "write the calibration to the node over SDO and store it")
     return p
 
 

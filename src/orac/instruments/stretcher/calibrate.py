@@ -214,10 +214,9 @@ def plot(cal: StretcherCalibration, record: dict[str, np.ndarray], path: Path, l
 
 def build_parser() -> argparse.ArgumentParser:
     p = calibration_cli.parser("stretcher", __doc__ or "",
-                               "grid record CSV (e.g. runs/sim/calibration/stretcher-1-grid.csv)")
+                               "grid record CSV (e.g. runs/sim/calibration/stretcher-1-grid.csv)",
+                               "write the coefficients to the node over SDO and store them")
     p.add_argument("--lsb", type=float, default=PLATE_LSB_V, help="ADC volts per code (default: 10 V/2^23)")
-    p.add_argument("--out", type=Path, default=None, help="report directory (default: beside the record)")
-    calibration_cli.add_node_arguments(p, "stretcher", "write the coefficients to the node over SDO and store them")
     return p
 
 
