@@ -32,12 +32,12 @@ from typing import Any
 
 from orac.protocol import EDS_DIR
 from orac.protocol.errors import OracError
-from orac.repo import ROOT
+from orac.repo import HOST_BIN, M4F_BUILD, ROOT, VENV_BIN
 
-HOST_BIN = ROOT / "build" / "host" / "bin"
-M4F_BUILD = ROOT / "build" / "m4f"
-ORAC = ROOT / ".venv" / "bin" / "orac"
-PYTHON = ROOT / ".venv" / "bin" / "python"
+HOST_BIN = HOST_BIN
+M4F_BUILD = M4F_BUILD
+ORAC = VENV_BIN / "orac"
+PYTHON = VENV_BIN / "python"
 
 # CANopenNode (v4, Cortex-M4, the modules matching ORAC's feature set), as published
 CANOPENNODE_FLASH_B = 16 * 1024

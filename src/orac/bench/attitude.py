@@ -32,9 +32,9 @@ import numpy as np
 from orac.instruments import oarangle as inst
 from orac.instruments.oarangle import reference as ref
 from orac.instruments.oarangle.reference import cayley, quaternion_to_rotation
-from orac.repo import ROOT
+from orac.repo import HOST_BIN
 
-TOOL = ROOT / "build" / "host" / "bin" / "orac-attitude-tool"
+TOOL = HOST_BIN / "orac-attitude-tool"
 FIELD_UT, DIP_DEG, G = 57.0, -68.5, 9.80665
 MAG_NOISE, ACC_NOISE = 0.05, 0.02
 BINS_DEG = (0, 30, 60, 90, 120, 150, 170, 180)

@@ -40,7 +40,7 @@ from orac.gateway.publisher import BoatLink, session_config
 from orac.gateway.recorder import Recorder
 from orac.gateway.session import Gateway
 from orac.protocol import crew as crew_module
-from orac.repo import ROOT
+from orac.repo import ROOT, VENV_BIN
 
 BASELINE = "7971af9"  # main before the batched hot path, the binary wire format and the compact record
 
@@ -218,7 +218,7 @@ def netem_latency(seconds: float, netem: str = NETEM) -> dict[str, Any]:
               f"'eight': live_latency(EIGHT, {seconds})}}))")
     shell = (f"insmod {modules}/kernel/net/sched/sch_netem.ko 2>/dev/null; tc qdisc add dev lo root netem {netem} && "
              f"{sys.executable} -c \"$0\"")
-    r = subprocess.run([str(ROOT / ".venv" / "bin" / "orac"), "sandbox", "--", "sh", "-c", shell, script],
+    r = subprocess.run([str(VENV_BIN / "orac"), "sandbox", "--", "sh", "-c", shell, script],
                        capture_output=True, text=True, timeout=900, cwd=ROOT)
     lines = [line for line in r.stdout.splitlines() if line.startswith("{")]
     if r.returncode != 0 or not lines:
@@ -228,7 +228,7 @@ def netem_latency(seconds: float, netem: str = NETEM) -> dict[str, Any]:
 
 def latency(seconds: float) -> dict[str, Any]:
     with tempfile.TemporaryDirectory(prefix="orac-bench-demo-") as tmp:
-        r = subprocess.run([str(ROOT / ".venv" / "bin" / "orac"), "demo", "--seconds", str(seconds), "--json",
+        r = subprocess.run([str(VENV_BIN / "orac"), "demo", "--seconds", str(seconds), "--json",
                             "--out", tmp], capture_output=True, text=True, timeout=900)
         if r.returncode != 0:
             return {"error": r.stderr[-500:]}

@@ -31,7 +31,7 @@ from orac.gateway.canio import SocketCanSource
 from orac.gateway.sync import SyncProducer
 from orac.protocol.crew import crew_for
 from orac.protocol.generated import BY_KIND
-from orac.repo import ROOT
+from orac.repo import ROOT, VENV_BIN
 from orac.sandbox import nodes
 
 SCALES = (1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0)
@@ -225,7 +225,7 @@ def main(argv: list[str] | None = None) -> int:
         env = dict(os.environ)
         if kind != "native":
             env[sandbox.KIND_VARIABLE] = kind
-            cmd = [str(ROOT / ".venv" / "bin" / "orac"), "sandbox", "--", *cmd]
+            cmd = [str(VENV_BIN / "orac"), "sandbox", "--", *cmd]
         t0 = time.monotonic()
         r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, timeout=1800)
         lines = [line for line in r.stdout.splitlines() if line.startswith("{")]

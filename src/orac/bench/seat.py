@@ -18,10 +18,10 @@ import sys
 import numpy as np
 
 from orac.instruments.seat import reference as kd
-from orac.repo import ROOT
+from orac.repo import HOST_BIN, ROOT
 from orac.sim.scenario import simulate
 
-TOOL = ROOT / "build" / "host" / "bin" / "orac-seat-filter"
+TOOL = HOST_BIN / "orac-seat-filter"
 
 
 def cost() -> None:

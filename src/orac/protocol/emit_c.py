@@ -31,9 +31,8 @@ from __future__ import annotations
 import json
 import re
 import struct
-from pathlib import Path
 
-from orac.protocol import model
+from orac.protocol import VECTORS_DIR, model
 from orac.protocol.model import BYTE_TYPES, DATA_TYPES, PDO_COUNT, PDO_MAX_MAPPED, Entry, Node, Object
 
 # C type of each CiA 301 data type (strings are char arrays, handled apart).
@@ -751,7 +750,6 @@ def _object_check(obj: Object) -> None:
         raise ValueError(f"0x{obj.index:04X}: a VAR has exactly one entry")
 
 
-VECTORS_DIR = Path(__file__).resolve().parent / "vectors"
 
 
 def emit_vectors(node: Node) -> dict[str, str]:

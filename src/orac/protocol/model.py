@@ -15,9 +15,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from orac.protocol import NODES_DIR as NODES_DIR
 from orac.protocol.errors import OracError
-
-NODES_DIR = Path(__file__).resolve().parent / "nodes"
 
 VENDOR_ID = 0x4F524143  # "ORAC"; not a CiA-assigned number (none is, for open projects)
 

@@ -39,7 +39,7 @@ from pathlib import Path
 from typing import BinaryIO
 
 from orac.protocol.errors import OracError
-from orac.repo import ROOT
+from orac.repo import BUILD, ROOT
 from orac.sandbox import emulator_lines
 
 UML_KERNEL = "linux.uml"
@@ -47,7 +47,7 @@ UML_KERNEL = "linux.uml"
 # ptrace() wrapper preloaded into linux.uml so that UML 6.1 boots on hosts with a larger XSAVE area
 # than it makes room for (AMX); see its source. Built here on first use, beside the other builds.
 XSTATE_SHIM_SOURCE = ROOT / "tools" / "uml-xstate" / "xstate_shim.c"
-XSTATE_SHIM = ROOT / "build" / "uml" / "libxstate_shim.so"
+XSTATE_SHIM = BUILD / "uml" / "libxstate_shim.so"
 UML_MODULES = Path("/usr/lib/uml/modules")
 CAN_MODULES = (
     "net/can/can.ko",
@@ -68,7 +68,7 @@ QEMU_X86 = "qemu-system-x86_64"
 GUEST_KERNELS = Path("/boot")
 GUEST_MODULES = Path("/lib/modules")
 ROOT_MODULES = ("virtio_pci", "9pnet_virtio", "9p")  # their dependencies come from modules.dep
-KVM_BUILD = ROOT / "build" / "kvm"
+KVM_BUILD = BUILD / "kvm"
 KVM_PROBE_TIMEOUT_S = 30.0  # a KVM guest reaches its init in ~1-3 s; the probe waits this long
 BUSYBOX = ("/bin/busybox", "/usr/bin/busybox")
 # User-Mode Linux maps every guest page a guest process touches into that process's host twin as its own

@@ -15,14 +15,14 @@ from pathlib import Path
 
 from orac.protocol.errors import OracError
 from orac.protocol.generated import BY_KIND
-from orac.repo import ROOT
+from orac.repo import BUILD, HOST_BIN, M4F_BUILD
 
 # The node executables in build/host/bin carry UBSan only: AddressSanitizer's shadow memory does
 # not fit the address space of a User-Mode Linux process. The unit tests run with ASan too.
-BIN_DIR = Path(os.environ.get("ORAC_NODE_BIN", ROOT / "build" / "host" / "bin"))
+BIN_DIR = Path(os.environ.get("ORAC_NODE_BIN", HOST_BIN))
 # Each node's non-volatile storage (0x1010 "save" writes it; it is read at every start), one file per
 # kind and node id, so calibration stored over SDO survives the process being restarted.
-NV_DIR = Path(os.environ.get("ORAC_NODE_NV_DIR", ROOT / "build" / "host" / "nv"))
+NV_DIR = Path(os.environ.get("ORAC_NODE_NV_DIR", BUILD / "host" / "nv"))
 
 
 def nv_path(kind: str, node_id: int) -> Path:
@@ -84,7 +84,7 @@ def grouped_commands(specs: Sequence[NodeSpec], iface: str = "vcan0") -> list[li
     return groups
 
 
-QEMU_BIN_DIR = Path(os.environ.get("ORAC_FIRMWARE_BIN", ROOT / "build" / "m4f" / "bin"))
+QEMU_BIN_DIR = Path(os.environ.get("ORAC_FIRMWARE_BIN", M4F_BUILD / "bin"))
 QEMU = "qemu-system-arm"
 
 

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from orac.protocol import kinds
-from orac.repo import ROOT
+from orac.repo import M4F_BUILD
 
 FLASH_BYTES = 1024 * 1024 - 48 * 1024  # stm32f405.ld: the image region
 RAM_BYTES = 128 * 1024
@@ -262,7 +262,7 @@ def image_report(elf: Path, build: Path) -> ImageReport:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m orac.sandbox.firmware", description=__doc__.splitlines()[0])
-    parser.add_argument("build", nargs="?", default=str(ROOT / "build" / "m4f"), help="Cortex-M4F build directory")
+    parser.add_argument("build", nargs="?", default=str(M4F_BUILD), help="Cortex-M4F build directory")
     parser.add_argument("--paths", action="store_true", help="print each image's deepest call paths")
     args = parser.parse_args(argv)
     build = Path(args.build)
